@@ -1,0 +1,35 @@
+// Bakes a mesh into planar multi-layer heightfields by casting rays with Embree.
+#pragma once
+
+#include <string>
+
+#include "core/box.h"
+#include "core/planar_layers.h"
+#include "core/triangle_mesh.h"
+
+namespace boxcast {
+
+struct PlanarBakeSettings {
+  int resolution = 256;  // texels along u and v
+  int layers = 4;        // depth layers (even)
+  int axis = -1;         // -1 = choose automatically (the axis that loses the least surface)
+
+  // Canonical text of the settings, hashed into the pack so a changed setting re-bakes.
+  std::string canonical() const;
+};
+
+struct PlanarBakeResult {
+  PlanarLayers layers;
+  Box box;                             // padded box the layers span
+  double lost_surface_fraction = 0.0;  // crossings beyond the layer budget / all crossings
+  int max_depth_complexity = 0;        // most crossings on one ray
+};
+
+// The impostor box for a mesh: its bounds padded on every side (a few texels at `resolution`) so
+// that silhouettes fall inside the texture and no surface lies exactly on a box face.
+Box paddedBox(const TriangleMesh& mesh, int resolution);
+
+// Bakes along settings.axis, or when it is -1 along the axis that loses the least surface.
+PlanarBakeResult bakePlanar(const TriangleMesh& mesh, const PlanarBakeSettings& settings);
+
+}  // namespace boxcast

@@ -1,0 +1,5 @@
+add_library(boxcast_core STATIC triangle_mesh.cpp mesh_writer.cpp pack.cpp)
+target_include_directories(boxcast_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(boxcast_core
+  PUBLIC glm::glm
+  PRIVATE boxcast_warnings OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)

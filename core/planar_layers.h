@@ -1,0 +1,37 @@
+// Planar multi-layer heightfield (Policarpo & Oliveira, "Relief Mapping of Non-Height-Field
+// Surface Details"; Risser, "Rendering 3D Volumes Using Per-Pixel Displacement Mapping").
+//
+// Rays are cast through the box along +axis. Texture coordinates (u, v) are the box coordinates of
+// the two other axes in cyclic order: u = axis+1, v = axis+2 (mod 3); the depth is the box
+// coordinate along the axis, in [0,1]. Texel (i, j) is centred at ((i+0.5)/R, (j+0.5)/R).
+//
+// Layers come in pairs (2k, 2k+1) = (entry, exit) depth of the k-th interval of the ray inside the
+// mesh, near to far. A point at depth d is inside when entry_k <= d <= exit_k for some k. A pair
+// with no interval is stored *inverted* (entry > exit): next to a covered texel it mirrors that
+// texel's interval about its middle, so bilinear filtering closes the interval exactly half-way
+// between the two texel centres (a clean silhouette instead of a smear to the far face); elsewhere
+// it holds (1, 0). Either way the inside test fails for every d.
+#pragma once
+
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace boxcast {
+
+struct PlanarLayers {
+  int axis = 2;          // 0 = x, 1 = y, 2 = z: the direction the bake rays travel
+  int resolution = 0;    // texels along u and along v
+  int layer_count = 4;   // depth layers per texel, even; 4 fills one RGBA texture
+  // depth[(j * resolution + i) * layer_count + l], box coordinate along the axis
+  std::vector<float> depth;
+  // normal[(j * resolution + i) * layer_count + l], unit model-space normal at that layer's
+  // surface; (0,0,0) where a layer is empty and has no covered neighbour.
+  std::vector<glm::vec3> normal;
+
+  size_t index(int i, int j, int layer) const {
+    return (static_cast<size_t>(j) * resolution + i) * layer_count + layer;
+  }
+};
+
+}  // namespace boxcast

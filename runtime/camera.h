@@ -1,0 +1,38 @@
+// A look-at camera with Vulkan's clip conventions: y down in clip space (so images come out
+// upright), reversed-Z with an infinite far plane (depth = near / view depth: precise far away,
+// 0 = background).
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include "gpu_types.h"
+
+namespace boxcast {
+
+struct Camera {
+  glm::vec3 eye{0.0f, 0.0f, 3.0f};
+  glm::vec3 target{0.0f};
+  float fov_y_degrees = 45.0f;
+  float near_plane = 0.01f;  // world units
+
+  // +y, unless the view is (nearly) along y, then +z: exact axis views stay well defined.
+  glm::vec3 up() const;
+  glm::mat4 view() const;
+  glm::mat4 projection(float aspect) const;
+};
+
+struct Light {
+  glm::vec3 direction_to_light = glm::normalize(glm::vec3(0.4f, 0.8f, 0.6f));
+  glm::vec3 color{0.9f};
+  float ambient = 0.15f;
+};
+
+shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light, uint32_t width,
+                                        uint32_t height);
+
+// View depth from a reversed-Z infinite depth-buffer value (+inf for the background, 0).
+inline float viewDepthFromDepthBuffer(float z, float near_plane) {
+  return z > 0.0f ? near_plane / z : INFINITY;
+}
+
+}  // namespace boxcast

@@ -1,0 +1,49 @@
+// Descriptor layouts, the pipeline layout and the graphics pipelines. Impostor variants (step
+// counts now; search method and effects later) are specialization constants, and a pipeline is
+// built only for a variant a scene asks for.
+#pragma once
+
+#include <map>
+#include <tuple>
+
+#include <vulkan/vulkan.h>
+
+#include "runtime/vk_context.h"
+
+namespace boxcast {
+
+inline constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
+inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+struct ImpostorVariant {
+  int linear_steps = 10;  // Risser's defaults: 10 linear + 8 binary
+  int refine_steps = 8;
+  auto key() const { return std::tie(linear_steps, refine_steps); }
+  bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
+};
+
+class Pipelines {
+ public:
+  explicit Pipelines(const VulkanContext& ctx);
+  ~Pipelines();
+  Pipelines(const Pipelines&) = delete;
+  Pipelines& operator=(const Pipelines&) = delete;
+
+  VkDescriptorSetLayout frameSetLayout() const { return frame_set_layout_; }
+  VkDescriptorSetLayout packSetLayout() const { return pack_set_layout_; }
+  VkPipelineLayout layout() const { return layout_; }
+  VkPipeline mesh() const { return mesh_; }
+  VkPipeline impostor(const ImpostorVariant& variant);  // built on first use
+
+ private:
+  const VulkanContext& ctx_;
+  VkDescriptorSetLayout frame_set_layout_ = VK_NULL_HANDLE;
+  VkDescriptorSetLayout pack_set_layout_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkShaderModule impostor_vert_ = VK_NULL_HANDLE, impostor_frag_ = VK_NULL_HANDLE;
+  VkShaderModule mesh_vert_ = VK_NULL_HANDLE, mesh_frag_ = VK_NULL_HANDLE;
+  VkPipeline mesh_ = VK_NULL_HANDLE;
+  std::map<ImpostorVariant, VkPipeline> impostors_;
+};
+
+}  // namespace boxcast

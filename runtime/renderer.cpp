@@ -1,0 +1,279 @@
+#include "runtime/renderer.h"
+
+#include <cstring>
+
+#include "bindings.h"
+#include "runtime/vk_check.h"
+
+namespace boxcast {
+namespace {
+
+constexpr uint32_t kMaxPacks = 256;
+constexpr uint32_t kTimestampCount = 3;  // frame start, after meshes, after impostors
+
+}  // namespace
+
+Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, ImpostorVariant variant)
+    : ctx_(ctx), width_(width), height_(height), variant_(variant), pipelines_(ctx) {
+  VkDevice device = ctx.device();
+  color_ = createImage(ctx, width, height, 1, kColorFormat,
+                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                       VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  depth_ = createImage(ctx, width, height, 1, kDepthFormat,
+                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                       VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  frame_uniforms_ =
+      createBuffer(ctx, sizeof(shader::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+
+  VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
+                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxPacks}};
+  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pool_info.maxSets = 1 + kMaxPacks;
+  pool_info.poolSizeCount = 3;
+  pool_info.pPoolSizes = sizes;
+  VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool_));
+  VkDescriptorSetLayout frame_layout = pipelines_.frameSetLayout();
+  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  alloc.descriptorPool = pool_;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &frame_layout;
+  VK_CHECK(vkAllocateDescriptorSets(device, &alloc, &frame_set_));
+  ensureInstanceCapacity(1024);
+
+  // Bilinear, clamped: the march samples between texel centres; borders are empty by padding.
+  VkSamplerCreateInfo sampler{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  sampler.magFilter = VK_FILTER_LINEAR;
+  sampler.minFilter = VK_FILTER_LINEAR;
+  sampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  sampler.addressModeU = sampler.addressModeV = sampler.addressModeW =
+      VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  sampler.maxLod = 0.0f;
+  VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &sampler_));
+
+  VkQueryPoolCreateInfo query{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+  query.queryType = VK_QUERY_TYPE_TIMESTAMP;
+  query.queryCount = kTimestampCount;
+  VK_CHECK(vkCreateQueryPool(device, &query, nullptr, &timestamps_));
+
+  VkCommandBufferAllocateInfo cmd_alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  cmd_alloc.commandPool = ctx.commandPool();
+  cmd_alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  cmd_alloc.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(device, &cmd_alloc, &cmd_));
+  VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VK_CHECK(vkCreateFence(device, &fence, nullptr, &fence_));
+}
+
+Renderer::~Renderer() {
+  VkDevice device = ctx_.device();
+  vkDeviceWaitIdle(device);
+  for (GpuPack& p : packs_) destroyPack(ctx_, p);
+  for (GpuMesh& m : meshes_) destroyMesh(ctx_, m);
+  vkDestroyFence(device, fence_, nullptr);
+  vkFreeCommandBuffers(device, ctx_.commandPool(), 1, &cmd_);
+  vkDestroyQueryPool(device, timestamps_, nullptr);
+  vkDestroySampler(device, sampler_, nullptr);
+  vkDestroyDescriptorPool(device, pool_, nullptr);
+  destroyBuffer(ctx_, instances_);
+  destroyBuffer(ctx_, frame_uniforms_);
+  destroyImage(ctx_, color_);
+  destroyImage(ctx_, depth_);
+}
+
+uint32_t Renderer::addPack(const Pack& pack, glm::vec3 albedo) {
+  if (packs_.size() >= kMaxPacks) throw VulkanError("too many packs in one renderer");
+  packs_.push_back(uploadPack(ctx_, pack, pool_, pipelines_.packSetLayout(), sampler_, albedo));
+  return static_cast<uint32_t>(packs_.size() - 1);
+}
+
+uint32_t Renderer::addMesh(const TriangleMesh& mesh) {
+  meshes_.push_back(uploadMesh(ctx_, mesh));
+  return static_cast<uint32_t>(meshes_.size() - 1);
+}
+
+std::vector<float> Renderer::packRadii() const {
+  std::vector<float> radii;
+  for (const GpuPack& p : packs_) radii.push_back(p.bounding_radius);
+  return radii;
+}
+
+void Renderer::ensureInstanceCapacity(size_t count) {
+  const VkDeviceSize needed = count * sizeof(shader::InstanceData);
+  if (instances_.buffer && instances_.size >= needed) return;
+  VkDeviceSize size = instances_.size ? instances_.size : 1024 * sizeof(shader::InstanceData);
+  while (size < needed) size *= 2;
+  destroyBuffer(ctx_, instances_);
+  instances_ = createBuffer(ctx_, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+
+  VkDescriptorBufferInfo frame{frame_uniforms_.buffer, 0, sizeof(shader::FrameUniforms)};
+  VkDescriptorBufferInfo inst{instances_.buffer, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet writes[2]{};
+  writes[0].sType = writes[1].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+  writes[0].dstSet = writes[1].dstSet = frame_set_;
+  writes[0].dstBinding = BC_BINDING_FRAME;
+  writes[0].descriptorCount = 1;
+  writes[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+  writes[0].pBufferInfo = &frame;
+  writes[1].dstBinding = BC_BINDING_INSTANCES;
+  writes[1].descriptorCount = 1;
+  writes[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+  writes[1].pBufferInfo = &inst;
+  vkUpdateDescriptorSets(ctx_.device(), 2, writes, 0, nullptr);
+}
+
+void Renderer::render(const FrameInput& frame,
+                      const std::function<void(VkCommandBuffer, const GpuImage&)>& after,
+                      std::span<const VkSemaphore> wait, std::span<const VkSemaphore> signal) {
+  near_plane_ = frame.camera.near_plane;
+  const shader::FrameUniforms uniforms = makeFrameUniforms(frame.camera, frame.light, width_, height_);
+  std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));
+  const VisibleSet* visible = frame.impostors;
+  if (visible && !visible->instances.empty()) {
+    ensureInstanceCapacity(visible->instances.size());
+    std::memcpy(instances_.mapped, visible->instances.data(),
+                visible->instances.size() * sizeof(shader::InstanceData));
+  }
+
+  VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
+  VkCommandBuffer cmd = cmd_;
+  vkCmdResetQueryPool(cmd, timestamps_, 0, kTimestampCount);
+  imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
+               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
+               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 0);
+
+  auto beginPass = [&](bool clear) {
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = color_.view;
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
+    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    color.clearValue.color = {{0.0f, 0.0f, 0.0f, 0.0f}};  // transparent background
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = depth_.view;
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    depth.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: 0 is infinitely far
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, {width_, height_}};
+    info.layerCount = 1;
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &color;
+    info.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &info);
+    VkViewport viewport{0.0f, 0.0f, float(width_), float(height_), 0.0f, 1.0f};
+    VkRect2D scissor{{0, 0}, {width_, height_}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 0, 1,
+                            &frame_set_, 0, nullptr);
+  };
+  const VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+
+  // Pass 1: polygon meshes.
+  beginPass(true);
+  if (!frame.meshes.empty()) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.mesh());
+    for (const MeshDraw& draw : frame.meshes) {
+      const GpuMesh& mesh = meshes_.at(draw.mesh);
+      shader::MeshConstants constants{draw.model, glm::vec4(draw.albedo, 1.0f)};
+      vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(constants), &constants);
+      VkDeviceSize offset = 0;
+      vkCmdBindVertexBuffers(cmd, 0, 1, &mesh.vertices.buffer, &offset);
+      vkCmdDraw(cmd, mesh.vertex_count, 1, 0, 0);
+    }
+  }
+  vkCmdEndRendering(cmd);
+  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 1);
+
+  // Pass 2: impostors, one instanced draw of the 12-triangle box per pack.
+  beginPass(false);
+  if (visible && !visible->instances.empty()) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant_));
+    for (uint32_t p = 0; p + 1 < visible->pack_offsets.size() && p < packs_.size(); ++p) {
+      const uint32_t first = visible->pack_offsets[p];
+      const uint32_t count = visible->pack_offsets[p + 1] - first;
+      if (count == 0) continue;
+      const GpuPack& pack = packs_[p];
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 1, 1,
+                              &pack.descriptors, 0, nullptr);
+      vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(pack.constants),
+                         &pack.constants);
+      vkCmdDraw(cmd, 36, count, 0, first);
+    }
+  }
+  vkCmdEndRendering(cmd);
+  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 2);
+
+  imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+               VK_ACCESS_2_TRANSFER_READ_BIT);
+  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+               VK_ACCESS_2_TRANSFER_READ_BIT);
+  if (after) after(cmd, color_);
+  VK_CHECK(vkEndCommandBuffer(cmd));
+
+  std::vector<VkPipelineStageFlags> wait_stages(wait.size(), VK_PIPELINE_STAGE_TRANSFER_BIT);
+  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  submit.waitSemaphoreCount = static_cast<uint32_t>(wait.size());
+  submit.pWaitSemaphores = wait.data();
+  submit.pWaitDstStageMask = wait_stages.data();
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &cmd_;
+  submit.signalSemaphoreCount = static_cast<uint32_t>(signal.size());
+  submit.pSignalSemaphores = signal.data();
+  VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
+  VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &submit, fence_));
+  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
+
+  uint64_t ticks[kTimestampCount];
+  VK_CHECK(vkGetQueryPoolResults(ctx_.device(), timestamps_, 0, kTimestampCount, sizeof(ticks),
+                                 ticks, sizeof(uint64_t),
+                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+  const double ms_per_tick = ctx_.properties().limits.timestampPeriod * 1e-6;
+  times_.mesh_ms = double(ticks[1] - ticks[0]) * ms_per_tick;
+  times_.impostor_ms = double(ticks[2] - ticks[1]) * ms_per_tick;
+  times_.total_ms = double(ticks[2] - ticks[0]) * ms_per_tick;
+}
+
+void Renderer::readback(const GpuImage& image, void* out, size_t bytes) {
+  GpuBuffer staging = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+    VkBufferImageCopy region{};
+    region.imageSubresource = {image.aspect, 0, 0, 1};
+    region.imageExtent = {image.width, image.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.buffer,
+                           1, &region);
+  });
+  std::memcpy(out, staging.mapped, bytes);
+  destroyBuffer(ctx_, staging);
+}
+
+ColorImage Renderer::readColor() {
+  ColorImage img{width_, height_, std::vector<uint8_t>(size_t(width_) * height_ * 4)};
+  readback(color_, img.rgba.data(), img.rgba.size());
+  return img;
+}
+
+std::vector<float> Renderer::readViewDepth() {
+  std::vector<float> z(size_t(width_) * height_);
+  readback(depth_, z.data(), z.size() * sizeof(float));
+  for (float& v : z) v = viewDepthFromDepthBuffer(v, near_plane_);
+  return z;
+}
+
+}  // namespace boxcast

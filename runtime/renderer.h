@@ -1,0 +1,93 @@
+// Draws a frame into an offscreen target: polygon meshes first, then one instanced box draw per
+// pack (the impostor pass), each pass bracketed by GPU timestamps. Headless readback of colour and
+// view depth serves tests, benchmarks and `render --out`; a window blits the same target.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "runtime/camera.h"
+#include "runtime/gpu_assets.h"
+#include "runtime/pipelines.h"
+#include "runtime/visibility.h"
+#include "runtime/vk_context.h"
+
+namespace boxcast {
+
+struct MeshDraw {
+  uint32_t mesh = 0;  // index from Renderer::addMesh
+  glm::mat4 model{1.0f};
+  glm::vec3 albedo{0.8f};
+};
+
+struct FrameInput {
+  Camera camera;
+  Light light;
+  std::vector<MeshDraw> meshes;
+  const VisibleSet* impostors = nullptr;  // grouped by pack index (Renderer::addPack order)
+};
+
+struct PassTimes {
+  double mesh_ms = 0.0;
+  double impostor_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+struct ColorImage {
+  uint32_t width = 0, height = 0;
+  std::vector<uint8_t> rgba;  // row 0 at the top
+};
+
+class Renderer {
+ public:
+  Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, ImpostorVariant variant = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  uint32_t addPack(const Pack& pack, glm::vec3 albedo = glm::vec3(0.75f));
+  uint32_t addMesh(const TriangleMesh& mesh);
+  const GpuPack& pack(uint32_t index) const { return packs_[index]; }
+  std::vector<float> packRadii() const;
+
+  // Renders and waits. `after` (optional) records more work on the finished colour target, which
+  // it finds in TRANSFER_SRC_OPTIMAL (a window blits it to the swapchain image here).
+  void render(const FrameInput& frame,
+              const std::function<void(VkCommandBuffer, const GpuImage&)>& after = {},
+              std::span<const VkSemaphore> wait = {}, std::span<const VkSemaphore> signal = {});
+
+  ColorImage readColor();
+  std::vector<float> readViewDepth();  // view depth per pixel (world units), +inf = background
+  const PassTimes& lastPassTimes() const { return times_; }
+  uint32_t width() const { return width_; }
+  uint32_t height() const { return height_; }
+  VulkanContext& context() { return ctx_; }
+
+ private:
+  void ensureInstanceCapacity(size_t count);
+  void readback(const GpuImage& image, void* out, size_t bytes);
+
+  VulkanContext& ctx_;
+  uint32_t width_, height_;
+  ImpostorVariant variant_;
+  float near_plane_ = 0.01f;
+  Pipelines pipelines_;
+  GpuImage color_, depth_;
+  GpuBuffer frame_uniforms_;
+  GpuBuffer instances_;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  VkDescriptorSet frame_set_ = VK_NULL_HANDLE;
+  VkSampler sampler_ = VK_NULL_HANDLE;
+  VkQueryPool timestamps_ = VK_NULL_HANDLE;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  std::vector<GpuPack> packs_;
+  std::vector<GpuMesh> meshes_;
+  PassTimes times_;
+};
+
+}  // namespace boxcast

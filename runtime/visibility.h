@@ -1,0 +1,55 @@
+// Per-frame CPU visibility: frustum culling and front-to-back sorting of instances, so that the
+// impostor pass fills near pixels first and later fragments can be rejected before they march.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "gpu_types.h"
+
+namespace boxcast {
+
+using shader::InstanceData;
+
+// Six planes (a,b,c,d), inside where dot(plane.xyz, p) + plane.w >= 0, extracted from a
+// view-projection matrix. Works with the runtime's reversed-Z infinite projection (whose far plane
+// is degenerate and is dropped).
+struct Frustum {
+  glm::vec4 planes[6];
+  int plane_count = 0;
+  static Frustum fromViewProjection(const glm::mat4& view_proj);
+  bool intersectsSphere(const glm::vec3& centre, float radius) const;
+};
+
+// The instances that survive culling, grouped by pack (one instanced draw per pack) and, inside a
+// group, sorted near to far by view depth.
+struct VisibleSet {
+  std::vector<InstanceData> instances;  // drawable order
+  std::vector<uint32_t> pack_offsets;   // group p is instances[pack_offsets[p], pack_offsets[p+1])
+};
+
+// Persistent worker threads (runtime/visibility.cpp), started on first parallel use, so a frame
+// spawns no threads. Jobs from different callers sharing one pool run one after another.
+class VisibilityWorkers;
+
+// Reused between frames so the per-frame work allocates nothing once warm.
+struct VisibilityScratch {
+  std::vector<uint32_t> keys, keys_tmp;
+  std::vector<uint32_t> order, order_tmp;
+  std::vector<uint32_t> histograms;           // per thread, one count per radix digit
+  std::shared_ptr<VisibilityWorkers> workers;  // copies of a scratch share the pool
+};
+
+// pack_radius[p]: radius about the model origin that bounds pack p's box; an instance's sphere is
+// radius * max(scale) about its position. view: world to view (camera looks down -z).
+// Sorting is an LSD radix sort on quantised (pack, view depth) keys, parallel over `threads`.
+void cullAndSortFrontToBack(std::span<const InstanceData> instances,
+                            std::span<const float> pack_radius, const glm::mat4& view,
+                            const glm::mat4& view_proj, VisibleSet& out,
+                            VisibilityScratch& scratch, unsigned threads = 0);
+
+}  // namespace boxcast

@@ -1,0 +1,231 @@
+#include "runtime/window.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+
+#include "runtime/image_files.h"
+#include "runtime/vk_check.h"
+
+namespace boxcast {
+namespace {
+
+void onScroll(GLFWwindow* w, double, double dy) {
+  static_cast<double*>(glfwGetWindowUserPointer(w))[0] += dy;
+}
+
+}  // namespace
+
+Window::Window(uint32_t width, uint32_t height, const std::string& title) {
+  if (!glfwInit()) throw VulkanError("cannot open a window: glfwInit failed (no display?)");
+  if (!glfwVulkanSupported()) throw VulkanError("cannot open a window: GLFW finds no Vulkan loader");
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  window_ = glfwCreateWindow(int(width), int(height), title.c_str(), nullptr, nullptr);
+  if (!window_) throw VulkanError("cannot open a window: glfwCreateWindow failed");
+  glfwSetWindowUserPointer(window_, &scroll_);
+  glfwSetScrollCallback(window_, onScroll);
+}
+
+Window::~Window() {
+  if (ctx_) {
+    vkDeviceWaitIdle(ctx_->device());
+    destroySwapchain();
+    vkDestroySemaphore(ctx_->device(), acquired_, nullptr);
+    vkDestroySemaphore(ctx_->device(), rendered_, nullptr);
+    vkDestroySurfaceKHR(ctx_->instance(), surface_, nullptr);
+  }
+  if (window_) glfwDestroyWindow(window_);
+  glfwTerminate();
+}
+
+ContextOptions Window::contextOptions() const {
+  ContextOptions options;
+  uint32_t count = 0;
+  const char** names = glfwGetRequiredInstanceExtensions(&count);
+  options.instance_extensions.assign(names, names + count);
+  options.swapchain = true;
+  return options;
+}
+
+void Window::attach(VulkanContext& ctx, bool vsync) {
+  ctx_ = &ctx;
+  vsync_ = vsync;
+  VK_CHECK(glfwCreateWindowSurface(ctx.instance(), window_, nullptr, &surface_));
+  VkBool32 supported = VK_FALSE;
+  VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(ctx.physicalDevice(), ctx.queueFamily(), surface_,
+                                                &supported));
+  if (!supported) throw VulkanError("the graphics queue cannot present to this window");
+  VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  VK_CHECK(vkCreateSemaphore(ctx.device(), &info, nullptr, &acquired_));
+  VK_CHECK(vkCreateSemaphore(ctx.device(), &info, nullptr, &rendered_));
+  createSwapchain();
+}
+
+void Window::createSwapchain() {
+  VkPhysicalDevice gpu = ctx_->physicalDevice();
+  VkSurfaceCapabilitiesKHR caps;
+  VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(gpu, surface_, &caps));
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(window_, &fb_w, &fb_h);
+  extent_ = caps.currentExtent.width != UINT32_MAX
+                ? caps.currentExtent
+                : VkExtent2D{std::clamp(uint32_t(fb_w), caps.minImageExtent.width, caps.maxImageExtent.width),
+                             std::clamp(uint32_t(fb_h), caps.minImageExtent.height, caps.maxImageExtent.height)};
+  if (extent_.width == 0 || extent_.height == 0) return;  // minimised
+
+  uint32_t count = 0;
+  vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, nullptr);
+  std::vector<VkSurfaceFormatKHR> formats(count);
+  vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, formats.data());
+  VkSurfaceFormatKHR format = formats[0];
+  for (const auto& f : formats)  // UNORM like the offscreen target: the blit copies values as they are
+    if (f.format == VK_FORMAT_B8G8R8A8_UNORM || f.format == VK_FORMAT_R8G8B8A8_UNORM) format = f;
+
+  vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, nullptr);
+  std::vector<VkPresentModeKHR> modes(count);
+  vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, modes.data());
+  VkPresentModeKHR mode = VK_PRESENT_MODE_FIFO_KHR;  // always there: vsync
+  if (!vsync_)
+    for (VkPresentModeKHR m : modes)
+      if (m == VK_PRESENT_MODE_IMMEDIATE_KHR || m == VK_PRESENT_MODE_MAILBOX_KHR) mode = m;
+
+  VkSwapchainCreateInfoKHR info{VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR};
+  info.surface = surface_;
+  info.minImageCount = std::max(caps.minImageCount, 2u);
+  if (caps.maxImageCount) info.minImageCount = std::min(info.minImageCount, caps.maxImageCount);
+  info.imageFormat = format.format;
+  info.imageColorSpace = format.colorSpace;
+  info.imageExtent = extent_;
+  info.imageArrayLayers = 1;
+  info.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  info.preTransform = caps.currentTransform;
+  info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
+  info.presentMode = mode;
+  info.clipped = VK_TRUE;
+  VK_CHECK(vkCreateSwapchainKHR(ctx_->device(), &info, nullptr, &swapchain_));
+  VK_CHECK(vkGetSwapchainImagesKHR(ctx_->device(), swapchain_, &count, nullptr));
+  images_.resize(count);
+  VK_CHECK(vkGetSwapchainImagesKHR(ctx_->device(), swapchain_, &count, images_.data()));
+}
+
+void Window::destroySwapchain() {
+  if (swapchain_) vkDestroySwapchainKHR(ctx_->device(), swapchain_, nullptr);
+  swapchain_ = VK_NULL_HANDLE;
+  images_.clear();
+}
+
+bool Window::open() const { return !glfwWindowShouldClose(window_); }
+void Window::pollEvents() { glfwPollEvents(); }
+void Window::setTitle(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
+
+void Window::orbit(Camera& camera) {
+  double x, y;
+  glfwGetCursorPos(window_, &x, &y);
+  const bool down = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+  glm::vec3 offset = camera.eye - camera.target;
+  float distance = glm::length(offset);
+  float yaw = std::atan2(offset.x, offset.z);
+  float pitch = std::asin(std::clamp(offset.y / distance, -1.0f, 1.0f));
+  if (down && dragging_) {
+    yaw -= float(x - last_x_) * 0.005f;
+    pitch = std::clamp(pitch + float(y - last_y_) * 0.005f, -1.5f, 1.5f);
+  }
+  dragging_ = down;
+  last_x_ = x;
+  last_y_ = y;
+  distance *= float(std::pow(0.9, scroll_));
+  scroll_ = 0;
+  camera.eye = camera.target + distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
+                                                    std::cos(pitch) * std::cos(yaw));
+}
+
+void Window::present(Renderer& renderer, const FrameInput& frame) {
+  if (!swapchain_) {  // minimised, or out of date last frame
+    destroySwapchain();
+    createSwapchain();
+    if (!swapchain_) {
+      renderer.render(frame);
+      return;
+    }
+  }
+  uint32_t index = 0;
+  VkResult acquired =
+      vkAcquireNextImageKHR(ctx_->device(), swapchain_, UINT64_MAX, acquired_, VK_NULL_HANDLE, &index);
+  if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
+    vkDeviceWaitIdle(ctx_->device());
+    destroySwapchain();
+    renderer.render(frame);
+    return;
+  }
+  if (acquired != VK_SUBOPTIMAL_KHR) VK_CHECK(acquired);
+
+  GpuImage target;  // the swapchain image, for the barrier helper
+  target.image = images_[index];
+  target.aspect = VK_IMAGE_ASPECT_COLOR_BIT;
+  const VkExtent2D extent = extent_;
+  renderer.render(
+      frame,
+      [&](VkCommandBuffer cmd, const GpuImage& color) {
+        imageBarrier(cmd, target, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_NONE,
+                     VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        VkImageBlit blit{};
+        blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        blit.srcOffsets[1] = {int32_t(color.width), int32_t(color.height), 1};
+        blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        blit.dstOffsets[1] = {int32_t(extent.width), int32_t(extent.height), 1};
+        vkCmdBlitImage(cmd, color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target.image,
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+        imageBarrier(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                     VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                     VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
+      },
+      std::span<const VkSemaphore>(&acquired_, 1), std::span<const VkSemaphore>(&rendered_, 1));
+
+  VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+  present.waitSemaphoreCount = 1;
+  present.pWaitSemaphores = &rendered_;
+  present.swapchainCount = 1;
+  present.pSwapchains = &swapchain_;
+  present.pImageIndices = &index;
+  VkResult presented = vkQueuePresentKHR(ctx_->queue(), &present);
+  int fb_w = 0, fb_h = 0;
+  glfwGetFramebufferSize(window_, &fb_w, &fb_h);
+  const bool resized = uint32_t(fb_w) != extent_.width || uint32_t(fb_h) != extent_.height;
+  if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR || resized) {
+    vkDeviceWaitIdle(ctx_->device());
+    destroySwapchain();
+  } else {
+    VK_CHECK(presented);
+  }
+}
+
+int runViewerLoop(Window& window, Renderer& renderer, FrameInput& frame, const ViewerOptions& options,
+                  const std::function<void(double, FrameInput&)>& update) {
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  int frames = 0;
+  while (window.open() && (options.frames == 0 || frames < options.frames)) {
+    window.pollEvents();
+    window.orbit(frame.camera);
+    const auto now = std::chrono::steady_clock::now();
+    if (update) update(std::chrono::duration<double>(now - start).count(), frame);
+    window.present(renderer, frame);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - last).count();
+    last = std::chrono::steady_clock::now();
+    char title[160];
+    std::snprintf(title, sizeof(title), "boxcast  %.1f ms/frame (GPU %.1f ms)", ms,
+                  renderer.lastPassTimes().total_ms);
+    window.setTitle(title);
+    ++frames;
+  }
+  if (!options.screenshot.empty()) writeColorImage(options.screenshot, renderer.readColor());
+  return 0;
+}
+
+}  // namespace boxcast

@@ -1,0 +1,65 @@
+// A GLFW window that shows a Renderer's offscreen target: each frame is rendered as headless and
+// blitted (scaled) to the swapchain image, so the window shows exactly what tests read back.
+// Only this file touches GLFW: the headless path never calls glfwInit (it fails without a display).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "runtime/renderer.h"
+#include "runtime/vk_context.h"
+
+struct GLFWwindow;
+
+namespace boxcast {
+
+class Window {
+ public:
+  Window(uint32_t width, uint32_t height, const std::string& title);  // throws without a display
+  ~Window();
+  Window(const Window&) = delete;
+  Window& operator=(const Window&) = delete;
+
+  // What the VulkanContext needs to present to this window.
+  ContextOptions contextOptions() const;
+  void attach(VulkanContext& ctx, bool vsync = true);
+
+  bool open() const;
+  void pollEvents();
+  void setTitle(const std::string& title);
+  // Orbit camera: drag with the left button to orbit, scroll to zoom.
+  void orbit(Camera& camera);
+  // Renders `frame` and presents it.
+  void present(Renderer& renderer, const FrameInput& frame);
+
+ private:
+  void createSwapchain();
+  void destroySwapchain();
+
+  GLFWwindow* window_ = nullptr;
+  VulkanContext* ctx_ = nullptr;
+  bool vsync_ = true;
+  VkSurfaceKHR surface_ = VK_NULL_HANDLE;
+  VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
+  VkExtent2D extent_{};
+  std::vector<VkImage> images_;
+  VkSemaphore acquired_ = VK_NULL_HANDLE, rendered_ = VK_NULL_HANDLE;
+  double last_x_ = 0, last_y_ = 0;
+  bool dragging_ = false;
+  double scroll_ = 0;
+};
+
+struct ViewerOptions {
+  int frames = 0;          // 0: until the window is closed
+  std::string screenshot;  // written from the last frame when set
+};
+
+// Runs the window loop: `update` (optional) advances the scene each frame (seconds since start).
+// Returns the process exit status.
+int runViewerLoop(Window& window, Renderer& renderer, FrameInput& frame, const ViewerOptions& options,
+                  const std::function<void(double, FrameInput&)>& update = {});
+
+}  // namespace boxcast

@@ -1,0 +1,39 @@
+#version 460
+// One instanced box per impostor. Front faces are culled, so each covered pixel gets the
+// back-face point; the fragment shader ray-casts from the eye to it.
+#extension GL_GOOGLE_include_directive : require
+#include "bindings.h"
+#include "gpu_types.h"
+#include "transform.h"
+
+layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
+layout(std430, set = 0, binding = BC_BINDING_INSTANCES) readonly buffer InstanceBlock {
+  InstanceData instances[];
+};
+layout(push_constant) uniform PackBlock { PackConstants pack; };
+
+layout(location = 0) out vec3 out_box;            // box coordinates of the back-face point
+layout(location = 1) out vec3 out_world;          // world position of the back-face point
+layout(location = 2) flat out vec3 out_eye_box;   // the eye in this instance's box coordinates
+layout(location = 3) flat out vec4 out_rotation;  // instance rotation (for normals)
+layout(location = 4) flat out vec3 out_scale;     // instance scale (for normals)
+
+// The unit cube's 12 triangles, counter-clockwise seen from outside. Corner c is at
+// (c & 1, (c >> 1) & 1, (c >> 2) & 1).
+const int kCubeCorners[36] = int[](4, 6, 2, 4, 2, 0, 1, 3, 7, 1, 7, 5, 1, 5, 4, 1, 4, 0,
+                                   2, 6, 7, 2, 7, 3, 2, 3, 1, 2, 1, 0, 4, 5, 7, 4, 7, 6);
+
+void main() {
+  InstanceData inst = instances[gl_InstanceIndex];
+  int c = kCubeCorners[gl_VertexIndex];
+  vec3 q = vec3(float(c & 1), float((c >> 1) & 1), float((c >> 2) & 1));
+  vec3 model = pack.box_min.xyz + q * pack.box_size.xyz;
+  vec3 world = inst.position_phase.xyz + rotateByQuat(inst.rotation, inst.scale_pack.xyz * model);
+  out_box = q;
+  out_world = world;
+  out_eye_box = worldToBox(frame.eye_world.xyz, inst.position_phase.xyz, inst.rotation,
+                           inst.scale_pack.xyz, pack.box_min.xyz, pack.box_size.xyz);
+  out_rotation = inst.rotation;
+  out_scale = inst.scale_pack.xyz;
+  gl_Position = frame.view_proj * vec4(world, 1.0);
+}

@@ -1,0 +1,19 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "bindings.h"
+#include "gpu_types.h"
+#include "shading.h"
+
+layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
+layout(push_constant) uniform MeshBlock { MeshConstants mesh; };
+
+layout(location = 0) in vec3 in_world;
+layout(location = 1) in vec3 in_normal;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+  vec3 to_eye = normalize(frame.eye_world.xyz - in_world);
+  vec3 color = shadeBlinnPhong(in_normal, to_eye, frame.light_dir.xyz, mesh.albedo.rgb,
+                               frame.light_color.rgb, frame.light_color.w);
+  out_color = vec4(color, 1.0);
+}

@@ -1,0 +1,20 @@
+#version 460
+// Polygon meshes: the planet, and the source mesh as ground truth for the impostor.
+#extension GL_GOOGLE_include_directive : require
+#include "bindings.h"
+#include "gpu_types.h"
+
+layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
+layout(push_constant) uniform MeshBlock { MeshConstants mesh; };
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 0) out vec3 out_world;
+layout(location = 1) out vec3 out_normal;
+
+void main() {
+  vec4 world = mesh.model * vec4(in_position, 1.0);
+  out_world = world.xyz;
+  out_normal = transpose(inverse(mat3(mesh.model))) * in_normal;
+  gl_Position = frame.view_proj * world;
+}

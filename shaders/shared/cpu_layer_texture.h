@@ -1,0 +1,41 @@
+// C++ only: the CPU stand-in for a sampler2D of planar depth layers, with the GPU's sampling rules
+// (texel centres at (i+0.5)/R, bilinear, clamp to edge), so the shared march runs unchanged.
+#ifndef BOXCAST_CPU_LAYER_TEXTURE_H
+#define BOXCAST_CPU_LAYER_TEXTURE_H
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/glm.hpp>
+
+namespace boxcast::shader {
+
+struct LayerTexture {
+  int width = 0;
+  int height = 0;
+  const glm::vec4* texels = nullptr;  // width * height RGBA, row j at texels[j * width]
+
+  glm::vec4 fetch(int i, int j) const {
+    i = std::clamp(i, 0, width - 1);
+    j = std::clamp(j, 0, height - 1);
+    return texels[static_cast<size_t>(j) * width + i];
+  }
+};
+
+inline glm::vec4 sampleLayers(const LayerTexture& tex, glm::vec2 uv) {
+  const float x = uv.x * static_cast<float>(tex.width) - 0.5f;
+  const float y = uv.y * static_cast<float>(tex.height) - 0.5f;
+  const float x0 = std::floor(x);
+  const float y0 = std::floor(y);
+  const float fx = x - x0;
+  const float fy = y - y0;
+  const int i = static_cast<int>(x0);
+  const int j = static_cast<int>(y0);
+  const glm::vec4 top = glm::mix(tex.fetch(i, j), tex.fetch(i + 1, j), fx);
+  const glm::vec4 bottom = glm::mix(tex.fetch(i, j + 1), tex.fetch(i + 1, j + 1), fx);
+  return glm::mix(top, bottom, fy);
+}
+
+}  // namespace boxcast::shader
+
+#endif

@@ -1,0 +1,44 @@
+// Structs that cross the CPU/GPU boundary, declared once. Only vec4/mat4 members, so std140 and
+// std430 agree with C++ and the static_asserts in runtime/gpu_layout.cpp hold.
+#ifndef BOXCAST_GPU_TYPES_H
+#define BOXCAST_GPU_TYPES_H
+
+#include "glsl_cpp.h"
+
+BC_BEGIN
+
+// One impostor (or one polygon-mesh instance): 48 bytes.
+struct InstanceData {
+  vec4 position_phase;  // xyz world position (units); w animation phase (s)
+  vec4 rotation;        // unit quaternion (x, y, z, w), model to world
+  vec4 scale_pack;      // xyz non-uniform scale; w pack index (small integer, exact in float)
+};
+
+// Per frame, std140: 256 bytes.
+struct FrameUniforms {
+  mat4 view;         // world to view (right-handed, camera looks down -z)
+  mat4 proj;         // view to clip: reversed-Z, infinite far plane (depth = near / view depth)
+  mat4 view_proj;    // proj * view
+  vec4 eye_world;    // xyz eye position (world units)
+  vec4 light_dir;    // xyz unit vector towards the light (world)
+  vec4 light_color;  // rgb light colour; w ambient intensity
+  vec4 viewport;     // x width (px), y height (px), z near plane (world units), w unused
+};
+
+// Per pack, push constant: 64 bytes.
+struct PackConstants {
+  vec4 box_min;   // xyz box minimum (model units)
+  vec4 box_size;  // xyz box extent (model units)
+  vec4 albedo;    // rgb base colour until packs carry albedo; a unused
+  ivec4 layer_info;  // x bake axis (0..2), y layer count, zw unused
+};
+
+// Per draw of a polygon mesh, push constant: 80 bytes.
+struct MeshConstants {
+  mat4 model;   // model to world
+  vec4 albedo;  // rgb base colour
+};
+
+BC_END
+
+#endif

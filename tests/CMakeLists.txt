@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# CPU tests: baker, pack, shared ray-cast reference, sorting, bad input through the CLI.
+file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(boxcast_unit_tests ${unit_sources})
+target_link_libraries(boxcast_unit_tests PRIVATE
+  boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_shader_headers boxcast_warnings
+  GTest::gtest GTest::gtest_main)
+target_compile_definitions(boxcast_unit_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>")
+add_dependencies(boxcast_unit_tests boxcast)
+gtest_discover_tests(boxcast_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+
+# GPU tests on lavapipe, validation layers on: bake, render both modes, compare.
+file(GLOB gpu_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
+if(gpu_sources)
+  add_executable(boxcast_gpu_tests ${gpu_sources})
+  target_link_libraries(boxcast_gpu_tests PRIVATE
+    boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_shader_headers boxcast_warnings
+    GTest::gtest GTest::gtest_main)
+  target_compile_definitions(boxcast_gpu_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>")
+  add_dependencies(boxcast_gpu_tests boxcast)
+  gtest_discover_tests(boxcast_gpu_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "BOXCAST_VALIDATION=1")
+endif()

@@ -1,0 +1,24 @@
+// Shared pieces of the boxcast subcommands.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <glm/glm.hpp>
+
+namespace boxcast::cli {
+
+// Parses "X,Y,Z" (three finite numbers); throws InputError naming the flag otherwise.
+glm::vec3 parseVec3(const std::string& flag, const std::string& text);
+
+// Where the demo keeps baked packs and writes its images: beside the build's tools/ folder.
+std::string buildFolder();
+
+// Subcommands register their flags on `app` and return what runs them.
+using Runner = std::function<int()>;
+Runner addBakeCommand(CLI::App& app);
+Runner addRenderCommand(CLI::App& app);
+Runner addDemoCommand(CLI::App& app);
+Runner addInspectCommand(CLI::App& app);
+
+}  // namespace boxcast::cli

@@ -1,0 +1,49 @@
+// boxcast: bake meshes into impostor packs, render them, run the demos.
+// Errors in what the user gave (flags, meshes, packs, scenes) print one line and exit 2.
+#include <malloc.h>
+
+#include <cstdio>
+#include <exception>
+#include <map>
+
+#include "cli_common.h"
+#include "core/input_error.h"
+#include "runtime/vk_check.h"
+
+int main(int argc, char** argv) {
+  // lavapipe frees and re-faults its per-frame memory; keeping it mapped was measured here to cut
+  // a 10k-box frame from about 65 ms to 17 ms (DESIGN.md).
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+
+  CLI::App app{"boxcast: volumetric impostors (bake, render, demo, inspect)"};
+  app.require_subcommand(1);
+  std::map<std::string, boxcast::cli::Runner> runners;
+  runners["bake"] = boxcast::cli::addBakeCommand(app);
+  runners["render"] = boxcast::cli::addRenderCommand(app);
+  runners["demo"] = boxcast::cli::addDemoCommand(app);
+  runners["inspect"] = boxcast::cli::addInspectCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "boxcast: %s\n", e.what());
+    return 2;
+  }
+  try {
+    for (CLI::App* sub : app.get_subcommands()) return runners.at(sub->get_name())();
+  } catch (const boxcast::InputError& e) {
+    std::fprintf(stderr, "boxcast: %s\n", e.what());
+    return 2;
+  } catch (const boxcast::VulkanError& e) {
+    std::fprintf(stderr, "boxcast: Vulkan: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "boxcast: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
