@@ -29,6 +29,7 @@ struct FrameInput {
   Light light;
   std::vector<MeshDraw> meshes;
   const VisibleSet* impostors = nullptr;  // grouped by pack index (Renderer::addPack order)
+  glm::vec4 clear_color{0.0f};             // alpha 0: "nothing here" for tests and --out
 };
 
 struct PassTimes {

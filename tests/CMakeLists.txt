@@ -9,7 +9,8 @@ target_link_libraries(boxcast_unit_tests PRIVATE
   GTest::gtest GTest::gtest_main)
 target_compile_definitions(boxcast_unit_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>")
 add_dependencies(boxcast_unit_tests boxcast)
-gtest_discover_tests(boxcast_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(boxcast_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "BOXCAST_VALIDATION=1")
 
 # GPU tests on lavapipe, validation layers on: bake, render both modes, compare.
 file(GLOB gpu_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
@@ -23,3 +24,15 @@ if(gpu_sources)
   gtest_discover_tests(boxcast_gpu_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "BOXCAST_VALIDATION=1")
 endif()
+
+# Benchmarks (Google Benchmark): each tests/bench/bench_*.cpp is its own executable. They print
+# their figures; they are not tests (machines here are shared and noisy).
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_*.cpp)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE
+    boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_shader_headers boxcast_warnings
+    benchmark::benchmark benchmark::benchmark_main)
+endforeach()

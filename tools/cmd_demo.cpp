@@ -24,7 +24,7 @@ namespace {
 struct DemoOptions {
   std::string scene = "asteroid-ring";
   bool window = false;
-  int instances = 20000;
+  int instances = 10000;
   int frames = 10;
   int width = 1024, height = 768;
   std::string out;
@@ -40,7 +40,10 @@ Pack asteroidPack(int kind, const std::filesystem::path& cache) {
   const std::filesystem::path dir = cache / ("asteroid_" + std::to_string(kind));
   try {
     Pack cached = readPack(dir);
-    if (cached.manifest.source_mesh == "procedural:asteroid:" + std::to_string(kind)) return cached;
+    const std::string canonical = settings.canonical();
+    if (cached.manifest.source_mesh == "procedural:asteroid:" + std::to_string(kind) &&
+        cached.manifest.settings_hash == fnv1a64Hex(canonical.data(), canonical.size()))
+      return cached;
   } catch (const InputError&) {
     // not baked yet, or from an older format: bake it again
   }
@@ -83,6 +86,7 @@ int runDemo(const DemoOptions& o) {
   frame.camera.eye = {0.0f, 12.0f, 52.0f};
   frame.camera.target = {0.0f, 0.0f, 0.0f};
   frame.camera.near_plane = 0.1f;
+  frame.clear_color = {0.01f, 0.01f, 0.03f, 1.0f};  // space
   frame.light.direction_to_light = glm::normalize(glm::vec3(1.0f, 0.3f, 0.4f));
   frame.meshes.push_back({renderer.addMesh(makeSphere(ring_settings.planet_radius, 128)),
                           glm::mat4(1.0f), glm::vec3(0.25f, 0.4f, 0.7f)});

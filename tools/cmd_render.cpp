@@ -2,6 +2,7 @@
 // `--mode mesh` rasterises the source mesh with the same camera and shading: the ground truth.
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "baker/mesh_loader.h"
 #include "cli_common.h"
@@ -42,13 +43,18 @@ int runRender(const RenderOptions& o) {
   if (!o.window && o.out.empty() && o.depth_out.empty())
     throw InputError("render", "nothing to do: give --out IMAGE, --depth-out DEPTH.exr or --window");
 
+  // Flags first, so a bad flag is named even when the pack is bad too.
+  const std::optional<glm::vec3> eye =
+      o.eye.empty() ? std::nullopt : std::optional(parseVec3("--eye", o.eye));
+  const std::optional<glm::vec3> target =
+      o.target.empty() ? std::nullopt : std::optional(parseVec3("--target", o.target));
+
   const Pack pack = readPack(o.pack);
   const Box& box = pack.manifest.box;
   Camera camera;
-  camera.target = o.target.empty() ? box.centre() : parseVec3("--target", o.target);
-  camera.eye = o.eye.empty() ? box.centre() + glm::normalize(glm::vec3(1.0f, 0.7f, 1.3f)) *
-                                                  (1.6f * box.diagonal())
-                             : parseVec3("--eye", o.eye);
+  camera.target = target.value_or(box.centre());
+  camera.eye = eye.value_or(box.centre() + glm::normalize(glm::vec3(1.0f, 0.7f, 1.3f)) *
+                                               (1.6f * box.diagonal()));
   if (glm::length(camera.eye - camera.target) <= 0.0f)
     throw InputError("--eye/--target", "the eye and the target are the same point");
   camera.fov_y_degrees = o.fov;

@@ -1,0 +1,54 @@
+// Corner normals with a crease angle: smooth across gentle curvature (a tessellated sphere), split
+// across sharp edges (a cube), so the bake and the ground-truth raster shade the same surface.
+#include "core/triangle_mesh.h"
+
+#include <cmath>
+
+namespace boxcast {
+
+void computeCornerNormals(TriangleMesh& mesh, float crease_degrees) {
+  const size_t triangle_count = mesh.triangles.size();
+
+  // Unnormalised face normals: their length is twice the area, which gives the area weighting.
+  std::vector<glm::vec3> face_area_normal(triangle_count);
+  std::vector<glm::vec3> face_unit_normal(triangle_count, glm::vec3(0.0f));
+  for (size_t t = 0; t < triangle_count; ++t) {
+    const glm::uvec3 tri = mesh.triangles[t];
+    const glm::vec3 n = glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
+                                   mesh.positions[tri.z] - mesh.positions[tri.x]);
+    face_area_normal[t] = n;
+    const float len = glm::length(n);
+    if (len > 0.0f) face_unit_normal[t] = n / len;
+  }
+
+  // Faces around each vertex, as a compressed adjacency list (offsets + flat face list).
+  std::vector<uint32_t> offsets(mesh.positions.size() + 1, 0);
+  for (const glm::uvec3& tri : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++offsets[tri[k] + 1];
+  for (size_t v = 1; v < offsets.size(); ++v) offsets[v] += offsets[v - 1];
+  std::vector<uint32_t> vertex_faces(offsets.back());
+  std::vector<uint32_t> fill(offsets.begin(), offsets.end() - 1);
+  for (size_t t = 0; t < triangle_count; ++t)
+    for (int k = 0; k < 3; ++k) vertex_faces[fill[mesh.triangles[t][k]]++] = static_cast<uint32_t>(t);
+
+  const float cos_crease = std::cos(glm::radians(crease_degrees));
+  mesh.corner_normals.assign(3 * triangle_count, glm::vec3(0.0f));
+  for (size_t t = 0; t < triangle_count; ++t) {
+    const glm::vec3 own = face_unit_normal[t];
+    const bool degenerate = own == glm::vec3(0.0f);
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.triangles[t][k];
+      glm::vec3 sum(0.0f);
+      for (uint32_t f = offsets[v]; f < offsets[v + 1]; ++f) {
+        const uint32_t other = vertex_faces[f];
+        // A zero-area face has no direction of its own: it borrows all its neighbours'.
+        if (degenerate || glm::dot(face_unit_normal[other], own) >= cos_crease)
+          sum += face_area_normal[other];
+      }
+      const float len = glm::length(sum);
+      mesh.corner_normals[3 * t + k] = len > 0.0f ? sum / len : own;
+    }
+  }
+}
+
+}  // namespace boxcast
