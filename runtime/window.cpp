@@ -20,29 +20,9 @@ void onScroll(GLFWwindow* w, double, double dy) {
 
 }  // namespace
 
-Window::Window(uint32_t width, uint32_t height, const std::string& title) {
+ContextOptions Window::contextOptions() {
   if (!glfwInit()) throw VulkanError("cannot open a window: glfwInit failed (no display?)");
   if (!glfwVulkanSupported()) throw VulkanError("cannot open a window: GLFW finds no Vulkan loader");
-  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
-  window_ = glfwCreateWindow(int(width), int(height), title.c_str(), nullptr, nullptr);
-  if (!window_) throw VulkanError("cannot open a window: glfwCreateWindow failed");
-  glfwSetWindowUserPointer(window_, &scroll_);
-  glfwSetScrollCallback(window_, onScroll);
-}
-
-Window::~Window() {
-  if (ctx_) {
-    vkDeviceWaitIdle(ctx_->device());
-    destroySwapchain();
-    vkDestroySemaphore(ctx_->device(), acquired_, nullptr);
-    vkDestroySemaphore(ctx_->device(), rendered_, nullptr);
-    vkDestroySurfaceKHR(ctx_->instance(), surface_, nullptr);
-  }
-  if (window_) glfwDestroyWindow(window_);
-  glfwTerminate();
-}
-
-ContextOptions Window::contextOptions() const {
   ContextOptions options;
   uint32_t count = 0;
   const char** names = glfwGetRequiredInstanceExtensions(&count);
@@ -51,9 +31,15 @@ ContextOptions Window::contextOptions() const {
   return options;
 }
 
-void Window::attach(VulkanContext& ctx, bool vsync) {
-  ctx_ = &ctx;
-  vsync_ = vsync;
+Window::Window(VulkanContext& ctx, uint32_t width, uint32_t height, const std::string& title,
+               bool vsync)
+    : ctx_(&ctx), vsync_(vsync) {
+  if (!glfwInit()) throw VulkanError("cannot open a window: glfwInit failed (no display?)");
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  window_ = glfwCreateWindow(int(width), int(height), title.c_str(), nullptr, nullptr);
+  if (!window_) throw VulkanError("cannot open a window: glfwCreateWindow failed");
+  glfwSetWindowUserPointer(window_, &scroll_);
+  glfwSetScrollCallback(window_, onScroll);
   VK_CHECK(glfwCreateWindowSurface(ctx.instance(), window_, nullptr, &surface_));
   VkBool32 supported = VK_FALSE;
   VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(ctx.physicalDevice(), ctx.queueFamily(), surface_,
@@ -63,6 +49,16 @@ void Window::attach(VulkanContext& ctx, bool vsync) {
   VK_CHECK(vkCreateSemaphore(ctx.device(), &info, nullptr, &acquired_));
   VK_CHECK(vkCreateSemaphore(ctx.device(), &info, nullptr, &rendered_));
   createSwapchain();
+}
+
+Window::~Window() {
+  vkDeviceWaitIdle(ctx_->device());
+  destroySwapchain();
+  vkDestroySemaphore(ctx_->device(), acquired_, nullptr);
+  vkDestroySemaphore(ctx_->device(), rendered_, nullptr);
+  if (surface_) vkDestroySurfaceKHR(ctx_->instance(), surface_, nullptr);
+  if (window_) glfwDestroyWindow(window_);
+  glfwTerminate();
 }
 
 void Window::createSwapchain() {

@@ -18,14 +18,14 @@ namespace boxcast {
 
 class Window {
  public:
-  Window(uint32_t width, uint32_t height, const std::string& title);  // throws without a display
+  // What the VulkanContext needs to present to a window (initialises GLFW; throws without a
+  // display). Make the context with these, then the Window, so the Window goes first.
+  static ContextOptions contextOptions();
+  Window(VulkanContext& ctx, uint32_t width, uint32_t height, const std::string& title,
+         bool vsync = true);
   ~Window();
   Window(const Window&) = delete;
   Window& operator=(const Window&) = delete;
-
-  // What the VulkanContext needs to present to this window.
-  ContextOptions contextOptions() const;
-  void attach(VulkanContext& ctx, bool vsync = true);
 
   bool open() const;
   void pollEvents();

@@ -2,4 +2,4 @@ file(GLOB tool_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(boxcast ${tool_sources})
 target_link_libraries(boxcast PRIVATE
   boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_warnings
-  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  CLI11::CLI11 nlohmann_json::nlohmann_json)

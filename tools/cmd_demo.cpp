@@ -73,10 +73,10 @@ int runDemo(const DemoOptions& o) {
   ring_settings.pack_count = kAsteroidKinds;
   AsteroidRing ring(ring_settings);
 
+  VulkanContext ctx(o.window ? Window::contextOptions() : ContextOptions{});
   std::unique_ptr<Window> window;
-  if (o.window) window = std::make_unique<Window>(uint32_t(o.width), uint32_t(o.height), "boxcast");
-  VulkanContext ctx(window ? window->contextOptions() : ContextOptions{});
-  if (window) window->attach(ctx);
+  if (o.window)
+    window = std::make_unique<Window>(ctx, uint32_t(o.width), uint32_t(o.height), "boxcast");
   Renderer renderer(ctx, uint32_t(o.width), uint32_t(o.height));
   const glm::vec3 rock_colors[kAsteroidKinds] = {{0.55f, 0.5f, 0.45f}, {0.6f, 0.58f, 0.55f}, {0.5f, 0.45f, 0.4f}};
   for (int k = 0; k < kAsteroidKinds; ++k) renderer.addPack(packs[k], rock_colors[k]);

@@ -63,10 +63,10 @@ int runRender(const RenderOptions& o) {
   TriangleMesh mesh;
   if (o.mode == "mesh") mesh = loadMesh(o.mesh.empty() ? pack.manifest.source_mesh : o.mesh);
 
+  VulkanContext ctx(o.window ? Window::contextOptions() : ContextOptions{});
   std::unique_ptr<Window> window;
-  if (o.window) window = std::make_unique<Window>(uint32_t(o.width), uint32_t(o.height), "boxcast render");
-  VulkanContext ctx(window ? window->contextOptions() : ContextOptions{});
-  if (window) window->attach(ctx);
+  if (o.window)
+    window = std::make_unique<Window>(ctx, uint32_t(o.width), uint32_t(o.height), "boxcast render");
   Renderer renderer(ctx, uint32_t(o.width), uint32_t(o.height),
                     ImpostorVariant{o.linear_steps, o.refine_steps});
   FrameInput frame;

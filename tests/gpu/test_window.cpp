@@ -1,0 +1,101 @@
+// The window path under a private Xvfb: `render --window --frames N --screenshot` opens a GLFW
+// window, presents frames through the swapchain, and its last frame matches the headless render
+// of the same view.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include "baker/bake_pack.h"
+#include "demo_scenes/shapes.h"
+#include "render_compare.h"
+
+namespace boxcast::test {
+namespace {
+
+// Starts Xvfb on a free display (it writes the number to a pipe) and stops it at the end.
+class PrivateXServer {
+ public:
+  PrivateXServer() {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(fds[0]);
+      const std::string fd = std::to_string(fds[1]);
+      execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1024x768x24", "-nolisten",
+             "tcp", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(fds[1]);
+    char buf[16] = {};
+    const ssize_t n = read(fds[0], buf, sizeof(buf) - 1);
+    close(fds[0]);
+    if (n > 0) display_ = ":" + std::string(buf, size_t(n) - (buf[n - 1] == '\n' ? 1 : 0));
+  }
+  ~PrivateXServer() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  const std::string& display() const { return display_; }
+
+ private:
+  pid_t pid_ = -1;
+  std::string display_;
+};
+
+std::vector<uint8_t> readRgba(const std::filesystem::path& path, int& w, int& h) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) return {};
+  const OIIO::ImageSpec& spec = in->spec();
+  w = spec.width;
+  h = spec.height;
+  std::vector<uint8_t> px(size_t(w) * h * 4);
+  in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, px.data());
+  return px;
+}
+
+TEST(Window, ScreenshotOfPresentedFramesMatchesHeadlessRender) {
+  PrivateXServer x;
+  ASSERT_FALSE(x.display().empty()) << "could not start Xvfb (Debian package xvfb)";
+  const auto dir = scratchFolder("window");
+  bakePackFromMesh(makeTorus(1.0f, 0.4f, 64, 32), "torus", dir / "pack", PlanarBakeSettings{});
+  const std::string common = std::string("'") + BOXCAST_EXE + "' render --pack '" +
+                             (dir / "pack").string() + "' --eye 2,1.5,3 --width 320 --height 240";
+  const std::string windowed = "DISPLAY=" + x.display() + " " + common +
+                               " --window --frames 4 --screenshot '" + (dir / "window.png").string() + "'";
+  const std::string headless = "env -u DISPLAY " + common + " --out '" + (dir / "headless.png").string() + "'";
+  ASSERT_EQ(std::system(windowed.c_str()), 0);
+  ASSERT_EQ(std::system(headless.c_str()), 0);
+
+  int w1 = 0, h1 = 0, w2 = 0, h2 = 0;
+  const auto a = readRgba(dir / "window.png", w1, h1);
+  const auto b = readRgba(dir / "headless.png", w2, h2);
+  ASSERT_EQ(w1, 320);
+  ASSERT_EQ(h1, 240);
+  ASSERT_EQ(w1, w2);
+  ASSERT_EQ(h1, h2);
+  size_t covered = 0, differing = 0;
+  for (size_t p = 0; p < a.size() / 4; ++p) {
+    covered += b[p * 4 + 3] > 0;
+    for (int c = 0; c < 4; ++c)
+      if (std::abs(int(a[p * 4 + c]) - int(b[p * 4 + c])) > 2) {
+        ++differing;
+        break;
+      }
+  }
+  EXPECT_GT(covered, 5000u);
+  EXPECT_LE(differing, covered / 200) << differing << " of " << covered << " pixels differ";
+}
+
+}  // namespace
+}  // namespace boxcast::test
