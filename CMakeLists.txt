@@ -50,3 +50,8 @@ add_subdirectory(runtime)
 add_subdirectory(demo_scenes)
 add_subdirectory(tools)
 add_subdirectory(tests)
+
+option(BOXCAST_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(BOXCAST_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

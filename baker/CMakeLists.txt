@@ -1,4 +1,6 @@
-add_library(boxcast_baker STATIC mesh_loader.cpp planar_bake.cpp bake_pack.cpp)
+add_library(boxcast_baker STATIC
+  mesh_loader.cpp obj_materials.cpp ray_scene.cpp layer_grid_bake.cpp planar_bake.cpp cube_bake.cpp
+  deform.cpp mesh_sequence.cpp animation_atlas.cpp bake_report.cpp bake_pack.cpp)
 target_link_libraries(boxcast_baker
   PUBLIC boxcast_core
-  PRIVATE boxcast_warnings OpenMeshCore embree Threads::Threads)
+  PRIVATE boxcast_warnings OpenMeshCore embree Threads::Threads OpenImageIO::OpenImageIO)

@@ -1,11 +1,17 @@
-// Mesh file (or in-memory mesh) -> bake -> pack folder, with the manifest that lets the runtime
-// and later bakes tell which source and settings a pack came from.
+// Source -> frames -> bakes -> (atlas) -> report -> pack folder, with the manifest that lets the
+// runtime and later bakes tell which source and settings a pack came from.
 #include "baker/bake_pack.h"
 
+#include <cctype>
 #include <fstream>
 #include <iterator>
 
+#include "baker/animation_atlas.h"
+#include "baker/bake_report.h"
+#include "baker/cube_bake.h"
 #include "baker/mesh_loader.h"
+#include "baker/mesh_sequence.h"
+#include "baker/obj_materials.h"
 #include "core/input_error.h"
 
 namespace boxcast {
@@ -13,45 +19,230 @@ namespace {
 
 std::string axisName(int axis) { return std::string(1, "xyz"[axis]); }
 
-Pack bakePack(const TriangleMesh& mesh, const std::string& source_name, const std::string& source_hash,
-              const std::filesystem::path& pack_dir, const PlanarBakeSettings& settings) {
-  PlanarBakeResult bake = bakePlanar(mesh, settings);
+std::string fileBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot read");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string meshHash(const TriangleMesh& mesh) {
+  std::string bytes(reinterpret_cast<const char*>(mesh.positions.data()), mesh.positions.size() * sizeof(glm::vec3));
+  bytes.append(reinterpret_cast<const char*>(mesh.triangles.data()), mesh.triangles.size() * sizeof(glm::uvec3));
+  return fnv1a64Hex(bytes.data(), bytes.size());
+}
+
+Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& source_name,
+                const std::string& source_hash, const std::filesystem::path& pack_dir, const BakeSettings& settings,
+                bool animated, const std::string& animation_source, BakeProgress* progress) {
+  Box bounds = frames[0].bounds();
+  for (const TriangleMesh& f : frames) {
+    const Box b = f.bounds();
+    bounds.min = glm::min(bounds.min, b.min);
+    bounds.max = glm::max(bounds.max, b.max);
+  }
+  // One box bounds all frames, so every tile shares one box-to-texture mapping.
+  const Box box = paddedBounds(bounds, settings.planar.resolution);
+  std::atomic<int>* rows = progress ? &progress->rows_done : nullptr;
+  if (progress)
+    progress->rows_total = static_cast<int>(frames.size()) *
+                           ((settings.bake_planar ? settings.planar.resolution : 0) +
+                            (settings.bake_cube ? kCubeFaces * settings.cube_resolution : 0));
+
   Pack pack;
   PackManifest& m = pack.manifest;
+  std::vector<PlanarLayers> planar_tiles;
+  std::vector<CubeLayers> cube_tiles;
+  RepresentationReport planar_report{"planar"}, cube_report{"cube"};
+  PlanarBakeSettings planar = settings.planar;
+  planar.threads = settings.threads;
+  planar.rows_done = rows;
+  CubeBakeSettings cube;
+  cube.resolution = settings.cube_resolution;
+  cube.layers = kCubeLayers;
+  cube.threads = settings.threads;
+  cube.rows_done = rows;
+  for (const TriangleMesh& frame : frames) {
+    if (settings.bake_planar) {
+      PlanarBakeResult r = bakePlanarInBox(frame, planar, box);
+      planar.axis = r.layers.axis;  // auto chooses on frame 0; the others follow
+      planar_report.lost_surface_fraction += r.lost_surface_fraction / static_cast<double>(frames.size());
+      planar_report.max_depth_complexity = std::max(planar_report.max_depth_complexity, r.max_depth_complexity);
+      planar_tiles.push_back(std::move(r.layers));
+    }
+    if (settings.bake_cube) {
+      if (!cube.centre) cube.centre = chooseCubeCentre(frame, box, kCubeLayers, settings.threads);
+      CubeBakeResult r = bakeCube(frame, cube, box);
+      cube_report.lost_surface_fraction += r.lost_surface_fraction / static_cast<double>(frames.size());
+      cube_report.max_depth_complexity = std::max(cube_report.max_depth_complexity, r.max_depth_complexity);
+      cube_tiles.push_back(std::move(r.cube));
+    }
+  }
+  // The reprojection check runs on frame 0 (for an animation, its tile before atlasing).
+  auto fill = [](RepresentationReport& rep, const ReprojectionCheck& c) {
+    rep.view_count = c.view_count;
+    rep.silhouette_iou = c.silhouette_iou;
+    rep.median_depth_error = c.median_depth_error;
+    rep.p99_depth_error = c.p99_depth_error;
+  };
+  if (settings.bake_planar) {
+    if (settings.report) fill(planar_report, checkPlanar(frames[0], planar_tiles[0], box));
+    m.report.push_back(planar_report);
+  }
+  if (settings.bake_cube) {
+    if (settings.report) fill(cube_report, checkCube(frames[0], cube_tiles[0], box));
+    m.report.push_back(cube_report);
+  }
+
   m.source_mesh = source_name;
   m.source_hash = source_hash;
   // The hash covers the settings as requested, so "were these settings baked already?" can be
   // answered without baking; the text also records the axis that auto chose.
   const std::string canonical = settings.canonical();
   m.settings_hash = fnv1a64Hex(canonical.data(), canonical.size());
-  m.settings = canonical + " chosen_axis=" + axisName(bake.layers.axis);
-  m.box = bake.box;
-  m.lost_surface_fraction = bake.lost_surface_fraction;
-  m.max_depth_complexity = bake.max_depth_complexity;
-  pack.planar = std::move(bake.layers);
+  m.settings = canonical + (settings.bake_planar ? " chosen_axis=" + axisName(planar.axis) : "");
+  m.box = box;
+  m.lost_surface_fraction = m.report.at(0).lost_surface_fraction;
+  m.max_depth_complexity = m.report.at(0).max_depth_complexity;
+
+  if (!animated) {
+    if (settings.bake_planar) pack.planar = std::move(planar_tiles[0]);
+    if (settings.bake_cube) pack.cube = std::move(cube_tiles[0]);
+  } else {
+    Animation a;
+    a.frame_count = static_cast<int>(frames.size());
+    a.frames_per_second = static_cast<float>(settings.frames_per_second);
+    a.source = animation_source;
+    if (settings.bake_planar) {
+      a.planar_tiles = tileGridFor(a.frame_count, settings.planar.resolution);
+      std::vector<const PlanarLayers*> tiles;
+      for (const PlanarLayers& t : planar_tiles) tiles.push_back(&t);
+      pack.planar_atlas = packAtlas(tiles, a.planar_tiles);
+    }
+    if (settings.bake_cube) {
+      a.cube_tiles = tileGridFor(a.frame_count, settings.cube_resolution);
+      CubeLayers atlas = cube_tiles[0];
+      for (int f = 0; f < kCubeFaces; ++f) {
+        std::vector<const PlanarLayers*> tiles;
+        for (const CubeLayers& t : cube_tiles) tiles.push_back(&t.faces[f]);
+        atlas.faces[f] = packAtlas(tiles, a.cube_tiles);
+      }
+      atlas.resolution = atlas.faces[0].resolution;
+      pack.cube = std::move(atlas);
+    }
+    m.animation = a;
+  }
   writePack(pack_dir, pack);
   return pack;
 }
 
+void checkSettings(const BakeSettings& s) {
+  if (!s.bake_planar && !s.bake_cube) throw InputError("--representation", "nothing to bake");
+  if (s.frame_count < 1 || s.frame_count > 4096) throw InputError("--frame-count", "expected 1..4096");
+  if (s.frames_per_second < 1 || s.frames_per_second > 1000) throw InputError("--fps", "expected 1..1000");
+}
+
+// A mesh file's bytes, then (an OBJ) those of its material libraries and textures, each preceded
+// by its name, so that editing, adding or renaming a texture changes the hash.
+void appendSourceBytes(const std::filesystem::path& mesh, std::string& all) {
+  all += fileBytes(mesh);
+  std::string ext = mesh.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != ".obj") return;
+  for (const std::filesystem::path& dependency : objDependencies(mesh)) {
+    all += '\0' + dependency.filename().string() + '\0';
+    std::error_code error;
+    if (std::filesystem::is_regular_file(dependency, error)) all += fileBytes(dependency);
+  }
+}
+
 }  // namespace
+
+std::string BakeSettings::canonical() const {
+  std::string text = bake_planar ? planar.canonical() : "";
+  if (bake_cube) {
+    CubeBakeSettings cube;
+    cube.resolution = cube_resolution;
+    cube.layers = kCubeLayers;
+    text += (text.empty() ? "" : " + ") + cube.canonical();
+  }
+  if (deform) text += " deform=" + std::string(deformationName(*deform)) + " frames=" + std::to_string(frame_count);
+  if (deform || frame_count > 1) text += " fps=" + std::to_string(frames_per_second);
+  return text;
+}
+
+std::string sourceHash(const BakeSource& source) {
+  std::string all;
+  if (source.frames_pattern.empty()) appendSourceBytes(source.mesh, all);
+  else
+    for (const std::filesystem::path& frame : sequenceFrames(source.frames_pattern)) appendSourceBytes(frame, all);
+  return fnv1a64Hex(all.data(), all.size());
+}
+
+
+bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings) {
+  try {
+    const Pack pack = readPack(pack_dir);
+    const std::string canonical = settings.canonical();
+    return pack.manifest.settings_hash == fnv1a64Hex(canonical.data(), canonical.size()) &&
+           pack.manifest.source_hash == sourceHash(source);
+  } catch (const InputError&) {
+    return false;  // missing, damaged or older: bake it
+  }
+}
+
+Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings,
+                        BakeProgress* progress) {
+  checkSettings(settings);
+  std::vector<TriangleMesh> frames;
+  std::string animation_source;
+  bool animated = false;
+  std::string source_name;
+  if (!source.frames_pattern.empty()) {
+    for (const std::filesystem::path& path : sequenceFrames(source.frames_pattern)) frames.push_back(loadMesh(path));
+    animated = true;
+    animation_source = "sequence " + source.frames_pattern;
+    source_name = std::filesystem::absolute(formatFramePath(source.frames_pattern, 0)).lexically_normal().string();
+  } else {
+    frames.push_back(loadMesh(source.mesh));  // validates first: a bad mesh writes nothing
+    // Absolute, so `render --mode mesh` finds the source from any working folder.
+    source_name = std::filesystem::absolute(source.mesh).lexically_normal().string();
+  }
+  if (settings.deform) {
+    const TriangleMesh rest = frames[0];
+    frames.clear();
+    for (int f = 0; f < settings.frame_count; ++f) frames.push_back(deformFrame(rest, *settings.deform, f, settings.frame_count));
+    animated = true;
+    animation_source = std::string("deform ") + deformationName(*settings.deform);
+  }
+  return bakeFrames(frames, source_name, sourceHash(source), pack_dir, settings, animated, animation_source, progress);
+}
 
 Pack bakePackFromFile(const std::filesystem::path& mesh_path, const std::filesystem::path& pack_dir,
                       const PlanarBakeSettings& settings) {
-  const TriangleMesh mesh = loadMesh(mesh_path);  // validates first: a bad mesh writes nothing
-  std::ifstream in(mesh_path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in && !in.eof()) throw InputError(mesh_path, "cannot read");
-  // Absolute, so `render --mode mesh` finds the source from any working folder.
-  const std::string source = std::filesystem::absolute(mesh_path).lexically_normal().string();
-  return bakePack(mesh, source, fnv1a64Hex(bytes.data(), bytes.size()), pack_dir, settings);
+  BakeSettings all;
+  all.planar = settings;
+  all.bake_cube = false;
+  return bakePackFromSource({mesh_path, ""}, pack_dir, all);
+}
+
+Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
+                      const std::filesystem::path& pack_dir, const BakeSettings& settings) {
+  checkSettings(settings);
+  std::vector<TriangleMesh> frames;
+  if (settings.deform)
+    for (int f = 0; f < settings.frame_count; ++f) frames.push_back(deformFrame(mesh, *settings.deform, f, settings.frame_count));
+  else
+    frames.push_back(mesh);
+  return bakeFrames(frames, source_name, meshHash(mesh), pack_dir, settings, settings.deform.has_value(),
+                    settings.deform ? std::string("deform ") + deformationName(*settings.deform) : "", nullptr);
 }
 
 Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
                       const std::filesystem::path& pack_dir, const PlanarBakeSettings& settings) {
-  // Hash of positions then triangles: the same procedural mesh always gets the same hash.
-  std::string bytes(reinterpret_cast<const char*>(mesh.positions.data()), mesh.positions.size() * sizeof(glm::vec3));
-  bytes.append(reinterpret_cast<const char*>(mesh.triangles.data()), mesh.triangles.size() * sizeof(glm::uvec3));
-  return bakePack(mesh, source_name, fnv1a64Hex(bytes.data(), bytes.size()), pack_dir, settings);
+  BakeSettings all;
+  all.planar = settings;
+  all.bake_cube = false;
+  return bakePackFromMesh(mesh, source_name, pack_dir, all);
 }
 
 }  // namespace boxcast

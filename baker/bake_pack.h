@@ -1,15 +1,59 @@
-// The whole bake of one mesh file into one pack folder.
+// The whole bake of one source (a mesh file, a mesh sequence, or a mesh plus a deformation) into
+// one pack folder: every representation asked for, the animation atlas, the bake report.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
+#include <optional>
+#include <string>
 
+#include "baker/deform.h"
 #include "baker/planar_bake.h"
 #include "core/pack.h"
 
 namespace boxcast {
 
-// Loads `mesh_path`, bakes it and writes the pack at `pack_dir` (atomically). On any InputError
-// nothing is written. Returns the pack as written.
+struct BakeSettings {
+  PlanarBakeSettings planar;      // resolution, layers (planar), axis
+  bool bake_planar = true;
+  bool bake_cube = true;
+  int cube_resolution = 128;      // the cube map always has 4 layers (one RGBA texel per face texel)
+  std::optional<Deformation> deform;  // with frame_count frames
+  int frame_count = 1;
+  int frames_per_second = 24;
+  // Not part of the canonical text:
+  bool report = true;             // run the reprojection check
+  int threads = 0;                // per bake; 0 = every core
+
+  std::string canonical() const;  // planar-only still bakes: exactly PlanarBakeSettings::canonical()
+};
+
+inline constexpr int kCubeLayers = 4;
+
+// A mesh file, or (frames_pattern set) a printf-pattern mesh sequence (mesh_sequence.h).
+struct BakeSource {
+  std::filesystem::path mesh;
+  std::string frames_pattern;
+  std::string name() const { return frames_pattern.empty() ? mesh.string() : frames_pattern; }
+};
+
+struct BakeProgress {
+  std::atomic<int> rows_done{0};
+  std::atomic<int> rows_total{0};
+};
+
+// Loads and bakes `source` and writes the pack at `pack_dir` atomically. On any InputError nothing
+// is written.
+Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings,
+                        BakeProgress* progress = nullptr);
+
+// FNV-1a of the source's bytes (every frame of a sequence, in order); InputError if unreadable.
+std::string sourceHash(const BakeSource& source);
+
+// True when `pack_dir` loads and was baked from these very bytes with these settings.
+bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings);
+
+// Compatibility (demo, GPU tests): planar only, with the bake report.
 Pack bakePackFromFile(const std::filesystem::path& mesh_path, const std::filesystem::path& pack_dir,
                       const PlanarBakeSettings& settings);
 
@@ -17,5 +61,7 @@ Pack bakePackFromFile(const std::filesystem::path& mesh_path, const std::filesys
 // own arrays stand in for the source file.
 Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
                       const std::filesystem::path& pack_dir, const PlanarBakeSettings& settings);
+Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
+                      const std::filesystem::path& pack_dir, const BakeSettings& settings);
 
 }  // namespace boxcast

@@ -13,9 +13,15 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <cstdio>
 #include <fstream>
+#include <sstream>
+#include <map>
 #include <mutex>
+#include <optional>
+#include <unordered_map>
 
+#include "baker/obj_materials.h"
 #include "core/input_error.h"
 
 namespace boxcast {
@@ -69,7 +75,10 @@ class RecordingImporter : public OpenMesh::IO::ImporterT<OmMesh> {
     ++vertices_read;
     return ImporterT<OmMesh>::add_vertex(point);
   }
-  using ImporterT<OmMesh>::add_vertex;
+  OpenMesh::VertexHandle add_vertex() override {  // the PLY reader's: the point comes after
+    ++vertices_read;
+    return ImporterT<OmMesh>::add_vertex();
+  }
   using ImporterT<OmMesh>::add_face;
 
   OpenMesh::FaceHandle add_face(const VHandles& indices) override {
@@ -82,21 +91,52 @@ class RecordingImporter : public OpenMesh::IO::ImporterT<OmMesh> {
       polygon.push_back(static_cast<uint32_t>(vertex.idx()));
     }
     polygons.push_back(std::move(polygon));
-    return ImporterT<OmMesh>::add_face(indices);
+    const OpenMesh::FaceHandle face = ImporterT<OmMesh>::add_face(indices);
+    if (face.is_valid()) polygon_of_face_[face.idx()] = polygons.size() - 1;
+    last_polygon_ = polygons.size() - 1;
+    return face;
   }
 
+  // Per-face colours (PLY face red/green/blue, OFF "3 a b c r g b"): the readers hand them to the
+  // face handle just added; recorded per polygon, since OpenMesh's faces may differ from the file's.
+  void set_color(OpenMesh::FaceHandle face, const OpenMesh::Vec3uc& c) override {
+    record(face, glm::vec3(c[0], c[1], c[2]) / 255.0f);
+  }
+  void set_color(OpenMesh::FaceHandle face, const OpenMesh::Vec4uc& c) override {
+    record(face, glm::vec3(c[0], c[1], c[2]) / 255.0f);
+  }
+  void set_color(OpenMesh::FaceHandle face, const OpenMesh::Vec3f& c) override { record(face, glm::vec3(c[0], c[1], c[2])); }
+  void set_color(OpenMesh::FaceHandle face, const OpenMesh::Vec4f& c) override { record(face, glm::vec3(c[0], c[1], c[2])); }
+  using ImporterT<OmMesh>::set_color;
+
   std::vector<std::vector<uint32_t>> polygons;
+  std::vector<std::optional<glm::vec3>> face_colors;  // per polygon, where the file gave one
   size_t vertices_read = 0;  // by the reader; OpenMesh adds more when it splits non-manifold faces
   size_t faces_with_bad_index = 0;
 
  private:
+  void record(OpenMesh::FaceHandle face, glm::vec3 color) {
+    const auto found = face.is_valid() ? polygon_of_face_.find(face.idx()) : polygon_of_face_.end();
+    const size_t polygon = found != polygon_of_face_.end() ? found->second : last_polygon_;
+    if (polygon >= polygons.size()) return;
+    face_colors.resize(polygons.size());
+    face_colors[polygon] = glm::clamp(color, 0.0f, 1.0f);
+  }
+
   OmMesh& mesh_;
+  std::unordered_map<int, size_t> polygon_of_face_;
+  size_t last_polygon_ = SIZE_MAX;
 };
 
 // Fans the recorded polygons into triangles and keeps only the vertices they use, so stray points
 // cannot inflate the box. Polygons that repeat a vertex lose only their degenerate triangles.
-TriangleMesh toTriangleMesh(const OmMesh& om, const RecordingImporter& importer) {
+// Colour rides along: OpenMesh's vertex colours (PLY, OFF, OBJ "v x y z r g b") and, for OBJ, the
+// per-corner material colours and uvs of `surface` (same polygon order as the importer's).
+TriangleMesh toTriangleMesh(const OmMesh& om, const RecordingImporter& importer, bool vertex_colors,
+                            const std::optional<ObjSurface>& surface) {
   TriangleMesh mesh;
+  const bool corners = surface && surface->corner_colors.size() == importer.polygons.size();
+  const bool uvs = corners && surface->texture;
   std::vector<uint32_t> remap(om.n_vertices(), UINT32_MAX);
   auto use = [&](uint32_t vertex) {
     uint32_t& index = remap[vertex];
@@ -107,12 +147,31 @@ TriangleMesh toTriangleMesh(const OmMesh& om, const RecordingImporter& importer)
     }
     return index;
   };
-  for (const std::vector<uint32_t>& polygon : importer.polygons)
+  auto vertexColor = [&](uint32_t vertex) {
+    const auto c = om.color(OpenMesh::VertexHandle(static_cast<int>(vertex)));
+    return glm::vec3(c[0], c[1], c[2]) / 255.0f;
+  };
+  const bool face_colors = !importer.face_colors.empty();
+  for (size_t f = 0; f < importer.polygons.size(); ++f) {
+    const std::vector<uint32_t>& polygon = importer.polygons[f];
+    const bool sized = corners && surface->corner_colors[f].size() == polygon.size();
+    const std::optional<glm::vec3> face_color = f < importer.face_colors.size() ? importer.face_colors[f] : std::nullopt;
     for (size_t k = 1; k + 1 < polygon.size(); ++k) {
       const uint32_t a = polygon[0], b = polygon[k], c = polygon[k + 1];
       if (a == b || b == c || a == c) continue;
       mesh.triangles.emplace_back(use(a), use(b), use(c));
+      const size_t fan[3] = {0, k, k + 1};
+      for (size_t corner : fan) {
+        // A face's own colour wins over its vertices' (a file with both means faces to be flat).
+        if (face_color) mesh.corner_colors.push_back(*face_color);
+        else if (vertex_colors) mesh.corner_colors.push_back(vertexColor(polygon[corner]));
+        else if (face_colors) mesh.corner_colors.push_back(glm::vec3(kDefaultAlbedo));
+        else if (corners && surface->has_colour) mesh.corner_colors.push_back(sized ? surface->corner_colors[f][corner] : glm::vec3(kDefaultAlbedo));
+        if (uvs) mesh.corner_uvs.push_back(sized ? surface->corner_uvs[f][corner] : glm::vec2(0.0f));
+      }
     }
+  }
+  if (uvs) mesh.albedo_texture = surface->texture;
   return mesh;
 }
 
@@ -147,6 +206,62 @@ size_t countObjVertexLines(const std::filesystem::path& path) {
   return count;
 }
 
+// Element counts a file's header declares (PLY "element vertex N" / "element face M", OFF's
+// "V F E" line); -1 where the format has no header or it cannot be read.
+struct DeclaredCounts {
+  long long vertices = -1, faces = -1;
+};
+
+DeclaredCounts declaredCounts(const std::filesystem::path& path) {
+  DeclaredCounts counts;
+  std::ifstream in(path, std::ios::binary);
+  const std::string ext = lowerExtension(path);
+  std::string line;
+  if (ext == ".ply") {
+    for (int n = 0; n < 1000 && std::getline(in, line) && line.rfind("end_header", 0) != 0; ++n) {
+      char element[32];
+      long long count = 0;
+      if (std::sscanf(line.c_str(), "element %31s %lld", element, &count) != 2) continue;
+      if (std::strcmp(element, "vertex") == 0) counts.vertices = count;
+      if (std::strcmp(element, "face") == 0) counts.faces = count;
+    }
+  } else if (ext == ".off") {
+    // "[ST][C][N][4][n]OFF", then V F E (comments after '#'); binary OFF is left to OpenMesh.
+    std::vector<long long> numbers;
+    bool keyword = false;
+    for (int n = 0; n < 1000 && numbers.size() < 2 && std::getline(in, line); ++n) {
+      std::istringstream words(line.substr(0, line.find('#')));
+      for (std::string word; numbers.size() < 2 && words >> word;) {
+        if (!keyword && word.find("OFF") != std::string::npos) {
+          keyword = true;
+          continue;
+        }
+        if (word == "BINARY") return counts;
+        char* end = nullptr;
+        const long long value = std::strtoll(word.c_str(), &end, 10);
+        if (*end != '\0') return counts;
+        numbers.push_back(value);
+      }
+    }
+    if (numbers.size() == 2) counts.vertices = numbers[0], counts.faces = numbers[1];
+  }
+  return counts;
+}
+
+// A binary STL states its triangle count; a file shorter than it says is truncated (OpenMesh
+// would read what is there, or fall back to ASCII and fail with no word on why).
+void checkStlSize(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char header[84];
+  if (!in.read(header, sizeof header) || std::string(header, 5) == "solid") return;
+  uint32_t count;
+  std::memcpy(&count, header + 80, 4);
+  const auto size = std::filesystem::file_size(path);
+  if (size < 84 + 50ull * count)
+    throw InputError(path, "binary STL header claims " + std::to_string(count) + " triangles, the file holds " +
+                               std::to_string((size - 84) / 50));
+}
+
 void checkGeometry(const std::filesystem::path& path, const TriangleMesh& mesh) {
   if (mesh.triangles.empty()) throw InputError(path, "no triangles (points or lines only?)");
   for (const glm::vec3& p : mesh.positions)
@@ -161,18 +276,42 @@ void checkGeometry(const std::filesystem::path& path, const TriangleMesh& mesh) 
     throw InputError(path, "zero volume (the mesh is flat along one axis)");
 }
 
+// An edge used by one triangle only is a hole: the inside test of the bake assumes a closed surface.
+size_t boundaryEdges(const TriangleMesh& mesh) {
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++edges[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+  size_t open = 0;
+  for (const auto& [edge, count] : edges) open += count == 1;
+  return open;
+}
+
 }  // namespace
 
 TriangleMesh loadMesh(const std::filesystem::path& path) {
   checkFile(path);
+  if (lowerExtension(path) == ".stl") checkStlSize(path);
   if (lowerExtension(path) == ".stl" && binaryStlHasNonFinite(path))
     throw InputError(path, "vertex with NaN or infinite coordinates");
   silenceOpenMesh();
   OmMesh om;
   RecordingImporter importer(om);
-  OpenMesh::IO::Options options;
-  if (!OpenMesh::IO::IOManager().read(path.string(), importer, options))
-    throw InputError(path, "cannot parse as " + lowerExtension(path).substr(1) + " mesh");
+  om.request_vertex_colors();
+  om.request_face_colors();
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexColor;
+  // OBJ material colours come from readObjSurface (per corner, with textures), not OpenMesh.
+  if (lowerExtension(path) != ".obj") options += OpenMesh::IO::Options::FaceColor;
+  const bool parsed = OpenMesh::IO::IOManager().read(path.string(), importer, options);
+  // A header that claims more than the file holds is named as such, parsed or not (OpenMesh reads
+  // what is there of a truncated OFF without complaint).
+  const DeclaredCounts declared = declaredCounts(path);
+  const size_t faces_read = importer.polygons.size() + importer.faces_with_bad_index;
+  if ((declared.vertices >= 0 && static_cast<long long>(importer.vertices_read) < declared.vertices) ||
+      (declared.faces >= 0 && static_cast<long long>(faces_read) < declared.faces))
+    throw InputError(path, "header claims " + std::to_string(declared.vertices) + " vertices and " +
+                               std::to_string(declared.faces) + " faces, the file holds " +
+                               std::to_string(importer.vertices_read) + " and " + std::to_string(faces_read));
+  if (!parsed) throw InputError(path, "cannot parse as " + lowerExtension(path).substr(1) + " mesh");
   // OpenMesh's OBJ reader skips a "v" line it cannot parse ("v nan 0 0"), which would shift every
   // later index; catch that here so the message names the real problem.
   if (lowerExtension(path) == ".obj" && countObjVertexLines(path) != importer.vertices_read)
@@ -180,8 +319,14 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
   if (importer.faces_with_bad_index > 0)
     throw InputError(path, std::to_string(importer.faces_with_bad_index) +
                                " face(s) with a vertex index beyond the vertex count");
-  TriangleMesh mesh = toTriangleMesh(om, importer);
+  // Colour comes after the geometry checks' inputs are known good; an OBJ that names a texture it
+  // cannot read is an error (naming the texture).
+  const std::optional<ObjSurface> surface = lowerExtension(path) == ".obj" ? readObjSurface(path) : std::nullopt;
+  TriangleMesh mesh = toTriangleMesh(om, importer, options.vertex_has_color(), surface);
   checkGeometry(path, mesh);
+  if (const size_t open = boundaryEdges(mesh); open > 0)
+    std::fprintf(stderr, "boxcast: WARNING: %s: open mesh (%zu boundary edges); inside/outside may be wrong where "
+                 "rays pass through the holes\n", path.string().c_str(), open);
   computeCornerNormals(mesh);
   return mesh;
 }

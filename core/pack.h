@@ -1,24 +1,68 @@
-// The asset pack: a folder with manifest.json and the images of each representation.
-//
-//   manifest.json          format version, hashes, box, per representation its settings and files
-//   planar_depth.exr       RGBA float (half or better): layers 0..3 (see planar_layers.h)
-//   planar_normal_L.png    RGB8 per layer L: normal * 0.5 + 0.5 (model space)
+// The asset pack: a folder with manifest.json and the images of each representation. The image
+// layout (file names, channels, row order, mips, tiles) is documented in pack_images.h; the
+// manifest keys in pack_manifest.cpp.
 //
 // Packs are written under a temporary name beside the target and renamed when complete, so an
 // interrupted bake never leaves a pack that loads. readPack refuses anything that does not match
-// the manifest, with an InputError naming the file and the field.
+// the manifest, with an InputError naming the file and the field, and checks every size against
+// hard limits before it allocates anything (hostile packs).
+//
+// Which members are filled:
+//   still planar pack:  planar (resolution > 0); planar_atlas empty; cube optional.
+//   --representation cube: planar.resolution == 0 (nothing planar in the pack), cube set.
+//   animated pack:      animation set; planar stays EMPTY (resolution 0) and the planar frames are
+//                       in planar_atlas; cube (if any) holds the cube atlas, every face an atlas.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "core/box.h"
+#include "core/cube_layers.h"
 #include "core/planar_layers.h"
 
 namespace boxcast {
 
-inline constexpr int kPackFormatVersion = 1;
+// 2: albedo images, mip files, cube map, animation atlases, per-representation bake report.
+inline constexpr int kPackFormatVersion = 2;
+
+// Hard limits for packs from unknown sources, checked before anything is allocated.
+inline constexpr int kMaxImageSide = 8192;
+inline constexpr uint64_t kMaxPackBytes = 1ull << 30;  // all images decoded as float
+
+// How the frames of an animation lie in an atlas (shaders/shared/animation.h maps uvs). Frame f is
+// tile (f % columns, f / columns); tile (c, r) covers texels [c*pitch + gutter, c*pitch + gutter +
+// tile_resolution) along u (v likewise with r) where pitch = tile_resolution + 2*gutter. The
+// atlas is square: resolution = columns * pitch, and rows == columns (spare tiles are empty).
+struct TileGrid {
+  int columns = 1;
+  int rows = 1;
+  int tile_resolution = 0;  // texels along each side of one frame's tile
+  int gutter = 0;           // texels of replicated tile edge on each side of every tile
+  int pitch() const { return tile_resolution + 2 * gutter; }
+};
+
+struct Animation {
+  int frame_count = 1;
+  float frames_per_second = 24.0f;
+  std::string source;  // "sequence PATTERN" or "deform NAME"
+  TileGrid planar_tiles;  // meaningful when planar_atlas is set
+  TileGrid cube_tiles;    // meaningful when cube is set (per face)
+};
+
+// The bake report of one representation (baker/bake_report.h computes it).
+struct RepresentationReport {
+  std::string representation;          // "planar" or "cube"
+  double lost_surface_fraction = 0.0;  // crossings dropped by the layer budget / all crossings
+  int max_depth_complexity = 0;        // most crossings on one bake ray
+  int view_count = 0;                  // reprojection views (0: not checked)
+  double silhouette_iou = 1.0;         // baked volume vs mesh, over all views
+  double median_depth_error = 0.0;     // |depth difference| / box diagonal, pixels hit by both
+  double p99_depth_error = 0.0;
+};
 
 struct PackManifest {
   int format_version = kPackFormatVersion;
@@ -29,15 +73,19 @@ struct PackManifest {
   Box box;                       // the impostor box in model units (mesh bounds plus padding)
   double lost_surface_fraction = 0.0;  // share of surface crossings dropped by the layer budget
   int max_depth_complexity = 0;        // most surface crossings seen on one bake ray
+  std::vector<RepresentationReport> report;  // per representation, in bake order
+  std::optional<Animation> animation;
 };
 
 struct Pack {
   PackManifest manifest;
-  PlanarLayers planar;
+  PlanarLayers planar;                // still planar bake (resolution 0 when not baked)
+  PlanarLayers planar_atlas;          // animated planar bake (resolution 0 when not animated)
+  std::optional<CubeLayers> cube;     // cube map (an atlas per face when animated)
 };
 
 // Writes `pack` as the folder `dir` atomically (temporary folder, then rename; an existing pack
-// at `dir` is replaced only once the new one is complete).
+// at `dir` is replaced only once the new one is complete). Mips missing from the grids are built.
 void writePack(const std::filesystem::path& dir, const Pack& pack);
 
 // Reads and validates a pack folder. Throws InputError("<file>: <field/problem>") on any mismatch.

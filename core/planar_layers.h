@@ -11,6 +11,9 @@
 // texel's interval about its middle, so bilinear filtering closes the interval exactly half-way
 // between the two texel centres (a clean silhouette instead of a smear to the far face); elsewhere
 // it holds (1, 0). Either way the inside test fails for every d.
+//
+// The same grid type holds one face of a cube map (cube_layers.h; `axis` is then unused) and, for
+// animations, a whole atlas of frame tiles (pack.h, TileGrid).
 #pragma once
 
 #include <vector>
@@ -28,10 +31,17 @@ struct PlanarLayers {
   // normal[(j * resolution + i) * layer_count + l], unit model-space normal at that layer's
   // surface; (0,0,0) where a layer is empty and has no covered neighbour.
   std::vector<glm::vec3> normal;
+  // albedo[(j * resolution + i) * layer_count + l], RGB in [0,1] at that layer's surface. Optional:
+  // empty when the grid was made without colour (writePack then fills kDefaultAlbedo grey).
+  std::vector<glm::vec3> albedo;
+  // Mip levels 1, 2, ... (this object is level 0), built by buildLayerMips (layer_mips.h). Empty
+  // until built; writePack builds them when missing and readPack always loads them.
+  std::vector<PlanarLayers> mips;
 
   size_t index(int i, int j, int layer) const {
     return (static_cast<size_t>(j) * resolution + i) * layer_count + layer;
   }
+  size_t texelCount() const { return static_cast<size_t>(resolution) * resolution; }
 };
 
 }  // namespace boxcast

@@ -52,3 +52,32 @@ void computeCornerNormals(TriangleMesh& mesh, float crease_degrees) {
 }
 
 }  // namespace boxcast
+
+namespace boxcast {
+
+glm::vec3 AlbedoImage::sample(glm::vec2 uv) const {
+  if (width <= 0 || height <= 0) return glm::vec3(kDefaultAlbedo);
+  const float x = (uv.x - std::floor(uv.x)) * static_cast<float>(width) - 0.5f;
+  const float y = (1.0f - (uv.y - std::floor(uv.y))) * static_cast<float>(height) - 0.5f;
+  const float x0 = std::floor(x), y0 = std::floor(y);
+  const float fx = x - x0, fy = y - y0;
+  auto at = [&](int i, int j) {
+    i = ((i % width) + width) % width;
+    j = ((j % height) + height) % height;
+    return rgb[static_cast<size_t>(j) * width + i];
+  };
+  const int i = static_cast<int>(x0), j = static_cast<int>(y0);
+  return glm::mix(glm::mix(at(i, j), at(i + 1, j), fx), glm::mix(at(i, j + 1), at(i + 1, j + 1), fx), fy);
+}
+
+glm::vec3 TriangleMesh::albedoAt(uint32_t triangle, float u, float v) const {
+  const size_t c = 3 * static_cast<size_t>(triangle);
+  const float w = 1.0f - u - v;
+  if (albedo_texture && c + 2 < corner_uvs.size())
+    return albedo_texture->sample(w * corner_uvs[c] + u * corner_uvs[c + 1] + v * corner_uvs[c + 2]);
+  if (c + 2 < corner_colors.size())
+    return glm::clamp(w * corner_colors[c] + u * corner_colors[c + 1] + v * corner_colors[c + 2], 0.0f, 1.0f);
+  return glm::vec3(kDefaultAlbedo);
+}
+
+}  // namespace boxcast

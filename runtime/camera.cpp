@@ -1,5 +1,6 @@
 #include "runtime/camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -24,7 +25,7 @@ glm::mat4 Camera::projection(float aspect) const {
 }
 
 shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light, uint32_t width,
-                                        uint32_t height) {
+                                        uint32_t height, double time_s) {
   shader::FrameUniforms u{};
   u.view = camera.view();
   u.proj = camera.projection(static_cast<float>(width) / static_cast<float>(height));
@@ -33,6 +34,11 @@ shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light
   u.light_dir = glm::vec4(glm::normalize(light.direction_to_light), 0.0f);
   u.light_color = glm::vec4(light.color, light.ambient);
   u.viewport = glm::vec4(static_cast<float>(width), static_cast<float>(height), camera.near_plane, 0.0f);
+  // Whole seconds wrap every 2^24 s (194 days) so they stay exact in a float; animation.h reduces
+  // them modulo the frame count in integers, so the wrap only matters if 2^24 is not a multiple
+  // of the loop length.
+  const double whole = std::floor(std::max(time_s, 0.0));
+  u.time = glm::vec4(float(std::fmod(whole, 16777216.0)), float(std::max(time_s, 0.0) - whole), 0.0f, 0.0f);
   return u;
 }
 

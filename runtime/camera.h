@@ -27,8 +27,9 @@ struct Light {
   float ambient = 0.15f;
 };
 
+// time_s: the scene's global time (animation), split into exact whole seconds and a fraction.
 shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light, uint32_t width,
-                                        uint32_t height);
+                                        uint32_t height, double time_s = 0.0);
 
 // View depth from a reversed-Z infinite depth-buffer value (+inf for the background, 0).
 inline float viewDepthFromDepthBuffer(float z, float near_plane) {

@@ -7,78 +7,156 @@
 #include <glm/gtc/packing.hpp>
 
 #include "bindings.h"
+#include "core/input_error.h"
 #include "runtime/vk_check.h"
 
 namespace boxcast {
+namespace {
 
-GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, VkDescriptorPool pool,
-                   VkDescriptorSetLayout layout, VkSampler sampler, glm::vec3 albedo) {
-  const PlanarLayers& planar = pack.planar;
-  if (planar.layer_count != 4)
-    throw VulkanError("uploadPack: only 4-layer planar packs are drawn so far");
-  const uint32_t res = static_cast<uint32_t>(planar.resolution);
-  const size_t texels = static_cast<size_t>(res) * res;
+constexpr glm::vec3 kGreyAlbedo{0.75f};  // the baker's colour for meshes without one
 
-  GpuPack gpu;
-  std::vector<uint64_t> half_depth(texels);
-  for (size_t t = 0; t < texels; ++t) {
-    const float* d = &planar.depth[t * 4];
-    half_depth[t] = glm::packHalf4x16(glm::vec4(d[0], d[1], d[2], d[3]));
-  }
-  gpu.depth_layers = createImage(ctx, res, res, 1, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                 VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_VIEW_TYPE_2D);
-  uploadImage(ctx, gpu.depth_layers, half_depth.data(), half_depth.size() * sizeof(uint64_t));
+GpuImage sampledImage(const VulkanContext& ctx, uint32_t side, uint32_t layers, VkFormat format,
+                      VkImageViewType type) {
+  return createImage(ctx, side, side, layers, format,
+                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                     VK_IMAGE_ASPECT_COLOR_BIT, type);
+}
 
-  // Layer after layer, as the array image wants them.
-  const uint32_t layers = static_cast<uint32_t>(planar.layer_count);
-  std::vector<uint32_t> normals(texels * layers);
-  for (uint32_t l = 0; l < layers; ++l)
+// Depth layers 0..3 of each image in `images`, as half floats, one array layer per image.
+GpuImage uploadDepth(const VulkanContext& ctx, const std::vector<const PlanarLayers*>& images,
+                     VkImageViewType type) {
+  const uint32_t res = uint32_t(images[0]->resolution);
+  const size_t texels = size_t(res) * res;
+  std::vector<uint64_t> half(texels * images.size());
+  for (size_t i = 0; i < images.size(); ++i) {
+    const PlanarLayers& l = *images[i];
     for (size_t t = 0; t < texels; ++t) {
-      const glm::vec3 n = planar.normal[t * layers + l];
-      normals[l * texels + t] = glm::packUnorm4x8(glm::vec4(n * 0.5f + 0.5f, 1.0f));
+      const float* d = &l.depth[t * size_t(l.layer_count)];
+      half[i * texels + t] = glm::packHalf4x16(glm::vec4(d[0], d[1], d[2], d[3]));
     }
-  gpu.normals = createImage(ctx, res, res, layers, VK_FORMAT_R8G8B8A8_UNORM,
-                            VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                            VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
-  uploadImage(ctx, gpu.normals, normals.data(), normals.size() * sizeof(uint32_t));
+  }
+  GpuImage image = sampledImage(ctx, res, uint32_t(images.size()), VK_FORMAT_R16G16B16A16_SFLOAT, type);
+  uploadImage(ctx, image, half.data(), half.size() * sizeof(uint64_t));
+  return image;
+}
+
+// Normals (or albedo) of every layer of every image: array layer i * L + l.
+GpuImage uploadSurface(const VulkanContext& ctx, const std::vector<const PlanarLayers*>& images,
+                       bool albedo) {
+  const uint32_t res = uint32_t(images[0]->resolution);
+  const uint32_t layers = uint32_t(images[0]->layer_count);
+  const size_t texels = size_t(res) * res;
+  std::vector<uint32_t> rgba(texels * layers * images.size());
+  for (size_t i = 0; i < images.size(); ++i) {
+    const PlanarLayers& l = *images[i];
+    for (uint32_t layer = 0; layer < layers; ++layer)
+      for (size_t t = 0; t < texels; ++t) {
+        glm::vec3 v;
+        if (albedo)
+          v = l.albedo.empty() ? kGreyAlbedo : l.albedo[t * layers + layer];
+        else
+          v = l.normal[t * layers + layer] * 0.5f + 0.5f;
+        rgba[(i * layers + layer) * texels + t] = glm::packUnorm4x8(glm::vec4(v, 1.0f));
+      }
+  }
+  GpuImage image = sampledImage(ctx, res, uint32_t(images.size()) * layers, VK_FORMAT_R8G8B8A8_UNORM,
+                                VK_IMAGE_VIEW_TYPE_2D_ARRAY);
+  uploadImage(ctx, image, rgba.data(), rgba.size() * sizeof(uint32_t));
+  return image;
+}
+
+// A 1-texel image for a binding the pack's representation does not use.
+GpuImage standIn(const VulkanContext& ctx, uint32_t layers, VkImageViewType type) {
+  std::vector<uint64_t> texel(layers, glm::packHalf4x16(glm::vec4(1.0f, 0.0f, 1.0f, 0.0f)));
+  GpuImage image = sampledImage(ctx, 1, layers, VK_FORMAT_R16G16B16A16_SFLOAT, type);
+  uploadImage(ctx, image, texel.data(), texel.size() * sizeof(uint64_t));
+  return image;
+}
+
+}  // namespace
+
+GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string& name,
+                   Representation representation, VkDescriptorPool pool,
+                   VkDescriptorSetLayout layout, VkSampler sampler, glm::vec3 tint) {
+  GpuPack gpu;
+  gpu.animated = pack.manifest.animation.has_value();
+  const PlanarLayers& planar = gpu.animated ? pack.planar_atlas : pack.planar;
+  const bool has_planar = planar.resolution > 0;
+  const bool has_cube = pack.cube.has_value() && pack.cube->resolution > 0;
+  gpu.cube = representation == Representation::cube ||
+             (representation == Representation::automatic && !has_planar);
+  if (gpu.cube ? !has_cube : !has_planar)
+    throw InputError(name, std::string("the pack has no ") + (gpu.cube ? "cube map" : "planar layers") +
+                               " to draw");
+  const int layer_count = gpu.cube ? pack.cube->layer_count : planar.layer_count;
+  if (layer_count != 4)
+    throw InputError(name, "only 4-layer packs are drawn so far (this one has " +
+                               std::to_string(layer_count) + ")");
+
+  std::vector<const PlanarLayers*> images;
+  if (gpu.cube) {
+    for (const PlanarLayers& face : pack.cube->faces) images.push_back(&face);
+    gpu.cube_layers = uploadDepth(ctx, images, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
+    gpu.depth_layers = standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D);
+  } else {
+    images.push_back(&planar);
+    gpu.depth_layers = uploadDepth(ctx, images, VK_IMAGE_VIEW_TYPE_2D);
+    gpu.cube_layers = standIn(ctx, 6, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
+  }
+  gpu.normals = uploadSurface(ctx, images, false);
+  gpu.albedo = uploadSurface(ctx, images, true);
 
   VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   alloc.descriptorPool = pool;
   alloc.descriptorSetCount = 1;
   alloc.pSetLayouts = &layout;
   VK_CHECK(vkAllocateDescriptorSets(ctx.device(), &alloc, &gpu.descriptors));
-  VkDescriptorImageInfo images[2] = {
-      {sampler, gpu.depth_layers.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {sampler, gpu.normals.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
-  VkWriteDescriptorSet writes[2]{};
-  const uint32_t bindings[2] = {BC_BINDING_DEPTH_LAYERS, BC_BINDING_NORMALS};
-  for (int i = 0; i < 2; ++i) {
+  const GpuImage* bound[4] = {&gpu.depth_layers, &gpu.normals, &gpu.cube_layers, &gpu.albedo};
+  const uint32_t bindings[4] = {BC_BINDING_DEPTH_LAYERS, BC_BINDING_NORMALS, BC_BINDING_CUBE_LAYERS,
+                                BC_BINDING_ALBEDO};
+  VkDescriptorImageInfo infos[4];
+  VkWriteDescriptorSet writes[4]{};
+  for (int i = 0; i < 4; ++i) {
+    infos[i] = {sampler, bound[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     writes[i].dstSet = gpu.descriptors;
     writes[i].dstBinding = bindings[i];
     writes[i].descriptorCount = 1;
     writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    writes[i].pImageInfo = &images[i];
+    writes[i].pImageInfo = &infos[i];
   }
-  vkUpdateDescriptorSets(ctx.device(), 2, writes, 0, nullptr);
+  vkUpdateDescriptorSets(ctx.device(), 4, writes, 0, nullptr);
 
   const Box& box = pack.manifest.box;
-  gpu.constants.box_min = glm::vec4(box.min, 0.0f);
-  gpu.constants.box_size = glm::vec4(box.size(), 0.0f);
-  gpu.constants.albedo = glm::vec4(albedo, 1.0f);
-  gpu.constants.layer_info = glm::ivec4(planar.axis, planar.layer_count, 0, 0);
-  for (int c = 0; c < 8; ++c) {
-    const glm::vec3 corner((c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y,
-                           (c & 4) ? box.max.z : box.min.z);
-    gpu.bounding_radius = std::max(gpu.bounding_radius, glm::length(corner));
+  shader::PackConstants& c = gpu.constants;
+  c.box_min = glm::vec4(box.min, 0.0f);
+  c.box_size = glm::vec4(box.size(), 0.0f);
+  c.albedo = glm::vec4(tint, 1.0f);
+  c.layer_info = glm::ivec4(planar.axis, layer_count, 1, 0);
+  if (has_cube) {
+    c.cube_centre = glm::vec4(box.toUnit(pack.cube->centre), 0.0f);
+    c.cube_scale = glm::vec4(box.size() / pack.cube->radius, 0.0f);
+  }
+  if (gpu.animated) {
+    const Animation& a = *pack.manifest.animation;
+    const TileGrid& grid = gpu.cube ? a.cube_tiles : a.planar_tiles;
+    c.layer_info.z = a.frame_count;
+    c.cube_centre.w = a.frames_per_second;
+    c.tiles = glm::vec4(float(grid.columns), float(grid.tile_resolution), float(grid.gutter), 0.0f);
+  }
+  for (int corner = 0; corner < 8; ++corner) {
+    const glm::vec3 p((corner & 1) ? box.max.x : box.min.x, (corner & 2) ? box.max.y : box.min.y,
+                      (corner & 4) ? box.max.z : box.min.z);
+    gpu.bounding_radius = std::max(gpu.bounding_radius, glm::length(p));
   }
   return gpu;
 }
 
 void destroyPack(const VulkanContext& ctx, GpuPack& pack) {
   destroyImage(ctx, pack.depth_layers);
+  destroyImage(ctx, pack.cube_layers);
   destroyImage(ctx, pack.normals);
+  destroyImage(ctx, pack.albedo);
   pack.descriptors = VK_NULL_HANDLE;  // freed with its pool
 }
 

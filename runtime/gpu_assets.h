@@ -10,16 +10,25 @@
 
 namespace boxcast {
 
+// Which of a pack's representations to draw. automatic: planar when the pack has it, else cube.
+enum class Representation { automatic, planar, cube };
+
 struct GpuPack {
-  GpuImage depth_layers;  // RGBA16F, planar layers 0..3
-  GpuImage normals;       // RGBA8 array, one layer per depth layer
+  GpuImage depth_layers;  // RGBA16F 2D: planar layers 0..3 (a 1-texel stand-in for a cube pack)
+  GpuImage cube_layers;   // RGBA16F array of 6 faces (a 1-texel stand-in for a planar pack)
+  GpuImage normals;       // RGBA8 array, indexed as BC_BINDING_NORMALS says
+  GpuImage albedo;        // RGBA8 array, indexed like the normals
   VkDescriptorSet descriptors = VK_NULL_HANDLE;
   shader::PackConstants constants{};
+  bool cube = false;      // drawn as a cube map
+  bool animated = false;  // frames in an atlas
   float bounding_radius = 0.0f;  // about the model origin, bounds the whole box
 };
 
-GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, VkDescriptorPool pool,
-                   VkDescriptorSetLayout layout, VkSampler sampler, glm::vec3 albedo);
+// Throws InputError naming `name` if the pack has nothing the runtime can draw as asked.
+GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string& name,
+                   Representation representation, VkDescriptorPool pool,
+                   VkDescriptorSetLayout layout, VkSampler sampler, glm::vec3 tint);
 void destroyPack(const VulkanContext& ctx, GpuPack& pack);
 
 // Non-indexed triangles (3 vertices each: position, corner normal), so creases stay sharp.

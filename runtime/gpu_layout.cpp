@@ -8,12 +8,15 @@ namespace boxcast::shader {
 static_assert(sizeof(InstanceData) == 48);
 static_assert(offsetof(InstanceData, rotation) == 16);
 static_assert(offsetof(InstanceData, scale_pack) == 32);
-static_assert(sizeof(FrameUniforms) == 256);
+static_assert(sizeof(FrameUniforms) == 272);
+static_assert(offsetof(FrameUniforms, time) == 256);
 static_assert(offsetof(FrameUniforms, proj) == 64);
 static_assert(offsetof(FrameUniforms, view_proj) == 128);
 static_assert(offsetof(FrameUniforms, eye_world) == 192);
 static_assert(offsetof(FrameUniforms, viewport) == 240);
-static_assert(sizeof(PackConstants) == 64);
+static_assert(sizeof(PackConstants) == 112);
+static_assert(offsetof(PackConstants, cube_centre) == 64);
+static_assert(offsetof(PackConstants, tiles) == 96);
 static_assert(offsetof(PackConstants, albedo) == 32);
 static_assert(offsetof(PackConstants, layer_info) == 48);
 static_assert(sizeof(MeshConstants) == 80);

@@ -11,6 +11,7 @@
 
 // SPIR-V compiled at build time (shaders/CMakeLists.txt).
 #include "impostor_frag_spv.h"
+#include "impostor_nodepth_frag_spv.h"
 #include "impostor_vert_spv.h"
 #include "mesh_frag_spv.h"
 #include "mesh_vert_spv.h"
@@ -123,11 +124,19 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   frame_set_layout_ = createSetLayout(
       device, {{BC_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, all, nullptr},
                {BC_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
-                VK_SHADER_STAGE_VERTEX_BIT, nullptr}});
+                VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+               {BC_BINDING_OCCLUDER_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+               {BC_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
   pack_set_layout_ = createSetLayout(
       device, {{BC_BINDING_DEPTH_LAYERS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
                 VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                {BC_BINDING_NORMALS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+               {BC_BINDING_CUBE_LAYERS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+               {BC_BINDING_ALBEDO, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
                 VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
   VkDescriptorSetLayout sets[] = {frame_set_layout_, pack_set_layout_};
   VkPushConstantRange push{all, 0,
@@ -142,6 +151,7 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
 
   impostor_vert_ = createModule(device, impostor_vert_spv);
   impostor_frag_ = createModule(device, impostor_frag_spv);
+  impostor_nodepth_frag_ = createModule(device, impostor_nodepth_frag_spv);
   mesh_vert_ = createModule(device, mesh_vert_spv);
   mesh_frag_ = createModule(device, mesh_frag_spv);
 
@@ -164,17 +174,26 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
 VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
   auto found = impostors_.find(variant);
   if (found != impostors_.end()) return found->second;
-  const int32_t values[] = {variant.linear_steps, variant.refine_steps};
+  // Booleans are 32-bit VkBool32 in specialization data.
+  const int32_t values[] = {variant.linear_steps, variant.refine_steps,
+                            int32_t(variant.occlusion_test && variant.write_depth),
+                            int32_t(variant.count_fragments), int32_t(variant.cube),
+                            int32_t(variant.animated)};
   const VkSpecializationMapEntry entries[] = {
-      {BC_SPEC_LINEAR_STEPS, 0, sizeof(int32_t)},
-      {BC_SPEC_REFINE_STEPS, sizeof(int32_t), sizeof(int32_t)}};
-  VkSpecializationInfo specialization{2, entries, sizeof(values), values};
+      {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_COUNT_FRAGMENTS, 3 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_CUBE, 4 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_ANIMATED, 5 * sizeof(int32_t), sizeof(int32_t)}};
+  VkSpecializationInfo specialization{6, entries, sizeof(values), values};
   VkPipelineVertexInputStateCreateInfo no_input{
       VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   // Front faces culled: the rasteriser hands the shader each covered pixel's back-face point.
   VkPipeline pipeline = createGraphicsPipeline(
       ctx_.device(), layout_,
-      {impostor_vert_, impostor_frag_, &specialization, VK_CULL_MODE_FRONT_BIT, &no_input});
+      {impostor_vert_, variant.write_depth ? impostor_frag_ : impostor_nodepth_frag_,
+       &specialization, VK_CULL_MODE_FRONT_BIT, &no_input});
   impostors_.emplace(variant, pipeline);
   return pipeline;
 }
@@ -183,7 +202,7 @@ Pipelines::~Pipelines() {
   VkDevice device = ctx_.device();
   for (auto& [variant, pipeline] : impostors_) vkDestroyPipeline(device, pipeline, nullptr);
   vkDestroyPipeline(device, mesh_, nullptr);
-  for (VkShaderModule m : {impostor_vert_, impostor_frag_, mesh_vert_, mesh_frag_})
+  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_, mesh_vert_, mesh_frag_})
     vkDestroyShaderModule(device, m, nullptr);
   vkDestroyPipelineLayout(device, layout_, nullptr);
   vkDestroyDescriptorSetLayout(device, frame_set_layout_, nullptr);

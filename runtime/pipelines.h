@@ -18,7 +18,15 @@ inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 struct ImpostorVariant {
   int linear_steps = 10;  // Risser's defaults: 10 linear + 8 binary
   int refine_steps = 8;
-  auto key() const { return std::tie(linear_steps, refine_steps); }
+  bool write_depth = true;       // false: the baseline without gl_FragDepth (box-face depth)
+  bool occlusion_test = false;   // test each fragment's box entry against earlier batches
+  bool count_fragments = false;  // debug: count the fragments that march
+  bool cube = false;             // per pack: cube-map representation (else planar)
+  bool animated = false;         // per pack: frames in an atlas
+  auto key() const {
+    return std::tie(linear_steps, refine_steps, write_depth, occlusion_test, count_fragments, cube,
+                    animated);
+  }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };
 
@@ -41,6 +49,7 @@ class Pipelines {
   VkDescriptorSetLayout pack_set_layout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkShaderModule impostor_vert_ = VK_NULL_HANDLE, impostor_frag_ = VK_NULL_HANDLE;
+  VkShaderModule impostor_nodepth_frag_ = VK_NULL_HANDLE;
   VkShaderModule mesh_vert_ = VK_NULL_HANDLE, mesh_frag_ = VK_NULL_HANDLE;
   VkPipeline mesh_ = VK_NULL_HANDLE;
   std::map<ImpostorVariant, VkPipeline> impostors_;

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "bindings.h"
+#include "core/input_error.h"
 #include "runtime/vk_check.h"
 
 namespace boxcast {
@@ -22,12 +23,22 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   depth_ = createImage(ctx, width, height, 1, kDepthFormat,
                        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                        VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  occluder_depth_ = createImage(ctx, width, height, 1, kDepthFormat,
+                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    imageBarrier(cmd, occluder_depth_, VK_IMAGE_LAYOUT_UNDEFINED,
+                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                 VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  });
   frame_uniforms_ =
       createBuffer(ctx, sizeof(shader::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  counters_ = createBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
 
   VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1},
-                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2 * kMaxPacks}};
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
+                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * kMaxPacks + 1}};
   VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pool_info.maxSets = 1 + kMaxPacks;
   pool_info.poolSizeCount = 3;
@@ -39,7 +50,6 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   alloc.descriptorSetCount = 1;
   alloc.pSetLayouts = &frame_layout;
   VK_CHECK(vkAllocateDescriptorSets(device, &alloc, &frame_set_));
-  ensureInstanceCapacity(1024);
 
   // Bilinear, clamped: the march samples between texel centres; borders are empty by padding.
   VkSamplerCreateInfo sampler{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
@@ -50,6 +60,9 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
       VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   sampler.maxLod = 0.0f;
   VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &sampler_));
+  sampler.magFilter = sampler.minFilter = VK_FILTER_NEAREST;  // depth is fetched, never filtered
+  VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &nearest_));
+  ensureInstanceCapacity(1024);
 
   VkQueryPoolCreateInfo query{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
   query.queryType = VK_QUERY_TYPE_TIMESTAMP;
@@ -74,16 +87,21 @@ Renderer::~Renderer() {
   vkFreeCommandBuffers(device, ctx_.commandPool(), 1, &cmd_);
   vkDestroyQueryPool(device, timestamps_, nullptr);
   vkDestroySampler(device, sampler_, nullptr);
+  vkDestroySampler(device, nearest_, nullptr);
   vkDestroyDescriptorPool(device, pool_, nullptr);
   destroyBuffer(ctx_, instances_);
   destroyBuffer(ctx_, frame_uniforms_);
+  destroyBuffer(ctx_, counters_);
+  destroyImage(ctx_, occluder_depth_);
   destroyImage(ctx_, color_);
   destroyImage(ctx_, depth_);
 }
 
-uint32_t Renderer::addPack(const Pack& pack, glm::vec3 albedo) {
-  if (packs_.size() >= kMaxPacks) throw VulkanError("too many packs in one renderer");
-  packs_.push_back(uploadPack(ctx_, pack, pool_, pipelines_.packSetLayout(), sampler_, albedo));
+uint32_t Renderer::addPack(const Pack& pack, glm::vec3 tint, Representation representation,
+                           const std::string& name) {
+  if (packs_.size() >= kMaxPacks) throw InputError(name, "too many packs in one scene");
+  packs_.push_back(uploadPack(ctx_, pack, name, representation, pool_, pipelines_.packSetLayout(),
+                              sampler_, tint));
   return static_cast<uint32_t>(packs_.size() - 1);
 }
 
@@ -105,28 +123,98 @@ void Renderer::ensureInstanceCapacity(size_t count) {
   while (size < needed) size *= 2;
   destroyBuffer(ctx_, instances_);
   instances_ = createBuffer(ctx_, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  writeFrameDescriptors();
+}
 
+void Renderer::writeFrameDescriptors() {
   VkDescriptorBufferInfo frame{frame_uniforms_.buffer, 0, sizeof(shader::FrameUniforms)};
   VkDescriptorBufferInfo inst{instances_.buffer, 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet writes[2]{};
-  writes[0].sType = writes[1].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-  writes[0].dstSet = writes[1].dstSet = frame_set_;
-  writes[0].dstBinding = BC_BINDING_FRAME;
-  writes[0].descriptorCount = 1;
-  writes[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+  VkDescriptorBufferInfo counters{counters_.buffer, 0, VK_WHOLE_SIZE};
+  VkDescriptorImageInfo occluder{nearest_, occluder_depth_.view,
+                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkWriteDescriptorSet writes[4]{};
+  const uint32_t bindings[4] = {BC_BINDING_FRAME, BC_BINDING_INSTANCES, BC_BINDING_OCCLUDER_DEPTH,
+                                BC_BINDING_COUNTERS};
+  const VkDescriptorType types[4] = {
+      VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+      VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+  for (int i = 0; i < 4; ++i) {
+    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    writes[i].dstSet = frame_set_;
+    writes[i].dstBinding = bindings[i];
+    writes[i].descriptorCount = 1;
+    writes[i].descriptorType = types[i];
+  }
   writes[0].pBufferInfo = &frame;
-  writes[1].dstBinding = BC_BINDING_INSTANCES;
-  writes[1].descriptorCount = 1;
-  writes[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
   writes[1].pBufferInfo = &inst;
-  vkUpdateDescriptorSets(ctx_.device(), 2, writes, 0, nullptr);
+  writes[2].pImageInfo = &occluder;
+  writes[3].pBufferInfo = &counters;
+  vkUpdateDescriptorSets(ctx_.device(), 4, writes, 0, nullptr);
+}
+
+void Renderer::copyDepthToOccluder(VkCommandBuffer cmd) {
+  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_ACCESS_2_TRANSFER_READ_BIT);
+  imageBarrier(cmd, occluder_depth_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+               VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  VkImageCopy region{};
+  region.srcSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+  region.dstSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
+  region.extent = {width_, height_, 1};
+  vkCmdCopyImage(cmd, depth_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, occluder_depth_.image,
+                 VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  imageBarrier(cmd, occluder_depth_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+               VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+               VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+               VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+               VK_ACCESS_2_TRANSFER_READ_BIT,
+               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+}
+
+void Renderer::recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
+                               const std::function<void(bool)>& begin_pass) {
+  const bool occlusion = variant_.occlusion_test && variant_.write_depth;
+  const int batches = occlusion ? occlusion_batches_ : 1;
+  const VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  const size_t pack_count = std::min(visible.pack_offsets.size() - 1, packs_.size());
+  for (int b = 0; b < batches; ++b) {
+    // Batch b takes the b-th slice of every pack's near-to-far range, so a batch holds instances
+    // of about the same depth whatever the pack.
+    if (occlusion) copyDepthToOccluder(cmd);
+    begin_pass(false);
+    for (size_t p = 0; p < pack_count; ++p) {
+      const uint64_t begin = visible.pack_offsets[p], end = visible.pack_offsets[p + 1];
+      const uint32_t first = uint32_t(begin + (end - begin) * b / batches);
+      const uint32_t last = uint32_t(begin + (end - begin) * (b + 1) / batches);
+      if (last == first) continue;
+      const GpuPack& pack = packs_[p];
+      ImpostorVariant variant = variant_;
+      variant.cube = pack.cube;
+      variant.animated = pack.animated;
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant));
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 1, 1,
+                              &pack.descriptors, 0, nullptr);
+      vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(pack.constants),
+                         &pack.constants);
+      vkCmdDraw(cmd, 36, last - first, 0, first);
+    }
+    vkCmdEndRendering(cmd);
+  }
 }
 
 void Renderer::render(const FrameInput& frame,
                       const std::function<void(VkCommandBuffer, const GpuImage&)>& after,
                       std::span<const VkSemaphore> wait, std::span<const VkSemaphore> signal) {
   near_plane_ = frame.camera.near_plane;
-  const shader::FrameUniforms uniforms = makeFrameUniforms(frame.camera, frame.light, width_, height_);
+  const shader::FrameUniforms uniforms = makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
   std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));
   const VisibleSet* visible = frame.impostors;
   if (visible && !visible->instances.empty()) {
@@ -141,6 +229,18 @@ void Renderer::render(const FrameInput& frame,
   VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
   VkCommandBuffer cmd = cmd_;
   vkCmdResetQueryPool(cmd, timestamps_, 0, kTimestampCount);
+  if (variant_.count_fragments) {
+    vkCmdFillBuffer(cmd, counters_.buffer, 0, VK_WHOLE_SIZE, 0);
+    VkMemoryBarrier2 fill{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    fill.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
+    fill.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    fill.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    fill.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.memoryBarrierCount = 1;
+    dep.pMemoryBarriers = &fill;
+    vkCmdPipelineBarrier2(cmd, &dep);
+  }
   imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -198,23 +298,8 @@ void Renderer::render(const FrameInput& frame,
   vkCmdEndRendering(cmd);
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 1);
 
-  // Pass 2: impostors, one instanced draw of the 12-triangle box per pack.
-  beginPass(false);
-  if (visible && !visible->instances.empty()) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant_));
-    for (uint32_t p = 0; p + 1 < visible->pack_offsets.size() && p < packs_.size(); ++p) {
-      const uint32_t first = visible->pack_offsets[p];
-      const uint32_t count = visible->pack_offsets[p + 1] - first;
-      if (count == 0) continue;
-      const GpuPack& pack = packs_[p];
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 1, 1,
-                              &pack.descriptors, 0, nullptr);
-      vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(pack.constants),
-                         &pack.constants);
-      vkCmdDraw(cmd, 36, count, 0, first);
-    }
-  }
-  vkCmdEndRendering(cmd);
+  // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch).
+  if (visible && !visible->instances.empty()) recordImpostors(cmd, *visible, beginPass);
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 2);
 
   imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
@@ -249,6 +334,7 @@ void Renderer::render(const FrameInput& frame,
   times_.mesh_ms = double(ticks[1] - ticks[0]) * ms_per_tick;
   times_.impostor_ms = double(ticks[2] - ticks[1]) * ms_per_tick;
   times_.total_ms = double(ticks[2] - ticks[0]) * ms_per_tick;
+  shaded_fragments_ = variant_.count_fragments ? *static_cast<const uint32_t*>(counters_.mapped) : 0;
 }
 
 void Renderer::readback(const GpuImage& image, void* out, size_t bytes) {

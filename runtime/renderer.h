@@ -30,6 +30,7 @@ struct FrameInput {
   std::vector<MeshDraw> meshes;
   const VisibleSet* impostors = nullptr;  // grouped by pack index (Renderer::addPack order)
   glm::vec4 clear_color{0.0f};             // alpha 0: "nothing here" for tests and --out
+  double time_s = 0.0;                     // global scene time (animation)
 };
 
 struct PassTimes {
@@ -50,7 +51,10 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  uint32_t addPack(const Pack& pack, glm::vec3 albedo = glm::vec3(0.75f));
+  // `tint` multiplies the baked albedo; `name` is what errors about the pack call it.
+  uint32_t addPack(const Pack& pack, glm::vec3 tint = glm::vec3(1.0f),
+                   Representation representation = Representation::automatic,
+                   const std::string& name = "pack");
   uint32_t addMesh(const TriangleMesh& mesh);
   const GpuPack& pack(uint32_t index) const { return packs_[index]; }
   std::vector<float> packRadii() const;
@@ -64,12 +68,21 @@ class Renderer {
   ColorImage readColor();
   std::vector<float> readViewDepth();  // view depth per pixel (world units), +inf = background
   const PassTimes& lastPassTimes() const { return times_; }
+  // Fragments that ran the march in the last frame (variant.count_fragments only, else 0).
+  uint64_t lastShadedFragments() const { return shaded_fragments_; }
+  // Front-to-back batches of the impostor pass; between two, the depth so far is copied for the
+  // next batch's occlusion test. 1 = one draw per pack, no copies.
+  void setOcclusionBatches(int batches) { occlusion_batches_ = batches < 1 ? 1 : batches; }
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }
   VulkanContext& context() { return ctx_; }
 
  private:
   void ensureInstanceCapacity(size_t count);
+  void writeFrameDescriptors();
+  void copyDepthToOccluder(VkCommandBuffer cmd);
+  void recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
+                       const std::function<void(bool)>& begin_pass);
   void readback(const GpuImage& image, void* out, size_t bytes);
 
   VulkanContext& ctx_;
@@ -78,6 +91,11 @@ class Renderer {
   float near_plane_ = 0.01f;
   Pipelines pipelines_;
   GpuImage color_, depth_;
+  GpuImage occluder_depth_;  // the depth buffer as it stood before the current batch
+  GpuBuffer counters_;       // debug counters written by the impostor shader
+  VkSampler nearest_ = VK_NULL_HANDLE;
+  int occlusion_batches_ = 1;
+  uint64_t shaded_fragments_ = 0;
   GpuBuffer frame_uniforms_;
   GpuBuffer instances_;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;

@@ -6,23 +6,37 @@
 // the near plane (view depth >= near) and z >= 0 has a zero normal (the far plane at infinity),
 // which is dropped.
 //
-// Sorting: LSD radix sort, 3 passes of 11-bit digits over 32-bit keys (Terdiman, "Radix Sort
-// Revisited", 2000), parallel in the manner of Satish, Harris & Garland ("Designing Efficient
-// Sorting Algorithms for Manycore GPUs", 2009): each thread histograms its own slice, one
-// exclusive scan in (digit, thread) order gives every thread its write offsets, and the scatter
-// stays stable. The first pass reads the culled survivors straight from each thread's slice, so
-// compaction costs no extra pass.
+// Sorting: LSD radix sort with 11-bit digits (Terdiman, "Radix Sort Revisited", 2000), parallel in
+// the manner of Satish, Harris & Garland ("Designing Efficient Sorting Algorithms for Manycore
+// GPUs", 2009): each thread histograms its own slice, an exclusive scan in (digit, thread) order
+// gives every thread its write offsets, and the scatter stays stable.
+//
+// Why it is shaped this way (250k instances, ~92 % visible, must take well under 2 ms on 2 cores):
+// - The key is only 22 bits (pack, then depth quantised linearly over the visible depth range), so
+//   two passes sort it. The range is known only after culling, so the cull stores raw depths and
+//   a key pass over the compact survivors (in cache, ~2 MB) turns them into keys.
+// - 64-bit items (key << 32 | index) move through the passes, one store each, not the 48-byte
+//   instances; the instances are gathered once at the end.
+// - Each scatter also counts the next pass's digit per destination slice (it knows where each item
+//   lands), so no pass re-reads the data only to histogram it.
+// - The whole frame is one job on the pool; its phases are separated by a spinning barrier, as a
+//   condition-variable wake-up per phase costs tens of microseconds.
+// - The gather writes with streaming stores when asked (the mapped GPU buffer), so the 11 MB it
+//   writes need not be read for ownership first.
 #include "runtime/visibility.h"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cassert>
 #include <condition_variable>
+#include <limits>
 #include <mutex>
 #include <thread>
 
 #include <glm/gtc/matrix_access.hpp>
+#include <immintrin.h>
 
 namespace boxcast {
 
@@ -98,7 +112,6 @@ namespace {
 
 constexpr int kDigitBits = 11;
 constexpr uint32_t kDigitCount = 1u << kDigitBits;
-constexpr int kPasses = 3;  // 11 + 11 + 10 bits
 constexpr unsigned kMaxThreads = 64;
 // Below this many instances per thread, waking a helper costs more than it saves.
 constexpr uint32_t kMinInstancesPerThread = 16384;
@@ -112,20 +125,7 @@ uint32_t sliceBegin(uint32_t n, unsigned slices, unsigned slice) {
   return static_cast<uint32_t>(uint64_t(n) * slice / slices);
 }
 
-// Maps a float to an unsigned integer of the same order: positive floats get the sign bit set,
-// negative floats are inverted (Herf, "Radix Tricks", 2001). A sphere that straddles the near
-// plane may have its centre behind the eye, so negative depths must sort too.
-uint32_t orderedBits(float f) {
-  const uint32_t u = std::bit_cast<uint32_t>(f);
-  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
-}
-
-// Key layout: pack index in the top pack_bits, the view depth's ordered bits (low bits dropped)
-// below. With 3 packs 30 depth bits remain: a relative depth resolution of 2^-21.
-uint32_t sortKey(uint32_t pack, float depth, int pack_bits) {
-  const uint32_t depth_key = orderedBits(depth) >> pack_bits;
-  return pack_bits == 0 ? depth_key : (pack << (32 - pack_bits)) | depth_key;
-}
+int packBits(uint32_t pack_count) { return std::bit_width(pack_count > 1 ? pack_count - 1 : 0u); }
 
 template <class Body>
 void parallelFor(VisibilityWorkers* workers, unsigned count, Body& body) {
@@ -137,26 +137,382 @@ void parallelFor(VisibilityWorkers* workers, unsigned count, Body& body) {
       count, [](void* context, unsigned w) { (*static_cast<Body*>(context))(w); }, &body);
 }
 
-// Turns per-thread digit counts into per-thread write offsets (exclusive scan, digit-major so
-// the scatter is stable). Returns true when one digit holds every key: the pass would not move
-// anything.
-bool scanDigits(uint32_t* histograms, unsigned threads, uint32_t total) {
-  uint32_t running = 0;
-  bool one_digit = false;
-  for (uint32_t digit = 0; digit < kDigitCount; ++digit) {
-    const uint32_t before = running;
-    for (unsigned t = 0; t < threads; ++t) {
-      uint32_t& slot = histograms[t * kDigitCount + digit];
-      const uint32_t count = slot;
-      slot = running;
-      running += count;
+// Separates the phases of one job. Spins briefly (the phases are balanced, so the other thread is
+// usually microseconds away), then yields so that an oversubscribed machine still progresses.
+class SpinBarrier {
+ public:
+  explicit SpinBarrier(unsigned count) : count_(count) {}
+  void wait() {
+    if (count_ == 1) return;
+    const unsigned phase = phase_.load(std::memory_order_acquire);
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_) {
+      arrived_.store(0, std::memory_order_relaxed);  // nobody arrives again before phase_ moves
+      phase_.store(phase + 1, std::memory_order_release);
+      return;
     }
-    one_digit |= running - before == total;
+    for (unsigned spin = 0; phase_.load(std::memory_order_acquire) == phase; ++spin) {
+      if (spin < 2048) {
+        _mm_pause();
+      } else {
+        std::this_thread::yield();
+      }
+    }
   }
-  return one_digit;
+
+ private:
+  const unsigned count_;
+  std::atomic<unsigned> arrived_{0}, phase_{0};
+};
+
+// Copies one instance; streaming stores bypass the caches (dst must be 16-byte aligned).
+inline void copyInstance(InstanceData* dst, const InstanceData* src, bool streaming) {
+  if (streaming) {
+    const float* from = reinterpret_cast<const float*>(src);
+    float* to = reinterpret_cast<float*>(dst);
+    _mm_stream_ps(to, _mm_loadu_ps(from));
+    _mm_stream_ps(to + 4, _mm_loadu_ps(from + 4));
+    _mm_stream_ps(to + 8, _mm_loadu_ps(from + 8));
+  } else {
+    *dst = *src;
+  }
+}
+
+// Everything one frame's job shares; per-thread results live in arrays indexed by thread.
+struct Job {
+  std::span<const InstanceData> instances;
+  std::span<const float> pack_radius;
+  Frustum frustum;
+  glm::vec4 depth_row;
+  uint32_t n = 0, pack_count = 0;
+  int depth_bits = 0, passes = 0;
+  unsigned threads = 1;
+  bool streaming = false, use_std_sort = false;
+  // Called by thread 0 once the survivors are counted; returns where to write them.
+  InstanceData* (*destination)(void* context, uint32_t total) = nullptr;
+  void* destination_context = nullptr;
+
+  uint64_t* items = nullptr;      // pass ping-pong buffers, n each
+  uint64_t* items_tmp = nullptr;
+  uint32_t* packs = nullptr;
+  uint32_t* histograms = nullptr;  // first: [thread][digit]; next: 2 x [thread][slice][digit]
+  SpinBarrier* barrier = nullptr;
+
+  std::array<uint32_t, kMaxThreads> kept{};
+  std::array<float, kMaxThreads> near{}, far{};
+  uint32_t total = 0;
+  float depth_min = 0.0f, depth_scale = 0.0f, depth_max_key = 0.0f;
+  InstanceData* out = nullptr;
+  const uint64_t* sorted = nullptr;
+
+  uint32_t* firstHistogram(unsigned t) const { return histograms + t * kDigitCount; }
+  uint32_t* nextHistogram(int buffer, unsigned t, unsigned slice) const {
+    return histograms + threads * kDigitCount +
+           ((buffer * threads + t) * threads + slice) * kDigitCount;
+  }
+  uint32_t passSliceBegin(unsigned slice) const { return sliceBegin(total, threads, slice); }
+
+  void run(unsigned t);
+};
+
+// Culls thread t's slice: its survivors go to the front of the slice of items_tmp as
+// (depth bits << 32 | index), their packs to `packs`; notes the survivors' depth range.
+//
+// Four instances at a time in SSE (the x86-64 baseline), lanes transposed from the instances. Every
+// arithmetic step is the scalar one, in the scalar order (Frustum::intersectsSphere, glm::dot), so
+// the result is bit-for-bit the scalar loop's, which still handles the slice's tail.
+void cullSlice(Job& job, unsigned t) {
+  const uint32_t begin = sliceBegin(job.n, job.threads, t), end = sliceBegin(job.n, job.threads, t + 1);
+  const Frustum frustum = job.frustum;  // a local copy: no aliasing with the stores below
+  const glm::vec4 depth_row = job.depth_row;
+  const float pack_limit = float(job.pack_count);
+  const float* pack_radius = job.pack_radius.data();
+  const InstanceData* instances = job.instances.data();
+  uint64_t* items = job.items_tmp;
+  uint32_t* packs = job.packs;
+  const float inf = std::numeric_limits<float>::infinity();
+  uint32_t kept = begin;
+  uint32_t i = begin;
+
+  const int plane_count = frustum.plane_count;
+  __m128 px[6], py[6], pz[6], pw[6];
+  for (int k = 0; k < plane_count; ++k) {
+    px[k] = _mm_set1_ps(frustum.planes[k].x);
+    py[k] = _mm_set1_ps(frustum.planes[k].y);
+    pz[k] = _mm_set1_ps(frustum.planes[k].z);
+    pw[k] = _mm_set1_ps(frustum.planes[k].w);
+  }
+  const __m128 dx = _mm_set1_ps(depth_row.x), dy = _mm_set1_ps(depth_row.y);
+  const __m128 dz = _mm_set1_ps(depth_row.z), dw = _mm_set1_ps(depth_row.w);
+  const __m128 zero = _mm_setzero_ps(), limit = _mm_set1_ps(pack_limit);
+  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7FFFFFFF));
+  __m128 near4 = _mm_set1_ps(inf), far4 = _mm_set1_ps(-inf);
+  for (; i + 4 <= end; i += 4) {
+    const float* base = reinterpret_cast<const float*>(instances + i);
+    constexpr int kStride = sizeof(InstanceData) / sizeof(float);
+    __m128 x = _mm_loadu_ps(base), y = _mm_loadu_ps(base + kStride);
+    __m128 z = _mm_loadu_ps(base + 2 * kStride), w = _mm_loadu_ps(base + 3 * kStride);
+    _MM_TRANSPOSE4_PS(x, y, z, w);  // x, y, z: centres; w: phases (unused)
+    __m128 sx = _mm_loadu_ps(base + 8), sy = _mm_loadu_ps(base + kStride + 8);
+    __m128 sz = _mm_loadu_ps(base + 2 * kStride + 8), pack4 = _mm_loadu_ps(base + 3 * kStride + 8);
+    _MM_TRANSPOSE4_PS(sx, sy, sz, pack4);
+    // !(pack >= 0 && pack < count): also drops NaN packs.
+    __m128 keep = _mm_and_ps(_mm_cmpge_ps(pack4, zero), _mm_cmplt_ps(pack4, limit));
+    int lanes = _mm_movemask_ps(keep);
+    if (lanes == 0) continue;
+    alignas(16) int32_t pack_index[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(pack_index),
+                    _mm_and_si128(_mm_cvttps_epi32(pack4), _mm_castps_si128(keep)));
+    const __m128 lane_radius = _mm_setr_ps(pack_radius[pack_index[0]], pack_radius[pack_index[1]],
+                                           pack_radius[pack_index[2]], pack_radius[pack_index[3]]);
+    // std::max({a, b, c}) keeps the first of equals and ignores a NaN after the first: max(b, a)
+    // in SSE returns its second operand when unordered, as std::max returns its first.
+    const __m128 ax = _mm_and_ps(sx, abs_mask), ay = _mm_and_ps(sy, abs_mask);
+    const __m128 az = _mm_and_ps(sz, abs_mask);
+    const __m128 largest = _mm_max_ps(az, _mm_max_ps(ay, ax));
+    const __m128 minus_radius = _mm_xor_ps(_mm_mul_ps(lane_radius, largest), _mm_set1_ps(-0.0f));
+    for (int k = 0; k < plane_count; ++k) {
+      const __m128 distance = _mm_add_ps(
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(px[k], x), _mm_mul_ps(py[k], y)), _mm_mul_ps(pz[k], z)),
+          pw[k]);
+      keep = _mm_and_ps(keep, _mm_cmpge_ps(distance, minus_radius));  // false for NaN
+    }
+    lanes = _mm_movemask_ps(keep);
+    if (lanes == 0) continue;
+    const __m128 depth = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, dx), _mm_mul_ps(y, dy)),
+                                    _mm_add_ps(_mm_mul_ps(z, dz), dw));
+    near4 = _mm_min_ps(near4, _mm_or_ps(_mm_and_ps(keep, depth), _mm_andnot_ps(keep, near4)));
+    far4 = _mm_max_ps(far4, _mm_or_ps(_mm_and_ps(keep, depth), _mm_andnot_ps(keep, far4)));
+    alignas(16) uint32_t depth_bits[4];
+    _mm_store_ps(reinterpret_cast<float*>(depth_bits), depth);
+    while (lanes) {
+      const int lane = std::countr_zero(unsigned(lanes));
+      lanes &= lanes - 1;
+      items[kept] = (uint64_t(depth_bits[lane]) << 32) | (i + lane);
+      packs[kept] = uint32_t(pack_index[lane]);
+      ++kept;
+    }
+  }
+  alignas(16) float lanes_near[4], lanes_far[4];
+  _mm_store_ps(lanes_near, near4);
+  _mm_store_ps(lanes_far, far4);
+  float near = std::min({lanes_near[0], lanes_near[1], lanes_near[2], lanes_near[3]});
+  float far = std::max({lanes_far[0], lanes_far[1], lanes_far[2], lanes_far[3]});
+
+  for (; i < end; ++i) {
+    const InstanceData& instance = instances[i];
+    const float pack_value = instance.scale_pack.w;
+    if (!(pack_value >= 0.0f && pack_value < pack_limit)) continue;  // no pack to draw
+    const uint32_t pack = static_cast<uint32_t>(pack_value);
+    const glm::vec3 centre(instance.position_phase);
+    const glm::vec3 scale = glm::abs(glm::vec3(instance.scale_pack));
+    const float radius = pack_radius[pack] * std::max({scale.x, scale.y, scale.z});
+    if (!frustum.intersectsSphere(centre, radius)) continue;
+    const float depth = glm::dot(depth_row, glm::vec4(centre, 1.0f));
+    near = std::min(near, depth);
+    far = std::max(far, depth);
+    items[kept] = (uint64_t(std::bit_cast<uint32_t>(depth)) << 32) | i;
+    packs[kept] = pack;
+    ++kept;
+  }
+  job.kept[t] = kept - begin;
+  job.near[t] = near;
+  job.far[t] = far;
+}
+
+void Job::run(unsigned t) {
+  cullSlice(*this, t);
+  barrier->wait();
+
+  // Every thread merges the per-thread results itself: cheaper than another barrier.
+  uint32_t survivors = 0;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (unsigned u = 0; u < threads; ++u) {
+    survivors += kept[u];
+    lo = std::min(lo, near[u]);
+    hi = std::max(hi, far[u]);
+  }
+  const uint32_t max_key = (1u << depth_bits) - 1;
+  // Linear over [lo, hi] in float: a depth maps to floor((depth - lo) * scale), at most max_key.
+  // The range is taken in double so that an extreme one does not overflow.
+  const double range = double(hi) - double(lo);
+  const float scale = range > 0.0 ? float(double(max_key) / range) : 0.0f;
+  const float max_key_f = float(max_key);
+  if (t == 0) {
+    total = survivors;
+    depth_min = lo;
+    depth_scale = scale;
+    depth_max_key = max_key_f;
+    out = destination(destination_context, survivors);
+  }
+
+  // Keys, in place, and the first digit's histogram.
+  const uint32_t cull_begin = sliceBegin(n, threads, t), cull_end = cull_begin + kept[t];
+  // One thread reads the whole input in each pass, so it counts every pass's digit here, where
+  // the keys are in cache anyway; several threads get the later passes' counts from the scatters.
+  const bool count_all_here = threads == 1;
+  {
+    uint32_t* histogram = firstHistogram(t);
+    std::fill(histogram, histogram + kDigitCount, 0u);
+    uint32_t* second = nextHistogram(0, 0, 0);
+    uint32_t* third = nextHistogram(1, 0, 0);
+    if (count_all_here) {
+      std::fill(second, second + kDigitCount, 0u);
+      std::fill(third, third + kDigitCount, 0u);
+    }
+    for (uint32_t i = cull_begin; i < cull_end; ++i) {
+      const uint64_t item = items_tmp[i];
+      const float depth = std::bit_cast<float>(uint32_t(item >> 32));
+      const float scaled = (depth - lo) * scale;  // >= 0: depth >= lo and rounding is monotonic
+      // Written so that anything out of range (or NaN) lands on max_key, never converts as UB.
+      const uint32_t q = uint32_t(scaled < max_key_f ? scaled : max_key_f);
+      const uint32_t key = (packs[i] << depth_bits) | q;
+      items_tmp[i] = (uint64_t(key) << 32) | uint32_t(item);
+      ++histogram[key & (kDigitCount - 1)];
+      if (count_all_here) {
+        ++second[(key >> kDigitBits) & (kDigitCount - 1)];
+        ++third[(key >> (2 * kDigitBits)) & (kDigitCount - 1)];
+      }
+    }
+  }
+  barrier->wait();
+
+  if (use_std_sort) {  // one thread (see cullAndSort): the survivors are items_tmp[0, total)
+    std::sort(items_tmp, items_tmp + total);
+    sorted = items_tmp;
+  }
+  std::array<uint32_t, kMaxThreads + 1> bounds{};
+  for (unsigned s = 0; s <= threads; ++s) bounds[s] = passSliceBegin(s);
+  uint32_t offsets[kDigitCount];
+  uint64_t* src = items_tmp;
+  uint64_t* dst = items;
+  for (int pass = 0; pass < (use_std_sort ? 0 : passes); ++pass) {
+    const int shift = 32 + pass * kDigitBits;
+    uint32_t begin, end;
+    if (pass == 0) {
+      // Offsets from the per-thread histograms of the cull slices.
+      begin = cull_begin;
+      end = cull_end;
+      uint32_t running = 0;
+      for (uint32_t d = 0; d < kDigitCount; ++d) {
+        for (unsigned u = 0; u < threads; ++u) {
+          if (u == t) offsets[d] = running;
+          running += firstHistogram(u)[d];
+        }
+      }
+    } else {
+      // Offsets from the counts the previous scatter made per destination slice.
+      begin = bounds[t];
+      end = bounds[t + 1];
+      const int buffer = (pass - 1) & 1;
+      uint32_t running = 0;
+      for (uint32_t d = 0; d < kDigitCount; ++d) {
+        for (unsigned s = 0; s < threads; ++s) {
+          if (s == t) offsets[d] = running;
+          for (unsigned u = 0; u < threads; ++u) running += nextHistogram(buffer, u, s)[d];
+        }
+      }
+    }
+    const bool count_next = pass + 1 < passes && !count_all_here;
+    if (count_next) {
+      const int buffer = pass & 1;
+      std::fill(nextHistogram(buffer, t, 0), nextHistogram(buffer, t, 0) + threads * kDigitCount,
+                0u);
+      uint32_t* next = nextHistogram(buffer, t, 0);
+      for (uint32_t i = begin; i < end; ++i) {
+        const uint64_t item = src[i];
+        const uint32_t at = offsets[(item >> shift) & (kDigitCount - 1)]++;
+        dst[at] = item;
+        unsigned slice = 0;  // which thread reads `at` in the next pass
+        for (unsigned s = 1; s < threads; ++s) slice += at >= bounds[s];
+        ++next[slice * kDigitCount + ((item >> (shift + kDigitBits)) & (kDigitCount - 1))];
+      }
+    } else {
+      for (uint32_t i = begin; i < end; ++i) {
+        const uint64_t item = src[i];
+        dst[offsets[(item >> shift) & (kDigitCount - 1)]++] = item;
+      }
+    }
+    barrier->wait();
+    std::swap(src, dst);
+  }
+  if (t == 0) sorted = src;
+
+  // Gather: the reads are random (sorted order is unrelated to input order), so fetch ahead.
+  const InstanceData* from = instances.data();
+  InstanceData* to = out;
+  const bool stream = streaming;
+  constexpr uint32_t kAhead = 40;
+  const uint32_t gather_end = bounds[t + 1];
+  for (uint32_t i = bounds[t]; i < gather_end; ++i) {
+    if (i + kAhead < gather_end) {
+      const char* ahead = reinterpret_cast<const char*>(from + uint32_t(src[i + kAhead]));
+      __builtin_prefetch(ahead);
+      __builtin_prefetch(ahead + sizeof(InstanceData) - 1);  // it may straddle two lines
+    }
+    copyInstance(to + i, from + uint32_t(src[i]), stream);
+  }
+  if (stream) _mm_sfence();  // streaming stores are weakly ordered: publish them before returning
+}
+
+// Runs the frame; returns the sorted items (valid until the scratch is used again) and the count.
+uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const float> pack_radius,
+                     const glm::mat4& view, const glm::mat4& view_proj, VisibilityScratch& scratch,
+                     unsigned threads, bool streaming,
+                     InstanceData* (*destination)(void*, uint32_t), void* destination_context,
+                     std::span<uint32_t> pack_offsets) {
+  assert(instances.size() < 0xFFFFFFFFu);
+  Job job;
+  job.instances = instances;
+  job.pack_radius = pack_radius;
+  job.n = static_cast<uint32_t>(instances.size());
+  job.pack_count = static_cast<uint32_t>(pack_radius.size());
+  job.depth_bits = visibilityDepthBits(job.pack_count);
+  job.passes = (packBits(job.pack_count) + job.depth_bits + kDigitBits - 1) / kDigitBits;
+  job.frustum = Frustum::fromViewProjection(view_proj);
+  job.depth_row = -glm::row(view, 2);  // view depth = -z_view, positive ahead
+  job.use_std_sort = scratch.use_std_sort;
+  job.threads = job.use_std_sort ? 1 : threadCount(threads, job.n);
+  job.streaming = streaming;
+  job.destination = destination;
+  job.destination_context = destination_context;
+
+  if (job.threads > 1 && !scratch.workers) scratch.workers = std::make_shared<VisibilityWorkers>();
+  for (std::vector<uint64_t>* v : {&scratch.items, &scratch.items_tmp}) {
+    if (v->size() < job.n) v->resize(job.n);
+  }
+  if (scratch.packs.size() < job.n) scratch.packs.resize(job.n);
+  const size_t histogram_size = (job.threads + 2 * job.threads * job.threads) * kDigitCount;
+  if (scratch.histograms.size() < histogram_size) scratch.histograms.resize(histogram_size);
+  job.items = scratch.items.data();
+  job.items_tmp = scratch.items_tmp.data();
+  job.packs = scratch.packs.data();
+  job.histograms = scratch.histograms.data();
+  SpinBarrier barrier(job.threads);
+  job.barrier = &barrier;
+
+  auto body = [&job](unsigned t) { job.run(t); };
+  parallelFor(scratch.workers.get(), job.threads, body);
+
+  // Keys are sorted and the pack sits in their top bits: each group starts at a lower bound.
+  const uint64_t* sorted = job.sorted;
+  const uint32_t total = job.total;
+  pack_offsets[0] = 0;
+  for (uint32_t p = 1; p < job.pack_count; ++p) {
+    const uint64_t first_item = uint64_t(p) << (32 + job.depth_bits);
+    pack_offsets[p] = static_cast<uint32_t>(std::lower_bound(sorted, sorted + total, first_item) -
+                                            sorted);
+  }
+  pack_offsets[job.pack_count] = total;
+  return total;
 }
 
 }  // namespace
+
+int visibilityDepthBits(uint32_t pack_count) {
+  // Up to 1024 packs the key fits two digits; beyond, three digits of 32-bit keys.
+  const int pack_bits = packBits(pack_count);
+  return pack_bits <= 2 * kDigitBits - 12 ? kSortKeyBits - pack_bits : 32 - pack_bits;
+}
 
 Frustum Frustum::fromViewProjection(const glm::mat4& view_proj) {
   const glm::vec4 x = glm::row(view_proj, 0), y = glm::row(view_proj, 1);
@@ -187,121 +543,28 @@ void cullAndSortFrontToBack(std::span<const InstanceData> instances,
                             std::span<const float> pack_radius, const glm::mat4& view,
                             const glm::mat4& view_proj, VisibleSet& out,
                             VisibilityScratch& scratch, unsigned threads) {
-  assert(instances.size() < 0xFFFFFFFFu);
-  const uint32_t n = static_cast<uint32_t>(instances.size());
-  const uint32_t pack_count = static_cast<uint32_t>(pack_radius.size());
-  const int pack_bits = std::bit_width(pack_count > 1 ? pack_count - 1 : 0u);
-  const Frustum frustum = Frustum::fromViewProjection(view_proj);
-  const glm::vec4 depth_row = -glm::row(view, 2);  // view depth = -z_view, positive ahead
-
-  const unsigned cull_threads = threadCount(threads, n);
-  if (cull_threads > 1 && !scratch.workers) scratch.workers = std::make_shared<VisibilityWorkers>();
-  VisibilityWorkers* workers = scratch.workers.get();
-  for (std::vector<uint32_t>* v : {&scratch.keys, &scratch.keys_tmp, &scratch.order,
-                                   &scratch.order_tmp}) {
-    if (v->size() < n) v->resize(n);
-  }
-  if (scratch.histograms.size() < cull_threads * kDigitCount) {
-    scratch.histograms.resize(cull_threads * kDigitCount);
-  }
-  uint32_t* histograms = scratch.histograms.data();
-
-  // Cull: thread t keeps its survivors at the front of its slice of keys_tmp/order_tmp and counts
-  // the first digit of their keys.
-  auto cull = [&](unsigned t) {
-    uint32_t* histogram = histograms + t * kDigitCount;
-    std::fill(histogram, histogram + kDigitCount, 0u);
-    uint32_t kept = sliceBegin(n, cull_threads, t);
-    const uint32_t end = sliceBegin(n, cull_threads, t + 1);
-    for (uint32_t i = sliceBegin(n, cull_threads, t); i < end; ++i) {
-      const InstanceData& instance = instances[i];
-      const float pack_value = instance.scale_pack.w;
-      if (!(pack_value >= 0.0f && pack_value < float(pack_count))) continue;  // no pack to draw
-      const uint32_t pack = static_cast<uint32_t>(pack_value);
-      const glm::vec3 centre(instance.position_phase);
-      const glm::vec3 scale = glm::abs(glm::vec3(instance.scale_pack));
-      const float radius = pack_radius[pack] * std::max({scale.x, scale.y, scale.z});
-      if (!frustum.intersectsSphere(centre, radius)) continue;
-      const uint32_t key = sortKey(pack, glm::dot(depth_row, glm::vec4(centre, 1.0f)), pack_bits);
-      scratch.keys_tmp[kept] = key;
-      scratch.order_tmp[kept] = i;
-      ++kept;
-      ++histogram[key & (kDigitCount - 1)];
-    }
+  out.pack_offsets.resize(pack_radius.size() + 1);
+  auto resize = [](void* context, uint32_t total) {
+    std::vector<InstanceData>& v = *static_cast<std::vector<InstanceData>*>(context);
+    v.resize(total);
+    return v.data();
   };
-  parallelFor(workers, cull_threads, cull);
+  // Ordinary stores: the renderer copies these right away and finds them in cache.
+  cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, false, resize,
+              &out.instances, out.pack_offsets);
+}
 
-  // Source slice of each thread for the pass about to scatter.
-  std::array<uint32_t, kMaxThreads + 1> slice_begin{}, slice_end{};
-  uint32_t total = 0;
-  for (unsigned t = 0; t < cull_threads; ++t) {
-    uint32_t kept = 0;
-    for (uint32_t d = 0; d < kDigitCount; ++d) kept += histograms[t * kDigitCount + d];
-    slice_begin[t] = sliceBegin(n, cull_threads, t);
-    slice_end[t] = slice_begin[t] + kept;
-    total += kept;
-  }
-
-  uint32_t* src_keys = scratch.keys_tmp.data();
-  uint32_t* src_order = scratch.order_tmp.data();
-  uint32_t* dst_keys = scratch.keys.data();
-  uint32_t* dst_order = scratch.order.data();
-  unsigned pass_threads = cull_threads;
-  for (int pass = 0; pass < kPasses; ++pass) {
-    const int shift = pass * kDigitBits;
-    if (pass > 0) {
-      pass_threads = threadCount(threads, total);
-      for (unsigned t = 0; t < pass_threads; ++t) {
-        slice_begin[t] = sliceBegin(total, pass_threads, t);
-        slice_end[t] = sliceBegin(total, pass_threads, t + 1);
-      }
-      auto count_digits = [&](unsigned t) {
-        uint32_t* histogram = histograms + t * kDigitCount;
-        std::fill(histogram, histogram + kDigitCount, 0u);
-        for (uint32_t i = slice_begin[t]; i < slice_end[t]; ++i) {
-          ++histogram[(src_keys[i] >> shift) & (kDigitCount - 1)];
-        }
-      };
-      parallelFor(workers, pass_threads, count_digits);
-    }
-    // The first pass always scatters: it also gathers the survivors into one run.
-    if (scanDigits(histograms, pass_threads, total) && pass > 0) continue;
-    auto scatter = [&](unsigned t) {
-      uint32_t* offsets = histograms + t * kDigitCount;
-      for (uint32_t i = slice_begin[t]; i < slice_end[t]; ++i) {
-        const uint32_t key = src_keys[i];
-        const uint32_t at = offsets[(key >> shift) & (kDigitCount - 1)]++;
-        dst_keys[at] = key;
-        dst_order[at] = src_order[i];
-      }
-    };
-    parallelFor(workers, pass_threads, scatter);
-    std::swap(src_keys, dst_keys);
-    std::swap(src_order, dst_order);
-  }
-
-  out.instances.resize(total);
-  const unsigned gather_threads = threadCount(threads, total);
-  auto gather = [&](unsigned t) {
-    const uint32_t end = sliceBegin(total, gather_threads, t + 1);
-    // The reads are random (sorted order is unrelated to input order): fetch ahead.
-    constexpr uint32_t kAhead = 16;
-    for (uint32_t i = sliceBegin(total, gather_threads, t); i < end; ++i) {
-      if (i + kAhead < end) __builtin_prefetch(&instances[src_order[i + kAhead]]);
-      out.instances[i] = instances[src_order[i]];
-    }
-  };
-  parallelFor(workers, gather_threads, gather);
-
-  // Keys are sorted and the pack sits in their top bits: each group starts at a lower bound.
-  out.pack_offsets.resize(pack_count + 1);
-  out.pack_offsets[0] = 0;
-  for (uint32_t p = 1; p < pack_count; ++p) {
-    const uint32_t first_key = p << (32 - pack_bits);
-    out.pack_offsets[p] =
-        static_cast<uint32_t>(std::lower_bound(src_keys, src_keys + total, first_key) - src_keys);
-  }
-  out.pack_offsets[pack_count] = total;
+uint32_t cullAndSortFrontToBack(std::span<const InstanceData> instances,
+                                std::span<const float> pack_radius, const glm::mat4& view,
+                                const glm::mat4& view_proj, std::span<InstanceData> destination,
+                                std::span<uint32_t> pack_offsets, VisibilityScratch& scratch,
+                                unsigned threads) {
+  assert(destination.size() >= instances.size());
+  assert(pack_offsets.size() == pack_radius.size() + 1);
+  const bool aligned = reinterpret_cast<uintptr_t>(destination.data()) % 16 == 0;
+  auto fixed = [](void* context, uint32_t) { return static_cast<InstanceData*>(context); };
+  return cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, aligned, fixed,
+                     destination.data(), pack_offsets);
 }
 
 }  // namespace boxcast

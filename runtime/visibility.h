@@ -36,20 +36,43 @@ struct VisibleSet {
 // spawns no threads. Jobs from different callers sharing one pool run one after another.
 class VisibilityWorkers;
 
+// Sort keys: pack index in the top bits, the view depth quantised linearly over the visible depth
+// range below, kSortKeyBits in all so that two 11-bit radix passes sort them. With P packs the
+// depth gets visibilityDepthBits(P) bits; the quantum is (max - min visible depth) / (2^bits - 1)
+// and the order is exact up to it: two instances whose depths differ by more than one quantum are
+// always near to far, closer ones may swap (among equal keys the input order is kept).
+inline constexpr int kSortKeyBits = 22;
+int visibilityDepthBits(uint32_t pack_count);
+
 // Reused between frames so the per-frame work allocates nothing once warm.
 struct VisibilityScratch {
-  std::vector<uint32_t> keys, keys_tmp;
-  std::vector<uint32_t> order, order_tmp;
-  std::vector<uint32_t> histograms;           // per thread, one count per radix digit
+  std::vector<uint64_t> items, items_tmp;  // (key << 32) | instance index; the cull's depths
+  std::vector<uint32_t> packs;             // per survivor, before keys exist
+  std::vector<uint32_t> histograms;        // per thread and pass, one count per radix digit
   std::shared_ptr<VisibilityWorkers> workers;  // copies of a scratch share the pool
+  // For benchmarks: sort the same items with std::sort (one thread, everything else unchanged), to
+  // compare the radix sort with like for like.
+  bool use_std_sort = false;
 };
 
 // pack_radius[p]: radius about the model origin that bounds pack p's box; an instance's sphere is
 // radius * max(scale) about its position. view: world to view (camera looks down -z).
-// Sorting is an LSD radix sort on quantised (pack, view depth) keys, parallel over `threads`.
+// Sorting is an LSD radix sort on quantised (pack, view depth) keys, parallel over `threads`
+// (0: one per hardware thread).
 void cullAndSortFrontToBack(std::span<const InstanceData> instances,
                             std::span<const float> pack_radius, const glm::mat4& view,
                             const glm::mat4& view_proj, VisibleSet& out,
                             VisibilityScratch& scratch, unsigned threads = 0);
+
+// The same, writing the visible instances straight into `destination` (e.g. the mapped GPU
+// instance buffer, which saves the renderer's copy) with streaming stores when it is 16-byte
+// aligned. destination.size() must be >= instances.size() (every instance may survive);
+// pack_offsets.size() must be pack_radius.size() + 1 and receives the groups' offsets as in
+// VisibleSet. Returns the number of visible instances written.
+uint32_t cullAndSortFrontToBack(std::span<const InstanceData> instances,
+                                std::span<const float> pack_radius, const glm::mat4& view,
+                                const glm::mat4& view_proj, std::span<InstanceData> destination,
+                                std::span<uint32_t> pack_offsets, VisibilityScratch& scratch,
+                                unsigned threads = 0);
 
 }  // namespace boxcast

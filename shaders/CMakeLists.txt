@@ -1,24 +1,35 @@
 # GLSL -> SPIR-V at build time, as C headers (glslangValidator --vn) that runtime/ compiles in, so
 # the binary needs no shader files at run time. Rebuilt when a shader or a shared header changes.
-set(shader_sources impostor.vert impostor.frag mesh.vert mesh.frag)
+# Variants that change which builtins a shader writes (gl_FragDepth turns off early depth testing
+# even when a specialization constant skips the write) are compiled separately, with a define;
+# everything else is a specialization constant.
 file(GLOB shared_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shared/*.h)
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${generated_dir})
-
 set(generated_headers)
-foreach(src ${shader_sources})
-  string(REPLACE "." "_" symbol ${src})
+
+function(boxcast_shader src symbol)
   set(out ${generated_dir}/${symbol}_spv.h)
+  set(defines)
+  foreach(d ${ARGN})
+    list(APPEND defines -D${d})
+  endforeach()
   add_custom_command(
     OUTPUT ${out}
-    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 --quiet
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 --quiet ${defines}
             -I${CMAKE_CURRENT_SOURCE_DIR}/shared --vn ${symbol}_spv
             -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${shared_headers}
-    COMMENT "glslang ${src}"
+    COMMENT "glslang ${src} -> ${symbol}"
     VERBATIM)
-  list(APPEND generated_headers ${out})
-endforeach()
+  set(generated_headers ${generated_headers} ${out} PARENT_SCOPE)
+endfunction()
+
+boxcast_shader(impostor.vert impostor_vert)
+boxcast_shader(impostor.frag impostor_frag BC_WRITE_DEPTH=1)
+boxcast_shader(impostor.frag impostor_nodepth_frag BC_WRITE_DEPTH=0)
+boxcast_shader(mesh.vert mesh_vert)
+boxcast_shader(mesh.frag mesh_frag)
 
 add_custom_target(boxcast_shaders DEPENDS ${generated_headers})
 add_library(boxcast_shader_headers INTERFACE)

@@ -17,6 +17,7 @@ layout(location = 1) out vec3 out_world;          // world position of the back-
 layout(location = 2) flat out vec3 out_eye_box;   // the eye in this instance's box coordinates
 layout(location = 3) flat out vec4 out_rotation;  // instance rotation (for normals)
 layout(location = 4) flat out vec3 out_scale;     // instance scale (for normals)
+layout(location = 5) flat out float out_phase;     // animation phase (s)
 
 // The unit cube's 12 triangles, counter-clockwise seen from outside. Corner c is at
 // (c & 1, (c >> 1) & 1, (c >> 2) & 1).
@@ -35,5 +36,6 @@ void main() {
                            inst.scale_pack.xyz, pack.box_min.xyz, pack.box_size.xyz);
   out_rotation = inst.rotation;
   out_scale = inst.scale_pack.xyz;
+  out_phase = inst.position_phase.w;
   gl_Position = frame.view_proj * vec4(world, 1.0);
 }

@@ -1,38 +1,71 @@
-// boxcast render --pack PACK [--mesh MESH] [--mode impostor|mesh]: one object, one camera.
-// `--mode mesh` rasterises the source mesh with the same camera and shading: the ground truth.
+// boxcast render (SCENE.json | --pack PACK [--mesh MESH]) [--mode impostor|mesh]: a scene file, or
+// one object seen by one camera. `--mode mesh` rasterises the source mesh with the same camera
+// and shading: the ground truth. Both paths run through runScene.
 #include <cstdio>
 #include <memory>
 #include <optional>
 
-#include "baker/mesh_loader.h"
 #include "cli_common.h"
 #include "core/input_error.h"
 #include "core/pack.h"
-#include "runtime/image_files.h"
-#include "runtime/renderer.h"
-#include "runtime/window.h"
+#include "scene_runner.h"
 
 namespace boxcast::cli {
 namespace {
 
 struct RenderOptions {
+  std::string scene;
   std::string pack;
   std::string mesh;
   std::string mode = "impostor";
+  std::string representation = "auto";
   std::string eye, target;
   float fov = 45.0f;
   int width = 640, height = 480;
-  std::string out, depth_out;
   int linear_steps = 10, refine_steps = 8;
-  bool window = false;
-  int frames = 0;
-  std::string screenshot;
-  bool stats = false;
+  SceneRunOptions run;
+  CLI::Option* width_flag = nullptr;
+  CLI::Option* height_flag = nullptr;
+  CLI::Option* frames_flag = nullptr;
 };
 
-constexpr glm::vec3 kObjectAlbedo{0.75f, 0.72f, 0.68f};
+// The baker's grey for meshes without colours, so both modes shade alike.
+constexpr glm::vec3 kGroundTruthAlbedo{0.75f};
+
+// One object at the origin, seen from --eye (default: off a diagonal, far enough to see it all).
+Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
+  const std::optional<glm::vec3> eye =
+      o.eye.empty() ? std::nullopt : std::optional(parseVec3("--eye", o.eye));
+  const std::optional<glm::vec3> target =
+      o.target.empty() ? std::nullopt : std::optional(parseVec3("--target", o.target));
+  const Box& box = pack.manifest.box;
+  Scene scene;
+  scene.camera.target = target.value_or(box.centre());
+  scene.camera.eye = eye.value_or(box.centre() + glm::normalize(glm::vec3(1.0f, 0.7f, 1.3f)) *
+                                                     (1.6f * box.diagonal()));
+  if (glm::length(scene.camera.eye - scene.camera.target) <= 0.0f)
+    throw InputError("--eye/--target", "the eye and the target are the same point");
+  scene.camera.fov_y_degrees = o.fov;
+  scene.camera.near_plane = 0.002f * box.diagonal();
+  scene.width = o.width;
+  scene.height = o.height;
+  scene.linear_steps = o.linear_steps;
+  scene.refine_steps = o.refine_steps;
+  if (o.mode == "impostor") {
+    scene.packs.push_back({o.pack, glm::vec3(1.0f), o.representation});
+    SceneInstanceSet one;
+    one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
+    scene.instance_sets.push_back(one);
+  } else {
+    scene.meshes.push_back({o.mesh.empty() ? pack.manifest.source_mesh : o.mesh, glm::mat4(1.0f),
+                            kGroundTruthAlbedo});
+  }
+  return scene;
+}
 
 int runRender(const RenderOptions& o) {
+  if (o.representation != "auto" && o.representation != "planar" && o.representation != "cube")
+    throw InputError("--representation", "expected auto, planar or cube, got '" + o.representation + "'");
   if (o.mode != "impostor" && o.mode != "mesh")
     throw InputError("--mode", "expected impostor or mesh, got '" + o.mode + "'");
   if (o.width < 1 || o.width > 8192 || o.height < 1 || o.height > 8192)
@@ -40,81 +73,57 @@ int runRender(const RenderOptions& o) {
   if (!(o.fov > 0.5f && o.fov < 179.0f)) throw InputError("--fov", "expected 0.5..179 degrees");
   if (o.linear_steps < 1 || o.linear_steps > 1024 || o.refine_steps < 0 || o.refine_steps > 64)
     throw InputError("--linear-steps/--refine-steps", "expected 1..1024 and 0..64");
-  if (!o.window && o.out.empty() && o.depth_out.empty())
-    throw InputError("render", "nothing to do: give --out IMAGE, --depth-out DEPTH.exr or --window");
-
-  // Flags first, so a bad flag is named even when the pack is bad too.
-  const std::optional<glm::vec3> eye =
-      o.eye.empty() ? std::nullopt : std::optional(parseVec3("--eye", o.eye));
-  const std::optional<glm::vec3> target =
-      o.target.empty() ? std::nullopt : std::optional(parseVec3("--target", o.target));
-
-  const Pack pack = readPack(o.pack);
-  const Box& box = pack.manifest.box;
-  Camera camera;
-  camera.target = target.value_or(box.centre());
-  camera.eye = eye.value_or(box.centre() + glm::normalize(glm::vec3(1.0f, 0.7f, 1.3f)) *
-                                               (1.6f * box.diagonal()));
-  if (glm::length(camera.eye - camera.target) <= 0.0f)
-    throw InputError("--eye/--target", "the eye and the target are the same point");
-  camera.fov_y_degrees = o.fov;
-  camera.near_plane = 0.002f * box.diagonal();
-
-  TriangleMesh mesh;
-  if (o.mode == "mesh") mesh = loadMesh(o.mesh.empty() ? pack.manifest.source_mesh : o.mesh);
-
-  VulkanContext ctx(o.window ? Window::contextOptions() : ContextOptions{});
-  std::unique_ptr<Window> window;
-  if (o.window)
-    window = std::make_unique<Window>(ctx, uint32_t(o.width), uint32_t(o.height), "boxcast render");
-  Renderer renderer(ctx, uint32_t(o.width), uint32_t(o.height),
-                    ImpostorVariant{o.linear_steps, o.refine_steps});
-  FrameInput frame;
-  frame.camera = camera;
-  VisibleSet visible;
-  if (o.mode == "impostor") {
-    renderer.addPack(pack, kObjectAlbedo);
-    visible.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
-    visible.pack_offsets = {0, 1};
-    frame.impostors = &visible;
-  } else {
-    frame.meshes.push_back({renderer.addMesh(mesh), glm::mat4(1.0f), kObjectAlbedo});
+  if (o.scene.empty() == o.pack.empty())
+    throw InputError("render", "give a scene file or --pack PACK (one of them)");
+  if (!o.run.window && o.run.out.empty() && o.run.depth_out.empty() && !o.run.stats &&
+      o.run.stats_json.empty())
+    throw InputError("render", "nothing to do: give --out IMAGE, --depth-out, --stats or --window");
+  if (o.run.occlusion_batches < 1 || o.run.occlusion_batches > 64)
+    throw InputError("--occlusion-batches", "expected 1..64");
+  SceneRunOptions run = o.run;
+  if (run.window && !o.frames_flag->count()) run.frames = 0;  // a window runs until closed
+  if (!o.scene.empty()) {
+    Scene scene = loadScene(o.scene);
+    if (o.width_flag->count()) scene.width = o.width;
+    if (o.height_flag->count()) scene.height = o.height;
+    return runScene(scene, run);
   }
-
-  if (window) return runViewerLoop(*window, renderer, frame, {o.frames, o.screenshot});
-
-  renderer.render(frame);  // the first draw compiles the pipeline; time the second
-  renderer.render(frame);
-  if (!o.out.empty()) writeColorImage(o.out, renderer.readColor());
-  if (!o.depth_out.empty())
-    writeDepthImage(o.depth_out, renderer.width(), renderer.height(), renderer.readViewDepth());
-  const PassTimes& t = renderer.lastPassTimes();
-  std::printf("rendered %s (%s, %dx%d) on %s: frame %.2f ms (meshes %.2f, impostors %.2f)\n",
-              o.pack.c_str(), o.mode.c_str(), o.width, o.height, ctx.deviceName().c_str(),
-              t.total_ms, t.mesh_ms, t.impostor_ms);
-  return 0;
+  if (!o.eye.empty()) parseVec3("--eye", o.eye);  // a bad flag is named before a bad pack
+  if (!o.target.empty()) parseVec3("--target", o.target);
+  Pack pack = readPack(o.pack);
+  const Scene scene = singleObjectScene(o, pack);
+  std::vector<Pack> packs;
+  if (o.mode == "impostor") packs.push_back(std::move(pack));
+  return runScene(scene, run, std::move(packs));
 }
 
 }  // namespace
 
 Runner addRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "render a pack (impostor) or its mesh (ground truth)");
-  cmd->add_option("--pack", o->pack, "pack folder")->required();
+  CLI::App* cmd = app.add_subcommand("render", "render a scene, or a pack (impostor) or its mesh (ground truth)");
+  cmd->add_option("scene", o->scene, "scene file (JSON, see README)");
+  cmd->add_option("--pack", o->pack, "pack folder");
   cmd->add_option("--mesh", o->mesh, "mesh for --mode mesh (default: the pack's source mesh)");
   cmd->add_option("--mode", o->mode, "impostor or mesh");
+  cmd->add_option("--representation", o->representation, "auto (planar if baked), planar or cube");
   cmd->add_option("--eye", o->eye, "camera position X,Y,Z");
   cmd->add_option("--target", o->target, "camera target X,Y,Z");
   cmd->add_option("--fov", o->fov, "vertical field of view, degrees");
-  cmd->add_option("--width", o->width, "image width (px)");
-  cmd->add_option("--height", o->height, "image height (px)");
-  cmd->add_option("--out", o->out, "colour image (PNG), alpha 0 where nothing is hit");
-  cmd->add_option("--depth-out", o->depth_out, "view depth (EXR, world units, +inf = background)");
+  o->width_flag = cmd->add_option("--width", o->width, "image width (px)");
+  o->height_flag = cmd->add_option("--height", o->height, "image height (px)");
   cmd->add_option("--linear-steps", o->linear_steps, "linear search steps");
   cmd->add_option("--refine-steps", o->refine_steps, "binary refinement steps");
-  cmd->add_flag("--window", o->window, "show in a window instead");
-  cmd->add_option("--frames", o->frames, "with --window: close after N frames (0 = run until closed)");
-  cmd->add_option("--screenshot", o->screenshot, "with --window: save the last frame here");
+  o->frames_flag = cmd->add_option("--frames", o->run.frames, "frames to render (window: 0 = until closed)");
+  cmd->add_option("--out", o->run.out, "colour image (PNG; alpha 0 where nothing is hit); with several frames a pattern like f_%04d.png");
+  cmd->add_option("--depth-out", o->run.depth_out, "view depth of the last frame (EXR, world units, +inf = background)");
+  cmd->add_flag("--window", o->run.window, "show in a window instead");
+  cmd->add_option("--screenshot", o->run.screenshot, "with --window: save the last frame here");
+  cmd->add_flag("--stats", o->run.stats, "print frame statistics (JSON)");
+  cmd->add_option("--stats-json", o->run.stats_json, "write frame statistics (JSON)");
+  cmd->add_flag("--count-fragments", o->run.count_fragments, "count the fragments that march (debug variant)");
+  cmd->add_flag("!--no-depth-output", o->run.write_depth, "baseline: no gl_FragDepth (wrong intersections, early-z on)");
+  cmd->add_option("--occlusion-batches", o->run.occlusion_batches, "front-to-back batches with an occlusion test between them (1 = none)");
   return [o] { return runRender(*o); };
 }
 

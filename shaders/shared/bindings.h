@@ -5,12 +5,21 @@
 // Set 0: per frame.
 #define BC_BINDING_FRAME 0      // uniform FrameUniforms
 #define BC_BINDING_INSTANCES 1  // readonly buffer InstanceData[]
-// Set 1: per pack.
-#define BC_BINDING_DEPTH_LAYERS 0  // sampler2D, RGBA = planar layers 0..3
-#define BC_BINDING_NORMALS 1       // sampler2DArray, one RGB layer per depth layer
+#define BC_BINDING_OCCLUDER_DEPTH 2  // sampler2D: the depth buffer as it was before this batch
+#define BC_BINDING_COUNTERS 3        // buffer: debug counters (shaded fragments)
+// Set 1: per pack. Each pack binds all four; the representation it is not drawn with gets a
+// 1-texel stand-in.
+#define BC_BINDING_DEPTH_LAYERS 0  // sampler2D, RGBA = planar layers 0..3 (an atlas if animated)
+#define BC_BINDING_NORMALS 1       // sampler2DArray: planar layer l at l; cube face f layer l at f*L+l
+#define BC_BINDING_CUBE_LAYERS 2   // sampler2DArray, 6 layers = cube faces +X -X +Y -Y +Z -Z
+#define BC_BINDING_ALBEDO 3        // sampler2DArray, indexed like the normals
 
 // Specialization constants of the impostor fragment shader.
 #define BC_SPEC_LINEAR_STEPS 0  // linear search steps across the box (Risser: 10)
 #define BC_SPEC_REFINE_STEPS 1  // binary refinement steps after the first inside sample (8)
+#define BC_SPEC_OCCLUSION_TEST 2  // bool: skip fragments whose box entry is behind earlier batches
+#define BC_SPEC_COUNT_FRAGMENTS 3  // bool: count fragments that march (debug)
+#define BC_SPEC_CUBE 4             // bool: cube-map representation (else planar)
+#define BC_SPEC_ANIMATED 5         // bool: pick the frame's tile of an animation atlas
 
 #endif

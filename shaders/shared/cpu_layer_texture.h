@@ -36,6 +36,18 @@ inline glm::vec4 sampleLayers(const LayerTexture& tex, glm::vec2 uv) {
   return glm::mix(top, bottom, fy);
 }
 
+// The CPU stand-in for the cube map's sampler2DArray (cube_raycast.h): six faces, each sampled
+// with its own bilinear + clamp-to-edge, never across a seam (the GLSL side does the same, so the
+// two agree exactly; seamless samplerCube filtering would differ by at most one texel's change).
+// For an animation atlas every face is the whole atlas; the tile transform picks the frame.
+struct CubeLayerTexture {
+  LayerTexture faces[6];  // +X, -X, +Y, -Y, +Z, -Z
+};
+
+inline glm::vec4 sampleCubeLayers(const CubeLayerTexture& tex, int face, glm::vec2 uv) {
+  return sampleLayers(tex.faces[std::clamp(face, 0, 5)], uv);
+}
+
 }  // namespace boxcast::shader
 
 #endif

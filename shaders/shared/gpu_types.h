@@ -14,7 +14,7 @@ struct InstanceData {
   vec4 scale_pack;      // xyz non-uniform scale; w pack index (small integer, exact in float)
 };
 
-// Per frame, std140: 256 bytes.
+// Per frame, std140: 272 bytes.
 struct FrameUniforms {
   mat4 view;         // world to view (right-handed, camera looks down -z)
   mat4 proj;         // view to clip: reversed-Z, infinite far plane (depth = near / view depth)
@@ -23,14 +23,18 @@ struct FrameUniforms {
   vec4 light_dir;    // xyz unit vector towards the light (world)
   vec4 light_color;  // rgb light colour; w ambient intensity
   vec4 viewport;     // x width (px), y height (px), z near plane (world units), w unused
+  vec4 time;         // x whole seconds (an integer below 2^24, exact in float), y fraction [0,1)
 };
 
-// Per pack, push constant: 64 bytes.
+// Per pack, push constant: 112 bytes.
 struct PackConstants {
-  vec4 box_min;   // xyz box minimum (model units)
-  vec4 box_size;  // xyz box extent (model units)
-  vec4 albedo;    // rgb base colour until packs carry albedo; a unused
-  ivec4 layer_info;  // x bake axis (0..2), y layer count, zw unused
+  vec4 box_min;      // xyz box minimum (model units)
+  vec4 box_size;     // xyz box extent (model units)
+  vec4 albedo;       // rgb tint multiplied with the baked albedo; a unused
+  ivec4 layer_info;  // x planar bake axis (0..2), y layers per texel, z frame count (1 = still)
+  vec4 cube_centre;  // xyz cube centre in box coordinates; w frames per second (whole number)
+  vec4 cube_scale;   // xyz box size / bounding radius (box coordinates to cube space)
+  vec4 tiles;        // animation atlas: x columns, y tile resolution (texels), z gutter (texels)
 };
 
 // Per draw of a polygon mesh, push constant: 80 bytes.

@@ -85,20 +85,24 @@ struct PlanarHit {
 // Marches the layer-space segment a -> b (entry to exit): linear_steps + 1 samples from a to b,
 // then refine_steps bisections between the last outside and the first inside sample. The hit
 // returned is always a sample found inside, so depth written is never in empty space.
-BC_INLINE PlanarHit marchPlanarLayers(LAYER_TEXTURE depth_layers, vec3 a, vec3 b, int linear_steps,
-                                      int refine_steps) {
+// `tile` maps the layer uv into an animation atlas (atlas_uv = tile.zw + uv * tile.xy, see
+// animation.h); vec4(1, 1, 0, 0) for a still pack. result.point keeps the in-tile uv.
+BC_INLINE PlanarHit marchPlanarLayersTiled(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b,
+                                           int linear_steps, int refine_steps) {
   PlanarHit result;
   result.hit = false;
   result.t = 1.0f;
   result.point = b;
   result.layer = 0;
+  vec2 scale = vec2(tile.x, tile.y);
+  vec2 offset = vec2(tile.z, tile.w);
   float t_out = 0.0f;
   float t_in = -1.0f;
   vec4 layers_in = vec4(0.0f);
   for (int i = 0; i <= linear_steps; ++i) {
     float t = float(i) / float(linear_steps);
     vec3 p = mix(a, b, t);
-    vec4 layers = sampleLayers(depth_layers, vec2(p.x, p.y));
+    vec4 layers = sampleLayers(depth_layers, offset + vec2(p.x, p.y) * scale);
     if (insideLayerPairs(layers, p.z)) {
       t_in = t;
       layers_in = layers;
@@ -111,7 +115,7 @@ BC_INLINE PlanarHit marchPlanarLayers(LAYER_TEXTURE depth_layers, vec3 a, vec3 b
     for (int k = 0; k < refine_steps; ++k) {
       float t_mid = 0.5f * (t_out + t_in);
       vec3 p = mix(a, b, t_mid);
-      vec4 layers = sampleLayers(depth_layers, vec2(p.x, p.y));
+      vec4 layers = sampleLayers(depth_layers, offset + vec2(p.x, p.y) * scale);
       if (insideLayerPairs(layers, p.z)) {
         t_in = t_mid;
         layers_in = layers;
@@ -127,16 +131,28 @@ BC_INLINE PlanarHit marchPlanarLayers(LAYER_TEXTURE depth_layers, vec3 a, vec3 b
   return result;
 }
 
+BC_INLINE PlanarHit marchPlanarLayers(LAYER_TEXTURE depth_layers, vec3 a, vec3 b, int linear_steps,
+                                      int refine_steps) {
+  return marchPlanarLayersTiled(depth_layers, vec4(1.0f, 1.0f, 0.0f, 0.0f), a, b, linear_steps,
+                                refine_steps);
+}
+
+// Where marching starts on the eye -> back-face segment (t in [0,1]): the box entry, or the near
+// plane (t_near) when that is later.
+BC_INLINE float impostorEntryT(vec3 eye_box, vec3 back_box, float t_near) {
+  return max(boxEntryT(eye_box, back_box - eye_box), t_near);
+}
+
 // The whole impostor ray-cast of one fragment, in box coordinates: the ray runs from the eye to
 // the back-face point the rasteriser gave us (t = 0 at the eye, t = 1 on the back face). Marching
 // starts where the ray enters the box, or at t_near (the near plane) if that is later, so a
 // camera inside a box or a near plane cutting through one still sees what lies in front of it.
 // On a hit, result.t is returned on the eye -> back-face parameter.
-BC_INLINE PlanarHit castPlanarImpostor(LAYER_TEXTURE depth_layers, vec3 eye_box, vec3 back_box,
-                                       float t_near, int axis, int linear_steps,
-                                       int refine_steps) {
+BC_INLINE PlanarHit castPlanarImpostorTiled(LAYER_TEXTURE depth_layers, vec4 tile, vec3 eye_box,
+                                            vec3 back_box, float t_near, int axis,
+                                            int linear_steps, int refine_steps) {
   vec3 d = back_box - eye_box;
-  float t0 = max(boxEntryT(eye_box, d), t_near);
+  float t0 = impostorEntryT(eye_box, back_box, t_near);
   PlanarHit result;
   result.hit = false;
   result.t = 1.0f;
@@ -145,9 +161,16 @@ BC_INLINE PlanarHit castPlanarImpostor(LAYER_TEXTURE depth_layers, vec3 eye_box,
   if (t0 >= 1.0f) return result;
   vec3 a = toLayerSpace(eye_box + t0 * d, axis);
   vec3 b = toLayerSpace(back_box, axis);
-  result = marchPlanarLayers(depth_layers, a, b, linear_steps, refine_steps);
+  result = marchPlanarLayersTiled(depth_layers, tile, a, b, linear_steps, refine_steps);
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
+}
+
+BC_INLINE PlanarHit castPlanarImpostor(LAYER_TEXTURE depth_layers, vec3 eye_box, vec3 back_box,
+                                       float t_near, int axis, int linear_steps,
+                                       int refine_steps) {
+  return castPlanarImpostorTiled(depth_layers, vec4(1.0f, 1.0f, 0.0f, 0.0f), eye_box, back_box,
+                                 t_near, axis, linear_steps, refine_steps);
 }
 
 BC_END

@@ -1,11 +1,12 @@
 // Per-frame visibility cost for 250,000 asteroids: the parallel cull + radix sort against the same
-// work done with std::sort. The scene is the asteroid ring seen from just outside it: ~92 % of the
+// work (same cull, same keys, same gather) done with std::sort. BM_Summary prints both timings and
+// the ratios in one run. The scene is the asteroid ring seen from just outside it: ~92 % of the
 // instances stay visible, close to the worst case for the sort and the gather.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <bit>
-#include <random>
+#include <chrono>
+#include <limits>
 #include <thread>
 
 #include "demo_scenes/asteroid_ring.h"
@@ -57,44 +58,96 @@ void BM_CullAndRadixSort(benchmark::State& state) {
 }
 BENCHMARK(BM_CullAndRadixSort)->Arg(1)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The same key the radix sort uses (pack in the top 2 bits, ordered depth bits below), with the
-// instance index in the low word so std::sort orders exactly what the radix sort orders.
-uint64_t sortKey(uint32_t pack, float depth, uint32_t index) {
-  uint32_t u = std::bit_cast<uint32_t>(depth);
-  u = (u & 0x80000000u) ? ~u : (u | 0x80000000u);
-  return (uint64_t((pack << 30) | (u >> 2)) << 32) | index;
+// The overload that writes into a caller's buffer (as the mapped GPU instance buffer would be),
+// with streaming stores; this saves the renderer its copy of the VisibleSet.
+void BM_CullAndRadixSortIntoBuffer(benchmark::State& state) {
+  const Scene& s = scene();
+  std::vector<InstanceData> buffer(s.instances.size());
+  uint32_t offsets[kPacks + 1];
+  VisibilityScratch scratch;
+  const unsigned threads = unsigned(state.range(0));
+  uint32_t count = 0;
+  for (auto _ : state) {
+    count = cullAndSortFrontToBack(s.instances, kPackRadius, s.view, s.view_proj, buffer, offsets,
+                                   scratch, threads);
+    benchmark::DoNotOptimize(buffer.data());
+  }
+  state.counters["visible"] = double(count);
+  state.counters["threads"] = threads;
 }
+BENCHMARK(BM_CullAndRadixSortIntoBuffer)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// One thread: cull with the same frustum test, std::sort the keys, gather.
-void cullAndStdSort(const Scene& s, std::vector<uint64_t>& keys, VisibleSet& visible) {
+// The std::sort side (VisibilityScratch::use_std_sort) runs the library's own cull, keys and
+// gather, one thread, with std::sort on the same 64-bit items (key << 32 | index) in place of the
+// radix passes: like for like. The helpers below recompute the items (the same cull and the same
+// 22-bit keys) for the std::sort-only and gather-only timings.
+struct Baseline {
+  std::vector<uint64_t> items, unsorted;
+  std::vector<float> depths;
+  VisibleSet visible;
+};
+
+// Cull and keys, as the library computes them.
+void cullAndKeys(const Scene& s, Baseline& b) {
   const Frustum frustum = Frustum::fromViewProjection(s.view_proj);
   const glm::vec4 depth_row(-s.view[0][2], -s.view[1][2], -s.view[2][2], -s.view[3][2]);
-  keys.clear();
+  const int depth_bits = visibilityDepthBits(kPacks);
+  b.items.clear();
+  b.depths.clear();
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (uint32_t i = 0; i < s.instances.size(); ++i) {
     const InstanceData& instance = s.instances[i];
     const uint32_t pack = uint32_t(instance.scale_pack.w);
     const glm::vec3 centre(instance.position_phase), scale(instance.scale_pack);
     if (!frustum.intersectsSphere(centre, kPackRadius[pack] * std::max({scale.x, scale.y, scale.z})))
       continue;
-    keys.push_back(sortKey(pack, glm::dot(depth_row, glm::vec4(centre, 1.0f)), i));
+    const float depth = glm::dot(depth_row, glm::vec4(centre, 1.0f));
+    lo = std::min(lo, depth);
+    hi = std::max(hi, depth);
+    b.depths.push_back(depth);
+    b.items.push_back(uint64_t(pack) << (32 + depth_bits) | i);
   }
-  std::sort(keys.begin(), keys.end());
-  visible.instances.resize(keys.size());
-  visible.pack_offsets.assign(kPacks + 1, 0);
-  for (size_t i = 0; i < keys.size(); ++i) {
-    visible.instances[i] = s.instances[uint32_t(keys[i])];
-    ++visible.pack_offsets[(keys[i] >> 62) + 1];
+  const uint32_t max_key = (1u << depth_bits) - 1;
+  const double range = double(hi) - double(lo);
+  const float scale = range > 0.0 ? float(double(max_key) / range) : 0.0f;
+  for (size_t k = 0; k < b.items.size(); ++k) {
+    const float scaled = (b.depths[k] - lo) * scale;
+    b.items[k] |= uint64_t(uint32_t(scaled < float(max_key) ? scaled : float(max_key))) << 32;
   }
-  for (uint32_t p = 0; p < kPacks; ++p) visible.pack_offsets[p + 1] += visible.pack_offsets[p];
+}
+
+// The library's gather (prefetching ahead), ordinary stores.
+void gather(const Scene& s, const std::vector<uint64_t>& sorted, VisibleSet& visible) {
+  visible.instances.resize(sorted.size());
+  const uint32_t total = uint32_t(sorted.size());
+  for (uint32_t i = 0; i < total; ++i) {
+    if (i + 16 < total) {
+      const char* ahead = reinterpret_cast<const char*>(&s.instances[uint32_t(sorted[i + 16])]);
+      __builtin_prefetch(ahead);
+      __builtin_prefetch(ahead + sizeof(InstanceData) - 1);
+    }
+    visible.instances[i] = s.instances[uint32_t(sorted[i])];
+  }
+}
+
+void cullAndStdSort(const Scene& s, Baseline& b) {
+  cullAndKeys(s, b);
+  b.unsorted = b.items;
+  std::sort(b.items.begin(), b.items.end());
+  gather(s, b.items, b.visible);
+  const int depth_bits = visibilityDepthBits(kPacks);
+  b.visible.pack_offsets.assign(kPacks + 1, 0);
+  for (uint64_t item : b.items) ++b.visible.pack_offsets[(item >> (32 + depth_bits)) + 1];
+  for (uint32_t p = 0; p < kPacks; ++p) b.visible.pack_offsets[p + 1] += b.visible.pack_offsets[p];
 }
 
 void BM_CullAndStdSort(benchmark::State& state) {
   const Scene& s = scene();
-  std::vector<uint64_t> keys;
   VisibleSet visible;
-  cullAndStdSort(s, keys, visible);
+  VisibilityScratch scratch;
+  scratch.use_std_sort = true;
   for (auto _ : state) {
-    cullAndStdSort(s, keys, visible);
+    cullAndSortFrontToBack(s.instances, kPackRadius, s.view, s.view_proj, visible, scratch, 1);
     benchmark::DoNotOptimize(visible.instances.data());
   }
   state.counters["visible"] = double(visible.instances.size());
@@ -102,24 +155,102 @@ void BM_CullAndStdSort(benchmark::State& state) {
 }
 BENCHMARK(BM_CullAndStdSort)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// std::sort alone on the visible instances' keys, shuffled (the ring's instance order is random in
-// depth anyway); the copy into the work buffer is timed too, it is ~1 % of the sort.
-void BM_StdSortKeysOnly(benchmark::State& state) {
+// std::sort alone on the visible instances' items, in the order the cull leaves them.
+void BM_StdSortOnly(benchmark::State& state) {
   const Scene& s = scene();
-  std::vector<uint64_t> sorted;
-  VisibleSet visible;
-  cullAndStdSort(s, sorted, visible);
-  std::vector<uint64_t> unsorted = sorted, work;
-  std::mt19937_64 rng(1);
-  std::shuffle(unsorted.begin(), unsorted.end(), rng);
+  Baseline b;
+  cullAndKeys(s, b);
+  const std::vector<uint64_t> unsorted = b.items;
+  std::vector<uint64_t> work;
   for (auto _ : state) {
+    state.PauseTiming();
     work = unsorted;
+    state.ResumeTiming();
     std::sort(work.begin(), work.end());
     benchmark::DoNotOptimize(work.data());
   }
-  state.counters["keys"] = double(unsorted.size());
+  state.counters["items"] = double(unsorted.size());
 }
-BENCHMARK(BM_StdSortKeysOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StdSortOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The gather alone (one thread), from the sorted order: the random 48-byte reads of the
+// instances and the 11 MB of writes, whichever sort produced the order.
+void BM_GatherOnly(benchmark::State& state) {
+  const Scene& s = scene();
+  Baseline b;
+  cullAndStdSort(s, b);
+  for (auto _ : state) {
+    gather(s, b.items, b.visible);
+    benchmark::DoNotOptimize(b.visible.instances.data());
+  }
+}
+BENCHMARK(BM_GatherOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The cull and keys alone (one thread), to separate the sorts from what surrounds them.
+void BM_CullAndKeysOnly(benchmark::State& state) {
+  const Scene& s = scene();
+  Baseline b;
+  cullAndKeys(s, b);
+  for (auto _ : state) {
+    cullAndKeys(s, b);
+    benchmark::DoNotOptimize(b.items.data());
+  }
+}
+BENCHMARK(BM_CullAndKeysOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Both sides measured interleaved in one benchmark, so that the ratio is taken under the same
+// machine load: each counter is the median of kRounds wall-clock timings (ms). The radix sort is
+// fused with the cull and the gather, so its sort-only time is derived: radix total minus what
+// surrounds the sort, which is std_sort_ms - std_sort_only_ms (the same code on both sides).
+double medianMs(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2] * 1e3;
+}
+
+void BM_Summary(benchmark::State& state) {
+  const Scene& s = scene();
+  constexpr int kRounds = 31;
+  VisibleSet visible;
+  VisibilityScratch scratch1, scratch2, scratch_std;
+  scratch_std.use_std_sort = true;
+  Baseline b;
+  std::vector<double> radix1, radix2, std_sort, std_only, gather_only;
+  auto time = [](std::vector<double>& into, auto&& f) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    into.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  };
+  auto run = [&](VisibilityScratch& scratch, unsigned threads) {
+    cullAndSortFrontToBack(s.instances, kPackRadius, s.view, s.view_proj, visible, scratch, threads);
+  };
+  cullAndStdSort(s, b);
+  run(scratch1, 1);
+  run(scratch2, 2);
+  run(scratch_std, 1);
+  for (auto _ : state) {
+    for (int round = 0; round < kRounds; ++round) {
+      time(radix1, [&] { run(scratch1, 1); });
+      time(radix2, [&] { run(scratch2, 2); });
+      time(std_sort, [&] { run(scratch_std, 1); });
+      time(gather_only, [&] { gather(s, b.items, b.visible); });
+      std::vector<uint64_t> work = b.unsorted;
+      time(std_only, [&] { std::sort(work.begin(), work.end()); });
+    }
+  }
+  const double r1 = medianMs(radix1), r2 = medianMs(radix2), st = medianMs(std_sort);
+  const double g = medianMs(gather_only), so = medianMs(std_only);
+  const double radix_only = r1 - (st - so);
+  state.counters["radix_1t_ms"] = r1;
+  state.counters["radix_2t_ms"] = r2;
+  state.counters["std_sort_ms"] = st;
+  state.counters["gather_1t_ms"] = g;
+  state.counters["ratio_1t"] = st / r1;
+  state.counters["ratio_2t"] = st / r2;
+  state.counters["std_sort_only_ms"] = so;
+  state.counters["radix_sort_only_1t_ms"] = radix_only;
+  state.counters["sort_only_ratio_1t"] = so / radix_only;
+}
+BENCHMARK(BM_Summary)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace boxcast

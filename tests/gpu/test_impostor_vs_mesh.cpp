@@ -20,7 +20,8 @@ struct Shape {
   TriangleMesh mesh;
 };
 
-class ImpostorVsMesh : public ::testing::TestWithParam<int> {};
+// (shape, representation): planar layers and the cube map are both held to the same bar.
+class ImpostorVsMesh : public ::testing::TestWithParam<std::tuple<int, Representation>> {};
 
 constexpr const char* kShapeNames[] = {"sphere", "cube", "torus"};
 
@@ -33,13 +34,19 @@ Shape shapeFor(int index) {
 }
 
 TEST_P(ImpostorVsMesh, SilhouetteAndDepthMatchGroundTruthFrom14Directions) {
-  const Shape shape = shapeFor(GetParam());
-  const auto dir = scratchFolder(shape.name);
+  const auto [shape_index, representation] = GetParam();
+  const Shape shape = shapeFor(shape_index);
+  const bool cube = representation == Representation::cube;
+  const auto dir = scratchFolder(std::string(shape.name) + (cube ? "_cube" : "_planar"));
   const auto obj = dir / (std::string(shape.name) + ".obj");
   writeObj(shape.mesh, obj);
-  PlanarBakeSettings settings;
-  settings.resolution = 256;
-  const Pack pack = bakePackFromFile(obj, dir / "pack", settings);
+  BakeSettings settings;
+  settings.planar.resolution = 256;
+  settings.cube_resolution = 256;
+  settings.bake_planar = !cube;
+  settings.bake_cube = cube;
+  settings.report = false;
+  const Pack pack = bakePackFromSource({obj, ""}, dir / "pack", settings);
   const TriangleMesh mesh = loadMesh(obj);  // what `render --mode mesh` draws
   const float diagonal = pack.manifest.box.diagonal();
 
@@ -47,7 +54,7 @@ TEST_P(ImpostorVsMesh, SilhouetteAndDepthMatchGroundTruthFrom14Directions) {
   options.validation = true;
   VulkanContext ctx(options);
   Renderer renderer(ctx, 256, 256);
-  const uint32_t pack_index = renderer.addPack(pack);
+  const uint32_t pack_index = renderer.addPack(pack, glm::vec3(1.0f), representation);
   const uint32_t mesh_index = renderer.addMesh(mesh);
   VisibleSet one;
   one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, float(pack_index))});
@@ -75,13 +82,19 @@ TEST_P(ImpostorVsMesh, SilhouetteAndDepthMatchGroundTruthFrom14Directions) {
     worst_iou = std::min(worst_iou, c.iou);
     worst_depth = std::max(worst_depth, depth_fraction);
   }
-  std::printf("%s: worst IoU %.4f, worst median depth error %.5f of the box diagonal (axis %c)\n",
-              shape.name, worst_iou, worst_depth, "xyz"[pack.planar.axis]);
+  std::printf("%s (%s): worst IoU %.4f, worst median depth error %.5f of the box diagonal\n",
+              shape.name, cube ? "cube map" : "planar", worst_iou, worst_depth);
   EXPECT_EQ(ctx.validationErrors(), 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shapes, ImpostorVsMesh, ::testing::Values(0, 1, 2),
-                         [](const auto& info) { return std::string(kShapeNames[info.param]); });
+INSTANTIATE_TEST_SUITE_P(Shapes, ImpostorVsMesh,
+                         ::testing::Combine(::testing::Values(0, 1, 2),
+                                            ::testing::Values(Representation::planar,
+                                                              Representation::cube)),
+                         [](const auto& info) {
+                           return std::string(kShapeNames[std::get<0>(info.param)]) +
+                                  (std::get<1>(info.param) == Representation::cube ? "_cube" : "_planar");
+                         });
 
 }  // namespace
 }  // namespace boxcast::test

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -35,10 +36,17 @@ class PrivateXServer {
       _exit(127);
     }
     close(fds[1]);
-    char buf[16] = {};
-    const ssize_t n = read(fds[0], buf, sizeof(buf) - 1);
+    // Read up to the newline; retry reads a signal interrupts (earlier tests leave threads behind).
+    std::string number;
+    char c = 0;
+    while (true) {
+      const ssize_t n = read(fds[0], &c, 1);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0 || c == '\n') break;
+      number += c;
+    }
     close(fds[0]);
-    if (n > 0) display_ = ":" + std::string(buf, size_t(n) - (buf[n - 1] == '\n' ? 1 : 0));
+    if (!number.empty()) display_ = ":" + number;
   }
   ~PrivateXServer() {
     if (pid_ > 0) {

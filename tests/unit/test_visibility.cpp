@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <new>
 #include <random>
 #include <set>
@@ -88,11 +91,19 @@ std::set<uint32_t> keptIds(const VisibleSet& set) {
   return ids;
 }
 
-// Quantising the depth into the key drops its lowest mantissa bits (2 with 3 packs).
-bool sameDepth(float a, float b) { return std::abs(a - b) <= 1e-6f * std::max(std::abs(a), 1e-3f); }
+// The key quantises depth linearly over the visible range into visibilityDepthBits(pack_count)
+// bits, so the order is exact to one quantum, (max - min) / (2^bits - 1). The slack on top covers
+// float rounding: of the scaled depth in the key (~2^-24 of 2^bits quanta, so < 0.1 quantum) and of
+// this test's depth, computed as view * p rather than with the cull's dot product.
+float depthQuantum(float near, float far, uint32_t pack_count) {
+  return (far - near) / float((1u << visibilityDepthBits(pack_count)) - 1);
+}
+bool sameDepth(float a, float b, float quantum) {
+  return std::abs(a - b) <= 1.25f * quantum + 1e-6f * std::max(std::abs(a), 1e-3f);
+}
 
 // Every group holds exactly its pack's instances, near to far; the groups' depth sequences equal
-// std::sort's up to the key's depth resolution; the ids are a permutation of `expected_ids`.
+// std::sort's up to the key's depth quantum; the ids are a permutation of `expected_ids`.
 void expectSortedAndGrouped(const View& v, const VisibleSet& set, std::span<const InstanceData> input,
                             const std::set<uint32_t>& expected_ids, uint32_t pack_count) {
   ASSERT_EQ(set.pack_offsets.size(), pack_count + 1);
@@ -100,6 +111,12 @@ void expectSortedAndGrouped(const View& v, const VisibleSet& set, std::span<cons
   ASSERT_EQ(set.pack_offsets.back(), set.instances.size());
   ASSERT_EQ(set.instances.size(), expected_ids.size());
   EXPECT_EQ(keptIds(set), expected_ids);
+  float near = std::numeric_limits<float>::infinity(), far = -near;
+  for (uint32_t id : expected_ids) {
+    near = std::min(near, v.depthOf(input[id]));
+    far = std::max(far, v.depthOf(input[id]));
+  }
+  const float quantum = expected_ids.empty() ? 0.0f : depthQuantum(near, far, pack_count);
   for (uint32_t p = 0; p < pack_count; ++p) {
     std::vector<float> expected;
     for (uint32_t id : expected_ids) {
@@ -110,8 +127,9 @@ void expectSortedAndGrouped(const View& v, const VisibleSet& set, std::span<cons
     for (uint32_t i = set.pack_offsets[p]; i < set.pack_offsets[p + 1]; ++i) {
       const InstanceData& instance = set.instances[i];
       ASSERT_EQ(uint32_t(instance.scale_pack.w), p) << "at " << i;
-      ASSERT_TRUE(sameDepth(v.depthOf(instance), expected[i - set.pack_offsets[p]]))
-          << "at " << i << ": " << v.depthOf(instance) << " vs " << expected[i - set.pack_offsets[p]];
+      ASSERT_TRUE(sameDepth(v.depthOf(instance), expected[i - set.pack_offsets[p]], quantum))
+          << "at " << i << ": " << v.depthOf(instance) << " vs " << expected[i - set.pack_offsets[p]]
+          << ", quantum " << quantum;
     }
   }
 }
@@ -244,6 +262,17 @@ TEST(Visibility, SortEqualsStdSortForEveryThreadCount) {
         ASSERT_EQ(idOf(set.instances[i]), idOf(reference.instances[i]));
       }
     }
+    // The benchmark's std::sort mode sorts the same items, so it gives exactly the same order.
+    VisibleSet by_std_sort;
+    VisibilityScratch std_scratch;
+    std_scratch.use_std_sort = true;
+    cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(), by_std_sort,
+                           std_scratch, 2);
+    ASSERT_EQ(by_std_sort.instances.size(), reference.instances.size());
+    EXPECT_EQ(by_std_sort.pack_offsets, reference.pack_offsets);
+    for (size_t i = 0; i < reference.instances.size(); ++i) {
+      ASSERT_EQ(idOf(by_std_sort.instances[i]), idOf(reference.instances[i])) << "at " << i;
+    }
   }
 }
 
@@ -263,6 +292,58 @@ TEST(Visibility, SortsAQuarterMillionInstances) {
   VisibilityScratch scratch;
   cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(), set, scratch);
   expectSortedAndGrouped(v, set, instances, expected, 3);
+}
+
+// Past 1024 packs the key no longer fits two digits and the sort takes three passes.
+TEST(Visibility, ManyPacksTakeThreePasses) {
+  View v;
+  v.camera.eye = {3, 4, 5};
+  v.camera.target = {-10, 0, -30};
+  constexpr uint32_t kManyPacks = 1500;
+  EXPECT_GT(std::bit_width(kManyPacks - 1) + visibilityDepthBits(kManyPacks), 22);
+  const std::vector<InstanceData> instances = instancesAhead(v, 50000, kManyPacks, 3);
+  std::set<uint32_t> all;
+  for (uint32_t i = 0; i < instances.size(); ++i) all.insert(i);
+  const std::vector<float> pack_radius(kManyPacks, 1.0f);
+  for (unsigned threads : {1u, 2u, 3u}) {
+    VisibleSet set;
+    VisibilityScratch scratch;
+    cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(), set, scratch, threads);
+    SCOPED_TRACE(testing::Message() << threads << " threads");
+    expectSortedAndGrouped(v, set, instances, all, kManyPacks);
+  }
+}
+
+// The destination overload (streaming stores when aligned) writes what the VisibleSet one returns.
+TEST(Visibility, CallerDestinationMatchesVisibleSet) {
+  View v;
+  v.camera.eye = {0, 2, 50};
+  v.camera.target = {0, 0, 0};
+  std::vector<InstanceData> instances = instancesAhead(v, 70001, 3, 9);
+  for (size_t i = 0; i < instances.size(); i += 3) instances[i].position_phase.z = 200.0f;
+  const float pack_radius[] = {1.0f, 1.0f, 1.0f};
+  for (unsigned threads : {1u, 2u}) {
+    VisibleSet set;
+    VisibilityScratch scratch;
+    cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(), set, scratch, threads);
+    // One element more than needed, so that an offset of one float gives an unaligned span.
+    std::vector<InstanceData> buffer(instances.size() + 1);
+    for (size_t shift : {size_t(0), size_t(4)}) {
+      std::span<InstanceData> destination(
+          reinterpret_cast<InstanceData*>(reinterpret_cast<char*>(buffer.data()) + shift),
+          instances.size());
+      std::vector<uint32_t> offsets(4, 99);
+      const uint32_t count = cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(),
+                                                    destination, offsets, scratch, threads);
+      SCOPED_TRACE(testing::Message() << threads << " threads, shift " << shift);
+      ASSERT_EQ(count, set.instances.size());
+      EXPECT_EQ(offsets, set.pack_offsets);
+      for (uint32_t i = 0; i < count; ++i) {
+        ASSERT_EQ(std::memcmp(&destination[i], &set.instances[i], sizeof(InstanceData)), 0)
+            << "at " << i;
+      }
+    }
+  }
 }
 
 TEST(Visibility, WarmFrameAllocatesNothing) {

@@ -1,0 +1,139 @@
+#include "baker/layer_grid_bake.h"
+
+#include <algorithm>
+#include <thread>
+
+namespace boxcast {
+
+void BakeStats::add(const BakeStats& other) {
+  crossings += other.crossings;
+  lost += other.lost;
+  max_complexity = std::max(max_complexity, other.max_complexity);
+}
+
+double BakeStats::lostFraction() const {
+  return crossings == 0 ? 0.0 : static_cast<double>(lost) / static_cast<double>(crossings);
+}
+
+SurfaceShading::SurfaceShading(const TriangleMesh& m, bool albedo) : mesh(m), with_albedo(albedo) {
+  face_normal.reserve(mesh.triangles.size());
+  for (const glm::uvec3& t : mesh.triangles)
+    face_normal.push_back(
+        glm::cross(mesh.positions[t.y] - mesh.positions[t.x], mesh.positions[t.z] - mesh.positions[t.x]));
+}
+
+glm::vec3 SurfaceShading::normal(const Crossing& c) const {
+  const glm::vec3* n = &mesh.corner_normals[3 * static_cast<size_t>(c.prim)];
+  const glm::vec3 mixed = (1.0f - c.u - c.v) * n[0] + c.u * n[1] + c.v * n[2];
+  const float len = glm::length(mixed);
+  return len > 0.0f ? mixed / len : glm::normalize(face_normal[c.prim]);
+}
+
+GridBake::GridBake(int resolution, int layer_count, int axis, bool albedo) {
+  layers.axis = axis;
+  layers.resolution = resolution;
+  layers.layer_count = layer_count;
+  const size_t n = layers.texelCount() * layer_count;
+  layers.depth.resize(n);
+  for (size_t t = 0; t < n; ++t) layers.depth[t] = t % 2 == 0 ? 1.0f : 0.0f;
+  layers.normal.assign(n, glm::vec3(0.0f));
+  if (albedo) layers.albedo.assign(n, glm::vec3(kDefaultAlbedo));
+  covered.assign(layers.texelCount() * (layer_count / 2), 0);
+}
+
+BakeStats storeIntervals(const SurfaceShading& shading, const RayIntervals& found, float t_offset, float depth_scale,
+                         glm::vec3 normal_at_start, GridBake& out, int i, int j) {
+  PlanarLayers& layers = out.layers;
+  const int pairs = layers.layer_count / 2;
+  const int intervals = static_cast<int>(found.intervals.size());
+  for (int k = 0; k < std::min(intervals, pairs); ++k) {
+    const RayIntervals::Interval& in = found.intervals[k];
+    const size_t at = layers.index(i, j, 2 * k);
+    layers.depth[at] = in.entry ? std::max(0.0f, (in.entry->t - t_offset) * depth_scale) : 0.0f;
+    layers.depth[at + 1] = (in.exit->t - t_offset) * depth_scale;
+    layers.normal[at] = in.entry ? shading.normal(*in.entry) : normal_at_start;
+    layers.normal[at + 1] = shading.normal(*in.exit);
+    if (shading.with_albedo) {
+      layers.albedo[at] = shading.albedo(in.entry ? *in.entry : *in.exit);
+      layers.albedo[at + 1] = shading.albedo(*in.exit);
+    }
+    out.covered[layers.index(i, j, 0) / 2 + k] = 1;
+  }
+  BakeStats stats;
+  int crossing_count = found.stray;
+  for (const RayIntervals::Interval& in : found.intervals) crossing_count += in.entry ? 2 : 1;
+  int lost = found.stray;
+  for (int k = pairs; k < intervals; ++k) lost += found.intervals[k].entry ? 2 : 1;
+  stats.crossings = static_cast<uint64_t>(crossing_count);
+  stats.lost = static_cast<uint64_t>(lost);
+  stats.max_complexity = crossing_count;
+  return stats;
+}
+
+void dilateEmptyPairs(GridBake& bake) {
+  PlanarLayers& layers = bake.layers;
+  const int r = layers.resolution, pairs = layers.layer_count / 2;
+  const std::vector<float> depth = layers.depth;  // read the undilated values only
+  const std::vector<glm::vec3> normal = layers.normal;
+  const std::vector<glm::vec3> albedo = layers.albedo;
+  const bool has_albedo = !albedo.empty();
+  // Edge neighbours first; diagonals only where no edge neighbour is covered (a corner).
+  constexpr int kRings[2][4][2] = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}, {{1, 1}, {-1, 1}, {1, -1}, {-1, -1}}};
+  for (int j = 0; j < r; ++j)
+    for (int i = 0; i < r; ++i)
+      for (int k = 0; k < pairs; ++k) {
+        if (bake.covered[layers.index(i, j, 0) / 2 + k]) continue;
+        for (const auto& ring : kRings) {
+          float entry = 0.0f, exit = 0.0f;
+          glm::vec3 entry_normal(0.0f), exit_normal(0.0f), entry_albedo(0.0f), exit_albedo(0.0f);
+          int found = 0;
+          for (const auto& d : ring) {
+            const int ni = i + d[0], nj = j + d[1];
+            if (ni < 0 || nj < 0 || ni >= r || nj >= r || !bake.covered[layers.index(ni, nj, 0) / 2 + k]) continue;
+            const size_t at = layers.index(ni, nj, 2 * k);
+            entry += depth[at], exit += depth[at + 1];
+            entry_normal += normal[at], exit_normal += normal[at + 1];
+            if (has_albedo) entry_albedo += albedo[at], exit_albedo += albedo[at + 1];
+            ++found;
+          }
+          if (found == 0) continue;
+          const float count = static_cast<float>(found);
+          const float mid = 0.5f * (entry + exit) / count;
+          const float half = 0.5f * (exit - entry) / count;
+          const size_t at = layers.index(i, j, 2 * k);
+          layers.depth[at] = mid + half;
+          layers.depth[at + 1] = mid - half;
+          layers.normal[at] = glm::length(entry_normal) > 0.0f ? glm::normalize(entry_normal) : glm::vec3(0.0f);
+          layers.normal[at + 1] = glm::length(exit_normal) > 0.0f ? glm::normalize(exit_normal) : glm::vec3(0.0f);
+          if (has_albedo) {
+            layers.albedo[at] = entry_albedo / count;
+            layers.albedo[at + 1] = exit_albedo / count;
+          }
+          break;
+        }
+      }
+}
+
+void forEachTexel(int resolution, int threads, const std::function<BakeStats(int, int, CrossingCollector&)>& texel,
+                  BakeStats& stats, std::atomic<int>* rows_done) {
+  std::atomic<int> next_row{0};
+  const int thread_count = std::max(1, std::min(bakeThreads(threads), resolution));
+  std::vector<BakeStats> thread_stats(thread_count);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < thread_count; ++t)
+    pool.emplace_back([&, t] {
+      CrossingCollector collector;
+      for (int j = next_row++; j < resolution; j = next_row++) {
+        for (int i = 0; i < resolution; ++i) thread_stats[t].add(texel(i, j, collector));
+        if (rows_done) ++*rows_done;
+      }
+    });
+  for (std::thread& thread : pool) thread.join();
+  for (const BakeStats& s : thread_stats) stats.add(s);
+}
+
+int bakeThreads(int requested) {
+  return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+}  // namespace boxcast

@@ -1,0 +1,61 @@
+// What the planar and cube bakes share: a grid of layer pairs filled texel by texel from the
+// intervals of one ray each, the loss accounting, the silhouette dilation, and the row-parallel
+// loop over texels.
+#pragma once
+
+#include <atomic>
+#include <functional>
+
+#include "baker/ray_scene.h"
+#include "core/planar_layers.h"
+
+namespace boxcast {
+
+struct BakeStats {
+  uint64_t crossings = 0;
+  uint64_t lost = 0;
+  int max_complexity = 0;
+
+  void add(const BakeStats& other);
+  double lostFraction() const;
+};
+
+// The surface seen by the bake rays: shading normal and albedo at a crossing.
+struct SurfaceShading {
+  const TriangleMesh& mesh;
+  std::vector<glm::vec3> face_normal;  // unnormalised, CCW: points out of the mesh
+  bool with_albedo = true;
+
+  explicit SurfaceShading(const TriangleMesh& mesh, bool albedo = true);
+  glm::vec3 normal(const Crossing& c) const;
+  glm::vec3 albedo(const Crossing& c) const { return mesh.albedoAt(c.prim, c.u, c.v); }
+};
+
+struct GridBake {
+  PlanarLayers layers;
+  std::vector<uint8_t> covered;  // per (texel, pair): the ray has that interval
+  BakeStats stats;
+
+  // Empty pairs start as (1, 0): inverted, so the inside test fails everywhere.
+  GridBake(int resolution, int layer_count, int axis, bool albedo);
+};
+
+// Stores the intervals of texel (i, j): depth = (t - t_offset) * depth_scale (an interval that
+// starts inside the mesh starts at depth 0) and returns that ray's loss accounting. `normal_at_start`
+// shades an interval that starts inside (there is no crossing there).
+BakeStats storeIntervals(const SurfaceShading& shading, const RayIntervals& found, float t_offset, float depth_scale,
+                         glm::vec3 normal_at_start, GridBake& out, int i, int j);
+
+// Empty pairs next to a covered texel mirror the neighbours' interval about its middle, so that
+// bilinear filtering closes the interval half-way between the texel centres (planar_layers.h).
+void dilateEmptyPairs(GridBake& bake);
+
+// Runs texel(i, j, collector) for every texel of a resolution^2 grid on `threads` threads (rows
+// handed out one at a time, so uneven rows balance themselves); `rows_done` counts finished rows.
+void forEachTexel(int resolution, int threads, const std::function<BakeStats(int, int, CrossingCollector&)>& texel,
+                  BakeStats& stats, std::atomic<int>* rows_done = nullptr);
+
+// Threads for one bake when the caller says 0: every core.
+int bakeThreads(int requested);
+
+}  // namespace boxcast

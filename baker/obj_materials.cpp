@@ -1,0 +1,150 @@
+#include "baker/obj_materials.h"
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <OpenImageIO/imageio.h>
+
+#include "core/input_error.h"
+
+namespace boxcast {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Material {
+  glm::vec3 kd{kDefaultAlbedo};
+  bool has_kd = false;
+  std::string map_kd;
+};
+
+std::string restOfLine(std::istringstream& in) {
+  std::string rest;
+  std::getline(in, rest);
+  const size_t start = rest.find_first_not_of(" \t");
+  const size_t end = rest.find_last_not_of(" \t\r");
+  return start == std::string::npos ? "" : rest.substr(start, end - start + 1);
+}
+
+std::string textureName(std::istringstream& words);
+
+void readMtl(const fs::path& path, std::map<std::string, Material>& materials) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "material library named by the OBJ cannot be read");
+  Material* current = nullptr;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "newmtl") {
+      current = &materials[restOfLine(words)];
+    } else if (current && key == "Kd") {
+      glm::vec3 kd;
+      if (words >> kd.x >> kd.y >> kd.z) current->kd = glm::clamp(kd, 0.0f, 1.0f), current->has_kd = true;
+    } else if (current && key == "map_Kd") {
+      current->map_kd = (path.parent_path() / textureName(words)).string();
+    }
+  }
+}
+
+// The diffuse texture of a map_Kd line: options (-s, -o, ...) come before the file name, so the
+// name is the last word.
+std::string textureName(std::istringstream& words) {
+  std::string name = restOfLine(words);
+  const size_t space = name.find_last_of(" \t");
+  return space == std::string::npos ? name : name.substr(space + 1);
+}
+
+}  // namespace
+
+std::vector<fs::path> objDependencies(const fs::path& obj_path) {
+  std::vector<fs::path> files;
+  std::ifstream obj(obj_path);
+  for (std::string line; std::getline(obj, line);) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key != "mtllib") continue;
+    const fs::path mtl = obj_path.parent_path() / restOfLine(words);
+    files.push_back(mtl);
+    std::ifstream in(mtl);
+    for (std::string mtl_line; std::getline(in, mtl_line);) {
+      std::istringstream mtl_words(mtl_line);
+      std::string mtl_key;
+      mtl_words >> mtl_key;
+      if (mtl_key == "map_Kd") files.push_back(mtl.parent_path() / textureName(mtl_words));
+    }
+  }
+  return files;
+}
+
+std::shared_ptr<const AlbedoImage> readAlbedoImage(const fs::path& path) {
+  if (!fs::is_regular_file(path)) throw InputError(path, "texture named by the material library is missing");
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw InputError(path, "cannot read texture: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 || spec.nchannels < 1)
+    throw InputError(path, "texture size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " refused");
+  const int channels = std::min(spec.nchannels, 3);
+  std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
+    throw InputError(path, "cannot read texture pixels (corrupt?): " + in->geterror());
+  auto image = std::make_shared<AlbedoImage>();
+  image->width = spec.width;
+  image->height = spec.height;
+  image->rgb.resize(static_cast<size_t>(spec.width) * spec.height);
+  for (size_t p = 0; p < image->rgb.size(); ++p)
+    for (int c = 0; c < 3; ++c) image->rgb[p][c] = pixels[p * channels + std::min(c, channels - 1)];
+  return image;
+}
+
+std::optional<ObjSurface> readObjSurface(const fs::path& obj_path) {
+  std::ifstream in(obj_path);
+  std::map<std::string, Material> materials;
+  std::vector<glm::vec2> uvs;
+  ObjSurface surface;
+  const Material* current = nullptr;
+  bool any_material = false, any_uv = false;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "mtllib") {
+      readMtl(obj_path.parent_path() / restOfLine(words), materials);
+    } else if (key == "usemtl") {
+      const auto found = materials.find(restOfLine(words));
+      current = found == materials.end() ? nullptr : &found->second;
+      if (current) {
+        any_material = true;
+        if (!current->map_kd.empty() && !surface.texture) surface.texture = readAlbedoImage(current->map_kd);
+      }
+    } else if (key == "vt") {
+      glm::vec2 uv(0.0f);
+      words >> uv.x >> uv.y;
+      uvs.push_back(uv);
+    } else if (key == "f") {
+      std::vector<glm::vec3> colors;
+      std::vector<glm::vec2> face_uvs;
+      for (std::string corner; words >> corner;) {
+        colors.push_back(current && current->has_kd ? current->kd : glm::vec3(kDefaultAlbedo));
+        glm::vec2 uv(0.0f);
+        const size_t slash = corner.find('/');
+        if (slash != std::string::npos && slash + 1 < corner.size() && corner[slash + 1] != '/') {
+          long index = std::strtol(corner.c_str() + slash + 1, nullptr, 10);
+          if (index < 0) index += static_cast<long>(uvs.size()) + 1;
+          if (index >= 1 && index <= static_cast<long>(uvs.size())) uv = uvs[index - 1], any_uv = true;
+        }
+        face_uvs.push_back(uv);
+      }
+      if (current && current->has_kd) surface.has_colour = true;
+      surface.corner_colors.push_back(std::move(colors));
+      surface.corner_uvs.push_back(std::move(face_uvs));
+    }
+  }
+  if (!any_material && !any_uv) return std::nullopt;
+  if (!any_uv) surface.texture.reset();
+  return surface;
+}
+
+}  // namespace boxcast

@@ -1,0 +1,36 @@
+// Surface colour of an OBJ file that OpenMesh's reader does not hand over per corner: texture
+// coordinates (vt), materials (usemtl / mtllib) with their diffuse colour (Kd) and diffuse texture
+// (map_Kd, read with OpenImageIO). Read by a second pass over the file, face by face in the same
+// order as the geometry.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/triangle_mesh.h"
+
+namespace boxcast {
+
+struct ObjSurface {
+  // Per face line, per corner (same order as the face's vertices): colour and uv.
+  std::vector<std::vector<glm::vec3>> corner_colors;
+  std::vector<std::vector<glm::vec2>> corner_uvs;
+  bool has_colour = false;  // some material gave a Kd
+  std::shared_ptr<const AlbedoImage> texture;  // the first map_Kd used by a face
+};
+
+// Reads the colour of `obj_path`. Missing or unreadable MTL files and textures are InputErrors
+// naming that file (a mesh that names a texture expects to be coloured by it).
+std::optional<ObjSurface> readObjSurface(const std::filesystem::path& obj_path);
+
+// The files an OBJ's colour depends on besides itself: every material library it names and every
+// diffuse texture those name, in file order (the bake's source hash covers their bytes, so editing
+// a texture re-bakes). Files that do not exist are listed too (the bake then fails naming them).
+std::vector<std::filesystem::path> objDependencies(const std::filesystem::path& obj_path);
+
+// Reads an RGB(A) image as albedo; throws InputError naming `path` when it is missing or corrupt.
+std::shared_ptr<const AlbedoImage> readAlbedoImage(const std::filesystem::path& path);
+
+}  // namespace boxcast

@@ -1,0 +1,100 @@
+// A mesh as an Embree scene, and the two queries the baker needs: every surface crossing along a
+// ray in one traversal (an intersection filter records each candidate and rejects it, so traversal
+// runs to the end of the ray), and the first hit (the bake report's ground truth).
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+#include "core/triangle_mesh.h"
+
+namespace boxcast {
+
+struct Crossing {
+  float t;
+  uint32_t prim;
+  float u, v;  // Embree barycentrics: p = (1-u-v) p0 + u p1 + v p2
+};
+
+// Robust mode: watertight at shared edges, so no ray slips through.
+class RayScene {
+ public:
+  explicit RayScene(const TriangleMesh& mesh);
+  ~RayScene();
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  RTCScene scene() const { return scene_; }
+
+ private:
+  void release();
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+};
+
+// Per-thread state of the all-crossings query (Embree hands the filter only the context pointer,
+// so the context is the first member).
+struct CrossingCollector {
+  RTCIntersectContext context;
+  std::vector<Crossing>* crossings;
+  std::vector<Crossing> storage;
+
+  CrossingCollector();
+  CrossingCollector(const CrossingCollector&) = delete;
+  CrossingCollector& operator=(const CrossingCollector&) = delete;
+};
+
+// Every crossing of o + t d for t in [0, t_far], sorted by t, into collector.storage.
+const std::vector<Crossing>& allCrossings(const RayScene& scene, CrossingCollector& collector, glm::vec3 o,
+                                          glm::vec3 d, float t_far);
+
+// The nearest hit's t, or a negative value on a miss.
+float firstHit(const RayScene& scene, glm::vec3 o, glm::vec3 d, float t_far);
+
+// Crossings closer than `t_epsilon` along the ray are one surface event. A ray through a shared
+// edge or vertex gets one hit per triangle there (or Embree's watertight test picks only some), so
+// counting each would open a second interval that never closes. A group counts as one entry or one
+// exit by the sign of the sum of its facings; a sum of 0 (a silhouette edge: front and back face
+// meet) is a graze. The bake passes 1e-5 of the ray length: far below a half-float depth step.
+struct SurfaceEvent {
+  const Crossing* crossing;  // the group's first crossing of the winning side
+  int side;                  // -1 entry (face against the ray), +1 exit
+};
+void surfaceEvents(const std::vector<Crossing>& crossings, const std::vector<glm::vec3>& face_normal, glm::vec3 d,
+                   float t_epsilon, std::vector<SurfaceEvent>& out);
+
+// Intervals inside the mesh along a ray, from its surface events. The winding counter (entering
+// where the face points against the ray) merges touching shells into one interval.
+// `initial_winding` > 0 starts the ray inside (a cube-map centre inside the mesh); an exit with
+// nothing open, or an entry never closed (an open mesh), is lost surface.
+struct RayIntervals {
+  struct Interval {
+    const Crossing* entry;  // nullptr: the ray starts inside (t = 0)
+    const Crossing* exit;
+  };
+  std::vector<Interval> intervals;
+  int stray = 0;  // unmatched events
+};
+void intervalsAlong(const std::vector<SurfaceEvent>& events, int initial_winding, RayIntervals& out);
+
+// Winding number of a ray's origin for a closed mesh: the ray ends outside, so every exit not
+// matched by an entry before it was already open at the start (exits - entries, at least 0).
+int originWinding(const std::vector<SurfaceEvent>& events);
+
+// One bake ray: crossings -> events -> intervals, re-cast from slightly nudged origins when the
+// events come out unbalanced (a crossing lost on an edge, or a ray skimming a seam), keeping the
+// first balanced cast. `nudge[k]` are the tiny offsets tried, in order; `inside_from_winding`
+// derives the initial winding from the events (cube map) instead of starting outside (planar).
+// Returns the crossings behind `out` (valid until the collector's next cast).
+struct BakeRay {
+  glm::vec3 origin, direction;
+  float t_far;
+  const glm::vec3* nudge;  // origin offsets, `nudge_count` of them
+  int nudge_count;
+  bool inside_from_winding;
+};
+void castIntervals(const RayScene& scene, CrossingCollector& collector, const std::vector<glm::vec3>& face_normal,
+                   const BakeRay& ray, RayIntervals& out);
+
+}  // namespace boxcast

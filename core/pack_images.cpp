@@ -1,0 +1,199 @@
+// Layer grids <-> OpenImageIO images (layout in pack_images.h).
+#include "core/pack_images.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <OpenImageIO/imageio.h>
+
+#include "core/input_error.h"
+#include "core/triangle_mesh.h"
+
+namespace boxcast {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kChannelsPerDepthFile = 4;
+
+void writeImage(const fs::path& path, int width, int height, int channels, OIIO::TypeDesc file_type,
+                OIIO::TypeDesc buffer_type, const void* pixels) {
+  auto out = OIIO::ImageOutput::create(path.string());
+  if (!out) throw std::runtime_error(path.string() + ": cannot create image writer: " + OIIO::geterror());
+  const OIIO::ImageSpec spec(width, height, channels, file_type);
+  if (!out->open(path.string(), spec) || !out->write_image(buffer_type, pixels) || !out->close())
+    throw std::runtime_error(path.string() + ": image write failed: " + out->geterror());
+}
+
+// Opens an image and checks its header (existence, size, channels) against the manifest.
+std::unique_ptr<OIIO::ImageInput> openChecked(const fs::path& path, const std::string& name_field,
+                                              const std::string& field, int width, int height, int channels) {
+  if (!fs::is_regular_file(path)) throw InputError(path, "missing (named by manifest field '" + name_field + "')");
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw InputError(path, "cannot read image: " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width != width || spec.height != height)
+    throw InputError(path, "size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                               " does not match manifest field '" + field + "' (expected " + std::to_string(width) +
+                               "x" + std::to_string(height) + ")");
+  if (spec.nchannels != channels)
+    throw InputError(path, std::to_string(spec.nchannels) + " channels, expected " + std::to_string(channels) +
+                               " (manifest field '" + name_field + "')");
+  return in;
+}
+
+// Opens an image, checks its header against the expected size before reading any pixels.
+std::vector<float> readImage(const fs::path& path, const std::string& name_field, const std::string& field, int width,
+                             int height, int channels) {
+  auto in = openChecked(path, name_field, field, width, height, channels);
+  std::vector<float> pixels(static_cast<size_t>(width) * height * channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
+    throw InputError(path, "cannot read pixels: " + in->geterror());
+  return pixels;
+}
+
+const PlanarLayers& level(const PlanarLayers& grid, int mip) { return mip == 0 ? grid : grid.mips.at(mip - 1); }
+
+}  // namespace
+
+LayerImageNames layerImageNames(const std::string& prefix, int layer_count) {
+  LayerImageNames names;
+  names.key = prefix;
+  for (int f = 0; f * kChannelsPerDepthFile < layer_count; ++f)
+    names.depth.push_back(prefix + (f == 0 ? "_depth.exr" : "_depth_" + std::to_string(f) + ".exr"));
+  for (int l = 0; l < layer_count; ++l) {
+    names.normal.push_back(prefix + "_normal_" + std::to_string(l) + ".png");
+    names.albedo.push_back(prefix + "_albedo_" + std::to_string(l) + ".png");
+  }
+  return names;
+}
+
+std::string mipFileName(const std::string& level0, int mip) {
+  if (mip == 0) return level0;
+  const size_t dot = level0.rfind('.');
+  return level0.substr(0, dot) + ".mip" + std::to_string(mip) + level0.substr(dot);
+}
+
+void writeLayerImages(const fs::path& dir, const LayerImageNames& names, const std::vector<const PlanarLayers*>& stack) {
+  const PlanarLayers& first = *stack.at(0);
+  const int layers = first.layer_count;
+  for (const PlanarLayers* grid : stack)
+    if (grid->resolution != first.resolution || grid->layer_count != layers || grid->mips.size() != first.mips.size())
+      throw std::invalid_argument("writePack: stacked grids differ in size or mips");
+  for (int mip = 0; mip <= static_cast<int>(first.mips.size()); ++mip) {
+    const int r = level(first, mip).resolution;
+    const size_t texels = static_cast<size_t>(r) * r;
+    const size_t total = texels * stack.size();
+    for (const PlanarLayers* grid : stack) {
+      const PlanarLayers& g = level(*grid, mip);
+      if (g.depth.size() != texels * layers || g.normal.size() != texels * layers ||
+          (!g.albedo.empty() && g.albedo.size() != texels * layers))
+        throw std::invalid_argument("writePack: layer arrays have the wrong size");
+    }
+    std::vector<float> rgba(total * kChannelsPerDepthFile);
+    for (size_t f = 0; f < names.depth.size(); ++f) {
+      for (size_t s = 0; s < stack.size(); ++s) {
+        const PlanarLayers& g = level(*stack[s], mip);
+        for (size_t t = 0; t < texels; ++t)
+          for (int c = 0; c < kChannelsPerDepthFile; ++c) {
+            const int layer = static_cast<int>(f) * kChannelsPerDepthFile + c;
+            rgba[(s * texels + t) * kChannelsPerDepthFile + c] = layer < layers ? g.depth[t * layers + layer] : 1.0f;
+          }
+      }
+      writeImage(dir / mipFileName(names.depth[f], mip), r, r * static_cast<int>(stack.size()), kChannelsPerDepthFile,
+                 OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT, rgba.data());
+    }
+    std::vector<uint8_t> rgb(total * 3);
+    for (int l = 0; l < layers; ++l) {
+      for (int kind = 0; kind < 2; ++kind) {  // 0 = normal, 1 = albedo
+        for (size_t s = 0; s < stack.size(); ++s) {
+          const PlanarLayers& g = level(*stack[s], mip);
+          for (size_t t = 0; t < texels; ++t) {
+            uint8_t* out = &rgb[(s * texels + t) * 3];
+            if (kind == 0) {
+              const glm::vec3 n = glm::clamp(g.normal[t * layers + l], -1.0f, 1.0f);
+              for (int c = 0; c < 3; ++c) out[c] = static_cast<uint8_t>(std::lround(n[c] * 127.5f + 127.5f));
+            } else {
+              const glm::vec3 a = g.albedo.empty() ? glm::vec3(kDefaultAlbedo) : glm::clamp(g.albedo[t * layers + l], 0.0f, 1.0f);
+              for (int c = 0; c < 3; ++c) out[c] = static_cast<uint8_t>(std::lround(a[c] * 255.0f));
+            }
+          }
+        }
+        const std::string& name = kind == 0 ? names.normal[l] : names.albedo[l];
+        writeImage(dir / mipFileName(name, mip), r, r * static_cast<int>(stack.size()), 3, OIIO::TypeDesc::UINT8,
+                   OIIO::TypeDesc::UINT8, rgb.data());
+      }
+    }
+  }
+}
+
+void readLayerImages(const fs::path& dir, const LayerImageNames& names, int mip, const std::string& field,
+                     const std::vector<PlanarLayers*>& stack) {
+  const int r = stack.at(0)->resolution, layers = stack[0]->layer_count;
+  const int height = r * static_cast<int>(stack.size());
+  const size_t texels = static_cast<size_t>(r) * r;
+  // Every header of this level first: a hostile manifest (huge resolution, tiny images) is refused
+  // before the layer arrays are allocated.
+  for (size_t f = 0; f < names.depth.size(); ++f)
+    openChecked(packImagePath(dir, mipFileName(names.depth[f], mip)),
+                names.key + (f == 0 ? ".depth_file" : ".depth_file_" + std::to_string(f)), field, r, height,
+                kChannelsPerDepthFile);
+  for (int l = 0; l < layers; ++l)
+    for (int kind = 0; kind < 2; ++kind)
+      openChecked(packImagePath(dir, mipFileName(kind == 0 ? names.normal[l] : names.albedo[l], mip)),
+                  names.key + (kind == 0 ? ".normal_files[" : ".albedo_files[") + std::to_string(l) + "]", field, r,
+                  height, 3);
+  for (PlanarLayers* g : stack) {
+    g->depth.assign(texels * layers, 1.0f);
+    g->normal.assign(texels * layers, glm::vec3(0.0f));
+    g->albedo.assign(texels * layers, glm::vec3(kDefaultAlbedo));
+  }
+  for (size_t f = 0; f < names.depth.size(); ++f) {
+    const fs::path path = packImagePath(dir, mipFileName(names.depth[f], mip));
+    const std::string name_field = names.key + (f == 0 ? ".depth_file" : ".depth_file_" + std::to_string(f));
+    const std::vector<float> rgba = readImage(path, name_field, field, r, height, kChannelsPerDepthFile);
+    for (size_t s = 0; s < stack.size(); ++s)
+      for (size_t t = 0; t < texels; ++t)
+        for (int c = 0; c < kChannelsPerDepthFile; ++c) {
+          const int layer = static_cast<int>(f) * kChannelsPerDepthFile + c;
+          if (layer >= layers) continue;
+          const float d = rgba[(s * texels + t) * kChannelsPerDepthFile + c];
+          if (!std::isfinite(d)) throw InputError(path, "non-finite depth at texel " + std::to_string(s * texels + t));
+          stack[s]->depth[t * layers + layer] = d;
+        }
+  }
+  for (int l = 0; l < layers; ++l)
+    for (int kind = 0; kind < 2; ++kind) {
+      const fs::path path = packImagePath(dir, mipFileName(kind == 0 ? names.normal[l] : names.albedo[l], mip));
+      const std::string name_field =
+          names.key + (kind == 0 ? ".normal_files[" : ".albedo_files[") + std::to_string(l) + "]";
+      const std::vector<float> rgb = readImage(path, name_field, field, r, height, 3);
+      for (size_t s = 0; s < stack.size(); ++s)
+        for (size_t t = 0; t < texels; ++t) {
+          const float* in = &rgb[(s * texels + t) * 3];
+          if (kind == 0) {
+            const glm::vec3 n = glm::vec3(in[0], in[1], in[2]) * 2.0f - 1.0f;
+            const float len = glm::length(n);
+            stack[s]->normal[t * layers + l] = len < 0.5f ? glm::vec3(0.0f) : n / len;
+          } else {
+            stack[s]->albedo[t * layers + l] = glm::vec3(in[0], in[1], in[2]);
+          }
+        }
+    }
+}
+
+fs::path packImagePath(const fs::path& dir, const std::string& name) {
+  const fs::path path = dir / name;
+  std::error_code error;
+  if (fs::is_symlink(path, error)) {
+    const fs::path target = fs::weakly_canonical(path, error);
+    const fs::path root = fs::weakly_canonical(dir, error);
+    const auto [root_end, unused] = std::mismatch(root.begin(), root.end(), target.begin(), target.end());
+    if (error || root_end != root.end())
+      throw InputError(path, "symlink pointing outside the pack folder (" + target.string() + ")");
+  }
+  return path;
+}
+
+}  // namespace boxcast

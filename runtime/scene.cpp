@@ -1,0 +1,285 @@
+// Scene files: JSON read with nlohmann-json, every field checked, every error naming the file and
+// the field's path (e.g. "scene.json: field 'instances[2].count': expected a whole number").
+#include "runtime/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+#include "core/input_error.h"
+
+namespace boxcast {
+namespace {
+
+using nlohmann::json;
+
+// A JSON value with the path that leads to it, so that every complaint can name the field.
+class Field {
+ public:
+  Field(const json& value, std::string path, const std::filesystem::path& file)
+      : value_(value), path_(std::move(path)), file_(file) {}
+
+  [[noreturn]] void fail(const std::string& problem) const {
+    throw InputError(file_, "field '" + path_ + "': " + problem);
+  }
+  bool has(const char* key) const { return value_.is_object() && value_.contains(key); }
+  Field operator[](const char* key) const {
+    if (!has(key)) fail(std::string("missing '") + key + "'");
+    return Field(value_.at(key), path_.empty() ? key : path_ + "." + key, file_);
+  }
+  Field operator[](size_t i) const {
+    return Field(value_.at(i), path_ + "[" + std::to_string(i) + "]", file_);
+  }
+  size_t arraySize() const {
+    if (!value_.is_array()) fail("expected an array");
+    return value_.size();
+  }
+  void expectObject(std::initializer_list<const char*> allowed) const {
+    if (!value_.is_object()) fail("expected an object");
+    for (const auto& [key, v] : value_.items())
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
+          allowed.end())
+        fail("unknown key '" + key + "'");
+  }
+  double number(double lo, double hi) const {
+    if (!value_.is_number()) fail("expected a number");
+    const double v = value_.get<double>();
+    if (!std::isfinite(v) || v < lo || v > hi)
+      fail("expected a number in [" + fmt(lo) + ", " + fmt(hi) + "]");
+    return v;
+  }
+  int64_t whole(int64_t lo, int64_t hi) const {
+    if (!value_.is_number_integer() && !value_.is_number_unsigned()) fail("expected a whole number");
+    const int64_t v = value_.is_number_unsigned() ? int64_t(std::min<uint64_t>(value_.get<uint64_t>(), INT64_MAX))
+                                                   : value_.get<int64_t>();
+    if (v < lo || v > hi) fail("expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  std::string text() const {
+    if (!value_.is_string()) fail("expected a string");
+    return value_.get<std::string>();
+  }
+  template <int N>
+  glm::vec<N, float> vec(double lo = -1e9, double hi = 1e9) const {
+    if (!value_.is_array() || value_.size() != N) fail("expected " + std::to_string(N) + " numbers");
+    glm::vec<N, float> v;
+    for (int i = 0; i < N; ++i) v[i] = float((*this)[size_t(i)].number(lo, hi));
+    return v;
+  }
+
+ private:
+  static std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  const json& value_;
+  std::string path_;
+  const std::filesystem::path& file_;
+};
+
+constexpr double kBig = 1e9;  // any coordinate a scene can sensibly hold, in units
+
+glm::vec3 unitDirection(const Field& f) {
+  const glm::vec3 v = f.vec<3>();
+  if (glm::length(v) < 1e-6f) f.fail("expected a non-zero direction");
+  return glm::normalize(v);
+}
+
+glm::vec4 rotation(const Field& f) {
+  const glm::vec4 q = f.vec<4>(-2.0, 2.0);
+  if (glm::length(q) < 1e-6f) f.fail("expected a non-zero quaternion [x, y, z, w]");
+  return glm::normalize(q);
+}
+
+glm::vec3 scale(const Field& f, const char* key) {
+  if (!f.has(key)) return glm::vec3(1.0f);
+  const Field s = f[key];
+  return s.arraySize() == 3 ? s.vec<3>(1e-6, kBig) : glm::vec3(1.0f);
+}
+
+void readCamera(const Field& f, Scene& scene) {
+  f.expectObject({"eye", "target", "fov", "near", "path"});
+  scene.camera.eye = f["eye"].vec<3>(-kBig, kBig);
+  scene.camera.target = f["target"].vec<3>(-kBig, kBig);
+  if (glm::length(scene.camera.eye - scene.camera.target) <= 0.0f)
+    f["target"].fail("the eye and the target are the same point");
+  if (f.has("fov")) scene.camera.fov_y_degrees = float(f["fov"].number(0.5, 179.0));
+  if (f.has("near")) scene.camera.near_plane = float(f["near"].number(1e-6, 1e6));
+  if (!f.has("path")) return;
+  const Field path = f["path"];
+  for (size_t i = 0; i < path.arraySize(); ++i) {
+    const Field key = path[i];
+    key.expectObject({"time", "eye", "target"});
+    CameraKey k{key["time"].number(0.0, 1e9), key["eye"].vec<3>(-kBig, kBig),
+                key["target"].vec<3>(-kBig, kBig)};
+    if (!scene.camera_path.empty() && k.time_s <= scene.camera_path.back().time_s)
+      key["time"].fail("keys must be in increasing time");
+    if (glm::length(k.eye - k.target) <= 0.0f) key["target"].fail("the eye and the target are the same point");
+    scene.camera_path.push_back(k);
+  }
+}
+
+SceneInstanceSet readInstanceSet(const Field& f, size_t pack_count) {
+  SceneInstanceSet set;
+  auto packIndex = [&](const Field& p) {
+    if (pack_count == 0) p.fail("the scene lists no packs");
+    return uint32_t(p.whole(0, int64_t(pack_count) - 1));
+  };
+  if (f.has("simulation")) {
+    f.expectObject({"simulation", "count", "seed", "packs"});
+    set.simulation = f["simulation"].text();
+    if (std::find(std::begin(kKnownSimulations), std::end(kKnownSimulations), set.simulation) ==
+        std::end(kKnownSimulations))
+      f["simulation"].fail("unknown simulation '" + set.simulation + "' (known: asteroid-ring)");
+    set.count = uint32_t(f["count"].whole(1, 2000000));
+    if (f.has("seed")) set.seed = uint32_t(f["seed"].whole(0, UINT32_MAX));
+    const Field packs = f["packs"];
+    if (packs.arraySize() == 0) packs.fail("expected at least one pack index");
+    for (size_t i = 0; i < packs.arraySize(); ++i) set.packs.push_back(packIndex(packs[i]));
+    return set;
+  }
+  f.expectObject({"list"});
+  const Field list = f["list"];
+  for (size_t i = 0; i < list.arraySize(); ++i) {
+    const Field inst = list[i];
+    inst.expectObject({"pack", "position", "rotation", "scale", "phase"});
+    if (pack_count == 0) inst.fail("the scene lists no packs");
+    const uint32_t pack = inst.has("pack") ? packIndex(inst["pack"]) : 0;
+    const glm::vec3 position = inst["position"].vec<3>(-kBig, kBig);
+    const glm::vec4 rot = inst.has("rotation") ? rotation(inst["rotation"]) : glm::vec4(0, 0, 0, 1);
+    const float phase = inst.has("phase") ? float(inst["phase"].number(-1e6, 1e6)) : 0.0f;
+    set.instances.push_back({glm::vec4(position, phase), rot, glm::vec4(scale(inst, "scale"), float(pack))});
+  }
+  return set;
+}
+
+SceneMesh readMesh(const Field& f) {
+  f.expectObject({"source", "position", "rotation", "scale", "albedo"});
+  SceneMesh mesh;
+  mesh.source = f["source"].text();
+  if (mesh.source.empty()) f["source"].fail("expected a mesh file or procedural:NAME");
+  const glm::vec3 position = f.has("position") ? f["position"].vec<3>(-kBig, kBig) : glm::vec3(0.0f);
+  const glm::vec4 q = f.has("rotation") ? rotation(f["rotation"]) : glm::vec4(0, 0, 0, 1);
+  const glm::mat4 r = glm::mat4_cast(glm::quat(q.w, q.x, q.y, q.z));
+  mesh.model = glm::translate(glm::mat4(1.0f), position) * r * glm::scale(glm::mat4(1.0f), scale(f, "scale"));
+  if (f.has("albedo")) mesh.albedo = f["albedo"].vec<3>(0.0, 1.0);
+  return mesh;
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& json_text, const std::filesystem::path& file) {
+  json doc;
+  try {
+    doc = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    throw InputError(file, std::string("not valid JSON (") + e.what() + ")");
+  }
+  const Field root(doc, "", file);
+  root.expectObject({"camera", "image", "light", "meshes", "packs", "instances", "effects", "march"});
+  Scene scene;
+  readCamera(root["camera"], scene);
+  if (root.has("image")) {
+    const Field image = root["image"];
+    image.expectObject({"width", "height", "background"});
+    if (image.has("width")) scene.width = int(image["width"].whole(1, 8192));
+    if (image.has("height")) scene.height = int(image["height"].whole(1, 8192));
+    if (image.has("background")) scene.background = image["background"].vec<4>(0.0, 1.0);
+  }
+  if (root.has("light")) {
+    const Field light = root["light"];
+    light.expectObject({"direction", "color", "ambient"});
+    if (light.has("direction")) scene.light.direction_to_light = unitDirection(light["direction"]);
+    if (light.has("color")) scene.light.color = light["color"].vec<3>(0.0, 100.0);
+    if (light.has("ambient")) scene.light.ambient = float(light["ambient"].number(0.0, 1.0));
+  }
+  if (root.has("packs")) {
+    const Field packs = root["packs"];
+    for (size_t i = 0; i < packs.arraySize(); ++i) {
+      const Field p = packs[i];
+      p.expectObject({"path", "albedo", "representation"});
+      ScenePack pack;
+      pack.path = p["path"].text();
+      if (pack.path.empty()) p["path"].fail("expected a pack folder");
+      if (p.has("albedo")) pack.albedo = p["albedo"].vec<3>(0.0, 4.0);
+      if (p.has("representation")) {
+        pack.representation = p["representation"].text();
+        if (pack.representation != "auto" && pack.representation != "planar" &&
+            pack.representation != "cube")
+          p["representation"].fail("expected auto, planar or cube");
+      }
+      scene.packs.push_back(pack);
+    }
+  }
+  if (root.has("meshes")) {
+    const Field meshes = root["meshes"];
+    for (size_t i = 0; i < meshes.arraySize(); ++i) scene.meshes.push_back(readMesh(meshes[i]));
+  }
+  if (root.has("instances")) {
+    const Field sets = root["instances"];
+    for (size_t i = 0; i < sets.arraySize(); ++i)
+      scene.instance_sets.push_back(readInstanceSet(sets[i], scene.packs.size()));
+  }
+  if (root.has("effects")) {
+    const Field effects = root["effects"];
+    for (size_t i = 0; i < effects.arraySize(); ++i) {
+      const std::string name = effects[i].text();
+      if (std::find_if(std::begin(kKnownEffects), std::end(kKnownEffects),
+                       [&](const char* k) { return name == k; }) == std::end(kKnownEffects))
+        effects[i].fail("unknown effect '" + name + "'");
+      scene.effects.push_back(name);
+    }
+  }
+  if (root.has("march")) {
+    const Field march = root["march"];
+    march.expectObject({"linear_steps", "refine_steps"});
+    if (march.has("linear_steps")) scene.linear_steps = int(march["linear_steps"].whole(1, 1024));
+    if (march.has("refine_steps")) scene.refine_steps = int(march["refine_steps"].whole(0, 64));
+  }
+  return scene;
+}
+
+Scene loadScene(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, std::filesystem::exists(path) ? "cannot read" : "no such file");
+  std::stringstream text;
+  text << in.rdbuf();
+  Scene scene = parseScene(text.str(), path);
+  // Relative paths in a scene are relative to the scene file, not to the working folder.
+  const std::filesystem::path folder = path.parent_path();
+  for (ScenePack& p : scene.packs)
+    if (std::filesystem::path(p.path).is_relative()) p.path = (folder / p.path).string();
+  for (SceneMesh& m : scene.meshes)
+    if (m.source.rfind("procedural:", 0) != 0 && std::filesystem::path(m.source).is_relative())
+      m.source = (folder / m.source).string();
+  return scene;
+}
+
+Camera cameraAt(const Scene& scene, double time_s) {
+  Camera c = scene.camera;
+  const auto& path = scene.camera_path;
+  if (path.empty()) return c;
+  if (time_s <= path.front().time_s) {
+    c.eye = path.front().eye;
+    c.target = path.front().target;
+    return c;
+  }
+  for (size_t i = 1; i < path.size(); ++i)
+    if (time_s <= path[i].time_s) {
+      const float a = float((time_s - path[i - 1].time_s) / (path[i].time_s - path[i - 1].time_s));
+      c.eye = glm::mix(path[i - 1].eye, path[i].eye, a);
+      c.target = glm::mix(path[i - 1].target, path[i].target, a);
+      return c;
+    }
+  c.eye = path.back().eye;
+  c.target = path.back().target;
+  return c;
+}
+
+}  // namespace boxcast

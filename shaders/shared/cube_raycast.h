@@ -1,0 +1,169 @@
+// The cube-map impostor ray-cast (core/cube_layers.h), shared by the fragment shader and the CPU
+// reference, in the same GLSL/C++ subset as raycast.h.
+//
+// Cube space: q = (p_box - centre_box) * box_to_radius, where p_box is a box coordinate in [0,1]^3,
+// centre_box the cube centre in box coordinates and box_to_radius = box size / bounding radius
+// (model units cancel). |q| is then the normalised radial distance the layers store, and q / |q|
+// the direction that picks the face and texel. A point is inside the volume when |q| lies between
+// the entry and exit of one of the layer pairs sampled along its direction; this holds whether the
+// centre is inside the mesh (the first pair starts at 0) or outside it (a torus's hole: the first
+// crossing is an entry), because the pairs describe the intervals, not a parity.
+//
+// The march is the linear-then-binary search of relief mapping (Policarpo & Oliveira), as in
+// marchPlanarLayers, along the box segment a -> b.
+//
+// Faces: 0..5 = +X, -X, +Y, -Y, +Z, -Z with the OpenGL cube-map (s, t) convention. A direction
+// exactly on a seam or a corner (equal largest components) goes to the first of those axes in the
+// order x, y, z, and a zero component's sign counts as positive, so every direction has exactly
+// one face; on a seam both faces' uv lie on their shared edge (0 or 1), so either face gives the
+// same point.
+//
+// Textures: GLSL samples a sampler2DArray with 6 layers (layer = face), explicit LOD 0, and
+// clamp-to-edge; C++ samples CubeLayerTexture (cpu_layer_texture.h) with the same rule. Filtering
+// therefore never crosses a seam: within half a texel of an edge it clamps to that face's edge
+// texels, where a samplerCube with seamless filtering would blend the neighbouring face. Both sides
+// agree exactly; the difference from seamless filtering is at most the change over one texel.
+//
+// Animation: `tile` maps a face uv into its frame's tile of an atlas, atlas_uv = tile.zw + uv *
+// tile.xy (animationTileTransform in animation.h); vec4(1, 1, 0, 0) for a still pack.
+#ifndef BOXCAST_CUBE_RAYCAST_H
+#define BOXCAST_CUBE_RAYCAST_H
+
+#include "raycast.h"
+
+#ifdef __cplusplus
+#define LAYER_CUBE const CubeLayerTexture&
+#else
+#define LAYER_CUBE sampler2DArray
+#define sampleCubeLayers(tex, face, uv) textureLod(tex, vec3(uv, float(face)), 0.0)
+#endif
+
+BC_BEGIN
+
+struct CubeCoord {
+  int face;  // 0..5 = +X, -X, +Y, -Y, +Z, -Z
+  vec2 uv;   // [0,1]^2 on that face
+};
+
+// Direction (any length) to face and uv. The zero vector maps to the middle of face 0.
+BC_INLINE CubeCoord cubeFaceUv(vec3 d) {
+  vec3 a = abs(d);
+  CubeCoord c;
+  float ma;
+  float sc;
+  float tc;
+  if (a.x >= a.y && a.x >= a.z) {
+    ma = a.x;
+    c.face = d.x >= 0.0f ? 0 : 1;
+    sc = d.x >= 0.0f ? -d.z : d.z;
+    tc = -d.y;
+  } else if (a.y >= a.z) {
+    ma = a.y;
+    c.face = d.y >= 0.0f ? 2 : 3;
+    sc = d.x;
+    tc = d.y >= 0.0f ? d.z : -d.z;
+  } else {
+    ma = a.z;
+    c.face = d.z >= 0.0f ? 4 : 5;
+    sc = d.z >= 0.0f ? d.x : -d.x;
+    tc = -d.y;
+  }
+  if (ma <= 0.0f) {
+    c.face = 0;
+    c.uv = vec2(0.5f);
+    return c;
+  }
+  c.uv = clamp(vec2(sc, tc) / ma * 0.5f + 0.5f, vec2(0.0f), vec2(1.0f));
+  return c;
+}
+
+// Face and uv back to a direction (not normalised; the major component is +-1).
+BC_INLINE vec3 cubeDirection(int face, vec2 uv) {
+  float sc = 2.0f * uv.x - 1.0f;
+  float tc = 2.0f * uv.y - 1.0f;
+  if (face == 0) return vec3(1.0f, -tc, -sc);
+  if (face == 1) return vec3(-1.0f, -tc, sc);
+  if (face == 2) return vec3(sc, 1.0f, tc);
+  if (face == 3) return vec3(sc, -1.0f, -tc);
+  if (face == 4) return vec3(sc, -tc, 1.0f);
+  return vec3(-sc, -tc, -1.0f);
+}
+
+// The layer pairs along the direction of cube-space point q.
+BC_INLINE vec4 cubeLayersAt(LAYER_CUBE cube_layers, vec4 tile, vec3 q) {
+  CubeCoord c = cubeFaceUv(q);
+  return sampleCubeLayers(cube_layers, c.face, vec2(tile.z, tile.w) + c.uv * vec2(tile.x, tile.y));
+}
+
+BC_INLINE bool insideCube(LAYER_CUBE cube_layers, vec4 tile, vec3 q) {
+  return insideLayerPairs(cubeLayersAt(cube_layers, tile, q), length(q));
+}
+
+struct CubeHit {
+  bool hit;
+  float t;     // fraction of the segment a -> b at the hit
+  vec3 point;  // box coordinates of the hit
+  int layer;   // layer whose normal/albedo shades the hit (sample it at cubeFaceUv of the point)
+};
+
+// Marches the box-coordinate segment a -> b: linear_steps + 1 samples, then refine_steps
+// bisections between the last outside and the first inside sample. As in marchPlanarLayers, the
+// hit returned is always a sample found inside.
+BC_INLINE CubeHit marchCubeLayers(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius, vec3 a,
+                                  vec3 b, int linear_steps, int refine_steps) {
+  CubeHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = b;
+  result.layer = 0;
+  float t_out = 0.0f;
+  float t_in = -1.0f;
+  for (int i = 0; i <= linear_steps; ++i) {
+    float t = float(i) / float(linear_steps);
+    if (insideCube(cube_layers, tile, (mix(a, b, t) - centre_box) * box_to_radius)) {
+      t_in = t;
+      break;
+    }
+    t_out = t;
+  }
+  if (t_in < 0.0f) return result;
+  if (t_in > 0.0f) {
+    for (int k = 0; k < refine_steps; ++k) {
+      float t_mid = 0.5f * (t_out + t_in);
+      if (insideCube(cube_layers, tile, (mix(a, b, t_mid) - centre_box) * box_to_radius)) {
+        t_in = t_mid;
+      } else {
+        t_out = t_mid;
+      }
+    }
+  }
+  result.hit = true;
+  result.t = t_in;
+  result.point = mix(a, b, t_in);
+  vec3 q = (result.point - centre_box) * box_to_radius;
+  result.layer = hitLayer(cubeLayersAt(cube_layers, tile, q), length(q));
+  return result;
+}
+
+// The whole cube impostor ray-cast of one fragment, like castPlanarImpostor: eye and back-face
+// point in box coordinates (t = 0 at the eye, 1 on the back face), march from the box entry (or
+// t_near) to the back face; result.t on the eye -> back-face parameter.
+BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
+                                   vec3 eye_box, vec3 back_box, float t_near, int linear_steps, int refine_steps) {
+  vec3 d = back_box - eye_box;
+  float t0 = max(boxEntryT(eye_box, d), t_near);
+  CubeHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = back_box;
+  result.layer = 0;
+  if (t0 >= 1.0f) return result;
+  result = marchCubeLayers(cube_layers, tile, centre_box, box_to_radius, eye_box + t0 * d, back_box, linear_steps,
+                           refine_steps);
+  result.t = t0 + (1.0f - t0) * result.t;
+  return result;
+}
+
+BC_END
+
+#endif

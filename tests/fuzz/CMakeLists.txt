@@ -1,0 +1,23 @@
+# libFuzzer targets (clang only), added by the root CMakeLists.txt when BOXCAST_FUZZ=ON. The
+# libraries that parse user input (core, baker) are instrumented too, so coverage guides the
+# fuzzer through them. The scene fuzzer compiles runtime/scene.cpp itself rather than linking the
+# whole Vulkan runtime, which parsing does not need.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "BOXCAST_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+endif()
+
+set(boxcast_fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+foreach(lib boxcast_core boxcast_baker)
+  target_compile_options(${lib} PRIVATE ${boxcast_fuzz_flags})
+endforeach()
+
+foreach(name mesh_loader pack_manifest pack_images scene)
+  add_executable(fuzz_${name} fuzz_${name}.cpp)
+  target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_${name} PRIVATE boxcast_baker boxcast_shader_headers boxcast_warnings)
+endforeach()
+target_sources(fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR}/runtime/scene.cpp)
+target_link_libraries(fuzz_scene PRIVATE nlohmann_json::nlohmann_json)

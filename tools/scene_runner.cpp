@@ -1,0 +1,193 @@
+#include "scene_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <regex>
+
+#include <nlohmann/json.hpp>
+
+#include "baker/mesh_loader.h"
+#include "core/input_error.h"
+#include "demo_scenes/asteroid_ring.h"
+#include "demo_scenes/shapes.h"
+#include "runtime/image_files.h"
+#include "runtime/renderer.h"
+#include "runtime/visibility.h"
+#include "runtime/window.h"
+
+namespace boxcast::cli {
+namespace {
+
+TriangleMesh sceneMesh(const std::string& source) {
+  if (source == "procedural:sphere") return makeSphere(1.0f, 96);
+  if (source == "procedural:cube") return makeCube(1.0f);
+  if (source == "procedural:torus") return makeTorus(1.0f, 0.4f, 96, 48);
+  if (source.rfind("procedural:", 0) == 0)
+    throw InputError(source, "unknown procedural mesh (known: sphere, cube, torus)");
+  return loadMesh(source);
+}
+
+// Instances of every set, and the simulations that move some of them.
+class SceneInstances {
+ public:
+  explicit SceneInstances(const Scene& scene) {
+    for (const SceneInstanceSet& set : scene.instance_sets) {
+      if (set.simulation.empty()) {
+        fixed_.insert(fixed_.end(), set.instances.begin(), set.instances.end());
+        continue;
+      }
+      AsteroidRingSettings settings;
+      settings.count = set.count;
+      settings.seed = set.seed;
+      settings.pack_count = uint32_t(set.packs.size());
+      rings_.push_back({AsteroidRing(settings), set.packs});
+    }
+  }
+
+  const std::vector<shader::InstanceData>& at(double time_s) {
+    all_ = fixed_;
+    for (auto& [ring, packs] : rings_) {
+      ring.update(time_s);
+      for (shader::InstanceData inst : ring.instances()) {
+        inst.scale_pack.w = float(packs[size_t(inst.scale_pack.w)]);  // ring pack k -> scene pack
+        all_.push_back(inst);
+      }
+    }
+    return all_;
+  }
+
+ private:
+  std::vector<shader::InstanceData> fixed_, all_;
+  std::vector<std::pair<AsteroidRing, std::vector<uint32_t>>> rings_;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Pixels something was drawn into (finite view depth), whatever the background colour.
+size_t coveredPixels(const std::vector<float>& view_depth) {
+  size_t n = 0;
+  for (float d : view_depth) n += std::isfinite(d);
+  return n;
+}
+
+}  // namespace
+
+std::string framePath(const std::string& pattern, int frame) {
+  if (pattern.find('%') == std::string::npos) return pattern;
+  char buf[4096];
+  std::snprintf(buf, sizeof(buf), pattern.c_str(), frame);
+  return buf;
+}
+
+int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs) {
+  if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");
+  // snprintf gets the pattern, so it must hold exactly one %d and nothing else with a '%'.
+  if (o.out.find('%') != std::string::npos &&
+      !std::regex_match(o.out, std::regex("[^%]*%0?[0-9]*d[^%]*")))
+    throw InputError("--out", "a frame pattern takes one %d (e.g. frame_%04d.png)");
+  if (packs.empty())
+    for (const ScenePack& p : scene.packs) packs.push_back(readPack(p.path));
+  std::vector<TriangleMesh> meshes;
+  for (const SceneMesh& m : scene.meshes) meshes.push_back(sceneMesh(m.source));
+  SceneInstances instances(scene);
+
+  VulkanContext ctx(o.window ? Window::contextOptions() : ContextOptions{});
+  std::unique_ptr<Window> window;
+  if (o.window) window = std::make_unique<Window>(ctx, uint32_t(scene.width), uint32_t(scene.height), "boxcast");
+  ImpostorVariant variant;
+  variant.linear_steps = scene.linear_steps;
+  variant.refine_steps = scene.refine_steps;
+  variant.count_fragments = o.count_fragments;
+  variant.write_depth = o.write_depth;
+  variant.occlusion_test = o.occlusion_batches > 1;
+  Renderer renderer(ctx, uint32_t(scene.width), uint32_t(scene.height), variant);
+  renderer.setOcclusionBatches(o.occlusion_batches);
+  for (size_t i = 0; i < packs.size(); ++i) {
+    const ScenePack& p = scene.packs[i];
+    const Representation r = p.representation == "planar" ? Representation::planar
+                             : p.representation == "cube" ? Representation::cube
+                                                          : Representation::automatic;
+    renderer.addPack(packs[i], p.albedo, r, p.path);
+  }
+  const std::vector<float> radii = renderer.packRadii();
+
+  FrameInput frame;
+  frame.light = scene.light;
+  frame.clear_color = scene.background;
+  for (size_t i = 0; i < meshes.size(); ++i)
+    frame.meshes.push_back({renderer.addMesh(meshes[i]), scene.meshes[i].model, scene.meshes[i].albedo});
+  VisibleSet visible;
+  VisibilityScratch scratch;
+  size_t instances_total = 0;
+  auto simulate = [&](double time_s, FrameInput& f) {
+    f.time_s = time_s;
+    if (!window) f.camera = cameraAt(scene, time_s);  // a window's camera belongs to the user
+    const std::vector<shader::InstanceData>& all = instances.at(time_s);
+    instances_total = all.size();
+    const glm::mat4 view = f.camera.view();
+    const glm::mat4 view_proj = f.camera.projection(float(scene.width) / float(scene.height)) * view;
+    cullAndSortFrontToBack(all, radii, view, view_proj, visible, scratch);
+    f.impostors = &visible;
+  };
+  frame.camera = cameraAt(scene, 0.0);
+  if (window) return runViewerLoop(*window, renderer, frame, {o.frames, o.screenshot}, simulate);
+
+  simulate(0.0, frame);
+  renderer.render(frame);  // warm-up: the first draw of a pipeline compiles it
+  std::vector<double> frame_ms, mesh_ms, impostor_ms;
+  for (int f = 0; f < o.frames; ++f) {
+    simulate(f / o.frames_per_second, frame);
+    frame.time_s = f / o.frames_per_second;
+    renderer.render(frame);
+    const PassTimes& t = renderer.lastPassTimes();
+    frame_ms.push_back(t.total_ms);
+    mesh_ms.push_back(t.mesh_ms);
+    impostor_ms.push_back(t.impostor_ms);
+    const bool every_frame = o.out.find('%') != std::string::npos;
+    if (!o.out.empty() && (every_frame || f + 1 == o.frames))
+      writeColorImage(framePath(o.out, f), renderer.readColor());
+  }
+  if (!o.depth_out.empty())
+    writeDepthImage(o.depth_out, renderer.width(), renderer.height(), renderer.readViewDepth());
+
+  if (o.stats || !o.stats_json.empty()) {
+    nlohmann::json s;
+    s["device"] = ctx.deviceName();
+    s["width"] = scene.width;
+    s["height"] = scene.height;
+    s["frames"] = o.frames;
+    s["frame_ms_median"] = median(frame_ms);
+    s["passes"] = {{"mesh_ms", median(mesh_ms)}, {"impostor_ms", median(impostor_ms)}};
+    s["instances_total"] = instances_total;
+    s["instances_drawn"] = visible.instances.size();
+    s["covered_pixels"] = coveredPixels(renderer.readViewDepth());
+    if (o.count_fragments) s["shaded_fragments"] = renderer.lastShadedFragments();
+    s["linear_steps"] = scene.linear_steps;
+    s["refine_steps"] = scene.refine_steps;
+    s["depth_output"] = o.write_depth;
+    s["occlusion_batches"] = o.write_depth ? o.occlusion_batches : 1;
+    if (o.stats) std::printf("%s\n", s.dump(2).c_str());
+    if (!o.stats_json.empty()) {
+      std::ofstream out(o.stats_json);
+      out << s.dump(2) << "\n";
+      if (!out) throw InputError(o.stats_json, "cannot write");
+    }
+  } else {
+    std::printf("rendered %d frame(s) %dx%d on %s: %.2f ms median (meshes %.2f, impostors %.2f), "
+                "%zu of %zu instances drawn\n",
+                o.frames, scene.width, scene.height, ctx.deviceName().c_str(), median(frame_ms),
+                median(mesh_ms), median(impostor_ms), visible.instances.size(), instances_total);
+  }
+  return 0;
+}
+
+}  // namespace boxcast::cli

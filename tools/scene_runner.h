@@ -1,0 +1,37 @@
+// Runs a Scene: loads its packs and meshes, simulates, culls and sorts, renders N frames headless
+// (or in a window), writes images and statistics. `render --pack` builds a one-object Scene and
+// comes through here too, so both paths behave the same.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/pack.h"
+#include "runtime/scene.h"
+
+namespace boxcast::cli {
+
+struct SceneRunOptions {
+  int frames = 1;
+  double frames_per_second = 30.0;
+  std::string out;         // the last frame's image, or a printf pattern with %d for every frame
+  std::string depth_out;   // view depth of the last frame (EXR)
+  bool window = false;
+  std::string screenshot;  // window: the last frame
+  bool stats = false;      // print statistics
+  std::string stats_json;  // write statistics
+  bool count_fragments = false;
+  bool write_depth = true;    // false: the baseline without depth output (for overdraw numbers)
+  // Front-to-back batches of the impostor pass with an occlusion test between them (1 = none).
+  // Off by default: on lavapipe a fragment costs about the same whether it marches or leaves
+  // after the test, so batches cut marched fragments but not time (see README, "Overdraw").
+  int occlusion_batches = 1;
+};
+
+// `packs` may hold the scene's packs already read (same order as scene.packs); else they are read.
+int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pack> packs = {});
+
+// The file name for frame f of `pattern` (printf-style with one %d), or the pattern itself.
+std::string framePath(const std::string& pattern, int frame);
+
+}  // namespace boxcast::cli
