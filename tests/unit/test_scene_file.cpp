@@ -1,0 +1,129 @@
+// Scene files: a full scene parses into exactly what it says; every malformed field is refused
+// with the file and the field's path named.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/input_error.h"
+#include "runtime/scene.h"
+
+namespace boxcast {
+namespace {
+
+const char* kScene = R"({
+  "camera": {"eye": [0, 2, 10], "target": [0, 0, 0], "fov": 50, "near": 0.05,
+             "path": [{"time": 0, "eye": [0, 2, 10], "target": [0, 0, 0]},
+                      {"time": 2, "eye": [10, 2, 0], "target": [0, 1, 0]}]},
+  "image": {"width": 320, "height": 200, "background": [0, 0, 0.1, 1]},
+  "light": {"direction": [0, 2, 0], "color": [1, 0.9, 0.8], "ambient": 0.2},
+  "meshes": [{"source": "procedural:sphere", "position": [0, -3, 0], "scale": [2, 2, 2], "albedo": [0.2, 0.3, 0.8]}],
+  "packs": [{"path": "rock.pack"}, {"path": "fish.pack", "albedo": [1, 0.5, 0.2], "representation": "cube"}],
+  "instances": [{"list": [{"pack": 1, "position": [1, 2, 3], "rotation": [0, 0, 1, 1], "scale": [1, 2, 1], "phase": 0.5},
+                          {"position": [0, 0, 0]}]},
+                {"simulation": "asteroid-ring", "count": 500, "seed": 7, "packs": [0, 1]}],
+  "effects": ["animation", "shadows"],
+  "march": {"linear_steps": 16, "refine_steps": 6}
+})";
+
+TEST(SceneFile, FullSceneParsesToWhatItSays) {
+  const Scene s = parseScene(kScene, "scene.json");
+  EXPECT_EQ(s.camera.eye, glm::vec3(0, 2, 10));
+  EXPECT_FLOAT_EQ(s.camera.fov_y_degrees, 50.0f);
+  EXPECT_FLOAT_EQ(s.camera.near_plane, 0.05f);
+  ASSERT_EQ(s.camera_path.size(), 2u);
+  EXPECT_EQ(s.width, 320);
+  EXPECT_EQ(s.height, 200);
+  EXPECT_EQ(s.background, glm::vec4(0, 0, 0.1f, 1));
+  EXPECT_NEAR(glm::length(s.light.direction_to_light - glm::vec3(0, 1, 0)), 0.0f, 1e-6f);
+  EXPECT_FLOAT_EQ(s.light.ambient, 0.2f);
+  ASSERT_EQ(s.meshes.size(), 1u);
+  EXPECT_EQ(s.meshes[0].model * glm::vec4(1, 0, 0, 1), glm::vec4(2, -3, 0, 1));
+  ASSERT_EQ(s.packs.size(), 2u);
+  EXPECT_EQ(s.packs[1].representation, "cube");
+  EXPECT_EQ(s.packs[0].albedo, glm::vec3(1.0f));
+  ASSERT_EQ(s.instance_sets.size(), 2u);
+  ASSERT_EQ(s.instance_sets[0].instances.size(), 2u);
+  const shader::InstanceData& a = s.instance_sets[0].instances[0];
+  EXPECT_EQ(glm::vec3(a.position_phase), glm::vec3(1, 2, 3));
+  EXPECT_FLOAT_EQ(a.position_phase.w, 0.5f);
+  EXPECT_NEAR(a.rotation.z, std::sqrt(0.5f), 1e-6f);  // normalised
+  EXPECT_EQ(a.scale_pack, glm::vec4(1, 2, 1, 1));      // pack 1
+  EXPECT_EQ(s.instance_sets[0].instances[1].scale_pack.w, 0.0f);  // default pack 0
+  EXPECT_EQ(s.instance_sets[1].simulation, "asteroid-ring");
+  EXPECT_EQ(s.instance_sets[1].count, 500u);
+  EXPECT_EQ(s.instance_sets[1].packs, (std::vector<uint32_t>{0, 1}));
+  EXPECT_EQ(s.effects, (std::vector<std::string>{"animation", "shadows"}));
+  EXPECT_EQ(s.linear_steps, 16);
+  EXPECT_EQ(s.refine_steps, 6);
+}
+
+TEST(SceneFile, CameraPathInterpolatesAndHoldsAtTheEnds) {
+  const Scene s = parseScene(kScene, "scene.json");
+  EXPECT_EQ(cameraAt(s, -1.0).eye, glm::vec3(0, 2, 10));
+  const Camera mid = cameraAt(s, 1.0);
+  EXPECT_NEAR(glm::length(mid.eye - glm::vec3(5, 2, 5)), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(mid.target - glm::vec3(0, 0.5f, 0)), 0.0f, 1e-5f);
+  EXPECT_EQ(cameraAt(s, 100.0).eye, glm::vec3(10, 2, 0));
+}
+
+// The error names the file and this field.
+void expectRefused(const std::string& json, const std::string& field) {
+  try {
+    parseScene(json, "bad.json");
+    ADD_FAILURE() << "accepted: " << json;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("bad.json: ", 0), 0u) << what;
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+  }
+}
+
+TEST(SceneFile, EveryMalformedFieldIsNamed) {
+  const std::string cam = R"("camera": {"eye": [0, 0, 5], "target": [0, 0, 0]})";
+  expectRefused("{", "not valid JSON");
+  expectRefused("[]", "expected an object");
+  expectRefused("{}", "missing 'camera'");
+  expectRefused(R"({"camera": {"eye": [0, 0], "target": [0, 0, 0]}})", "camera.eye");
+  expectRefused(R"({"camera": {"eye": [0, 0, "x"], "target": [0, 0, 0]}})", "camera.eye[2]");
+  expectRefused(R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, 0]}})", "camera.target");
+  expectRefused(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "fov": 200}})", "camera.fov");
+  expectRefused("{" + cam + R"(, "colour": 1})", "unknown key 'colour'");
+  expectRefused("{" + cam + R"(, "image": {"width": 0}})", "image.width");
+  expectRefused("{" + cam + R"(, "image": {"width": 1.5}})", "image.width");
+  expectRefused("{" + cam + R"(, "effects": ["glow"]})", "effects[0]");
+  expectRefused("{" + cam + R"(, "packs": [{"path": ""}]})", "packs[0].path");
+  expectRefused("{" + cam + R"(, "packs": [{"path": "a", "representation": "voxels"}]})", "packs[0].representation");
+  expectRefused("{" + cam + R"(, "instances": [{"list": [{"position": [0, 0, 0]}]}]})", "no packs");
+  expectRefused("{" + cam + R"(, "packs": [{"path": "a"}], "instances": [{"list": [{"pack": 3, "position": [0, 0, 0]}]}]})",
+                "instances[0].list[0].pack");
+  expectRefused("{" + cam + R"(, "packs": [{"path": "a"}], "instances": [{"simulation": "rain", "count": 5, "packs": [0]}]})",
+                "instances[0].simulation");
+  expectRefused("{" + cam + R"(, "packs": [{"path": "a"}], "instances": [{"simulation": "asteroid-ring", "count": -5, "packs": [0]}]})",
+                "instances[0].count");
+  expectRefused("{" + cam + R"(, "march": {"linear_steps": 0}})", "march.linear_steps");
+  expectRefused("{" + cam + R"(, "meshes": [{"source": "procedural:sphere", "scale": [1, 0, 1]}]})", "meshes[0].scale");
+  expectRefused(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "path": [{"time": 2, "eye": [1, 0, 0], "target": [0, 0, 0]}, {"time": 1, "eye": [2, 0, 0], "target": [0, 0, 0]}]}})",
+                "camera.path[1].time");
+}
+
+TEST(SceneFile, LoadSceneResolvesPathsAgainstTheScenesFolderAndNamesAMissingFile) {
+  const auto dir = std::filesystem::temp_directory_path() / ("boxcast_scene_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "s.json") << kScene;
+  const Scene s = loadScene(dir / "s.json");
+  EXPECT_EQ(s.packs[0].path, (dir / "rock.pack").string());
+  EXPECT_EQ(s.meshes[0].source, "procedural:sphere");  // procedural names stay as they are
+  std::filesystem::remove_all(dir);
+  EXPECT_THROW(loadScene("/nonexistent/scene.json"), InputError);
+  try {
+    loadScene("/nonexistent/scene.json");
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.json"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace boxcast
