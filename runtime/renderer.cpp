@@ -17,21 +17,7 @@ constexpr uint32_t kTimestampCount = 3;  // frame start, after meshes, after imp
 Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, ImpostorVariant variant)
     : ctx_(ctx), width_(width), height_(height), variant_(variant), pipelines_(ctx) {
   VkDevice device = ctx.device();
-  color_ = createImage(ctx, width, height, 1, kColorFormat,
-                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                       VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_VIEW_TYPE_2D);
-  depth_ = createImage(ctx, width, height, 1, kDepthFormat,
-                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                       VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
-  occluder_depth_ = createImage(ctx, width, height, 1, kDepthFormat,
-                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
-  ctx.submitAndWait([&](VkCommandBuffer cmd) {
-    imageBarrier(cmd, occluder_depth_, VK_IMAGE_LAYOUT_UNDEFINED,
-                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-                 VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  });
+  createTargets();
   frame_uniforms_ =
       createBuffer(ctx, sizeof(shader::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   counters_ = createBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
@@ -78,6 +64,40 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   VK_CHECK(vkCreateFence(device, &fence, nullptr, &fence_));
 }
 
+void Renderer::createTargets() {
+  color_ = createImage(ctx_, width_, height_, 1, kColorFormat,
+                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                       VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  depth_ = createImage(ctx_, width_, height_, 1, kDepthFormat,
+                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                       VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  occluder_depth_ = createImage(ctx_, width_, height_, 1, kDepthFormat,
+                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  ctx_.submitAndWait([&](VkCommandBuffer cmd) {
+    imageBarrier(cmd, occluder_depth_, VK_IMAGE_LAYOUT_UNDEFINED,
+                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                 VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                 VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  });
+}
+
+void Renderer::destroyTargets() {
+  destroyImage(ctx_, color_);
+  destroyImage(ctx_, depth_);
+  destroyImage(ctx_, occluder_depth_);
+}
+
+void Renderer::resize(uint32_t width, uint32_t height) {
+  if (width == width_ && height == height_) return;
+  vkDeviceWaitIdle(ctx_.device());
+  destroyTargets();
+  width_ = width;
+  height_ = height;
+  createTargets();
+  writeFrameDescriptors();  // the occluder image is new
+}
+
 Renderer::~Renderer() {
   VkDevice device = ctx_.device();
   vkDeviceWaitIdle(device);
@@ -92,9 +112,7 @@ Renderer::~Renderer() {
   destroyBuffer(ctx_, instances_);
   destroyBuffer(ctx_, frame_uniforms_);
   destroyBuffer(ctx_, counters_);
-  destroyImage(ctx_, occluder_depth_);
-  destroyImage(ctx_, color_);
-  destroyImage(ctx_, depth_);
+  destroyTargets();
 }
 
 uint32_t Renderer::addPack(const Pack& pack, glm::vec3 tint, Representation representation,

@@ -73,11 +73,15 @@ class Renderer {
   // Front-to-back batches of the impostor pass; between two, the depth so far is copied for the
   // next batch's occlusion test. 1 = one draw per pack, no copies.
   void setOcclusionBatches(int batches) { occlusion_batches_ = batches < 1 ? 1 : batches; }
+  // New target size (a resized window): the colour, depth and occluder images are made anew.
+  void resize(uint32_t width, uint32_t height);
   uint32_t width() const { return width_; }
   uint32_t height() const { return height_; }
   VulkanContext& context() { return ctx_; }
 
  private:
+  void createTargets();
+  void destroyTargets();
   void ensureInstanceCapacity(size_t count);
   void writeFrameDescriptors();
   void copyDepthToOccluder(VkCommandBuffer cmd);

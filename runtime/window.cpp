@@ -119,7 +119,7 @@ bool Window::open() const { return !glfwWindowShouldClose(window_); }
 void Window::pollEvents() { glfwPollEvents(); }
 void Window::setTitle(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
 
-void Window::orbit(Camera& camera) {
+void Window::moveCamera(Camera& camera, double seconds) {
   double x, y;
   glfwGetCursorPos(window_, &x, &y);
   const bool down = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
@@ -127,21 +127,55 @@ void Window::orbit(Camera& camera) {
   float distance = glm::length(offset);
   float yaw = std::atan2(offset.x, offset.z);
   float pitch = std::asin(std::clamp(offset.y / distance, -1.0f, 1.0f));
-  if (down && dragging_) {
+  const bool orbiting = down && dragging_ && (x != last_x_ || y != last_y_);
+  if (orbiting) {
     yaw -= float(x - last_x_) * 0.005f;
     pitch = std::clamp(pitch + float(y - last_y_) * 0.005f, -1.5f, 1.5f);
   }
   dragging_ = down;
   last_x_ = x;
   last_y_ = y;
-  distance *= float(std::pow(0.9, scroll_));
-  scroll_ = 0;
-  camera.eye = camera.target + distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
-                                                    std::cos(pitch) * std::cos(yaw));
+  if (orbiting || scroll_ != 0.0) {  // leave the camera exactly as it is when nothing moved it
+    distance *= float(std::pow(0.9, scroll_));
+    scroll_ = 0;
+    camera.eye = camera.target + distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
+                                                      std::cos(pitch) * std::cos(yaw));
+  }
+  // Fly: a quarter of the distance to the target per second, so speed suits any scene scale.
+  const glm::vec3 forward = glm::normalize(camera.target - camera.eye);
+  const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up()));
+  glm::vec3 move(0.0f);
+  auto key = [&](int k) { return glfwGetKey(window_, k) == GLFW_PRESS ? 1.0f : 0.0f; };
+  move += forward * (key(GLFW_KEY_W) - key(GLFW_KEY_S));
+  move += right * (key(GLFW_KEY_D) - key(GLFW_KEY_A));
+  move += camera.up() * (key(GLFW_KEY_E) - key(GLFW_KEY_Q));
+  if (glm::length(move) > 0.0f) {
+    const glm::vec3 step = move * float(0.25 * distance * seconds);
+    camera.eye += step;
+    camera.target += step;
+  }
+  if (glfwGetKey(window_, GLFW_KEY_ESCAPE) == GLFW_PRESS) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+  const bool v = glfwGetKey(window_, GLFW_KEY_V) == GLFW_PRESS;
+  if (v && !v_down_) {  // vsync on/off: a new swapchain with the other present mode
+    vsync_ = !vsync_;
+    vkDeviceWaitIdle(ctx_->device());
+    destroySwapchain();
+  }
+  v_down_ = v;
+}
+
+bool Window::screenshotRequested() {
+  const bool p = glfwGetKey(window_, GLFW_KEY_P) == GLFW_PRESS;
+  const bool requested = p && !p_down_;
+  p_down_ = p;
+  return requested;
 }
 
 void Window::present(Renderer& renderer, const FrameInput& frame) {
-  if (!swapchain_) {  // minimised, or out of date last frame
+  int fb_width = 0, fb_height = 0;
+  glfwGetFramebufferSize(window_, &fb_width, &fb_height);
+  if (fb_width > 0 && fb_height > 0) renderer.resize(uint32_t(fb_width), uint32_t(fb_height));
+  if (!swapchain_) {  // minimised, resized, or vsync toggled
     destroySwapchain();
     createSwapchain();
     if (!swapchain_) {
@@ -206,17 +240,23 @@ int runViewerLoop(Window& window, Renderer& renderer, FrameInput& frame, const V
   const auto start = std::chrono::steady_clock::now();
   auto last = start;
   int frames = 0;
+  int screenshots = 0;
   while (window.open() && (options.frames == 0 || frames < options.frames)) {
     window.pollEvents();
-    window.orbit(frame.camera);
     const auto now = std::chrono::steady_clock::now();
+    window.moveCamera(frame.camera, std::chrono::duration<double>(now - last).count());
     if (update) update(std::chrono::duration<double>(now - start).count(), frame);
     window.present(renderer, frame);
+    if (window.screenshotRequested()) {
+      const std::string name = "boxcast_screenshot_" + std::to_string(screenshots++) + ".png";
+      writeColorImage(name, renderer.readColor());
+      std::printf("screenshot: %s\n", name.c_str());
+    }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - last).count();
     last = std::chrono::steady_clock::now();
-    char title[160];
-    std::snprintf(title, sizeof(title), "boxcast  %.1f ms/frame (GPU %.1f ms)", ms,
-                  renderer.lastPassTimes().total_ms);
+    char title[200];
+    std::snprintf(title, sizeof(title), "boxcast  %.1f ms/frame (GPU %.1f ms)  vsync %s  [drag: orbit, WASD/QE: fly, V: vsync, P: screenshot]",
+                  ms, renderer.lastPassTimes().total_ms, window.vsync() ? "on" : "off");
     window.setTitle(title);
     ++frames;
   }

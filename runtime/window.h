@@ -28,11 +28,15 @@ class Window {
   Window& operator=(const Window&) = delete;
 
   bool open() const;
+  bool vsync() const { return vsync_; }
   void pollEvents();
   void setTitle(const std::string& title);
-  // Orbit camera: drag with the left button to orbit, scroll to zoom.
-  void orbit(Camera& camera);
-  // Renders `frame` and presents it.
+  // Orbit and fly camera: drag with the left button to orbit the target, scroll to zoom, W/A/S/D
+  // and Q/E to fly (eye and target together), `seconds` since the last frame.
+  void moveCamera(Camera& camera, double seconds);
+  // One-shot keys since the last call: V toggles vsync, P asks for a screenshot, Esc closes.
+  bool screenshotRequested();
+  // Renders `frame` at the window's size (the renderer follows resizes) and presents it.
   void present(Renderer& renderer, const FrameInput& frame);
 
  private:
@@ -50,6 +54,7 @@ class Window {
   double last_x_ = 0, last_y_ = 0;
   bool dragging_ = false;
   double scroll_ = 0;
+  bool v_down_ = false, p_down_ = false;
 };
 
 struct ViewerOptions {

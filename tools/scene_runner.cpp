@@ -134,7 +134,8 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     const std::vector<shader::InstanceData>& all = instances.at(time_s);
     instances_total = all.size();
     const glm::mat4 view = f.camera.view();
-    const glm::mat4 view_proj = f.camera.projection(float(scene.width) / float(scene.height)) * view;
+    const glm::mat4 view_proj =
+        f.camera.projection(float(renderer.width()) / float(renderer.height())) * view;
     cullAndSortFrontToBack(all, radii, view, view_proj, visible, scratch);
     f.impostors = &visible;
   };
