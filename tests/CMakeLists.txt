@@ -18,7 +18,7 @@ if(gpu_sources)
   add_executable(boxcast_gpu_tests ${gpu_sources})
   target_link_libraries(boxcast_gpu_tests PRIVATE
     boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_shader_headers boxcast_warnings
-    OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
+    OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(boxcast_gpu_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>")
   add_dependencies(boxcast_gpu_tests boxcast)
   gtest_discover_tests(boxcast_gpu_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
