@@ -178,7 +178,7 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
   json doc;
   try {
     doc = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers like 1e400
     throw InputError(file, std::string("not valid JSON (") + e.what() + ")");
   }
   const Field root(doc, "", file);
