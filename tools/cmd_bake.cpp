@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 
 #include "baker/bake_pack.h"
 #include "baker/bake_report.h"
+#include "baker/mesh_loader.h"
 #include "cli_common.h"
 #include "core/input_error.h"
 
@@ -82,35 +84,79 @@ nlohmann::json reportJson(const std::string& source, const Pack& pack) {
   return {{"source", source}, {"representations", reps}};
 }
 
-// Progress: a redrawn bar when stderr is a terminal, plain lines otherwise.
+// Progress: on a terminal one bar for the whole batch, redrawn in place every 100 ms by its own
+// thread (overall fraction, then each mesh being baked with its own percentage); every other
+// line (reports, warnings, errors) first clears the bar, so nothing is printed into it. Off a
+// terminal (a log, a pipe) there is no bar, only those lines.
 class ProgressBoard {
  public:
-  ProgressBoard(size_t total) : total_(total), tty_(::isatty(2) != 0) {}
+  explicit ProgressBoard(size_t total) : total_(total), tty_(::isatty(2) != 0) {
+    if (tty_) drawer_ = std::thread([this] { drawLoop(); });
+  }
+  ~ProgressBoard() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (drawer_.joinable()) drawer_.join();
+    if (tty_) std::fprintf(stderr, "\r\033[K");
+  }
   void line(const std::string& text) {
     std::lock_guard lock(mutex_);
-    if (tty_) std::fprintf(stderr, "\r\033[K");
-    std::fprintf(stderr, "%s\n", text.c_str());
+    std::fprintf(stderr, "%s%s\n", tty_ ? "\r\033[K" : "", text.c_str());
+    if (tty_) draw();
   }
-  void finished() {
+  void started(const std::string& name, const BakeProgress* progress) {
+    std::lock_guard lock(mutex_);
+    active_.push_back({name, progress});
+  }
+  void finished(const BakeProgress* progress) {
     std::lock_guard lock(mutex_);
     ++done_;
-  }
-  void draw(const std::string& name, const BakeProgress& p) {
-    if (!tty_) return;
-    std::lock_guard lock(mutex_);
-    const int total = std::max(1, p.rows_total.load());
-    const double mesh = std::min(1.0, static_cast<double>(p.rows_done) / total);
-    const double all = (static_cast<double>(done_) + mesh) / static_cast<double>(total_);
-    const int width = 30, filled = static_cast<int>(all * width);
-    std::fprintf(stderr, "\r\033[K[%s%s] %zu/%zu  %s %3.0f %%", std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), done_, total_, name.c_str(), 100.0 * mesh);
-    std::fflush(stderr);
+    std::erase_if(active_, [&](const Active& a) { return a.progress == progress; });
   }
 
  private:
+  struct Active {
+    std::string name;
+    const BakeProgress* progress;
+  };
+  static double fraction(const BakeProgress& p) {
+    return std::min(1.0, static_cast<double>(p.rows_done) / std::max(1, p.rows_total.load()));
+  }
+  void drawLoop() {
+    std::unique_lock lock(mutex_);
+    while (!stop_) {
+      draw();
+      wake_.wait_for(lock, std::chrono::milliseconds(100));
+    }
+  }
+  // With mutex_ held.
+  void draw() {
+    double all = static_cast<double>(done_);
+    std::string meshes;
+    for (const Active& a : active_) {
+      all += fraction(*a.progress);
+      char part[64];
+      std::snprintf(part, sizeof part, " %3.0f %%", 100.0 * fraction(*a.progress));
+      meshes += "  " + std::filesystem::path(a.name).filename().string() + part;
+    }
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(all / static_cast<double>(total_) * kWidth);
+    std::string text = "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "] " +
+                       std::to_string(done_) + "/" + std::to_string(total_) + meshes;
+    if (text.size() > 160) text = text.substr(0, 157) + "...";  // one terminal line, never wrapped
+    std::fprintf(stderr, "\r\033[K%s", text.c_str());
+    std::fflush(stderr);
+  }
+
   std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<Active> active_;
   size_t total_, done_ = 0;
-  bool tty_;
+  bool tty_, stop_ = false;
+  std::thread drawer_;
 };
 
 int runBake(const BakeOptions& o) {
@@ -122,13 +168,15 @@ int runBake(const BakeOptions& o) {
   const bool many = sources.size() > 1;
 
   // Meshes in parallel, each bake with its share of the cores, so the pool never runs more
-  // threads than cores (plus a watcher that only redraws the bar).
+  // threads than cores (plus the board's thread that only redraws the bar).
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int workers = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, static_cast<int>(sources.size()));
   BakeSettings settings = base;
   settings.threads = std::max(1, cores / workers);
 
   ProgressBoard board(sources.size());
+  setMeshWarningHandler([&board](const std::string& text) { board.line(text); });
+  const bool stdout_tty = ::isatty(1) != 0;
   std::atomic<size_t> next{0};
   std::atomic<int> failures{0};
   std::mutex report_mutex;
@@ -140,47 +188,35 @@ int runBake(const BakeOptions& o) {
         const BakeSource& source = sources[k];
         std::filesystem::path pack_dir = o.out;
         if (many) pack_dir /= std::filesystem::path(source.frames_pattern.empty() ? source.mesh : "frames").stem();
+        BakeProgress progress;
         try {
           if (!o.force && packUpToDate(source, pack_dir, settings)) {
             board.line(source.name() + " -> " + pack_dir.string() + ": up to date");
-            board.finished();
-            continue;
+          } else {
+            const auto start = std::chrono::steady_clock::now();
+            board.started(source.name(), &progress);
+            const Pack pack = bakePackFromSource(source, pack_dir, settings, &progress);
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            char head[512];
+            std::snprintf(head, sizeof head, "baked %s -> %s (%.2f s)", source.name().c_str(),
+                          pack_dir.string().c_str(), seconds);
+            std::string report = formatReport(pack.manifest.report);
+            if (!report.empty() && report.back() == '\n') report.pop_back();
+            board.line(std::string(head) + "\n" + report);
+            // For scripts: one line per pack on stdout (on a terminal the report above says it).
+            if (!stdout_tty) std::printf("baked %s -> %s\n", source.name().c_str(), pack_dir.string().c_str());
+            std::lock_guard lock(report_mutex);
+            reports.push_back(reportJson(source.name(), pack));
           }
-          const auto start = std::chrono::steady_clock::now();
-          BakeProgress progress;
-          std::atomic<bool> baking{true};
-          std::thread watcher([&] {
-            while (baking) {
-              board.draw(source.name(), progress);
-              std::this_thread::sleep_for(std::chrono::milliseconds(100));
-            }
-          });
-          Pack pack;
-          try {
-            pack = bakePackFromSource(source, pack_dir, settings, &progress);
-          } catch (...) {
-            baking = false;
-            watcher.join();
-            throw;
-          }
-          baking = false;
-          watcher.join();
-          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          char head[512];
-          std::snprintf(head, sizeof head, "baked %s -> %s (%.2f s)", source.name().c_str(), pack_dir.string().c_str(),
-                        seconds);
-          board.line(std::string(head) + "\n" + formatReport(pack.manifest.report));
-          std::printf("baked %s -> %s\n", source.name().c_str(), pack_dir.string().c_str());
-          std::lock_guard lock(report_mutex);
-          reports.push_back(reportJson(source.name(), pack));
         } catch (const std::exception& e) {
           board.line(std::string("boxcast: ") + e.what());
           ++failures;
         }
-        board.finished();
+        board.finished(&progress);
       }
     });
   for (std::thread& t : pool) t.join();
+  setMeshWarningHandler(nullptr);
   if (!o.report.empty()) {
     std::ofstream out(o.report);
     out << (reports.size() == 1 && !many ? reports[0] : reports).dump(2) << "\n";

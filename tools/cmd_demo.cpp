@@ -90,18 +90,11 @@ Runner addDemoCommand(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand("demo", "run a demo scene (default asteroid-ring)");
   cmd->add_option("scene", o->scene, "asteroid-ring");
-  cmd->add_flag("--window", o->run.window, "open a window instead of rendering headless");
   cmd->add_option("--instances", o->instances, "number of asteroids");
-  o->frames_flag = cmd->add_option("--frames", o->run.frames, "frames to run (default 10; window: until closed)");
   cmd->add_option("--width", o->width, "image width (px)");
   cmd->add_option("--height", o->height, "image height (px)");
   cmd->add_option("--out", o->run.out, "headless: image (default build/asteroid_ring.png; a %04d pattern keeps every frame)");
-  cmd->add_option("--screenshot", o->run.screenshot, "window: save the last frame here");
-  cmd->add_flag("--stats", o->run.stats, "print frame statistics (JSON)");
-  cmd->add_option("--stats-json", o->run.stats_json, "write frame statistics (JSON)");
-  cmd->add_flag("--count-fragments", o->run.count_fragments, "count the fragments that march (debug variant)");
-  cmd->add_flag("!--no-depth-output", o->run.write_depth, "baseline: no gl_FragDepth");
-  cmd->add_option("--occlusion-batches", o->run.occlusion_batches, "front-to-back batches (1 = no occlusion test)");
+  o->frames_flag = addSceneRunFlags(cmd, o->run);
   return [o] { return runDemo(*o); };
 }
 

@@ -78,8 +78,6 @@ int runRender(const RenderOptions& o) {
   if (!o.run.window && o.run.out.empty() && o.run.depth_out.empty() && !o.run.stats &&
       o.run.stats_json.empty())
     throw InputError("render", "nothing to do: give --out IMAGE, --depth-out, --stats or --window");
-  if (o.run.occlusion_batches < 1 || o.run.occlusion_batches > 64)
-    throw InputError("--occlusion-batches", "expected 1..64");
   SceneRunOptions run = o.run;
   if (run.window && !o.frames_flag->count()) run.frames = 0;  // a window runs until closed
   if (!o.scene.empty()) {
@@ -114,16 +112,8 @@ Runner addRenderCommand(CLI::App& app) {
   o->height_flag = cmd->add_option("--height", o->height, "image height (px)");
   cmd->add_option("--linear-steps", o->linear_steps, "linear search steps");
   cmd->add_option("--refine-steps", o->refine_steps, "binary refinement steps");
-  o->frames_flag = cmd->add_option("--frames", o->run.frames, "frames to render (window: 0 = until closed)");
   cmd->add_option("--out", o->run.out, "colour image (PNG; alpha 0 where nothing is hit); with several frames a pattern like f_%04d.png");
-  cmd->add_option("--depth-out", o->run.depth_out, "view depth of the last frame (EXR, world units, +inf = background)");
-  cmd->add_flag("--window", o->run.window, "show in a window instead");
-  cmd->add_option("--screenshot", o->run.screenshot, "with --window: save the last frame here");
-  cmd->add_flag("--stats", o->run.stats, "print frame statistics (JSON)");
-  cmd->add_option("--stats-json", o->run.stats_json, "write frame statistics (JSON)");
-  cmd->add_flag("--count-fragments", o->run.count_fragments, "count the fragments that march (debug variant)");
-  cmd->add_flag("!--no-depth-output", o->run.write_depth, "baseline: no gl_FragDepth (wrong intersections, early-z on)");
-  cmd->add_option("--occlusion-batches", o->run.occlusion_batches, "front-to-back batches with an occlusion test between them (1 = none)");
+  o->frames_flag = addSceneRunFlags(cmd, o->run);
   return [o] { return runRender(*o); };
 }
 

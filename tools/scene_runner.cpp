@@ -88,7 +88,22 @@ std::string framePath(const std::string& pattern, int frame) {
   return buf;
 }
 
+CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run) {
+  cmd->add_option("--depth-out", run.depth_out, "view depth of the last frame (EXR, world units, +inf = background)");
+  cmd->add_flag("--window", run.window, "show in a window instead of rendering headless");
+  cmd->add_option("--screenshot", run.screenshot, "with --window: save the last frame here");
+  cmd->add_flag("--stats", run.stats, "print frame statistics (JSON)");
+  cmd->add_option("--stats-json", run.stats_json, "write frame statistics (JSON)");
+  cmd->add_flag("--count-fragments", run.count_fragments, "count the fragments that march (debug variant)");
+  cmd->add_flag("!--no-depth-output", run.write_depth, "baseline: no gl_FragDepth (wrong intersections, early-z on)");
+  cmd->add_option("--occlusion-batches", run.occlusion_batches,
+                  "front-to-back batches with an occlusion test between them (1 = none)");
+  return cmd->add_option("--frames", run.frames, "frames to render (window: 0 = until closed)");
+}
+
 int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs) {
+  if (o.occlusion_batches < 1 || o.occlusion_batches > 64)
+    throw InputError("--occlusion-batches", "expected 1..64");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");
   // snprintf gets the pattern, so it must hold exactly one %d and nothing else with a '%'.
   if (o.out.find('%') != std::string::npos &&

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "core/pack.h"
 #include "runtime/scene.h"
 
@@ -27,6 +29,11 @@ struct SceneRunOptions {
   // after the test, so batches cut marched fragments but not time (see README, "Overdraw").
   int occlusion_batches = 1;
 };
+
+// The flags every scene-running command shares: --window, --screenshot, --stats, --stats-json,
+// --count-fragments, --no-depth-output, --occlusion-batches, --depth-out. Returns --frames, whose
+// default differs per command (the caller checks ->count()).
+CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run);
 
 // `packs` may hold the scene's packs already read (same order as scene.packs); else they are read.
 int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pack> packs = {});

@@ -43,6 +43,13 @@ ViewComparison compareViews(const ColorImage& impostor, const std::vector<float>
   return r;
 }
 
+VisibleSet oneInstanceAtOrigin() {
+  VisibleSet one;
+  one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
+  one.pack_offsets = {0, 1};
+  return one;
+}
+
 std::filesystem::path scratchFolder(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() /
              ("boxcast_test_" + name + "_" + std::to_string(::getpid()));

@@ -29,6 +29,9 @@ Camera cameraFor(const Box& box, glm::vec3 direction);
 ViewComparison compareViews(const ColorImage& impostor, const std::vector<float>& impostor_depth,
                             const ColorImage& mesh, const std::vector<float>& mesh_depth);
 
+// One unrotated, unscaled instance of pack 0 at the origin, as the renderer draws it.
+VisibleSet oneInstanceAtOrigin();
+
 // A fresh folder under the system temp dir, removed by the caller if it wants.
 std::filesystem::path scratchFolder(const std::string& name);
 

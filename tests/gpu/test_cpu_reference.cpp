@@ -69,9 +69,7 @@ TEST(CpuReference, GpuImpostorAgreesWithTheSharedRaycastOnTheCpu) {
   const uint32_t w = 160, h = 120;
   Renderer renderer(ctx, w, h);
   renderer.addPack(pack);
-  VisibleSet one;
-  one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
-  one.pack_offsets = {0, 1};
+  const VisibleSet one = oneInstanceAtOrigin();
 
   for (const glm::vec3& view : {glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0.3f, 0.8f, 0.5f),
                                 glm::vec3(-0.6f, -0.2f, 0.7f)}) {

@@ -56,9 +56,8 @@ TEST_P(ImpostorVsMesh, SilhouetteAndDepthMatchGroundTruthFrom14Directions) {
   Renderer renderer(ctx, 256, 256);
   const uint32_t pack_index = renderer.addPack(pack, glm::vec3(1.0f), representation);
   const uint32_t mesh_index = renderer.addMesh(mesh);
-  VisibleSet one;
-  one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, float(pack_index))});
-  one.pack_offsets = {0, 1};
+  ASSERT_EQ(pack_index, 0u);
+  const VisibleSet one = oneInstanceAtOrigin();
 
   double worst_iou = 1.0, worst_depth = 0.0;
   for (const glm::vec3& view : fourteenViewDirections()) {
