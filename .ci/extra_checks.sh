@@ -5,12 +5,15 @@
 # the printed folder, to be saved in tests/fuzz/crashes/<target>/ with the fix.
 #
 #   BOXCAST_FUZZ_SECONDS  seconds per fuzz target (default 45)
+#   BOXCAST_FUZZ_TARGETS  which targets (default: mesh_loader pack_manifest pack_images scene)
 #   BOXCAST_JOBS          build parallelism (default: every core)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 fuzz_seconds="${BOXCAST_FUZZ_SECONDS:-45}"
 jobs="${BOXCAST_JOBS:-$(nproc)}"
 start=$(date +%s)
+# Leaks inside OpenImageIO itself are suppressed (tests/fuzz/lsan_suppressions.txt); ours are not.
+export LSAN_OPTIONS="suppressions=$root/tests/fuzz/lsan_suppressions.txt:print_suppressions=0"
 stamp() { echo "extra_checks: $1 at $(( $(date +%s) - start )) s"; }
 
 # ---- sanitizers --------------------------------------------------------------------------------
@@ -26,7 +29,7 @@ stamp "unit tests under ASan+UBSan passed"
 # ---- fuzzing -----------------------------------------------------------------------------------
 CXX=clang++ cmake -S "$root" -B "$root/build-fuzz" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DBOXCAST_FUZZ=ON \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-targets=(mesh_loader pack_manifest pack_images scene)
+read -r -a targets <<< "${BOXCAST_FUZZ_TARGETS:-mesh_loader pack_manifest pack_images scene}"
 cmake --build "$root/build-fuzz" --target "${targets[@]/#/fuzz_}" -j "$jobs"
 stamp "fuzz build done"
 work="$(mktemp -d -t boxcast_fuzz_XXXXXX)"

@@ -84,6 +84,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     rep.median_depth_error = c.median_depth_error;
     rep.p99_depth_error = c.p99_depth_error;
   };
+  if (progress && settings.report) progress->phase = "checking";
   if (settings.bake_planar) {
     if (settings.report) fill(planar_report, checkPlanar(frames[0], planar_tiles[0], box));
     m.report.push_back(planar_report);
@@ -131,6 +132,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     }
     m.animation = a;
   }
+  if (progress) progress->phase = "writing";
   writePack(pack_dir, pack);
   return pack;
 }

@@ -40,6 +40,9 @@ struct BakeSource {
 struct BakeProgress {
   std::atomic<int> rows_done{0};
   std::atomic<int> rows_total{0};
+  // After the rays: "checking" (the reprojection report), then "writing" (mips and images), which
+  // take a while at high resolution with every row already done.
+  std::atomic<const char*> phase{""};
 };
 
 // Loads and bakes `source` and writes the pack at `pack_dir` atomically. On any InputError nothing

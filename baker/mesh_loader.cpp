@@ -2,6 +2,12 @@
 // problem becomes one InputError line naming the file.
 #include "baker/mesh_loader.h"
 
+// GCC 12 reports -Wmaybe-uninitialized inside OpenMesh's colour properties (PropertyT<Vec3uc>::
+// push_back(T()) inlined into the importer): a false positive in library code, not in ours.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
 // OpenMesh requires its IO header before the mesh kernel, so the readers register themselves.
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/ImporterT.hh>
@@ -206,11 +212,24 @@ size_t countObjVertexLines(const std::filesystem::path& path) {
   return count;
 }
 
-// Element counts a file's header declares (PLY "element vertex N" / "element face M", OFF's
-// "V F E" line); -1 where the format has no header or it cannot be read.
+// Element counts a file's header declares (PLY "element NAME N", OFF's "V F E" line), and for
+// ASCII files the data lines that follow (one element per line). OpenMesh's OFF reader keeps
+// "reading" faces past the end of a truncated file, so the lines are counted here. -1: unknown
+// (no header, binary data, or unreadable).
 struct DeclaredCounts {
   long long vertices = -1, faces = -1;
+  long long elements = -1;    // all elements the header declares
+  long long data_lines = -1;  // non-empty lines after the header (ASCII only)
 };
+
+long long countDataLines(std::istream& in) {
+  long long lines = 0;
+  for (std::string line; std::getline(in, line);) {
+    const size_t start = line.find_first_not_of(" \t\r");
+    lines += start != std::string::npos && line[start] != '#';
+  }
+  return lines;
+}
 
 DeclaredCounts declaredCounts(const std::filesystem::path& path) {
   DeclaredCounts counts;
@@ -218,20 +237,26 @@ DeclaredCounts declaredCounts(const std::filesystem::path& path) {
   const std::string ext = lowerExtension(path);
   std::string line;
   if (ext == ".ply") {
+    bool ascii = false;
+    long long elements = 0;
     for (int n = 0; n < 1000 && std::getline(in, line) && line.rfind("end_header", 0) != 0; ++n) {
+      ascii |= line.rfind("format ascii", 0) == 0;
       char element[32];
       long long count = 0;
       if (std::sscanf(line.c_str(), "element %31s %lld", element, &count) != 2) continue;
+      elements += count;
       if (std::strcmp(element, "vertex") == 0) counts.vertices = count;
       if (std::strcmp(element, "face") == 0) counts.faces = count;
     }
+    counts.elements = elements;
+    if (ascii) counts.data_lines = countDataLines(in);
   } else if (ext == ".off") {
     // "[ST][C][N][4][n]OFF", then V F E (comments after '#'); binary OFF is left to OpenMesh.
     std::vector<long long> numbers;
     bool keyword = false;
     for (int n = 0; n < 1000 && numbers.size() < 2 && std::getline(in, line); ++n) {
       std::istringstream words(line.substr(0, line.find('#')));
-      for (std::string word; numbers.size() < 2 && words >> word;) {
+      for (std::string word; numbers.size() < 3 && words >> word;) {
         if (!keyword && word.find("OFF") != std::string::npos) {
           keyword = true;
           continue;
@@ -243,9 +268,64 @@ DeclaredCounts declaredCounts(const std::filesystem::path& path) {
         numbers.push_back(value);
       }
     }
-    if (numbers.size() == 2) counts.vertices = numbers[0], counts.faces = numbers[1];
+    if (numbers.size() < 2) return counts;
+    counts.vertices = numbers[0], counts.faces = numbers[1];
+    counts.elements = numbers[0] + numbers[1];
+    counts.data_lines = countDataLines(in);
   }
   return counts;
+}
+
+// OpenMesh's PLY reader loops forever on a header that never reaches "end_header" and crashes on
+// malformed property lines (fuzz findings hang_ply_header_without_end_header and
+// segv_ply_reader_can_u_read), so the header is checked line by line before it is handed over:
+// only format / comment / obj_info / element NAME COUNT / property TYPE NAME / property list
+// TYPE TYPE NAME lines with known types, and element counts the file's size could hold.
+void checkPlyHeader(const std::filesystem::path& path) {
+  static const std::array<std::string, 16> kTypes = {"char",  "uchar", "short",  "ushort", "int",   "uint",
+                                                     "float", "double", "int8",  "uint8",  "int16", "uint16",
+                                                     "int32", "uint32", "float32", "float64"};
+  const auto known = [](const std::string& type) { return std::find(kTypes.begin(), kTypes.end(), type) != kTypes.end(); };
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "ply") throw InputError(path, "cannot parse as ply mesh: the first line must be 'ply'");
+  const auto size = std::filesystem::file_size(path);
+  unsigned long long elements = 0;
+  bool in_element = false, format = false;
+  for (int n = 2; n < 10000 && std::getline(in, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string word; words >> word;) w.push_back(word);
+    const auto bad = [&] {
+      throw InputError(path, "cannot parse as ply mesh: header line " + std::to_string(n) + " '" +
+                                 line.substr(0, 60) + "' is not valid PLY");
+    };
+    if (w.empty()) bad();
+    if (w[0] == "end_header") {
+      if (!format) bad();
+      return;
+    }
+    if (w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) bad();
+      format = true;
+    } else if (w[0] == "element") {
+      if (w.size() != 3 || w[2].find_first_not_of("0123456789") != std::string::npos || w[2].size() > 12) bad();
+      elements += std::stoull(w[2]);
+      // Every element takes at least a byte: a count the file cannot hold is a lie.
+      if (elements > size) throw InputError(path, "header claims " + w[2] + " " + w[1] + " elements, more than the file can hold");
+      in_element = true;
+    } else if (w[0] == "property") {
+      const bool list = w.size() == 5 && w[1] == "list" && known(w[2]) && known(w[3]);
+      if (!in_element || (!list && (w.size() != 3 || !known(w[1])))) bad();
+    } else {
+      bad();
+    }
+  }
+  throw InputError(path, "cannot parse as ply mesh: the header has no 'end_header' line");
 }
 
 // A binary STL states its triangle count; a file shorter than it says is truncated (OpenMesh
@@ -286,11 +366,24 @@ size_t boundaryEdges(const TriangleMesh& mesh) {
   return open;
 }
 
+std::function<void(const std::string&)>& warningHandler() {
+  static std::function<void(const std::string&)> handler;
+  return handler;
+}
+
+void warn(const std::string& line) {
+  if (warningHandler()) warningHandler()(line);
+  else std::fprintf(stderr, "%s\n", line.c_str());
+}
+
 }  // namespace
+
+void setMeshWarningHandler(std::function<void(const std::string&)> handler) { warningHandler() = std::move(handler); }
 
 TriangleMesh loadMesh(const std::filesystem::path& path) {
   checkFile(path);
   if (lowerExtension(path) == ".stl") checkStlSize(path);
+  if (lowerExtension(path) == ".ply") checkPlyHeader(path);
   if (lowerExtension(path) == ".stl" && binaryStlHasNonFinite(path))
     throw InputError(path, "vertex with NaN or infinite coordinates");
   silenceOpenMesh();
@@ -299,13 +392,19 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
   om.request_vertex_colors();
   om.request_face_colors();
   OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexColor;
-  // OBJ material colours come from readObjSurface (per corner, with textures), not OpenMesh.
-  if (lowerExtension(path) != ".obj") options += OpenMesh::IO::Options::FaceColor;
+  // Face colours from PLY only: OBJ material colours come from readObjSurface (per corner, with
+  // textures); OpenMesh 9's OFF reader misreads face lines that carry colours (they come out as
+  // bad indices, an error here), so OFF face colours are not supported.
+  if (lowerExtension(path) == ".ply") options += OpenMesh::IO::Options::FaceColor;
   const bool parsed = OpenMesh::IO::IOManager().read(path.string(), importer, options);
   // A header that claims more than the file holds is named as such, parsed or not (OpenMesh reads
   // what is there of a truncated OFF without complaint).
   const DeclaredCounts declared = declaredCounts(path);
   const size_t faces_read = importer.polygons.size() + importer.faces_with_bad_index;
+  if (declared.data_lines >= 0 && declared.data_lines < declared.elements)
+    throw InputError(path, "header claims " + std::to_string(declared.vertices) + " vertices and " +
+                               std::to_string(declared.faces) + " faces, the file holds only " +
+                               std::to_string(declared.data_lines) + " element lines");
   if ((declared.vertices >= 0 && static_cast<long long>(importer.vertices_read) < declared.vertices) ||
       (declared.faces >= 0 && static_cast<long long>(faces_read) < declared.faces))
     throw InputError(path, "header claims " + std::to_string(declared.vertices) + " vertices and " +
@@ -325,8 +424,8 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
   TriangleMesh mesh = toTriangleMesh(om, importer, options.vertex_has_color(), surface);
   checkGeometry(path, mesh);
   if (const size_t open = boundaryEdges(mesh); open > 0)
-    std::fprintf(stderr, "boxcast: WARNING: %s: open mesh (%zu boundary edges); inside/outside may be wrong where "
-                 "rays pass through the holes\n", path.string().c_str(), open);
+    warn("boxcast: WARNING: " + path.string() + ": open mesh (" + std::to_string(open) +
+         " boundary edges); inside/outside may be wrong where rays pass through the holes");
   computeCornerNormals(mesh);
   return mesh;
 }

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <string>
 
 #include "core/triangle_mesh.h"
 
@@ -10,6 +12,12 @@ namespace boxcast {
 // Loads and validates a mesh (polygons are triangulated; corner normals computed). Throws
 // InputError naming the file for: a missing or unreadable file, an empty file, a file OpenMesh
 // cannot parse, an unknown extension, no triangles, NaN/Inf coordinates, or zero extent.
+// An open mesh only warns (one line naming the file): the bake goes on.
 TriangleMesh loadMesh(const std::filesystem::path& path);
+
+// Where warnings go (one line each, without a trailing newline); default: stderr. The CLI routes
+// them through its progress display so that they never land in the middle of a redrawn bar. Set
+// it before loading starts; the handler may be called from several threads at once.
+void setMeshWarningHandler(std::function<void(const std::string&)> handler);
 
 }  // namespace boxcast

@@ -7,6 +7,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "core/input_error.h"
+#include "core/png_check.h"
 
 namespace boxcast {
 namespace fs = std::filesystem;
@@ -81,6 +82,7 @@ std::vector<fs::path> objDependencies(const fs::path& obj_path) {
 
 std::shared_ptr<const AlbedoImage> readAlbedoImage(const fs::path& path) {
   if (!fs::is_regular_file(path)) throw InputError(path, "texture named by the material library is missing");
+  checkPngStructure(path);
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw InputError(path, "cannot read texture: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();

@@ -8,6 +8,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "core/input_error.h"
+#include "core/png_check.h"
 #include "core/triangle_mesh.h"
 
 namespace boxcast {
@@ -29,7 +30,7 @@ void writeImage(const fs::path& path, int width, int height, int channels, OIIO:
 // Opens an image and checks its header (existence, size, channels) against the manifest.
 std::unique_ptr<OIIO::ImageInput> openChecked(const fs::path& path, const std::string& name_field,
                                               const std::string& field, int width, int height, int channels) {
-  if (!fs::is_regular_file(path)) throw InputError(path, "missing (named by manifest field '" + name_field + "')");
+  if (!fs::is_regular_file(path)) throw InputError(path, "missing (named by manifest field " + name_field + ")");
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw InputError(path, "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
@@ -39,7 +40,7 @@ std::unique_ptr<OIIO::ImageInput> openChecked(const fs::path& path, const std::s
                                "x" + std::to_string(height) + ")");
   if (spec.nchannels != channels)
     throw InputError(path, std::to_string(spec.nchannels) + " channels, expected " + std::to_string(channels) +
-                               " (manifest field '" + name_field + "')");
+                               " (manifest field " + name_field + ")");
   return in;
 }
 
@@ -133,17 +134,26 @@ void readLayerImages(const fs::path& dir, const LayerImageNames& names, int mip,
   const int r = stack.at(0)->resolution, layers = stack[0]->layer_count;
   const int height = r * static_cast<int>(stack.size());
   const size_t texels = static_cast<size_t>(r) * r;
+  // The manifest field behind a file name, as errors quote it: a mip file is the named file at a
+  // level that <key>.mip_levels asks for.
+  const auto named = [&](const std::string& name_field) {
+    return "'" + name_field + "'" +
+           (mip == 0 ? "" : " at mip level " + std::to_string(mip) + " of '" + names.key + ".mip_levels'");
+  };
   // Every header of this level first: a hostile manifest (huge resolution, tiny images) is refused
   // before the layer arrays are allocated.
   for (size_t f = 0; f < names.depth.size(); ++f)
     openChecked(packImagePath(dir, mipFileName(names.depth[f], mip)),
-                names.key + (f == 0 ? ".depth_file" : ".depth_file_" + std::to_string(f)), field, r, height,
+                named(names.key + (f == 0 ? ".depth_file" : ".depth_file_" + std::to_string(f))), field, r, height,
                 kChannelsPerDepthFile);
   for (int l = 0; l < layers; ++l)
-    for (int kind = 0; kind < 2; ++kind)
-      openChecked(packImagePath(dir, mipFileName(kind == 0 ? names.normal[l] : names.albedo[l], mip)),
-                  names.key + (kind == 0 ? ".normal_files[" : ".albedo_files[") + std::to_string(l) + "]", field, r,
-                  height, 3);
+    for (int kind = 0; kind < 2; ++kind) {
+      const fs::path png = packImagePath(dir, mipFileName(kind == 0 ? names.normal[l] : names.albedo[l], mip));
+      if (fs::is_regular_file(png)) checkPngStructure(png);  // before libpng can print to stderr
+      openChecked(png,
+                  named(names.key + (kind == 0 ? ".normal_files[" : ".albedo_files[") + std::to_string(l) + "]"),
+                  field, r, height, 3);
+    }
   for (PlanarLayers* g : stack) {
     g->depth.assign(texels * layers, 1.0f);
     g->normal.assign(texels * layers, glm::vec3(0.0f));
@@ -151,7 +161,7 @@ void readLayerImages(const fs::path& dir, const LayerImageNames& names, int mip,
   }
   for (size_t f = 0; f < names.depth.size(); ++f) {
     const fs::path path = packImagePath(dir, mipFileName(names.depth[f], mip));
-    const std::string name_field = names.key + (f == 0 ? ".depth_file" : ".depth_file_" + std::to_string(f));
+    const std::string name_field = named(names.key + (f == 0 ? ".depth_file" : ".depth_file_" + std::to_string(f)));
     const std::vector<float> rgba = readImage(path, name_field, field, r, height, kChannelsPerDepthFile);
     for (size_t s = 0; s < stack.size(); ++s)
       for (size_t t = 0; t < texels; ++t)
@@ -167,7 +177,7 @@ void readLayerImages(const fs::path& dir, const LayerImageNames& names, int mip,
     for (int kind = 0; kind < 2; ++kind) {
       const fs::path path = packImagePath(dir, mipFileName(kind == 0 ? names.normal[l] : names.albedo[l], mip));
       const std::string name_field =
-          names.key + (kind == 0 ? ".normal_files[" : ".albedo_files[") + std::to_string(l) + "]";
+          named(names.key + (kind == 0 ? ".normal_files[" : ".albedo_files[") + std::to_string(l) + "]");
       const std::vector<float> rgb = readImage(path, name_field, field, r, height, 3);
       for (size_t s = 0; s < stack.size(); ++s)
         for (size_t t = 0; t < texels; ++t) {

@@ -18,6 +18,7 @@
 //   animation (optional)                    frame_count, frames_per_second, source
 #include "core/pack_manifest.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/input_error.h"
@@ -264,6 +265,10 @@ ParsedManifest parseManifest(const fs::path& manifest_path, const json& root) {
       rep.p99_depth_error = reader.number(key + ".p99_depth_error");
       m.report.push_back(rep);
     }
+    // JSON objects come back in key order; the bake order is planar first, then cube.
+    std::stable_sort(m.report.begin(), m.report.end(), [](const RepresentationReport& a, const RepresentationReport& b) {
+      return (a.representation == "planar") > (b.representation == "planar");
+    });
   }
 
   if (reader.has("animation")) {

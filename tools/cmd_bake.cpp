@@ -139,7 +139,8 @@ class ProgressBoard {
     for (const Active& a : active_) {
       all += fraction(*a.progress);
       char part[64];
-      std::snprintf(part, sizeof part, " %3.0f %%", 100.0 * fraction(*a.progress));
+      std::snprintf(part, sizeof part, " %3.0f %%%s%s", 100.0 * fraction(*a.progress), *a.progress->phase.load() ? " " : "",
+                    a.progress->phase.load());
       meshes += "  " + std::filesystem::path(a.name).filename().string() + part;
     }
     constexpr int kWidth = 30;

@@ -90,9 +90,9 @@ INSTANTIATE_TEST_SUITE_P(Shapes, ImpostorVsMesh,
                          ::testing::Combine(::testing::Values(0, 1, 2),
                                             ::testing::Values(Representation::planar,
                                                               Representation::cube)),
-                         [](const auto& info) {
-                           return std::string(kShapeNames[std::get<0>(info.param)]) +
-                                  (std::get<1>(info.param) == Representation::cube ? "_cube" : "_planar");
+                         [](const auto& test_info) {
+                           return std::string(kShapeNames[std::get<0>(test_info.param)]) +
+                                  (std::get<1>(test_info.param) == Representation::cube ? "_cube" : "_planar");
                          });
 
 }  // namespace

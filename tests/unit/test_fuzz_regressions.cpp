@@ -1,9 +1,16 @@
 // Replays every saved fuzz input, the seed corpora and the crash reproducers found by the
 // libFuzzer targets (tests/fuzz/), through the very entry points the fuzzers call, so that they are
 // tested in the normal (and the sanitizer) build. Each entry swallows boxcast::InputError, the
-// expected answer to bad input; any other exception fails the test, and a crash or a sanitizer
-// report fails the run.
+// expected answer to bad input; any other exception fails the test. Crash reproducers (which may
+// hang or crash the process) run in a child process with a time limit, so a finding fails its
+// test in seconds instead of hanging or killing the whole suite.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -21,9 +28,9 @@ namespace fs = std::filesystem;
 
 const fs::path kFuzzDir = fs::path(__FILE__).parent_path().parent_path() / "fuzz";
 
-std::vector<fs::path> inputsOf(const std::string& target) {
+std::vector<fs::path> inputsOf(const std::string& target, std::initializer_list<const char*> kinds) {
   std::vector<fs::path> files;
-  for (const char* kind : {"corpus", "crashes"}) {
+  for (const char* kind : kinds) {
     const fs::path dir = kFuzzDir / kind / target;
     if (!fs::is_directory(dir)) continue;
     for (const auto& entry : fs::directory_iterator(dir))
@@ -40,14 +47,45 @@ std::string bytesOf(const fs::path& path) {
 
 using Entry = void (*)(const uint8_t*, size_t);
 
+// Outcome of one input run in a child: 0 = returned (success or InputError), 1 = another
+// exception, or the signal / "timeout" text.
+std::string runIsolated(Entry entry, const std::string& bytes, int seconds) {
+  const pid_t child = ::fork();
+  if (child == 0) {
+    int code = 0;
+    try {
+      entry(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+    } catch (...) {
+      code = 1;
+    }
+    ::_exit(code);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  int status = 0;
+  while (::waitpid(child, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      ::kill(child, SIGKILL);
+      ::waitpid(child, &status, 0);
+      return "timeout after " + std::to_string(seconds) + " s";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
+  if (WEXITSTATUS(status) == 0) return "ok";
+  return WEXITSTATUS(status) == 1 ? "threw something other than InputError" : "exit " + std::to_string(WEXITSTATUS(status));
+}
+
 void replay(const std::string& target, Entry entry, size_t at_least) {
-  const std::vector<fs::path> files = inputsOf(target);
-  EXPECT_GE(files.size(), at_least) << "seed corpus of " << target << " is missing";
-  for (const fs::path& file : files) {
+  const std::vector<fs::path> seeds = inputsOf(target, {"corpus"});
+  EXPECT_GE(seeds.size(), at_least) << "seed corpus of " << target << " is missing";
+  for (const fs::path& file : seeds) {
     SCOPED_TRACE(file.string());
     const std::string bytes = bytesOf(file);
     EXPECT_NO_THROW(entry(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
   }
+  for (const fs::path& file : inputsOf(target, {"crashes"}))
+    EXPECT_EQ(runIsolated(entry, bytesOf(file), 20), "ok")
+        << file.string() << ": must load or be refused with an InputError";
 }
 
 TEST(FuzzRegressions, MeshLoader) { replay("mesh_loader", fuzz::fuzzMeshLoader, 8); }

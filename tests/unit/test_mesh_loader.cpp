@@ -191,5 +191,32 @@ TEST_F(MeshLoaderTest, RefusesFilesShorterThanTheirHeader) {
   expectRefused(write("short.stl", stl), "");
 }
 
+TEST_F(MeshLoaderTest, ReadsPerFaceColoursOfPly) {
+  // Face colour properties after the index list; every corner of a face gets that face's colour.
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 4\nproperty list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\n"
+      "property uchar blue\nend_header\n" + std::string(kTetraVertices) +
+      "3 0 2 1 255 0 0\n3 0 1 3 0 255 0\n3 1 2 3 0 0 255\n3 0 3 2 255 255 255\n";
+  {
+    const TriangleMesh mesh = loadMesh(write("faces.ply", ply));
+    expectUnitTetrahedron(mesh);
+    ASSERT_EQ(mesh.corner_colors.size(), 12u);
+    const glm::vec3 expected[4] = {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1), glm::vec3(1)};
+    for (size_t t = 0; t < 4; ++t) {
+      for (size_t c = 0; c < 3; ++c) EXPECT_EQ(mesh.corner_colors[3 * t + c], expected[t]) << t << "," << c;
+      // What the bake samples anywhere on the face.
+      EXPECT_EQ(mesh.albedoAt(static_cast<uint32_t>(t), 0.3f, 0.3f), expected[t]);
+    }
+  }
+}
+
+TEST_F(MeshLoaderTest, PlyWithoutColourIsGrey) {
+  const TriangleMesh mesh = loadMesh(write("plain.ply", plyHeader(4, 4) + kTetraVertices +
+                                                         "3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n"));
+  EXPECT_TRUE(mesh.corner_colors.empty());
+  EXPECT_EQ(mesh.albedoAt(0, 0.3f, 0.3f), glm::vec3(kDefaultAlbedo));
+}
+
 }  // namespace
 }  // namespace boxcast

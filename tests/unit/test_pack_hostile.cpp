@@ -272,7 +272,8 @@ TEST_F(PackV2, AnimationTilesMustMatchTheAtlas) {
   } cases[] = {
       {"planar.tiles.columns", [](json& j) { j["planar"]["tiles"].erase("columns"); }},
       {"planar.tiles", [](json& j) { j["planar"]["tiles"]["gutter"] = j["planar"]["tiles"]["gutter"].get<int>() + 1; }},
-      {"cube.tiles", [](json& j) { j["animation"]["frame_count"] = 99; }},
+      {"planar.tiles", [](json& j) { j["animation"]["frame_count"] = 99; }},
+      {"cube.tiles", [](json& j) { j.erase("planar"), j["animation"]["frame_count"] = 99; }},
       {"animation.frames_per_second", [](json& j) { j["animation"]["frames_per_second"] = 0; }},
   };
   for (const auto& c : cases) {
