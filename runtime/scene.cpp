@@ -41,10 +41,12 @@ class Field {
   }
   void expectObject(std::initializer_list<const char*> allowed) const {
     if (!value_.is_object()) fail("expected an object");
-    for (const auto& [key, v] : value_.items())
+    for (const auto& item : value_.items()) {
+      const std::string& key = item.key();
       if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
           allowed.end())
         fail("unknown key '" + key + "'");
+    }
   }
   double number(double lo, double hi) const {
     if (!value_.is_number()) fail("expected a number");

@@ -115,7 +115,9 @@ class HardViews : public ::testing::Test {
     std::printf("%s: %zu mesh px, %zu impostor px, %zu holes, %zu NaN depths, %zu black, median depth error %.2e "
                 "of the diagonal\n", what, c.mesh_pixels, c.impostor_pixels, c.holes, c.nan_depth, c.black,
                 v.median_depth_error / diagonal);
-    if (compare_depth) EXPECT_LE(v.median_depth_error, 0.01 * diagonal) << what;
+    if (compare_depth) {
+      EXPECT_LE(v.median_depth_error, 0.01 * diagonal) << what;
+    }
     SCOPED_TRACE(what);
     EXPECT_GE(c.mesh_pixels, min_mesh_pixels);
     EXPECT_EQ(c.nan_depth, 0u);

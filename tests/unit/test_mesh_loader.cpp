@@ -148,7 +148,7 @@ TEST_F(MeshLoaderTest, RefusesMissingEmptyAndUnknownFiles) {
 }
 
 TEST_F(MeshLoaderTest, RefusesGarbage) {
-  const std::string noise("\x01\xff\x7f garbage \x02\x03 not a mesh\n", 30);
+  const std::string noise("\x01\xff\x7f garbage \x02\x03 not a mesh\n");
   expectRefused(write("garbage.obj", noise), "no triangles");
   expectRefused(write("garbage.ply", noise), "cannot parse");
   expectRefused(write("garbage.off", noise), "");

@@ -311,12 +311,10 @@ TEST_F(BakedSphere, CameraInsideTheBoxSeesTheSphereOrTheNearPlaneCap) {
   }
 }
 
-// Known baker bug (reported; baker/* is not this suite's to fix): baked along z at 64^2, a
-// 192-segment sphere loses the interval of texels (31,32) and (32,32), whose rays pass exactly
-// along the edges of the pole fan (phi = 45 and 135 degrees = 24 and 72 segments): the texels come
-// out inverted (empty), the bake reports lost surface 3.7e-4, and the impostor has a hole at both
-// poles. 256 segments lose texel (30,33). Enable once the baker keeps intervals on shared edges.
-TEST(BakedSphereKnownBug, DISABLED_RaysAlongPoleFanEdgesKeepTheirInterval) {
+// Baked along z at 64^2, the rays of texels (31,32) and (32,32) of a 192-segment sphere pass
+// exactly along the edges of the pole fan (phi = 45 and 135 degrees = 24 and 72 segments). The
+// baker once lost those intervals (holes at both poles); it now merges coincident hits.
+TEST(BakedSpherePoleFan, RaysAlongPoleFanEdgesKeepTheirInterval) {
   PlanarBakeSettings settings;
   settings.resolution = 64;
   settings.axis = 2;
