@@ -40,7 +40,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$work/$t/corpus"
   cp -r "$root/tests/fuzz/corpus/$t/." "$work/$t/corpus/"
   echo "extra_checks: fuzzing $t for ${fuzz_seconds} s"
-  if ! (cd "$work/$t" && "$root/build-fuzz/tests/fuzz/fuzz_$t" -max_total_time="$fuzz_seconds" -timeout=10 \
+  if ! (cd "$work/$t" && "$root/build-fuzz/tests/fuzz/fuzz_$t" -seed=1 -max_total_time="$fuzz_seconds" -timeout=10 \
           -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 -artifact_prefix="$work/$t/" corpus \
           > "$work/$t/log.txt" 2>&1); then
     echo "extra_checks: fuzz_$t FAILED; input and log in $work/$t/"
