@@ -21,23 +21,14 @@
 #include "core/input_error.h"
 #include "core/mesh_writer.h"
 #include "core/pack.h"
+#include "cli_fixture.h"
 #include "demo_scenes/shapes.h"
 
 namespace boxcast {
 namespace {
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status = -1;  // exit status; -1 when killed by a signal
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::CliRun;
 
 size_t countLines(const std::string& text, const std::string& containing) {
   size_t count = 0;
@@ -53,20 +44,8 @@ const char* kTexturedCube =
     "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
     "f 1/1 4/4 3/3 2/2\nf 5/1 6/2 7/3 8/4\nf 1/1 2/2 6/3 5/4\nf 2/1 3/2 7/3 6/4\nf 3/1 4/2 8/3 7/4\nf 4/1 1/2 5/3 8/4\n";
 
-class BakeCli : public ::testing::Test {
+class BakeCli : public test::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("boxcast_bakecli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name, std::ios::binary) << text;
-    return dir_ / name;
-  }
   void writeTexture(const std::string& name, float red) {
     std::vector<float> rgb(4 * 4 * 3, 0.5f);
     for (size_t p = 0; p < rgb.size(); p += 3) rgb[p] = red;
@@ -79,16 +58,6 @@ class BakeCli : public ::testing::Test {
   void writeTexturedCube(const std::string& texture = "skin.png") {
     write("cube.obj", kTexturedCube);
     write("cube.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd " + texture + "\n");
-  }
-
-  CliRun boxcast(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + BOXCAST_EXE + "' " + args + " > stdout.txt 2> stderr.txt";
-    CliRun r;
-    const int raw = std::system(cmd.c_str());
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(dir_ / "stdout.txt");
-    r.err = slurp(dir_ / "stderr.txt");
-    return r;
   }
 
   // Starts the CLI, kills it with SIGKILL after `ms` milliseconds (or reaps it if it ended).
@@ -128,7 +97,6 @@ class BakeCli : public ::testing::Test {
     EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
   }
 
-  fs::path dir_;
 };
 
 const char* kSmall = " --resolution 16 --cube-resolution 8";
@@ -177,7 +145,10 @@ TEST_F(BakeCli, EditingTheTextureOrMaterialRebakes) {
   writeTexturedCube();
   writeTexture("skin.png", 1.0f);
   const std::string bake = std::string("bake cube.obj -o cube.pack") + kSmall;
-  ASSERT_EQ(boxcast(bake).status, 0) << slurp(dir_ / "stderr.txt");
+  {
+    const CliRun first = boxcast(bake);
+    ASSERT_EQ(first.status, 0) << first.err;
+  }
   ASSERT_NE(boxcast(bake).err.find("up to date"), std::string::npos);
   writeTexture("skin.png", 0.0f);  // same size, other pixels
   CliRun r = boxcast(bake);

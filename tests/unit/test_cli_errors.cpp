@@ -10,46 +10,17 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_fixture.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using boxcast::test::CliRun;
 
-struct CommandResult {
-  int status = -1;
-  std::string err;
-};
-
-class CliErrors : public ::testing::Test {
+class CliErrors : public boxcast::test::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("boxcast_cli_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name, std::ios::binary) << text;
-    return dir_ / name;
-  }
-
-  CommandResult boxcast(const std::string& args) {
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("cd '") + dir_.string() + "' && '" + BOXCAST_EXE + "' " +
-                            args + " > /dev/null 2> '" + err.string() + "'";
-    CommandResult r;
-    const int raw = std::system(cmd.c_str());
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    std::ifstream in(err);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    r.err = ss.str();
-    return r;
-  }
-
   // Exactly one line, naming `what`, non-zero exit.
-  void expectOneLineError(const CommandResult& r, const std::string& what) {
+  void expectOneLineError(const CliRun& r, const std::string& what) {
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.status, -1) << "crashed";
     ASSERT_FALSE(r.err.empty());
@@ -65,11 +36,10 @@ class CliErrors : public ::testing::Test {
     }
   }
 
-  fs::path dir_;
 };
 
 TEST_F(CliErrors, MissingMeshFile) {
-  const CommandResult r = boxcast("bake missing.obj -o out.pack");
+  const CliRun r = boxcast("bake missing.obj -o out.pack");
   expectOneLineError(r, "missing.obj");
   expectNoPack();
 }
