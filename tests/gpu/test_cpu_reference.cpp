@@ -10,6 +10,7 @@
 
 #include "baker/bake_pack.h"
 #include "demo_scenes/shapes.h"
+#include "cube_raycast.h"
 #include "raycast.h"
 #include "render_compare.h"
 #include "runtime/vk_context.h"
@@ -23,9 +24,11 @@ struct CpuImage {
 };
 
 // Casts the ray of every pixel centre exactly as the rasteriser + impostor shader do: through the
-// box to its exit (the back-face point), then castPlanarImpostor with the near plane.
-CpuImage castOnCpu(const Pack& pack, const shader::LayerTexture& tex, const Camera& camera,
-                   uint32_t width, uint32_t height) {
+// box to its exit (the back-face point), then `cast(eye_box, back_box, t_near)` (the shared
+// ray-cast of the representation), which returns whether it hit and at which t.
+template <typename Cast>
+CpuImage castOnCpu(const Pack& pack, const Camera& camera, uint32_t width, uint32_t height,
+                   const Cast& cast) {
   CpuImage img{std::vector<bool>(size_t(width) * height), std::vector<float>(size_t(width) * height, INFINITY)};
   const Box& box = pack.manifest.box;
   const glm::mat4 to_world = glm::inverse(camera.view());
@@ -42,35 +45,32 @@ CpuImage castOnCpu(const Pack& pack, const shader::LayerTexture& tex, const Came
       const float t_in = shader::boxEntryT(eye_box, dir_box);
       const float t_out = shader::boxExitT(eye_box, dir_box);
       if (!(t_out > t_in)) continue;
-      const glm::vec3 back_box = eye_box + t_out * dir_box;
-      const shader::PlanarHit hit = shader::castPlanarImpostor(
-          tex, eye_box, back_box, camera.near_plane / t_out, pack.planar.axis, 10, 8);
-      if (!hit.hit) continue;
+      float hit_t = 0.0f;
+      if (!cast(eye_box, eye_box + t_out * dir_box, camera.near_plane / t_out, hit_t)) continue;
       img.hit[y * width + x] = true;
-      img.depth[y * width + x] = hit.t * t_out;
+      img.depth[y * width + x] = hit_t * t_out;
     }
   return img;
 }
 
-TEST(CpuReference, GpuImpostorAgreesWithTheSharedRaycastOnTheCpu) {
-  const auto dir = scratchFolder("cpu_reference");
-  PlanarBakeSettings settings;
-  settings.resolution = 128;
-  const Pack pack = bakePackFromMesh(makeTorus(1.0f, 0.4f, 64, 32), "torus", dir / "pack", settings);
-  // The GPU samples half floats: give the CPU the very same texel values.
-  std::vector<glm::vec4> texels(size_t(pack.planar.resolution) * pack.planar.resolution);
+// The GPU samples half floats: give the CPU the very same texel values.
+std::vector<glm::vec4> halfTexels(const PlanarLayers& layers) {
+  std::vector<glm::vec4> texels(size_t(layers.resolution) * layers.resolution);
   for (size_t t = 0; t < texels.size(); ++t)
-    texels[t] = glm::unpackHalf4x16(glm::packHalf4x16(glm::make_vec4(&pack.planar.depth[t * 4])));
-  const shader::LayerTexture tex{pack.planar.resolution, pack.planar.resolution, texels.data()};
+    texels[t] = glm::unpackHalf4x16(glm::packHalf4x16(glm::make_vec4(&layers.depth[t * size_t(layers.layer_count)])));
+  return texels;
+}
 
+// Renders `pack` from four views and holds the GPU image to the CPU cast of every pixel.
+template <typename Cast>
+void expectGpuMatchesCpu(const Pack& pack, Representation representation, const Cast& cast) {
   ContextOptions options;
   options.validation = true;
   VulkanContext ctx(options);
   const uint32_t w = 160, h = 120;
   Renderer renderer(ctx, w, h);
-  renderer.addPack(pack);
+  renderer.addPack(pack, glm::vec3(1.0f), representation);
   const VisibleSet one = oneInstanceAtOrigin();
-
   for (const glm::vec3& view : {glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0.3f, 0.8f, 0.5f),
                                 glm::vec3(-0.6f, -0.2f, 0.7f)}) {
     FrameInput frame;
@@ -79,7 +79,7 @@ TEST(CpuReference, GpuImpostorAgreesWithTheSharedRaycastOnTheCpu) {
     renderer.render(frame);
     const ColorImage gpu = renderer.readColor();
     const std::vector<float> gpu_depth = renderer.readViewDepth();
-    const CpuImage cpu = castOnCpu(pack, tex, frame.camera, w, h);
+    const CpuImage cpu = castOnCpu(pack, frame.camera, w, h, cast);
     size_t disagree = 0, covered = 0;
     std::vector<double> errors;
     for (size_t p = 0; p < cpu.hit.size(); ++p) {
@@ -101,6 +101,48 @@ TEST(CpuReference, GpuImpostorAgreesWithTheSharedRaycastOnTheCpu) {
     EXPECT_LE(p99, 1e-4);
   }
   EXPECT_EQ(ctx.validationErrors(), 0u);
+}
+
+TEST(CpuReference, GpuImpostorAgreesWithTheSharedRaycastOnTheCpu) {
+  const auto dir = scratchFolder("cpu_reference");
+  PlanarBakeSettings settings;
+  settings.resolution = 128;
+  const Pack pack = bakePackFromMesh(makeTorus(1.0f, 0.4f, 64, 32), "torus", dir / "pack", settings);
+  const std::vector<glm::vec4> texels = halfTexels(pack.planar);
+  const shader::LayerTexture tex{pack.planar.resolution, pack.planar.resolution, texels.data()};
+  expectGpuMatchesCpu(pack, Representation::planar,
+                      [&](glm::vec3 eye, glm::vec3 back, float t_near, float& t) {
+                        const shader::PlanarHit hit = shader::castPlanarImpostor(
+                            tex, eye, back, t_near, pack.planar.axis, 10, 8);
+                        t = hit.t;
+                        return hit.hit;
+                      });
+}
+
+TEST(CpuReference, GpuCubeMapImpostorAgreesWithTheSharedRaycastOnTheCpu) {
+  const auto dir = scratchFolder("cpu_reference_cube");
+  BakeSettings settings;
+  settings.bake_planar = false;
+  settings.cube_resolution = 96;
+  settings.report = false;
+  const Pack pack = bakePackFromMesh(makeTorus(1.0f, 0.4f, 64, 32), "torus", dir / "pack", settings);
+  ASSERT_TRUE(pack.cube.has_value());
+  std::vector<std::vector<glm::vec4>> faces;
+  shader::CubeLayerTexture cube;
+  for (int f = 0; f < 6; ++f) faces.push_back(halfTexels(pack.cube->faces[size_t(f)]));
+  for (int f = 0; f < 6; ++f)
+    cube.faces[f] = {pack.cube->faces[size_t(f)].resolution, pack.cube->faces[size_t(f)].resolution,
+                     faces[size_t(f)].data()};
+  const Box& box = pack.manifest.box;
+  const glm::vec3 centre = box.toUnit(pack.cube->centre);
+  const glm::vec3 scale = box.size() / pack.cube->radius;
+  expectGpuMatchesCpu(pack, Representation::cube,
+                      [&](glm::vec3 eye, glm::vec3 back, float t_near, float& t) {
+                        const shader::CubeHit hit = shader::castCubeImpostor(
+                            cube, glm::vec4(1, 1, 0, 0), centre, scale, eye, back, t_near, 10, 8);
+                        t = hit.t;
+                        return hit.hit;
+                      });
 }
 
 }  // namespace
