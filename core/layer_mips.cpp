@@ -9,6 +9,12 @@ namespace boxcast {
 PlanarLayers downsampleLayers(const PlanarLayers& child) {
   if (child.resolution < 2 || child.resolution % 2 != 0)
     throw std::invalid_argument("downsampleLayers: resolution must be even");
+  // Check the arrays before reading them: writePack builds mips before it writes (and checks) any
+  // image, so a malformed grid must be refused here, not read past its end.
+  const size_t child_n = child.texelCount() * size_t(child.layer_count);
+  if (child.depth.size() != child_n || child.normal.size() != child_n ||
+      (!child.albedo.empty() && child.albedo.size() != child_n))
+    throw std::invalid_argument("downsampleLayers: layer arrays have the wrong size");
   PlanarLayers parent;
   parent.axis = child.axis;
   parent.resolution = child.resolution / 2;
