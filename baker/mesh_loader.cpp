@@ -21,6 +21,8 @@
 #include <cstring>
 #include <cstdio>
 #include <fstream>
+#include <vector>
+#include <cstdlib>
 #include <sstream>
 #include <map>
 #include <mutex>
@@ -212,6 +214,32 @@ size_t countObjVertexLines(const std::filesystem::path& path) {
   return count;
 }
 
+// OBJ vertex colours ("v x y z r g b") must lie in [0,1]: OpenMesh scales them by 255 into a byte,
+// and a larger value is undefined behaviour inside it (found by the mesh-loader fuzzer).
+void checkObjVertexColours(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  size_t line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    const size_t start = line.find_first_not_of(" \t");
+    if (start == std::string::npos || (line.compare(start, 2, "v ") != 0 && line.compare(start, 2, "v\t") != 0))
+      continue;
+    std::istringstream fields(line.substr(start + 2));
+    std::vector<double> values;
+    for (std::string field; fields >> field;) {
+      char* end = nullptr;
+      const double v = std::strtod(field.c_str(), &end);
+      if (end == field.c_str()) break;
+      values.push_back(v);
+    }
+    if (values.size() < 6) continue;
+    for (size_t c = 3; c < 6; ++c)
+      if (!(values[c] >= 0.0 && values[c] <= 1.0))
+        throw InputError(path, "line " + std::to_string(line_number) +
+                                   ": vertex colour outside [0, 1]");
+  }
+}
+
 // Element counts a file's header declares (PLY "element NAME N", OFF's "V F E" line), and for
 // ASCII files the data lines that follow (one element per line). OpenMesh's OFF reader keeps
 // "reading" faces past the end of a truncated file, so the lines are counted here. -1: unknown
@@ -244,6 +272,7 @@ DeclaredCounts declaredCounts(const std::filesystem::path& path) {
       char element[32];
       long long count = 0;
       if (std::sscanf(line.c_str(), "element %31s %lld", element, &count) != 2) continue;
+      count = std::clamp(count, 0LL, 1LL << 40);  // no overflow below; no file holds more
       elements += count;
       if (std::strcmp(element, "vertex") == 0) counts.vertices = count;
       if (std::strcmp(element, "face") == 0) counts.faces = count;
@@ -265,7 +294,8 @@ DeclaredCounts declaredCounts(const std::filesystem::path& path) {
         char* end = nullptr;
         const long long value = std::strtoll(word.c_str(), &end, 10);
         if (*end != '\0') return counts;
-        numbers.push_back(value);
+        // Clamped so that adding counts cannot overflow; no file holds 2^40 elements anyway.
+        numbers.push_back(std::clamp(value, 0LL, 1LL << 40));
       }
     }
     if (numbers.size() < 2) return counts;
@@ -396,6 +426,7 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
   // textures); OpenMesh 9's OFF reader misreads face lines that carry colours (they come out as
   // bad indices, an error here), so OFF face colours are not supported.
   if (lowerExtension(path) == ".ply") options += OpenMesh::IO::Options::FaceColor;
+  if (lowerExtension(path) == ".obj") checkObjVertexColours(path);
   const bool parsed = OpenMesh::IO::IOManager().read(path.string(), importer, options);
   // A header that claims more than the file holds is named as such, parsed or not (OpenMesh reads
   // what is there of a truncated OFF without complaint).
