@@ -1,6 +1,8 @@
 // The asteroid-ring scene: the procedural asteroid mesh and the orbit simulation.
 #include <gtest/gtest.h>
 
+#include "mesh_checks.h"
+
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -14,14 +16,7 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double signedVolume(const TriangleMesh& mesh) {
-  double volume = 0.0;
-  for (const glm::uvec3& t : mesh.triangles) {
-    const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
-    volume += glm::dot(a, glm::cross(b, c)) / 6.0;
-  }
-  return volume;
-}
+using test::signedVolume;
 
 TEST(Asteroid, IsClosedAndConsistentlyWound) {
   for (int subdivisions : {0, 2, 4}) {

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "mesh_checks.h"
+
 #include "baker/mesh_loader.h"
 #include "core/input_error.h"
 #include "core/mesh_writer.h"
@@ -49,14 +51,7 @@ class MeshLoaderTest : public ::testing::Test {
   fs::path root_;
 };
 
-// Divergence theorem: positive for a closed mesh wound counter-clockwise from outside.
-double signedVolume(const TriangleMesh& mesh) {
-  double volume = 0.0;
-  for (const glm::uvec3& t : mesh.triangles)
-    volume += glm::dot(glm::dvec3(mesh.positions[t.x]),
-                       glm::cross(glm::dvec3(mesh.positions[t.y]), glm::dvec3(mesh.positions[t.z]))) / 6.0;
-  return volume;
-}
+using test::signedVolume;
 
 void expectUnitTetrahedron(const TriangleMesh& mesh) {
   EXPECT_EQ(mesh.positions.size(), 4u);

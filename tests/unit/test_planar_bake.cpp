@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "mesh_checks.h"
+
 #include "baker/planar_bake.h"
 #include "demo_scenes/shapes.h"
 #include "shaders/shared/cpu_layer_texture.h"
@@ -13,13 +15,7 @@
 namespace boxcast {
 namespace {
 
-double signedVolume(const TriangleMesh& mesh) {
-  double volume = 0.0;
-  for (const glm::uvec3& t : mesh.triangles)
-    volume += glm::dot(glm::dvec3(mesh.positions[t.x]),
-                       glm::cross(glm::dvec3(mesh.positions[t.y]), glm::dvec3(mesh.positions[t.z]))) / 6.0;
-  return volume;
-}
+using test::signedVolume;
 
 // Closed and consistently wound: every directed edge appears once and its reverse once.
 bool isClosedAndConsistent(const TriangleMesh& mesh) {
