@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include <OpenImageIO/imageio.h>
@@ -27,10 +30,47 @@ void writeImage(const fs::path& path, int width, int height, int channels, OIIO:
     throw std::runtime_error(path.string() + ": image write failed: " + out->geterror());
 }
 
+// OpenEXR allocates (and clears) as many bytes as a header attribute claims before reading it, so a
+// 400-byte depth file claiming an 800 MB string took 15 s and 1 GB to refuse (fuzz finding
+// pack_images/slow_exr_attribute_size_beyond_file). The header's attributes (name, type, int32
+// size, value; an empty name ends a header, and a multi-part file's list of headers) are walked
+// first and a size beyond the file's end is refused. Files without the EXR magic pass.
+void checkExrAttributeSizes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 8 || bytes.compare(0, 4, "\x76\x2f\x31\x01") != 0) return;
+  const bool multipart = (static_cast<unsigned char>(bytes[5]) & 0x10) != 0;  // version flag 0x1000
+  size_t at = 8;
+  const auto word = [&] {  // a NUL-terminated name
+    const size_t end = bytes.find('\0', at);
+    if (end == std::string::npos)
+      throw InputError(path, "EXR header runs past the end of the file");
+    std::string name = bytes.substr(at, end - at);
+    at = end + 1;
+    return name;
+  };
+  for (bool first = true;; first = false) {
+    std::string name = word();
+    if (name.empty() && (!multipart || !first)) return;  // end of the (last) header
+    for (; !name.empty(); name = word()) {
+      word();  // the attribute's type
+      int32_t size = -1;
+      if (at + 4 <= bytes.size()) std::memcpy(&size, bytes.data() + at, 4);
+      at += 4;
+      if (size < 0 || at > bytes.size() || static_cast<size_t>(size) > bytes.size() - at)
+        throw InputError(path, "EXR header attribute '" + name.substr(0, 40) + "' claims " +
+                                   std::to_string(size) + " bytes, more than the file holds");
+      at += static_cast<size_t>(size);
+    }
+    if (!multipart) return;
+  }
+}
+
 // Opens an image and checks its header (existence, size, channels) against the manifest.
 std::unique_ptr<OIIO::ImageInput> openChecked(const fs::path& path, const std::string& name_field,
                                               const std::string& field, int width, int height, int channels) {
   if (!fs::is_regular_file(path)) throw InputError(path, "missing (named by manifest field " + name_field + ")");
+  checkExrAttributeSizes(path);
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw InputError(path, "cannot read image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();

@@ -7,6 +7,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include "bindings.h"
+#include "cpu_layer_pyramid.h"
 #include "core/input_error.h"
 #include "runtime/vk_check.h"
 
@@ -38,6 +39,97 @@ GpuImage uploadDepth(const VulkanContext& ctx, const std::vector<const PlanarLay
   GpuImage image = sampledImage(ctx, res, uint32_t(images.size()), VK_FORMAT_R16G16B16A16_SFLOAT, type);
   uploadImage(ctx, image, half.data(), half.size() * sizeof(uint64_t));
   return image;
+}
+
+// The planar depth layers with the skip pyramid (shaders/shared/cpu_layer_pyramid.h) as mip levels
+// 1..: level 0 is what every march samples (the sampler's maxLod = 0 keeps filtering there), the
+// coarser levels are min/max bounds that only kSearchMinMaxSkip reads, with texelFetch.
+GpuImage uploadDepthWithPyramid(const VulkanContext& ctx, const PlanarLayers& layers) {
+  const uint32_t res = uint32_t(layers.resolution);
+  const size_t texels = size_t(res) * res;
+  std::vector<uint64_t> half(texels);
+  std::vector<glm::vec4> sampled(texels);  // exactly what the GPU samples: half-quantised
+  for (size_t t = 0; t < texels; ++t) {
+    const float* d = &layers.depth[t * size_t(layers.layer_count)];
+    half[t] = glm::packHalf4x16(glm::vec4(d[0], d[1], d[2], d[3]));
+    sampled[t] = glm::unpackHalf4x16(half[t]);
+  }
+  const shader::LayerPyramid pyramid = shader::buildLayerPyramid(int(res), int(res), sampled.data());
+  const uint32_t levels = uint32_t(shader::pyramidLevels(pyramid));
+  std::vector<VkBufferImageCopy> regions;
+  std::vector<uint64_t> all = half;
+  for (uint32_t level = 0; level < levels; ++level) {
+    const glm::ivec2 size = pyramid.sizes[level];
+    VkBufferImageCopy region{};
+    region.bufferOffset = 0;
+    if (level > 0) {
+      region.bufferOffset = all.size() * sizeof(uint64_t);
+      for (const glm::vec4& b : pyramid.levels[level]) all.push_back(glm::packHalf4x16(b));
+    }
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, 0, 1};
+    region.imageExtent = {uint32_t(size.x), uint32_t(size.y), 1};
+    regions.push_back(region);
+  }
+
+  GpuImage img;
+  img.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  img.width = img.height = res;
+  img.layers = 1;
+  VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  info.imageType = VK_IMAGE_TYPE_2D;
+  info.format = img.format;
+  info.extent = {res, res, 1};
+  info.mipLevels = levels;
+  info.arrayLayers = 1;
+  info.samples = VK_SAMPLE_COUNT_1_BIT;
+  info.tiling = VK_IMAGE_TILING_OPTIMAL;
+  info.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  VK_CHECK(vkCreateImage(ctx.device(), &info, nullptr, &img.image));
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(ctx.device(), img.image, &req);
+  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  alloc.allocationSize = req.size;
+  alloc.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  VK_CHECK(vkAllocateMemory(ctx.device(), &alloc, nullptr, &img.memory));
+  VK_CHECK(vkBindImageMemory(ctx.device(), img.image, img.memory, 0));
+  VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  view.image = img.image;
+  view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  view.format = img.format;
+  view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
+  VK_CHECK(vkCreateImageView(ctx.device(), &view, nullptr, &img.view));
+
+  GpuBuffer staging = createBuffer(ctx, all.size() * sizeof(uint64_t), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  std::memcpy(staging.mapped, all.data(), all.size() * sizeof(uint64_t));
+  ctx.submitAndWait([&](VkCommandBuffer cmd) {
+    auto barrier = [&](VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 src_stage,
+                       VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
+      VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+      b.srcStageMask = src_stage;
+      b.srcAccessMask = src_access;
+      b.dstStageMask = dst_stage;
+      b.dstAccessMask = dst_access;
+      b.oldLayout = from;
+      b.newLayout = to;
+      b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+      b.image = img.image;
+      b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
+      VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+      dep.imageMemoryBarrierCount = 1;
+      dep.pImageMemoryBarriers = &b;
+      vkCmdPipelineBarrier2(cmd, &dep);
+    };
+    barrier(VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+            VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           uint32_t(regions.size()), regions.data());
+    barrier(VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+  });
+  destroyBuffer(ctx, staging);
+  return img;
 }
 
 // Normals (or albedo) of every layer of every image: array layer i * L + l.
@@ -100,7 +192,7 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
     gpu.depth_layers = standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D);
   } else {
     images.push_back(&planar);
-    gpu.depth_layers = uploadDepth(ctx, images, VK_IMAGE_VIEW_TYPE_2D);
+    gpu.depth_layers = uploadDepthWithPyramid(ctx, planar);
     gpu.cube_layers = standIn(ctx, 6, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
   }
   gpu.normals = uploadSurface(ctx, images, false);

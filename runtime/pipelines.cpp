@@ -2,15 +2,18 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 
 #include <glm/glm.hpp>
 
 #include "bindings.h"
 #include "gpu_types.h"
+#include "raycast.h"
 #include "runtime/vk_check.h"
 
 // SPIR-V compiled at build time (shaders/CMakeLists.txt).
 #include "impostor_frag_spv.h"
+#include "impostor_nearest_frag_spv.h"
 #include "impostor_nodepth_frag_spv.h"
 #include "impostor_vert_spv.h"
 #include "mesh_frag_spv.h"
@@ -18,6 +21,14 @@
 
 namespace boxcast {
 namespace {
+
+// The enum and the shader's method ids are one table.
+static_assert(int(SearchMethod::linear_binary) == shader::kSearchLinearBinary);
+static_assert(int(SearchMethod::linear_secant) == shader::kSearchLinearSecant);
+static_assert(int(SearchMethod::adaptive_binary) == shader::kSearchAdaptiveBinary);
+static_assert(int(SearchMethod::adaptive_secant) == shader::kSearchAdaptiveSecant);
+static_assert(int(SearchMethod::minmax_skip) == shader::kSearchMinMaxSkip);
+static_assert(std::size(kSearchMethods) == size_t(shader::kSearchMethodCount));
 
 template <size_t N>
 VkShaderModule createModule(VkDevice device, const uint32_t (&code)[N]) {
@@ -45,6 +56,8 @@ struct PipelineShape {
   const VkSpecializationInfo* frag_specialization;
   VkCullModeFlags cull;
   const VkPipelineVertexInputStateCreateInfo* vertex_input;
+  // The nearest-hit pass writes through its buffer, not the targets; it depth-tests front faces.
+  bool depth_test = true, depth_write = true, color_write = true;
 };
 
 VkPipeline createGraphicsPipeline(VkDevice device, VkPipelineLayout layout,
@@ -78,12 +91,14 @@ VkPipeline createGraphicsPipeline(VkDevice device, VkPipelineLayout layout,
   multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
   VkPipelineDepthStencilStateCreateInfo depth{
       VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-  depth.depthTestEnable = VK_TRUE;
-  depth.depthWriteEnable = VK_TRUE;
+  depth.depthTestEnable = shape.depth_test;
+  depth.depthWriteEnable = shape.depth_write;
   depth.depthCompareOp = VK_COMPARE_OP_GREATER;  // reversed-Z
   VkPipelineColorBlendAttachmentState blend_attachment{};
-  blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                                    VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  blend_attachment.colorWriteMask =
+      shape.color_write ? VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                  VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT
+                            : 0;
   VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
   blend.attachmentCount = 1;
   blend.pAttachments = &blend_attachment;
@@ -128,6 +143,8 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
                {BC_BINDING_OCCLUDER_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
                 VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                {BC_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+               {BC_BINDING_NEAREST_HIT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                 VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
   pack_set_layout_ = createSetLayout(
       device, {{BC_BINDING_DEPTH_LAYERS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
@@ -152,6 +169,8 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   impostor_vert_ = createModule(device, impostor_vert_spv);
   impostor_frag_ = createModule(device, impostor_frag_spv);
   impostor_nodepth_frag_ = createModule(device, impostor_nodepth_frag_spv);
+  // Its SPIR-V declares 64-bit atomics: a device without them must not even see the module.
+  if (ctx.int64Atomics()) impostor_nearest_frag_ = createModule(device, impostor_nearest_frag_spv);
   mesh_vert_ = createModule(device, mesh_vert_spv);
   mesh_frag_ = createModule(device, mesh_frag_spv);
 
@@ -176,24 +195,37 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
   if (found != impostors_.end()) return found->second;
   // Booleans are 32-bit VkBool32 in specialization data.
   const int32_t values[] = {variant.linear_steps, variant.refine_steps,
-                            int32_t(variant.occlusion_test && variant.write_depth),
+                            int32_t(variant.occlusion_test && variant.write_depth &&
+                                    !variant.nearest_hit),
                             int32_t(variant.count_fragments), int32_t(variant.cube),
-                            int32_t(variant.animated)};
+                            int32_t(variant.animated), int32_t(variant.search),
+                            int32_t(variant.nearest_hit && variant.front_faces)};
   const VkSpecializationMapEntry entries[] = {
       {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_COUNT_FRAGMENTS, 3 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_CUBE, 4 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_ANIMATED, 5 * sizeof(int32_t), sizeof(int32_t)}};
-  VkSpecializationInfo specialization{6, entries, sizeof(values), values};
+      {BC_SPEC_ANIMATED, 5 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_SEARCH, 6 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_FRONT_FACES, 7 * sizeof(int32_t), sizeof(int32_t)}};
+  VkSpecializationInfo specialization{uint32_t(std::size(entries)), entries, sizeof(values), values};
   VkPipelineVertexInputStateCreateInfo no_input{
       VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  const bool nearest = variant.write_depth && variant.nearest_hit;
+  if (nearest && !impostor_nearest_frag_)
+    throw VulkanError("the nearest-hit impostor pass needs 64-bit buffer atomics");
+  VkShaderModule frag = nearest               ? impostor_nearest_frag_
+                        : variant.write_depth ? impostor_frag_
+                                              : impostor_nodepth_frag_;
   // Front faces culled: the rasteriser hands the shader each covered pixel's back-face point.
+  // The nearest-hit pass writes depth and colour through its buffer; its front-face draws keep the
+  // depth test (box entry depth vs the depth so far), its back-face draws test nothing.
+  const bool front = nearest && variant.front_faces;
   VkPipeline pipeline = createGraphicsPipeline(
       ctx_.device(), layout_,
-      {impostor_vert_, variant.write_depth ? impostor_frag_ : impostor_nodepth_frag_,
-       &specialization, VK_CULL_MODE_FRONT_BIT, &no_input});
+      {impostor_vert_, frag, &specialization, front ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_FRONT_BIT,
+       &no_input, !nearest || front, !nearest, !nearest});
   impostors_.emplace(variant, pipeline);
   return pipeline;
 }
@@ -202,8 +234,9 @@ Pipelines::~Pipelines() {
   VkDevice device = ctx_.device();
   for (auto& [variant, pipeline] : impostors_) vkDestroyPipeline(device, pipeline, nullptr);
   vkDestroyPipeline(device, mesh_, nullptr);
-  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_, mesh_vert_, mesh_frag_})
-    vkDestroyShaderModule(device, m, nullptr);
+  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_,
+                           impostor_nearest_frag_, mesh_vert_, mesh_frag_})
+    if (m) vkDestroyShaderModule(device, m, nullptr);
   vkDestroyPipelineLayout(device, layout_, nullptr);
   vkDestroyDescriptorSetLayout(device, frame_set_layout_, nullptr);
   vkDestroyDescriptorSetLayout(device, pack_set_layout_, nullptr);

@@ -15,17 +15,55 @@ namespace boxcast {
 inline constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
+// How a ray finds its hit in the layers after the entry point (the specialization constant
+// BC_SPEC_SEARCH; the values are kSearch* in shaders/shared/raycast.h, which implements them).
+// linear_steps / refine_steps mean, per method:
+//   linear_*:    linear_steps samples across the ray, refine_steps bisections or ITP steps;
+//   adaptive_*:  linear_steps samples per box side (the count follows the ray's length in texels);
+//   minmax_skip: empty-space skipping over a min/max pyramid, then the exact intersection with
+//                the bilinear reconstruction; linear_steps caps the walk (pyramid fetches plus
+//                cells solved), after which the rest of the ray is marched with adaptive_secant
+//                (16 steps per box side, refine_steps). Planar packs only: on a cube map it runs
+//                adaptive_secant with 16 steps per diameter (cube_raycast.h).
+enum class SearchMethod : int {
+  linear_binary = 0,    // Risser / Policarpo: fixed linear steps, then binary refinement
+  linear_secant = 1,    // fixed linear steps, then ITP (safeguarded false position)
+  adaptive_binary = 2,  // step count from the ray's length in texels, then binary refinement
+  adaptive_secant = 3,  // step count from the ray's length in texels, then ITP
+  minmax_skip = 4,      // min/max pyramid empty-space skipping, exact bilinear intersection
+};
+inline constexpr SearchMethod kSearchMethods[] = {SearchMethod::linear_binary, SearchMethod::linear_secant,
+                                                  SearchMethod::adaptive_binary, SearchMethod::adaptive_secant,
+                                                  SearchMethod::minmax_skip};
+inline const char* searchMethodName(SearchMethod m) {
+  switch (m) {
+    case SearchMethod::linear_binary: return "linear+binary";
+    case SearchMethod::linear_secant: return "linear+secant";
+    case SearchMethod::adaptive_binary: return "adaptive+binary";
+    case SearchMethod::adaptive_secant: return "adaptive+secant";
+    case SearchMethod::minmax_skip: return "minmax-skip";
+  }
+  return "?";
+}
+
 struct ImpostorVariant {
+  SearchMethod search = SearchMethod::linear_binary;
   int linear_steps = 10;  // Risser's defaults: 10 linear + 8 binary
   int refine_steps = 8;
-  bool write_depth = true;       // false: the baseline without gl_FragDepth (box-face depth)
-  bool occlusion_test = false;   // test each fragment's box entry against earlier batches
+  bool write_depth = true;       // false: the baseline without true depth (box-face depth)
+  // With write_depth: true depth through the nearest-hit buffer (runtime/nearest_hit.h), where
+  // the device has 64-bit atomics (the Renderer turns it off elsewhere); false: gl_FragDepth.
+  bool nearest_hit = true;
+  bool occlusion_test = false;   // gl_FragDepth only: test box entries against earlier batches
+  // Per draw, nearest-hit pass only: front faces, early depth tested against the depth so far
+  // (else back faces, untested: boxes the near plane cuts).
+  bool front_faces = false;
   bool count_fragments = false;  // debug: count the fragments that march
   bool cube = false;             // per pack: cube-map representation (else planar)
   bool animated = false;         // per pack: frames in an atlas
   auto key() const {
-    return std::tie(linear_steps, refine_steps, write_depth, occlusion_test, count_fragments, cube,
-                    animated);
+    return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
+                    front_faces, count_fragments, cube, animated);
   }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };
@@ -50,6 +88,7 @@ class Pipelines {
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkShaderModule impostor_vert_ = VK_NULL_HANDLE, impostor_frag_ = VK_NULL_HANDLE;
   VkShaderModule impostor_nodepth_frag_ = VK_NULL_HANDLE;
+  VkShaderModule impostor_nearest_frag_ = VK_NULL_HANDLE;  // only where 64-bit atomics exist
   VkShaderModule mesh_vert_ = VK_NULL_HANDLE, mesh_frag_ = VK_NULL_HANDLE;
   VkPipeline mesh_ = VK_NULL_HANDLE;
   std::map<ImpostorVariant, VkPipeline> impostors_;

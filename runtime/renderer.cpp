@@ -1,5 +1,7 @@
 #include "runtime/renderer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "bindings.h"
@@ -11,19 +13,24 @@ namespace {
 
 constexpr uint32_t kMaxPacks = 256;
 constexpr uint32_t kTimestampCount = 3;  // frame start, after meshes, after impostors
+// The most front-to-back batches the nearest-hit pass picks by itself (setOcclusionBatches may
+// ask for more): bench_overdraw measured 16 best on a scene of depth complexity ~29, more
+// batches costing more in depth updates than they save.
+constexpr int kNearestHitBatches = 16;
 
 }  // namespace
 
 Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, ImpostorVariant variant)
     : ctx_(ctx), width_(width), height_(height), variant_(variant), pipelines_(ctx) {
   VkDevice device = ctx.device();
+  variant_.nearest_hit = variant.write_depth && variant.nearest_hit && ctx.int64Atomics();
   createTargets();
   frame_uniforms_ =
       createBuffer(ctx, sizeof(shader::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   counters_ = createBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
 
   VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
+                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * kMaxPacks + 1}};
   VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pool_info.maxSets = 1 + kMaxPacks;
@@ -65,12 +72,18 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
 }
 
 void Renderer::createTargets() {
+  // The nearest-hit resolve stores colour from a compute pass, samples the meshes' depth and
+  // copies the resolved depth in.
+  const bool nearest = variant_.nearest_hit;
   color_ = createImage(ctx_, width_, height_, 1, kColorFormat,
-                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                           (nearest ? VK_IMAGE_USAGE_STORAGE_BIT : 0),
                        VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_VIEW_TYPE_2D);
   depth_ = createImage(ctx_, width_, height_, 1, kDepthFormat,
-                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                           (nearest ? VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT : 0),
                        VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  if (nearest) nearest_hit_ = std::make_unique<NearestHitPass>(ctx_, color_, depth_);
   occluder_depth_ = createImage(ctx_, width_, height_, 1, kDepthFormat,
                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                                 VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
@@ -83,6 +96,7 @@ void Renderer::createTargets() {
 }
 
 void Renderer::destroyTargets() {
+  nearest_hit_.reset();
   destroyImage(ctx_, color_);
   destroyImage(ctx_, depth_);
   destroyImage(ctx_, occluder_depth_);
@@ -150,13 +164,17 @@ void Renderer::writeFrameDescriptors() {
   VkDescriptorBufferInfo counters{counters_.buffer, 0, VK_WHOLE_SIZE};
   VkDescriptorImageInfo occluder{nearest_, occluder_depth_.view,
                                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkWriteDescriptorSet writes[4]{};
-  const uint32_t bindings[4] = {BC_BINDING_FRAME, BC_BINDING_INSTANCES, BC_BINDING_OCCLUDER_DEPTH,
-                                BC_BINDING_COUNTERS};
-  const VkDescriptorType types[4] = {
+  // Without the nearest-hit pass no pipeline reads that binding; the counters stand in.
+  VkDescriptorBufferInfo nearest_hit{
+      nearest_hit_ ? nearest_hit_->buffer().buffer : counters_.buffer, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet writes[5]{};
+  const uint32_t bindings[5] = {BC_BINDING_FRAME, BC_BINDING_INSTANCES, BC_BINDING_OCCLUDER_DEPTH,
+                                BC_BINDING_COUNTERS, BC_BINDING_NEAREST_HIT};
+  const VkDescriptorType types[5] = {
       VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-      VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
-  for (int i = 0; i < 4; ++i) {
+      VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+      VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+  for (int i = 0; i < 5; ++i) {
     writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     writes[i].dstSet = frame_set_;
     writes[i].dstBinding = bindings[i];
@@ -167,7 +185,8 @@ void Renderer::writeFrameDescriptors() {
   writes[1].pBufferInfo = &inst;
   writes[2].pImageInfo = &occluder;
   writes[3].pBufferInfo = &counters;
-  vkUpdateDescriptorSets(ctx_.device(), 4, writes, 0, nullptr);
+  writes[4].pBufferInfo = &nearest_hit;
+  vkUpdateDescriptorSets(ctx_.device(), 5, writes, 0, nullptr);
 }
 
 void Renderer::copyDepthToOccluder(VkCommandBuffer cmd) {
@@ -197,32 +216,77 @@ void Renderer::copyDepthToOccluder(VkCommandBuffer cmd) {
                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
 }
 
+void Renderer::planNearestHit(const VisibleSet& visible, const Camera& camera) {
+  near_instances_.clear();
+  near_offsets_.assign(1, 0);
+  const glm::mat4 view = camera.view();
+  // Depth complexity, estimated from the bounding spheres' projected areas: the number of
+  // batches follows it, as each batch's depth update costs a pass over the pixels.
+  const float focal_px = 0.5f * float(height_) / std::tan(glm::radians(camera.fov_y_degrees) * 0.5f);
+  double covered_px = 0.0;
+  const size_t pack_count = std::min(visible.pack_offsets.size() - 1, packs_.size());
+  for (size_t p = 0; p < pack_count; ++p) {
+    const float radius = packs_[p].bounding_radius;
+    for (uint64_t i = visible.pack_offsets[p]; i < visible.pack_offsets[p + 1]; ++i) {
+      const shader::InstanceData& inst = visible.instances[i];
+      const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
+      const float r = radius * std::max({s.x, s.y, s.z});
+      const float view_depth = -(view * glm::vec4(glm::vec3(inst.position_phase), 1.0f)).z;
+      // A little margin: front faces within rounding of the near plane may be clipped too.
+      if (view_depth - r <= camera.near_plane * 1.01f) near_instances_.push_back(inst);
+      const float r_px = std::min(r * focal_px / std::max(view_depth, camera.near_plane), 1e4f);
+      covered_px += 3.14159265 * double(r_px) * double(r_px);
+    }
+    near_offsets_.push_back(uint32_t(near_instances_.size()));
+  }
+  const double depth_complexity = covered_px / (double(width_) * double(height_));
+  auto_batches_ = std::clamp(int(std::lround(depth_complexity / 2.0)), 1, kNearestHitBatches);
+}
+
+int Renderer::impostorBatches() const {
+  const bool nearest = variant_.nearest_hit;
+  if (!nearest && !(variant_.occlusion_test && variant_.write_depth)) return 1;
+  return occlusion_batches_ > 0 ? occlusion_batches_ : nearest ? auto_batches_ : 1;
+}
+
 void Renderer::recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
                                const std::function<void(bool)>& begin_pass) {
-  const bool occlusion = variant_.occlusion_test && variant_.write_depth;
-  const int batches = occlusion ? occlusion_batches_ : 1;
+  const bool nearest = variant_.nearest_hit;
+  const bool fragdepth_occlusion = variant_.occlusion_test && variant_.write_depth && !nearest;
+  const int batch_count = impostorBatches();
   const VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   const size_t pack_count = std::min(visible.pack_offsets.size() - 1, packs_.size());
-  for (int b = 0; b < batches; ++b) {
+  auto draw = [&](size_t p, bool front_faces, uint32_t first, uint32_t count) {
+    const GpuPack& pack = packs_[p];
+    ImpostorVariant variant = variant_;
+    variant.cube = pack.cube;
+    variant.animated = pack.animated;
+    variant.front_faces = front_faces;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant));
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 1, 1,
+                            &pack.descriptors, 0, nullptr);
+    vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(pack.constants),
+                       &pack.constants);
+    vkCmdDraw(cmd, 36, count, 0, first);
+  };
+  for (int b = 0; b < batch_count; ++b) {
     // Batch b takes the b-th slice of every pack's near-to-far range, so a batch holds instances
     // of about the same depth whatever the pack.
-    if (occlusion) copyDepthToOccluder(cmd);
+    if (fragdepth_occlusion) copyDepthToOccluder(cmd);
+    if (nearest && b > 0) nearest_hit_->recordDepthUpdate(cmd);
     begin_pass(false);
+    // Boxes the near plane cuts lose front faces to clipping: their back faces go first (they
+    // are the nearest), untested, and their front faces come again with their batch.
+    if (nearest && b == 0)
+      for (size_t p = 0; p < pack_count; ++p)
+        if (near_offsets_[p + 1] > near_offsets_[p])
+          draw(p, false, uint32_t(visible.instances.size()) + near_offsets_[p],
+               near_offsets_[p + 1] - near_offsets_[p]);
     for (size_t p = 0; p < pack_count; ++p) {
       const uint64_t begin = visible.pack_offsets[p], end = visible.pack_offsets[p + 1];
-      const uint32_t first = uint32_t(begin + (end - begin) * b / batches);
-      const uint32_t last = uint32_t(begin + (end - begin) * (b + 1) / batches);
-      if (last == first) continue;
-      const GpuPack& pack = packs_[p];
-      ImpostorVariant variant = variant_;
-      variant.cube = pack.cube;
-      variant.animated = pack.animated;
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant));
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 1, 1,
-                              &pack.descriptors, 0, nullptr);
-      vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(pack.constants),
-                         &pack.constants);
-      vkCmdDraw(cmd, 36, last - first, 0, first);
+      const uint32_t first = uint32_t(begin + (end - begin) * b / batch_count);
+      const uint32_t last = uint32_t(begin + (end - begin) * (b + 1) / batch_count);
+      if (last > first) draw(p, nearest, first, last - first);
     }
     vkCmdEndRendering(cmd);
   }
@@ -236,9 +300,14 @@ void Renderer::render(const FrameInput& frame,
   std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));
   const VisibleSet* visible = frame.impostors;
   if (visible && !visible->instances.empty()) {
-    ensureInstanceCapacity(visible->instances.size());
-    std::memcpy(instances_.mapped, visible->instances.data(),
-                visible->instances.size() * sizeof(shader::InstanceData));
+    // The nearest-hit pass draws the boxes the near plane cuts once more, from behind the rest.
+    if (nearest_hit_) planNearestHit(*visible, frame.camera);
+    else near_instances_.clear();
+    const size_t count = visible->instances.size();
+    ensureInstanceCapacity(count + near_instances_.size());
+    std::memcpy(instances_.mapped, visible->instances.data(), count * sizeof(shader::InstanceData));
+    std::memcpy(static_cast<shader::InstanceData*>(instances_.mapped) + count,
+                near_instances_.data(), near_instances_.size() * sizeof(shader::InstanceData));
   }
 
   VK_CHECK(vkResetCommandBuffer(cmd_, 0));
@@ -316,10 +385,16 @@ void Renderer::render(const FrameInput& frame,
   vkCmdEndRendering(cmd);
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 1);
 
-  // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch).
-  if (visible && !visible->instances.empty()) recordImpostors(cmd, *visible, beginPass);
+  // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch), between
+  // the nearest-hit seed and resolve where that is on.
+  const bool impostors = visible && !visible->instances.empty();
+  const bool nearest = impostors && nearest_hit_;
+  if (nearest) nearest_hit_->recordSeed(cmd, !frame.meshes.empty());
+  if (impostors) recordImpostors(cmd, *visible, beginPass);
+  if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 2);
 
+  if (!nearest) {
   imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
@@ -328,6 +403,7 @@ void Renderer::render(const FrameInput& frame,
                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
                VK_ACCESS_2_TRANSFER_READ_BIT);
+  }
   if (after) after(cmd, color_);
   VK_CHECK(vkEndCommandBuffer(cmd));
 

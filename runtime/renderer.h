@@ -12,6 +12,7 @@
 
 #include "runtime/camera.h"
 #include "runtime/gpu_assets.h"
+#include "runtime/nearest_hit.h"
 #include "runtime/pipelines.h"
 #include "runtime/visibility.h"
 #include "runtime/vk_context.h"
@@ -70,9 +71,15 @@ class Renderer {
   const PassTimes& lastPassTimes() const { return times_; }
   // Fragments that ran the march in the last frame (variant.count_fragments only, else 0).
   uint64_t lastShadedFragments() const { return shaded_fragments_; }
-  // Front-to-back batches of the impostor pass; between two, the depth so far is copied for the
-  // next batch's occlusion test. 1 = one draw per pack, no copies.
-  void setOcclusionBatches(int batches) { occlusion_batches_ = batches < 1 ? 1 : batches; }
+  // Front-to-back batches of the impostor pass; between two, the depth so far is updated for the
+  // next batch's occlusion test (nearest-hit: its early depth test; gl_FragDepth with
+  // occlusion_test: its occluder copy). 1 = one draw per pack; 0 = the default (nearest-hit:
+  // from the frame's estimated depth complexity, 1..16; else 1).
+  void setOcclusionBatches(int batches) { occlusion_batches_ = batches < 0 ? 0 : batches; }
+  // Batches the impostor pass runs in (what the setting above resolves to).
+  int impostorBatches() const;
+  // The variant in use (nearest_hit off where the device lacks 64-bit atomics).
+  const ImpostorVariant& variant() const { return variant_; }
   // New target size (a resized window): the colour, depth and occluder images are made anew.
   void resize(uint32_t width, uint32_t height);
   uint32_t width() const { return width_; }
@@ -85,6 +92,8 @@ class Renderer {
   void ensureInstanceCapacity(size_t count);
   void writeFrameDescriptors();
   void copyDepthToOccluder(VkCommandBuffer cmd);
+  // Nearest-hit pass, per frame: the boxes the near plane cuts, and the batch count.
+  void planNearestHit(const VisibleSet& visible, const Camera& camera);
   void recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
                        const std::function<void(bool)>& begin_pass);
   void readback(const GpuImage& image, void* out, size_t bytes);
@@ -96,9 +105,13 @@ class Renderer {
   Pipelines pipelines_;
   GpuImage color_, depth_;
   GpuImage occluder_depth_;  // the depth buffer as it stood before the current batch
+  std::unique_ptr<NearestHitPass> nearest_hit_;  // variant_.nearest_hit only
   GpuBuffer counters_;       // debug counters written by the impostor shader
   VkSampler nearest_ = VK_NULL_HANDLE;
-  int occlusion_batches_ = 1;
+  int occlusion_batches_ = 0;
+  std::vector<shader::InstanceData> near_instances_;  // boxes the near plane cuts, per pack
+  std::vector<uint32_t> near_offsets_;
+  int auto_batches_ = 1;
   uint64_t shaded_fragments_ = 0;
   GpuBuffer frame_uniforms_;
   GpuBuffer instances_;

@@ -125,11 +125,30 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
   queue_info.queueCount = 1;
   queue_info.pQueuePriorities = &priority;
 
+  // Optional features: the nearest-hit buffer of the impostor pass needs 64-bit buffer atomics
+  // from fragment shaders (runtime/nearest_hit.h); without them the renderer writes gl_FragDepth.
+  VkPhysicalDeviceVulkan12Features supported12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  VkPhysicalDeviceFeatures2 supported{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+  supported.pNext = &supported12;
+  vkGetPhysicalDeviceFeatures2(physical_, &supported);
+  int64_atomics_ = supported.features.shaderInt64 && supported.features.fragmentStoresAndAtomics &&
+                   supported12.shaderBufferInt64Atomics;
+
   VkPhysicalDeviceVulkan13Features features13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
   features13.dynamicRendering = VK_TRUE;
   features13.synchronization2 = VK_TRUE;
+  // glslang's Vulkan 1.3 SPIR-V gives compute shaders LocalSizeId, which needs maintenance4.
+  features13.maintenance4 = VK_TRUE;
+  VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  features12.pNext = &features13;
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
-  features.pNext = &features13;
+  features.pNext = &features12;
+  // The debug fragment counter is a fragment-shader atomic.
+  features.features.fragmentStoresAndAtomics = supported.features.fragmentStoresAndAtomics;
+  if (int64_atomics_) {
+    features.features.shaderInt64 = VK_TRUE;
+    features12.shaderBufferInt64Atomics = VK_TRUE;
+  }
 
   std::vector<const char*> device_extensions;
   if (options.swapchain) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);

@@ -35,6 +35,8 @@ class VulkanContext {
   const VkPhysicalDeviceProperties& properties() const { return properties_; }
   std::string deviceName() const { return properties_.deviceName; }
   bool validationEnabled() const { return validation_; }
+  // 64-bit storage-buffer atomics in fragment shaders (enabled when the device has them).
+  bool int64Atomics() const { return int64_atomics_; }
   // Validation errors reported since the context was made.
   uint32_t validationErrors() const { return validation_errors_.load(); }
 
@@ -48,6 +50,7 @@ class VulkanContext {
       const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
 
   bool validation_ = false;
+  bool int64_atomics_ = false;
   std::atomic<uint32_t> validation_errors_{0};
   VkInstance instance_ = VK_NULL_HANDLE;
   VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;

@@ -28,8 +28,16 @@ endfunction()
 boxcast_shader(impostor.vert impostor_vert)
 boxcast_shader(impostor.frag impostor_frag BC_WRITE_DEPTH=1)
 boxcast_shader(impostor.frag impostor_nodepth_frag BC_WRITE_DEPTH=0)
+boxcast_shader(impostor.frag impostor_nearest_frag BC_WRITE_DEPTH=2)
+boxcast_shader(nearest_seed.comp nearest_seed_comp)
+boxcast_shader(nearest_resolve.comp nearest_resolve_comp BC_RESOLVE_COLOR=1)
+boxcast_shader(nearest_resolve.comp nearest_depth_comp BC_RESOLVE_COLOR=0)
 boxcast_shader(mesh.vert mesh_vert)
 boxcast_shader(mesh.frag mesh_frag)
+boxcast_shader(mesh_instanced.vert mesh_instanced_vert)  # the polygon peer of `bench instances`
+boxcast_shader(mesh_instanced_count.frag mesh_instanced_count_frag)
+boxcast_shader(fill_ceiling.vert fill_ceiling_vert)  # the trivial-shader ceiling of `bench fill`
+boxcast_shader(fill_ceiling.frag fill_ceiling_frag)
 
 add_custom_target(boxcast_shaders DEPENDS ${generated_headers})
 add_library(boxcast_shader_headers INTERFACE)

@@ -4,12 +4,17 @@
 // Blinn-Phong with the baked normal and albedo. Representation and animation are specialization
 // constants: a pipeline is built per combination a scene draws, and pays for nothing else.
 //
-// Writing gl_FragDepth turns off early depth testing, so hidden fragments would all march. With
-// the occlusion test the renderer draws the front-to-back sorted instances in batches and hands
-// each batch the depth buffer as it stood before it (occluder_depth); a fragment whose box entry
-// lies behind that depth leaves after one fetch. BC_WRITE_DEPTH=0 builds the baseline without
-// depth output (box-face depth, early-z on).
+// How the true depth gets out (BC_WRITE_DEPTH, one SPIR-V each):
+//   2  nearest-hit buffer (the default where 64-bit atomics exist, runtime/nearest_hit.h): the hit
+//      goes into a per-pixel uint64 (depth bits high, colour low) by atomicMax, and a compute pass
+//      resolves it into the colour and depth targets. The shader writes no gl_FragDepth, so it
+//      keeps lavapipe's fast early-test path, and a fragment whose box entry lies behind the
+//      nearest hit so far (instances come front to back) skips the march.
+//   1  gl_FragDepth: exact, but every fragment runs late-tested; with the occlusion test the
+//      instances come in batches, each tested against the depth before it (occluder_depth).
+//   0  no depth output: the box-face baseline with early-z, for the overdraw benchmark.
 #extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_vote : require
 #include "animation.h"
 #include "bindings.h"
 #include "cube_raycast.h"
@@ -21,6 +26,10 @@
 #ifndef BC_WRITE_DEPTH
 #define BC_WRITE_DEPTH 1
 #endif
+#if BC_WRITE_DEPTH == 2
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
+#endif
 
 layout(constant_id = BC_SPEC_LINEAR_STEPS) const int kLinearSteps = 10;
 layout(constant_id = BC_SPEC_REFINE_STEPS) const int kRefineSteps = 8;
@@ -28,6 +37,8 @@ layout(constant_id = BC_SPEC_OCCLUSION_TEST) const bool kOcclusionTest = false;
 layout(constant_id = BC_SPEC_COUNT_FRAGMENTS) const bool kCountFragments = false;
 layout(constant_id = BC_SPEC_CUBE) const bool kCube = false;
 layout(constant_id = BC_SPEC_ANIMATED) const bool kAnimated = false;
+layout(constant_id = BC_SPEC_FRONT_FACES) const bool kFrontFaces = false;
+layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchLinearBinary;  // SearchMethod
 
 layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(set = 0, binding = BC_BINDING_OCCLUDER_DEPTH) uniform sampler2D occluder_depth;
@@ -47,57 +58,98 @@ layout(location = 5) flat in float in_phase;
 
 layout(location = 0) out vec4 out_color;
 
-#if !BC_WRITE_DEPTH
-// Depth comes from the rasteriser, so the test may run before the shader even though the debug
-// counter writes memory (which would otherwise force late tests).
+#if BC_WRITE_DEPTH == 0 || BC_WRITE_DEPTH == 2
+// Depth comes from the rasteriser (or not from this pass at all), so the tests may run before the
+// shader even though it writes memory (which would otherwise force late tests). On lavapipe a
+// late-tested fragment was measured about 7x dearer even when it only discards.
 layout(early_fragment_tests) in;
 #endif
+#if BC_WRITE_DEPTH == 2
+layout(std430, set = 0, binding = BC_BINDING_NEAREST_HIT) buffer NearestBlock { uint64_t nearest[]; };
+uint pixelIndex() { return uint(gl_FragCoord.y) * uint(frame.viewport.x) + uint(gl_FragCoord.x); }
+#endif
+
+// The eye -> back-face segment the march runs along, in box and world coordinates. The rasteriser
+// gives the back-face point, or, with front faces (the nearest-hit pass: their depth is a bound
+// that early depth tests can reject on), the entry point, from which the exit is found.
+vec3 g_back_box;
+vec3 g_back_world;
 
 // Reversed-Z depth of a point at fraction t of the eye -> back-face segment.
 float depthAt(float t) {
-  vec4 clip = frame.view_proj * vec4(mix(frame.eye_world.xyz, in_world, t), 1.0);
+  vec4 clip = frame.view_proj * vec4(mix(frame.eye_world.xyz, g_back_world, t), 1.0);
   return clip.z / clip.w;
 }
 
 void main() {
+  g_back_box = in_box;
+  g_back_world = in_world;
+  if (kFrontFaces) {
+    vec3 d = in_box - in_eye_box;
+    float t_exit = max(boxExitT(in_eye_box, d), 1.0);
+    g_back_box = in_eye_box + t_exit * d;
+    g_back_world = frame.eye_world.xyz + t_exit * (in_world - frame.eye_world.xyz);
+  }
   // The near plane as a fraction of the eye -> back-face segment (view depth is linear in t).
-  float back_depth = -(frame.view * vec4(in_world, 1.0)).z;
+  float back_depth = -(frame.view * vec4(g_back_world, 1.0)).z;
   float t_near = frame.viewport.z / max(back_depth, 1e-30);
+  // lavapipe runs fragments as SIMD lanes (a subgroup) and flattens a branch on a per-lane
+  // condition into masked code that every lane pays for; neither `discard` nor `if (live)` saved
+  // any time there (bench_overdraw). A branch on a subgroup vote is uniform and really jumps, so a
+  // group whose lanes are all hidden skips the march; within a group that marches, the hidden
+  // lanes come along and drop their result.
+  bool live = true;
+#if BC_WRITE_DEPTH == 2
+  {
+    // Reversed-Z: larger is nearer. The nearest hit so far (a mesh seeded it, or an impostor drawn
+    // before this one) is nearer than the box's nearest point on this ray: nothing here can show.
+    // A stale read only lets more fragments through, never hides one: the value only grows.
+    float entry_t = impostorEntryT(in_eye_box, g_back_box, t_near);
+    float nearest_depth = uintBitsToFloat(uint(nearest[pixelIndex()] >> 32));
+    live = entry_t < 1.0 && nearest_depth <= depthAt(entry_t);
+  }
+#endif
   if (kOcclusionTest) {
     // Reversed-Z: larger is nearer. Something drawn earlier is nearer than the box's nearest
     // point on this ray, so nothing in the box can show here.
-    float entry_t = impostorEntryT(in_eye_box, in_box, t_near);
-    if (entry_t >= 1.0 || texelFetch(occluder_depth, ivec2(gl_FragCoord.xy), 0).r > depthAt(entry_t))
-      discard;
-  }
-  if (kCountFragments) atomicAdd(shaded_fragments, 1u);
-
-  vec4 tile = vec4(1.0, 1.0, 0.0, 0.0);
-  if (kAnimated) {
-    int f = animationFrame(int(frame.time.x), frame.time.y, in_phase, pack.layer_info.z,
-                           int(pack.cube_centre.w));
-    tile = animationTileTransform(f, int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
+    float entry_t = impostorEntryT(in_eye_box, g_back_box, t_near);
+    live = live && entry_t < 1.0 &&
+           texelFetch(occluder_depth, ivec2(gl_FragCoord.xy), 0).r <= depthAt(entry_t);
   }
 
-  float hit_t;
-  vec3 texel;  // uv and array layer of the hit's normal and albedo
-  if (kCube) {
-    CubeHit hit = castCubeImpostor(cube_layers, tile, pack.cube_centre.xyz, pack.cube_scale.xyz,
-                                   in_eye_box, in_box, t_near, kLinearSteps, kRefineSteps);
-    if (!hit.hit) discard;
-    hit_t = hit.t;
-    CubeCoord c = cubeFaceUv((hit.point - pack.cube_centre.xyz) * pack.cube_scale.xyz);
-    texel = vec3(tile.zw + c.uv * tile.xy, float(c.face * pack.layer_info.y + hit.layer));
-  } else {
-    PlanarHit hit = castPlanarImpostorTiled(depth_layers, tile, in_eye_box, in_box, t_near,
-                                            pack.layer_info.x, kLinearSteps, kRefineSteps);
-    if (!hit.hit) discard;
-    hit_t = hit.t;
-    texel = vec3(tile.zw + hit.point.xy * tile.xy, float(hit.layer));
+  bool hit = false;
+  float hit_t = 1.0;
+  vec3 texel = vec3(0.0);  // uv and array layer of the hit's normal and albedo
+  if (subgroupAny(live)) {
+    if (kCountFragments && live) atomicAdd(shaded_fragments, 1u);
+    vec4 tile = vec4(1.0, 1.0, 0.0, 0.0);
+    if (kAnimated) {
+      int f = animationFrame(int(frame.time.x), frame.time.y, in_phase, pack.layer_info.z,
+                             int(pack.cube_centre.w));
+      tile = animationTileTransform(f, int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
+    }
+    if (kCube) {
+      CubeHit c_hit = castCubeImpostorSearch(cube_layers, tile, pack.cube_centre.xyz,
+                                             pack.cube_scale.xyz, in_eye_box, g_back_box, t_near,
+                                             kSearch, kLinearSteps, kRefineSteps);
+      hit = c_hit.hit;
+      hit_t = c_hit.t;
+      CubeCoord c = cubeFaceUv((c_hit.point - pack.cube_centre.xyz) * pack.cube_scale.xyz);
+      texel = vec3(tile.zw + c.uv * tile.xy, float(c.face * pack.layer_info.y + c_hit.layer));
+    } else {
+      // depth_layers twice: its mip levels 1.. are the skip pyramid (raycast.h).
+      PlanarHit p_hit = castPlanarImpostorSearch(depth_layers, depth_layers, tile, in_eye_box, g_back_box,
+                                                 t_near, pack.layer_info.x, kSearch, kLinearSteps,
+                                                 kRefineSteps);
+      hit = p_hit.hit;
+      hit_t = p_hit.t;
+      texel = vec3(tile.zw + p_hit.point.xy * tile.xy, float(p_hit.layer));
+    }
   }
+  if (!hit || !live) discard;
 
-  vec3 world_hit = mix(frame.eye_world.xyz, in_world, hit_t);
-#if BC_WRITE_DEPTH
+  vec3 world_hit = mix(frame.eye_world.xyz, g_back_world, hit_t);
+#if BC_WRITE_DEPTH == 1
   gl_FragDepth = depthAt(hit_t);
 #endif
 
@@ -107,5 +159,13 @@ void main() {
   vec3 to_eye = normalize(frame.eye_world.xyz - world_hit);
   vec3 color = shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo,
                                frame.light_color.rgb, frame.light_color.w);
+#if BC_WRITE_DEPTH == 2
+  // Depth bits above colour: the largest value is the nearest hit, and its colour comes with it.
+  // Opaque alpha keeps the colour word non-zero, which marks the pixel as an impostor's.
+  uint64_t packed = (uint64_t(floatBitsToUint(depthAt(hit_t))) << 32) |
+                    uint64_t(packUnorm4x8(vec4(color, 1.0)));
+  atomicMax(nearest[pixelIndex()], packed);
+#else
   out_color = vec4(color, 1.0);
+#endif
 }

@@ -1,6 +1,7 @@
 // Shared pieces of the boxcast subcommands.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -20,5 +21,6 @@ Runner addBakeCommand(CLI::App& app);
 Runner addRenderCommand(CLI::App& app);
 Runner addDemoCommand(CLI::App& app);
 Runner addInspectCommand(CLI::App& app);
+Runner addBenchCommand(CLI::App& app);  // tools/cmd_bench.cpp
 
 }  // namespace boxcast::cli

@@ -5,10 +5,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "baker/bake_pack.h"
+#include "asteroid_packs.h"
 #include "cli_common.h"
 #include "core/input_error.h"
-#include "demo_scenes/asteroid.h"
 #include "scene_runner.h"
 
 namespace boxcast::cli {
@@ -21,26 +20,6 @@ struct DemoOptions {
   SceneRunOptions run;
   CLI::Option* frames_flag = nullptr;
 };
-
-constexpr int kAsteroidKinds = 3;
-
-// A cached pack is reused only if it loads and was baked from the same mesh and settings.
-Pack asteroidPack(int kind, const std::filesystem::path& dir) {
-  PlanarBakeSettings settings;
-  settings.resolution = 128;
-  const std::string source = "procedural:asteroid:" + std::to_string(kind);
-  const std::string canonical = settings.canonical();
-  try {
-    Pack cached = readPack(dir);
-    if (cached.manifest.source_mesh == source &&
-        cached.manifest.settings_hash == fnv1a64Hex(canonical.data(), canonical.size()))
-      return cached;
-  } catch (const InputError&) {
-    // not baked yet, or by an older build: bake it again
-  }
-  std::printf("baking asteroid %d into %s\n", kind, dir.string().c_str());
-  return bakePackFromMesh(makeAsteroid(uint32_t(kind + 1), 4), source, dir, settings);
-}
 
 int runDemo(const DemoOptions& o) {
   if (o.scene != "asteroid-ring")

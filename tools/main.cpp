@@ -16,13 +16,14 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
 
-  CLI::App app{"boxcast: volumetric impostors (bake, render, demo, inspect)"};
+  CLI::App app{"boxcast: volumetric impostors (bake, render, demo, inspect, bench)"};
   app.require_subcommand(1);
   std::map<std::string, boxcast::cli::Runner> runners;
   runners["bake"] = boxcast::cli::addBakeCommand(app);
   runners["render"] = boxcast::cli::addRenderCommand(app);
   runners["demo"] = boxcast::cli::addDemoCommand(app);
   runners["inspect"] = boxcast::cli::addInspectCommand(app);
+  runners["bench"] = boxcast::cli::addBenchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -96,14 +96,16 @@ CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run) {
   cmd->add_option("--stats-json", run.stats_json, "write frame statistics (JSON)");
   cmd->add_flag("--count-fragments", run.count_fragments, "count the fragments that march (debug variant)");
   cmd->add_flag("!--no-depth-output", run.write_depth, "baseline: no gl_FragDepth (wrong intersections, early-z on)");
+  cmd->add_flag("--frag-depth", run.frag_depth,
+                "true depth by gl_FragDepth instead of the nearest-hit buffer (slower on lavapipe)");
   cmd->add_option("--occlusion-batches", run.occlusion_batches,
-                  "front-to-back batches with an occlusion test between them (1 = none)");
+                  "front-to-back batches with a depth update between them (0 = default)");
   return cmd->add_option("--frames", run.frames, "frames to render (window: 0 = until closed)");
 }
 
 int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs) {
-  if (o.occlusion_batches < 1 || o.occlusion_batches > 64)
-    throw InputError("--occlusion-batches", "expected 1..64");
+  if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
+    throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");
   // snprintf gets the pattern, so it must hold exactly one %d and nothing else with a '%'.
   if (o.out.find('%') != std::string::npos &&
@@ -123,7 +125,8 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   variant.refine_steps = scene.refine_steps;
   variant.count_fragments = o.count_fragments;
   variant.write_depth = o.write_depth;
-  variant.occlusion_test = o.occlusion_batches > 1;
+  variant.nearest_hit = !o.frag_depth;
+  variant.occlusion_test = o.frag_depth && o.occlusion_batches > 1;
   Renderer renderer(ctx, uint32_t(scene.width), uint32_t(scene.height), variant);
   renderer.setOcclusionBatches(o.occlusion_batches);
   for (size_t i = 0; i < packs.size(); ++i) {
@@ -189,8 +192,10 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     if (o.count_fragments) s["shaded_fragments"] = renderer.lastShadedFragments();
     s["linear_steps"] = scene.linear_steps;
     s["refine_steps"] = scene.refine_steps;
-    s["depth_output"] = o.write_depth;
-    s["occlusion_batches"] = o.write_depth ? o.occlusion_batches : 1;
+    s["depth_output"] = !o.write_depth               ? "box_faces"
+                        : renderer.variant().nearest_hit ? "nearest_hit"
+                                                         : "frag_depth";
+    s["occlusion_batches"] = renderer.impostorBatches();
     if (o.stats) std::printf("%s\n", s.dump(2).c_str());
     if (!o.stats_json.empty()) {
       std::ofstream out(o.stats_json);

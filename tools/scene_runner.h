@@ -24,14 +24,14 @@ struct SceneRunOptions {
   std::string stats_json;  // write statistics
   bool count_fragments = false;
   bool write_depth = true;    // false: the baseline without depth output (for overdraw numbers)
-  // Front-to-back batches of the impostor pass with an occlusion test between them (1 = none).
-  // Off by default: on lavapipe a fragment costs about the same whether it marches or leaves
-  // after the test, so batches cut marched fragments but not time (see README, "Overdraw").
-  int occlusion_batches = 1;
+  bool frag_depth = false;    // true depth by gl_FragDepth instead of the nearest-hit buffer
+  // Front-to-back batches of the impostor pass with a depth update between them (Renderer::
+  // setOcclusionBatches): 0 = the renderer's default (nearest-hit 8, gl_FragDepth 1).
+  int occlusion_batches = 0;
 };
 
 // The flags every scene-running command shares: --window, --screenshot, --stats, --stats-json,
-// --count-fragments, --no-depth-output, --occlusion-batches, --depth-out. Returns --frames, whose
+// --count-fragments, --no-depth-output, --frag-depth, --occlusion-batches, --depth-out. Returns --frames, whose
 // default differs per command (the caller checks ->count()).
 CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run);
 

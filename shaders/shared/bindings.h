@@ -7,12 +7,19 @@
 #define BC_BINDING_INSTANCES 1  // readonly buffer InstanceData[]
 #define BC_BINDING_OCCLUDER_DEPTH 2  // sampler2D: the depth buffer as it was before this batch
 #define BC_BINDING_COUNTERS 3        // buffer: debug counters (shaded fragments)
+#define BC_BINDING_NEAREST_HIT 4     // buffer uint64[w*h]: nearest hit per pixel (nearest_hit.h)
 // Set 1: per pack. Each pack binds all four; the representation it is not drawn with gets a
 // 1-texel stand-in.
 #define BC_BINDING_DEPTH_LAYERS 0  // sampler2D, RGBA = planar layers 0..3 (an atlas if animated)
 #define BC_BINDING_NORMALS 1       // sampler2DArray: planar layer l at l; cube face f layer l at f*L+l
 #define BC_BINDING_CUBE_LAYERS 2   // sampler2DArray, 6 layers = cube faces +X -X +Y -Y +Z -Z
 #define BC_BINDING_ALBEDO 3        // sampler2DArray, indexed like the normals
+
+// The nearest-hit seed and resolve compute passes (runtime/nearest_hit.h), their own set 0.
+#define BC_NEAREST_BUFFER 0       // buffer uint64[w*h]
+#define BC_NEAREST_SCENE_DEPTH 1  // sampler2D: the meshes' depth (seed)
+#define BC_NEAREST_COLOR 2        // image2D rgba8: the colour target (resolve)
+#define BC_NEAREST_DEPTH_OUT 3    // buffer float[w*h]: resolved depth, copied into the depth target
 
 // Specialization constants of the impostor fragment shader.
 #define BC_SPEC_LINEAR_STEPS 0  // linear search steps across the box (Risser: 10)
@@ -21,5 +28,7 @@
 #define BC_SPEC_COUNT_FRAGMENTS 3  // bool: count fragments that march (debug)
 #define BC_SPEC_CUBE 4             // bool: cube-map representation (else planar)
 #define BC_SPEC_ANIMATED 5         // bool: pick the frame's tile of an animation atlas
+#define BC_SPEC_SEARCH 6           // int: search method, SearchMethod (kSearch* in raycast.h)
+#define BC_SPEC_FRONT_FACES 16      // bool: drawn with front faces (nearest-hit pass)
 
 #endif

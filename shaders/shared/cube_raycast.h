@@ -33,9 +33,13 @@
 
 #ifdef __cplusplus
 #define LAYER_CUBE const CubeLayerTexture&
+namespace boxcast::shader {
+inline int cubeTextureWidth(const CubeLayerTexture& tex) { return tex.faces[0].width; }
+}  // namespace boxcast::shader
 #else
 #define LAYER_CUBE sampler2DArray
 #define sampleCubeLayers(tex, face, uv) textureLod(tex, vec3(uv, float(face)), 0.0)
+#define cubeTextureWidth(tex) textureSize(tex, 0).x
 #endif
 
 BC_BEGIN
@@ -160,6 +164,99 @@ BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centr
   if (t0 >= 1.0f) return result;
   result = marchCubeLayers(cube_layers, tile, centre_box, box_to_radius, eye_box + t0 * d, back_box, linear_steps,
                            refine_steps);
+  result.t = t0 + (1.0f - t0) * result.t;
+  return result;
+}
+
+// ---- Search methods (issue 6; the method ids are in raycast.h) --------------------------------
+//
+// As for planar layers, with the margin taken at r = |q| against the pairs along q's direction.
+// kSearchMinMaxSkip has no pyramid on a cube map (a ray's path over the faces is not a straight
+// walk over one grid): it runs kSearchAdaptiveSecant with kSkipFallbackSteps steps per diameter
+// instead, which is what the skip itself falls back to. The adaptive count measures the ray in
+// texels at unit radius: a face's R texels span 2 units there, so R texels make one diameter.
+
+// Refinement of a bracket on the box segment a -> b, as refinePlanar.
+BC_INLINE float refineCube(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
+                           vec3 a, vec3 b, float t_out, float g_out, float t_in, float g_in,
+                           int steps, bool secant) {
+  float len0 = t_in - t_out;
+  float radius = len0;
+  for (int k = 0; k < steps; ++k) {
+    float t_mid = bracketStep(t_out, g_out, t_in, g_in, secant, radius, len0);
+    radius *= 0.5f;
+    vec3 q = (mix(a, b, t_mid) - centre_box) * box_to_radius;
+    float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
+    if (g >= 0.0f) {
+      t_in = t_mid;
+      g_in = g;
+    } else {
+      t_out = t_mid;
+      g_out = g;
+    }
+  }
+  return t_in;
+}
+
+// marchCubeLayers with the search method chosen (linear_binary gives exactly marchCubeLayers).
+BC_INLINE CubeHit marchCubeSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
+                                  vec3 a, vec3 b, int method, int linear_steps, int refine_steps) {
+  CubeHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = b;
+  result.layer = 0;
+  if (method == kSearchMinMaxSkip) {
+    method = kSearchAdaptiveSecant;
+    linear_steps = kSkipFallbackSteps;
+  }
+  int n = linear_steps;
+  if (searchIsAdaptive(method)) {
+    float across = float(cubeTextureWidth(cube_layers)) * tile.x;  // texels per diameter
+    n = adaptiveStepCount(0.5f * length((b - a) * box_to_radius) * across, across, linear_steps);
+  }
+  float t_out = 0.0f;
+  float g_out = -1.0f;
+  float t_in = -1.0f;
+  float g_in = 0.0f;
+  for (int i = 0; i <= n; ++i) {
+    float t = float(i) / float(n);
+    vec3 q = (mix(a, b, t) - centre_box) * box_to_radius;
+    float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
+    if (g >= 0.0f) {
+      t_in = t;
+      g_in = g;
+      break;
+    }
+    t_out = t;
+    g_out = g;
+  }
+  if (t_in < 0.0f) return result;
+  if (t_in > 0.0f)
+    t_in = refineCube(cube_layers, tile, centre_box, box_to_radius, a, b, t_out, g_out, t_in, g_in,
+                      refine_steps, searchUsesSecant(method));
+  result.hit = true;
+  result.t = t_in;
+  result.point = mix(a, b, t_in);
+  vec3 q = (result.point - centre_box) * box_to_radius;
+  result.layer = hitLayer(cubeLayersAt(cube_layers, tile, q), length(q));
+  return result;
+}
+
+// castCubeImpostor with the search method chosen.
+BC_INLINE CubeHit castCubeImpostorSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box,
+                                         vec3 box_to_radius, vec3 eye_box, vec3 back_box, float t_near,
+                                         int method, int linear_steps, int refine_steps) {
+  vec3 d = back_box - eye_box;
+  float t0 = max(boxEntryT(eye_box, d), t_near);
+  CubeHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = back_box;
+  result.layer = 0;
+  if (t0 >= 1.0f) return result;
+  result = marchCubeSearch(cube_layers, tile, centre_box, box_to_radius, eye_box + t0 * d, back_box,
+                           method, linear_steps, refine_steps);
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
 }

@@ -9,11 +9,24 @@
 #include "glsl_cpp.h"
 
 #ifdef __cplusplus
+#include "cpu_layer_pyramid.h"
 #include "cpu_layer_texture.h"
 #define LAYER_TEXTURE const LayerTexture&
+#define LAYER_PYRAMID const LayerPyramid&
+namespace boxcast::shader {
+inline int layerTextureWidth(const LayerTexture& tex) { return tex.width; }
+}  // namespace boxcast::shader
 #else
 #define LAYER_TEXTURE sampler2D
 #define sampleLayers(tex, uv) textureLod(tex, uv, 0.0)
+#define layerTextureWidth(tex) textureSize(tex, 0).x
+// The skip pyramid is mip levels 1.. of the depth image itself (cpu_layer_pyramid.h): the shader
+// passes the same sampler twice and reads the bounds with texelFetch, which ignores the sampler's
+// maxLod = 0 (that clamp keeps every filtered sample on level 0).
+#define LAYER_PYRAMID sampler2D
+#define pyramidLevels(tex) textureQueryLevels(tex)
+#define pyramidSize(tex, level) textureSize(tex, level)
+#define fetchPyramid(tex, c, level) texelFetch(tex, c, level)
 #endif
 
 BC_BEGIN
@@ -173,7 +186,413 @@ BC_INLINE PlanarHit castPlanarImpostor(LAYER_TEXTURE depth_layers, vec3 eye_box,
                                  t_near, axis, linear_steps, refine_steps);
 }
 
+// ---- Search methods (issue 6) -----------------------------------------------------------------
+//
+// The values of SearchMethod (runtime/pipelines.h), passed as the specialization constant
+// BC_SPEC_SEARCH; a pipeline holds exactly one.
+BC_CONST int kSearchLinearBinary = 0;    // N linear samples, M bisections (marchPlanarLayersTiled)
+BC_CONST int kSearchLinearSecant = 1;    // N linear samples, M false-position (secant) steps
+BC_CONST int kSearchAdaptiveBinary = 2;  // N from the ray's length in texels, M bisections
+BC_CONST int kSearchAdaptiveSecant = 3;  // N from the ray's length in texels, M secant steps
+BC_CONST int kSearchMinMaxSkip = 4;      // min/max pyramid skip, exact cell solve; N = step cap
+BC_CONST int kSearchMethodCount = 5;
+
+// A skip that runs out of its step budget hands the rest of the ray to an adaptive secant march of
+// kSkipFallbackSteps steps per box side (see marchPlanarSkip).
+BC_CONST int kSkipFallbackSteps = 16;
+// Depth slack (box units) added to every bound: covers float rounding in the filtering, which is a
+// convex combination of the texels but computed in float. Half a texel's worth of a 1-in-4096 depth
+// step, far below any error the benches can see.
+BC_CONST float kSkipSlack = 1e-5f;
+
+BC_INLINE bool searchIsAdaptive(int method) {
+  return method == kSearchAdaptiveBinary || method == kSearchAdaptiveSecant;
+}
+BC_INLINE bool searchUsesSecant(int method) {
+  return method == kSearchLinearSecant || method == kSearchAdaptiveSecant || method == kSearchMinMaxSkip;
+}
+
+// How far depth d lies inside the layer pairs (box depth units): >= 0 exactly where
+// insideLayerPairs holds (for finite floats a - b >= 0 iff a >= b), negative outside, and
+// continuous in d and in the sampled layers. It is the function the secant steps find a root of.
+BC_INLINE float insideMargin(vec4 layers, float d) {
+  return max(min(d - layers.x, layers.y - d), min(d - layers.z, layers.w - d));
+}
+
+// The adaptive step count: every ray samples at the same spacing in texels, texels_across /
+// linear_steps (texels_across: texels along one box side), so linear_steps is the count for a ray
+// one box side long; a diagonal ray through the whole box gets up to 1.73x that (capped at 2x), a
+// ray that clips a corner a few steps (at least 1). The fixed count spends the same steps on both.
+BC_INLINE int adaptiveStepCount(float length_texels, float texels_across, int linear_steps) {
+  float n = ceil(float(linear_steps) * length_texels / max(texels_across, 1.0f));
+  return int(clamp(n, 1.0f, float(2 * linear_steps)));
+}
+
+// The planar layers at layer-space point p through the animation tile transform.
+BC_INLINE vec4 planarLayersAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3 p) {
+  return sampleLayers(depth_layers, vec2(tile.z, tile.w) + vec2(p.x, p.y) * vec2(tile.x, tile.y));
+}
+
+// The next point of a bracket [t_out (margin g_out < 0), t_in (g_in >= 0)]: the midpoint for
+// bisection, or with `secant` the ITP step (interpolate, truncate, project; Oliveira & Takahashi,
+// "An Enhancement of the Bisection Method Average Performance Preserving Minmax Optimality", ACM
+// TOMS 2021): the false-position root, nudged towards the midpoint by delta = 0.1 len^2 / len0 and
+// kept within `radius` of the midpoint. With radius = len0 2^-j - len / 2 at step j the bracket
+// after j steps is at most 2 len0 2^-j (one bisection behind the worst case), while smooth margins
+// converge superlinearly. Plain false position (also Illinois) stalls on the margin's kinks at a
+// silhouette, where the outside end reads a deep inverted pair and the inside end a flat one: it
+// left 1 % of the cube's rays over a texel from the surface after 8 steps; ITP stays within 0.1.
+BC_INLINE float bracketStep(float t_out, float g_out, float t_in, float g_in, bool secant, float radius,
+                            float len0) {
+  float half_t = 0.5f * (t_out + t_in);
+  if (!secant) return half_t;
+  float len = t_in - t_out;
+  float r = radius - 0.5f * len;
+  float delta = 0.1f * len * len / max(len0, 1e-30f);
+  float t_f = (t_in * g_out - t_out * g_in) / min(g_out - g_in, -1e-30f);
+  float sigma = half_t >= t_f ? 1.0f : -1.0f;
+  float t_t = delta <= abs(half_t - t_f) ? t_f + sigma * delta : half_t;
+  return abs(t_t - half_t) <= r ? t_t : half_t - sigma * r;
+}
+
+// Shrinks the bracket [t_out, t_in] on a -> b by `steps` bisections or, with `secant`, ITP steps.
+// Returns the last inside t; layers_in is the sample there (the hit is always a sample found
+// inside, as in marchPlanarLayersTiled).
+BC_INLINE float refinePlanar(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b, float t_out,
+                             float g_out, float t_in, float g_in, int steps, bool secant,
+                             BC_INOUT(vec4) layers_in) {
+  float len0 = t_in - t_out;
+  float radius = len0;
+  for (int k = 0; k < steps; ++k) {
+    float t_mid = bracketStep(t_out, g_out, t_in, g_in, secant, radius, len0);
+    radius *= 0.5f;
+    vec3 p = mix(a, b, t_mid);
+    vec4 layers = planarLayersAt(depth_layers, tile, p);
+    float g = insideMargin(layers, p.z);
+    if (g >= 0.0f) {
+      t_in = t_mid;
+      g_in = g;
+      layers_in = layers;
+    } else {
+      t_out = t_mid;
+      g_out = g;
+    }
+  }
+  return t_in;
+}
+
+// The linear methods on a -> b: linear_steps + 1 samples (or the adaptive count), then the
+// refinement between the last outside and the first inside sample. linear_binary gives exactly
+// what marchPlanarLayersTiled gives (the same samples and decisions).
+BC_INLINE PlanarHit marchPlanarSearch(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b,
+                                      int method, int linear_steps, int refine_steps) {
+  PlanarHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = b;
+  result.layer = 0;
+  int n = linear_steps;
+  if (searchIsAdaptive(method)) {
+    // Texels across the box (one tile of an atlas); depth counts at the same density.
+    float across = float(layerTextureWidth(depth_layers)) * tile.x;
+    n = adaptiveStepCount(length(b - a) * across, across, linear_steps);
+  }
+  float t_out = 0.0f;
+  float g_out = -1.0f;
+  float t_in = -1.0f;
+  float g_in = 0.0f;
+  vec4 layers_in = vec4(0.0f);
+  for (int i = 0; i <= n; ++i) {
+    float t = float(i) / float(n);
+    vec3 p = mix(a, b, t);
+    vec4 layers = planarLayersAt(depth_layers, tile, p);
+    float g = insideMargin(layers, p.z);
+    if (g >= 0.0f) {
+      t_in = t;
+      g_in = g;
+      layers_in = layers;
+      break;
+    }
+    t_out = t;
+    g_out = g;
+  }
+  if (t_in < 0.0f) return result;
+  if (t_in > 0.0f)
+    t_in = refinePlanar(depth_layers, tile, a, b, t_out, g_out, t_in, g_in, refine_steps,
+                        searchUsesSecant(method), layers_in);
+  result.hit = true;
+  result.t = t_in;
+  result.point = mix(a, b, t_in);
+  result.layer = hitLayer(layers_in, result.point.z);
+  return result;
+}
+
+// The part of [t0, t1] where the depth za + t dz lies in [lo, hi] (widened by kSkipSlack), as
+// (start, end); start > end when there is none (an empty pair, lo > hi, has none).
+BC_INLINE vec2 depthSpan(float za, float dz, float lo, float hi, float t0, float t1) {
+  if (!(lo <= hi)) return vec2(2.0f, -1.0f);
+  lo -= kSkipSlack;
+  hi += kSkipSlack;
+  if (abs(dz) < 1e-12f) {
+    float z = za + t0 * dz;
+    return (z >= lo && z <= hi) ? vec2(t0, t1) : vec2(2.0f, -1.0f);
+  }
+  float ta = (lo - za) / dz;
+  float tb = (hi - za) / dz;
+  return vec2(max(t0, min(ta, tb)), min(t1, max(ta, tb)));
+}
+
+// The first s in [0, s_end] where the quadratic c.x + c.y s + c.z s^2 is zero, or 2 * s_end + 1
+// (past the end) when there is none; `second` gives the other root instead (also past the end if
+// none). Stable form (no cancellation between -b and the square root).
+BC_INLINE vec2 quadraticRoots(vec3 c, float s_end) {
+  float none = 2.0f * s_end + 1.0f;
+  float r0 = none;
+  float r1 = none;
+  if (abs(c.z) <= 1e-7f * (abs(c.y) + abs(c.x))) {
+    if (abs(c.y) > 1e-30f) r0 = -c.x / c.y;
+  } else {
+    float disc = c.y * c.y - 4.0f * c.z * c.x;
+    if (disc >= 0.0f) {
+      float q = -0.5f * (c.y + (c.y >= 0.0f ? sqrt(disc) : -sqrt(disc)));
+      r0 = q / c.z;
+      r1 = abs(q) > 1e-30f ? c.x / q : none;
+    }
+  }
+  if (!(r0 >= 0.0f && r0 <= s_end)) r0 = none;
+  if (!(r1 >= 0.0f && r1 <= s_end)) r1 = none;
+  return vec2(min(r0, r1), max(r0, r1));
+}
+
+BC_INLINE float evalQuadratic(vec3 c, float s) { return c.x + s * (c.y + s * c.z); }
+
+// Along a ray inside one bilinear cell, a bilinearly filtered value is a quadratic in the ray
+// parameter. With f = (fx, fy) the cell-local sample position at s = 0 and q its rate per unit s:
+// v(s) = v00 (1-fx)(1-fy) + v10 fx (1-fy) + v01 (1-fx) fy + v11 fx fy.
+BC_INLINE vec3 bilinearAlongRay(float v00, float v10, float v01, float v11, vec2 f, vec2 q) {
+  float b = v10 - v00;
+  float c = v01 - v00;
+  float d = v00 - v10 - v01 + v11;
+  return vec3(v00 + b * f.x + c * f.y + d * f.x * f.y, b * q.x + c * q.y + d * (f.x * q.y + f.y * q.x),
+              d * q.x * q.y);
+}
+
+// The exact first point of [0, s_end] (local parameter s = t - t0 of the layer-space ray a -> b)
+// inside pair `k` of one bilinear cell, whose four texels are t00..t11: entry e(s) <= z(s) <=
+// exit x(s), with e and x the bilinear quadratics and z linear. Inside is bounded by roots of
+// z - e and x - z, so the first inside point is the earliest of s = 0 and those roots at which
+// both hold (within 1e-6: a root sits on its boundary). Returns s, or a value > s_end; `layer`
+// is 2k (entered through the entry surface, or inside from the start) or 2k+1 (the exit surface).
+BC_INLINE float firstInsideInCell(vec4 t00, vec4 t10, vec4 t01, vec4 t11, int k, vec2 f, vec2 q, float z0,
+                                  float dz, float s_end, BC_OUT(int) layer) {
+  int e = 2 * k;
+  vec3 ce = bilinearAlongRay(t00[e], t10[e], t01[e], t11[e], f, q);
+  vec3 cx = bilinearAlongRay(t00[e + 1], t10[e + 1], t01[e + 1], t11[e + 1], f, q);
+  vec3 f1 = vec3(z0, dz, 0.0f) - ce;  // >= 0: past the entry
+  vec3 f2 = cx - vec3(z0, dz, 0.0f);  // >= 0: before the exit
+  float best = 2.0f * s_end + 1.0f;
+  layer = e;
+  const float tol = 1e-6f;
+  if (evalQuadratic(f1, 0.0f) >= 0.0f && evalQuadratic(f2, 0.0f) >= 0.0f) return 0.0f;
+  vec2 r1 = quadraticRoots(f1, s_end);
+  vec2 r2 = quadraticRoots(f2, s_end);
+  for (int i = 0; i < 4; ++i) {
+    float r = i == 0 ? r1.x : (i == 1 ? r1.y : (i == 2 ? r2.x : r2.y));
+    if (r > s_end || r >= best) continue;
+    if (evalQuadratic(f1, r) >= -tol && evalQuadratic(f2, r) >= -tol) {
+      best = r;
+      layer = i < 2 ? e : e + 1;
+    }
+  }
+  return best;
+}
+
+// The cell of size `size` in [lo, hi] that the ray x = xa + t dx is in just after t: by position,
+// then moved past every boundary the ray has reached by t in the exit-time arithmetic the walk
+// uses, so that rounding at a boundary never hands the walk back a cell it has just left.
+BC_INLINE ivec2 childAt(vec2 xa, vec2 dx, float t, float size, ivec2 lo, ivec2 hi) {
+  ivec2 c = clamp(ivec2(floor((xa + t * dx) / size)), lo, hi);
+  for (int k = 0; k < 2; ++k) {
+    if (dx[k] > 0.0f && c[k] < hi[k] && (float(c[k] + 1) * size - xa[k]) / dx[k] <= t) c[k] += 1;
+    if (dx[k] < 0.0f && c[k] > lo[k] && (float(c[k]) * size - xa[k]) / dx[k] <= t) c[k] -= 1;
+  }
+  return c;
+}
+
+#ifdef __cplusplus
+inline vec4 fetchLayers(const LayerTexture& tex, ivec2 c) { return tex.fetch(c.x, c.y); }
+#else
+#define fetchLayers(tex, c) textureLod(tex, (vec2(c) + 0.5) / vec2(textureSize(tex, 0)), 0.0)
+#endif
+
+// Empty-space skipping over the min/max pyramid (cpu_layer_pyramid.h), after the maximum-mipmap
+// traversal of Tevs, Ihrke & Seidel ("Maximum Mipmaps for Fast, Accurate, and Scalable Dynamic
+// Height Field Rendering", I3D 2008), generalised to layer pairs with a lower and an upper bound,
+// and ending in an exact intersection with the bilinear reconstruction instead of a search.
+//
+// The ray a -> b is walked cell by cell in bilinear-cell units (x = atlas uv * R - 0.5) from a
+// coarse level down. Per cell: the ray's t range inside the cell [t, t_exit], and the part of it
+// whose depth lies in either pair's bound (depthSpan). None: the cell holds no inside point
+// (exactly, see cpu_layer_pyramid.h), so the walk steps into the neighbour it exits into and goes
+// up a level. Some: t moves to where that part starts and the walk goes down a level. In a level-1
+// cell (2 x 2 bilinear cells) the candidate part is crossed bilinear cell by bilinear cell, and in
+// each the first inside point is solved for exactly (firstInsideInCell): a ray never steps over
+// an interval, however thin, and its hit is on the reconstructed surface to float precision.
+//
+// `steps` caps the walk (one pyramid fetch or one bilinear cell a step); a ray that runs out, or a
+// pyramid without level 1 (an odd resolution), marches the rest of the ray with adaptive secant,
+// kSkipFallbackSteps steps per box side and `refine_steps` ITP steps. A camera inside the solid
+// gets t = 0.
+BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid, vec4 tile,
+                                    vec3 a, vec3 b, int steps, int refine_steps) {
+  PlanarHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = b;
+  result.layer = 0;
+  int top = pyramidLevels(pyramid) - 1;
+  float t = 0.0f;
+  if (top >= 1) {
+    ivec2 res0 = pyramidSize(pyramid, 0);
+    vec2 xa = (vec2(tile.z, tile.w) + vec2(a.x, a.y) * vec2(tile.x, tile.y)) * vec2(res0) - 0.5f;
+    vec2 dx = (vec2(b.x, b.y) - vec2(a.x, a.y)) * vec2(tile.x, tile.y) * vec2(res0);
+    float za = a.z;
+    float dz = b.z - a.z;
+    // Start where cells are about as large as the ray's travel across the image.
+    float travel = max(abs(dx.x), abs(dx.y));
+    int level = clamp(int(ceil(log2(max(travel, 1.0f)))), 1, top);
+    ivec2 n = pyramidSize(pyramid, level);
+    float size = float(1 << level);
+    ivec2 cell = clamp(ivec2(floor(xa / size)), ivec2(0), n - ivec2(1));
+    int used = 0;
+    while (used < steps) {
+      ++used;
+      // Where the ray leaves the cell. The first and last cells of a row reach past the image
+      // (the sampler clamps there), so they have no exit on that side.
+      float t_exit = 1.0f;
+      int exit_axis = -1;
+      for (int k = 0; k < 2; ++k) {
+        float te = 2.0f;
+        if (dx[k] > 0.0f && cell[k] < n[k] - 1) te = (float(cell[k] + 1) * size - xa[k]) / dx[k];
+        if (dx[k] < 0.0f && cell[k] > 0) te = (float(cell[k]) * size - xa[k]) / dx[k];
+        if (te < t_exit) {
+          t_exit = te;
+          exit_axis = k;
+        }
+      }
+      t_exit = max(t_exit, t);
+      vec4 bound = fetchPyramid(pyramid, cell, level);
+      vec2 s0 = depthSpan(za, dz, bound.x, bound.y, t, t_exit);
+      vec2 s1 = depthSpan(za, dz, bound.z, bound.w, t, t_exit);
+      bool empty0 = s0.x > s0.y;
+      bool empty1 = s1.x > s1.y;
+      if (!(empty0 && empty1)) {
+        float t_start = max(t, min(empty0 ? 2.0f : s0.x, empty1 ? 2.0f : s1.x));
+        if (level > 1) {
+          // Down a level, at the start of the candidate part, into the child the ray is in there.
+          t = t_start;
+          --level;
+          size *= 0.5f;
+          n = pyramidSize(pyramid, level);
+          cell = childAt(xa, dx, t, size, cell * 2, cell * 2 + ivec2(1));
+          continue;
+        }
+        // Level 1: the bilinear cells of this cell from t_start to the candidate part's end. The
+        // first bilinear cell of the image reaches back to x = -0.5 (cell -1: texel 0 clamped).
+        float t_stop = max(empty0 ? -1.0f : s0.y, empty1 ? -1.0f : s1.y);
+        ivec2 lo = ivec2(cell.x == 0 ? -1 : 2 * cell.x, cell.y == 0 ? -1 : 2 * cell.y);
+        ivec2 hi = 2 * cell + ivec2(1);
+        float tc = t_start;
+        ivec2 bc = childAt(xa, dx, tc, 1.0f, lo, hi);
+        for (int j = 0; j < 6 && tc <= t_stop && used < steps; ++j) {
+          ++used;
+          float te = t_stop;
+          int axis = -1;
+          for (int k = 0; k < 2; ++k) {
+            float tk = 2.0f;
+            if (dx[k] > 0.0f && bc[k] < hi[k]) tk = (float(bc[k] + 1) - xa[k]) / dx[k];
+            if (dx[k] < 0.0f && bc[k] > lo[k]) tk = (float(bc[k]) - xa[k]) / dx[k];
+            if (tk < te) {
+              te = tk;
+              axis = k;
+            }
+          }
+          te = max(te, tc);
+          ivec2 last = res0 - ivec2(1);
+          vec4 t00 = fetchLayers(depth_layers, clamp(bc, ivec2(0), last));
+          vec4 t10 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 0), ivec2(0), last));
+          vec4 t01 = fetchLayers(depth_layers, clamp(bc + ivec2(0, 1), ivec2(0), last));
+          vec4 t11 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 1), ivec2(0), last));
+          vec2 f = xa + tc * dx - vec2(bc);
+          float s_end = te - tc;
+          float z0 = za + tc * dz;
+          int layer0;
+          int layer1;
+          float h0 = firstInsideInCell(t00, t10, t01, t11, 0, f, dx, z0, dz, s_end, layer0);
+          float h1 = firstInsideInCell(t00, t10, t01, t11, 1, f, dx, z0, dz, s_end, layer1);
+          float h = min(h0, h1);
+          if (h <= s_end) {
+            result.hit = true;
+            result.t = tc + h;
+            result.point = mix(a, b, result.t);
+            result.layer = h0 <= h1 ? layer0 : layer1;
+            return result;
+          }
+          if (axis < 0) break;
+          tc = te;
+          bc[axis] += dx[axis] > 0.0f ? 1 : -1;
+        }
+        if (used >= steps) {
+          t = tc;
+          break;
+        }
+      }
+      // Nothing in this cell: into the neighbour the ray exits into, and up a level.
+      if (exit_axis < 0) return result;  // the ray ends in this cell
+      t = t_exit;
+      cell[exit_axis] += dx[exit_axis] > 0.0f ? 1 : -1;
+      if (level < top) {
+        ++level;
+        size *= 2.0f;
+        n = pyramidSize(pyramid, level);
+        cell = cell / 2;
+      }
+    }
+  }
+  // Out of traversal steps (or no pyramid): march the rest of the ray.
+  vec3 rest = mix(a, b, t);
+  PlanarHit tail = marchPlanarSearch(depth_layers, tile, rest, b, kSearchAdaptiveSecant,
+                                     kSkipFallbackSteps, refine_steps);
+  tail.t = t + (1.0f - t) * tail.t;
+  return tail;
+}
+
+// castPlanarImpostorTiled with the search method chosen: `pyramid` is the skip pyramid of
+// depth_layers (in GLSL the same sampler again; only kSearchMinMaxSkip reads it).
+BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid,
+                                             vec4 tile, vec3 eye_box, vec3 back_box, float t_near,
+                                             int axis, int method, int linear_steps,
+                                             int refine_steps) {
+  vec3 d = back_box - eye_box;
+  float t0 = impostorEntryT(eye_box, back_box, t_near);
+  PlanarHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = vec3(0.0f);
+  result.layer = 0;
+  if (t0 >= 1.0f) return result;
+  vec3 a = toLayerSpace(eye_box + t0 * d, axis);
+  vec3 b = toLayerSpace(back_box, axis);
+  if (method == kSearchMinMaxSkip)
+    result = marchPlanarSkip(depth_layers, pyramid, tile, a, b, linear_steps, refine_steps);
+  else
+    result = marchPlanarSearch(depth_layers, tile, a, b, method, linear_steps, refine_steps);
+  result.t = t0 + (1.0f - t0) * result.t;
+  return result;
+}
+
 BC_END
+
 
 
 #endif

@@ -1,6 +1,7 @@
-// Overdraw: a block of heavily overlapping impostors, drawn with exact depth output (occlusion
-// batches, or a single batch) and without depth output (early-z on the box faces), alternating
-// in one run so the ratio is fair on a shared machine. Prints frame medians, the ratio to the
+// Overdraw: a block of heavily overlapping impostors, drawn with exact depth output (the
+// nearest-hit buffer, or gl_FragDepth in one batch or in occlusion batches) and without depth
+// output (early-z on the box faces), alternating in one run so the ratio is fair on a shared
+// machine. Prints frame medians, the ratio to the
 // no-depth baseline, and the fragments that marched per covered pixel (counting variant).
 #include <algorithm>
 #include <cmath>
@@ -20,7 +21,16 @@ namespace {
 struct Variant {
   const char* name;
   bool write_depth;
+  bool nearest_hit;
   int batches;
+
+  ImpostorVariant impostor() const {
+    ImpostorVariant iv;
+    iv.write_depth = write_depth;
+    iv.nearest_hit = nearest_hit;
+    iv.occlusion_test = batches > 1;
+    return iv;
+  }
 };
 
 double median(std::vector<double> v) {
@@ -55,17 +65,20 @@ int main(int argc, char** argv) {
 
   ContextOptions options;
   VulkanContext ctx(options);
-  const Variant variants[] = {{"no depth output (baseline)", false, 1},
-                              {"depth output, 1 batch", true, 1},
-                              {"depth output, 4 batches", true, 4},
-                              {"depth output, 8 batches", true, 8},
-                              {"depth output, 16 batches", true, 16}};
+  const Variant variants[] = {{"no depth output (baseline)", false, false, 1},
+                              {"nearest-hit, auto batches", true, true, 0},
+                              {"nearest-hit, 1 batch", true, true, 1},
+                              {"nearest-hit, 4 batches", true, true, 4},
+                              {"nearest-hit, 8 batches", true, true, 8},
+                              {"nearest-hit, 16 batches", true, true, 16},
+                              {"nearest-hit, 32 batches", true, true, 32},
+                              {"nearest-hit, 64 batches", true, true, 64},
+                              {"gl_FragDepth, 1 batch", true, false, 1},
+                              {"gl_FragDepth, 8 batches", true, false, 8},
+                              {"gl_FragDepth, 16 batches", true, false, 16}};
   std::vector<std::unique_ptr<Renderer>> renderers;
   for (const Variant& v : variants) {
-    ImpostorVariant iv;
-    iv.write_depth = v.write_depth;
-    iv.occlusion_test = v.batches > 1;
-    renderers.push_back(std::make_unique<Renderer>(ctx, width, height, iv));
+    renderers.push_back(std::make_unique<Renderer>(ctx, width, height, v.impostor()));
     renderers.back()->addPack(pack);
     renderers.back()->setOcclusionBatches(v.batches);
   }
@@ -90,20 +103,33 @@ int main(int argc, char** argv) {
   std::printf("overdraw: %zu asteroids drawn, %ux%u on %s, %d frames each (median, impostor pass)\n",
               visible.instances.size(), width, height, ctx.deviceName().c_str(), frames);
   const double base = median(ms[0]);
+  std::vector<float> reference;  // view depth of "gl_FragDepth, 1 batch": every fragment marched
+  std::vector<std::vector<float>> depths;
   for (size_t v = 0; v < std::size(variants); ++v) {
-    ImpostorVariant iv;
-    iv.write_depth = variants[v].write_depth;
-    iv.occlusion_test = variants[v].batches > 1;
+    ImpostorVariant iv = variants[v].impostor();
     iv.count_fragments = true;
     Renderer counting(ctx, width, height, iv);
     counting.addPack(pack);
     counting.setOcclusionBatches(variants[v].batches);
     counting.render(frame);
+    const std::vector<float> depth = counting.readViewDepth();
     size_t covered = 0;
-    for (float d : counting.readViewDepth()) covered += std::isfinite(d);
+    for (float d : depth) covered += std::isfinite(d);
+    if (v == 8) reference = depth;
     std::printf("  %-28s %8.1f ms  x%.2f of baseline  %.2f shaded fragments per covered pixel\n",
                 variants[v].name, median(ms[v]), median(ms[v]) / base,
                 double(counting.lastShadedFragments()) / double(std::max<size_t>(covered, 1)));
+    depths.push_back(depth);
+  }
+  // Exact depth output must agree with the variant that marches every fragment.
+  for (size_t v = 1; v < std::size(variants); ++v) {
+    size_t differ = 0;
+    for (size_t i = 0; i < reference.size(); ++i) {
+      const float a = depths[v][i], b = reference[i];
+      if (std::isfinite(a) != std::isfinite(b) || (std::isfinite(a) && std::abs(a - b) > 1e-4f * b))
+        ++differ;
+    }
+    std::printf("  %-28s %zu pixels differ from gl_FragDepth, 1 batch\n", variants[v].name, differ);
   }
   std::filesystem::remove_all(dir);
   return 0;

@@ -10,21 +10,24 @@
 
 #include "core/pack.h"
 #include "core/triangle_mesh.h"
+#include "runtime/image_metrics.h"
 #include "runtime/renderer.h"
 
 namespace boxcast::test {
 
+// The metrics themselves live in runtime/image_metrics.h (`boxcast bench accuracy` uses them too).
 struct ViewComparison {
   double iou = 0.0;                 // |impostor ∩ mesh| / |impostor ∪ mesh| of alpha coverage
   double median_depth_error = 0.0;  // median |Δ view depth| over pixels both cover (world units)
+  double p99_depth_error = 0.0;     // 99th percentile of the same
+  double psnr = 0.0;                // colour PSNR (dB) over the pixels either covers
   size_t mesh_pixels = 0;
 };
 
-// The 6 exact axis directions (zero ray components) and the 8 diagonals.
-std::vector<glm::vec3> fourteenViewDirections();
-
-// Camera looking at the box centre from `direction`, far enough to see the whole box.
-Camera cameraFor(const Box& box, glm::vec3 direction);
+// The 6 exact axis directions (zero ray components) and the 8 diagonals; the camera that looks at
+// the box centre from a direction (runtime/image_metrics.h).
+using boxcast::cameraFor;
+using boxcast::fourteenViewDirections;
 
 ViewComparison compareViews(const ColorImage& impostor, const std::vector<float>& impostor_depth,
                             const ColorImage& mesh, const std::vector<float>& mesh_depth);

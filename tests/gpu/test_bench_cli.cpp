@@ -1,0 +1,201 @@
+// `boxcast bench instances --quick` and `boxcast bench fill --quick` end to end, as a user runs
+// them: the real binary under validation (a validation error makes a bench exit 1), its header,
+// progress, CSV and PNG, and numbers that mean something: every drawn row has a positive, finite
+// time and fill rate and covers pixels; the polygon peer covers what the impostors cover; the
+// fill bench's object fills the screen, every search method is measured, and the trivial shader
+// fills faster than any impostor. Bad flags are one line and exit 2.
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "../unit/cli_fixture.h"
+#include "runtime/pipelines.h"
+
+namespace boxcast::test {
+namespace {
+
+using Row = std::map<std::string, std::string>;
+
+// RFC 4180 fields of one line (quoted fields may hold commas and doubled quotes).
+std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      out.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+struct Csv {
+  std::vector<std::string> comments;
+  std::vector<Row> rows;
+};
+
+Csv readCsv(const std::filesystem::path& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::vector<std::string> header;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("#", 0) == 0) {
+      csv.comments.push_back(line);
+      continue;
+    }
+    const std::vector<std::string> fields = csvFields(line);
+    if (header.empty()) {
+      header = fields;
+      continue;
+    }
+    EXPECT_EQ(fields.size(), header.size()) << line;
+    Row row;
+    for (size_t i = 0; i < std::min(fields.size(), header.size()); ++i) row[header[i]] = fields[i];
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+double number(const Row& row, const std::string& column) {
+  const auto found = row.find(column);
+  if (found == row.end() || found->second.empty()) return NAN;
+  return std::stod(found->second);
+}
+
+bool isPng(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char head[8] = {};
+  in.read(head, 8);
+  return in && std::string(head, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+bool hasComment(const Csv& csv, const std::string& prefix) {
+  for (const std::string& c : csv.comments)
+    if (c.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+class BenchCli : public CliFixture {};
+
+TEST_F(BenchCli, InstancesQuickMeasuresImpostorsAndTheirPolygonPeer) {
+  const CliRun r = boxcast("bench instances --quick --csv inst.csv --plot inst.png");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("boxcast bench instances"), std::string::npos);
+  EXPECT_NE(r.out.find("device: llvmpipe"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("resolution: 320x240"), std::string::npos) << "settings are printed: " << r.out;
+  EXPECT_NE(r.out.find("vertex_ms: "), std::string::npos) << "how vertex cost is separated is said";
+  EXPECT_NE(r.err.find("[instances 100%"), std::string::npos) << "progress reaches the end: " << r.err;
+  EXPECT_TRUE(isPng(dir_ / "inst.png"));
+
+  const Csv csv = readCsv(dir_ / "inst.csv");
+  EXPECT_TRUE(hasComment(csv, "# device: llvmpipe"));
+  ASSERT_EQ(csv.rows.size(), 2u * 2u * 3u) << "2 layouts x 2 counts x 3 methods";
+  std::map<std::string, double> covered;  // layout/instances/method -> covered pixels
+  std::set<std::string> methods;
+  for (const Row& row : csv.rows) {
+    const std::string key = row.at("layout") + "/" + row.at("instances") + "/" + row.at("method");
+    methods.insert(row.at("method"));
+    EXPECT_TRUE(row.at("note").empty()) << key << ": " << row.at("note");
+    for (const char* column : {"frame_ms", "vertex_ms", "covered_px", "shaded_fragments", "mpix_per_s", "triangles"}) {
+      const double v = number(row, column);
+      EXPECT_TRUE(std::isfinite(v) && v > 0) << key << " " << column << " = " << v;
+    }
+    EXPECT_GE(number(row, "fragment_ms"), 0.0) << key;
+    // Every covered pixel was shaded at least once, give or take rasterisation rules.
+    EXPECT_GE(number(row, "fragments_per_covered_px"), 0.95) << key;
+    EXPECT_LE(number(row, "coverage"), 1.0) << key;
+    covered[key] = number(row, "covered_px");
+  }
+  EXPECT_EQ(methods, (std::set<std::string>{"impostor", "mesh-full", "mesh-lod"}));
+  for (const std::string layout : {"fixed-size", "fixed-coverage"})
+    for (const std::string n : {"300", "3000"}) {
+      const double impostor = covered[layout + "/" + n + "/impostor"];
+      // The same objects: full-detail meshes cover what the impostors cover, to a few per cent;
+      // the simplified LODs lose a little silhouette, within the error the LOD rule allows.
+      EXPECT_NEAR(covered[layout + "/" + n + "/mesh-full"] / impostor, 1.0, 0.04) << layout << " " << n;
+      EXPECT_NEAR(covered[layout + "/" + n + "/mesh-lod"] / impostor, 1.0, 0.15) << layout << " " << n;
+    }
+  // Fixed coverage holds coverage still across N; fixed size lets it grow with N.
+  auto coverage = [&](const std::string& layout, const std::string& n) -> double {
+    for (const Row& row : csv.rows)
+      if (row.at("layout") == layout && row.at("instances") == n && row.at("method") == "impostor")
+        return number(row, "coverage");
+    return double(NAN);
+  };
+  EXPECT_NEAR(coverage("fixed-coverage", "3000") / coverage("fixed-coverage", "300"), 1.0, 0.1);
+  EXPECT_GT(coverage("fixed-size", "3000"), 5.0 * coverage("fixed-size", "300"));
+}
+
+TEST_F(BenchCli, FillQuickMeasuresEverySearchMethodBelowTheCeiling) {
+  const CliRun r = boxcast("bench fill --quick --csv fill.csv --plot fill.png");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("boxcast bench fill"), std::string::npos);
+  EXPECT_NE(r.out.find("device: llvmpipe"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("budgets (linear:refine steps): 4:4,10:8"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("[fill 100%"), std::string::npos) << r.err;
+  EXPECT_TRUE(isPng(dir_ / "fill.png"));
+
+  const Csv csv = readCsv(dir_ / "fill.csv");
+  EXPECT_TRUE(hasComment(csv, "# device: llvmpipe"));
+  ASSERT_EQ(csv.rows.size(), 1u + std::size(kSearchMethods) * 2u);
+  double ceiling = NAN;
+  std::set<std::string> methods;
+  for (const Row& row : csv.rows) {
+    const double mpix = number(row, "mpix_per_s");
+    EXPECT_TRUE(std::isfinite(mpix) && mpix > 0) << row.at("method") << " " << mpix;
+    EXPECT_GT(number(row, "frame_ms"), 0.0);
+    if (row.at("method") == "trivial shader") {
+      ceiling = mpix;
+      continue;
+    }
+    methods.insert(row.at("method"));
+    // One object fills the 160x120 screen, and each of its pixels runs the shader once.
+    EXPECT_GE(number(row, "covered_px"), 0.95 * 160 * 120) << row.at("method");
+    EXPECT_NEAR(number(row, "shaded_fragments"), 160.0 * 120.0, 160.0 * 120.0 * 0.02) << row.at("method");
+  }
+  for (SearchMethod m : kSearchMethods) EXPECT_EQ(methods.count(searchMethodName(m)), 1u) << searchMethodName(m);
+  ASSERT_TRUE(std::isfinite(ceiling));
+  for (const Row& row : csv.rows) {
+    if (row.at("method") == "trivial shader") continue;
+    EXPECT_LT(number(row, "mpix_per_s"), ceiling) << row.at("method") << " fills faster than a constant";
+  }
+}
+
+TEST_F(BenchCli, BadFlagsAreOneLineAndExitTwoBeforeAnyWork) {
+  struct Case {
+    const char* args;
+    const char* names;
+  };
+  const Case cases[] = {
+      {"bench instances --counts 0", "--counts"},
+      {"bench instances --layouts sideways", "--layouts"},
+      {"bench instances --sizes 0.1", "--sizes"},
+      {"bench instances --frames 0", "--frames"},
+      {"bench instances --csv no_such_folder/x.csv", "no_such_folder"},
+      {"bench fill --budgets 10", "--budgets"},
+      {"bench fill --resolutions 640by480", "--resolutions"},
+      {"bench fill --methods bogus", "--methods"},
+      {"bench fill --plot no_such_folder/x.png", "no_such_folder"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = boxcast(c.args);
+    EXPECT_EQ(r.status, 2) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+    EXPECT_EQ(r.out.find("device:"), std::string::npos) << c.args << ": ran before refusing";
+  }
+}
+
+}  // namespace
+}  // namespace boxcast::test

@@ -1,0 +1,137 @@
+// The nearest-hit pass (runtime/nearest_hit.h) against the path that marches every fragment and
+// writes gl_FragDepth: a block of heavily overlapping, interpenetrating asteroids with a polygon
+// sphere cutting through them, seen from outside and from an eye inside one of the boxes (the
+// boxes the near plane cuts take the back-face path). Every batch count must give the same depth
+// and colour as the reference, and the pass must really cull: fewer fragments march than with
+// gl_FragDepth.
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include "baker/bake_pack.h"
+#include "demo_scenes/asteroid.h"
+#include "demo_scenes/shapes.h"
+#include "render_compare.h"
+#include "runtime/vk_context.h"
+
+namespace boxcast::test {
+namespace {
+
+struct Frame {
+  ColorImage color;
+  std::vector<float> depth;
+  uint64_t marched = 0;
+};
+
+// A 6 x 6 x 3 block of asteroids spaced closer than their size: every pixel is covered many times.
+std::vector<shader::InstanceData> asteroidBlock() {
+  std::vector<shader::InstanceData> all;
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 6; ++x) {
+        const float s = 0.9f + 0.04f * float((x * 7 + y * 13 + z * 5) % 10);
+        all.push_back({glm::vec4(1.5f * (x - 2.5f), 1.5f * (y - 2.5f), -1.8f * z, 0.0f),
+                       glm::normalize(glm::vec4(x % 3, y % 5, 1.0f + z % 2, 2.0f)),
+                       glm::vec4(s, s * 0.8f, s * 1.1f, 0.0f)});
+      }
+  return all;
+}
+
+class NearestHit : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    PlanarBakeSettings settings;
+    settings.resolution = 128;
+    pack_ = new Pack(bakePackFromMesh(makeAsteroid(7, 4), "asteroid", scratchFolder("nearest_hit"), settings));
+  }
+  static void TearDownTestSuite() { delete pack_; }
+
+  // batches < 0: the reference (gl_FragDepth, one batch: every fragment marches).
+  Frame render(VulkanContext& ctx, const Camera& camera, int batches) {
+    ImpostorVariant variant;
+    variant.nearest_hit = batches >= 0;
+    variant.count_fragments = true;
+    Renderer renderer(ctx, 200, 150, variant);
+    EXPECT_EQ(renderer.variant().nearest_hit, batches >= 0) << "lavapipe has 64-bit atomics";
+    renderer.addPack(*pack_, glm::vec3(1.0f, 0.8f, 0.6f));
+    renderer.setOcclusionBatches(std::max(batches, 0));
+    const uint32_t sphere = renderer.addMesh(makeSphere(1.0f, 48));
+    FrameInput frame;
+    frame.camera = camera;
+    frame.meshes.push_back({sphere, glm::scale(glm::mat4(1.0f), glm::vec3(2.2f)), glm::vec3(0.3f, 0.5f, 0.8f)});
+    VisibleSet visible;
+    VisibilityScratch scratch;
+    const std::vector<float> radii = renderer.packRadii();
+    cullAndSortFrontToBack(asteroidBlock(), radii, camera.view(),
+                           camera.projection(200.0f / 150.0f) * camera.view(), visible, scratch);
+    EXPECT_GT(visible.instances.size(), 50u);
+    frame.impostors = &visible;
+    renderer.render(frame);
+    return {renderer.readColor(), renderer.readViewDepth(), renderer.lastShadedFragments()};
+  }
+
+  static void expectSame(const Frame& got, const Frame& want, const std::string& what) {
+    // Both march the same rays, but front faces find the segment's end by a slab test where the
+    // reference takes the rasterised back face, so the samples sit a rounding apart and the hits
+    // agree to the refinement's resolution: twice a segment (at most the largest instance's box
+    // diagonal) over 10 linear steps and 2^8 bisections.
+    const float tolerance = 2.0f * 1.1f * pack_->manifest.box.diagonal() / (10.0f * 256.0f);
+    size_t depth_differ = 0, color_differ = 0, covered = 0;
+    for (size_t i = 0; i < want.depth.size(); ++i) {
+      const float a = got.depth[i], b = want.depth[i];
+      covered += std::isfinite(b);
+      if (std::isfinite(a) != std::isfinite(b) || (std::isfinite(b) && std::abs(a - b) > tolerance))
+        ++depth_differ;
+      for (int c = 0; c < 4; ++c)
+        if (std::abs(int(got.color.rgba[i * 4 + c]) - int(want.color.rgba[i * 4 + c])) > 1) {
+          ++color_differ;
+          break;
+        }
+    }
+    EXPECT_GT(covered, want.depth.size() / 2) << what << ": the block should fill most of the view";
+    float worst = 0.0f;
+    for (size_t i = 0; i < want.depth.size(); ++i)
+      if (std::isfinite(want.depth[i]) && std::isfinite(got.depth[i]))
+        worst = std::max(worst, std::abs(got.depth[i] - want.depth[i]));
+    EXPECT_EQ(depth_differ, 0u) << what << " worst " << worst;
+    EXPECT_EQ(color_differ, 0u) << what;
+  }
+
+  static Pack* pack_;
+};
+
+Pack* NearestHit::pack_ = nullptr;
+
+TEST_F(NearestHit, EveryBatchCountGivesTheDepthAndColourOfMarchingEveryFragment) {
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  Camera outside;
+  outside.eye = {1.0f, 2.0f, 12.0f};
+  outside.target = {0.0f, 0.0f, -1.5f};
+  outside.near_plane = 0.05f;
+  const Frame reference = render(ctx, outside, -1);
+  for (int batches : {1, 3, 16, 0}) {
+    const Frame got = render(ctx, outside, batches);
+    expectSame(got, reference, "outside, batches " + std::to_string(batches));
+    EXPECT_LT(got.marched * 3, reference.marched) << "hidden fragments should skip the march";
+  }
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+}
+
+TEST_F(NearestHit, AnEyeInsideABoxAndANearPlaneCuttingOthersStayExact) {
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  Camera inside;
+  inside.eye = {0.75f, 0.75f, 0.4f};  // among the front layer's boxes, inside at least one
+  inside.target = {0.0f, 0.0f, -4.0f};
+  inside.near_plane = 0.3f;  // cuts through the neighbours' boxes too
+  const Frame reference = render(ctx, inside, -1);
+  for (int batches : {1, 4, 0}) expectSame(render(ctx, inside, batches), reference, "inside, batches " + std::to_string(batches));
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+}
+
+}  // namespace
+}  // namespace boxcast::test

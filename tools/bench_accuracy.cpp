@@ -1,0 +1,403 @@
+// `boxcast bench accuracy`: how far each search method (runtime/pipelines.h, SearchMethod) and
+// step budget lands from the mesh ground truth, and what it costs.
+//
+// Several meshes are baked, each rendered as polygons from every view direction (the ground
+// truth, `render --mode mesh`) and then as an impostor with every (method, linear, refine) budget.
+// Per budget, over all meshes and views: silhouette IoU (mean and worst view), the view-depth
+// error as a fraction of the box diagonal pooled over every pixel both images cover (median and
+// 99th percentile), colour PSNR over the pixels either covers, and the impostor pass's GPU time
+// per frame (timestamps; the fastest of --repeats frames, since the machines here are shared).
+// The metrics are runtime/image_metrics.h, the very code the GPU tests hold to their bounds.
+//
+// The Pareto front (no other budget both as fast and as accurate) is marked per representation,
+// for the median and for the 99th percentile, printed, and drawn: depth error against time.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <unistd.h>
+
+#include "baker/bake_pack.h"
+#include "bench_commands.h"
+#include "bench_output.h"
+#include "core/input_error.h"
+#include "demo_scenes/asteroid.h"
+#include "demo_scenes/shapes.h"
+#include "runtime/image_metrics.h"
+#include "runtime/renderer.h"
+#include "runtime/vk_context.h"
+
+namespace boxcast::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct AccuracyOptions {
+  std::string csv, plot;
+  bool quick = false;
+  std::string representation = "planar";
+  std::vector<std::string> methods, meshes;
+  std::vector<int> linear, refine, skip_samples;
+  int resolution = 0, size = 0, repeats = 0;  // 0: the preset's
+};
+
+struct Budget {
+  SearchMethod method;
+  int linear, refine;
+  Representation representation;
+};
+
+struct Accumulated {
+  std::vector<float> depth_errors;  // fraction of the diagonal, pooled
+  double iou_sum = 0.0, iou_min = 1.0, color_se = 0.0, ms_sum = 0.0;
+  size_t color_samples = 0, frames = 0;
+};
+
+const char* representationName(Representation r) { return r == Representation::cube ? "cube" : "planar"; }
+
+std::vector<std::string> splitList(const std::string& flag, const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  if (out.empty()) throw InputError(flag, "expected a comma-separated list, got '" + text + "'");
+  return out;
+}
+
+std::vector<int> intList(const std::string& flag, const std::string& text, int lo, int hi) {
+  std::vector<int> out;
+  for (const std::string& s : splitList(flag, text)) {
+    size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != s.size() || v < lo || v > hi)
+      throw InputError(flag, "'" + s + "' is not a whole number in [" + std::to_string(lo) + ", " +
+                                 std::to_string(hi) + "]");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::string joinInts(const std::vector<int>& v) {
+  std::string s;
+  for (int x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
+  return s;
+}
+
+SearchMethod methodByName(const std::string& name) {
+  for (SearchMethod m : kSearchMethods)
+    if (name == searchMethodName(m)) return m;
+  std::string known;
+  for (SearchMethod m : kSearchMethods) known += (known.empty() ? "" : ", ") + std::string(searchMethodName(m));
+  throw InputError("--methods", "unknown search method '" + name + "' (known: " + known + ")");
+}
+
+TriangleMesh meshByName(const std::string& name) {
+  if (name == "sphere") return makeSphere(1.0f, 96);
+  if (name == "cube") return makeCube(1.5f);
+  if (name == "torus") return makeTorus(1.0f, 0.4f, 96, 48);
+  if (name == "asteroid") return makeAsteroid(7, 5);
+  throw InputError("--meshes", "unknown mesh '" + name + "' (known: sphere, cube, torus, asteroid)");
+}
+
+// Marks the rows on the Pareto front of (time, error) within each representation: no other row
+// of that representation is at most as slow and at most as wrong, and better in one of the two.
+std::vector<bool> paretoFront(const std::vector<Budget>& budgets, const std::vector<double>& ms,
+                              const std::vector<double>& error) {
+  std::vector<bool> front(budgets.size(), false);
+  for (size_t i = 0; i < budgets.size(); ++i) {
+    bool dominated = false;
+    for (size_t j = 0; j < budgets.size() && !dominated; ++j) {
+      if (j == i || budgets[j].representation != budgets[i].representation) continue;
+      dominated = ms[j] <= ms[i] && error[j] <= error[i] && (ms[j] < ms[i] || error[j] < error[i]);
+    }
+    front[i] = !dominated;
+  }
+  return front;
+}
+
+int runBenchAccuracy(const AccuracyOptions& given) {
+  AccuracyOptions o = given;
+  // The presets: --quick is for the test (seconds); the full set for docs/results (minutes).
+  if (o.meshes.empty()) o.meshes = o.quick ? std::vector<std::string>{"sphere", "torus"}
+                                           : std::vector<std::string>{"sphere", "cube", "torus", "asteroid"};
+  if (o.linear.empty()) o.linear = o.quick ? std::vector<int>{4, 10} : std::vector<int>{4, 6, 8, 10, 12, 16, 24, 32, 48, 64};
+  if (o.refine.empty()) o.refine = o.quick ? std::vector<int>{0, 8} : std::vector<int>{0, 2, 4, 6, 8, 10};
+  if (o.skip_samples.empty()) o.skip_samples = o.quick ? std::vector<int>{2, 3} : std::vector<int>{2, 3, 4, 6, 8};
+  if (o.resolution == 0) o.resolution = o.quick ? 64 : 256;
+  if (o.size == 0) o.size = o.quick ? 96 : 256;
+  if (o.repeats == 0) o.repeats = o.quick ? 1 : 3;
+  std::vector<SearchMethod> methods;
+  if (o.methods.empty())
+    methods.assign(std::begin(kSearchMethods), std::end(kSearchMethods));
+  else
+    for (const std::string& m : o.methods) methods.push_back(methodByName(m));
+  std::vector<Representation> representations;
+  if (o.representation == "planar" || o.representation == "both") representations.push_back(Representation::planar);
+  if (o.representation == "cube" || o.representation == "both") representations.push_back(Representation::cube);
+  if (representations.empty())
+    throw InputError("--representation", "expected planar, cube or both, got '" + o.representation + "'");
+  std::vector<TriangleMesh> meshes;
+  for (const std::string& name : o.meshes) meshes.push_back(meshByName(name));
+  // Fail on an unwritable output before minutes of work, not after.
+  for (const std::string& path : {o.csv, o.plot}) {
+    if (path.empty()) continue;
+    const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+    if (!fs::is_directory(parent)) throw InputError(path, "folder '" + parent.string() + "' does not exist");
+  }
+
+  std::vector<Budget> budgets;
+  for (Representation rep : representations)
+    for (SearchMethod m : methods) {
+      const std::vector<int>& linear = m == SearchMethod::minmax_skip ? o.skip_samples : o.linear;
+      for (int n : linear)
+        for (int r : o.refine) budgets.push_back({m, n, r, rep});
+    }
+  const std::vector<glm::vec3> views = fourteenViewDirections();
+
+  ContextOptions context_options;
+  VulkanContext ctx(context_options);
+  std::string method_names;
+  for (SearchMethod m : methods) method_names += (method_names.empty() ? "" : ",") + std::string(searchMethodName(m));
+  std::string mesh_names;
+  for (const std::string& m : o.meshes) mesh_names += (mesh_names.empty() ? "" : ",") + m;
+  const std::vector<Setting> settings = {
+      {"preset", o.quick ? "quick" : "full"},
+      {"meshes", mesh_names},
+      {"representation", o.representation},
+      {"bake resolution", std::to_string(o.resolution) + " (planar and cube faces), 4 layers"},
+      {"image", std::to_string(o.size) + "x" + std::to_string(o.size) + ", one instance, 45 deg, 1.4 diagonals away"},
+      {"views", std::to_string(views.size()) + " (6 axes + 8 diagonals)"},
+      {"methods", method_names},
+      {"linear steps", joinInts(o.linear) + " (minmax-skip: samples per candidate cell " + joinInts(o.skip_samples) + ")"},
+      {"refine steps", joinInts(o.refine)},
+      {"budgets", std::to_string(budgets.size())},
+      {"time", "impostor pass, GPU timestamps, fastest of " + std::to_string(o.repeats) +
+                   " frames per view, mean over views and meshes (ms per frame)"},
+      {"depth error", "|impostor - mesh| view depth / box diagonal, pooled over pixels both cover"},
+      {"psnr", "RGB over pixels either covers, 8-bit peak"},
+      {"validation", ctx.validationEnabled() ? "on" : "off"}};
+  printBenchHeader(stdout, "accuracy", ctx.deviceName(), settings);
+
+  const double bake_work = 4.0;  // per mesh, in units of one budget over one mesh's views
+  Progress progress("accuracy", double(meshes.size()) * (bake_work + 1.0) * double(representations.size()) +
+                                    double(budgets.size() * meshes.size()));
+  const fs::path scratch = fs::temp_directory_path() / ("boxcast_bench_accuracy_" + std::to_string(::getpid()));
+  fs::remove_all(scratch);
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{scratch};
+
+  std::vector<Pack> packs;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    BakeSettings bake;
+    bake.planar.resolution = o.resolution;
+    bake.cube_resolution = o.resolution;
+    bake.bake_planar = std::find(representations.begin(), representations.end(), Representation::planar) != representations.end();
+    bake.bake_cube = std::find(representations.begin(), representations.end(), Representation::cube) != representations.end();
+    bake.report = false;
+    packs.push_back(bakePackFromMesh(meshes[i], o.meshes[i], scratch / o.meshes[i], bake));
+    progress.step("baked " + o.meshes[i], bake_work * double(representations.size()));
+  }
+
+  // The ground truth, once per mesh and view.
+  const uint32_t size = uint32_t(o.size);
+  std::vector<std::vector<ColorImage>> truth_color(meshes.size());
+  std::vector<std::vector<std::vector<float>>> truth_depth(meshes.size());
+  {
+    Renderer renderer(ctx, size, size);
+    for (size_t i = 0; i < meshes.size(); ++i) {
+      const uint32_t mesh_index = renderer.addMesh(meshes[i]);
+      for (const glm::vec3& view : views) {
+        FrameInput frame;
+        frame.camera = cameraFor(packs[i].manifest.box, view);
+        frame.meshes = {{mesh_index, glm::mat4(1.0f), glm::vec3(0.75f)}};
+        renderer.render(frame);
+        truth_color[i].push_back(renderer.readColor());
+        truth_depth[i].push_back(renderer.readViewDepth());
+      }
+      progress.step("ground truth " + o.meshes[i], double(representations.size()));
+    }
+  }
+
+  Table table({"method", "representation", "linear", "refine", "iou_mean", "iou_min", "depth_median",
+               "depth_p99", "psnr_db", "ms", "pareto_median", "pareto_p99"});
+  std::vector<double> ms(budgets.size()), median(budgets.size()), p99(budgets.size()), iou_mean(budgets.size()),
+      iou_min(budgets.size()), psnr(budgets.size());
+  for (size_t b = 0; b < budgets.size(); ++b) {
+    const Budget& budget = budgets[b];
+    ImpostorVariant variant;
+    variant.search = budget.method;
+    variant.linear_steps = budget.linear;
+    variant.refine_steps = budget.refine;
+    Renderer renderer(ctx, size, size, variant);
+    for (const Pack& pack : packs) renderer.addPack(pack, glm::vec3(1.0f), budget.representation);
+    Accumulated acc;
+    for (size_t i = 0; i < meshes.size(); ++i) {
+      VisibleSet one;
+      one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, float(i))});
+      one.pack_offsets.assign(packs.size() + 1, 0);
+      for (size_t p = i + 1; p <= packs.size(); ++p) one.pack_offsets[p] = 1;
+      const float diagonal = packs[i].manifest.box.diagonal();
+      for (size_t v = 0; v < views.size(); ++v) {
+        FrameInput frame;
+        frame.camera = cameraFor(packs[i].manifest.box, views[v]);
+        frame.impostors = &one;
+        if (i == 0 && v == 0) renderer.render(frame);  // compiles the pipeline: not timed
+        double best = std::numeric_limits<double>::infinity();
+        for (int r = 0; r < o.repeats; ++r) {
+          renderer.render(frame);
+          best = std::min(best, renderer.lastPassTimes().impostor_ms);
+        }
+        const ImageComparison c = compareImages(renderer.readColor(), renderer.readViewDepth(), truth_color[i][v],
+                                                truth_depth[i][v], true);
+        for (float e : c.depth_errors) acc.depth_errors.push_back(e / diagonal);
+        acc.iou_sum += c.iou;
+        acc.iou_min = std::min(acc.iou_min, c.iou);
+        acc.color_se += c.color_squared_error;
+        acc.color_samples += c.color_samples;
+        acc.ms_sum += best;
+        ++acc.frames;
+      }
+      progress.step(std::string(searchMethodName(budget.method)) + " " + std::to_string(budget.linear) + "+" +
+                        std::to_string(budget.refine) + " " + representationName(budget.representation) + " " +
+                        o.meshes[i],
+                    1.0);
+    }
+    ms[b] = acc.ms_sum / double(acc.frames);
+    median[b] = quantile(acc.depth_errors, 0.5);
+    p99[b] = quantile(acc.depth_errors, 0.99);
+    iou_mean[b] = acc.iou_sum / double(acc.frames);
+    iou_min[b] = acc.iou_min;
+    psnr[b] = acc.color_samples ? psnrFromMse(acc.color_se / double(acc.color_samples)) : 0.0;
+  }
+  if (ctx.validationErrors() > 0)
+    std::fprintf(stderr, "boxcast bench accuracy: %u validation errors\n", ctx.validationErrors());
+
+  const std::vector<bool> front_median = paretoFront(budgets, ms, median);
+  const std::vector<bool> front_p99 = paretoFront(budgets, ms, p99);
+  for (size_t b = 0; b < budgets.size(); ++b)
+    table.addRow({searchMethodName(budgets[b].method), representationName(budgets[b].representation),
+                  budgets[b].linear, budgets[b].refine, Cell(iou_mean[b], 5), Cell(iou_min[b], 5),
+                  Cell(median[b], 4), Cell(p99[b], 4), Cell(psnr[b], 4), Cell(ms[b], 4), int(front_median[b]),
+                  int(front_p99[b])});
+
+  std::printf("\nAll budgets (depth errors are fractions of the box diagonal):\n%s", table.aligned().c_str());
+  // The fronts, fastest first.
+  for (int which = 0; which < 2; ++which) {
+    const std::vector<bool>& front = which == 0 ? front_median : front_p99;
+    for (Representation rep : representations) {
+      Table f({"method", "linear", "refine", "depth_median", "depth_p99", "iou_mean", "psnr_db", "ms"});
+      std::vector<size_t> rows;
+      for (size_t b = 0; b < budgets.size(); ++b)
+        if (front[b] && budgets[b].representation == rep) rows.push_back(b);
+      std::sort(rows.begin(), rows.end(), [&](size_t x, size_t y) { return ms[x] < ms[y]; });
+      for (size_t b : rows)
+        f.addRow({searchMethodName(budgets[b].method), budgets[b].linear, budgets[b].refine, Cell(median[b], 4),
+                  Cell(p99[b], 4), Cell(iou_mean[b], 5), Cell(psnr[b], 4), Cell(ms[b], 4)});
+      std::printf("\nPareto front, %s, %s depth error against time:\n%s", representationName(rep),
+                  which == 0 ? "median" : "99th percentile", f.aligned().c_str());
+    }
+  }
+
+  std::vector<Setting> comments = {{"bench", "accuracy"}, {"device", ctx.deviceName()}};
+  comments.insert(comments.end(), settings.begin(), settings.end());
+  if (!o.csv.empty()) {
+    writeCsv(o.csv, table, comments);
+    std::printf("\nCSV: %s\n", o.csv.c_str());
+  }
+  if (!o.plot.empty()) {
+    // Per method its own front (its best budgets) and the overall front, for both percentiles.
+    std::vector<PlotPanel> panels;
+    for (Representation rep : representations)
+      for (int which = 0; which < 2; ++which) {
+        const std::vector<double>& error = which == 0 ? median : p99;
+        PlotPanel panel;
+        panel.title = std::string(representationName(rep)) + ": " + (which == 0 ? "median" : "99th percentile") +
+                      " depth error against time";
+        panel.x_label = "impostor pass, ms per frame";
+        panel.y_label = "depth error / box diagonal";
+        panel.log_y = true;
+        for (SearchMethod m : methods) {
+          std::vector<Budget> sub;
+          std::vector<double> sub_ms, sub_error;
+          for (size_t b = 0; b < budgets.size(); ++b)
+            if (budgets[b].method == m && budgets[b].representation == rep) {
+              sub.push_back(budgets[b]);
+              sub_ms.push_back(ms[b]);
+              sub_error.push_back(error[b]);
+            }
+          const std::vector<bool> own = paretoFront(sub, sub_ms, sub_error);
+          std::vector<std::pair<double, double>> points;
+          for (size_t k = 0; k < sub.size(); ++k)
+            if (own[k]) points.push_back({sub_ms[k], sub_error[k]});
+          std::sort(points.begin(), points.end());
+          PlotSeries s;
+          s.title = searchMethodName(m);
+          for (auto [x, y] : points) {
+            s.x.push_back(x);
+            s.y.push_back(y);
+          }
+          panel.series.push_back(s);
+        }
+        panels.push_back(panel);
+      }
+    PlotLayout layout;
+    layout.title = "boxcast bench accuracy on " + ctx.deviceName() + " (each method's Pareto front)";
+    layout.columns = 2;
+    writePlotPng(o.plot, panels, layout);
+    std::printf("plot: %s\n", o.plot.c_str());
+  }
+  std::printf("done in %s\n", formatDuration(progress.elapsedSeconds()).c_str());
+  return 0;
+}
+
+}  // namespace
+
+Runner addBenchAccuracy(CLI::App& bench) {
+  CLI::App* cmd = bench.add_subcommand(
+      "accuracy", "error against the mesh ground truth and time, per search method and step budget");
+  auto o = std::make_shared<AccuracyOptions>();
+  auto methods = std::make_shared<std::string>(), meshes = std::make_shared<std::string>();
+  auto linear = std::make_shared<std::string>(), refine = std::make_shared<std::string>();
+  auto samples = std::make_shared<std::string>();
+  cmd->add_option("--csv", o->csv, "write every budget's numbers as CSV");
+  cmd->add_option("--plot", o->plot, "draw depth error against time as a PNG (gnuplot)");
+  cmd->add_flag("--quick", o->quick, "a small set (2 meshes, 64^2 bakes, 96^2 images, 2x2 budgets): seconds");
+  cmd->add_option("--representation", o->representation, "planar, cube or both (default planar)");
+  cmd->add_option("--methods", *methods, "comma-separated search methods (default: all)");
+  cmd->add_option("--meshes", *meshes, "comma-separated: sphere, cube, torus, asteroid");
+  cmd->add_option("--linear", *linear, "linear step counts, e.g. 4,10,16");
+  cmd->add_option("--refine", *refine, "refinement step counts, e.g. 0,4,8");
+  cmd->add_option("--skip-samples", *samples, "minmax-skip: samples per candidate cell, e.g. 2,3,4");
+  cmd->add_option("--resolution", o->resolution, "bake resolution (planar and cube faces)");
+  cmd->add_option("--size", o->size, "image side in pixels");
+  cmd->add_option("--repeats", o->repeats, "frames timed per view (the fastest counts)");
+  return [o, methods, meshes, linear, refine, samples]() {
+    AccuracyOptions run = *o;
+    if (!methods->empty()) run.methods = splitList("--methods", *methods);
+    if (!meshes->empty()) run.meshes = splitList("--meshes", *meshes);
+    if (!linear->empty()) run.linear = intList("--linear", *linear, 1, 1024);
+    if (!refine->empty()) run.refine = intList("--refine", *refine, 0, 64);
+    if (!samples->empty()) run.skip_samples = intList("--skip-samples", *samples, 2, 64);
+    if (run.resolution != 0 && (run.resolution < 8 || run.resolution > 2048))
+      throw InputError("--resolution", "expected 8..2048");
+    if (run.size != 0 && (run.size < 16 || run.size > 4096)) throw InputError("--size", "expected 16..4096");
+    if (run.repeats != 0 && (run.repeats < 1 || run.repeats > 100)) throw InputError("--repeats", "expected 1..100");
+    return runBenchAccuracy(run);
+  };
+}
+
+}  // namespace boxcast::cli

@@ -1,0 +1,266 @@
+// boxcast bench fill: the impostor shader's fill rate (issue 6, point 2). One asteroid (the demo's
+// pack 0) seen from just outside its bounding sphere fills the screen; it is drawn with every
+// search method in kSearchMethods and every step budget, and beside it the device's ceiling: a
+// full-screen triangle whose fragment shader writes a constant (runtime/fill_ceiling.h), once and
+// stacked --ceiling-layers deep. All variants of one resolution are drawn in turns, frame after
+// frame, so that load on a shared machine falls on all of them alike; each reports the median of
+// its frames (GPU timestamps: clear + pass, as for the ceiling).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "asteroid_packs.h"
+#include "bench_commands.h"
+#include "bench_output.h"
+#include "core/input_error.h"
+#include "runtime/fill_ceiling.h"
+#include "runtime/renderer.h"
+#include "runtime/visibility.h"
+
+namespace boxcast::cli {
+namespace {
+
+struct Budget {
+  int linear = 10, refine = 8;
+};
+
+struct FillOptions {
+  std::vector<std::string> resolutions = {"640x480", "1024x768"};
+  std::vector<std::string> budgets = {"4:4", "10:8", "16:8", "32:8", "64:10"};
+  std::vector<std::string> methods;  // empty: every method in kSearchMethods
+  int frames = 7, warmup = 2;
+  double max_seconds = 60.0;  // per resolution: no further timed rounds once this is spent
+  bool quick = false;
+  std::string csv, plot;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+
+std::pair<uint32_t, uint32_t> parseResolution(const std::string& text) {
+  unsigned w = 0, h = 0;
+  char x = 0;
+  std::istringstream in(text);
+  in >> w >> x >> h;
+  if (!in || x != 'x' || !(in >> std::ws).eof() || w < 16 || h < 16 || w > 8192 || h > 8192)
+    throw InputError("--resolutions", "expected WIDTHxHEIGHT with 16..8192 each, got '" + text + "'");
+  return {w, h};
+}
+
+Budget parseBudget(const std::string& text) {
+  Budget b;
+  char colon = 0;
+  std::istringstream in(text);
+  in >> b.linear >> colon >> b.refine;
+  if (!in || colon != ':' || !(in >> std::ws).eof() || b.linear < 1 || b.linear > 512 || b.refine < 0 ||
+      b.refine > 64)
+    throw InputError("--budgets", "expected LINEAR:REFINE steps (1..512 : 0..64), got '" + text + "'");
+  return b;
+}
+
+SearchMethod parseMethod(const std::string& name) {
+  std::string known;
+  for (SearchMethod m : kSearchMethods) {
+    if (name == searchMethodName(m)) return m;
+    known += (known.empty() ? "" : ", ") + std::string(searchMethodName(m));
+  }
+  throw InputError("--methods", "unknown search method '" + name + "' (" + known + ")");
+}
+
+struct FillVariant {
+  std::string label;
+  SearchMethod method = SearchMethod::linear_binary;
+  Budget budget;
+  std::unique_ptr<Renderer> renderer, counting;
+  std::vector<double> ms;
+};
+
+int runFill(FillOptions o) {
+  if (o.quick) {
+    o.resolutions = {"160x120"};
+    o.budgets = {"4:4", "10:8"};
+    o.frames = 2;
+    o.warmup = 1;
+  }
+  std::vector<std::pair<uint32_t, uint32_t>> resolutions;
+  for (const std::string& r : o.resolutions) resolutions.push_back(parseResolution(r));
+  std::vector<Budget> budgets;
+  for (const std::string& b : o.budgets) budgets.push_back(parseBudget(b));
+  std::vector<SearchMethod> methods;
+  for (const std::string& m : o.methods) methods.push_back(parseMethod(m));
+  if (methods.empty()) methods.assign(std::begin(kSearchMethods), std::end(kSearchMethods));
+  if (resolutions.empty() || budgets.empty()) throw InputError("--resolutions/--budgets", "expected at least one");
+  if (o.frames < 1 || o.frames > 1000) throw InputError("--frames", "expected 1..1000");
+  if (o.warmup < 0 || o.warmup > 100) throw InputError("--warmup", "expected 0..100");
+  if (!(o.max_seconds > 0)) throw InputError("--max-seconds", "expected a positive number of seconds");
+  for (const std::string& path : {o.csv, o.plot})
+    if (!path.empty()) {
+      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty() && !std::filesystem::is_directory(parent))
+        throw InputError(path, "folder '" + parent.string() + "' does not exist");
+    }
+
+  const Pack pack = asteroidPack(0, asteroidPackFolder(0));
+  float radius = 0.0f;  // the mesh's bounding sphere about the model origin
+  for (const glm::vec3& p : asteroidMesh(0).positions) radius = std::max(radius, glm::length(p));
+  Camera camera;
+  camera.eye = glm::vec3(0.25f, 0.35f, 1.0f) * (1.05f * radius / glm::length(glm::vec3(0.25f, 0.35f, 1.0f)));
+  camera.target = {0.0f, 0.0f, 0.0f};
+  camera.near_plane = 0.01f;
+  VisibleSet visible;
+  visible.instances = {{glm::vec4(0.0f), glm::vec4(0.0f, 0.0f, 0.0f, 1.0f), glm::vec4(1.0f, 1.0f, 1.0f, 0.0f)}};
+  visible.pack_offsets = {0, 1};
+  FrameInput frame;
+  frame.camera = camera;
+  frame.impostors = &visible;
+
+  VulkanContext ctx(ContextOptions{});
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
+    return s;
+  };
+  std::vector<std::string> method_names;
+  for (SearchMethod m : methods) method_names.push_back(searchMethodName(m));
+  std::vector<Setting> settings = {
+      {"resolutions", join(o.resolutions)},
+      {"search methods", join(method_names)},
+      {"budgets (linear:refine steps)", join(o.budgets)},
+      {"frames", "up to " + std::to_string(o.frames) + " timed rounds (median; fewer once a resolution has spent " +
+                     Cell(o.max_seconds).text() + " s) after " + std::to_string(o.warmup) +
+                     " warm-up rounds; a round draws every variant of a resolution once"},
+      {"object", "asteroid pack 0 (planar 128^2, 4 layers), eye just outside its bounding sphere (radius " +
+                     Cell(double(radius), 3).text() + "), fov 45, depth output"},
+      {"frame_ms", "GPU timestamps: clear + impostor pass (ceiling: clear + full-screen triangles)"},
+      {"mpix_per_s", "covered pixels / frame_ms; shaded_mpix_per_s: fragments that ran the shader / frame_ms"},
+      {"ceiling", "one-constant fragment shader on one full-screen triangle, colour only (stacking several "
+                  "would measure nothing: llvmpipe drops what an opaque full-tile triangle covers)"},
+  };
+  printBenchHeader(stdout, "fill", ctx.deviceName(), settings);
+  settings.insert(settings.begin(), Setting{"device", ctx.deviceName()});
+  settings.insert(settings.begin(), Setting{"bench", "boxcast bench fill"});
+
+  Table table({"resolution", "method", "frames", "linear_steps", "refine_steps", "frame_ms", "covered_px", "shaded_fragments",
+               "mpix_per_s", "shaded_mpix_per_s", "share_of_ceiling"});
+  double total_work = 0;
+  for (const auto& [w, h] : resolutions)
+    total_work += double(w) * h * (methods.size() * budgets.size() + 1) * (o.frames + o.warmup + 1);
+  Progress progress("fill", total_work);
+
+  for (const auto& [width, height] : resolutions) {
+    const std::string resolution = std::to_string(width) + "x" + std::to_string(height);
+    std::vector<FillVariant> variants;
+    for (SearchMethod m : methods)
+      for (const Budget& b : budgets) {
+        FillVariant v;
+        v.method = m;
+        v.budget = b;
+        ImpostorVariant iv;
+        iv.search = m;
+        iv.linear_steps = b.linear;
+        iv.refine_steps = b.refine;
+        v.renderer = std::make_unique<Renderer>(ctx, width, height, iv);
+        iv.count_fragments = true;
+        v.counting = std::make_unique<Renderer>(ctx, width, height, iv);
+        v.renderer->addPack(pack, glm::vec3(1.0f), Representation::automatic, asteroidPackFolder(0).string());
+        v.counting->addPack(pack, glm::vec3(1.0f), Representation::automatic, asteroidPackFolder(0).string());
+        variants.push_back(std::move(v));
+      }
+    FillCeiling ceiling(ctx, width, height);
+    // This resolution's share of the progress, as total_work counted it; the last step takes the rest.
+    const double resolution_work = double(width) * height * double(variants.size() + 1) * (o.frames + o.warmup + 1);
+    double resolution_done = 0;
+    std::vector<double> ceiling_ms;
+    auto timed_start = std::chrono::steady_clock::now();
+    int timed_rounds = 0;
+    for (int f = -o.warmup; f < o.frames; ++f) {
+      if (f == 0) timed_start = std::chrono::steady_clock::now();
+      for (FillVariant& v : variants) {
+        v.renderer->render(frame);
+        if (f >= 0) v.ms.push_back(v.renderer->lastPassTimes().total_ms);
+      }
+      const double ms = ceiling.render();
+      if (f < 0) continue;
+      ceiling_ms.push_back(ms);
+      ++timed_rounds;
+      const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - timed_start).count();
+      const double work = double(width) * height * double(variants.size() + 1) * (f == 0 ? o.warmup + 1 : 1);
+      resolution_done += work;
+      progress.step(resolution + ": round " + std::to_string(f + 1) + "/" + std::to_string(o.frames) +
+                        " of all variants",
+                    work);
+      if (spent >= o.max_seconds) break;
+    }
+    const double pixels = double(width) * height;
+    const double ceiling_mpix = pixels / median(ceiling_ms) / 1000.0;
+    table.addRow({resolution, "trivial shader", timed_rounds, Cell(NAN), Cell(NAN), Cell(median(ceiling_ms), 4),
+                  uint64_t(pixels), uint64_t(pixels), Cell(ceiling_mpix, 4), Cell(ceiling_mpix, 4), Cell(1.0)});
+    for (FillVariant& v : variants) {
+      v.counting->render(frame);
+      const uint64_t shaded = v.counting->lastShadedFragments();
+      uint64_t covered = 0;
+      for (float d : v.renderer->readViewDepth()) covered += std::isfinite(d);
+      const double ms = median(v.ms);
+      table.addRow({resolution, searchMethodName(v.method), int(v.ms.size()), v.budget.linear, v.budget.refine, Cell(ms, 4), covered,
+                    shaded, Cell(double(covered) / ms / 1000.0, 4), Cell(double(shaded) / ms / 1000.0, 4),
+                    Cell(double(shaded) / ms / 1000.0 / ceiling_mpix, 3)});
+    }
+    progress.step(resolution + ": fragment counts", resolution_work - resolution_done);
+  }
+
+  std::printf("\n%s", table.aligned().c_str());
+  if (!o.csv.empty()) {
+    writeCsv(o.csv, table, settings);
+    std::printf("csv: %s\n", o.csv.c_str());
+  }
+  if (!o.plot.empty()) {
+    PlotPanel panel{"impostor fill rate against step budget, one object filling the screen",
+                    "linear steps (refine steps as listed in --budgets)", "covered Mpix/s", true, true, {},
+                    "outside right top"};
+    double min_steps = 1e9, max_steps = 0;
+    for (const Budget& b : budgets) {
+      min_steps = std::min(min_steps, double(b.linear));
+      max_steps = std::max(max_steps, double(b.linear));
+    }
+    for (const std::string& r : o.resolutions) {
+      for (const std::string& m : method_names)
+        panel.series.push_back(tableSeries(table, m + ", " + r, "linear_steps", "mpix_per_s",
+                                           {{"resolution", r}, {"method", m}}));
+      // The ceiling as a flat line across the budgets.
+      const PlotSeries c = tableSeries(table, "", "frame_ms", "mpix_per_s", {{"resolution", r}, {"method", "trivial shader"}});
+      if (!c.y.empty()) panel.series.push_back({"trivial shader (ceiling), " + r, {min_steps, max_steps}, {c.y[0], c.y[0]}});
+    }
+    writePlotPng(o.plot, std::span(&panel, 1), {"boxcast bench fill: " + ctx.deviceName(), 1200, 640, 1});
+    std::printf("plot: %s\n", o.plot.c_str());
+  }
+  std::printf("took %s\n", formatDuration(progress.elapsedSeconds()).c_str());
+  if (ctx.validationEnabled() && ctx.validationErrors() > 0) {
+    std::fprintf(stderr, "boxcast: %u Vulkan validation errors (see above)\n", ctx.validationErrors());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner addBenchFill(CLI::App& bench) {
+  auto o = std::make_shared<FillOptions>();
+  CLI::App* cmd = bench.add_subcommand("fill", "impostor fill rate per search method and step budget, beside a trivial shader");
+  cmd->add_option("--resolutions", o->resolutions, "WIDTHxHEIGHT list (default 640x480,1024x768)")->delimiter(',');
+  cmd->add_option("--budgets", o->budgets, "LINEAR:REFINE step budgets (default 4:4,10:8,16:8,32:8,64:10)")->delimiter(',');
+  cmd->add_option("--methods", o->methods, "search methods (default: all the renderer has)")->delimiter(',');
+  cmd->add_option("--frames", o->frames, "timed frames per variant, median reported (default 7)");
+  cmd->add_option("--warmup", o->warmup, "untimed rounds first (default 2)");
+  cmd->add_option("--max-seconds", o->max_seconds, "per resolution: no more timed rounds once this is spent (default 60)");
+  cmd->add_flag("--quick", o->quick, "a small run for tests: 160x120, budgets 4:4 and 10:8, 2 frames");
+  cmd->add_option("--csv", o->csv, "write the table as CSV");
+  cmd->add_option("--plot", o->plot, "write a PNG plot (gnuplot)");
+  return [o] { return runFill(*o); };
+}
+
+}  // namespace boxcast::cli

@@ -1,0 +1,489 @@
+// boxcast bench instances: fill rate against instance count (issue 6, point 1). N asteroids (the
+// demo's three baked packs) are laid out in front of the camera in two ways:
+//
+//   fixed-size      every asteroid keeps its size in pixels (--sizes, nominal diameter); they
+//                   take a centred patch of a grid that grows with N until it fills the screen,
+//                   then further grid layers stack behind, each scaled with its distance so it
+//                   projects to the same pixel size (and shifted a little, so the layers are not
+//                   perfectly aligned): coverage grows with N, then depth complexity does.
+//   fixed-coverage  one screen-filling grid of N cells; the diameter shrinks as 1/sqrt(N), so the
+//                   nominal discs cover --coverage of the screen whatever N.
+//
+// Each layout is drawn as impostors (the renderer, its defaults: 10 linear + 8 binary steps, true
+// depth out) and as its polygon peer (runtime/instanced_meshes.h): the source meshes at full
+// detail, and with meshoptimizer LODs picked by projected error. Per row: the median frame time
+// from GPU timestamps after a warm-up; its vertex part, measured by drawing the same frame into a
+// tiny target with the same projection (vertex shading, binning and set-up, almost no fragments);
+// the fragment part as the difference; covered pixels; fragments shaded per covered pixel (a
+// counting variant, one frame); Mpix/s = covered pixels / frame time.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include <meshoptimizer.h>
+
+#include "asteroid_packs.h"
+#include "bench_commands.h"
+#include "bench_output.h"
+#include "core/input_error.h"
+#include "runtime/instanced_meshes.h"
+#include "runtime/renderer.h"
+#include "runtime/visibility.h"
+
+namespace boxcast::cli {
+namespace {
+
+struct InstancesOptions {
+  std::vector<int> counts = {1000, 4000, 16000, 64000, 250000, 1000000};
+  std::vector<double> sizes = {4.0};  // fixed-size layout: nominal diameters (px)
+  std::vector<std::string> layouts = {"fixed-size", "fixed-coverage"};
+  std::vector<std::string> methods = {"impostor", "mesh-full", "mesh-lod"};
+  double coverage = 0.5;  // fixed-coverage layout: share of the screen the nominal discs cover
+  int width = 1024, height = 768;
+  int frames = 3, warmup = 1;
+  double max_seconds = 10.0;  // per measurement: no further timed frames once this is spent
+  double lod_error_px = 1.0;      // mesh-lod: coarsest LOD whose error projects to <= this
+  double max_triangles = 5e7;     // mesh-full/-lod rows above this many triangles a frame: skipped
+  uint32_t seed = 1;
+  bool quick = false;
+  std::string csv, plot;
+  CLI::Option *counts_flag = nullptr, *width_flag = nullptr, *height_flag = nullptr, *frames_flag = nullptr;
+};
+
+constexpr float kFovDegrees = 45.0f;
+constexpr float kFrontDepth = 20.0f;  // view depth of the first grid layer (world units)
+const float kLodRatios[] = {0.5f, 0.1f, 0.02f};  // share of the full mesh's triangles per LOD
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+
+uint64_t coveredPixels(const std::vector<float>& depth) {
+  return uint64_t(std::count_if(depth.begin(), depth.end(), [](float d) { return std::isfinite(d); }));
+}
+
+// World units per pixel at view depth 1.
+float worldPerPixelAtUnitDepth(int height) {
+  return 2.0f * std::tan(glm::radians(kFovDegrees) * 0.5f) / float(height);
+}
+
+// A uniformly random unit quaternion (Shoemake).
+glm::vec4 randomRotation(std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const float u1 = u(rng), u2 = 6.2831853f * u(rng), u3 = 6.2831853f * u(rng);
+  const float a = std::sqrt(1.0f - u1), b = std::sqrt(u1);
+  return {a * std::sin(u2), a * std::cos(u2), b * std::sin(u3), b * std::cos(u3)};
+}
+
+struct Field {
+  std::vector<shader::InstanceData> instances;
+  double object_px = 0;  // nominal diameter on screen
+  int layers = 1;
+};
+
+// `n` cells of `cell` pixels in a patch centred on the screen, at most cols_max x rows_max, with
+// the screen's aspect; appends the pixel centres.
+void gridPatch(size_t n, double cell, int cols_max, int rows_max, double offset_x, double offset_y,
+               int width, int height, std::vector<glm::dvec2>& centres) {
+  int cols = std::min(cols_max, int(std::ceil(std::sqrt(double(n) * cols_max / std::max(rows_max, 1)))));
+  cols = std::max(cols, 1);
+  int rows = int((n + size_t(cols) - 1) / size_t(cols));
+  if (rows > rows_max) {
+    rows = rows_max;
+    cols = int((n + size_t(rows) - 1) / size_t(rows));
+  }
+  const double x0 = 0.5 * (width - cols * cell) + offset_x, y0 = 0.5 * (height - rows * cell) + offset_y;
+  for (size_t i = 0; i < n; ++i)
+    centres.push_back({x0 + (double(i % size_t(cols)) + 0.5) * cell, y0 + (double(i / size_t(cols)) + 0.5) * cell});
+}
+
+// The nominal diameter (px) makeField gives the layout.
+double makeFieldObjectPx(const std::string& layout, size_t n, double size_px, const InstancesOptions& o) {
+  if (layout != "fixed-coverage") return size_px;
+  const int cols = int(std::ceil(std::sqrt(double(n) * o.width / o.height)));
+  const int rows = int((n + size_t(cols) - 1) / size_t(cols));
+  return std::min(double(o.width) / cols, double(o.height) / rows) * std::sqrt(4.0 * o.coverage / 3.14159265358979);
+}
+
+// The asteroid's nominal radius is 1 (model units), so scale = world diameter / 2.
+Field makeField(const std::string& layout, size_t n, double size_px, const InstancesOptions& o) {
+  Field field;
+  const double disc_per_cell = std::sqrt(4.0 * o.coverage / 3.14159265358979);  // diameter / cell
+  const float wpp = worldPerPixelAtUnitDepth(o.height);
+  std::vector<glm::dvec2> centres;
+  std::vector<int> layer_of;
+  if (layout == "fixed-coverage") {
+    const int cols = int(std::ceil(std::sqrt(double(n) * o.width / o.height)));
+    const int rows = int((n + size_t(cols) - 1) / size_t(cols));
+    const double cell = std::min(double(o.width) / cols, double(o.height) / rows);
+    field.object_px = cell * disc_per_cell;
+    gridPatch(n, cell, cols, rows, 0, 0, o.width, o.height, centres);
+    layer_of.assign(n, 0);
+  } else {
+    field.object_px = size_px;
+    const double cell = size_px / disc_per_cell;
+    const int cols_max = std::max(1, int(o.width / cell)), rows_max = std::max(1, int(o.height / cell));
+    const size_t capacity = size_t(cols_max) * size_t(rows_max);
+    for (size_t done = 0, layer = 0; done < n; ++layer) {
+      const size_t here = std::min(capacity, n - done);
+      // Golden-ratio shifts of whole layers: no two line up.
+      const double fx = std::fmod(double(layer) * 0.6180339887, 1.0), fy = std::fmod(double(layer) * 0.7548776662, 1.0);
+      gridPatch(here, cell, cols_max, rows_max, layer ? (fx - 0.5) * cell : 0, layer ? (fy - 0.5) * cell : 0,
+                o.width, o.height, centres);
+      layer_of.insert(layer_of.end(), here, int(layer));
+      done += here;
+      field.layers = int(layer) + 1;
+    }
+  }
+  // Layer k sits at depth D0 * r^k, r leaving room for the asteroids' depth (radius up to ~1.4).
+  const double r = 1.0 + 3.0 * field.object_px * wpp;
+  std::mt19937 rng(o.seed);
+  field.instances.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float depth = kFrontDepth * float(std::pow(r, layer_of[i]));
+    const float scale = 0.5f * float(field.object_px) * wpp * depth;
+    const float x = float(centres[i].x - 0.5 * o.width) * wpp * depth;
+    const float y = -float(centres[i].y - 0.5 * o.height) * wpp * depth;
+    const float kind = float(i % kAsteroidKinds);
+    field.instances.push_back({glm::vec4(x, y, -depth, 0.0f), randomRotation(rng), glm::vec4(scale, scale, scale, kind)});
+  }
+  return field;
+}
+
+// Full detail and meshoptimizer simplifications to kLodRatios of the triangles; error_model is
+// meshopt's relative error times its scale, i.e. model units.
+std::vector<MeshLod> meshLods(const TriangleMesh& full) {
+  std::vector<MeshLod> lods{{full, 0.0f}};
+  std::vector<uint32_t> indices;
+  for (const glm::uvec3& t : full.triangles) indices.insert(indices.end(), {t.x, t.y, t.z});
+  const float scale = meshopt_simplifyScale(&full.positions[0].x, full.positions.size(), sizeof(glm::vec3));
+  for (float ratio : kLodRatios) {
+    std::vector<uint32_t> out(indices.size());
+    float error = 0.0f;
+    const size_t target = size_t(double(indices.size() / 3) * ratio) * 3;
+    out.resize(meshopt_simplify(out.data(), indices.data(), indices.size(), &full.positions[0].x,
+                                full.positions.size(), sizeof(glm::vec3), target, 1.0f, 0, &error));
+    MeshLod lod;
+    lod.mesh.positions = full.positions;
+    for (size_t i = 0; i + 2 < out.size(); i += 3) lod.mesh.triangles.push_back({out[i], out[i + 1], out[i + 2]});
+    computeCornerNormals(lod.mesh);
+    lod.error_model = std::max(error * scale, lods.back().error_model);
+    lods.push_back(std::move(lod));
+  }
+  return lods;
+}
+
+struct Measurement {
+  double frame_ms = NAN, vertex_ms = NAN;
+  uint64_t covered = 0, shaded = 0, triangles = 0;
+  std::string lods;
+};
+
+// Seconds a frame takes on lavapipe, 2 cores, roughly (fitted to this machine's runs; for the ETA
+// only): impostors by instances and fragments (~ diameter^2), meshes by triangles.
+double estimatedFrameSeconds(const std::string& method, size_t n, double object_px, uint64_t triangles, bool tiny) {
+  if (method == "impostor") return double(n) * (tiny ? 3e-6 : 35e-6 + 0.65e-6 * object_px * object_px);
+  const double full = double(n) * 15e-6 + double(triangles) * 0.16e-6;
+  return tiny ? 0.55 * full : full;
+}
+
+// A measurement: warm-up (where a frame is cheap), timed frames up to --frames or --max-seconds,
+// at full size and tiny, and one counting frame.
+double estimatedSeconds(const std::string& method, size_t n, double object_px, uint64_t triangles,
+                        const InstancesOptions& o) {
+  double total = 0.5;
+  for (bool tiny : {false, true}) {
+    const double frame = estimatedFrameSeconds(method, n, object_px, triangles, tiny);
+    const int timed = std::clamp(int(std::ceil(o.max_seconds / std::max(frame, 1e-6))), 1, o.frames);
+    total += frame * (timed + (frame < 2.0 ? o.warmup : 0) + (tiny ? 0 : 1));
+  }
+  return total;
+}
+
+int runInstances(InstancesOptions o) {
+  if (o.quick) {  // small defaults; flags given explicitly still win
+    if (!o.counts_flag->count()) o.counts = {300, 3000};
+    if (!o.width_flag->count()) o.width = 320;
+    if (!o.height_flag->count()) o.height = 240;
+    if (!o.frames_flag->count()) o.frames = 2;
+  }
+  if (o.counts.empty()) throw InputError("--counts", "expected at least one count");
+  for (int n : o.counts)
+    if (n < 1 || n > 4000000) throw InputError("--counts", "expected counts in 1..4000000, got " + std::to_string(n));
+  for (double s : o.sizes)
+    if (!(s >= 0.5 && s <= 512)) throw InputError("--sizes", "expected diameters in 0.5..512 pixels");
+  for (const std::string& l : o.layouts)
+    if (l != "fixed-size" && l != "fixed-coverage")
+      throw InputError("--layouts", "unknown layout '" + l + "' (fixed-size, fixed-coverage)");
+  for (const std::string& m : o.methods)
+    if (m != "impostor" && m != "mesh-full" && m != "mesh-lod")
+      throw InputError("--methods", "unknown method '" + m + "' (impostor, mesh-full, mesh-lod)");
+  if (!(o.coverage > 0 && o.coverage <= 1)) throw InputError("--coverage", "expected a share in (0, 1]");
+  if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
+    throw InputError("--width/--height", "expected 16..8192");
+  if (o.frames < 1 || o.frames > 1000) throw InputError("--frames", "expected 1..1000");
+  if (o.warmup < 0 || o.warmup > 100) throw InputError("--warmup", "expected 0..100");
+  if (!(o.lod_error_px > 0)) throw InputError("--lod-error", "expected a positive number of pixels");
+  if (!(o.max_triangles > 0)) throw InputError("--max-triangles", "expected a positive number");
+  if (!(o.max_seconds > 0)) throw InputError("--max-seconds", "expected a positive number of seconds");
+  // Refuse a bad output path now, not after the whole run.
+  for (const std::string& path : {o.csv, o.plot})
+    if (!path.empty()) {
+      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty() && !std::filesystem::is_directory(parent))
+        throw InputError(path, "folder '" + parent.string() + "' does not exist");
+    }
+  std::sort(o.counts.begin(), o.counts.end());
+
+  std::vector<Pack> packs;
+  std::vector<std::vector<MeshLod>> lods;
+  for (int k = 0; k < kAsteroidKinds; ++k) {
+    packs.push_back(asteroidPack(k, asteroidPackFolder(k)));
+    lods.push_back(meshLods(asteroidMesh(k)));
+  }
+  const glm::vec3 rock_colors[kAsteroidKinds] = {{0.8f, 0.72f, 0.64f}, {0.85f, 0.82f, 0.78f}, {0.72f, 0.64f, 0.56f}};
+
+  const uint32_t width = uint32_t(o.width), height = uint32_t(o.height);
+  // The vertex part: the same frame, same projection, into about 1/64 of the width and height.
+  const uint32_t tiny_w = std::max(4u, width / 64), tiny_h = std::max(3u, uint32_t(std::lround(double(tiny_w) * height / width)));
+  VulkanContext ctx(ContextOptions{});
+  ImpostorVariant counting_variant;
+  counting_variant.count_fragments = true;
+  Renderer impostors(ctx, width, height), impostors_tiny(ctx, tiny_w, tiny_h),
+      impostors_counting(ctx, width, height, counting_variant);
+  InstancedMeshes meshes(ctx, width, height), meshes_tiny(ctx, tiny_w, tiny_h), meshes_counting(ctx, width, height, true);
+  for (int k = 0; k < kAsteroidKinds; ++k) {
+    for (Renderer* r : {&impostors, &impostors_tiny, &impostors_counting})
+      r->addPack(packs[size_t(k)], rock_colors[k], Representation::automatic, asteroidPackFolder(k).string());
+    for (InstancedMeshes* m : {&meshes, &meshes_tiny, &meshes_counting}) m->addMesh(lods[size_t(k)], rock_colors[k]);
+  }
+  const std::vector<float> radii = impostors.packRadii();
+
+  auto join = [](const auto& values) {
+    std::string s;
+    for (const auto& v : values) s += (s.empty() ? "" : ",") + Cell(v).text();
+    return s;
+  };
+  std::string lod_text;
+  for (size_t l = 0; l < lods[0].size(); ++l)
+    lod_text += (l ? ", " : "") + std::to_string(lods[0][l].mesh.triangles.size()) + " tris (error " +
+                Cell(double(lods[0][l].error_model), 3).text() + ")";
+  std::vector<Setting> settings = {
+      {"resolution", std::to_string(width) + "x" + std::to_string(height)},
+      {"counts", join(o.counts)},
+      {"layouts", join(o.layouts)},
+      {"fixed-size diameters (px)", join(o.sizes)},
+      {"fixed-coverage share", Cell(o.coverage).text()},
+      {"methods", join(o.methods)},
+      {"frames", "up to " + std::to_string(o.frames) + " timed (median; fewer once a measurement has spent " +
+                     Cell(o.max_seconds).text() + " s) after " + std::to_string(o.warmup) +
+                     " warm-up (skipped where a frame takes over 2 s: its cost is then the work itself)"},
+      {"impostor", std::string("the renderer's default variant: 3 planar packs (128^2, 4 layers), ") +
+                       searchMethodName(ImpostorVariant{}.search) + " " + std::to_string(ImpostorVariant{}.linear_steps) +
+                       "+" + std::to_string(ImpostorVariant{}.refine_steps) + " steps, " +
+                       (ImpostorVariant{}.write_depth ? "true depth output" : "box-face depth")},
+      {"mesh", "indexed, back faces culled, early depth, front to back; asteroid LODs (kind 0): " + lod_text},
+      {"mesh-lod rule", "coarsest LOD whose error projects to <= " + Cell(o.lod_error_px).text() + " px"},
+      {"mesh skipped above", Cell(o.max_triangles, 3).text() + " triangles a frame (--max-triangles)"},
+      {"vertex_ms", "the same frame at " + std::to_string(tiny_w) + "x" + std::to_string(tiny_h) +
+                        " with the same projection; fragment_ms = frame_ms - vertex_ms (at least 0)"},
+      {"mpix_per_s", "covered pixels / frame_ms"},
+      {"camera", "fov 45, first layer at depth 20, asteroids of nominal radius 1 (model units)"},
+      {"seed", std::to_string(o.seed)},
+  };
+  printBenchHeader(stdout, "instances", ctx.deviceName(), settings);
+  settings.insert(settings.begin(), Setting{"device", ctx.deviceName()});
+  settings.insert(settings.begin(), Setting{"bench", "boxcast bench instances"});
+
+  // The work list first, so progress can tell how much is left.
+  struct Job {
+    std::string layout;
+    double size_px;
+    size_t n;
+  };
+  std::vector<Job> jobs;
+  for (const std::string& layout : o.layouts)
+    for (double size : layout == "fixed-size" ? o.sizes : std::vector<double>{0.0})
+      for (int n : o.counts) jobs.push_back({layout, size, size_t(n)});
+  // Triangles per instance of the mesh methods, from the LOD rule at the nominal size (estimates).
+  auto triangles_per_instance = [&](const std::string& method, double object_px) -> uint64_t {
+    if (method == "impostor") return 12;
+    size_t lod = 0;
+    if (method == "mesh-lod")
+      for (size_t l = lods[0].size() - 1; l > 0 && lod == 0; --l)
+        if (lods[0][l].error_model * 0.5 * object_px <= o.lod_error_px) lod = l;
+    return lods[0][lod].mesh.triangles.size();
+  };
+  double total_work = 0;
+  for (const Job& j : jobs) {
+    const double px = makeFieldObjectPx(j.layout, j.n, j.size_px, o);
+    for (const std::string& m : o.methods) {
+      const uint64_t triangles = j.n * triangles_per_instance(m, px);
+      if (m == "impostor" || double(triangles) <= o.max_triangles) total_work += estimatedSeconds(m, j.n, px, triangles, o);
+    }
+  }
+  std::printf("  estimated time: %s (a rough model of this machine)\n", formatDuration(total_work).c_str());
+  std::fflush(stdout);
+  Progress progress("instances", total_work);
+
+  Table table({"layout", "object_px", "instances", "method", "frames", "frame_ms", "vertex_ms", "fragment_ms",
+               "covered_px", "coverage", "shaded_fragments", "fragments_per_covered_px", "mpix_per_s",
+               "triangles", "lod_instances", "note"});
+  Camera camera;
+  camera.eye = {0.0f, 0.0f, 0.0f};
+  camera.target = {0.0f, 0.0f, -1.0f};
+  camera.fov_y_degrees = kFovDegrees;
+  camera.near_plane = 0.1f;
+  const glm::mat4 view = camera.view();
+  const glm::mat4 view_proj = camera.projection(float(width) / float(height)) * view;
+  VisibleSet visible;
+  VisibilityScratch scratch;
+
+  for (const Job& job : jobs) {
+    const Field field = makeField(job.layout, job.n, job.size_px, o);
+    cullAndSortFrontToBack(field.instances, radii, view, view_proj, visible, scratch);
+    FrameInput frame;
+    frame.camera = camera;
+    frame.impostors = &visible;
+    for (const std::string& method : o.methods) {
+      Measurement m;
+      std::string note;
+      int frames_timed = 0;
+      // Warm-up only where a frame is cheap; stop timing once max_seconds are spent.
+      auto timed = [&](auto&& draw, int* count) {
+        std::vector<double> ms;
+        double spent = 0;
+        int warm = o.warmup;
+        while (int(ms.size()) < o.frames) {
+          const double t = draw();
+          spent += t / 1000.0;
+          if (warm > 0 && t < 2000.0) {
+            --warm;
+            continue;
+          }
+          warm = 0;
+          ms.push_back(t);
+          if (spent >= o.max_seconds) break;
+        }
+        if (count) *count = int(ms.size());
+        return median(ms);
+      };
+      if (method == "impostor") {
+        m.frame_ms = timed([&] { impostors.render(frame); return impostors.lastPassTimes().total_ms; }, &frames_timed);
+        m.covered = coveredPixels(impostors.readViewDepth());
+        m.vertex_ms = timed([&] { impostors_tiny.render(frame); return impostors_tiny.lastPassTimes().total_ms; }, nullptr);
+        impostors_counting.render(frame);
+        m.shaded = impostors_counting.lastShadedFragments();
+        m.triangles = 12 * uint64_t(visible.instances.size());
+      } else {
+        const float lod_error = method == "mesh-lod" ? float(o.lod_error_px) : -1.0f;
+        // The triangle count is known before drawing: a frame over the budget is not drawn.
+        std::vector<uint64_t> lod_instances;
+        m.triangles = meshes.plannedTriangles(camera, visible, lod_error, &lod_instances);
+        std::string mix;
+        for (uint64_t c : lod_instances) {
+          if (!mix.empty()) mix += '/';
+          mix += std::to_string(c);
+        }
+        m.lods = method == "mesh-lod" ? mix : "";
+        if (double(m.triangles) > o.max_triangles) {
+          note = "skipped: " + Cell(double(m.triangles), 3).text() + " triangles > --max-triangles";
+        } else {
+          m.frame_ms = timed([&] { meshes.render(camera, frame.light, visible, lod_error); return meshes.lastTimes().total_ms; }, &frames_timed);
+          m.covered = coveredPixels(meshes.readViewDepth());
+          m.vertex_ms = timed([&] { meshes_tiny.render(camera, frame.light, visible, lod_error); return meshes_tiny.lastTimes().total_ms; }, nullptr);
+          meshes_counting.render(camera, frame.light, visible, lod_error);
+          m.shaded = meshes_counting.lastShadedFragments();
+        }
+      }
+      const bool drawn = std::isfinite(m.frame_ms);
+      const double covered = drawn ? double(m.covered) : NAN;
+      table.addRow({job.layout, Cell(field.object_px, 3), job.n, method, drawn ? Cell(frames_timed) : Cell(NAN),
+                    Cell(m.frame_ms, 4), Cell(m.vertex_ms, 4),
+                    Cell(std::max(m.frame_ms - m.vertex_ms, 0.0), 4), drawn ? Cell(m.covered) : Cell(NAN),
+                    Cell(covered / (double(width) * height), 3), drawn ? Cell(m.shaded) : Cell(NAN),
+                    Cell(double(m.shaded) / std::max(covered, 1.0), 3),
+                    Cell(covered / m.frame_ms / 1000.0, 4), m.triangles, m.lods, note});
+      char line[256];
+      std::snprintf(line, sizeof(line), "%s %.3g px, N=%zu, %s: %s", job.layout.c_str(), field.object_px, job.n,
+                    method.c_str(),
+                    drawn ? (Cell(m.frame_ms, 4).text() + " ms/frame, " + std::to_string(m.covered) + " px covered").c_str()
+                          : note.c_str());
+      const uint64_t planned = job.n * triangles_per_instance(method, field.object_px);
+      progress.step(line, method == "impostor" || double(planned) <= o.max_triangles
+                              ? estimatedSeconds(method, job.n, field.object_px, planned, o)
+                              : 0.0);
+    }
+  }
+
+  std::printf("\n%s", table.aligned().c_str());
+  if (!o.csv.empty()) {
+    writeCsv(o.csv, table, settings);
+    std::printf("csv: %s\n", o.csv.c_str());
+  }
+  if (!o.plot.empty()) {
+    std::vector<PlotPanel> panels = {
+        {"frame time (GPU timestamps, median)", "instances", "ms per frame", true, true, {}, "below"},
+        {"fill rate", "instances", "covered Mpix/s", true, true, {}, "below"},
+        {"fragments shaded per covered pixel", "instances", "fragments / covered pixel", true, true, {}, "below"},
+        {"vertex part (tiny target, same projection)", "instances", "ms per frame", true, true, {}, "below"}};
+    const char* columns[] = {"frame_ms", "mpix_per_s", "fragments_per_covered_px", "vertex_ms"};
+    std::set<std::pair<std::string, std::string>> series;  // (layout, object_px) in row order
+    std::vector<std::pair<std::string, std::string>> order;
+    for (size_t r = 0; r < table.rows().size(); ++r) {
+      const std::string layout = table.at(r, "layout").text();
+      const std::string px = layout == "fixed-size" ? table.at(r, "object_px").text() : "";
+      if (series.insert({layout, px}).second) order.push_back({layout, px});
+    }
+    for (size_t p = 0; p < panels.size(); ++p)
+      for (const auto& [layout, px] : order)
+        for (const std::string& method : o.methods) {
+          std::vector<std::pair<std::string, std::string>> where = {{"layout", layout}, {"method", method}};
+          if (!px.empty()) where.push_back({"object_px", px});
+          const std::string title = method + ", " + layout + (px.empty() ? "" : " " + px + " px");
+          panels[p].series.push_back(tableSeries(table, title, "instances", columns[p], where));
+        }
+    writePlotPng(o.plot, panels,
+                 {"boxcast bench instances: " + ctx.deviceName() + ", " + std::to_string(width) + "x" +
+                      std::to_string(height),
+                  760, 620, 2});
+    std::printf("plot: %s\n", o.plot.c_str());
+  }
+  std::printf("took %s\n", formatDuration(progress.elapsedSeconds()).c_str());
+  if (ctx.validationEnabled() && ctx.validationErrors() > 0) {
+    std::fprintf(stderr, "boxcast: %u Vulkan validation errors (see above)\n", ctx.validationErrors());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner addBenchInstances(CLI::App& bench) {
+  auto o = std::make_shared<InstancesOptions>();
+  CLI::App* cmd = bench.add_subcommand("instances", "fill rate against instance count, impostors and their polygon peer");
+  o->counts_flag = cmd->add_option("--counts", o->counts, "instance counts (default 1000,4000,16000,64000,250000,1000000)")->delimiter(',');
+  cmd->add_option("--sizes", o->sizes, "fixed-size layout: nominal diameters in pixels (default 4)")->delimiter(',');
+  cmd->add_option("--layouts", o->layouts, "fixed-size,fixed-coverage (default both)")->delimiter(',');
+  cmd->add_option("--methods", o->methods, "impostor,mesh-full,mesh-lod (default all)")->delimiter(',');
+  cmd->add_option("--coverage", o->coverage, "fixed-coverage layout: share of the screen covered (default 0.5)");
+  o->width_flag = cmd->add_option("--width", o->width, "image width (px, default 1024)");
+  o->height_flag = cmd->add_option("--height", o->height, "image height (px, default 768)");
+  o->frames_flag = cmd->add_option("--frames", o->frames, "timed frames per measurement, median reported (default 3)");
+  cmd->add_option("--warmup", o->warmup, "untimed frames before them, where a frame takes under 2 s (default 1)");
+  cmd->add_option("--max-seconds", o->max_seconds, "per measurement: no more timed frames once this is spent (default 10)");
+  cmd->add_option("--lod-error", o->lod_error_px, "mesh-lod: largest projected LOD error in pixels (default 1)");
+  cmd->add_option("--max-triangles", o->max_triangles, "skip mesh rows above this many triangles a frame (default 5e7)");
+  cmd->add_option("--seed", o->seed, "rotations (default 1)");
+  cmd->add_flag("--quick", o->quick, "a small run for tests: 300 and 3000 instances at 320x240, 2 frames (unless given)");
+  cmd->add_option("--csv", o->csv, "write the table as CSV");
+  cmd->add_option("--plot", o->plot, "write a PNG plot (gnuplot)");
+  return [o] { return runInstances(*o); };
+}
+
+}  // namespace boxcast::cli

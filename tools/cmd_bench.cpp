@@ -1,0 +1,21 @@
+// boxcast bench instances|fill|accuracy: the measurements users quote (README, "Results").
+#include <map>
+
+#include "bench_commands.h"
+
+namespace boxcast::cli {
+
+Runner addBenchCommand(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "measure fill rate, instance cost and accuracy");
+  bench->require_subcommand(1);
+  auto runners = std::make_shared<std::map<std::string, Runner>>();
+  (*runners)["instances"] = addBenchInstances(*bench);
+  (*runners)["fill"] = addBenchFill(*bench);
+  (*runners)["accuracy"] = addBenchAccuracy(*bench);
+  return [bench, runners]() {
+    for (CLI::App* sub : bench->get_subcommands()) return runners->at(sub->get_name())();
+    return 2;
+  };
+}
+
+}  // namespace boxcast::cli
