@@ -202,9 +202,11 @@ void InstancedMeshes::selectLods(const Camera& camera, const VisibleSet& visible
   max_lods_ = 1;
   for (const GpuInstancedMesh& m : meshes_) max_lods_ = std::max(max_lods_, m.lods.size());
   const glm::mat4 view = camera.view();
-  // Pixels per world unit at view depth z: pixels_at_unit_depth / z.
+  // Pixels per world unit at view depth z: pixels_at_unit_depth / z (the projection flips y, so
+  // its [1][1] is negative). A stand-in target chooses as the target it stands in for would.
+  const uint32_t height = lod_reference_height_ ? lod_reference_height_ : height_;
   const float pixels_at_unit_depth =
-      camera.projection(float(width_) / float(height_))[1][1] * 0.5f * float(height_);
+      std::abs(camera.projection(float(width_) / float(height_))[1][1]) * 0.5f * float(height);
   group_counts_.assign(mesh_count_ * max_lods_, 0);
   lod_of_.resize(mesh_count_ ? visible.pack_offsets[mesh_count_] : 0);
   for (size_t m = 0; m < mesh_count_; ++m) {

@@ -43,6 +43,9 @@ class InstancedMeshes {
   // lods[0] is the full mesh, later ones coarser with growing error_model. Returns the mesh's
   // index, which is the pack index (scale_pack.w) of the instances that use it.
   uint32_t addMesh(std::span<const MeshLod> lods, glm::vec3 albedo);
+  // LODs are chosen as if the target were `height` pixels tall (0: its own height), so that a tiny
+  // target standing in for a full one (a vertex-cost measurement) draws the same LODs.
+  void setLodReferenceHeight(uint32_t height) { lod_reference_height_ = height; }
   size_t lodCount(uint32_t mesh) const { return meshes_.at(mesh).lods.size(); }
   uint32_t triangleCount(uint32_t mesh, size_t lod) const { return meshes_.at(mesh).lods.at(lod).index_count / 3; }
 
@@ -105,6 +108,7 @@ class InstancedMeshes {
   std::vector<uint32_t> lod_of_;        // per visible instance, scratch
   std::vector<uint32_t> group_counts_;  // instances per (mesh, LOD), scratch
   size_t mesh_count_ = 0, max_lods_ = 1;  // of the last selectLods
+  uint32_t lod_reference_height_ = 0;
   InstancedMeshTimes times_;
   uint64_t triangles_ = 0, shaded_fragments_ = 0;
   std::vector<uint64_t> lod_instances_;

@@ -51,11 +51,13 @@ constexpr VkPipelineStageFlags2 kDepthTests =
     VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
 constexpr VkAccessFlags2 kDepthAccess =
     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-constexpr VkAccessFlags2 kStorage = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+constexpr VkAccessFlags2 kStorage =
+    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
 
 }  // namespace
 
-NearestHitPass::NearestHitPass(const VulkanContext& ctx, const GpuImage& color, const GpuImage& depth)
+NearestHitPass::NearestHitPass(const VulkanContext& ctx, const GpuImage& color,
+                               const GpuImage& depth)
     : ctx_(ctx), color_(color), depth_(depth) {
   VkDevice device = ctx.device();
   const VkDeviceSize pixels = VkDeviceSize(color.width) * color.height;
@@ -151,7 +153,8 @@ void NearestHitPass::recordSeed(VkCommandBuffer cmd, bool meshes) const {
   const VkPipelineStageFlags2 users =
       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
   if (!meshes) {
-    memoryBarrier(cmd, users, kStorage, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    memoryBarrier(cmd, users, kStorage, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
     vkCmdFillBuffer(cmd, nearest_.buffer, 0, VK_WHOLE_SIZE, 0);  // depth 0: infinitely far
     memoryBarrier(cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                   VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, kStorage);

@@ -7,6 +7,7 @@
 #include "bindings.h"
 #include "core/input_error.h"
 #include "runtime/vk_check.h"
+#include "transform.h"
 
 namespace boxcast {
 namespace {
@@ -14,9 +15,10 @@ namespace {
 constexpr uint32_t kMaxPacks = 256;
 constexpr uint32_t kTimestampCount = 3;  // frame start, after meshes, after impostors
 // The most front-to-back batches the nearest-hit pass picks by itself (setOcclusionBatches may
-// ask for more): bench_overdraw measured 16 best on a scene of depth complexity ~29, more
-// batches costing more in depth updates than they save.
+// ask for more): more cost more in depth updates than they save (bench_overdraw).
 constexpr int kNearestHitBatches = 16;
+// Fewer visible instances than this draw with gl_FragDepth when the batch count is automatic.
+constexpr size_t kNearestHitMinInstances = 64;
 
 }  // namespace
 
@@ -27,7 +29,8 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   createTargets();
   frame_uniforms_ =
       createBuffer(ctx, sizeof(shader::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
-  counters_ = createBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  counters_ =
+      createBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
 
   VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
                                   {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
@@ -79,10 +82,11 @@ void Renderer::createTargets() {
                        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
                            (nearest ? VK_IMAGE_USAGE_STORAGE_BIT : 0),
                        VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_VIEW_TYPE_2D);
-  depth_ = createImage(ctx_, width_, height_, 1, kDepthFormat,
-                       VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
-                           (nearest ? VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT : 0),
-                       VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
+  depth_ =
+      createImage(ctx_, width_, height_, 1, kDepthFormat,
+                  VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                      (nearest ? VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT : 0),
+                  VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_VIEW_TYPE_2D);
   if (nearest) nearest_hit_ = std::make_unique<NearestHitPass>(ctx_, color_, depth_);
   occluder_depth_ = createImage(ctx_, width_, height_, 1, kDepthFormat,
                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
@@ -190,11 +194,11 @@ void Renderer::writeFrameDescriptors() {
 }
 
 void Renderer::copyDepthToOccluder(VkCommandBuffer cmd) {
-  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-               VK_ACCESS_2_TRANSFER_READ_BIT);
+  imageBarrier(
+      cmd, depth_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+      VK_ACCESS_2_TRANSFER_READ_BIT);
   imageBarrier(cmd, occluder_depth_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
@@ -208,22 +212,32 @@ void Renderer::copyDepthToOccluder(VkCommandBuffer cmd) {
                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-               VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-               VK_ACCESS_2_TRANSFER_READ_BIT,
-               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  imageBarrier(
+      cmd, depth_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+}
+
+// The smallest view depth among the corners of an instance's box.
+static float nearestBoxCorner(const shader::PackConstants& pack, const shader::InstanceData& inst,
+                              const glm::mat4& view) {
+  float nearest = INFINITY;
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 q(float(c & 1), float((c >> 1) & 1), float((c >> 2) & 1));
+    const glm::vec3 model = glm::vec3(pack.box_min) + q * glm::vec3(pack.box_size);
+    const glm::vec3 world = glm::vec3(inst.position_phase) +
+                            shader::rotateByQuat(inst.rotation, glm::vec3(inst.scale_pack) * model);
+    nearest = std::min(nearest, -(view * glm::vec4(world, 1.0f)).z);
+  }
+  return nearest;
 }
 
 void Renderer::planNearestHit(const VisibleSet& visible, const Camera& camera) {
   near_instances_.clear();
   near_offsets_.assign(1, 0);
   const glm::mat4 view = camera.view();
-  // Depth complexity, estimated from the bounding spheres' projected areas: the number of
-  // batches follows it, as each batch's depth update costs a pass over the pixels.
-  const float focal_px = 0.5f * float(height_) / std::tan(glm::radians(camera.fov_y_degrees) * 0.5f);
-  double covered_px = 0.0;
   const size_t pack_count = std::min(visible.pack_offsets.size() - 1, packs_.size());
   for (size_t p = 0; p < pack_count; ++p) {
     const float radius = packs_[p].bounding_radius;
@@ -232,26 +246,29 @@ void Renderer::planNearestHit(const VisibleSet& visible, const Camera& camera) {
       const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
       const float r = radius * std::max({s.x, s.y, s.z});
       const float view_depth = -(view * glm::vec4(glm::vec3(inst.position_phase), 1.0f)).z;
-      // A little margin: front faces within rounding of the near plane may be clipped too.
-      if (view_depth - r <= camera.near_plane * 1.01f) near_instances_.push_back(inst);
-      const float r_px = std::min(r * focal_px / std::max(view_depth, camera.near_plane), 1e4f);
-      covered_px += 3.14159265 * double(r_px) * double(r_px);
+      // A little margin: front faces within rounding of the near plane may be clipped too. The
+      // bounding sphere screens; the box's corners decide (a box drawn twice costs twice).
+      const float margin = camera.near_plane * 1.01f;
+      if (view_depth - r <= margin && nearestBoxCorner(packs_[p].constants, inst, view) <= margin)
+        near_instances_.push_back(inst);
     }
     near_offsets_.push_back(uint32_t(near_instances_.size()));
   }
-  const double depth_complexity = covered_px / (double(width_) * double(height_));
-  auto_batches_ = std::clamp(int(std::lround(depth_complexity / 2.0)), 1, kNearestHitBatches);
+  // bench_overdraw measured 16 batches best both on a dense block (depth complexity ~29) and a
+  // sparse one (~3); fewer when there are too few instances to share out, as each batch's depth
+  // update costs a pass over the pixels.
+  auto_batches_ = int(std::clamp<size_t>(visible.instances.size() / 32, 1, kNearestHitBatches));
 }
 
 int Renderer::impostorBatches() const {
-  const bool nearest = variant_.nearest_hit;
+  const bool nearest = nearest_this_frame_;
   if (!nearest && !(variant_.occlusion_test && variant_.write_depth)) return 1;
   return occlusion_batches_ > 0 ? occlusion_batches_ : nearest ? auto_batches_ : 1;
 }
 
 void Renderer::recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
                                const std::function<void(bool)>& begin_pass) {
-  const bool nearest = variant_.nearest_hit;
+  const bool nearest = nearest_this_frame_;
   const bool fragdepth_occlusion = variant_.occlusion_test && variant_.write_depth && !nearest;
   const int batch_count = impostorBatches();
   const VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -261,6 +278,7 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
     ImpostorVariant variant = variant_;
     variant.cube = pack.cube;
     variant.animated = pack.animated;
+    variant.nearest_hit = nearest;
     variant.front_faces = front_faces;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 1, 1,
@@ -296,13 +314,21 @@ void Renderer::render(const FrameInput& frame,
                       const std::function<void(VkCommandBuffer, const GpuImage&)>& after,
                       std::span<const VkSemaphore> wait, std::span<const VkSemaphore> signal) {
   near_plane_ = frame.camera.near_plane;
-  const shader::FrameUniforms uniforms = makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
+  const shader::FrameUniforms uniforms =
+      makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
   std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));
   const VisibleSet* visible = frame.impostors;
+  // With a handful of instances there is little to reject early and nothing for batches to share
+  // out, and gl_FragDepth alone was measured faster there (one screen-filling object: ~1.3x).
+  nearest_this_frame_ =
+      nearest_hit_ && visible &&
+      (occlusion_batches_ > 0 || visible->instances.size() >= kNearestHitMinInstances);
   if (visible && !visible->instances.empty()) {
     // The nearest-hit pass draws the boxes the near plane cuts once more, from behind the rest.
-    if (nearest_hit_) planNearestHit(*visible, frame.camera);
-    else near_instances_.clear();
+    if (nearest_this_frame_)
+      planNearestHit(*visible, frame.camera);
+    else
+      near_instances_.clear();
     const size_t count = visible->instances.size();
     ensureInstanceCapacity(count + near_instances_.size());
     std::memcpy(instances_.mapped, visible->instances.data(), count * sizeof(shader::InstanceData));
@@ -332,11 +358,12 @@ void Renderer::render(const FrameInput& frame,
                VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
                VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
-               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  imageBarrier(
+      cmd, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
+      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 0);
 
   auto beginPass = [&](bool clear) {
@@ -388,21 +415,21 @@ void Renderer::render(const FrameInput& frame,
   // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch), between
   // the nearest-hit seed and resolve where that is on.
   const bool impostors = visible && !visible->instances.empty();
-  const bool nearest = impostors && nearest_hit_;
+  const bool nearest = impostors && nearest_this_frame_;
   if (nearest) nearest_hit_->recordSeed(cmd, !frame.meshes.empty());
   if (impostors) recordImpostors(cmd, *visible, beginPass);
   if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
   vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 2);
 
   if (!nearest) {
-  imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
-               VK_ACCESS_2_TRANSFER_READ_BIT);
-  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-               VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
-               VK_ACCESS_2_TRANSFER_READ_BIT);
+    imageBarrier(
+        cmd, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+        VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                 VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
   }
   if (after) after(cmd, color_);
   VK_CHECK(vkEndCommandBuffer(cmd));
@@ -428,7 +455,8 @@ void Renderer::render(const FrameInput& frame,
   times_.mesh_ms = double(ticks[1] - ticks[0]) * ms_per_tick;
   times_.impostor_ms = double(ticks[2] - ticks[1]) * ms_per_tick;
   times_.total_ms = double(ticks[2] - ticks[0]) * ms_per_tick;
-  shaded_fragments_ = variant_.count_fragments ? *static_cast<const uint32_t*>(counters_.mapped) : 0;
+  shaded_fragments_ =
+      variant_.count_fragments ? *static_cast<const uint32_t*>(counters_.mapped) : 0;
 }
 
 void Renderer::readback(const GpuImage& image, void* out, size_t bytes) {

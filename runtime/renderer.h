@@ -30,8 +30,8 @@ struct FrameInput {
   Light light;
   std::vector<MeshDraw> meshes;
   const VisibleSet* impostors = nullptr;  // grouped by pack index (Renderer::addPack order)
-  glm::vec4 clear_color{0.0f};             // alpha 0: "nothing here" for tests and --out
-  double time_s = 0.0;                     // global scene time (animation)
+  glm::vec4 clear_color{0.0f};            // alpha 0: "nothing here" for tests and --out
+  double time_s = 0.0;                    // global scene time (animation)
 };
 
 struct PassTimes {
@@ -74,12 +74,15 @@ class Renderer {
   // Front-to-back batches of the impostor pass; between two, the depth so far is updated for the
   // next batch's occlusion test (nearest-hit: its early depth test; gl_FragDepth with
   // occlusion_test: its occluder copy). 1 = one draw per pack; 0 = the default (nearest-hit:
-  // from the frame's estimated depth complexity, 1..16; else 1).
+  // 16, fewer for under 512 instances, gl_FragDepth for under 64; else 1).
   void setOcclusionBatches(int batches) { occlusion_batches_ = batches < 0 ? 0 : batches; }
   // Batches the impostor pass runs in (what the setting above resolves to).
   int impostorBatches() const;
   // The variant in use (nearest_hit off where the device lacks 64-bit atomics).
   const ImpostorVariant& variant() const { return variant_; }
+  // Whether the last frame's impostors went through the nearest-hit buffer (with an automatic
+  // batch count, frames of under 64 instances use gl_FragDepth).
+  bool nearestHitLastFrame() const { return nearest_this_frame_; }
   // New target size (a resized window): the colour, depth and occluder images are made anew.
   void resize(uint32_t width, uint32_t height);
   uint32_t width() const { return width_; }
@@ -106,12 +109,13 @@ class Renderer {
   GpuImage color_, depth_;
   GpuImage occluder_depth_;  // the depth buffer as it stood before the current batch
   std::unique_ptr<NearestHitPass> nearest_hit_;  // variant_.nearest_hit only
-  GpuBuffer counters_;       // debug counters written by the impostor shader
+  GpuBuffer counters_;                           // debug counters written by the impostor shader
   VkSampler nearest_ = VK_NULL_HANDLE;
   int occlusion_batches_ = 0;
   std::vector<shader::InstanceData> near_instances_;  // boxes the near plane cuts, per pack
   std::vector<uint32_t> near_offsets_;
   int auto_batches_ = 1;
+  bool nearest_this_frame_ = false;
   uint64_t shaded_fragments_ = 0;
   GpuBuffer frame_uniforms_;
   GpuBuffer instances_;

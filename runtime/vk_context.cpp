@@ -28,10 +28,14 @@ bool hasLayer(const char* name) {
 // (a CPU device) is what CI and these machines have.
 int deviceRank(VkPhysicalDeviceType type) {
   switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 3;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 1;
-    default: return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return 3;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return 1;
+    default:
+      return 0;
   }
 }
 
@@ -55,8 +59,9 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
   validation_ = options.validation || envFlag("BOXCAST_VALIDATION");
   const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
   if (validation_ && !hasLayer(kValidationLayer))
-    throw VulkanError("validation requested but VK_LAYER_KHRONOS_validation is not installed "
-                      "(Debian package vulkan-validationlayers)");
+    throw VulkanError(
+        "validation requested but VK_LAYER_KHRONOS_validation is not installed "
+        "(Debian package vulkan-validationlayers)");
 
   VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
   app.pApplicationName = "boxcast";
@@ -107,7 +112,8 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
     std::vector<VkQueueFamilyProperties> families(family_count);
     vkGetPhysicalDeviceQueueFamilyProperties(d, &family_count, families.data());
     for (uint32_t f = 0; f < family_count; ++f) {
-      if ((families[f].queueFlags & VK_QUEUE_GRAPHICS_BIT) && deviceRank(p.deviceType) > best_rank) {
+      if ((families[f].queueFlags & VK_QUEUE_GRAPHICS_BIT) &&
+          deviceRank(p.deviceType) > best_rank) {
         best_rank = deviceRank(p.deviceType);
         physical_ = d;
         queue_family_ = f;
@@ -127,19 +133,22 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
 
   // Optional features: the nearest-hit buffer of the impostor pass needs 64-bit buffer atomics
   // from fragment shaders (runtime/nearest_hit.h); without them the renderer writes gl_FragDepth.
-  VkPhysicalDeviceVulkan12Features supported12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  VkPhysicalDeviceVulkan12Features supported12{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
   VkPhysicalDeviceFeatures2 supported{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   supported.pNext = &supported12;
   vkGetPhysicalDeviceFeatures2(physical_, &supported);
   int64_atomics_ = supported.features.shaderInt64 && supported.features.fragmentStoresAndAtomics &&
                    supported12.shaderBufferInt64Atomics;
 
-  VkPhysicalDeviceVulkan13Features features13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  VkPhysicalDeviceVulkan13Features features13{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
   features13.dynamicRendering = VK_TRUE;
   features13.synchronization2 = VK_TRUE;
   // glslang's Vulkan 1.3 SPIR-V gives compute shaders LocalSizeId, which needs maintenance4.
   features13.maintenance4 = VK_TRUE;
-  VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  VkPhysicalDeviceVulkan12Features features12{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
   features12.pNext = &features13;
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
   features.pNext = &features12;
@@ -183,7 +192,8 @@ VulkanContext::~VulkanContext() {
 
 uint32_t VulkanContext::findMemoryType(uint32_t type_bits, VkMemoryPropertyFlags flags) const {
   for (uint32_t i = 0; i < memory_.memoryTypeCount; ++i)
-    if ((type_bits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & flags) == flags) return i;
+    if ((type_bits & (1u << i)) && (memory_.memoryTypes[i].propertyFlags & flags) == flags)
+      return i;
   throw VulkanError("no memory type with the requested properties");
 }
 

@@ -14,7 +14,6 @@
 //      instances come in batches, each tested against the depth before it (occluder_depth).
 //   0  no depth output: the box-face baseline with early-z, for the overdraw benchmark.
 #extension GL_GOOGLE_include_directive : require
-#extension GL_KHR_shader_subgroup_vote : require
 #include "animation.h"
 #include "bindings.h"
 #include "cube_raycast.h"
@@ -93,11 +92,10 @@ void main() {
   // The near plane as a fraction of the eye -> back-face segment (view depth is linear in t).
   float back_depth = -(frame.view * vec4(g_back_world, 1.0)).z;
   float t_near = frame.viewport.z / max(back_depth, 1e-30);
-  // lavapipe runs fragments as SIMD lanes (a subgroup) and flattens a branch on a per-lane
-  // condition into masked code that every lane pays for; neither `discard` nor `if (live)` saved
-  // any time there (bench_overdraw). A branch on a subgroup vote is uniform and really jumps, so a
-  // group whose lanes are all hidden skips the march; within a group that marches, the hidden
-  // lanes come along and drop their result.
+  // On lavapipe this test saves marches but hardly any time: a fragment costs about as much
+  // whether it marches or leaves here (bench_overdraw: 2.6 instead of 29 marches per pixel, the
+  // same frame time). What saves time is the early depth test, which rejects a fragment before
+  // the shader runs; hence the nearest-hit pass's batches. On a GPU the test saves the march.
   bool live = true;
 #if BC_WRITE_DEPTH == 2
   {
@@ -120,8 +118,8 @@ void main() {
   bool hit = false;
   float hit_t = 1.0;
   vec3 texel = vec3(0.0);  // uv and array layer of the hit's normal and albedo
-  if (subgroupAny(live)) {
-    if (kCountFragments && live) atomicAdd(shaded_fragments, 1u);
+  if (live) {
+    if (kCountFragments) atomicAdd(shaded_fragments, 1u);
     vec4 tile = vec4(1.0, 1.0, 0.0, 0.0);
     if (kAnimated) {
       int f = animationFrame(int(frame.time.x), frame.time.y, in_phase, pack.layer_info.z,

@@ -227,13 +227,19 @@ int runFill(FillOptions o) {
       min_steps = std::min(min_steps, double(b.linear));
       max_steps = std::max(max_steps, double(b.linear));
     }
-    for (const std::string& r : o.resolutions) {
-      for (const std::string& m : method_names)
-        panel.series.push_back(tableSeries(table, m + ", " + r, "linear_steps", "mpix_per_s",
-                                           {{"resolution", r}, {"method", m}}));
+    // Colour by method, dash by resolution.
+    for (size_t ri = 0; ri < o.resolutions.size(); ++ri) {
+      const std::string& r = o.resolutions[ri];
+      for (size_t mi = 0; mi < method_names.size(); ++mi) {
+        panel.series.push_back(tableSeries(table, method_names[mi] + ", " + r, "linear_steps", "mpix_per_s",
+                                           {{"resolution", r}, {"method", method_names[mi]}}));
+        panel.series.back().color = int(mi % 7) + 1;
+        panel.series.back().dash = int(ri) + 1;
+      }
       // The ceiling as a flat line across the budgets.
       const PlotSeries c = tableSeries(table, "", "frame_ms", "mpix_per_s", {{"resolution", r}, {"method", "trivial shader"}});
-      if (!c.y.empty()) panel.series.push_back({"trivial shader (ceiling), " + r, {min_steps, max_steps}, {c.y[0], c.y[0]}});
+      if (!c.y.empty())
+        panel.series.push_back({"trivial shader (ceiling), " + r, {min_steps, max_steps}, {c.y[0], c.y[0]}, 8, int(ri) + 1});
     }
     writePlotPng(o.plot, std::span(&panel, 1), {"boxcast bench fill: " + ctx.deviceName(), 1200, 640, 1});
     std::printf("plot: %s\n", o.plot.c_str());

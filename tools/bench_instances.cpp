@@ -13,8 +13,9 @@
 // depth out) and as its polygon peer (runtime/instanced_meshes.h): the source meshes at full
 // detail, and with meshoptimizer LODs picked by projected error. Per row: the median frame time
 // from GPU timestamps after a warm-up; its vertex part, measured by drawing the same frame into a
-// tiny target with the same projection (vertex shading, binning and set-up, almost no fragments);
-// the fragment part as the difference; covered pixels; fragments shaded per covered pixel (a
+// tiny target with the same projection (vertex shading, binning and set-up, almost no fragments;
+// on llvmpipe one tile, so set-up there is single-threaded and can cost more than in the full
+// frame); the fragment part as the difference, at least 0; covered pixels; fragments shaded per covered pixel (a
 // counting variant, one frame); Mpix/s = covered pixels / frame time.
 #include <algorithm>
 #include <cmath>
@@ -47,7 +48,7 @@ struct InstancesOptions {
   int frames = 3, warmup = 1;
   double max_seconds = 10.0;  // per measurement: no further timed frames once this is spent
   double lod_error_px = 1.0;      // mesh-lod: coarsest LOD whose error projects to <= this
-  double max_triangles = 5e7;     // mesh-full/-lod rows above this many triangles a frame: skipped
+  double max_triangles = 1.2e8;   // mesh-full/-lod rows above this many triangles a frame: skipped
   uint32_t seed = 1;
   bool quick = false;
   std::string csv, plot;
@@ -262,6 +263,7 @@ int runInstances(InstancesOptions o) {
       r->addPack(packs[size_t(k)], rock_colors[k], Representation::automatic, asteroidPackFolder(k).string());
     for (InstancedMeshes* m : {&meshes, &meshes_tiny, &meshes_counting}) m->addMesh(lods[size_t(k)], rock_colors[k]);
   }
+  meshes_tiny.setLodReferenceHeight(height);  // the tiny target draws the LODs the full one draws
   const std::vector<float> radii = impostors.packRadii();
 
   auto join = [](const auto& values) {
@@ -291,7 +293,9 @@ int runInstances(InstancesOptions o) {
       {"mesh-lod rule", "coarsest LOD whose error projects to <= " + Cell(o.lod_error_px).text() + " px"},
       {"mesh skipped above", Cell(o.max_triangles, 3).text() + " triangles a frame (--max-triangles)"},
       {"vertex_ms", "the same frame at " + std::to_string(tiny_w) + "x" + std::to_string(tiny_h) +
-                        " with the same projection; fragment_ms = frame_ms - vertex_ms (at least 0)"},
+                        " with the same projection; fragment_ms = frame_ms - vertex_ms (at least 0). On llvmpipe that "
+                        "target is one 64x64 tile, so its triangle set-up runs on one thread: for many small "
+                        "triangles vertex_ms can exceed frame_ms"},
       {"mpix_per_s", "covered pixels / frame_ms"},
       {"camera", "fov 45, first layer at depth 20, asteroids of nominal radius 1 (model units)"},
       {"seed", std::to_string(o.seed)},
@@ -440,13 +444,18 @@ int runInstances(InstancesOptions o) {
       const std::string px = layout == "fixed-size" ? table.at(r, "object_px").text() : "";
       if (series.insert({layout, px}).second) order.push_back({layout, px});
     }
+    // Colour by method, dash by layout (and size).
     for (size_t p = 0; p < panels.size(); ++p)
-      for (const auto& [layout, px] : order)
-        for (const std::string& method : o.methods) {
+      for (size_t li = 0; li < order.size(); ++li)
+        for (size_t mi = 0; mi < o.methods.size(); ++mi) {
+          const auto& [layout, px] = order[li];
+          const std::string& method = o.methods[mi];
           std::vector<std::pair<std::string, std::string>> where = {{"layout", layout}, {"method", method}};
           if (!px.empty()) where.push_back({"object_px", px});
           const std::string title = method + ", " + layout + (px.empty() ? "" : " " + px + " px");
           panels[p].series.push_back(tableSeries(table, title, "instances", columns[p], where));
+          panels[p].series.back().color = int(mi % 8) + 1;
+          panels[p].series.back().dash = int(li) + 1;
         }
     writePlotPng(o.plot, panels,
                  {"boxcast bench instances: " + ctx.deviceName() + ", " + std::to_string(width) + "x" +
@@ -478,7 +487,7 @@ Runner addBenchInstances(CLI::App& bench) {
   cmd->add_option("--warmup", o->warmup, "untimed frames before them, where a frame takes under 2 s (default 1)");
   cmd->add_option("--max-seconds", o->max_seconds, "per measurement: no more timed frames once this is spent (default 10)");
   cmd->add_option("--lod-error", o->lod_error_px, "mesh-lod: largest projected LOD error in pixels (default 1)");
-  cmd->add_option("--max-triangles", o->max_triangles, "skip mesh rows above this many triangles a frame (default 5e7)");
+  cmd->add_option("--max-triangles", o->max_triangles, "skip mesh rows above this many triangles a frame (default 1.2e8)");
   cmd->add_option("--seed", o->seed, "rotations (default 1)");
   cmd->add_flag("--quick", o->quick, "a small run for tests: 300 and 3000 instances at 320x240, 2 frames (unless given)");
   cmd->add_option("--csv", o->csv, "write the table as CSV");

@@ -239,7 +239,9 @@ void writePlotPng(const fs::path& path, std::span<const PlotPanel> panels, const
                             (!panel.log_x || series.x[i] > 0) && (!panel.log_y || series.y[i] > 0));
       if (!points) continue;  // gnuplot refuses an empty datablock
       plot += std::string(any ? ", " : "") + "$d" + std::to_string(p) + "_" + std::to_string(s) +
-              " using 1:2 with linespoints lw 2 pt 7 ps 0.8 title " + gnuplotString(series.title);
+              " using 1:2 with linespoints lw 2 pt 7 ps 0.8 lc " +
+              std::to_string(series.color > 0 ? series.color : int(s % 8) + 1) + " dt " +
+              std::to_string(std::max(series.dash, 1)) + " title " + gnuplotString(series.title);
       any = true;
     }
     if (!any) throw InputError(path, "panel '" + panel.title + "' has no point to plot");

@@ -92,6 +92,8 @@ void writeFileAtomically(const std::filesystem::path& path, const std::string& t
 struct PlotSeries {
   std::string title;
   std::vector<double> x, y;  // same length; points with a non-finite coordinate are left out
+  int color = 0;  // gnuplot line colour 1..8 (0: by position in the panel)
+  int dash = 1;   // gnuplot dash type: 1 solid, 2 dashed, 3 dotted, ...
 };
 
 // One panel (one pair of axes). On a log axis points <= 0 are left out.

@@ -193,7 +193,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     s["linear_steps"] = scene.linear_steps;
     s["refine_steps"] = scene.refine_steps;
     s["depth_output"] = !o.write_depth               ? "box_faces"
-                        : renderer.variant().nearest_hit ? "nearest_hit"
+                        : renderer.nearestHitLastFrame() ? "nearest_hit"
                                                          : "frag_depth";
     s["occlusion_batches"] = renderer.impostorBatches();
     if (o.stats) std::printf("%s\n", s.dump(2).c_str());

@@ -200,6 +200,7 @@ BC_CONST int kSearchMethodCount = 5;
 // A skip that runs out of its step budget hands the rest of the ray to an adaptive secant march of
 // kSkipFallbackSteps steps per box side (see marchPlanarSkip).
 BC_CONST int kSkipFallbackSteps = 16;
+BC_CONST int H3K = 1;  // H3DBG
 // Depth slack (box units) added to every bound: covers float rounding in the filtering, which is a
 // convex combination of the texels but computed in float. Half a texel's worth of a 1-in-4096 depth
 // step, far below any error the benches can see.
@@ -386,8 +387,13 @@ BC_INLINE vec3 bilinearAlongRay(float v00, float v10, float v01, float v11, vec2
 BC_INLINE float firstInsideInCell(vec4 t00, vec4 t10, vec4 t01, vec4 t11, int k, vec2 f, vec2 q, float z0,
                                   float dz, float s_end, BC_OUT(int) layer) {
   int e = 2 * k;
-  vec3 ce = bilinearAlongRay(t00[e], t10[e], t01[e], t11[e], f, q);
-  vec3 cx = bilinearAlongRay(t00[e + 1], t10[e + 1], t01[e + 1], t11[e + 1], f, q);
+  // Static swizzles, not t00[e]: see marchPlanarSkip on dynamic indexing.
+  vec2 p00 = k == 0 ? vec2(t00.x, t00.y) : vec2(t00.z, t00.w);
+  vec2 p10 = k == 0 ? vec2(t10.x, t10.y) : vec2(t10.z, t10.w);
+  vec2 p01 = k == 0 ? vec2(t01.x, t01.y) : vec2(t01.z, t01.w);
+  vec2 p11 = k == 0 ? vec2(t11.x, t11.y) : vec2(t11.z, t11.w);
+  vec3 ce = bilinearAlongRay(p00.x, p10.x, p01.x, p11.x, f, q);
+  vec3 cx = bilinearAlongRay(p00.y, p10.y, p01.y, p11.y, f, q);
   vec3 f1 = vec3(z0, dz, 0.0f) - ce;  // >= 0: past the entry
   vec3 f2 = cx - vec3(z0, dz, 0.0f);  // >= 0: before the exit
   float best = 2.0f * s_end + 1.0f;
@@ -407,22 +413,29 @@ BC_INLINE float firstInsideInCell(vec4 t00, vec4 t10, vec4 t01, vec4 t11, int k,
   return best;
 }
 
-// The cell of size `size` in [lo, hi] that the ray x = xa + t dx is in just after t: by position,
-// then moved past every boundary the ray has reached by t in the exit-time arithmetic the walk
-// uses, so that rounding at a boundary never hands the walk back a cell it has just left.
-BC_INLINE ivec2 childAt(vec2 xa, vec2 dx, float t, float size, ivec2 lo, ivec2 hi) {
-  ivec2 c = clamp(ivec2(floor((xa + t * dx) / size)), lo, hi);
-  for (int k = 0; k < 2; ++k) {
-    if (dx[k] > 0.0f && c[k] < hi[k] && (float(c[k] + 1) * size - xa[k]) / dx[k] <= t) c[k] += 1;
-    if (dx[k] < 0.0f && c[k] > lo[k] && (float(c[k]) * size - xa[k]) / dx[k] <= t) c[k] -= 1;
-  }
+// Where x0 + t d leaves the cell [c size, (c+1) size) of a row of cells lo..hi, or 2 (never, for
+// t <= 1) when it moves away from that boundary or the cell is the row's first or last, which
+// reach past the image (the sampler clamps there).
+BC_INLINE float cellExitT(float x0, float d, int c, int lo, int hi, float size) {
+  if (d > 0.0f && c < hi) return (float(c + 1) * size - x0) / d;
+  if (d < 0.0f && c > lo) return (float(c) * size - x0) / d;
+  return 2.0f;
+}
+
+// The cell of a row lo..hi that x0 + t d is in just after t: by position, then moved past the
+// boundary if the ray has reached it by t in the exit-time arithmetic of cellExitT, so rounding at
+// a boundary never hands the walk back a cell it has just left.
+BC_INLINE int cellAt(float x0, float d, float t, float size, int lo, int hi) {
+  int c = clamp(int(floor((x0 + t * d) / size)), lo, hi);
+  if (d > 0.0f && c < hi && (float(c + 1) * size - x0) / d <= t) c += 1;
+  if (d < 0.0f && c > lo && (float(c) * size - x0) / d <= t) c -= 1;
   return c;
 }
 
 #ifdef __cplusplus
 inline vec4 fetchLayers(const LayerTexture& tex, ivec2 c) { return tex.fetch(c.x, c.y); }
 #else
-#define fetchLayers(tex, c) textureLod(tex, (vec2(c) + 0.5) / vec2(textureSize(tex, 0)), 0.0)
+#define fetchLayers(tex, c) texelFetch(tex, c, 0)
 #endif
 
 // Empty-space skipping over the min/max pyramid (cpu_layer_pyramid.h), after the maximum-mipmap
@@ -460,27 +473,22 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
     float dz = b.z - a.z;
     // Start where cells are about as large as the ray's travel across the image.
     float travel = max(abs(dx.x), abs(dx.y));
-    int level = clamp(int(ceil(log2(max(travel, 1.0f)))), 1, top);
+    // (A loop, not ceil(log2(travel)): lavapipe's log2 is an approximation.)
+    int level = 1;
+    while (level < top && float(1 << level) < travel) ++level;
     ivec2 n = pyramidSize(pyramid, level);
     float size = float(1 << level);
     ivec2 cell = clamp(ivec2(floor(xa / size)), ivec2(0), n - ivec2(1));
     int used = 0;
     while (used < steps) {
+      if (used == H3K) { result.hit = true; result.t = 0.1f * float(level) + 0.01f * float(cell.x % 8) + 0.001f * float(cell.y % 8) + 0.0001f * t; return result; }  // H3DBG
       ++used;
       // Where the ray leaves the cell. The first and last cells of a row reach past the image
       // (the sampler clamps there), so they have no exit on that side.
-      float t_exit = 1.0f;
-      int exit_axis = -1;
-      for (int k = 0; k < 2; ++k) {
-        float te = 2.0f;
-        if (dx[k] > 0.0f && cell[k] < n[k] - 1) te = (float(cell[k] + 1) * size - xa[k]) / dx[k];
-        if (dx[k] < 0.0f && cell[k] > 0) te = (float(cell[k]) * size - xa[k]) / dx[k];
-        if (te < t_exit) {
-          t_exit = te;
-          exit_axis = k;
-        }
-      }
-      t_exit = max(t_exit, t);
+      float tx = cellExitT(xa.x, dx.x, cell.x, 0, n.x - 1, size);
+      float ty = cellExitT(xa.y, dx.y, cell.y, 0, n.y - 1, size);
+      int exit_axis = min(tx, ty) < 1.0f ? (tx <= ty ? 0 : 1) : -1;
+      float t_exit = max(min(min(tx, ty), 1.0f), t);
       vec4 bound = fetchPyramid(pyramid, cell, level);
       vec2 s0 = depthSpan(za, dz, bound.x, bound.y, t, t_exit);
       vec2 s1 = depthSpan(za, dz, bound.z, bound.w, t, t_exit);
@@ -494,7 +502,8 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
           --level;
           size *= 0.5f;
           n = pyramidSize(pyramid, level);
-          cell = childAt(xa, dx, t, size, cell * 2, cell * 2 + ivec2(1));
+          cell = ivec2(cellAt(xa.x, dx.x, t, size, 2 * cell.x, 2 * cell.x + 1),
+                       cellAt(xa.y, dx.y, t, size, 2 * cell.y, 2 * cell.y + 1));
           continue;
         }
         // Level 1: the bilinear cells of this cell from t_start to the candidate part's end. The
@@ -503,21 +512,13 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
         ivec2 lo = ivec2(cell.x == 0 ? -1 : 2 * cell.x, cell.y == 0 ? -1 : 2 * cell.y);
         ivec2 hi = 2 * cell + ivec2(1);
         float tc = t_start;
-        ivec2 bc = childAt(xa, dx, tc, 1.0f, lo, hi);
+        ivec2 bc = ivec2(cellAt(xa.x, dx.x, tc, 1.0f, lo.x, hi.x), cellAt(xa.y, dx.y, tc, 1.0f, lo.y, hi.y));
         for (int j = 0; j < 6 && tc <= t_stop && used < steps; ++j) {
           ++used;
-          float te = t_stop;
-          int axis = -1;
-          for (int k = 0; k < 2; ++k) {
-            float tk = 2.0f;
-            if (dx[k] > 0.0f && bc[k] < hi[k]) tk = (float(bc[k] + 1) - xa[k]) / dx[k];
-            if (dx[k] < 0.0f && bc[k] > lo[k]) tk = (float(bc[k]) - xa[k]) / dx[k];
-            if (tk < te) {
-              te = tk;
-              axis = k;
-            }
-          }
-          te = max(te, tc);
+          float bx = cellExitT(xa.x, dx.x, bc.x, lo.x, hi.x, 1.0f);
+          float by = cellExitT(xa.y, dx.y, bc.y, lo.y, hi.y, 1.0f);
+          int axis = min(bx, by) < t_stop ? (bx <= by ? 0 : 1) : -1;
+          float te = max(min(min(bx, by), t_stop), tc);
           ivec2 last = res0 - ivec2(1);
           vec4 t00 = fetchLayers(depth_layers, clamp(bc, ivec2(0), last));
           vec4 t10 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 0), ivec2(0), last));
@@ -531,6 +532,8 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
           float h0 = firstInsideInCell(t00, t10, t01, t11, 0, f, dx, z0, dz, s_end, layer0);
           float h1 = firstInsideInCell(t00, t10, t01, t11, 1, f, dx, z0, dz, s_end, layer1);
           float h = min(h0, h1);
+#ifndef __cplusplus
+#endif
           if (h <= s_end) {
             result.hit = true;
             result.t = tc + h;
@@ -540,7 +543,8 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
           }
           if (axis < 0) break;
           tc = te;
-          bc[axis] += dx[axis] > 0.0f ? 1 : -1;
+          if (axis == 0) bc.x += dx.x > 0.0f ? 1 : -1;
+          else bc.y += dx.y > 0.0f ? 1 : -1;
         }
         if (used >= steps) {
           t = tc;
@@ -550,12 +554,13 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
       // Nothing in this cell: into the neighbour the ray exits into, and up a level.
       if (exit_axis < 0) return result;  // the ray ends in this cell
       t = t_exit;
-      cell[exit_axis] += dx[exit_axis] > 0.0f ? 1 : -1;
+      if (exit_axis == 0) cell.x += dx.x > 0.0f ? 1 : -1;
+      else cell.y += dx.y > 0.0f ? 1 : -1;
       if (level < top) {
         ++level;
         size *= 2.0f;
         n = pyramidSize(pyramid, level);
-        cell = cell / 2;
+        cell = ivec2(cell.x >> 1, cell.y >> 1);
       }
     }
   }

@@ -3,11 +3,12 @@
 // output (early-z on the box faces), alternating in one run so the ratio is fair on a shared
 // machine. Prints frame medians, the ratio to the
 // no-depth baseline, and the fragments that marched per covered pixel (counting variant).
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
 #include "baker/bake_pack.h"
 #include "demo_scenes/asteroid.h"
@@ -43,7 +44,10 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   const int side = argc > 1 ? std::atoi(argv[1]) : 24;  // side x side x side/2 asteroids
   const int frames = argc > 2 ? std::atoi(argv[2]) : 5;
-  const auto dir = std::filesystem::temp_directory_path() / ("boxcast_bench_overdraw_" + std::to_string(getpid()));
+  // Spacing between asteroid centres (their size is about 1): larger spreads them thinner.
+  const float spacing = argc > 3 ? float(std::atof(argv[3])) : 1.6f;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("boxcast_bench_overdraw_" + std::to_string(getpid()));
   PlanarBakeSettings settings;
   settings.resolution = 128;
   const Pack pack = bakePackFromMesh(makeAsteroid(7, 4), "asteroid", dir, settings);
@@ -54,28 +58,26 @@ int main(int argc, char** argv) {
     for (int y = 0; y < side; ++y)
       for (int x = 0; x < side; ++x) {
         const float s = 0.9f + 0.2f * float((x * 7 + y * 13 + z * 5) % 10) / 10.0f;
-        all.push_back({glm::vec4(1.6f * (x - side / 2), 1.6f * (y - side / 2), -2.0f * z, 0.0f),
-                       glm::normalize(glm::vec4(x % 3, y % 5, 1.0f + z % 2, 2.0f)), glm::vec4(s, s, s, 0.0f)});
+        all.push_back({glm::vec4(spacing * (x - side / 2), spacing * (y - side / 2),
+                                 -1.25f * spacing * z, 0.0f),
+                       glm::normalize(glm::vec4(x % 3, y % 5, 1.0f + z % 2, 2.0f)),
+                       glm::vec4(s, s, s, 0.0f)});
       }
   Camera camera;
-  camera.eye = {0.0f, 0.0f, 1.6f * side};
+  camera.eye = {0.0f, 0.0f, spacing * side};
   camera.target = {0.0f, 0.0f, 0.0f};
   camera.near_plane = 0.1f;
   const uint32_t width = 640, height = 480;
 
   ContextOptions options;
   VulkanContext ctx(options);
-  const Variant variants[] = {{"no depth output (baseline)", false, false, 1},
-                              {"nearest-hit, auto batches", true, true, 0},
-                              {"nearest-hit, 1 batch", true, true, 1},
-                              {"nearest-hit, 4 batches", true, true, 4},
-                              {"nearest-hit, 8 batches", true, true, 8},
-                              {"nearest-hit, 16 batches", true, true, 16},
-                              {"nearest-hit, 32 batches", true, true, 32},
-                              {"nearest-hit, 64 batches", true, true, 64},
-                              {"gl_FragDepth, 1 batch", true, false, 1},
-                              {"gl_FragDepth, 8 batches", true, false, 8},
-                              {"gl_FragDepth, 16 batches", true, false, 16}};
+  const Variant variants[] = {
+      {"no depth output (baseline)", false, false, 1}, {"nearest-hit, auto batches", true, true, 0},
+      {"nearest-hit, 1 batch", true, true, 1},         {"nearest-hit, 4 batches", true, true, 4},
+      {"nearest-hit, 8 batches", true, true, 8},       {"nearest-hit, 16 batches", true, true, 16},
+      {"nearest-hit, 32 batches", true, true, 32},     {"nearest-hit, 64 batches", true, true, 64},
+      {"gl_FragDepth, 1 batch", true, false, 1},       {"gl_FragDepth, 8 batches", true, false, 8},
+      {"gl_FragDepth, 16 batches", true, false, 16}};
   std::vector<std::unique_ptr<Renderer>> renderers;
   for (const Variant& v : variants) {
     renderers.push_back(std::make_unique<Renderer>(ctx, width, height, v.impostor()));
@@ -85,8 +87,9 @@ int main(int argc, char** argv) {
   VisibleSet visible;
   VisibilityScratch scratch;
   const std::vector<float> radii = renderers[0]->packRadii();
-  cullAndSortFrontToBack(all, radii, camera.view(), camera.projection(float(width) / height) * camera.view(),
-                         visible, scratch);
+  cullAndSortFrontToBack(all, radii, camera.view(),
+                         camera.projection(float(width) / height) * camera.view(), visible,
+                         scratch);
   FrameInput frame;
   frame.camera = camera;
   frame.impostors = &visible;
@@ -100,8 +103,9 @@ int main(int argc, char** argv) {
     }
 
   // Fragments that marched, per covered pixel: the same variants with the counter on.
-  std::printf("overdraw: %zu asteroids drawn, %ux%u on %s, %d frames each (median, impostor pass)\n",
-              visible.instances.size(), width, height, ctx.deviceName().c_str(), frames);
+  std::printf(
+      "overdraw: %zu asteroids drawn, %ux%u on %s, %d frames each (median, impostor pass)\n",
+      visible.instances.size(), width, height, ctx.deviceName().c_str(), frames);
   const double base = median(ms[0]);
   std::vector<float> reference;  // view depth of "gl_FragDepth, 1 batch": every fragment marched
   std::vector<std::vector<float>> depths;
