@@ -19,12 +19,13 @@ inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // BC_SPEC_SEARCH; the values are kSearch* in shaders/shared/raycast.h, which implements them).
 // linear_steps / refine_steps mean, per method:
 //   linear_*:    linear_steps samples across the ray, refine_steps bisections or ITP steps;
-//   adaptive_*:  linear_steps samples per box side (the count follows the ray's length in texels);
+//   adaptive_*:  linear_steps samples, more on rays longer than a box side: the same spacing in
+//                texels as on a side-long ray (up to 2x the count; see adaptiveStepCount);
 //   minmax_skip: empty-space skipping over a min/max pyramid, then the exact intersection with
 //                the bilinear reconstruction; linear_steps caps the walk (pyramid fetches plus
 //                cells solved), after which the rest of the ray is marched with adaptive_secant
-//                (16 steps per box side, refine_steps). Planar packs only: on a cube map it runs
-//                adaptive_secant with 16 steps per diameter (cube_raycast.h).
+//                (16 steps, refine_steps). Planar packs only: on a cube map it runs
+//                adaptive_secant with 16 steps (cube_raycast.h).
 enum class SearchMethod : int {
   linear_binary = 0,    // Risser / Policarpo: fixed linear steps, then binary refinement
   linear_secant = 1,    // fixed linear steps, then ITP (safeguarded false position)

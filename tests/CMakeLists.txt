@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # CPU tests: baker, pack, shared ray-cast reference, sorting, bad input through the CLI.
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-add_executable(boxcast_unit_tests ${unit_sources})
+# tools/ is the command line, not a library: the bench output helpers its tests cover come along.
+add_executable(boxcast_unit_tests ${unit_sources} ${PROJECT_SOURCE_DIR}/tools/bench_output.cpp)
 target_link_libraries(boxcast_unit_tests PRIVATE
   boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_shader_headers boxcast_warnings
   GTest::gtest GTest::gtest_main)

@@ -40,7 +40,7 @@ struct AccuracyOptions {
   bool quick = false;
   std::string representation = "planar";
   std::vector<std::string> methods, meshes;
-  std::vector<int> linear, refine, skip_samples;
+  std::vector<int> linear, refine, skip_steps, skip_refine;
   int resolution = 0, size = 0, repeats = 0;  // 0: the preset's
 };
 
@@ -131,7 +131,8 @@ int runBenchAccuracy(const AccuracyOptions& given) {
                                            : std::vector<std::string>{"sphere", "cube", "torus", "asteroid"};
   if (o.linear.empty()) o.linear = o.quick ? std::vector<int>{4, 10} : std::vector<int>{4, 6, 8, 10, 12, 16, 24, 32, 48, 64};
   if (o.refine.empty()) o.refine = o.quick ? std::vector<int>{0, 8} : std::vector<int>{0, 2, 4, 6, 8, 10};
-  if (o.skip_samples.empty()) o.skip_samples = o.quick ? std::vector<int>{2, 3} : std::vector<int>{2, 3, 4, 6, 8};
+  if (o.skip_steps.empty()) o.skip_steps = o.quick ? std::vector<int>{16, 48} : std::vector<int>{8, 12, 16, 24, 32, 48, 64};
+  if (o.skip_refine.empty()) o.skip_refine = {6};
   if (o.resolution == 0) o.resolution = o.quick ? 64 : 256;
   if (o.size == 0) o.size = o.quick ? 96 : 256;
   if (o.repeats == 0) o.repeats = o.quick ? 1 : 3;
@@ -157,9 +158,10 @@ int runBenchAccuracy(const AccuracyOptions& given) {
   std::vector<Budget> budgets;
   for (Representation rep : representations)
     for (SearchMethod m : methods) {
-      const std::vector<int>& linear = m == SearchMethod::minmax_skip ? o.skip_samples : o.linear;
-      for (int n : linear)
-        for (int r : o.refine) budgets.push_back({m, n, r, rep});
+      // The skip's budget is its walk (steps); refine_steps only refine the rays that run out.
+      const bool skip = m == SearchMethod::minmax_skip;
+      for (int n : skip ? o.skip_steps : o.linear)
+        for (int r : skip ? o.skip_refine : o.refine) budgets.push_back({m, n, r, rep});
     }
   const std::vector<glm::vec3> views = fourteenViewDirections();
 
@@ -177,8 +179,9 @@ int runBenchAccuracy(const AccuracyOptions& given) {
       {"image", std::to_string(o.size) + "x" + std::to_string(o.size) + ", one instance, 45 deg, 1.4 diagonals away"},
       {"views", std::to_string(views.size()) + " (6 axes + 8 diagonals)"},
       {"methods", method_names},
-      {"linear steps", joinInts(o.linear) + " (minmax-skip: samples per candidate cell " + joinInts(o.skip_samples) + ")"},
-      {"refine steps", joinInts(o.refine)},
+      {"linear steps", joinInts(o.linear) + " (minmax-skip: walk steps " + joinInts(o.skip_steps) + ")"},
+      {"refine steps", joinInts(o.refine) + " (minmax-skip: " + joinInts(o.skip_refine) +
+                           ", for rays that run out of walk steps)"},
       {"budgets", std::to_string(budgets.size())},
       {"time", "impostor pass, GPU timestamps, fastest of " + std::to_string(o.repeats) +
                    " frames per view, mean over views and meshes (ms per frame)"},
@@ -372,26 +375,28 @@ Runner addBenchAccuracy(CLI::App& bench) {
   auto o = std::make_shared<AccuracyOptions>();
   auto methods = std::make_shared<std::string>(), meshes = std::make_shared<std::string>();
   auto linear = std::make_shared<std::string>(), refine = std::make_shared<std::string>();
-  auto samples = std::make_shared<std::string>();
+  auto skip_steps = std::make_shared<std::string>(), skip_refine = std::make_shared<std::string>();
   cmd->add_option("--csv", o->csv, "write every budget's numbers as CSV");
   cmd->add_option("--plot", o->plot, "draw depth error against time as a PNG (gnuplot)");
-  cmd->add_flag("--quick", o->quick, "a small set (2 meshes, 64^2 bakes, 96^2 images, 2x2 budgets): seconds");
+  cmd->add_flag("--quick", o->quick, "a small set (2 meshes, 64^2 bakes, 96^2 images, 18 budgets): seconds");
   cmd->add_option("--representation", o->representation, "planar, cube or both (default planar)");
   cmd->add_option("--methods", *methods, "comma-separated search methods (default: all)");
   cmd->add_option("--meshes", *meshes, "comma-separated: sphere, cube, torus, asteroid");
   cmd->add_option("--linear", *linear, "linear step counts, e.g. 4,10,16");
   cmd->add_option("--refine", *refine, "refinement step counts, e.g. 0,4,8");
-  cmd->add_option("--skip-samples", *samples, "minmax-skip: samples per candidate cell, e.g. 2,3,4");
+  cmd->add_option("--skip-steps", *skip_steps, "minmax-skip: walk step budgets, e.g. 16,32,48");
+  cmd->add_option("--skip-refine", *skip_refine, "minmax-skip: refinement of rays that run out (default 6)");
   cmd->add_option("--resolution", o->resolution, "bake resolution (planar and cube faces)");
   cmd->add_option("--size", o->size, "image side in pixels");
   cmd->add_option("--repeats", o->repeats, "frames timed per view (the fastest counts)");
-  return [o, methods, meshes, linear, refine, samples]() {
+  return [o, methods, meshes, linear, refine, skip_steps, skip_refine]() {
     AccuracyOptions run = *o;
     if (!methods->empty()) run.methods = splitList("--methods", *methods);
     if (!meshes->empty()) run.meshes = splitList("--meshes", *meshes);
     if (!linear->empty()) run.linear = intList("--linear", *linear, 1, 1024);
     if (!refine->empty()) run.refine = intList("--refine", *refine, 0, 64);
-    if (!samples->empty()) run.skip_samples = intList("--skip-samples", *samples, 2, 64);
+    if (!skip_steps->empty()) run.skip_steps = intList("--skip-steps", *skip_steps, 1, 4096);
+    if (!skip_refine->empty()) run.skip_refine = intList("--skip-refine", *skip_refine, 0, 64);
     if (run.resolution != 0 && (run.resolution < 8 || run.resolution > 2048))
       throw InputError("--resolution", "expected 8..2048");
     if (run.size != 0 && (run.size < 16 || run.size > 4096)) throw InputError("--size", "expected 16..4096");

@@ -172,9 +172,10 @@ BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centr
 //
 // As for planar layers, with the margin taken at r = |q| against the pairs along q's direction.
 // kSearchMinMaxSkip has no pyramid on a cube map (a ray's path over the faces is not a straight
-// walk over one grid): it runs kSearchAdaptiveSecant with kSkipFallbackSteps steps per diameter
+// walk over one grid): it runs kSearchAdaptiveSecant with kSkipFallbackSteps steps
 // instead, which is what the skip itself falls back to. The adaptive count measures the ray in
-// texels at unit radius: a face's R texels span 2 units there, so R texels make one diameter.
+// texels at unit radius: a face's R texels span 2 units there, so R texels make one diameter
+// (linear_steps up to one diameter, then that spacing).
 
 // Refinement of a bracket on the box segment a -> b, as refinePlanar.
 BC_INLINE float refineCube(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,

@@ -198,9 +198,8 @@ BC_CONST int kSearchMinMaxSkip = 4;      // min/max pyramid skip, exact cell sol
 BC_CONST int kSearchMethodCount = 5;
 
 // A skip that runs out of its step budget hands the rest of the ray to an adaptive secant march of
-// kSkipFallbackSteps steps per box side (see marchPlanarSkip).
+// kSkipFallbackSteps (adaptive: more on rays longer than a box side; see marchPlanarSkip).
 BC_CONST int kSkipFallbackSteps = 16;
-BC_CONST int H3K = 1;  // H3DBG
 // Depth slack (box units) added to every bound: covers float rounding in the filtering, which is a
 // convex combination of the texels but computed in float. Half a texel's worth of a 1-in-4096 depth
 // step, far below any error the benches can see.
@@ -220,13 +219,15 @@ BC_INLINE float insideMargin(vec4 layers, float d) {
   return max(min(d - layers.x, layers.y - d), min(d - layers.z, layers.w - d));
 }
 
-// The adaptive step count: every ray samples at the same spacing in texels, texels_across /
-// linear_steps (texels_across: texels along one box side), so linear_steps is the count for a ray
-// one box side long; a diagonal ray through the whole box gets up to 1.73x that (capped at 2x), a
-// ray that clips a corner a few steps (at least 1). The fixed count spends the same steps on both.
+// The adaptive step count: linear_steps for a ray up to one box side long (texels_across texels),
+// and beyond that the same spacing in texels, texels_across / linear_steps, for the rest of it: a
+// diagonal ray through the whole box gets up to 1.73x the steps (capped at 2x). The fixed count
+// spreads the same steps over a 1.73x longer ray there, so its long rays step coarsest. Short rays
+// keep the fixed count: spending fewer steps on them (one spacing for every ray) was tried and
+// lost silhouettes, which are exactly where rays are short (IoU 0.95 for the cube, from 0.99).
 BC_INLINE int adaptiveStepCount(float length_texels, float texels_across, int linear_steps) {
   float n = ceil(float(linear_steps) * length_texels / max(texels_across, 1.0f));
-  return int(clamp(n, 1.0f, float(2 * linear_steps)));
+  return int(clamp(n, float(linear_steps), float(2 * linear_steps)));
 }
 
 // The planar layers at layer-space point p through the animation tile transform.
@@ -328,6 +329,12 @@ BC_INLINE PlanarHit marchPlanarSearch(LAYER_TEXTURE depth_layers, vec4 tile, vec
   return result;
 }
 
+// The size of pyramid level `level` of a level-0 size res0 (levels exist while both sides stay
+// even, so this is exact). Not textureSize(tex, level): on lavapipe a level that differs between
+// the lanes of a SIMD group (it does: each ray walks its own levels) gave some lanes another
+// lane's size, which sent the walk into cells off the ray.
+BC_INLINE ivec2 levelSize(ivec2 res0, int level) { return ivec2(res0.x >> level, res0.y >> level); }
+
 // The part of [t0, t1] where the depth za + t dz lies in [lo, hi] (widened by kSkipSlack), as
 // (start, end); start > end when there is none (an empty pair, lo > hi, has none).
 BC_INLINE vec2 depthSpan(float za, float dz, float lo, float hi, float t0, float t1) {
@@ -343,9 +350,8 @@ BC_INLINE vec2 depthSpan(float za, float dz, float lo, float hi, float t0, float
   return vec2(max(t0, min(ta, tb)), min(t1, max(ta, tb)));
 }
 
-// The first s in [0, s_end] where the quadratic c.x + c.y s + c.z s^2 is zero, or 2 * s_end + 1
-// (past the end) when there is none; `second` gives the other root instead (also past the end if
-// none). Stable form (no cancellation between -b and the square root).
+// The roots in [0, s_end] of the quadratic c.x + c.y s + c.z s^2, smaller first; a missing root is
+// 2 s_end + 1 (past the end). Stable form (no cancellation between -b and the square root).
 BC_INLINE vec2 quadraticRoots(vec3 c, float s_end) {
   float none = 2.0f * s_end + 1.0f;
   float r0 = none;
@@ -387,7 +393,6 @@ BC_INLINE vec3 bilinearAlongRay(float v00, float v10, float v01, float v11, vec2
 BC_INLINE float firstInsideInCell(vec4 t00, vec4 t10, vec4 t01, vec4 t11, int k, vec2 f, vec2 q, float z0,
                                   float dz, float s_end, BC_OUT(int) layer) {
   int e = 2 * k;
-  // Static swizzles, not t00[e]: see marchPlanarSkip on dynamic indexing.
   vec2 p00 = k == 0 ? vec2(t00.x, t00.y) : vec2(t00.z, t00.w);
   vec2 p10 = k == 0 ? vec2(t10.x, t10.y) : vec2(t10.z, t10.w);
   vec2 p01 = k == 0 ? vec2(t01.x, t01.y) : vec2(t01.z, t01.w);
@@ -454,7 +459,7 @@ inline vec4 fetchLayers(const LayerTexture& tex, ivec2 c) { return tex.fetch(c.x
 //
 // `steps` caps the walk (one pyramid fetch or one bilinear cell a step); a ray that runs out, or a
 // pyramid without level 1 (an odd resolution), marches the rest of the ray with adaptive secant,
-// kSkipFallbackSteps steps per box side and `refine_steps` ITP steps. A camera inside the solid
+// kSkipFallbackSteps steps (adaptive) and `refine_steps` ITP steps. A camera inside the solid
 // gets t = 0.
 BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid, vec4 tile,
                                     vec3 a, vec3 b, int steps, int refine_steps) {
@@ -473,96 +478,114 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
     float dz = b.z - a.z;
     // Start where cells are about as large as the ray's travel across the image.
     float travel = max(abs(dx.x), abs(dx.y));
-    // (A loop, not ceil(log2(travel)): lavapipe's log2 is an approximation.)
+    // (ceil(log2(travel)) in exact integer arithmetic.)
     int level = 1;
     while (level < top && float(1 << level) < travel) ++level;
-    ivec2 n = pyramidSize(pyramid, level);
+    ivec2 n = levelSize(res0, level);
     float size = float(1 << level);
     ivec2 cell = clamp(ivec2(floor(xa / size)), ivec2(0), n - ivec2(1));
+    // One loop, each pass a walk step and/or one bilinear cell: on a SIMD machine every lane runs
+    // each pass's code, so a nested cell loop would cost the worst lane's count twice over.
+    bool fine = false;             // crossing the bilinear cells of a level-1 cell
+    float tc = 0.0f;               // ... from here
+    float t_stop = 0.0f;           // ... to here (end of its candidate part)
+    ivec2 bc = ivec2(0);           // ... now in this bilinear cell
+    ivec2 lo = ivec2(0);           // ... of these (lo..hi per axis)
+    ivec2 hi = ivec2(0);
+    float cell_exit = 1.0f;        // where the ray leaves the level-1 cell, and through which axis
+    int cell_exit_axis = -1;
+    ivec2 last = res0 - ivec2(1);
     int used = 0;
     while (used < steps) {
-      if (used == H3K) { result.hit = true; result.t = 0.1f * float(level) + 0.01f * float(cell.x % 8) + 0.001f * float(cell.y % 8) + 0.0001f * t; return result; }  // H3DBG
       ++used;
-      // Where the ray leaves the cell. The first and last cells of a row reach past the image
-      // (the sampler clamps there), so they have no exit on that side.
-      float tx = cellExitT(xa.x, dx.x, cell.x, 0, n.x - 1, size);
-      float ty = cellExitT(xa.y, dx.y, cell.y, 0, n.y - 1, size);
-      int exit_axis = min(tx, ty) < 1.0f ? (tx <= ty ? 0 : 1) : -1;
-      float t_exit = max(min(min(tx, ty), 1.0f), t);
-      vec4 bound = fetchPyramid(pyramid, cell, level);
-      vec2 s0 = depthSpan(za, dz, bound.x, bound.y, t, t_exit);
-      vec2 s1 = depthSpan(za, dz, bound.z, bound.w, t, t_exit);
-      bool empty0 = s0.x > s0.y;
-      bool empty1 = s1.x > s1.y;
-      if (!(empty0 && empty1)) {
-        float t_start = max(t, min(empty0 ? 2.0f : s0.x, empty1 ? 2.0f : s1.x));
-        if (level > 1) {
-          // Down a level, at the start of the candidate part, into the child the ray is in there.
-          t = t_start;
-          --level;
-          size *= 0.5f;
-          n = pyramidSize(pyramid, level);
-          cell = ivec2(cellAt(xa.x, dx.x, t, size, 2 * cell.x, 2 * cell.x + 1),
-                       cellAt(xa.y, dx.y, t, size, 2 * cell.y, 2 * cell.y + 1));
-          continue;
-        }
-        // Level 1: the bilinear cells of this cell from t_start to the candidate part's end. The
-        // first bilinear cell of the image reaches back to x = -0.5 (cell -1: texel 0 clamped).
-        float t_stop = max(empty0 ? -1.0f : s0.y, empty1 ? -1.0f : s1.y);
-        ivec2 lo = ivec2(cell.x == 0 ? -1 : 2 * cell.x, cell.y == 0 ? -1 : 2 * cell.y);
-        ivec2 hi = 2 * cell + ivec2(1);
-        float tc = t_start;
-        ivec2 bc = ivec2(cellAt(xa.x, dx.x, tc, 1.0f, lo.x, hi.x), cellAt(xa.y, dx.y, tc, 1.0f, lo.y, hi.y));
-        for (int j = 0; j < 6 && tc <= t_stop && used < steps; ++j) {
-          ++used;
-          float bx = cellExitT(xa.x, dx.x, bc.x, lo.x, hi.x, 1.0f);
-          float by = cellExitT(xa.y, dx.y, bc.y, lo.y, hi.y, 1.0f);
-          int axis = min(bx, by) < t_stop ? (bx <= by ? 0 : 1) : -1;
-          float te = max(min(min(bx, by), t_stop), tc);
-          ivec2 last = res0 - ivec2(1);
-          vec4 t00 = fetchLayers(depth_layers, clamp(bc, ivec2(0), last));
-          vec4 t10 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 0), ivec2(0), last));
-          vec4 t01 = fetchLayers(depth_layers, clamp(bc + ivec2(0, 1), ivec2(0), last));
-          vec4 t11 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 1), ivec2(0), last));
-          vec2 f = xa + tc * dx - vec2(bc);
-          float s_end = te - tc;
-          float z0 = za + tc * dz;
-          int layer0;
-          int layer1;
-          float h0 = firstInsideInCell(t00, t10, t01, t11, 0, f, dx, z0, dz, s_end, layer0);
-          float h1 = firstInsideInCell(t00, t10, t01, t11, 1, f, dx, z0, dz, s_end, layer1);
-          float h = min(h0, h1);
-#ifndef __cplusplus
-#endif
-          if (h <= s_end) {
-            result.hit = true;
-            result.t = tc + h;
-            result.point = mix(a, b, result.t);
-            result.layer = h0 <= h1 ? layer0 : layer1;
-            return result;
+      float t_exit = cell_exit;
+      int exit_axis = cell_exit_axis;
+      bool leave = false;
+      if (!fine) {
+        // Where the ray leaves the cell. The first and last cells of a row reach past the image
+        // (the sampler clamps there), so they have no exit on that side.
+        float tx = cellExitT(xa.x, dx.x, cell.x, 0, n.x - 1, size);
+        float ty = cellExitT(xa.y, dx.y, cell.y, 0, n.y - 1, size);
+        exit_axis = min(tx, ty) < 1.0f ? (tx <= ty ? 0 : 1) : -1;
+        t_exit = max(min(min(tx, ty), 1.0f), t);
+        vec4 bound = fetchPyramid(pyramid, cell, level);
+        vec2 s0 = depthSpan(za, dz, bound.x, bound.y, t, t_exit);
+        vec2 s1 = depthSpan(za, dz, bound.z, bound.w, t, t_exit);
+        bool empty0 = s0.x > s0.y;
+        bool empty1 = s1.x > s1.y;
+        leave = empty0 && empty1;
+        if (!leave) {
+          float t_start = max(t, min(empty0 ? 2.0f : s0.x, empty1 ? 2.0f : s1.x));
+          if (level > 1) {
+            // Down a level, at the start of the candidate part, into the child the ray is in.
+            t = t_start;
+            --level;
+            size *= 0.5f;
+            n = levelSize(res0, level);
+            cell = ivec2(cellAt(xa.x, dx.x, t, size, 2 * cell.x, 2 * cell.x + 1),
+                         cellAt(xa.y, dx.y, t, size, 2 * cell.y, 2 * cell.y + 1));
+            continue;
           }
-          if (axis < 0) break;
+          // Level 1: cross its bilinear cells from t_start to the candidate part's end. The first
+          // bilinear cell of the image reaches back to x = -0.5 (cell -1: texel 0 clamped).
+          fine = true;
+          t_stop = max(empty0 ? -1.0f : s0.y, empty1 ? -1.0f : s1.y);
+          lo = ivec2(cell.x == 0 ? -1 : 2 * cell.x, cell.y == 0 ? -1 : 2 * cell.y);
+          hi = 2 * cell + ivec2(1);
+          tc = t_start;
+          bc = ivec2(cellAt(xa.x, dx.x, tc, 1.0f, lo.x, hi.x), cellAt(xa.y, dx.y, tc, 1.0f, lo.y, hi.y));
+          cell_exit = t_exit;
+          cell_exit_axis = exit_axis;
+        }
+      }
+      if (fine) {
+        float bx = cellExitT(xa.x, dx.x, bc.x, lo.x, hi.x, 1.0f);
+        float by = cellExitT(xa.y, dx.y, bc.y, lo.y, hi.y, 1.0f);
+        int axis = min(bx, by) < t_stop ? (bx <= by ? 0 : 1) : -1;
+        float te = max(min(min(bx, by), t_stop), tc);
+        vec4 t00 = fetchLayers(depth_layers, clamp(bc, ivec2(0), last));
+        vec4 t10 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 0), ivec2(0), last));
+        vec4 t01 = fetchLayers(depth_layers, clamp(bc + ivec2(0, 1), ivec2(0), last));
+        vec4 t11 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 1), ivec2(0), last));
+        vec2 f = xa + tc * dx - vec2(bc);
+        float s_end = te - tc;
+        float z0 = za + tc * dz;
+        int layer0;
+        int layer1;
+        float h0 = firstInsideInCell(t00, t10, t01, t11, 0, f, dx, z0, dz, s_end, layer0);
+        float h1 = firstInsideInCell(t00, t10, t01, t11, 1, f, dx, z0, dz, s_end, layer1);
+        if (min(h0, h1) <= s_end) {
+          result.hit = true;
+          result.t = tc + min(h0, h1);
+          result.point = mix(a, b, result.t);
+          result.layer = h0 <= h1 ? layer0 : layer1;
+          return result;
+        }
+        if (axis >= 0) {
           tc = te;
           if (axis == 0) bc.x += dx.x > 0.0f ? 1 : -1;
           else bc.y += dx.y > 0.0f ? 1 : -1;
+          continue;
         }
-        if (used >= steps) {
-          t = tc;
-          break;
-        }
+        // Nothing in this level-1 cell.
+        fine = false;
+        leave = true;
       }
-      // Nothing in this cell: into the neighbour the ray exits into, and up a level.
-      if (exit_axis < 0) return result;  // the ray ends in this cell
-      t = t_exit;
-      if (exit_axis == 0) cell.x += dx.x > 0.0f ? 1 : -1;
-      else cell.y += dx.y > 0.0f ? 1 : -1;
-      if (level < top) {
-        ++level;
-        size *= 2.0f;
-        n = pyramidSize(pyramid, level);
-        cell = ivec2(cell.x >> 1, cell.y >> 1);
+      if (leave) {
+        // Nothing in this cell: into the neighbour the ray exits into, and up a level.
+        if (exit_axis < 0) return result;  // the ray ends in this cell
+        t = t_exit;
+        if (exit_axis == 0) cell.x += dx.x > 0.0f ? 1 : -1;
+        else cell.y += dx.y > 0.0f ? 1 : -1;
+        if (level < top) {
+          ++level;
+          size *= 2.0f;
+          n = levelSize(res0, level);
+          cell = ivec2(cell.x >> 1, cell.y >> 1);
+        }
       }
     }
+    if (fine) t = tc;  // out of steps among the bilinear cells: march on from there
   }
   // Out of traversal steps (or no pyramid): march the rest of the ray.
   vec3 rest = mix(a, b, t);

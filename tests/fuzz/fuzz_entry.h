@@ -24,14 +24,19 @@ namespace boxcast::fuzz {
 
 namespace fs = std::filesystem;
 
-// One scratch folder per process (fuzzers run in parallel jobs), reused by every input.
+// One scratch folder per process (fuzzers run in parallel jobs), reused by every input and removed
+// when the process exits normally (runs that end in a finding leave it, with the input, behind).
 inline const fs::path& scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("boxcast_fuzz_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  struct Folder {
+    fs::path path = fs::temp_directory_path() / ("boxcast_fuzz_" + std::to_string(::getpid()));
+    Folder() { fs::create_directories(path); }
+    ~Folder() {
+      std::error_code ignored;
+      fs::remove_all(path, ignored);
+    }
+  };
+  static const Folder folder;
+  return folder.path;
 }
 
 inline void writeBytes(const fs::path& path, std::string_view bytes) {

@@ -58,8 +58,8 @@ TEST_F(BenchAccuracy, QuickRunWritesCsvPlotAndParetoFront) {
     rows.push_back(row);
   }
   EXPECT_TRUE(device_comment);
-  // 4 linear methods x (2 linear x 2 refine) + the skip's 2 x 2.
-  ASSERT_EQ(rows.size(), 20u);
+  // 4 linear methods x (2 linear x 2 refine) + the skip's 2 step budgets.
+  ASSERT_EQ(rows.size(), 18u);
   std::set<std::string> methods;
   int front = 0;
   double best_skip_median = 1.0, default_median = -1.0;
@@ -83,8 +83,8 @@ TEST_F(BenchAccuracy, QuickRunWritesCsvPlotAndParetoFront) {
   }
   EXPECT_EQ(methods.size(), 5u);
   EXPECT_GE(front, 1);
-  // Real outcomes, not just a format: the default lands within 1 % of the diagonal, more
-  // refinement is measurably better than none, and the skip is at least as good as the default.
+  // Real outcomes, not just a format: the default lands within 1 % of the diagonal, and the skip
+  // (exact on the reconstruction) is at least as close as the default's search.
   ASSERT_GE(default_median, 0.0);
   EXPECT_LT(default_median, 0.01);
   EXPECT_LE(best_skip_median, default_median);

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include <glm/gtc/packing.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -133,7 +132,6 @@ INSTANTIATE_TEST_SUITE_P(Shapes, SearchVsMesh,
 struct CpuImage {
   std::vector<bool> hit;
   std::vector<float> depth;
-  std::vector<float> t_out = std::vector<float>(160 * 120, 0.0f);
 };
 
 // As in test_cpu_reference.cpp: each pixel centre's ray through the box to its back-face point,
@@ -156,9 +154,7 @@ CpuImage castOnCpu(const Pack& pack, const Camera& camera, uint32_t width, uint3
       const float t_out = shader::boxExitT(eye_box, dir_box);
       if (!(t_out > t_in)) continue;
       float hit_t = 0.0f;
-      img.t_out[y * width + x] = t_out;
       if (!cast(eye_box, eye_box + t_out * dir_box, camera.near_plane / t_out, hit_t)) continue;
-      img.t_out[y * width + x] = t_out;
       img.hit[y * width + x] = true;
       img.depth[y * width + x] = hit_t * t_out;
     }
@@ -176,9 +172,7 @@ template <typename Cast>
 void expectGpuMatchesCpu(VulkanContext& ctx, const Pack& pack, Representation representation, SearchMethod method,
                          const Cast& cast) {
   const uint32_t w = 160, h = 120;
-  ImpostorVariant variant = variantFor(method);
-  if (std::getenv("H3NONEAREST")) variant.nearest_hit = false;
-  Renderer renderer(ctx, w, h, variant);
+  Renderer renderer(ctx, w, h, variantFor(method));
   renderer.addPack(pack, glm::vec3(1.0f), representation);
   const VisibleSet one = oneInstanceAtOrigin();
   for (const glm::vec3& view : {glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0.3f, 0.8f, 0.5f),
@@ -197,20 +191,7 @@ void expectGpuMatchesCpu(VulkanContext& ctx, const Pack& pack, Representation re
       covered += g || cpu.hit[p];
       disagree += g != cpu.hit[p];
       gpu_only += g && !cpu.hit[p];
-      if (g != cpu.hit[p] && std::getenv("H3DBG") && disagree < 6)
-        std::printf("  px %zu %zu gpu %d (depth %.6f, t %.5f) cpu %d (depth %.6f)\n", p % w, p / w, int(g), gpu_depth[p], gpu_depth[p] / cpu.t_out[p], int(cpu.hit[p]), cpu.depth[p]);
       if (g && cpu.hit[p]) errors.push_back(std::abs(double(gpu_depth[p]) - cpu.depth[p]));
-    }
-    if (std::getenv("H3DBG")) {
-      static int n = 0;
-      FILE* f = std::fopen(("/tmp/h3dbg/img" + std::to_string(n++) + ".ppm").c_str(), "wb");
-      std::fprintf(f, "P6 %u %u 255\n", w, h);
-      for (size_t p = 0; p < cpu.hit.size(); ++p) {
-        const bool g = gpu.rgba[p * 4 + 3] > 0;
-        unsigned char rgb[3] = {(unsigned char)(g ? 255 : 0), (unsigned char)(cpu.hit[p] ? 255 : 0), 0};
-        std::fwrite(rgb, 1, 3, f);
-      }
-      std::fclose(f);
     }
     ASSERT_GT(covered, 1000u);
     std::sort(errors.begin(), errors.end());

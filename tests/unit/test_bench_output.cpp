@@ -15,9 +15,6 @@
 
 #include "core/input_error.h"
 #include "tools/bench_output.h"
-// tools/ is compiled into the boxcast executable, not a library: the unit tests build the one
-// source they test here. (Only this file may do so, or the test binary links it twice.)
-#include "tools/bench_output.cpp"
 
 namespace boxcast::cli {
 namespace {

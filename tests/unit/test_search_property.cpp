@@ -258,15 +258,14 @@ TEST(SearchMethods, CubeLinearBinaryThroughTheMethodSwitchIsTheOriginalMarchBitF
   EXPECT_GT(hits.load(), 5000u);
 }
 
-TEST(SearchMethods, AdaptiveStepCountKeepsTheTexelSpacing) {
-  // linear_steps per box side, whatever the ray: R / linear_steps texels a step.
+TEST(SearchMethods, AdaptiveStepCountKeepsTheTexelSpacingOnLongRays) {
+  // linear_steps up to one box side (R texels), then R / linear_steps texels a step.
   EXPECT_EQ(shader::adaptiveStepCount(256.0f, 256.0f, 10), 10);
-  EXPECT_EQ(shader::adaptiveStepCount(128.0f, 256.0f, 10), 5);
-  EXPECT_EQ(shader::adaptiveStepCount(129.0f, 256.0f, 10), 6);  // rounded up: never coarser
+  EXPECT_EQ(shader::adaptiveStepCount(128.0f, 256.0f, 10), 10);  // short rays keep the fixed count
+  EXPECT_EQ(shader::adaptiveStepCount(0.0f, 256.0f, 10), 10);
+  EXPECT_EQ(shader::adaptiveStepCount(282.0f, 256.0f, 10), 12);  // rounded up: never coarser
   EXPECT_EQ(shader::adaptiveStepCount(443.4f, 256.0f, 10), 18);  // the diagonal, sqrt(3) sides
-  EXPECT_EQ(shader::adaptiveStepCount(1.0f, 256.0f, 10), 1);    // at least one step
-  EXPECT_EQ(shader::adaptiveStepCount(0.0f, 256.0f, 10), 1);
-  EXPECT_EQ(shader::adaptiveStepCount(1e9f, 256.0f, 10), 20);   // capped at twice the budget
+  EXPECT_EQ(shader::adaptiveStepCount(1e9f, 256.0f, 10), 20);    // capped at twice the budget
 }
 
 TEST(SearchMethods, SkipPyramidBoundsEveryBilinearSample) {
