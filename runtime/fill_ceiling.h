@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "runtime/gpu_frame.h"
 #include "runtime/vk_context.h"
 #include "runtime/vk_resources.h"
 
@@ -30,9 +31,7 @@ class FillCeiling {
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkShaderModule vert_ = VK_NULL_HANDLE, frag_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
-  VkQueryPool timestamps_ = VK_NULL_HANDLE;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
+  FrameCommands frame_;  // two timestamps: before and after the pass
 };
 
 }  // namespace boxcast

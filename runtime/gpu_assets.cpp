@@ -9,7 +9,7 @@
 #include "bindings.h"
 #include "cpu_layer_pyramid.h"
 #include "core/input_error.h"
-#include "runtime/vk_check.h"
+#include "runtime/vk_descriptors.h"
 
 namespace boxcast {
 namespace {
@@ -17,10 +17,10 @@ namespace {
 constexpr glm::vec3 kGreyAlbedo{0.75f};  // the baker's colour for meshes without one
 
 GpuImage sampledImage(const VulkanContext& ctx, uint32_t side, uint32_t layers, VkFormat format,
-                      VkImageViewType type) {
+                      VkImageViewType type, uint32_t levels = 1) {
   return createImage(ctx, side, side, layers, format,
                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                     VK_IMAGE_ASPECT_COLOR_BIT, type);
+                     VK_IMAGE_ASPECT_COLOR_BIT, type, levels);
 }
 
 // Depth layers 0..3 of each image in `images`, as half floats, one array layer per image.
@@ -71,64 +71,9 @@ GpuImage uploadDepthWithPyramid(const VulkanContext& ctx, const PlanarLayers& la
     regions.push_back(region);
   }
 
-  GpuImage img;
-  img.format = VK_FORMAT_R16G16B16A16_SFLOAT;
-  img.width = img.height = res;
-  img.layers = 1;
-  VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-  info.imageType = VK_IMAGE_TYPE_2D;
-  info.format = img.format;
-  info.extent = {res, res, 1};
-  info.mipLevels = levels;
-  info.arrayLayers = 1;
-  info.samples = VK_SAMPLE_COUNT_1_BIT;
-  info.tiling = VK_IMAGE_TILING_OPTIMAL;
-  info.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-  info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VK_CHECK(vkCreateImage(ctx.device(), &info, nullptr, &img.image));
-  VkMemoryRequirements req;
-  vkGetImageMemoryRequirements(ctx.device(), img.image, &req);
-  VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = ctx.findMemoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VK_CHECK(vkAllocateMemory(ctx.device(), &alloc, nullptr, &img.memory));
-  VK_CHECK(vkBindImageMemory(ctx.device(), img.image, img.memory, 0));
-  VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-  view.image = img.image;
-  view.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  view.format = img.format;
-  view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
-  VK_CHECK(vkCreateImageView(ctx.device(), &view, nullptr, &img.view));
-
-  GpuBuffer staging = createBuffer(ctx, all.size() * sizeof(uint64_t), VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
-  std::memcpy(staging.mapped, all.data(), all.size() * sizeof(uint64_t));
-  ctx.submitAndWait([&](VkCommandBuffer cmd) {
-    auto barrier = [&](VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 src_stage,
-                       VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
-      VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-      b.srcStageMask = src_stage;
-      b.srcAccessMask = src_access;
-      b.dstStageMask = dst_stage;
-      b.dstAccessMask = dst_access;
-      b.oldLayout = from;
-      b.newLayout = to;
-      b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-      b.image = img.image;
-      b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
-      VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-      dep.imageMemoryBarrierCount = 1;
-      dep.pImageMemoryBarriers = &b;
-      vkCmdPipelineBarrier2(cmd, &dep);
-    };
-    barrier(VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-            VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                           uint32_t(regions.size()), regions.data());
-    barrier(VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-            VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-  });
-  destroyBuffer(ctx, staging);
+  GpuImage img =
+      sampledImage(ctx, res, 1, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_VIEW_TYPE_2D, levels);
+  uploadImage(ctx, img, all.data(), all.size() * sizeof(uint64_t), regions);
   return img;
 }
 
@@ -198,26 +143,15 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
   gpu.normals = uploadSurface(ctx, images, false);
   gpu.albedo = uploadSurface(ctx, images, true);
 
-  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  alloc.descriptorPool = pool;
-  alloc.descriptorSetCount = 1;
-  alloc.pSetLayouts = &layout;
-  VK_CHECK(vkAllocateDescriptorSets(ctx.device(), &alloc, &gpu.descriptors));
-  const GpuImage* bound[4] = {&gpu.depth_layers, &gpu.normals, &gpu.cube_layers, &gpu.albedo};
+  gpu.descriptors = allocateDescriptorSet(ctx.device(), pool, layout);
   const uint32_t bindings[4] = {BC_BINDING_DEPTH_LAYERS, BC_BINDING_NORMALS, BC_BINDING_CUBE_LAYERS,
                                 BC_BINDING_ALBEDO};
-  VkDescriptorImageInfo infos[4];
-  VkWriteDescriptorSet writes[4]{};
-  for (int i = 0; i < 4; ++i) {
-    infos[i] = {sampler, bound[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    writes[i].dstSet = gpu.descriptors;
-    writes[i].dstBinding = bindings[i];
-    writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    writes[i].pImageInfo = &infos[i];
-  }
-  vkUpdateDescriptorSets(ctx.device(), 4, writes, 0, nullptr);
+  const GpuImage* bound[4] = {&gpu.depth_layers, &gpu.normals, &gpu.cube_layers, &gpu.albedo};
+  DescriptorWrite writes[4];
+  for (int i = 0; i < 4; ++i)
+    writes[i] = imageDescriptor(bindings[i], VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sampler,
+                                bound[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  writeDescriptorSet(ctx.device(), gpu.descriptors, writes);
 
   const Box& box = pack.manifest.box;
   shader::PackConstants& c = gpu.constants;

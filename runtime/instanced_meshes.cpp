@@ -7,7 +7,7 @@
 #include "bindings.h"
 #include "runtime/graphics_pipeline.h"
 #include "runtime/pipelines.h"
-#include "runtime/vk_check.h"
+#include "runtime/vk_descriptors.h"
 
 // SPIR-V compiled at build time (shaders/CMakeLists.txt).
 #include "mesh_frag_spv.h"
@@ -66,22 +66,11 @@ InstancedMeshes::InstancedMeshes(VulkanContext& ctx, uint32_t width, uint32_t he
       {BC_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, all, nullptr},
       {BC_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
       {BC_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
-  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  set_info.bindingCount = 3;
-  set_info.pBindings = bindings;
-  VK_CHECK(vkCreateDescriptorSetLayout(device, &set_info, nullptr, &set_layout_));
-  VkPushConstantRange push{all, 0, sizeof(shader::MeshConstants)};
-  VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  layout_info.setLayoutCount = 1;
-  layout_info.pSetLayouts = &set_layout_;
-  layout_info.pushConstantRangeCount = 1;
-  layout_info.pPushConstantRanges = &push;
-  VK_CHECK(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout_));
+  bindings_ = createPassBindings(device, bindings, {all, 0, sizeof(shader::MeshConstants)});
 
-  vert_ = createShaderModule(device, mesh_instanced_vert_spv, sizeof(mesh_instanced_vert_spv));
-  frag_ = count_fragments
-              ? createShaderModule(device, mesh_instanced_count_frag_spv, sizeof(mesh_instanced_count_frag_spv))
-              : createShaderModule(device, mesh_frag_spv, sizeof(mesh_frag_spv));
+  vert_ = createShaderModule(device, mesh_instanced_vert_spv);
+  frag_ = count_fragments ? createShaderModule(device, mesh_instanced_count_frag_spv)
+                          : createShaderModule(device, mesh_frag_spv);
   const VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attributes[] = {
       {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
@@ -92,33 +81,10 @@ InstancedMeshes::InstancedMeshes(VulkanContext& ctx, uint32_t width, uint32_t he
   input.vertexAttributeDescriptionCount = 2;
   input.pVertexAttributeDescriptions = attributes;
   // Closed meshes, back faces culled: what a polygon crowd would be drawn with.
-  pipeline_ = createGraphicsPipeline(device, layout_, {vert_, frag_, &input, VK_CULL_MODE_BACK_BIT, true});
+  pipeline_ = createGraphicsPipeline(device, bindings_.layout, {vert_, frag_, &input, VK_CULL_MODE_BACK_BIT, true});
 
-  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
-  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pool_info.maxSets = 1;
-  pool_info.poolSizeCount = 2;
-  pool_info.pPoolSizes = sizes;
-  VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool_));
-  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  alloc.descriptorPool = pool_;
-  alloc.descriptorSetCount = 1;
-  alloc.pSetLayouts = &set_layout_;
-  VK_CHECK(vkAllocateDescriptorSets(device, &alloc, &set_));
   ensureInstanceCapacity(1024);
-
-  VkQueryPoolCreateInfo query{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-  query.queryType = VK_QUERY_TYPE_TIMESTAMP;
-  query.queryCount = 2;
-  VK_CHECK(vkCreateQueryPool(device, &query, nullptr, &timestamps_));
-  VkCommandBufferAllocateInfo cmd_alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  cmd_alloc.commandPool = ctx.commandPool();
-  cmd_alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  cmd_alloc.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(device, &cmd_alloc, &cmd_));
-  VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VK_CHECK(vkCreateFence(device, &fence, nullptr, &fence_));
+  frame_ = createFrameCommands(ctx, 2);
 }
 
 InstancedMeshes::~InstancedMeshes() {
@@ -129,15 +95,11 @@ InstancedMeshes::~InstancedMeshes() {
       destroyBuffer(ctx_, l.vertices);
       destroyBuffer(ctx_, l.indices);
     }
-  vkDestroyFence(device, fence_, nullptr);
-  vkFreeCommandBuffers(device, ctx_.commandPool(), 1, &cmd_);
-  vkDestroyQueryPool(device, timestamps_, nullptr);
-  vkDestroyDescriptorPool(device, pool_, nullptr);
+  destroyFrameCommands(ctx_, frame_);
   vkDestroyPipeline(device, pipeline_, nullptr);
   vkDestroyShaderModule(device, vert_, nullptr);
   vkDestroyShaderModule(device, frag_, nullptr);
-  vkDestroyPipelineLayout(device, layout_, nullptr);
-  vkDestroyDescriptorSetLayout(device, set_layout_, nullptr);
+  destroyPassBindings(device, bindings_);
   destroyBuffer(ctx_, instances_);
   destroyBuffer(ctx_, frame_uniforms_);
   destroyBuffer(ctx_, counters_);
@@ -180,21 +142,12 @@ void InstancedMeshes::ensureInstanceCapacity(size_t count) {
 }
 
 void InstancedMeshes::writeDescriptors() {
-  VkDescriptorBufferInfo frame{frame_uniforms_.buffer, 0, sizeof(shader::FrameUniforms)};
-  VkDescriptorBufferInfo inst{instances_.buffer, 0, VK_WHOLE_SIZE};
-  VkDescriptorBufferInfo counters{counters_.buffer, 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet writes[3]{};
-  const uint32_t bindings[3] = {BC_BINDING_FRAME, BC_BINDING_INSTANCES, BC_BINDING_COUNTERS};
-  const VkDescriptorBufferInfo* infos[3] = {&frame, &inst, &counters};
-  for (int i = 0; i < 3; ++i) {
-    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    writes[i].dstSet = set_;
-    writes[i].dstBinding = bindings[i];
-    writes[i].descriptorCount = 1;
-    writes[i].descriptorType = i == 0 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[i].pBufferInfo = infos[i];
-  }
-  vkUpdateDescriptorSets(ctx_.device(), 3, writes, 0, nullptr);
+  const DescriptorWrite writes[] = {
+      bufferDescriptor(BC_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, frame_uniforms_.buffer,
+                       sizeof(shader::FrameUniforms)),
+      bufferDescriptor(BC_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, instances_.buffer),
+      bufferDescriptor(BC_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, counters_.buffer)};
+  writeDescriptorSet(ctx_.device(), bindings_.set, writes);
 }
 
 void InstancedMeshes::selectLods(const Camera& camera, const VisibleSet& visible, float lod_pixel_error) {
@@ -271,64 +224,20 @@ void InstancedMeshes::render(const Camera& camera, const Light& light, const Vis
         out[cursor[m * max_lods + lod_of_[i]]++] = visible.instances[i];
   }
 
-  VK_CHECK(vkResetCommandBuffer(cmd_, 0));
-  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
-  VkCommandBuffer cmd = cmd_;
-  vkCmdResetQueryPool(cmd, timestamps_, 0, 2);
-  if (count_fragments_) {
-    vkCmdFillBuffer(cmd, counters_.buffer, 0, VK_WHOLE_SIZE, 0);
-    VkMemoryBarrier2 fill{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    fill.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-    fill.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    fill.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-    fill.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &fill;
-    vkCmdPipelineBarrier2(cmd, &dep);
-  }
-  imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
-               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
-               VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-               VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 0);
-
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = color_.view;
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  color.clearValue.color = {{clear_color.r, clear_color.g, clear_color.b, clear_color.a}};
-  VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  depth.imageView = depth_.view;
-  depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-  depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  depth.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: 0 is infinitely far
-  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  info.renderArea = {{0, 0}, {width_, height_}};
-  info.layerCount = 1;
-  info.colorAttachmentCount = 1;
-  info.pColorAttachments = &color;
-  info.pDepthAttachment = &depth;
-  vkCmdBeginRendering(cmd, &info);
-  const VkViewport viewport{0.0f, 0.0f, float(width_), float(height_), 0.0f, 1.0f};
-  const VkRect2D scissor{{0, 0}, {width_, height_}};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  VkCommandBuffer cmd = beginFrame(frame_);
+  if (count_fragments_) resetCounters(cmd, counters_);
+  prepareTargets(cmd, color_, &depth_);
+  writeTimestamp(frame_, 0);
+  beginTargetRendering(cmd, color_, &depth_, true, clear_color);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &set_, 0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, bindings_.layout, 0, 1,
+                          &bindings_.set, 0, nullptr);
   triangles_ = 0;
   lod_instances_.assign(max_lods, 0);
   for (size_t m = 0; m < mesh_count; ++m) {
     const GpuInstancedMesh& mesh = meshes_[m];
     const shader::MeshConstants constants{glm::mat4(1.0f), glm::vec4(mesh.albedo, 1.0f)};
-    vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+    vkCmdPushConstants(cmd, bindings_.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(constants), &constants);
     for (size_t l = 0; l < mesh.lods.size(); ++l) {
       const uint32_t count = counts[m * max_lods + l];
@@ -343,62 +252,25 @@ void InstancedMeshes::render(const Camera& camera, const Light& light, const Vis
     }
   }
   vkCmdEndRendering(cmd);
-  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 1);
-
-  imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-               VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-               VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-               VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-  if (count_fragments_) {
-    VkMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    to_host.srcStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-    to_host.srcAccessMask = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-    to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-    to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &to_host;
-    vkCmdPipelineBarrier2(cmd, &dep);
-  }
-  VK_CHECK(vkEndCommandBuffer(cmd));
-
-  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &cmd_;
-  VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
-  VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &submit, fence_));
-  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
-  uint64_t ticks[2];
-  VK_CHECK(vkGetQueryPoolResults(ctx_.device(), timestamps_, 0, 2, sizeof(ticks), ticks, sizeof(uint64_t),
-                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-  times_.total_ms = double(ticks[1] - ticks[0]) * ctx_.properties().limits.timestampPeriod * 1e-6;
+  writeTimestamp(frame_, 1);
+  finishTargets(cmd, color_, depth_);
+  if (count_fragments_)
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+  times_.total_ms = submitFrameAndWait(ctx_, frame_).ms(0, 1);
   shaded_fragments_ = count_fragments_ ? *static_cast<const uint32_t*>(counters_.mapped) : 0;
-}
-
-void InstancedMeshes::readback(const GpuImage& image, void* out, size_t bytes) {
-  GpuBuffer staging = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-  ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-    VkBufferImageCopy region{};
-    region.imageSubresource = {image.aspect, 0, 0, 1};
-    region.imageExtent = {image.width, image.height, 1};
-    vkCmdCopyImageToBuffer(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.buffer, 1, &region);
-  });
-  std::memcpy(out, staging.mapped, bytes);
-  destroyBuffer(ctx_, staging);
 }
 
 std::vector<float> InstancedMeshes::readViewDepth() {
   std::vector<float> z(size_t(width_) * height_);
-  readback(depth_, z.data(), z.size() * sizeof(float));
+  readImage(ctx_, depth_, z.data(), z.size() * sizeof(float));
   for (float& v : z) v = viewDepthFromDepthBuffer(v, near_plane_);
   return z;
 }
 
 ColorImage InstancedMeshes::readColor() {
   ColorImage img{width_, height_, std::vector<uint8_t>(size_t(width_) * height_ * 4)};
-  readback(color_, img.rgba.data(), img.rgba.size());
+  readImage(ctx_, color_, img.rgba.data(), img.rgba.size());
   return img;
 }
 

@@ -14,9 +14,11 @@
 
 #include "core/triangle_mesh.h"
 #include "runtime/camera.h"
+#include "runtime/gpu_frame.h"
 #include "runtime/renderer.h"
 #include "runtime/visibility.h"
 #include "runtime/vk_context.h"
+#include "runtime/vk_descriptors.h"
 #include "runtime/vk_resources.h"
 
 namespace boxcast {
@@ -87,7 +89,6 @@ class InstancedMeshes {
   void selectLods(const Camera& camera, const VisibleSet& visible, float lod_pixel_error);
   void ensureInstanceCapacity(size_t count);
   void writeDescriptors();
-  void readback(const GpuImage& image, void* out, size_t bytes);
 
   VulkanContext& ctx_;
   uint32_t width_, height_;
@@ -95,15 +96,10 @@ class InstancedMeshes {
   float near_plane_ = 0.01f;
   GpuImage color_, depth_;
   GpuBuffer frame_uniforms_, instances_, counters_;
-  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
-  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  PassBindings bindings_;  // frame uniforms, instances, counters; MeshConstants pushed
   VkShaderModule vert_ = VK_NULL_HANDLE, frag_ = VK_NULL_HANDLE;
   VkPipeline pipeline_ = VK_NULL_HANDLE;
-  VkDescriptorPool pool_ = VK_NULL_HANDLE;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
-  VkQueryPool timestamps_ = VK_NULL_HANDLE;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
+  FrameCommands frame_;  // two timestamps: before and after the pass
   std::vector<GpuInstancedMesh> meshes_;
   std::vector<uint32_t> lod_of_;        // per visible instance, scratch
   std::vector<uint32_t> group_counts_;  // instances per (mesh, LOD), scratch

@@ -1,7 +1,9 @@
 #include "runtime/nearest_hit.h"
 
 #include "bindings.h"
+#include "runtime/graphics_pipeline.h"
 #include "runtime/vk_check.h"
+#include "runtime/vk_descriptors.h"
 
 // SPIR-V compiled at build time (shaders/CMakeLists.txt).
 #include "nearest_depth_comp_spv.h"
@@ -16,11 +18,7 @@ constexpr uint32_t kGroup = 8;  // local_size of both compute shaders
 template <size_t N>
 VkPipeline createComputePipeline(VkDevice device, VkPipelineLayout layout,
                                  const uint32_t (&code)[N]) {
-  VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  module_info.codeSize = sizeof(code);
-  module_info.pCode = code;
-  VkShaderModule module;
-  VK_CHECK(vkCreateShaderModule(device, &module_info, nullptr, &module));
+  VkShaderModule module = createShaderModule(device, code);
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
@@ -34,25 +32,24 @@ VkPipeline createComputePipeline(VkDevice device, VkPipelineLayout layout,
   return pipeline;
 }
 
-void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
-                   VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
-  VkMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-  barrier.srcStageMask = src_stage;
-  barrier.srcAccessMask = src_access;
-  barrier.dstStageMask = dst_stage;
-  barrier.dstAccessMask = dst_access;
-  VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  dep.memoryBarrierCount = 1;
-  dep.pMemoryBarriers = &barrier;
-  vkCmdPipelineBarrier2(cmd, &dep);
-}
-
 constexpr VkPipelineStageFlags2 kDepthTests =
     VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
 constexpr VkAccessFlags2 kDepthAccess =
     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
 constexpr VkAccessFlags2 kStorage =
     VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+
+// After a compute pass over the buffer (the seed, a depth update): the depth target, in `layout`
+// after `stage` and `access`, goes back to the impostor pass's depth tests, and the buffer the
+// compute pass wrote or read (`buffer_access`) to its fragments.
+void returnToImpostorPass(VkCommandBuffer cmd, const GpuImage& depth, VkImageLayout layout,
+                          VkPipelineStageFlags2 stage, VkAccessFlags2 access,
+                          VkAccessFlags2 buffer_access) {
+  imageBarrier(cmd, depth, layout, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, stage, access,
+               kDepthTests, kDepthAccess);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, buffer_access,
+                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, kStorage);
+}
 
 }  // namespace
 
@@ -78,53 +75,19 @@ NearestHitPass::NearestHitPass(const VulkanContext& ctx, const GpuImage& color,
       {BC_NEAREST_SCENE_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, compute, nullptr},
       {BC_NEAREST_COLOR, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, compute, nullptr},
       {BC_NEAREST_DEPTH_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, compute, nullptr}};
-  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  set_info.bindingCount = 4;
-  set_info.pBindings = bindings;
-  VK_CHECK(vkCreateDescriptorSetLayout(device, &set_info, nullptr, &set_layout_));
-  VkPushConstantRange push{compute, 0, 2 * sizeof(uint32_t)};
-  VkPipelineLayoutCreateInfo layout_info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  layout_info.setLayoutCount = 1;
-  layout_info.pSetLayouts = &set_layout_;
-  layout_info.pushConstantRangeCount = 1;
-  layout_info.pPushConstantRanges = &push;
-  VK_CHECK(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout_));
+  bindings_ = createPassBindings(device, bindings, {compute, 0, 2 * sizeof(uint32_t)});
+  const DescriptorWrite writes[] = {
+      bufferDescriptor(BC_NEAREST_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, nearest_.buffer),
+      imageDescriptor(BC_NEAREST_SCENE_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sampler_,
+                      depth.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+      imageDescriptor(BC_NEAREST_COLOR, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_NULL_HANDLE,
+                      color.view, VK_IMAGE_LAYOUT_GENERAL),
+      bufferDescriptor(BC_NEAREST_DEPTH_OUT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, depth_out_.buffer)};
+  writeDescriptorSet(device, bindings_.set, writes);
 
-  const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
-                                        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
-                                        {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1}};
-  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pool_info.maxSets = 1;
-  pool_info.poolSizeCount = 3;
-  pool_info.pPoolSizes = sizes;
-  VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool_));
-  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  alloc.descriptorPool = pool_;
-  alloc.descriptorSetCount = 1;
-  alloc.pSetLayouts = &set_layout_;
-  VK_CHECK(vkAllocateDescriptorSets(device, &alloc, &set_));
-
-  VkDescriptorBufferInfo nearest_info{nearest_.buffer, 0, VK_WHOLE_SIZE};
-  VkDescriptorImageInfo depth_info{sampler_, depth.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkDescriptorImageInfo color_info{VK_NULL_HANDLE, color.view, VK_IMAGE_LAYOUT_GENERAL};
-  VkDescriptorBufferInfo depth_out_info{depth_out_.buffer, 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet writes[4]{};
-  for (int i = 0; i < 4; ++i) {
-    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    writes[i].dstSet = set_;
-    writes[i].dstBinding = bindings[i].binding;
-    writes[i].descriptorCount = 1;
-    writes[i].descriptorType = bindings[i].descriptorType;
-  }
-  writes[0].pBufferInfo = &nearest_info;
-  writes[1].pImageInfo = &depth_info;
-  writes[2].pImageInfo = &color_info;
-  writes[3].pBufferInfo = &depth_out_info;
-  vkUpdateDescriptorSets(device, 4, writes, 0, nullptr);
-
-  seed_ = createComputePipeline(device, layout_, nearest_seed_comp_spv);
-  resolve_ = createComputePipeline(device, layout_, nearest_resolve_comp_spv);
-  depth_only_ = createComputePipeline(device, layout_, nearest_depth_comp_spv);
+  seed_ = createComputePipeline(device, bindings_.layout, nearest_seed_comp_spv);
+  resolve_ = createComputePipeline(device, bindings_.layout, nearest_resolve_comp_spv);
+  depth_only_ = createComputePipeline(device, bindings_.layout, nearest_depth_comp_spv);
 }
 
 NearestHitPass::~NearestHitPass() {
@@ -132,9 +95,7 @@ NearestHitPass::~NearestHitPass() {
   vkDestroyPipeline(device, seed_, nullptr);
   vkDestroyPipeline(device, resolve_, nullptr);
   vkDestroyPipeline(device, depth_only_, nullptr);
-  vkDestroyDescriptorPool(device, pool_, nullptr);
-  vkDestroyPipelineLayout(device, layout_, nullptr);
-  vkDestroyDescriptorSetLayout(device, set_layout_, nullptr);
+  destroyPassBindings(device, bindings_);
   vkDestroySampler(device, sampler_, nullptr);
   destroyBuffer(ctx_, nearest_);
   destroyBuffer(ctx_, depth_out_);
@@ -143,8 +104,9 @@ NearestHitPass::~NearestHitPass() {
 void NearestHitPass::dispatch(VkCommandBuffer cmd, VkPipeline pipeline) const {
   const uint32_t size[2] = {color_.width, color_.height};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
-  vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(size), size);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bindings_.layout, 0, 1,
+                          &bindings_.set, 0, nullptr);
+  vkCmdPushConstants(cmd, bindings_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(size), size);
   vkCmdDispatch(cmd, (size[0] + kGroup - 1) / kGroup, (size[1] + kGroup - 1) / kGroup, 1);
 }
 
@@ -166,11 +128,9 @@ void NearestHitPass::recordSeed(VkCommandBuffer cmd, bool meshes) const {
                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
   dispatch(cmd, seed_);
-  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-               VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-               VK_ACCESS_2_NONE, kDepthTests, kDepthAccess);
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, kStorage);
+  returnToImpostorPass(cmd, depth_, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                       VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE,
+                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
 }
 
 void NearestHitPass::copyDepthOut(VkCommandBuffer cmd) const {
@@ -191,12 +151,10 @@ void NearestHitPass::recordDepthUpdate(VkCommandBuffer cmd) const {
                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
   dispatch(cmd, depth_only_);
   copyDepthOut(cmd);
-  imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-               VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-               VK_ACCESS_2_TRANSFER_WRITE_BIT, kDepthTests, kDepthAccess);
   // The next batch's fragments write the buffer the update read.
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT,
-                VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, kStorage);
+  returnToImpostorPass(cmd, depth_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
 }
 
 void NearestHitPass::recordResolve(VkCommandBuffer cmd) const {

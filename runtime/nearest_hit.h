@@ -19,6 +19,7 @@
 #include <vulkan/vulkan.h>
 
 #include "runtime/vk_context.h"
+#include "runtime/vk_descriptors.h"
 #include "runtime/vk_resources.h"
 
 namespace boxcast {
@@ -56,10 +57,7 @@ class NearestHitPass {
   GpuBuffer nearest_;    // uint64 per pixel
   GpuBuffer depth_out_;  // float per pixel, copied into the depth target
   VkSampler sampler_ = VK_NULL_HANDLE;
-  VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
-  VkPipelineLayout layout_ = VK_NULL_HANDLE;
-  VkDescriptorPool pool_ = VK_NULL_HANDLE;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
+  PassBindings bindings_;  // the BC_NEAREST_* set, shared by the three compute pipelines
   VkPipeline seed_ = VK_NULL_HANDLE, resolve_ = VK_NULL_HANDLE, depth_only_ = VK_NULL_HANDLE;
 };
 

@@ -8,44 +8,13 @@
 
 #include <vulkan/vulkan.h>
 
+#include "runtime/search_method.h"
 #include "runtime/vk_context.h"
 
 namespace boxcast {
 
 inline constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
-
-// How a ray finds its hit in the layers after the entry point (the specialization constant
-// BC_SPEC_SEARCH; the values are kSearch* in shaders/shared/raycast.h, which implements them).
-// linear_steps / refine_steps mean, per method:
-//   linear_*:    linear_steps samples across the ray, refine_steps bisections or ITP steps;
-//   adaptive_*:  linear_steps samples, more on rays longer than a box side: the same spacing in
-//                texels as on a side-long ray (up to 2x the count; see adaptiveStepCount);
-//   minmax_skip: empty-space skipping over a min/max pyramid, then the exact intersection with
-//                the bilinear reconstruction; linear_steps caps the walk (pyramid fetches plus
-//                cells solved), after which the rest of the ray is marched with adaptive_secant
-//                (16 steps, refine_steps). Planar packs only: on a cube map it runs
-//                adaptive_secant with 16 steps (cube_raycast.h).
-enum class SearchMethod : int {
-  linear_binary = 0,    // Risser / Policarpo: fixed linear steps, then binary refinement
-  linear_secant = 1,    // fixed linear steps, then ITP (safeguarded false position)
-  adaptive_binary = 2,  // step count from the ray's length in texels, then binary refinement
-  adaptive_secant = 3,  // step count from the ray's length in texels, then ITP
-  minmax_skip = 4,      // min/max pyramid empty-space skipping, exact bilinear intersection
-};
-inline constexpr SearchMethod kSearchMethods[] = {SearchMethod::linear_binary, SearchMethod::linear_secant,
-                                                  SearchMethod::adaptive_binary, SearchMethod::adaptive_secant,
-                                                  SearchMethod::minmax_skip};
-inline const char* searchMethodName(SearchMethod m) {
-  switch (m) {
-    case SearchMethod::linear_binary: return "linear+binary";
-    case SearchMethod::linear_secant: return "linear+secant";
-    case SearchMethod::adaptive_binary: return "adaptive+binary";
-    case SearchMethod::adaptive_secant: return "adaptive+secant";
-    case SearchMethod::minmax_skip: return "minmax-skip";
-  }
-  return "?";
-}
 
 struct ImpostorVariant {
   SearchMethod search = SearchMethod::linear_binary;

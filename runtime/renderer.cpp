@@ -7,6 +7,7 @@
 #include "bindings.h"
 #include "core/input_error.h"
 #include "runtime/vk_check.h"
+#include "runtime/vk_descriptors.h"
 #include "transform.h"
 
 namespace boxcast {
@@ -32,20 +33,12 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   counters_ =
       createBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
 
-  VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
-                                  {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * kMaxPacks + 1}};
-  VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pool_info.maxSets = 1 + kMaxPacks;
-  pool_info.poolSizeCount = 3;
-  pool_info.pPoolSizes = sizes;
-  VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool_));
-  VkDescriptorSetLayout frame_layout = pipelines_.frameSetLayout();
-  VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  alloc.descriptorPool = pool_;
-  alloc.descriptorSetCount = 1;
-  alloc.pSetLayouts = &frame_layout;
-  VK_CHECK(vkAllocateDescriptorSets(device, &alloc, &frame_set_));
+  const VkDescriptorPoolSize sizes[] = {
+      {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4},
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4 * kMaxPacks + 1}};
+  pool_ = createDescriptorPool(device, 1 + kMaxPacks, sizes);
+  frame_set_ = allocateDescriptorSet(device, pool_, pipelines_.frameSetLayout());
 
   // Bilinear, clamped: the march samples between texel centres; borders are empty by padding.
   VkSamplerCreateInfo sampler{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
@@ -58,20 +51,8 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &sampler_));
   sampler.magFilter = sampler.minFilter = VK_FILTER_NEAREST;  // depth is fetched, never filtered
   VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &nearest_));
-  ensureInstanceCapacity(1024);
-
-  VkQueryPoolCreateInfo query{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-  query.queryType = VK_QUERY_TYPE_TIMESTAMP;
-  query.queryCount = kTimestampCount;
-  VK_CHECK(vkCreateQueryPool(device, &query, nullptr, &timestamps_));
-
-  VkCommandBufferAllocateInfo cmd_alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  cmd_alloc.commandPool = ctx.commandPool();
-  cmd_alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  cmd_alloc.commandBufferCount = 1;
-  VK_CHECK(vkAllocateCommandBuffers(device, &cmd_alloc, &cmd_));
-  VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VK_CHECK(vkCreateFence(device, &fence, nullptr, &fence_));
+  ensureCapacity(1024, 1024);
+  frame_ = createFrameCommands(ctx, kTimestampCount);
 }
 
 void Renderer::createTargets() {
@@ -121,13 +102,12 @@ Renderer::~Renderer() {
   vkDeviceWaitIdle(device);
   for (GpuPack& p : packs_) destroyPack(ctx_, p);
   for (GpuMesh& m : meshes_) destroyMesh(ctx_, m);
-  vkDestroyFence(device, fence_, nullptr);
-  vkFreeCommandBuffers(device, ctx_.commandPool(), 1, &cmd_);
-  vkDestroyQueryPool(device, timestamps_, nullptr);
+  destroyFrameCommands(ctx_, frame_);
   vkDestroySampler(device, sampler_, nullptr);
   vkDestroySampler(device, nearest_, nullptr);
   vkDestroyDescriptorPool(device, pool_, nullptr);
   destroyBuffer(ctx_, instances_);
+  destroyBuffer(ctx_, draw_order_);
   destroyBuffer(ctx_, frame_uniforms_);
   destroyBuffer(ctx_, counters_);
   destroyTargets();
@@ -152,45 +132,37 @@ std::vector<float> Renderer::packRadii() const {
   return radii;
 }
 
-void Renderer::ensureInstanceCapacity(size_t count) {
-  const VkDeviceSize needed = count * sizeof(shader::InstanceData);
-  if (instances_.buffer && instances_.size >= needed) return;
-  VkDeviceSize size = instances_.size ? instances_.size : 1024 * sizeof(shader::InstanceData);
+// Grows `buffer` (doubling) to hold `needed` bytes; true when it was made anew.
+static bool growStorageBuffer(const VulkanContext& ctx, GpuBuffer& buffer, VkDeviceSize needed) {
+  if (buffer.buffer && buffer.size >= needed) return false;
+  VkDeviceSize size = buffer.size ? buffer.size : 4096;
   while (size < needed) size *= 2;
-  destroyBuffer(ctx_, instances_);
-  instances_ = createBuffer(ctx_, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  writeFrameDescriptors();
+  destroyBuffer(ctx, buffer);
+  buffer = createBuffer(ctx, size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  return true;
+}
+
+void Renderer::ensureCapacity(size_t instance_count, size_t draw_count) {
+  const bool new_instances =
+      growStorageBuffer(ctx_, instances_, instance_count * sizeof(shader::InstanceData));
+  if (new_instances) uploaded_instances_ = nullptr;  // the next frame uploads them again
+  const bool new_order = growStorageBuffer(ctx_, draw_order_, draw_count * sizeof(uint32_t));
+  if (new_instances || new_order) writeFrameDescriptors();
 }
 
 void Renderer::writeFrameDescriptors() {
-  VkDescriptorBufferInfo frame{frame_uniforms_.buffer, 0, sizeof(shader::FrameUniforms)};
-  VkDescriptorBufferInfo inst{instances_.buffer, 0, VK_WHOLE_SIZE};
-  VkDescriptorBufferInfo counters{counters_.buffer, 0, VK_WHOLE_SIZE};
-  VkDescriptorImageInfo occluder{nearest_, occluder_depth_.view,
-                                 VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   // Without the nearest-hit pass no pipeline reads that binding; the counters stand in.
-  VkDescriptorBufferInfo nearest_hit{
-      nearest_hit_ ? nearest_hit_->buffer().buffer : counters_.buffer, 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet writes[5]{};
-  const uint32_t bindings[5] = {BC_BINDING_FRAME, BC_BINDING_INSTANCES, BC_BINDING_OCCLUDER_DEPTH,
-                                BC_BINDING_COUNTERS, BC_BINDING_NEAREST_HIT};
-  const VkDescriptorType types[5] = {
-      VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-      VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-      VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
-  for (int i = 0; i < 5; ++i) {
-    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    writes[i].dstSet = frame_set_;
-    writes[i].dstBinding = bindings[i];
-    writes[i].descriptorCount = 1;
-    writes[i].descriptorType = types[i];
-  }
-  writes[0].pBufferInfo = &frame;
-  writes[1].pBufferInfo = &inst;
-  writes[2].pImageInfo = &occluder;
-  writes[3].pBufferInfo = &counters;
-  writes[4].pBufferInfo = &nearest_hit;
-  vkUpdateDescriptorSets(ctx_.device(), 5, writes, 0, nullptr);
+  const VkBuffer nearest_hit = nearest_hit_ ? nearest_hit_->buffer().buffer : counters_.buffer;
+  const DescriptorWrite writes[] = {
+      bufferDescriptor(BC_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, frame_uniforms_.buffer,
+                       sizeof(shader::FrameUniforms)),
+      bufferDescriptor(BC_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, instances_.buffer),
+      imageDescriptor(BC_BINDING_OCCLUDER_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                      nearest_, occluder_depth_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+      bufferDescriptor(BC_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, counters_.buffer),
+      bufferDescriptor(BC_BINDING_NEAREST_HIT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, nearest_hit),
+      bufferDescriptor(BC_BINDING_DRAW_ORDER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, draw_order_.buffer)};
+  writeDescriptorSet(ctx_.device(), frame_set_, writes);
 }
 
 void Renderer::copyDepthToOccluder(VkCommandBuffer cmd) {
@@ -234,15 +206,16 @@ static float nearestBoxCorner(const shader::PackConstants& pack, const shader::I
   return nearest;
 }
 
-void Renderer::planNearestHit(const VisibleSet& visible, const Camera& camera) {
+void Renderer::planNearestHit(const ImpostorList& list, const Camera& camera) {
   near_instances_.clear();
   near_offsets_.assign(1, 0);
   const glm::mat4 view = camera.view();
-  const size_t pack_count = std::min(visible.pack_offsets.size() - 1, packs_.size());
+  const size_t pack_count = std::min(list.pack_offsets.size() - 1, packs_.size());
   for (size_t p = 0; p < pack_count; ++p) {
     const float radius = packs_[p].bounding_radius;
-    for (uint64_t i = visible.pack_offsets[p]; i < visible.pack_offsets[p + 1]; ++i) {
-      const shader::InstanceData& inst = visible.instances[i];
+    for (uint32_t i = list.pack_offsets[p]; i < list.pack_offsets[p + 1]; ++i) {
+      const uint32_t index = list.indexAt(i);
+      const shader::InstanceData& inst = list.instances[index];
       const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
       const float r = radius * std::max({s.x, s.y, s.z});
       const float view_depth = -(view * glm::vec4(glm::vec3(inst.position_phase), 1.0f)).z;
@@ -250,14 +223,14 @@ void Renderer::planNearestHit(const VisibleSet& visible, const Camera& camera) {
       // bounding sphere screens; the box's corners decide (a box drawn twice costs twice).
       const float margin = camera.near_plane * 1.01f;
       if (view_depth - r <= margin && nearestBoxCorner(packs_[p].constants, inst, view) <= margin)
-        near_instances_.push_back(inst);
+        near_instances_.push_back(index);
     }
     near_offsets_.push_back(uint32_t(near_instances_.size()));
   }
   // bench_overdraw measured 16 batches best both on a dense block (depth complexity ~29) and a
   // sparse one (~3); fewer when there are too few instances to share out, as each batch's depth
   // update costs a pass over the pixels.
-  auto_batches_ = int(std::clamp<size_t>(visible.instances.size() / 32, 1, kNearestHitBatches));
+  auto_batches_ = int(std::clamp<size_t>(list.draw_count / 32, 1, kNearestHitBatches));
 }
 
 int Renderer::impostorBatches() const {
@@ -266,13 +239,13 @@ int Renderer::impostorBatches() const {
   return occlusion_batches_ > 0 ? occlusion_batches_ : nearest ? auto_batches_ : 1;
 }
 
-void Renderer::recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
+void Renderer::recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
                                const std::function<void(bool)>& begin_pass) {
   const bool nearest = nearest_this_frame_;
   const bool fragdepth_occlusion = variant_.occlusion_test && variant_.write_depth && !nearest;
   const int batch_count = impostorBatches();
   const VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-  const size_t pack_count = std::min(visible.pack_offsets.size() - 1, packs_.size());
+  const size_t pack_count = std::min(list.pack_offsets.size() - 1, packs_.size());
   auto draw = [&](size_t p, bool front_faces, uint32_t first, uint32_t count) {
     const GpuPack& pack = packs_[p];
     ImpostorVariant variant = variant_;
@@ -298,16 +271,52 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
     if (nearest && b == 0)
       for (size_t p = 0; p < pack_count; ++p)
         if (near_offsets_[p + 1] > near_offsets_[p])
-          draw(p, false, uint32_t(visible.instances.size()) + near_offsets_[p],
+          draw(p, false, list.draw_count + near_offsets_[p],
                near_offsets_[p + 1] - near_offsets_[p]);
     for (size_t p = 0; p < pack_count; ++p) {
-      const uint64_t begin = visible.pack_offsets[p], end = visible.pack_offsets[p + 1];
+      const uint64_t begin = list.pack_offsets[p], end = list.pack_offsets[p + 1];
       const uint32_t first = uint32_t(begin + (end - begin) * b / batch_count);
       const uint32_t last = uint32_t(begin + (end - begin) * (b + 1) / batch_count);
       if (last > first) draw(p, nearest, first, last - first);
     }
     vkCmdEndRendering(cmd);
   }
+}
+
+Renderer::ImpostorList Renderer::impostorList(const FrameInput& frame) {
+  ImpostorList list;
+  if (frame.ordered) {
+    const DrawOrder& o = *frame.ordered;
+    list.instances = o.instances.data();
+    list.instance_count = o.instances.size();
+    list.order = o.order.data();
+    list.draw_count = uint32_t(o.order.size());
+    list.pack_offsets = o.pack_offsets;
+  } else if (frame.impostors) {
+    const VisibleSet& v = *frame.impostors;
+    list.instances = v.instances.data();
+    list.instance_count = v.instances.size();
+    list.draw_count = uint32_t(v.instances.size());
+    list.pack_offsets = v.pack_offsets;
+  }
+  return list;
+}
+
+void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_version) {
+  ensureCapacity(list.instance_count, list.draw_count + near_instances_.size());
+  const bool unchanged = instances_version != 0 && list.instances == uploaded_instances_ &&
+                         list.instance_count == uploaded_count_ && instances_version == uploaded_version_;
+  if (!unchanged)
+    std::memcpy(instances_.mapped, list.instances, list.instance_count * sizeof(shader::InstanceData));
+  uploaded_instances_ = list.instances;
+  uploaded_count_ = list.instance_count;
+  uploaded_version_ = instances_version;
+  uint32_t* order = static_cast<uint32_t*>(draw_order_.mapped);
+  if (list.order)
+    std::memcpy(order, list.order, list.draw_count * sizeof(uint32_t));
+  else
+    for (uint32_t i = 0; i < list.draw_count; ++i) order[i] = i;
+  std::memcpy(order + list.draw_count, near_instances_.data(), near_instances_.size() * sizeof(uint32_t));
 }
 
 void Renderer::render(const FrameInput& frame,
@@ -317,80 +326,27 @@ void Renderer::render(const FrameInput& frame,
   const shader::FrameUniforms uniforms =
       makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
   std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));
-  const VisibleSet* visible = frame.impostors;
+  const ImpostorList list = impostorList(frame);
   // With a handful of instances there is little to reject early and nothing for batches to share
   // out, and gl_FragDepth alone was measured faster there (one screen-filling object: ~1.3x).
-  nearest_this_frame_ =
-      nearest_hit_ && visible &&
-      (occlusion_batches_ > 0 || visible->instances.size() >= kNearestHitMinInstances);
-  if (visible && !visible->instances.empty()) {
+  nearest_this_frame_ = nearest_hit_ && list.draw_count > 0 &&
+                        (occlusion_batches_ > 0 || list.draw_count >= kNearestHitMinInstances);
+  if (list.draw_count > 0) {
     // The nearest-hit pass draws the boxes the near plane cuts once more, from behind the rest.
     if (nearest_this_frame_)
-      planNearestHit(*visible, frame.camera);
+      planNearestHit(list, frame.camera);
     else
       near_instances_.clear();
-    const size_t count = visible->instances.size();
-    ensureInstanceCapacity(count + near_instances_.size());
-    std::memcpy(instances_.mapped, visible->instances.data(), count * sizeof(shader::InstanceData));
-    std::memcpy(static_cast<shader::InstanceData*>(instances_.mapped) + count,
-                near_instances_.data(), near_instances_.size() * sizeof(shader::InstanceData));
+    uploadImpostors(list, frame.ordered ? frame.ordered->instances_version : 0);
   }
 
-  VK_CHECK(vkResetCommandBuffer(cmd_, 0));
-  VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  VK_CHECK(vkBeginCommandBuffer(cmd_, &begin));
-  VkCommandBuffer cmd = cmd_;
-  vkCmdResetQueryPool(cmd, timestamps_, 0, kTimestampCount);
-  if (variant_.count_fragments) {
-    vkCmdFillBuffer(cmd, counters_.buffer, 0, VK_WHOLE_SIZE, 0);
-    VkMemoryBarrier2 fill{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
-    fill.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-    fill.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    fill.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
-    fill.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.memoryBarrierCount = 1;
-    dep.pMemoryBarriers = &fill;
-    vkCmdPipelineBarrier2(cmd, &dep);
-  }
-  imageBarrier(cmd, color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-               VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
-               VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  imageBarrier(
-      cmd, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-      VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE,
-      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-      VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
-          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 0);
+  VkCommandBuffer cmd = beginFrame(frame_);
+  if (variant_.count_fragments) resetCounters(cmd, counters_);
+  prepareTargets(cmd, color_, &depth_);
+  writeTimestamp(frame_, 0);
 
   auto beginPass = [&](bool clear) {
-    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = color_.view;
-    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    color.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
-    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    const glm::vec4& c = frame.clear_color;
-    color.clearValue.color = {{c.r, c.g, c.b, c.a}};
-    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    depth.imageView = depth_.view;
-    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    depth.loadOp = clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
-    depth.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    depth.clearValue.depthStencil = {0.0f, 0};  // reversed-Z: 0 is infinitely far
-    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    info.renderArea = {{0, 0}, {width_, height_}};
-    info.layerCount = 1;
-    info.colorAttachmentCount = 1;
-    info.pColorAttachments = &color;
-    info.pDepthAttachment = &depth;
-    vkCmdBeginRendering(cmd, &info);
-    VkViewport viewport{0.0f, 0.0f, float(width_), float(height_), 0.0f, 1.0f};
-    VkRect2D scissor{{0, 0}, {width_, height_}};
-    vkCmdSetViewport(cmd, 0, 1, &viewport);
-    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    beginTargetRendering(cmd, color_, &depth_, clear, frame.clear_color);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 0, 1,
                             &frame_set_, 0, nullptr);
   };
@@ -410,77 +366,36 @@ void Renderer::render(const FrameInput& frame,
     }
   }
   vkCmdEndRendering(cmd);
-  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 1);
+  writeTimestamp(frame_, 1);
 
   // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch), between
   // the nearest-hit seed and resolve where that is on.
-  const bool impostors = visible && !visible->instances.empty();
+  const bool impostors = list.draw_count > 0;
   const bool nearest = impostors && nearest_this_frame_;
   if (nearest) nearest_hit_->recordSeed(cmd, !frame.meshes.empty());
-  if (impostors) recordImpostors(cmd, *visible, beginPass);
+  if (impostors) recordImpostors(cmd, list, beginPass);
   if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
-  vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps_, 2);
+  writeTimestamp(frame_, 2);
 
-  if (!nearest) {
-    imageBarrier(
-        cmd, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-        VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-        VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-    imageBarrier(cmd, depth_, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                 VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-  }
+  if (!nearest) finishTargets(cmd, color_, depth_);
   if (after) after(cmd, color_);
-  VK_CHECK(vkEndCommandBuffer(cmd));
-
-  std::vector<VkPipelineStageFlags> wait_stages(wait.size(), VK_PIPELINE_STAGE_TRANSFER_BIT);
-  VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  submit.waitSemaphoreCount = static_cast<uint32_t>(wait.size());
-  submit.pWaitSemaphores = wait.data();
-  submit.pWaitDstStageMask = wait_stages.data();
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &cmd_;
-  submit.signalSemaphoreCount = static_cast<uint32_t>(signal.size());
-  submit.pSignalSemaphores = signal.data();
-  VK_CHECK(vkResetFences(ctx_.device(), 1, &fence_));
-  VK_CHECK(vkQueueSubmit(ctx_.queue(), 1, &submit, fence_));
-  VK_CHECK(vkWaitForFences(ctx_.device(), 1, &fence_, VK_TRUE, UINT64_MAX));
-
-  uint64_t ticks[kTimestampCount];
-  VK_CHECK(vkGetQueryPoolResults(ctx_.device(), timestamps_, 0, kTimestampCount, sizeof(ticks),
-                                 ticks, sizeof(uint64_t),
-                                 VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
-  const double ms_per_tick = ctx_.properties().limits.timestampPeriod * 1e-6;
-  times_.mesh_ms = double(ticks[1] - ticks[0]) * ms_per_tick;
-  times_.impostor_ms = double(ticks[2] - ticks[1]) * ms_per_tick;
-  times_.total_ms = double(ticks[2] - ticks[0]) * ms_per_tick;
+  const FrameTimestamps ticks = submitFrameAndWait(ctx_, frame_, wait, signal);
+  times_.mesh_ms = ticks.ms(0, 1);
+  times_.impostor_ms = ticks.ms(1, 2);
+  times_.total_ms = ticks.ms(0, 2);
   shaded_fragments_ =
       variant_.count_fragments ? *static_cast<const uint32_t*>(counters_.mapped) : 0;
 }
 
-void Renderer::readback(const GpuImage& image, void* out, size_t bytes) {
-  GpuBuffer staging = createBuffer(ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-  ctx_.submitAndWait([&](VkCommandBuffer cmd) {
-    VkBufferImageCopy region{};
-    region.imageSubresource = {image.aspect, 0, 0, 1};
-    region.imageExtent = {image.width, image.height, 1};
-    vkCmdCopyImageToBuffer(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, staging.buffer,
-                           1, &region);
-  });
-  std::memcpy(out, staging.mapped, bytes);
-  destroyBuffer(ctx_, staging);
-}
-
 ColorImage Renderer::readColor() {
   ColorImage img{width_, height_, std::vector<uint8_t>(size_t(width_) * height_ * 4)};
-  readback(color_, img.rgba.data(), img.rgba.size());
+  readImage(ctx_, color_, img.rgba.data(), img.rgba.size());
   return img;
 }
 
 std::vector<float> Renderer::readViewDepth() {
   std::vector<float> z(size_t(width_) * height_);
-  readback(depth_, z.data(), z.size() * sizeof(float));
+  readImage(ctx_, depth_, z.data(), z.size() * sizeof(float));
   for (float& v : z) v = viewDepthFromDepthBuffer(v, near_plane_);
   return z;
 }

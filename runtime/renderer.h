@@ -12,6 +12,7 @@
 
 #include "runtime/camera.h"
 #include "runtime/gpu_assets.h"
+#include "runtime/gpu_frame.h"
 #include "runtime/nearest_hit.h"
 #include "runtime/pipelines.h"
 #include "runtime/visibility.h"
@@ -29,7 +30,11 @@ struct FrameInput {
   Camera camera;
   Light light;
   std::vector<MeshDraw> meshes;
-  const VisibleSet* impostors = nullptr;  // grouped by pack index (Renderer::addPack order)
+  // The impostors, grouped by pack index (Renderer::addPack order), in one of two forms: the
+  // instances themselves in draw order, or (preferred for large crowds, `ordered`) every instance
+  // plus a draw order over them, which spares the CPU a gather of 48-byte records per frame.
+  const VisibleSet* impostors = nullptr;
+  const DrawOrder* ordered = nullptr;  // used when set (impostors is then ignored)
   glm::vec4 clear_color{0.0f};            // alpha 0: "nothing here" for tests and --out
   double time_s = 0.0;                    // global scene time (animation)
 };
@@ -92,14 +97,28 @@ class Renderer {
  private:
   void createTargets();
   void destroyTargets();
-  void ensureInstanceCapacity(size_t count);
+  // Room for the instances and the draw order (with the near-plane boxes' entries).
+  void ensureCapacity(size_t instance_count, size_t draw_count);
   void writeFrameDescriptors();
   void copyDepthToOccluder(VkCommandBuffer cmd);
+  // What the impostor pass draws this frame, from either form of FrameInput: box i of the draws
+  // is instances[order[i]] (order null: instances[i]).
+  struct ImpostorList {
+    const shader::InstanceData* instances = nullptr;
+    size_t instance_count = 0;
+    const uint32_t* order = nullptr;
+    uint32_t draw_count = 0;
+    std::span<const uint32_t> pack_offsets;
+    uint32_t indexAt(uint32_t i) const { return order ? order[i] : i; }
+  };
+  static ImpostorList impostorList(const FrameInput& frame);
+  // Uploads the instances (unless unchanged) and the draw order, with the near-plane boxes' extra
+  // entries behind it.
+  void uploadImpostors(const ImpostorList& list, uint64_t instances_version);
   // Nearest-hit pass, per frame: the boxes the near plane cuts, and the batch count.
-  void planNearestHit(const VisibleSet& visible, const Camera& camera);
-  void recordImpostors(VkCommandBuffer cmd, const VisibleSet& visible,
+  void planNearestHit(const ImpostorList& list, const Camera& camera);
+  void recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
                        const std::function<void(bool)>& begin_pass);
-  void readback(const GpuImage& image, void* out, size_t bytes);
 
   VulkanContext& ctx_;
   uint32_t width_, height_;
@@ -112,19 +131,22 @@ class Renderer {
   GpuBuffer counters_;                           // debug counters written by the impostor shader
   VkSampler nearest_ = VK_NULL_HANDLE;
   int occlusion_batches_ = 0;
-  std::vector<shader::InstanceData> near_instances_;  // boxes the near plane cuts, per pack
+  std::vector<uint32_t> near_instances_;  // boxes the near plane cuts, per pack (instance indices)
   std::vector<uint32_t> near_offsets_;
   int auto_batches_ = 1;
   bool nearest_this_frame_ = false;
   uint64_t shaded_fragments_ = 0;
   GpuBuffer frame_uniforms_;
   GpuBuffer instances_;
+  GpuBuffer draw_order_;  // uint32 per drawn box (BC_BINDING_DRAW_ORDER)
+  // The DrawOrder instances last uploaded (pointer, count, version), to skip unchanged uploads.
+  const void* uploaded_instances_ = nullptr;
+  size_t uploaded_count_ = 0;
+  uint64_t uploaded_version_ = 0;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   VkDescriptorSet frame_set_ = VK_NULL_HANDLE;
   VkSampler sampler_ = VK_NULL_HANDLE;
-  VkQueryPool timestamps_ = VK_NULL_HANDLE;
-  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
-  VkFence fence_ = VK_NULL_HANDLE;
+  FrameCommands frame_;  // kTimestampCount timestamps
   std::vector<GpuPack> packs_;
   std::vector<GpuMesh> meshes_;
   PassTimes times_;

@@ -240,7 +240,14 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
   }
   if (root.has("march")) {
     const Field march = root["march"];
-    march.expectObject({"linear_steps", "refine_steps"});
+    march.expectObject({"method", "linear_steps", "refine_steps"});
+    if (march.has("method")) {
+      const Field method = march["method"];
+      const std::string name = method.text();
+      const std::optional<SearchMethod> m = searchMethodFromName(name);
+      if (!m) method.fail("unknown search method '" + name + "' (" + searchMethodNames() + ")");
+      scene.search = *m;
+    }
     if (march.has("linear_steps")) scene.linear_steps = int(march["linear_steps"].whole(1, 1024));
     if (march.has("refine_steps")) scene.refine_steps = int(march["refine_steps"].whole(0, 64));
   }

@@ -12,6 +12,7 @@
 
 #include "gpu_types.h"
 #include "runtime/camera.h"
+#include "runtime/search_method.h"
 
 namespace boxcast {
 
@@ -50,6 +51,7 @@ struct Scene {
   std::vector<SceneInstanceSet> instance_sets;
   std::vector<std::string> effects;  // subset of kKnownEffects
   int width = 640, height = 480;
+  SearchMethod search = SearchMethod::linear_binary;  // "march": {"method": ...}
   int linear_steps = 10, refine_steps = 8;
 };
 

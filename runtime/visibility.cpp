@@ -187,6 +187,13 @@ struct Job {
   int depth_bits = 0, passes = 0;
   unsigned threads = 1;
   bool streaming = false, use_std_sort = false;
+  // Draw-order mode (cullAndSortDrawOrder): the indices of the sorted survivors go here instead of
+  // a gather of their instances. With `direct_order` the last radix pass writes them itself (the
+  // pack bits all lie in its digit, so the groups' offsets come from its histogram, into
+  // group_offsets); else they are read off the sorted items like a gather.
+  uint32_t* order = nullptr;
+  bool direct_order = false;
+  uint32_t* group_offsets = nullptr;
   // Called by thread 0 once the survivors are counted; returns where to write them.
   InstanceData* (*destination)(void* context, uint32_t total) = nullptr;
   void* destination_context = nullptr;
@@ -342,7 +349,7 @@ void Job::run(unsigned t) {
     depth_min = lo;
     depth_scale = scale;
     depth_max_key = max_key_f;
-    out = destination(destination_context, survivors);
+    if (destination) out = destination(destination_context, survivors);
   }
 
   // Keys, in place, and the first digit's histogram.
@@ -413,6 +420,19 @@ void Job::run(unsigned t) {
       }
     }
     const bool count_next = pass + 1 < passes && !count_all_here;
+    if (pass + 1 == passes && direct_order) {
+      // Thread 0's offsets are where each digit starts overall; a group starts at its pack's
+      // first digit.
+      if (t == 0) {
+        const int digit_shift = shift - 32;
+        for (uint32_t p = 0; p < pack_count; ++p) group_offsets[p] = offsets[(p << depth_bits) >> digit_shift];
+      }
+      for (uint32_t i = begin; i < end; ++i) {
+        const uint64_t item = src[i];
+        order[offsets[(item >> shift) & (kDigitCount - 1)]++] = uint32_t(item);
+      }
+      return;  // the pool's join publishes the writes
+    }
     if (count_next) {
       const int buffer = pass & 1;
       std::fill(nextHistogram(buffer, t, 0), nextHistogram(buffer, t, 0) + threads * kDigitCount,
@@ -436,6 +456,10 @@ void Job::run(unsigned t) {
     std::swap(src, dst);
   }
   if (t == 0) sorted = src;
+  if (order) {
+    for (uint32_t i = bounds[t]; i < bounds[t + 1]; ++i) order[i] = uint32_t(src[i]);
+    return;
+  }
 
   // Gather: the reads are random (sorted order is unrelated to input order), so fetch ahead.
   const InstanceData* from = instances.data();
@@ -459,7 +483,7 @@ uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const fl
                      const glm::mat4& view, const glm::mat4& view_proj, VisibilityScratch& scratch,
                      unsigned threads, bool streaming,
                      InstanceData* (*destination)(void*, uint32_t), void* destination_context,
-                     std::span<uint32_t> pack_offsets) {
+                     std::span<uint32_t> pack_offsets, uint32_t* order = nullptr) {
   assert(instances.size() < 0xFFFFFFFFu);
   Job job;
   job.instances = instances;
@@ -475,6 +499,9 @@ uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const fl
   job.streaming = streaming;
   job.destination = destination;
   job.destination_context = destination_context;
+  job.order = order;
+  job.direct_order = order && !job.use_std_sort && job.depth_bits >= (job.passes - 1) * kDigitBits;
+  job.group_offsets = pack_offsets.data();
 
   if (job.threads > 1 && !scratch.workers) scratch.workers = std::make_shared<VisibilityWorkers>();
   for (std::vector<uint64_t>* v : {&scratch.items, &scratch.items_tmp}) {
@@ -493,16 +520,17 @@ uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const fl
   auto body = [&job](unsigned t) { job.run(t); };
   parallelFor(scratch.workers.get(), job.threads, body);
 
+  const uint32_t total = job.total;
+  pack_offsets[job.pack_count] = total;
+  if (job.direct_order) return total;  // the last pass set the groups' offsets
   // Keys are sorted and the pack sits in their top bits: each group starts at a lower bound.
   const uint64_t* sorted = job.sorted;
-  const uint32_t total = job.total;
   pack_offsets[0] = 0;
   for (uint32_t p = 1; p < job.pack_count; ++p) {
     const uint64_t first_item = uint64_t(p) << (32 + job.depth_bits);
     pack_offsets[p] = static_cast<uint32_t>(std::lower_bound(sorted, sorted + total, first_item) -
                                             sorted);
   }
-  pack_offsets[job.pack_count] = total;
   return total;
 }
 
@@ -565,6 +593,26 @@ uint32_t cullAndSortFrontToBack(std::span<const InstanceData> instances,
   auto fixed = [](void* context, uint32_t) { return static_cast<InstanceData*>(context); };
   return cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, aligned, fixed,
                      destination.data(), pack_offsets);
+}
+
+uint32_t cullAndSortDrawOrder(std::span<const InstanceData> instances, std::span<const float> pack_radius,
+                              const glm::mat4& view, const glm::mat4& view_proj, std::span<uint32_t> order,
+                              std::span<uint32_t> pack_offsets, VisibilityScratch& scratch, unsigned threads) {
+  assert(order.size() >= instances.size());
+  assert(pack_offsets.size() == pack_radius.size() + 1);
+  return cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, false, nullptr, nullptr,
+                     pack_offsets, order.data());
+}
+
+void cullAndSortDrawOrder(std::span<const InstanceData> instances, std::span<const float> pack_radius,
+                          const glm::mat4& view, const glm::mat4& view_proj, DrawOrder& out,
+                          VisibilityScratch& scratch, unsigned threads) {
+  out.instances = instances;
+  out.order.resize(instances.size());  // as large as every survivor; shrunk to the count below
+  out.pack_offsets.resize(pack_radius.size() + 1);
+  const uint32_t count = cullAndSortDrawOrder(instances, pack_radius, view, view_proj, out.order,
+                                              out.pack_offsets, scratch, threads);
+  out.order.resize(count);
 }
 
 }  // namespace boxcast

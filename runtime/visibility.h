@@ -32,6 +32,17 @@ struct VisibleSet {
   std::vector<uint32_t> pack_offsets;   // group p is instances[pack_offsets[p], pack_offsets[p+1])
 };
 
+// The visible instances as a draw order over the caller's instances (cullAndSortDrawOrder): what
+// the renderer draws through without gathering the instances (FrameInput::ordered).
+struct DrawOrder {
+  std::span<const InstanceData> instances;  // all of them, as given; must outlive the frame's render
+  // 0: the instances may differ every frame (the renderer uploads them each frame); else they are
+  // uploaded only when this differs from the last frame's (a caller bumps it when they change).
+  uint64_t instances_version = 0;
+  std::vector<uint32_t> order;          // indices into `instances`, in VisibleSet's arrangement
+  std::vector<uint32_t> pack_offsets;   // group p is order[pack_offsets[p], pack_offsets[p+1])
+};
+
 // Persistent worker threads (runtime/visibility.cpp), started on first parallel use, so a frame
 // spawns no threads. Jobs from different callers sharing one pool run one after another.
 class VisibilityWorkers;
@@ -74,5 +85,19 @@ uint32_t cullAndSortFrontToBack(std::span<const InstanceData> instances,
                                 const glm::mat4& view_proj, std::span<InstanceData> destination,
                                 std::span<uint32_t> pack_offsets, VisibilityScratch& scratch,
                                 unsigned threads = 0);
+
+// The draw order alone: order[i] is the index in `instances` of the i-th visible instance, grouped
+// by pack and sorted exactly as the overloads above arrange them, which are this plus a gather of
+// the 48-byte instances. For a renderer that keeps every instance on the GPU and draws through the
+// order, it saves that gather: 4 bytes a visible instance written instead of 48 read at random and
+// 48 written. order.size() must be >= instances.size(); pack_offsets as above. Returns the count.
+uint32_t cullAndSortDrawOrder(std::span<const InstanceData> instances, std::span<const float> pack_radius,
+                              const glm::mat4& view, const glm::mat4& view_proj, std::span<uint32_t> order,
+                              std::span<uint32_t> pack_offsets, VisibilityScratch& scratch,
+                              unsigned threads = 0);
+// The same into a DrawOrder (out.instances becomes `instances`; its version is the caller's).
+void cullAndSortDrawOrder(std::span<const InstanceData> instances, std::span<const float> pack_radius,
+                          const glm::mat4& view, const glm::mat4& view_proj, DrawOrder& out,
+                          VisibilityScratch& scratch, unsigned threads = 0);
 
 }  // namespace boxcast

@@ -10,6 +10,11 @@ layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUn
 layout(std430, set = 0, binding = BC_BINDING_INSTANCES) readonly buffer InstanceBlock {
   InstanceData instances[];
 };
+// The draw order (front to back, grouped by pack): box i of the draws is instance draw_order[i],
+// so the CPU sorts 4-byte indices and never gathers the 48-byte instances (runtime/renderer.h).
+layout(std430, set = 0, binding = BC_BINDING_DRAW_ORDER) readonly buffer DrawOrderBlock {
+  uint draw_order[];
+};
 layout(push_constant) uniform PackBlock { PackConstants pack; };
 
 layout(location = 0) out vec3 out_box;            // box coordinates of the back-face point
@@ -25,7 +30,7 @@ const int kCubeCorners[36] = int[](4, 6, 2, 4, 2, 0, 1, 3, 7, 1, 7, 5, 1, 5, 4, 
                                    2, 6, 7, 2, 7, 3, 2, 3, 1, 2, 1, 0, 4, 5, 7, 4, 7, 6);
 
 void main() {
-  InstanceData inst = instances[gl_InstanceIndex];
+  InstanceData inst = instances[draw_order[gl_InstanceIndex]];
   int c = kCubeCorners[gl_VertexIndex];
   vec3 q = vec3(float(c & 1), float((c >> 1) & 1), float((c >> 2) & 1));
   vec3 model = pack.box_min.xyz + q * pack.box_size.xyz;

@@ -6,7 +6,8 @@
 // Per budget, over all meshes and views: silhouette IoU (mean and worst view), the view-depth
 // error as a fraction of the box diagonal pooled over every pixel both images cover (median and
 // 99th percentile), colour PSNR over the pixels either covers, and the impostor pass's GPU time
-// per frame (timestamps; the fastest of --repeats frames, since the machines here are shared).
+// per frame (timestamps; per view the fastest of --repeats passes over all budgets, since the
+// machines here are shared and a burst of other work would otherwise land on a few budgets).
 // The metrics are runtime/image_metrics.h, the very code the GPU tests hold to their bounds.
 //
 // The Pareto front (no other budget both as fast and as accurate) is marked per representation,
@@ -40,7 +41,7 @@ struct AccuracyOptions {
   bool quick = false;
   std::string representation = "planar";
   std::vector<std::string> methods, meshes;
-  std::vector<int> linear, refine, skip_steps, skip_refine;
+  std::vector<int> linear, refine, skip_linear, skip_refine;
   int resolution = 0, size = 0, repeats = 0;  // 0: the preset's
 };
 
@@ -52,7 +53,7 @@ struct Budget {
 
 struct Accumulated {
   std::vector<float> depth_errors;  // fraction of the diagonal, pooled
-  double iou_sum = 0.0, iou_min = 1.0, color_se = 0.0, ms_sum = 0.0;
+  double iou_sum = 0.0, iou_min = 1.0, color_se = 0.0;
   size_t color_samples = 0, frames = 0;
 };
 
@@ -93,11 +94,8 @@ std::string joinInts(const std::vector<int>& v) {
 }
 
 SearchMethod methodByName(const std::string& name) {
-  for (SearchMethod m : kSearchMethods)
-    if (name == searchMethodName(m)) return m;
-  std::string known;
-  for (SearchMethod m : kSearchMethods) known += (known.empty() ? "" : ", ") + std::string(searchMethodName(m));
-  throw InputError("--methods", "unknown search method '" + name + "' (known: " + known + ")");
+  if (const std::optional<SearchMethod> m = searchMethodFromName(name)) return *m;
+  throw InputError("--methods", "unknown search method '" + name + "' (known: " + searchMethodNames() + ")");
 }
 
 TriangleMesh meshByName(const std::string& name) {
@@ -131,7 +129,7 @@ int runBenchAccuracy(const AccuracyOptions& given) {
                                            : std::vector<std::string>{"sphere", "cube", "torus", "asteroid"};
   if (o.linear.empty()) o.linear = o.quick ? std::vector<int>{4, 10} : std::vector<int>{4, 6, 8, 10, 12, 16, 24, 32, 48, 64};
   if (o.refine.empty()) o.refine = o.quick ? std::vector<int>{0, 8} : std::vector<int>{0, 2, 4, 6, 8, 10};
-  if (o.skip_steps.empty()) o.skip_steps = o.quick ? std::vector<int>{16, 48} : std::vector<int>{8, 12, 16, 24, 32, 48, 64};
+  if (o.skip_linear.empty()) o.skip_linear = o.quick ? std::vector<int>{4, 12} : std::vector<int>{2, 3, 4, 6, 8, 12, 16};
   if (o.skip_refine.empty()) o.skip_refine = {6};
   if (o.resolution == 0) o.resolution = o.quick ? 64 : 256;
   if (o.size == 0) o.size = o.quick ? 96 : 256;
@@ -158,9 +156,10 @@ int runBenchAccuracy(const AccuracyOptions& given) {
   std::vector<Budget> budgets;
   for (Representation rep : representations)
     for (SearchMethod m : methods) {
-      // The skip's budget is its walk (steps); refine_steps only refine the rays that run out.
+      // The skip's budget is its walk (4 steps per linear step); refine_steps only refine the
+      // rays that run out of it.
       const bool skip = m == SearchMethod::minmax_skip;
-      for (int n : skip ? o.skip_steps : o.linear)
+      for (int n : skip ? o.skip_linear : o.linear)
         for (int r : skip ? o.skip_refine : o.refine) budgets.push_back({m, n, r, rep});
     }
   const std::vector<glm::vec3> views = fourteenViewDirections();
@@ -179,12 +178,12 @@ int runBenchAccuracy(const AccuracyOptions& given) {
       {"image", std::to_string(o.size) + "x" + std::to_string(o.size) + ", one instance, 45 deg, 1.4 diagonals away"},
       {"views", std::to_string(views.size()) + " (6 axes + 8 diagonals)"},
       {"methods", method_names},
-      {"linear steps", joinInts(o.linear) + " (minmax-skip: walk steps " + joinInts(o.skip_steps) + ")"},
+      {"linear steps", joinInts(o.linear) + " (minmax-skip: " + joinInts(o.skip_linear) + ", 4 walk steps each)"},
       {"refine steps", joinInts(o.refine) + " (minmax-skip: " + joinInts(o.skip_refine) +
                            ", for rays that run out of walk steps)"},
       {"budgets", std::to_string(budgets.size())},
-      {"time", "impostor pass, GPU timestamps, fastest of " + std::to_string(o.repeats) +
-                   " frames per view, mean over views and meshes (ms per frame)"},
+      {"time", "impostor pass, GPU timestamps, per view the fastest of " + std::to_string(o.repeats) +
+                   " passes over all budgets, mean over views and meshes (ms per frame)"},
       {"depth error", "|impostor - mesh| view depth / box diagonal, pooled over pixels both cover"},
       {"psnr", "RGB over pixels either covers, 8-bit peak"},
       {"validation", ctx.validationEnabled() ? "on" : "off"}};
@@ -192,7 +191,7 @@ int runBenchAccuracy(const AccuracyOptions& given) {
 
   const double bake_work = 4.0;  // per mesh, in units of one budget over one mesh's views
   Progress progress("accuracy", double(meshes.size()) * (bake_work + 1.0) * double(representations.size()) +
-                                    double(budgets.size() * meshes.size()));
+                                    double(budgets.size() * meshes.size()) * double(o.repeats));
   const fs::path scratch = fs::temp_directory_path() / ("boxcast_bench_accuracy_" + std::to_string(::getpid()));
   fs::remove_all(scratch);
   struct Cleanup {
@@ -239,52 +238,63 @@ int runBenchAccuracy(const AccuracyOptions& given) {
                "depth_p99", "psnr_db", "ms", "pareto_median", "pareto_p99"});
   std::vector<double> ms(budgets.size()), median(budgets.size()), p99(budgets.size()), iou_mean(budgets.size()),
       iou_min(budgets.size()), psnr(budgets.size());
-  for (size_t b = 0; b < budgets.size(); ++b) {
-    const Budget& budget = budgets[b];
-    ImpostorVariant variant;
-    variant.search = budget.method;
-    variant.linear_steps = budget.linear;
-    variant.refine_steps = budget.refine;
-    Renderer renderer(ctx, size, size, variant);
-    for (const Pack& pack : packs) renderer.addPack(pack, glm::vec3(1.0f), budget.representation);
-    Accumulated acc;
-    for (size_t i = 0; i < meshes.size(); ++i) {
-      VisibleSet one;
-      one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, float(i))});
-      one.pack_offsets.assign(packs.size() + 1, 0);
-      for (size_t p = i + 1; p <= packs.size(); ++p) one.pack_offsets[p] = 1;
-      const float diagonal = packs[i].manifest.box.diagonal();
-      for (size_t v = 0; v < views.size(); ++v) {
-        FrameInput frame;
-        frame.camera = cameraFor(packs[i].manifest.box, views[v]);
-        frame.impostors = &one;
-        if (i == 0 && v == 0) renderer.render(frame);  // compiles the pipeline: not timed
-        double best = std::numeric_limits<double>::infinity();
-        for (int r = 0; r < o.repeats; ++r) {
+  // Timing passes go over every budget in turn and each frame keeps its fastest pass: other work on
+  // a shared machine then slows one pass of every budget, not every repeat of a few of them. The
+  // images are compared on the first pass (they do not change between passes).
+  const size_t frames = meshes.size() * views.size();
+  std::vector<std::vector<double>> best(budgets.size(),
+                                        std::vector<double>(frames, std::numeric_limits<double>::infinity()));
+  for (int pass = 0; pass < o.repeats; ++pass)
+    for (size_t b = 0; b < budgets.size(); ++b) {
+      const Budget& budget = budgets[b];
+      ImpostorVariant variant;
+      variant.search = budget.method;
+      variant.linear_steps = budget.linear;
+      variant.refine_steps = budget.refine;
+      Renderer renderer(ctx, size, size, variant);
+      for (const Pack& pack : packs) renderer.addPack(pack, glm::vec3(1.0f), budget.representation);
+      Accumulated acc;
+      for (size_t i = 0; i < meshes.size(); ++i) {
+        VisibleSet one;
+        one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, float(i))});
+        one.pack_offsets.assign(packs.size() + 1, 0);
+        for (size_t p = i + 1; p <= packs.size(); ++p) one.pack_offsets[p] = 1;
+        const float diagonal = packs[i].manifest.box.diagonal();
+        for (size_t v = 0; v < views.size(); ++v) {
+          FrameInput frame;
+          frame.camera = cameraFor(packs[i].manifest.box, views[v]);
+          frame.impostors = &one;
+          if (i == 0 && v == 0) renderer.render(frame);  // compiles the pipeline: not timed
           renderer.render(frame);
-          best = std::min(best, renderer.lastPassTimes().impostor_ms);
+          double& t = best[b][i * views.size() + v];
+          t = std::min(t, renderer.lastPassTimes().impostor_ms);
+          if (pass > 0) continue;
+          const ImageComparison c = compareImages(renderer.readColor(), renderer.readViewDepth(),
+                                                  truth_color[i][v], truth_depth[i][v], true);
+          for (float e : c.depth_errors) acc.depth_errors.push_back(e / diagonal);
+          acc.iou_sum += c.iou;
+          acc.iou_min = std::min(acc.iou_min, c.iou);
+          acc.color_se += c.color_squared_error;
+          acc.color_samples += c.color_samples;
+          ++acc.frames;
         }
-        const ImageComparison c = compareImages(renderer.readColor(), renderer.readViewDepth(), truth_color[i][v],
-                                                truth_depth[i][v], true);
-        for (float e : c.depth_errors) acc.depth_errors.push_back(e / diagonal);
-        acc.iou_sum += c.iou;
-        acc.iou_min = std::min(acc.iou_min, c.iou);
-        acc.color_se += c.color_squared_error;
-        acc.color_samples += c.color_samples;
-        acc.ms_sum += best;
-        ++acc.frames;
+        progress.step("pass " + std::to_string(pass + 1) + "/" + std::to_string(o.repeats) + " " +
+                          searchMethodName(budget.method) + " " + std::to_string(budget.linear) + "+" +
+                          std::to_string(budget.refine) + " " + representationName(budget.representation) +
+                          " " + o.meshes[i],
+                      1.0);
       }
-      progress.step(std::string(searchMethodName(budget.method)) + " " + std::to_string(budget.linear) + "+" +
-                        std::to_string(budget.refine) + " " + representationName(budget.representation) + " " +
-                        o.meshes[i],
-                    1.0);
+      if (pass > 0) continue;
+      median[b] = quantile(acc.depth_errors, 0.5);
+      p99[b] = quantile(acc.depth_errors, 0.99);
+      iou_mean[b] = acc.iou_sum / double(acc.frames);
+      iou_min[b] = acc.iou_min;
+      psnr[b] = acc.color_samples ? psnrFromMse(acc.color_se / double(acc.color_samples)) : 0.0;
     }
-    ms[b] = acc.ms_sum / double(acc.frames);
-    median[b] = quantile(acc.depth_errors, 0.5);
-    p99[b] = quantile(acc.depth_errors, 0.99);
-    iou_mean[b] = acc.iou_sum / double(acc.frames);
-    iou_min[b] = acc.iou_min;
-    psnr[b] = acc.color_samples ? psnrFromMse(acc.color_se / double(acc.color_samples)) : 0.0;
+  for (size_t b = 0; b < budgets.size(); ++b) {
+    double sum = 0.0;
+    for (double t : best[b]) sum += t;
+    ms[b] = sum / double(frames);
   }
   if (ctx.validationErrors() > 0)
     std::fprintf(stderr, "boxcast bench accuracy: %u validation errors\n", ctx.validationErrors());
@@ -375,7 +385,7 @@ Runner addBenchAccuracy(CLI::App& bench) {
   auto o = std::make_shared<AccuracyOptions>();
   auto methods = std::make_shared<std::string>(), meshes = std::make_shared<std::string>();
   auto linear = std::make_shared<std::string>(), refine = std::make_shared<std::string>();
-  auto skip_steps = std::make_shared<std::string>(), skip_refine = std::make_shared<std::string>();
+  auto skip_linear = std::make_shared<std::string>(), skip_refine = std::make_shared<std::string>();
   cmd->add_option("--csv", o->csv, "write every budget's numbers as CSV");
   cmd->add_option("--plot", o->plot, "draw depth error against time as a PNG (gnuplot)");
   cmd->add_flag("--quick", o->quick, "a small set (2 meshes, 64^2 bakes, 96^2 images, 18 budgets): seconds");
@@ -384,18 +394,18 @@ Runner addBenchAccuracy(CLI::App& bench) {
   cmd->add_option("--meshes", *meshes, "comma-separated: sphere, cube, torus, asteroid");
   cmd->add_option("--linear", *linear, "linear step counts, e.g. 4,10,16");
   cmd->add_option("--refine", *refine, "refinement step counts, e.g. 0,4,8");
-  cmd->add_option("--skip-steps", *skip_steps, "minmax-skip: walk step budgets, e.g. 16,32,48");
+  cmd->add_option("--skip-linear", *skip_linear, "minmax-skip: linear_steps (x4 walk steps), e.g. 4,8,12");
   cmd->add_option("--skip-refine", *skip_refine, "minmax-skip: refinement of rays that run out (default 6)");
   cmd->add_option("--resolution", o->resolution, "bake resolution (planar and cube faces)");
   cmd->add_option("--size", o->size, "image side in pixels");
-  cmd->add_option("--repeats", o->repeats, "frames timed per view (the fastest counts)");
-  return [o, methods, meshes, linear, refine, skip_steps, skip_refine]() {
+  cmd->add_option("--repeats", o->repeats, "timing passes over all budgets (per view the fastest counts)");
+  return [o, methods, meshes, linear, refine, skip_linear, skip_refine]() {
     AccuracyOptions run = *o;
     if (!methods->empty()) run.methods = splitList("--methods", *methods);
     if (!meshes->empty()) run.meshes = splitList("--meshes", *meshes);
     if (!linear->empty()) run.linear = intList("--linear", *linear, 1, 1024);
     if (!refine->empty()) run.refine = intList("--refine", *refine, 0, 64);
-    if (!skip_steps->empty()) run.skip_steps = intList("--skip-steps", *skip_steps, 1, 4096);
+    if (!skip_linear->empty()) run.skip_linear = intList("--skip-linear", *skip_linear, 1, 1024);
     if (!skip_refine->empty()) run.skip_refine = intList("--skip-refine", *skip_refine, 0, 64);
     if (run.resolution != 0 && (run.resolution < 8 || run.resolution > 2048))
       throw InputError("--resolution", "expected 8..2048");

@@ -37,11 +37,6 @@ struct FillOptions {
   std::string csv, plot;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v[v.size() / 2];
-}
-
 std::pair<uint32_t, uint32_t> parseResolution(const std::string& text) {
   unsigned w = 0, h = 0;
   char x = 0;
@@ -64,12 +59,8 @@ Budget parseBudget(const std::string& text) {
 }
 
 SearchMethod parseMethod(const std::string& name) {
-  std::string known;
-  for (SearchMethod m : kSearchMethods) {
-    if (name == searchMethodName(m)) return m;
-    known += (known.empty() ? "" : ", ") + std::string(searchMethodName(m));
-  }
-  throw InputError("--methods", "unknown search method '" + name + "' (" + known + ")");
+  if (const std::optional<SearchMethod> m = searchMethodFromName(name)) return *m;
+  throw InputError("--methods", "unknown search method '" + name + "' (" + searchMethodNames() + ")");
 }
 
 struct FillVariant {
@@ -98,12 +89,7 @@ int runFill(FillOptions o) {
   if (o.frames < 1 || o.frames > 1000) throw InputError("--frames", "expected 1..1000");
   if (o.warmup < 0 || o.warmup > 100) throw InputError("--warmup", "expected 0..100");
   if (!(o.max_seconds > 0)) throw InputError("--max-seconds", "expected a positive number of seconds");
-  for (const std::string& path : {o.csv, o.plot})
-    if (!path.empty()) {
-      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-      if (!parent.empty() && !std::filesystem::is_directory(parent))
-        throw InputError(path, "folder '" + parent.string() + "' does not exist");
-    }
+  checkOutputFolders({o.csv, o.plot});
 
   const Pack pack = asteroidPack(0, asteroidPackFolder(0));
   float radius = 0.0f;  // the mesh's bounding sphere about the model origin
@@ -213,11 +199,7 @@ int runFill(FillOptions o) {
     progress.step(resolution + ": fragment counts", resolution_work - resolution_done);
   }
 
-  std::printf("\n%s", table.aligned().c_str());
-  if (!o.csv.empty()) {
-    writeCsv(o.csv, table, settings);
-    std::printf("csv: %s\n", o.csv.c_str());
-  }
+  printTableAndCsv(table, o.csv, settings);
   if (!o.plot.empty()) {
     PlotPanel panel{"impostor fill rate against step budget, one object filling the screen",
                     "linear steps (refine steps as listed in --budgets)", "covered Mpix/s", true, true, {},
@@ -241,15 +223,9 @@ int runFill(FillOptions o) {
       if (!c.y.empty())
         panel.series.push_back({"trivial shader (ceiling), " + r, {min_steps, max_steps}, {c.y[0], c.y[0]}, 8, int(ri) + 1});
     }
-    writePlotPng(o.plot, std::span(&panel, 1), {"boxcast bench fill: " + ctx.deviceName(), 1200, 640, 1});
-    std::printf("plot: %s\n", o.plot.c_str());
+    writePlotAndPrint(o.plot, std::span(&panel, 1), {"boxcast bench fill: " + ctx.deviceName(), 1200, 640, 1});
   }
-  std::printf("took %s\n", formatDuration(progress.elapsedSeconds()).c_str());
-  if (ctx.validationEnabled() && ctx.validationErrors() > 0) {
-    std::fprintf(stderr, "boxcast: %u Vulkan validation errors (see above)\n", ctx.validationErrors());
-    return 1;
-  }
-  return 0;
+  return finishBench(progress, ctx.validationEnabled(), ctx.validationErrors());
 }
 
 }  // namespace

@@ -59,11 +59,6 @@ constexpr float kFovDegrees = 45.0f;
 constexpr float kFrontDepth = 20.0f;  // view depth of the first grid layer (world units)
 const float kLodRatios[] = {0.5f, 0.1f, 0.02f};  // share of the full mesh's triangles per LOD
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v[v.size() / 2];
-}
-
 uint64_t coveredPixels(const std::vector<float>& depth) {
   return uint64_t(std::count_if(depth.begin(), depth.end(), [](float d) { return std::isfinite(d); }));
 }
@@ -233,12 +228,7 @@ int runInstances(InstancesOptions o) {
   if (!(o.max_triangles > 0)) throw InputError("--max-triangles", "expected a positive number");
   if (!(o.max_seconds > 0)) throw InputError("--max-seconds", "expected a positive number of seconds");
   // Refuse a bad output path now, not after the whole run.
-  for (const std::string& path : {o.csv, o.plot})
-    if (!path.empty()) {
-      const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-      if (!parent.empty() && !std::filesystem::is_directory(parent))
-        throw InputError(path, "folder '" + parent.string() + "' does not exist");
-    }
+  checkOutputFolders({o.csv, o.plot});
   std::sort(o.counts.begin(), o.counts.end());
 
   std::vector<Pack> packs;
@@ -425,11 +415,7 @@ int runInstances(InstancesOptions o) {
     }
   }
 
-  std::printf("\n%s", table.aligned().c_str());
-  if (!o.csv.empty()) {
-    writeCsv(o.csv, table, settings);
-    std::printf("csv: %s\n", o.csv.c_str());
-  }
+  printTableAndCsv(table, o.csv, settings);
   if (!o.plot.empty()) {
     std::vector<PlotPanel> panels = {
         {"frame time (GPU timestamps, median)", "instances", "ms per frame", true, true, {}, "below"},
@@ -457,18 +443,12 @@ int runInstances(InstancesOptions o) {
           panels[p].series.back().color = int(mi % 8) + 1;
           panels[p].series.back().dash = int(li) + 1;
         }
-    writePlotPng(o.plot, panels,
-                 {"boxcast bench instances: " + ctx.deviceName() + ", " + std::to_string(width) + "x" +
-                      std::to_string(height),
-                  760, 620, 2});
-    std::printf("plot: %s\n", o.plot.c_str());
+    writePlotAndPrint(o.plot, panels,
+                      {"boxcast bench instances: " + ctx.deviceName() + ", " + std::to_string(width) + "x" +
+                           std::to_string(height),
+                       760, 620, 2});
   }
-  std::printf("took %s\n", formatDuration(progress.elapsedSeconds()).c_str());
-  if (ctx.validationEnabled() && ctx.validationErrors() > 0) {
-    std::fprintf(stderr, "boxcast: %u Vulkan validation errors (see above)\n", ctx.validationErrors());
-    return 1;
-  }
-  return 0;
+  return finishBench(progress, ctx.validationEnabled(), ctx.validationErrors());
 }
 
 }  // namespace

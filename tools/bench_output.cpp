@@ -278,6 +278,11 @@ void writePlotPng(const fs::path& path, std::span<const PlotPanel> panels, const
   }
 }
 
+void writePlotAndPrint(const fs::path& path, std::span<const PlotPanel> panels, const PlotLayout& layout) {
+  writePlotPng(path, panels, layout);
+  std::printf("plot: %s\n", path.c_str());
+}
+
 std::string formatDuration(double seconds) {
   const long total = std::lround(std::max(0.0, seconds));
   char buffer[32];
@@ -312,6 +317,37 @@ void printBenchHeader(std::FILE* out, const std::string& bench, const std::strin
   std::fprintf(out, "boxcast bench %s\n  device: %s\n", bench.c_str(), device.c_str());
   for (const Setting& s : settings) std::fprintf(out, "  %s: %s\n", s.name.c_str(), s.value.c_str());
   std::fflush(out);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? NAN : v[v.size() / 2];
+}
+
+void checkOutputFolders(std::initializer_list<std::string> paths) {
+  for (const std::string& path : paths)
+    if (!path.empty()) {
+      const fs::path parent = fs::path(path).parent_path();
+      if (!parent.empty() && !fs::is_directory(parent))
+        throw InputError(path, "folder '" + parent.string() + "' does not exist");
+    }
+}
+
+void printTableAndCsv(const Table& table, const std::string& csv, std::span<const Setting> comments) {
+  std::printf("\n%s", table.aligned().c_str());
+  if (!csv.empty()) {
+    writeCsv(csv, table, comments);
+    std::printf("csv: %s\n", csv.c_str());
+  }
+}
+
+int finishBench(const Progress& progress, bool validation_enabled, uint32_t validation_errors) {
+  std::printf("took %s\n", formatDuration(progress.elapsedSeconds()).c_str());
+  if (validation_enabled && validation_errors > 0) {
+    std::fprintf(stderr, "boxcast: %u Vulkan validation errors (see above)\n", validation_errors);
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace boxcast::cli

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 #include <span>
 #include <string>
@@ -124,6 +125,10 @@ struct PlotLayout {
 void writePlotPng(const std::filesystem::path& path, std::span<const PlotPanel> panels,
                   const PlotLayout& layout = {});
 
+// writePlotPng, then "plot: PATH" on stdout (as a bench reports the plot it made).
+void writePlotAndPrint(const std::filesystem::path& path, std::span<const PlotPanel> panels,
+                       const PlotLayout& layout = {});
+
 // Progress of a bench on `out` (stderr by default, so stdout holds the header and the table):
 // a line per finished step, with the share of the work done, the time so far and an ETA
 // extrapolated from the work done. `total_work` and each step's `work` are in any one unit that
@@ -153,5 +158,20 @@ std::string formatDuration(double seconds);
 //     name: value    (each setting)
 void printBenchHeader(std::FILE* out, const std::string& bench, const std::string& device,
                       std::span<const Setting> settings);
+
+// The middle value of `v` (the upper one of an even count); NaN for none.
+double median(std::vector<double> v);
+
+// Refuses an output file (--csv, --plot) whose folder does not exist before the run, not after it:
+// InputError naming the path. Empty paths (not given) pass.
+void checkOutputFolders(std::initializer_list<std::string> paths);
+
+// The results at the end of a bench: the table aligned on stdout, then, where `csv` names a file,
+// the table written there (with `comments`, as writeCsv) and its path printed.
+void printTableAndCsv(const Table& table, const std::string& csv, std::span<const Setting> comments);
+
+// The last lines of a bench: the time it took on stdout and, where the Vulkan validation layers
+// found errors, their count on stderr. Returns the exit status: 1 after validation errors, else 0.
+int finishBench(const Progress& progress, bool validation_enabled, uint32_t validation_errors);
 
 }  // namespace boxcast::cli

@@ -70,10 +70,9 @@ Runner addDemoCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("demo", "run a demo scene (default asteroid-ring)");
   cmd->add_option("scene", o->scene, "asteroid-ring");
   cmd->add_option("--instances", o->instances, "number of asteroids");
-  cmd->add_option("--width", o->width, "image width (px)");
-  cmd->add_option("--height", o->height, "image height (px)");
-  cmd->add_option("--out", o->run.out, "headless: image (default build/asteroid_ring.png; a %04d pattern keeps every frame)");
-  o->frames_flag = addSceneRunFlags(cmd, o->run);
+  addImageSizeFlags(cmd, o->width, o->height);
+  o->frames_flag = addSceneRunFlags(
+      cmd, o->run, "headless: image (default build/asteroid_ring.png; a %04d pattern keeps every frame)");
   return [o] { return runDemo(*o); };
 }
 

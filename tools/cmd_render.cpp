@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <tuple>
 
 #include "cli_common.h"
 #include "core/input_error.h"
@@ -23,11 +24,23 @@ struct RenderOptions {
   float fov = 45.0f;
   int width = 640, height = 480;
   int linear_steps = 10, refine_steps = 8;
+  std::string search = searchMethodName(SearchMethod::linear_binary);
   SceneRunOptions run;
   CLI::Option* width_flag = nullptr;
   CLI::Option* height_flag = nullptr;
   CLI::Option* frames_flag = nullptr;
+  CLI::Option* search_flag = nullptr;
+  CLI::Option* linear_flag = nullptr;
+  CLI::Option* refine_flag = nullptr;
 };
+
+// --search, --linear-steps and --refine-steps: what the flags give (a scene file's "march" unless
+// they are on the command line).
+void applyMarchFlags(const RenderOptions& o, Scene& scene) {
+  if (o.search_flag->count()) scene.search = *searchMethodFromName(o.search);
+  if (o.linear_flag->count()) scene.linear_steps = o.linear_steps;
+  if (o.refine_flag->count()) scene.refine_steps = o.refine_steps;
+}
 
 // The baker's grey for meshes without colours, so both modes shade alike.
 constexpr glm::vec3 kGroundTruthAlbedo{0.75f};
@@ -49,8 +62,7 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
   scene.camera.near_plane = 0.002f * box.diagonal();
   scene.width = o.width;
   scene.height = o.height;
-  scene.linear_steps = o.linear_steps;
-  scene.refine_steps = o.refine_steps;
+  applyMarchFlags(o, scene);
   if (o.mode == "impostor") {
     scene.packs.push_back({o.pack, glm::vec3(1.0f), o.representation});
     SceneInstanceSet one;
@@ -73,6 +85,8 @@ int runRender(const RenderOptions& o) {
   if (!(o.fov > 0.5f && o.fov < 179.0f)) throw InputError("--fov", "expected 0.5..179 degrees");
   if (o.linear_steps < 1 || o.linear_steps > 1024 || o.refine_steps < 0 || o.refine_steps > 64)
     throw InputError("--linear-steps/--refine-steps", "expected 1..1024 and 0..64");
+  if (!searchMethodFromName(o.search))
+    throw InputError("--search", "unknown search method '" + o.search + "' (" + searchMethodNames() + ")");
   if (o.scene.empty() == o.pack.empty())
     throw InputError("render", "give a scene file or --pack PACK (one of them)");
   if (!o.run.window && o.run.out.empty() && o.run.depth_out.empty() && !o.run.stats &&
@@ -84,6 +98,7 @@ int runRender(const RenderOptions& o) {
     Scene scene = loadScene(o.scene);
     if (o.width_flag->count()) scene.width = o.width;
     if (o.height_flag->count()) scene.height = o.height;
+    applyMarchFlags(o, scene);
     return runScene(scene, run);
   }
   if (!o.eye.empty()) parseVec3("--eye", o.eye);  // a bad flag is named before a bad pack
@@ -108,12 +123,12 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--eye", o->eye, "camera position X,Y,Z");
   cmd->add_option("--target", o->target, "camera target X,Y,Z");
   cmd->add_option("--fov", o->fov, "vertical field of view, degrees");
-  o->width_flag = cmd->add_option("--width", o->width, "image width (px)");
-  o->height_flag = cmd->add_option("--height", o->height, "image height (px)");
-  cmd->add_option("--linear-steps", o->linear_steps, "linear search steps");
-  cmd->add_option("--refine-steps", o->refine_steps, "binary refinement steps");
-  cmd->add_option("--out", o->run.out, "colour image (PNG; alpha 0 where nothing is hit); with several frames a pattern like f_%04d.png");
-  o->frames_flag = addSceneRunFlags(cmd, o->run);
+  std::tie(o->width_flag, o->height_flag) = addImageSizeFlags(cmd, o->width, o->height);
+  o->search_flag = cmd->add_option("--search", o->search, "search method: " + searchMethodNames() + " (default linear+binary)");
+  o->linear_flag = cmd->add_option("--linear-steps", o->linear_steps, "linear search steps (default 10)");
+  o->refine_flag = cmd->add_option("--refine-steps", o->refine_steps, "refinement steps (default 8)");
+  o->frames_flag = addSceneRunFlags(
+      cmd, o->run, "colour image (PNG; alpha 0 where nothing is hit); with several frames a pattern like f_%04d.png");
   return [o] { return runRender(*o); };
 }
 

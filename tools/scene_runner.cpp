@@ -50,6 +50,7 @@ class SceneInstances {
   }
 
   const std::vector<shader::InstanceData>& at(double time_s) {
+    ++updates_;
     all_ = fixed_;
     for (auto& [ring, packs] : rings_) {
       ring.update(time_s);
@@ -60,8 +61,12 @@ class SceneInstances {
     }
     return all_;
   }
+  // Changes whenever at() may have returned different instances (DrawOrder::instances_version):
+  // listed instances never move, so the renderer uploads them once.
+  uint64_t version() const { return rings_.empty() ? 1 : updates_; }
 
  private:
+  uint64_t updates_ = 0;
   std::vector<shader::InstanceData> fixed_, all_;
   std::vector<std::pair<AsteroidRing, std::vector<uint32_t>>> rings_;
 };
@@ -88,7 +93,12 @@ std::string framePath(const std::string& pattern, int frame) {
   return buf;
 }
 
-CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run) {
+std::pair<CLI::Option*, CLI::Option*> addImageSizeFlags(CLI::App* cmd, int& width, int& height) {
+  return {cmd->add_option("--width", width, "image width (px)"), cmd->add_option("--height", height, "image height (px)")};
+}
+
+CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run, const std::string& out_help) {
+  cmd->add_option("--out", run.out, out_help);
   cmd->add_option("--depth-out", run.depth_out, "view depth of the last frame (EXR, world units, +inf = background)");
   cmd->add_flag("--window", run.window, "show in a window instead of rendering headless");
   cmd->add_option("--screenshot", run.screenshot, "with --window: save the last frame here");
@@ -121,6 +131,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   std::unique_ptr<Window> window;
   if (o.window) window = std::make_unique<Window>(ctx, uint32_t(scene.width), uint32_t(scene.height), "boxcast");
   ImpostorVariant variant;
+  variant.search = scene.search;
   variant.linear_steps = scene.linear_steps;
   variant.refine_steps = scene.refine_steps;
   variant.count_fragments = o.count_fragments;
@@ -143,9 +154,11 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   frame.clear_color = scene.background;
   for (size_t i = 0; i < meshes.size(); ++i)
     frame.meshes.push_back({renderer.addMesh(meshes[i]), scene.meshes[i].model, scene.meshes[i].albedo});
-  VisibleSet visible;
+  // The renderer draws through the sorted indices: the CPU never gathers the instances.
+  DrawOrder visible;
   VisibilityScratch scratch;
   size_t instances_total = 0;
+  std::vector<double> visibility_ms;  // CPU: cull + sort per frame
   auto simulate = [&](double time_s, FrameInput& f) {
     f.time_s = time_s;
     if (!window) f.camera = cameraAt(scene, time_s);  // a window's camera belongs to the user
@@ -154,8 +167,11 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     const glm::mat4 view = f.camera.view();
     const glm::mat4 view_proj =
         f.camera.projection(float(renderer.width()) / float(renderer.height())) * view;
-    cullAndSortFrontToBack(all, radii, view, view_proj, visible, scratch);
-    f.impostors = &visible;
+    const auto start = std::chrono::steady_clock::now();
+    cullAndSortDrawOrder(all, radii, view, view_proj, visible, scratch);
+    visible.instances_version = instances.version();
+    visibility_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    f.ordered = &visible;
   };
   frame.camera = cameraAt(scene, 0.0);
   if (window) return runViewerLoop(*window, renderer, frame, {o.frames, o.screenshot}, simulate);
@@ -187,9 +203,11 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     s["frame_ms_median"] = median(frame_ms);
     s["passes"] = {{"mesh_ms", median(mesh_ms)}, {"impostor_ms", median(impostor_ms)}};
     s["instances_total"] = instances_total;
-    s["instances_drawn"] = visible.instances.size();
+    s["instances_drawn"] = visible.order.size();
+    s["cpu_visibility_ms"] = median(visibility_ms);
     s["covered_pixels"] = coveredPixels(renderer.readViewDepth());
     if (o.count_fragments) s["shaded_fragments"] = renderer.lastShadedFragments();
+    s["search"] = searchMethodName(scene.search);
     s["linear_steps"] = scene.linear_steps;
     s["refine_steps"] = scene.refine_steps;
     s["depth_output"] = !o.write_depth               ? "box_faces"
@@ -206,7 +224,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     std::printf("rendered %d frame(s) %dx%d on %s: %.2f ms median (meshes %.2f, impostors %.2f), "
                 "%zu of %zu instances drawn\n",
                 o.frames, scene.width, scene.height, ctx.deviceName().c_str(), median(frame_ms),
-                median(mesh_ms), median(impostor_ms), visible.instances.size(), instances_total);
+                median(mesh_ms), median(impostor_ms), visible.order.size(), instances_total);
   }
   return 0;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -30,10 +31,15 @@ struct SceneRunOptions {
   int occlusion_batches = 0;
 };
 
-// The flags every scene-running command shares: --window, --screenshot, --stats, --stats-json,
-// --count-fragments, --no-depth-output, --frag-depth, --occlusion-batches, --depth-out. Returns --frames, whose
+// --width and --height (the image's size in pixels) into `width` and `height`. Returns the two
+// options, for a command that tells a given size from its default (->count()).
+std::pair<CLI::Option*, CLI::Option*> addImageSizeFlags(CLI::App* cmd, int& width, int& height);
+
+// The flags every scene-running command shares: --out (its help text `out_help`, which names the
+// command's default), --depth-out, --window, --screenshot, --stats, --stats-json,
+// --count-fragments, --no-depth-output, --frag-depth, --occlusion-batches. Returns --frames, whose
 // default differs per command (the caller checks ->count()).
-CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run);
+CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run, const std::string& out_help);
 
 // `packs` may hold the scene's packs already read (same order as scene.packs); else they are read.
 int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pack> packs = {});

@@ -8,6 +8,7 @@
 #define BC_BINDING_OCCLUDER_DEPTH 2  // sampler2D: the depth buffer as it was before this batch
 #define BC_BINDING_COUNTERS 3        // buffer: debug counters (shaded fragments)
 #define BC_BINDING_NEAREST_HIT 4     // buffer uint64[w*h]: nearest hit per pixel (nearest_hit.h)
+#define BC_BINDING_DRAW_ORDER 5      // readonly buffer uint[]: per drawn box, its index in InstanceData[]
 // Set 1: per pack. Each pack binds all four; the representation it is not drawn with gets a
 // 1-texel stand-in.
 #define BC_BINDING_DEPTH_LAYERS 0  // sampler2D, RGBA = planar layers 0..3 (an atlas if animated)

@@ -194,9 +194,12 @@ BC_CONST int kSearchLinearBinary = 0;    // N linear samples, M bisections (marc
 BC_CONST int kSearchLinearSecant = 1;    // N linear samples, M false-position (secant) steps
 BC_CONST int kSearchAdaptiveBinary = 2;  // N from the ray's length in texels, M bisections
 BC_CONST int kSearchAdaptiveSecant = 3;  // N from the ray's length in texels, M secant steps
-BC_CONST int kSearchMinMaxSkip = 4;      // min/max pyramid skip, exact cell solve; N = step cap
+BC_CONST int kSearchMinMaxSkip = 4;      // min/max pyramid skip, exact cell solve; 4N walk steps
 BC_CONST int kSearchMethodCount = 5;
 
+// The skip's walk budget per linear step: linear_steps = 10 (the shared default) gives 40 steps,
+// which 99 % of rays need at most (tests/unit/test_search_property.cpp measures the tail).
+BC_CONST int kSkipStepsPerLinearStep = 4;
 // A skip that runs out of its step budget hands the rest of the ray to an adaptive secant march of
 // kSkipFallbackSteps (adaptive: more on rays longer than a box side; see marchPlanarSkip).
 BC_CONST int kSkipFallbackSteps = 16;
@@ -612,7 +615,8 @@ BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_P
   vec3 a = toLayerSpace(eye_box + t0 * d, axis);
   vec3 b = toLayerSpace(back_box, axis);
   if (method == kSearchMinMaxSkip)
-    result = marchPlanarSkip(depth_layers, pyramid, tile, a, b, linear_steps, refine_steps);
+    result = marchPlanarSkip(depth_layers, pyramid, tile, a, b, kSkipStepsPerLinearStep * linear_steps,
+                             refine_steps);
   else
     result = marchPlanarSearch(depth_layers, tile, a, b, method, linear_steps, refine_steps);
   result.t = t0 + (1.0f - t0) * result.t;

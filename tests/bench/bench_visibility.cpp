@@ -1,5 +1,6 @@
 // Per-frame visibility cost for 250,000 asteroids: the parallel cull + radix sort against the same
-// work (same cull, same keys, same gather) done with std::sort. BM_Summary prints both timings and
+// work (same cull, same keys, same gather) done with std::sort, with the gather of the instances and
+// in draw-order mode (indices only, cullAndSortDrawOrder). BM_Summary prints both timings and
 // the ratios in one run. The scene is the asteroid ring seen from just outside it: ~92 % of the
 // instances stay visible, close to the worst case for the sort and the gather.
 #include <benchmark/benchmark.h>
@@ -76,6 +77,24 @@ void BM_CullAndRadixSortIntoBuffer(benchmark::State& state) {
   state.counters["threads"] = threads;
 }
 BENCHMARK(BM_CullAndRadixSortIntoBuffer)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The draw order alone (cullAndSortDrawOrder): the same cull and sort, writing the sorted indices
+// instead of gathering the instances, for a renderer that draws through the order.
+void BM_CullAndRadixSortDrawOrder(benchmark::State& state) {
+  const Scene& s = scene();
+  std::vector<uint32_t> order(s.instances.size());
+  uint32_t offsets[kPacks + 1];
+  VisibilityScratch scratch;
+  const unsigned threads = unsigned(state.range(0));
+  uint32_t count = 0;
+  for (auto _ : state) {
+    count = cullAndSortDrawOrder(s.instances, kPackRadius, s.view, s.view_proj, order, offsets, scratch, threads);
+    benchmark::DoNotOptimize(order.data());
+  }
+  state.counters["visible"] = double(count);
+  state.counters["threads"] = threads;
+}
+BENCHMARK(BM_CullAndRadixSortDrawOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The std::sort side (VisibilityScratch::use_std_sort) runs the library's own cull, keys and
 // gather, one thread, with std::sort on the same 64-bit items (key << 32 | index) in place of the
@@ -214,7 +233,9 @@ void BM_Summary(benchmark::State& state) {
   VisibilityScratch scratch1, scratch2, scratch_std;
   scratch_std.use_std_sort = true;
   Baseline b;
-  std::vector<double> radix1, radix2, std_sort, std_only, gather_only;
+  std::vector<double> radix1, radix2, std_sort, std_only, gather_only, order1, order2, std_order;
+  std::vector<uint32_t> order(s.instances.size());
+  uint32_t offsets[kPacks + 1];
   auto time = [](std::vector<double>& into, auto&& f) {
     const auto start = std::chrono::steady_clock::now();
     f();
@@ -223,7 +244,13 @@ void BM_Summary(benchmark::State& state) {
   auto run = [&](VisibilityScratch& scratch, unsigned threads) {
     cullAndSortFrontToBack(s.instances, kPackRadius, s.view, s.view_proj, visible, scratch, threads);
   };
+  auto runOrder = [&](VisibilityScratch& scratch, unsigned threads) {
+    cullAndSortDrawOrder(s.instances, kPackRadius, s.view, s.view_proj, order, offsets, scratch, threads);
+  };
   cullAndStdSort(s, b);
+  runOrder(scratch1, 1);
+  runOrder(scratch2, 2);
+  runOrder(scratch_std, 1);
   run(scratch1, 1);
   run(scratch2, 2);
   run(scratch_std, 1);
@@ -235,6 +262,9 @@ void BM_Summary(benchmark::State& state) {
       time(gather_only, [&] { gather(s, b.items, b.visible); });
       std::vector<uint64_t> work = b.unsorted;
       time(std_only, [&] { std::sort(work.begin(), work.end()); });
+      time(order1, [&] { runOrder(scratch1, 1); });
+      time(order2, [&] { runOrder(scratch2, 2); });
+      time(std_order, [&] { runOrder(scratch_std, 1); });
     }
   }
   const double r1 = medianMs(radix1), r2 = medianMs(radix2), st = medianMs(std_sort);
@@ -249,6 +279,13 @@ void BM_Summary(benchmark::State& state) {
   state.counters["std_sort_only_ms"] = so;
   state.counters["radix_sort_only_1t_ms"] = radix_only;
   state.counters["sort_only_ratio_1t"] = so / radix_only;
+  // Draw-order mode: cull + sort to indices, no gather; against std::sort in the same mode.
+  const double o1 = medianMs(order1), o2 = medianMs(order2), sto = medianMs(std_order);
+  state.counters["order_1t_ms"] = o1;
+  state.counters["order_2t_ms"] = o2;
+  state.counters["std_sort_order_ms"] = sto;
+  state.counters["order_ratio_1t"] = sto / o1;
+  state.counters["order_ratio_2t"] = sto / o2;
 }
 BENCHMARK(BM_Summary)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -1,14 +1,19 @@
 // Helpers for the GPU tests: bake the analytic test shapes, render impostor and ground truth with
-// the same camera, and compare them the way the issue states it (silhouette IoU, depth error).
+// the same camera, and compare them the way the issue states it (silhouette IoU, depth error);
+// and the CPU reference, the shared ray-cast run on the CPU pixel by pixel, to hold the GPU to.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <gtest/gtest.h>
 
 #include "core/pack.h"
+#include "cpu_layer_texture.h"
 #include "core/triangle_mesh.h"
 #include "runtime/image_metrics.h"
 #include "runtime/renderer.h"
@@ -37,5 +42,99 @@ VisibleSet oneInstanceAtOrigin();
 
 // A fresh folder under the system temp dir, removed by the caller if it wants.
 std::filesystem::path scratchFolder(const std::string& name);
+
+// A view rendered and read back: its camera, colour and view depth.
+struct RenderedView {
+  Camera camera;
+  ColorImage color;
+  std::vector<float> depth;
+};
+
+// Pack 0 of `renderer` as one instance at the origin (oneInstanceAtOrigin), seen from direction
+// `view` (cameraFor(box, view)).
+RenderedView renderImpostorView(Renderer& renderer, const Box& box, glm::vec3 view);
+
+// Mesh `mesh_index` of `renderer` at the origin, in the ground truth's grey (0.75), seen as
+// renderImpostorView sees the pack.
+RenderedView renderMeshView(Renderer& renderer, const Box& box, glm::vec3 view, uint32_t mesh_index);
+
+// ---- The analytic shapes held to the mesh ground truth
+
+// By index: 0 sphere, 1 cube, 2 torus.
+inline constexpr const char* kShapeNames[] = {"sphere", "cube", "torus"};
+TriangleMesh shapeMesh(int index);
+
+// "sphere_planar", "torus_cube": a (shape, representation) case, for test and folder names.
+std::string shapeCaseName(int index, Representation representation);
+
+// Shape `index` written to DIR/NAME.obj and baked from that file the way a user's mesh is, at 256
+// texels, planar layers only or the cube map only; `mesh` is the OBJ loaded back (what `render
+// --mode mesh` draws).
+struct BakedShape {
+  Pack pack;
+  TriangleMesh mesh;
+};
+BakedShape bakeShapeFromObj(int index, Representation representation, const std::filesystem::path& dir);
+
+// ---- The CPU reference (the shared ray-cast of shaders/shared/raycast.h, on the CPU)
+
+// The torus the CPU reference tests bake into DIR/pack: planar layers at 128 texels, or the cube
+// map alone at 96.
+Pack bakeReferenceTorus(const std::filesystem::path& dir, Representation representation);
+
+// The GPU samples half floats: the very same texel values for the CPU.
+std::vector<glm::vec4> halfTexels(const PlanarLayers& layers);
+
+// A cube-map pack as castCubeImpostor* takes it: the faces' texels as the GPU samples them (half
+// floats), the shader's view of them, and the cube map's centre and scale in box coordinates.
+struct CubeReference {
+  std::vector<std::vector<glm::vec4>> faces;  // halfTexels of each face
+  shader::CubeLayerTexture texture;           // points into `faces`
+  glm::vec3 centre{0.0f};                     // the cube map's centre, box coordinates
+  glm::vec3 scale{1.0f};                      // box size / cube map radius
+  CubeReference() = default;
+  CubeReference(CubeReference&&) = default;  // moved, `faces` keeps its storage: `texture` holds
+  CubeReference(const CubeReference&) = delete;
+};
+CubeReference cubeReference(const Pack& pack);  // pack.cube is baked
+
+// The shared ray-cast of a representation from the eye to the ray's back-face point (both in box
+// coordinates), with the near plane's t: whether it hit, and at which t (0 = eye, 1 = back).
+using BoxCast = std::function<bool(glm::vec3 eye_box, glm::vec3 back_box, float t_near, float& t)>;
+
+struct CpuImage {
+  std::vector<bool> hit;
+  std::vector<float> depth;  // view depth, world units
+};
+
+// Casts the ray of every pixel centre exactly as the rasteriser + impostor shader do: through the
+// box to its exit (the back-face point), then `cast`.
+CpuImage castOnCpu(const Pack& pack, const Camera& camera, uint32_t width, uint32_t height, const BoxCast& cast);
+
+// Renders `pack` (one instance at the origin, 160x120, `variant`) from four views and holds the GPU
+// image to the CPU cast of every pixel: coverage disagrees on at most 0.2 % of the pixels either
+// covers (more than 1000), depth within 1e-5 (median) and 1e-4 (99th percentile) of the box
+// diagonal. The trace and the printed line name the variant's search method.
+void expectGpuMatchesCpu(VulkanContext& ctx, const ImpostorVariant& variant, const Pack& pack,
+                         Representation representation, const BoxCast& cast);
+
+// expectGpuMatchesCpu for each of `variants`, in one VulkanContext with the validation layers on,
+// which must report no error. `cast(variant, eye_box, back_box, t_near)` runs the representation's
+// shared cast for that variant and returns its hit (.hit, .t).
+template <typename Cast>
+void expectVariantsMatchCpu(const Pack& pack, Representation representation,
+                            const std::vector<ImpostorVariant>& variants, const Cast& cast) {
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  for (const ImpostorVariant& variant : variants)
+    expectGpuMatchesCpu(ctx, variant, pack, representation,
+                        [&](glm::vec3 eye_box, glm::vec3 back_box, float t_near, float& t) {
+                          const auto hit = cast(variant, eye_box, back_box, t_near);
+                          t = hit.t;
+                          return hit.hit;
+                        });
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+}
 
 }  // namespace boxcast::test

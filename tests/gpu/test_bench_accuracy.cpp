@@ -29,12 +29,14 @@ TEST_F(BenchAccuracy, QuickRunWritesCsvPlotAndParetoFront) {
   const CliRun r = boxcast("bench accuracy --quick --csv acc.csv --plot acc.png");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("boxcast bench accuracy"), std::string::npos);
-  EXPECT_NE(r.out.find("device: "), std::string::npos);
-  EXPECT_NE(r.out.find("llvmpipe"), std::string::npos) << "the device is named";
+  const size_t device = r.out.find("  device: ");
+  ASSERT_NE(device, std::string::npos);
+  EXPECT_GT(r.out.find('\n', device), device + 11) << "the device is named";
   EXPECT_NE(r.out.find("refine steps: "), std::string::npos) << "settings are printed";
   EXPECT_NE(r.out.find("Pareto front, planar, median"), std::string::npos);
   EXPECT_NE(r.out.find("Pareto front, planar, 99th percentile"), std::string::npos);
   EXPECT_NE(r.err.find("[accuracy 100%"), std::string::npos) << "progress reaches the end: " << r.err;
+  EXPECT_EQ(r.err.find("validation errors"), std::string::npos) << r.err;  // ctest sets BOXCAST_VALIDATION=1
 
   std::ifstream csv(dir_ / "acc.csv");
   ASSERT_TRUE(csv) << "no CSV";

@@ -6,6 +6,7 @@
 // gl_FragDepth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -135,6 +136,76 @@ TEST_F(NearestHit, AnEyeInsideABoxAndANearPlaneCuttingOthersStayExact) {
   for (int batches : {1, 4})
     expectSame(render(ctx, inside, batches), reference,
                "inside, batches " + std::to_string(batches));
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+}
+
+// FrameInput::ordered (every instance plus a draw order over them, as `render` and the demo draw)
+// gives exactly the frame of the gathered VisibleSet, with the near plane cutting boxes too; a
+// DrawOrder's instances are uploaded again only when their version changes.
+TEST_F(NearestHit, ADrawOrderGivesTheFrameOfTheGatheredInstances) {
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  Renderer renderer(ctx, 200, 150);
+  renderer.addPack(*pack_, glm::vec3(1.0f, 0.8f, 0.6f));
+  const std::vector<float> radii = renderer.packRadii();
+  // Reversed, so that the draw order is no identity.
+  std::vector<shader::InstanceData> block = asteroidBlock();
+  std::reverse(block.begin(), block.end());
+  Camera inside;
+  inside.eye = {0.75f, 0.75f, 0.4f};
+  inside.target = {0.0f, 0.0f, -4.0f};
+  inside.near_plane = 0.3f;
+  Camera outside;
+  outside.eye = {1.0f, 2.0f, 12.0f};
+  outside.target = {0.0f, 0.0f, -1.5f};
+  outside.near_plane = 0.05f;
+  VisibilityScratch scratch;
+  auto renderGathered = [&](const Camera& camera) {
+    VisibleSet visible;
+    cullAndSortFrontToBack(block, radii, camera.view(), camera.projection(200.0f / 150.0f) * camera.view(),
+                           visible, scratch);
+    FrameInput frame;
+    frame.camera = camera;
+    frame.impostors = &visible;
+    renderer.render(frame);
+    return Frame{renderer.readColor(), renderer.readViewDepth(), 0};
+  };
+  DrawOrder order;
+  auto renderOrdered = [&](const Camera& camera, uint64_t version) {
+    cullAndSortDrawOrder(block, radii, camera.view(), camera.projection(200.0f / 150.0f) * camera.view(), order,
+                         scratch);
+    order.instances_version = version;
+    FrameInput frame;
+    frame.camera = camera;
+    frame.ordered = &order;
+    renderer.render(frame);
+    return Frame{renderer.readColor(), renderer.readViewDepth(), 0};
+  };
+  auto expectIdentical = [](const Frame& got, const Frame& want, const std::string& what) {
+    EXPECT_EQ(got.color.rgba, want.color.rgba) << what;
+    EXPECT_EQ(got.depth, want.depth) << what;
+  };
+  for (const Camera* camera : {&inside, &outside}) {
+    const std::string what = camera == &inside ? "inside" : "outside";
+    const Frame gathered = renderGathered(*camera);
+    expectIdentical(renderOrdered(*camera, 0), gathered, what + ", version 0");
+    EXPECT_TRUE(renderer.nearestHitLastFrame());
+    EXPECT_FALSE(order.order.empty());
+    bool identity = true;
+    for (uint32_t i = 0; i < order.order.size(); ++i) identity = identity && order.order[i] == i;
+    EXPECT_FALSE(identity) << what;
+  }
+  // A fixed version: uploaded once, then reused; a move without a new version is not seen, a new
+  // version is.
+  const Frame before = renderOrdered(outside, 7);
+  expectIdentical(renderOrdered(outside, 7), before, "same version");
+  for (shader::InstanceData& inst : block) inst.position_phase.y += 0.7f;  // the whole block moves up
+  const Frame stale = renderOrdered(outside, 7);
+  const Frame fresh = renderOrdered(outside, 8);
+  const Frame moved = renderGathered(outside);  // (its upload replaces the buffer: last)
+  EXPECT_NE(stale.depth, moved.depth) << "an unchanged version must not upload again";
+  expectIdentical(fresh, moved, "new version");
   EXPECT_EQ(ctx.validationErrors(), 0u);
 }
 

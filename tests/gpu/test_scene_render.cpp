@@ -27,7 +27,7 @@ TEST(SceneRender, SceneFileRendersEveryFrameAndReportsStatistics) {
   })";
   const std::string cmd = std::string("cd '") + dir.string() + "' && '" + BOXCAST_EXE +
                           "' render scene.json --frames 3 --out 'f_%02d.png' --stats-json stats.json "
-                          "--count-fragments > /dev/null";
+                          "--count-fragments --search linear+secant --linear-steps 12 > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   for (const char* f : {"f_00.png", "f_01.png", "f_02.png"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   const nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir / "stats.json"));
@@ -41,6 +41,11 @@ TEST(SceneRender, SceneFileRendersEveryFrameAndReportsStatistics) {
   EXPECT_GT(stats["covered_pixels"].get<int>(), 2000);  // the planet alone covers more
   EXPECT_GT(stats["shaded_fragments"].get<int>(), 0);
   EXPECT_GT(stats["passes"]["impostor_ms"].get<double>(), 0.0);
+  // The flags override the scene's (default) march; the CPU's cull + sort is timed.
+  EXPECT_EQ(stats["search"], "linear+secant");
+  EXPECT_EQ(stats["linear_steps"], 12);
+  EXPECT_EQ(stats["refine_steps"], 8);
+  EXPECT_GT(stats["cpu_visibility_ms"].get<double>(), 0.0);
 }
 
 TEST(SceneRender, BadSceneFieldIsOneLineNamingFileAndField) {

@@ -88,6 +88,11 @@ TEST_F(CliErrors, RenderMissingPack) {
   expectOneLineError(boxcast("render --pack nowhere.pack --out x.png"), "nowhere.pack");
 }
 
+TEST_F(CliErrors, RenderUnknownSearchMethod) {
+  fs::create_directories(dir_ / "p");
+  expectOneLineError(boxcast("render --pack p --search bisection --out x.png"), "--search");
+}
+
 TEST_F(CliErrors, RenderBadEye) {
   fs::create_directories(dir_ / "p");
   expectOneLineError(boxcast("render --pack p --eye 1,2 --out x.png"), "--eye");

@@ -40,6 +40,7 @@
 #include "baker/planar_bake.h"
 #include "demo_scenes/shapes.h"
 #include "raycast.h"
+#include "split_mix.h"
 
 namespace boxcast {
 namespace {
@@ -121,16 +122,10 @@ struct RayTracer {
   }
 };
 
-// splitmix64: one independent, reproducible stream per ray index, whatever the thread.
-struct Random {
-  uint64_t state;
-  uint64_t next() {
-    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+// splitmix64 (split_mix.h): one independent, reproducible stream per ray index, whatever the thread.
+struct Random : test::SplitMix64 {
+  using SplitMix64::SplitMix64;
+  double uniform() { return unit(); }
   dvec3 inBox(const dvec3& lo, const dvec3& hi) { return lo + dvec3(uniform(), uniform(), uniform()) * (hi - lo); }
   dvec3 direction() {
     const double z = 2.0 * uniform() - 1.0, phi = 6.283185307179586 * uniform();

@@ -25,7 +25,7 @@ const char* kScene = R"({
                           {"position": [0, 0, 0]}]},
                 {"simulation": "asteroid-ring", "count": 500, "seed": 7, "packs": [0, 1]}],
   "effects": ["animation", "shadows"],
-  "march": {"linear_steps": 16, "refine_steps": 6}
+  "march": {"method": "adaptive+secant", "linear_steps": 16, "refine_steps": 6}
 })";
 
 TEST(SceneFile, FullSceneParsesToWhatItSays) {
@@ -56,8 +56,11 @@ TEST(SceneFile, FullSceneParsesToWhatItSays) {
   EXPECT_EQ(s.instance_sets[1].count, 500u);
   EXPECT_EQ(s.instance_sets[1].packs, (std::vector<uint32_t>{0, 1}));
   EXPECT_EQ(s.effects, (std::vector<std::string>{"animation", "shadows"}));
+  EXPECT_EQ(s.search, SearchMethod::adaptive_secant);
   EXPECT_EQ(s.linear_steps, 16);
   EXPECT_EQ(s.refine_steps, 6);
+  EXPECT_EQ(parseScene(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]}})", "s.json").search,
+            SearchMethod::linear_binary) << "Risser's linear + binary is the default";
 }
 
 TEST(SceneFile, CameraPathInterpolatesAndHoldsAtTheEnds) {
@@ -104,6 +107,8 @@ TEST(SceneFile, EveryMalformedFieldIsNamed) {
   expectRefused("{" + cam + R"(, "packs": [{"path": "a"}], "instances": [{"simulation": "asteroid-ring", "count": -5, "packs": [0]}]})",
                 "instances[0].count");
   expectRefused("{" + cam + R"(, "march": {"linear_steps": 0}})", "march.linear_steps");
+  expectRefused("{" + cam + R"(, "march": {"method": "bisection"}})", "march.method");
+  expectRefused("{" + cam + R"(, "march": {"method": 3}})", "march.method");
   expectRefused("{" + cam + R"(, "meshes": [{"source": "procedural:sphere", "scale": [1, 0, 1]}]})", "meshes[0].scale");
   expectRefused(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "path": [{"time": 2, "eye": [1, 0, 0], "target": [0, 0, 0]}, {"time": 1, "eye": [2, 0, 0], "target": [0, 0, 0]}]}})",
                 "camera.path[1].time");

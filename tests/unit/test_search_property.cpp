@@ -11,7 +11,8 @@
 // axis, and within 1e-4 of an axis, where a ray's texel travel is almost zero in one direction):
 //   * linear_binary through castPlanarImpostorSearch / castCubeImpostorSearch is bit for bit
 //     castPlanarImpostor / castCubeImpostor (one code path for the default);
-//   * every hit of every method is finite and inside the volume (margin >= 0 where it is);
+//   * every hit of every method is finite and inside the volume: the margin at a search's hit
+//     sample is >= 0, at the skip's root >= -1e-4 (float precision where a layer is steep);
 //   * the secant (ITP) methods land orders of magnitude closer to the exact entry than the same
 //     number of bisections in the median, and no more than ITP's bound (2x) behind in the tail;
 //   * the skip pyramid bounds every bilinear sample: random points inside the volume lie inside
@@ -34,21 +35,17 @@
 #include "cube_raycast.h"
 #include "demo_scenes/shapes.h"
 #include "raycast.h"
+#include "split_mix.h"
 
 namespace boxcast {
 namespace {
 
 constexpr uint64_t kSeed = 0x5ea4c4b1ull;
 
-struct Random {
-  uint64_t state;
-  uint64_t next() {
-    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  float uniform() { return float(double(next() >> 11) * 0x1.0p-53); }
+// splitmix64 (split_mix.h), in floats.
+struct Random : test::SplitMix64 {
+  using SplitMix64::SplitMix64;
+  float uniform() { return float(unit()); }
   glm::vec3 inUnitBox() { return {uniform(), uniform(), uniform()}; }
   glm::vec3 direction() {
     const float z = 2.0f * uniform() - 1.0f, phi = 6.2831853f * uniform();
@@ -299,7 +296,16 @@ TEST(SearchMethods, SkipPyramidBoundsEveryBilinearSample) {
         threadCount());
     EXPECT_EQ(violations.load(), 0u) << c.name;
     EXPECT_GT(inside.load(), 50000u) << c.name;
-    // And the bound has teeth: most of an empty texture's top level is not "everything".
+    // And the bound has teeth: part of level 1 is empty, so skippable (4 % for the cube, which
+    // fills its box; over a fifth for the sphere and torus), and every non-empty bound is a real
+    // interval within the box's depth range.
+    size_t empty = 0, outside = 0;
+    for (const glm::vec4& b : c.pyramid.levels[1]) {
+      empty += b.x > b.y && b.z > b.w;
+      outside += b.x <= b.y && !(b.x >= -1e-3f && b.y <= 1.001f);
+    }
+    EXPECT_EQ(outside, 0u) << c.name;
+    EXPECT_GT(empty, c.pyramid.levels[1].size() / (c.name == "cube" ? 50 : 5)) << c.name;
     const glm::vec4 top = shader::fetchPyramid(c.pyramid, glm::ivec2(0), shader::pyramidLevels(c.pyramid) - 1);
     EXPECT_LE(top.x, top.y) << c.name;
   }
@@ -328,14 +334,12 @@ struct MethodRun {
   int method, linear, refine;
 };
 
-std::vector<MethodErrors> runMethods(const PlanarCase& c, const std::vector<MethodRun>& runs, uint64_t ray_count,
-                                     std::vector<double>* bracket_ok_binary = nullptr) {
+std::vector<MethodErrors> runMethods(const PlanarCase& c, const std::vector<MethodRun>& runs, uint64_t ray_count) {
   const unsigned threads = threadCount();
   std::vector<std::vector<MethodErrors>> per_thread(threads, std::vector<MethodErrors>(runs.size()));
   const int axis = c.bake.layers.axis;
   const float r = float(c.tex.width);
   const glm::vec4 tile(1, 1, 0, 0);
-  (void)bracket_ok_binary;
   parallelFor(
       ray_count,
       [&](uint64_t i, unsigned th) {
@@ -410,7 +414,7 @@ TEST(SearchMethods, EveryMethodAgainstTheExactLayerIntersection) {
       {shader::kSearchLinearBinary, 10, 8},   {shader::kSearchLinearSecant, 10, 8},
       {shader::kSearchLinearBinary, 10, 4},   {shader::kSearchLinearSecant, 10, 4},
       {shader::kSearchAdaptiveBinary, 10, 8}, {shader::kSearchAdaptiveSecant, 10, 8},
-      {shader::kSearchMinMaxSkip, 100000, 6}, {shader::kSearchMinMaxSkip, 48, 6}};
+      {shader::kSearchMinMaxSkip, 25000, 6},  {shader::kSearchMinMaxSkip, 12, 6}};
   for (const PlanarCase& c : planarCases()) {
     const std::vector<MethodErrors> e = runMethods(c, runs, 60000);
     const double texel = 1.0 / c.tex.width;
@@ -443,8 +447,8 @@ TEST(SearchMethods, EveryMethodAgainstTheExactLayerIntersection) {
     EXPECT_LT(median[6], 1e-4) << c.name;
     EXPECT_LT(p99[6], 1e-3) << c.name;
     EXPECT_LT(percentileOf(e[6].errors, 1.0) / texel, 1e-2) << c.name;
-    // With a budget of 48 steps a few rays (long walks beside the surface) fall back to the
-    // adaptive secant march and may step over a thin part; at most 1 in 2000 thick ones.
+    // With linear_steps 12 (a budget of 48 walk steps) a few rays (long walks beside the surface)
+    // fall back to the adaptive secant march and may step over a thin part; at most 1 in 2000.
     EXPECT_LE(double(e[7].misses_of_thick), 5e-4 * double(e[7].thick)) << c.name;
     EXPECT_LT(p99[7], 1e-3) << c.name;
   }

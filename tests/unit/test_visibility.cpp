@@ -346,6 +346,43 @@ TEST(Visibility, CallerDestinationMatchesVisibleSet) {
   }
 }
 
+// The draw order is the index sequence of what the VisibleSet overload gathers: for few packs (the
+// last radix pass writes the indices), many packs (three passes, indices read off the sorted
+// items) and the std::sort mode, on any thread count.
+TEST(Visibility, DrawOrderIndexesWhatTheVisibleSetHolds) {
+  View v;
+  v.camera.eye = {0, 2, 50};
+  v.camera.target = {0, 0, 0};
+  for (uint32_t pack_count : {1u, 3u, 1500u}) {
+    std::vector<InstanceData> instances = instancesAhead(v, 70001, pack_count, pack_count);
+    for (size_t i = 0; i < instances.size(); i += 3) instances[i].position_phase.z = 200.0f;  // culled
+    const std::vector<float> pack_radius(pack_count, 1.0f);
+    for (unsigned threads : {1u, 2u, 3u}) {
+      for (bool std_sort : {false, true}) {
+        VisibleSet set;
+        VisibilityScratch scratch;
+        scratch.use_std_sort = std_sort;
+        cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(), set, scratch, threads);
+        std::vector<uint32_t> order(instances.size(), 0xFFFFFFFFu), offsets(pack_count + 1, 99);
+        // Twice: a warm scratch must give the same answer as a cold one.
+        for (int round = 0; round < 2; ++round) {
+          const uint32_t count = cullAndSortDrawOrder(instances, pack_radius, v.view(), v.viewProj(), order,
+                                                      offsets, scratch, threads);
+          SCOPED_TRACE(testing::Message() << pack_count << " packs, " << threads << " threads, std::sort "
+                                          << std_sort << ", round " << round);
+          ASSERT_EQ(count, set.instances.size());
+          ASSERT_GT(count, 0u);
+          EXPECT_EQ(offsets, set.pack_offsets);
+          for (uint32_t i = 0; i < count; ++i) {
+            ASSERT_LT(order[i], instances.size()) << "at " << i;
+            ASSERT_EQ(std::memcmp(&instances[order[i]], &set.instances[i], sizeof(InstanceData)), 0) << "at " << i;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(Visibility, WarmFrameAllocatesNothing) {
   View v;
   const std::vector<InstanceData> instances = instancesAhead(v, 120000, 3, 5);

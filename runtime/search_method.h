@@ -1,0 +1,58 @@
+// The impostor shader's search methods, by value and by name (no Vulkan here: the scene parser
+// and the command line name them too).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace boxcast {
+
+// How a ray finds its hit in the layers after the entry point (the specialization constant
+// BC_SPEC_SEARCH; the values are kSearch* in shaders/shared/raycast.h, which implements them).
+// linear_steps / refine_steps mean, per method:
+//   linear_*:    linear_steps samples across the ray, refine_steps bisections or ITP steps;
+//   adaptive_*:  linear_steps samples, more on rays longer than a box side: the same spacing in
+//                texels as on a side-long ray (up to 2x the count; see adaptiveStepCount);
+//   minmax_skip: empty-space skipping over a min/max pyramid, then the exact intersection with
+//                the bilinear reconstruction; the walk (pyramid fetches plus cells solved) is
+//                capped at 4 x linear_steps (the default 10 gives 40, enough for 99 % of rays),
+//                after which the rest of the ray is marched with adaptive_secant (16 steps,
+//                refine_steps). Planar packs only: on a cube map it runs adaptive_secant with 16
+//                steps (cube_raycast.h).
+enum class SearchMethod : int {
+  linear_binary = 0,    // Risser / Policarpo: fixed linear steps, then binary refinement
+  linear_secant = 1,    // fixed linear steps, then ITP (safeguarded false position)
+  adaptive_binary = 2,  // step count from the ray's length in texels, then binary refinement
+  adaptive_secant = 3,  // step count from the ray's length in texels, then ITP
+  minmax_skip = 4,      // min/max pyramid empty-space skipping, exact bilinear intersection
+};
+inline constexpr SearchMethod kSearchMethods[] = {SearchMethod::linear_binary, SearchMethod::linear_secant,
+                                                  SearchMethod::adaptive_binary, SearchMethod::adaptive_secant,
+                                                  SearchMethod::minmax_skip};
+inline const char* searchMethodName(SearchMethod m) {
+  switch (m) {
+    case SearchMethod::linear_binary: return "linear+binary";
+    case SearchMethod::linear_secant: return "linear+secant";
+    case SearchMethod::adaptive_binary: return "adaptive+binary";
+    case SearchMethod::adaptive_secant: return "adaptive+secant";
+    case SearchMethod::minmax_skip: return "minmax-skip";
+  }
+  return "?";
+}
+
+// The method a name (searchMethodName's spelling) stands for, if any.
+inline std::optional<SearchMethod> searchMethodFromName(std::string_view name) {
+  for (SearchMethod m : kSearchMethods)
+    if (name == searchMethodName(m)) return m;
+  return std::nullopt;
+}
+
+// Every name, comma-separated, for error messages.
+inline std::string searchMethodNames() {
+  std::string names;
+  for (SearchMethod m : kSearchMethods) names += (names.empty() ? "" : ", ") + std::string(searchMethodName(m));
+  return names;
+}
+
+}  // namespace boxcast
