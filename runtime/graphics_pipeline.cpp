@@ -40,7 +40,7 @@ VkPipeline createGraphicsPipeline(VkDevice device, VkPipelineLayout layout, cons
   VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
   depth.depthTestEnable = desc.depth && desc.depth_test;
   depth.depthWriteEnable = desc.depth && desc.depth_write;
-  depth.depthCompareOp = VK_COMPARE_OP_GREATER;  // reversed-Z
+  depth.depthCompareOp = desc.depth_compare;
   VkPipelineColorBlendAttachmentState blend_attachment{};
   blend_attachment.colorWriteMask =
       desc.color_write ? VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |

@@ -18,6 +18,7 @@ struct GraphicsPipelineDesc {
   // With depth: whether it tests and writes. The nearest-hit impostor pass writes depth and colour
   // through its buffer instead, and depth-tests only its front faces.
   bool depth_test = true, depth_write = true;
+  VkCompareOp depth_compare = VK_COMPARE_OP_GREATER;  // reversed-Z; ALWAYS to overwrite
   bool color_write = true;
   const VkSpecializationInfo* frag_specialization = nullptr;  // the impostor variants
 };

@@ -6,7 +6,6 @@
 #include "runtime/vk_descriptors.h"
 
 // SPIR-V compiled at build time (shaders/CMakeLists.txt).
-#include "nearest_depth_comp_spv.h"
 #include "nearest_resolve_comp_spv.h"
 #include "nearest_seed_comp_spv.h"
 
@@ -87,14 +86,12 @@ NearestHitPass::NearestHitPass(const VulkanContext& ctx, const GpuImage& color,
 
   seed_ = createComputePipeline(device, bindings_.layout, nearest_seed_comp_spv);
   resolve_ = createComputePipeline(device, bindings_.layout, nearest_resolve_comp_spv);
-  depth_only_ = createComputePipeline(device, bindings_.layout, nearest_depth_comp_spv);
 }
 
 NearestHitPass::~NearestHitPass() {
   VkDevice device = ctx_.device();
   vkDestroyPipeline(device, seed_, nullptr);
   vkDestroyPipeline(device, resolve_, nullptr);
-  vkDestroyPipeline(device, depth_only_, nullptr);
   destroyPassBindings(device, bindings_);
   vkDestroySampler(device, sampler_, nullptr);
   destroyBuffer(ctx_, nearest_);
@@ -144,17 +141,6 @@ void NearestHitPass::copyDepthOut(VkCommandBuffer cmd) const {
   region.imageExtent = {depth_.width, depth_.height, 1};
   vkCmdCopyBufferToImage(cmd, depth_out_.buffer, depth_.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                          1, &region);
-}
-
-void NearestHitPass::recordDepthUpdate(VkCommandBuffer cmd) const {
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
-  dispatch(cmd, depth_only_);
-  copyDepthOut(cmd);
-  // The next batch's fragments write the buffer the update read.
-  returnToImpostorPass(cmd, depth_, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                       VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
 }
 
 void NearestHitPass::recordResolve(VkCommandBuffer cmd) const {

@@ -8,7 +8,9 @@
 // with instances front to back (runtime/visibility.h) that culls nearly all hidden fragments.
 //
 // Per frame: seed (the meshes' depth, or zero = infinitely far) -> impostor pass in front-to-back
-// batches, each followed by a depth update -> resolve (a compute pass writes impostor colours into
+// batches, each after the first opened by a depth update (a full-screen triangle that writes the
+// words' depths into the depth target: shaders/nearest_depth.frag, Pipelines::nearestDepth, drawn
+// by the Renderer) -> resolve (a compute pass writes impostor colours into
 // the colour target and every depth into a buffer that is copied into the depth target).
 // Afterwards both targets hold what gl_FragDepth would give. The impostors' front faces are early
 // depth tested against the depth target (their depth bounds the hit's), so after each update a
@@ -38,10 +40,6 @@ class NearestHitPass {
   // Before the impostor pass. Expects the depth target in DEPTH_ATTACHMENT_OPTIMAL after the mesh
   // pass and leaves it there; `meshes` false skips reading it (nothing was drawn).
   void recordSeed(VkCommandBuffer cmd, bool meshes) const;
-  // Between two batches of the impostor pass: the depth target takes the nearest hits so far, so
-  // the next batch's front faces are early depth tested against them. Expects and leaves the depth
-  // target in DEPTH_ATTACHMENT_OPTIMAL.
-  void recordDepthUpdate(VkCommandBuffer cmd) const;
   // After the impostor pass. Expects colour in COLOR_ATTACHMENT_OPTIMAL and depth in
   // DEPTH_ATTACHMENT_OPTIMAL; leaves both in TRANSFER_SRC_OPTIMAL.
   void recordResolve(VkCommandBuffer cmd) const;
@@ -57,8 +55,8 @@ class NearestHitPass {
   GpuBuffer nearest_;    // uint64 per pixel
   GpuBuffer depth_out_;  // float per pixel, copied into the depth target
   VkSampler sampler_ = VK_NULL_HANDLE;
-  PassBindings bindings_;  // the BC_NEAREST_* set, shared by the three compute pipelines
-  VkPipeline seed_ = VK_NULL_HANDLE, resolve_ = VK_NULL_HANDLE, depth_only_ = VK_NULL_HANDLE;
+  PassBindings bindings_;  // the BC_NEAREST_* set, shared by the two compute pipelines
+  VkPipeline seed_ = VK_NULL_HANDLE, resolve_ = VK_NULL_HANDLE;
 };
 
 }  // namespace boxcast

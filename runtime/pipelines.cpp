@@ -14,12 +14,14 @@
 #include "runtime/vk_descriptors.h"
 
 // SPIR-V compiled at build time (shaders/CMakeLists.txt).
+#include "fill_ceiling_vert_spv.h"
 #include "impostor_frag_spv.h"
 #include "impostor_nearest_frag_spv.h"
 #include "impostor_nodepth_frag_spv.h"
 #include "impostor_vert_spv.h"
 #include "mesh_frag_spv.h"
 #include "mesh_vert_spv.h"
+#include "nearest_depth_frag_spv.h"
 
 namespace boxcast {
 namespace {
@@ -88,6 +90,19 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   // No culling: meshes need not be closed, and shading is two-sided.
   mesh_ = createGraphicsPipeline(device, layout_,
                                  {mesh_vert_, mesh_frag_, &mesh_input, VK_CULL_MODE_NONE});
+
+  if (ctx.int64Atomics()) {
+    // One full-screen triangle writing every pixel's depth (ALWAYS, so it may also move a pixel's
+    // depth back to the meshes'), and no colour.
+    full_screen_vert_ = createShaderModule(device, fill_ceiling_vert_spv);
+    nearest_depth_frag_ = createShaderModule(device, nearest_depth_frag_spv);
+    GraphicsPipelineDesc desc;
+    desc.vert = full_screen_vert_;
+    desc.frag = nearest_depth_frag_;
+    desc.depth_compare = VK_COMPARE_OP_ALWAYS;
+    desc.color_write = false;
+    nearest_depth_ = createGraphicsPipeline(device, layout_, desc);
+  }
 }
 
 VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
@@ -137,8 +152,9 @@ Pipelines::~Pipelines() {
   VkDevice device = ctx_.device();
   for (auto& [variant, pipeline] : impostors_) vkDestroyPipeline(device, pipeline, nullptr);
   vkDestroyPipeline(device, mesh_, nullptr);
-  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_,
-                           impostor_nearest_frag_, mesh_vert_, mesh_frag_})
+  if (nearest_depth_) vkDestroyPipeline(device, nearest_depth_, nullptr);
+  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_, impostor_nearest_frag_,
+                           mesh_vert_, mesh_frag_, full_screen_vert_, nearest_depth_frag_})
     if (m) vkDestroyShaderModule(device, m, nullptr);
   vkDestroyPipelineLayout(device, layout_, nullptr);
   vkDestroyDescriptorSetLayout(device, frame_set_layout_, nullptr);

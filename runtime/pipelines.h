@@ -50,6 +50,8 @@ class Pipelines {
   VkPipelineLayout layout() const { return layout_; }
   VkPipeline mesh() const { return mesh_; }
   VkPipeline impostor(const ImpostorVariant& variant);  // built on first use
+  // The nearest-hit pass's depth update (shaders/nearest_depth.frag); null without 64-bit atomics.
+  VkPipeline nearestDepth() const { return nearest_depth_; }
 
  private:
   const VulkanContext& ctx_;
@@ -60,7 +62,8 @@ class Pipelines {
   VkShaderModule impostor_nodepth_frag_ = VK_NULL_HANDLE;
   VkShaderModule impostor_nearest_frag_ = VK_NULL_HANDLE;  // only where 64-bit atomics exist
   VkShaderModule mesh_vert_ = VK_NULL_HANDLE, mesh_frag_ = VK_NULL_HANDLE;
-  VkPipeline mesh_ = VK_NULL_HANDLE;
+  VkShaderModule full_screen_vert_ = VK_NULL_HANDLE, nearest_depth_frag_ = VK_NULL_HANDLE;
+  VkPipeline mesh_ = VK_NULL_HANDLE, nearest_depth_ = VK_NULL_HANDLE;
   std::map<ImpostorVariant, VkPipeline> impostors_;
 };
 

@@ -15,9 +15,12 @@ namespace {
 
 constexpr uint32_t kMaxPacks = 256;
 constexpr uint32_t kTimestampCount = 3;  // frame start, after meshes, after impostors
-// The most front-to-back batches the nearest-hit pass picks by itself (setOcclusionBatches may
-// ask for more): more cost more in depth updates than they save (bench_overdraw).
-constexpr int kNearestHitBatches = 16;
+// Front-to-back batches the nearest-hit pass picks by itself (setOcclusionBatches may ask for
+// others): 16 for up to 24k instances (bench_overdraw's dense and sparse blocks, the 10k ring),
+// then one per 1536 instances up to 64, which the 100k and 250k rings measured best (1024x768, in
+// ms: 250k 2983 / 1870 / 1581 / 1653 / 1679 for 16 / 32 / 64 / 96 / 128; 100k 1427 / 1061 / 957
+// for 16 / 32 / 64; 10k 272 / 291 / 399 for 16 / 32 / 64).
+constexpr size_t kNearestHitBatches = 16, kNearestHitMaxBatches = 64, kInstancesPerBatch = 1536;
 // Fewer visible instances than this draw with gl_FragDepth when the batch count is automatic.
 constexpr size_t kNearestHitMinInstances = 64;
 
@@ -227,10 +230,11 @@ void Renderer::planNearestHit(const ImpostorList& list, const Camera& camera) {
     }
     near_offsets_.push_back(uint32_t(near_instances_.size()));
   }
-  // bench_overdraw measured 16 batches best both on a dense block (depth complexity ~29) and a
-  // sparse one (~3); fewer when there are too few instances to share out, as each batch's depth
-  // update costs a pass over the pixels.
-  auto_batches_ = int(std::clamp<size_t>(list.draw_count / 32, 1, kNearestHitBatches));
+  // Fewer than 16 when there are too few instances to share out, as each batch's depth update
+  // costs a pass over the pixels; more for large crowds (kNearestHitBatches).
+  auto_batches_ = int(list.draw_count < 32 * kNearestHitBatches
+                          ? std::max<size_t>(list.draw_count / 32, 1)
+                          : std::clamp(list.draw_count / kInstancesPerBatch, kNearestHitBatches, kNearestHitMaxBatches));
 }
 
 int Renderer::impostorBatches() const {
@@ -264,8 +268,22 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
     // Batch b takes the b-th slice of every pack's near-to-far range, so a batch holds instances
     // of about the same depth whatever the pack.
     if (fragdepth_occlusion) copyDepthToOccluder(cmd);
-    if (nearest && b > 0) nearest_hit_->recordDepthUpdate(cmd);
+    if (nearest && b > 0) {
+      // The previous batch's hits (storage writes) are read by the depth update, which writes the
+      // depth the previous batch tested (and the next draws test).
+      const VkPipelineStageFlags2 fragment = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                                             VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                             VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+      memoryBarrier(cmd, fragment,
+                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, fragment,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+    }
     begin_pass(false);
+    if (nearest && b > 0) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.nearestDepth());
+      vkCmdDraw(cmd, 3, 1, 0, 0);
+    }
     // Boxes the near plane cuts lose front faces to clipping: their back faces go first (they
     // are the nearest), untested, and their front faces come again with their batch.
     if (nearest && b == 0)

@@ -79,7 +79,7 @@ class Renderer {
   // Front-to-back batches of the impostor pass; between two, the depth so far is updated for the
   // next batch's occlusion test (nearest-hit: its early depth test; gl_FragDepth with
   // occlusion_test: its occluder copy). 1 = one draw per pack; 0 = the default (nearest-hit:
-  // 16, fewer for under 512 instances, gl_FragDepth for under 64; else 1).
+  // 16, fewer for under 512 instances, up to 64 past 24k, gl_FragDepth for under 64; else 1).
   void setOcclusionBatches(int batches) { occlusion_batches_ = batches < 0 ? 0 : batches; }
   // Batches the impostor pass runs in (what the setting above resolves to).
   int impostorBatches() const;

@@ -30,8 +30,8 @@ boxcast_shader(impostor.frag impostor_frag BC_WRITE_DEPTH=1)
 boxcast_shader(impostor.frag impostor_nodepth_frag BC_WRITE_DEPTH=0)
 boxcast_shader(impostor.frag impostor_nearest_frag BC_WRITE_DEPTH=2)
 boxcast_shader(nearest_seed.comp nearest_seed_comp)
-boxcast_shader(nearest_resolve.comp nearest_resolve_comp BC_RESOLVE_COLOR=1)
-boxcast_shader(nearest_resolve.comp nearest_depth_comp BC_RESOLVE_COLOR=0)
+boxcast_shader(nearest_resolve.comp nearest_resolve_comp)
+boxcast_shader(nearest_depth.frag nearest_depth_frag)  # the depth update between batches
 boxcast_shader(mesh.vert mesh_vert)
 boxcast_shader(mesh.frag mesh_frag)
 boxcast_shader(mesh_instanced.vert mesh_instanced_vert)  # the polygon peer of `bench instances`
