@@ -96,6 +96,20 @@ void BM_CullAndRadixSortDrawOrder(benchmark::State& state) {
 }
 BENCHMARK(BM_CullAndRadixSortDrawOrder)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same draw order through std::sort (one thread, same cull and keys): like for like.
+void BM_CullAndStdSortDrawOrder(benchmark::State& state) {
+  const Scene& s = scene();
+  std::vector<uint32_t> order(s.instances.size());
+  uint32_t offsets[kPacks + 1];
+  VisibilityScratch scratch;
+  scratch.use_std_sort = true;
+  for (auto _ : state) {
+    cullAndSortDrawOrder(s.instances, kPackRadius, s.view, s.view_proj, order, offsets, scratch, 1);
+    benchmark::DoNotOptimize(order.data());
+  }
+}
+BENCHMARK(BM_CullAndStdSortDrawOrder)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // The std::sort side (VisibilityScratch::use_std_sort) runs the library's own cull, keys and
 // gather, one thread, with std::sort on the same 64-bit items (key << 32 | index) in place of the
 // radix passes: like for like. The helpers below recompute the items (the same cull and the same
