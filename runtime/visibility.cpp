@@ -16,7 +16,9 @@
 //   two passes sort it. The range is known only after culling, so the cull stores raw depths and
 //   a key pass over the compact survivors (in cache, ~2 MB) turns them into keys.
 // - 64-bit items (key << 32 | index) move through the passes, one store each, not the 48-byte
-//   instances; the instances are gathered once at the end.
+//   instances; the instances are gathered once at the end, or not at all: in draw-order mode
+//   (cullAndSortDrawOrder, what the renderer draws through) the last pass writes 4-byte indices,
+//   which took 250k instances from 2.4 to 1.6 ms on two cores (the gather was 0.7 ms of it).
 // - Each scatter also counts the next pass's digit per destination slice (it knows where each item
 //   lands), so no pass re-reads the data only to histogram it.
 // - The whole frame is one job on the pool; its phases are separated by a spinning barrier, as a
