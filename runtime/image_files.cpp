@@ -13,7 +13,12 @@ namespace {
 void writeImage(const std::filesystem::path& path, const OIIO::ImageSpec& spec, const void* pixels) {
   // Keep the extension on the temporary name: OpenImageIO picks the format from it.
   std::filesystem::path tmp = path;
-  tmp.replace_filename("." + path.stem().string() + ".partial" + path.extension().string());
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + std::string&&.
+  std::string name = ".";
+  name += path.stem().string();
+  name += ".partial";
+  name += path.extension().string();
+  tmp.replace_filename(name);
   auto out = OIIO::ImageOutput::create(path.string());
   if (!out) throw InputError(path, "cannot write this image format (" + OIIO::geterror() + ")");
   if (!out->open(tmp.string(), spec) || !out->write_image(spec.format, pixels) || !out->close()) {
