@@ -73,6 +73,7 @@ uint pixelIndex() { return uint(gl_FragCoord.y) * uint(frame.viewport.x) + uint(
 // that early depth tests can reject on), the entry point, from which the exit is found.
 vec3 g_back_box;
 vec3 g_back_world;
+int g_linear_steps = kLinearSteps;  // fewer where the nearest-hit pass cuts the segment
 
 // Reversed-Z depth of a point at fraction t of the eye -> back-face segment.
 float depthAt(float t) {
@@ -105,6 +106,24 @@ void main() {
     float entry_t = impostorEntryT(in_eye_box, g_back_box, t_near);
     float nearest_depth = uintBitsToFloat(uint(nearest[pixelIndex()] >> 32));
     live = entry_t < 1.0 && nearest_depth <= depthAt(entry_t);
+    // A hit behind the nearest so far cannot show, so the linear search may stop at the first of
+    // its samples past that depth: the segment is cut there and the step count with it, which
+    // keeps every sample where the whole segment would have put it (view depth is linear in t,
+    // so the nearest hit is at t_near / depth). Adaptive counts depend on the segment's length
+    // and the skip walks its own way: those march the whole segment.
+    bool fixed_count = kSearch == kSearchLinearBinary || kSearch == kSearchLinearSecant;
+    float t_limit = nearest_depth > 0.0 ? t_near / nearest_depth : 2.0;
+    if (fixed_count && live && t_limit < 1.0) {
+      float s_limit = (t_limit - entry_t) / (1.0 - entry_t);
+      int k = clamp(int(ceil(s_limit * float(kLinearSteps))), 1, kLinearSteps);
+      if (k < kLinearSteps) {
+        float t_cut = entry_t + (1.0 - entry_t) * float(k) / float(kLinearSteps);
+        g_back_box = mix(in_eye_box, g_back_box, t_cut);
+        g_back_world = mix(frame.eye_world.xyz, g_back_world, t_cut);
+        t_near /= t_cut;
+        g_linear_steps = k;
+      }
+    }
   }
 #endif
   if (kOcclusionTest) {
@@ -129,7 +148,7 @@ void main() {
     if (kCube) {
       CubeHit c_hit = castCubeImpostorSearch(cube_layers, tile, pack.cube_centre.xyz,
                                              pack.cube_scale.xyz, in_eye_box, g_back_box, t_near,
-                                             kSearch, kLinearSteps, kRefineSteps);
+                                             kSearch, g_linear_steps, kRefineSteps);
       hit = c_hit.hit;
       hit_t = c_hit.t;
       CubeCoord c = cubeFaceUv((c_hit.point - pack.cube_centre.xyz) * pack.cube_scale.xyz);
@@ -137,7 +156,7 @@ void main() {
     } else {
       // depth_layers twice: its mip levels 1.. are the skip pyramid (raycast.h).
       PlanarHit p_hit = castPlanarImpostorSearch(depth_layers, depth_layers, tile, in_eye_box, g_back_box,
-                                                 t_near, pack.layer_info.x, kSearch, kLinearSteps,
+                                                 t_near, pack.layer_info.x, kSearch, g_linear_steps,
                                                  kRefineSteps);
       hit = p_hit.hit;
       hit_t = p_hit.t;
