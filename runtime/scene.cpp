@@ -245,7 +245,7 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
       const Field method = march["method"];
       const std::string name = method.text();
       const std::optional<SearchMethod> m = searchMethodFromName(name);
-      if (!m) method.fail("unknown search method '" + name + "' (" + searchMethodNames() + ")");
+      if (!m) method.fail(unknownSearchMethod(name));
       scene.search = *m;
     }
     if (march.has("linear_steps")) scene.linear_steps = int(march["linear_steps"].whole(1, 1024));

@@ -55,4 +55,9 @@ inline std::string searchMethodNames() {
   return names;
 }
 
+// The problem with a name that is none of them, as every parser of method names reports it.
+inline std::string unknownSearchMethod(std::string_view name) {
+  return "unknown search method '" + std::string(name) + "' (" + searchMethodNames() + ")";
+}
+
 }  // namespace boxcast

@@ -95,7 +95,7 @@ std::string joinInts(const std::vector<int>& v) {
 
 SearchMethod methodByName(const std::string& name) {
   if (const std::optional<SearchMethod> m = searchMethodFromName(name)) return *m;
-  throw InputError("--methods", "unknown search method '" + name + "' (known: " + searchMethodNames() + ")");
+  throw InputError("--methods", unknownSearchMethod(name));
 }
 
 TriangleMesh meshByName(const std::string& name) {

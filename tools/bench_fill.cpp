@@ -60,7 +60,7 @@ Budget parseBudget(const std::string& text) {
 
 SearchMethod parseMethod(const std::string& name) {
   if (const std::optional<SearchMethod> m = searchMethodFromName(name)) return *m;
-  throw InputError("--methods", "unknown search method '" + name + "' (" + searchMethodNames() + ")");
+  throw InputError("--methods", unknownSearchMethod(name));
 }
 
 struct FillVariant {

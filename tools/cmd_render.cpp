@@ -86,7 +86,7 @@ int runRender(const RenderOptions& o) {
   if (o.linear_steps < 1 || o.linear_steps > 1024 || o.refine_steps < 0 || o.refine_steps > 64)
     throw InputError("--linear-steps/--refine-steps", "expected 1..1024 and 0..64");
   if (!searchMethodFromName(o.search))
-    throw InputError("--search", "unknown search method '" + o.search + "' (" + searchMethodNames() + ")");
+    throw InputError("--search", unknownSearchMethod(o.search));
   if (o.scene.empty() == o.pack.empty())
     throw InputError("render", "give a scene file or --pack PACK (one of them)");
   if (!o.run.window && o.run.out.empty() && o.run.depth_out.empty() && !o.run.stats &&
