@@ -50,6 +50,7 @@ class SceneInstances {
   }
 
   const std::vector<shader::InstanceData>& at(double time_s) {
+    if (rings_.empty()) return fixed_;  // nothing moves: no per-frame copy (and version() stays 1)
     ++updates_;
     all_ = fixed_;
     for (auto& [ring, packs] : rings_) {
