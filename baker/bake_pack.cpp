@@ -81,18 +81,53 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   auto fill = [](RepresentationReport& rep, const ReprojectionCheck& c) {
     rep.view_count = c.view_count;
     rep.silhouette_iou = c.silhouette_iou;
+    rep.hole_fraction = c.hole_fraction;
     rep.median_depth_error = c.median_depth_error;
     rep.p99_depth_error = c.p99_depth_error;
   };
   if (progress && settings.report) progress->phase = "checking";
-  if (settings.bake_planar) {
-    if (settings.report) fill(planar_report, checkPlanar(frames[0], planar_tiles[0], box));
-    m.report.push_back(planar_report);
+  if (settings.bake_planar && settings.report) fill(planar_report, checkPlanar(frames[0], planar_tiles[0], box));
+  if (settings.bake_cube && settings.report) fill(cube_report, checkCube(frames[0], cube_tiles[0], box));
+
+  // Grown where the mesh needs it (BakeSettings::fit_to_mesh): the larger bake replaces the first
+  // only if its report is better, so a pack that meets the bar, or that more would not help, keeps
+  // its size.
+  std::string grown;
+  const auto better = [](const RepresentationReport& a, const RepresentationReport& b) {
+    return a.silhouette_iou > b.silhouette_iou + 1e-3 || a.hole_fraction < b.hole_fraction - 1e-3;
+  };
+  const bool fit = settings.fit_to_mesh && settings.report && !animated;
+  if (fit && settings.bake_planar && !meetsAccuracyBar(planar_report) && planar_report.lost_surface_fraction > 0.0 &&
+      planar.layers < kMaxPlanarLayers) {
+    if (progress) progress->rows_total += settings.planar.resolution;
+    PlanarBakeSettings more = planar;
+    more.layers = kMaxPlanarLayers;
+    more.axis = settings.planar.axis;  // auto chooses again: with more layers another axis may lose less
+    PlanarBakeResult r = bakePlanarInBox(frames[0], more, box);
+    RepresentationReport rep{"planar", r.lost_surface_fraction, r.max_depth_complexity};
+    fill(rep, checkPlanar(frames[0], r.layers, box));
+    if (better(rep, planar_report)) {
+      planar_report = rep;
+      planar_tiles[0] = std::move(r.layers);
+      planar.axis = planar_tiles[0].axis;
+      grown += " grown_layers=" + std::to_string(kMaxPlanarLayers);
+    }
   }
-  if (settings.bake_cube) {
-    if (settings.report) fill(cube_report, checkCube(frames[0], cube_tiles[0], box));
-    m.report.push_back(cube_report);
+  if (fit && settings.bake_cube && !meetsAccuracyBar(cube_report) && cube.resolution < kMaxGrownCubeResolution) {
+    if (progress) progress->rows_total += kCubeFaces * kMaxGrownCubeResolution;
+    CubeBakeSettings more = cube;
+    more.resolution = kMaxGrownCubeResolution;
+    CubeBakeResult r = bakeCube(frames[0], more, box);
+    RepresentationReport rep{"cube", r.lost_surface_fraction, r.max_depth_complexity};
+    fill(rep, checkCube(frames[0], r.cube, box));
+    if (better(rep, cube_report)) {
+      cube_report = rep;
+      cube_tiles[0] = std::move(r.cube);
+      grown += " grown_cube_resolution=" + std::to_string(more.resolution);
+    }
   }
+  if (settings.bake_planar) m.report.push_back(planar_report);
+  if (settings.bake_cube) m.report.push_back(cube_report);
 
   m.source_mesh = source_name;
   m.source_hash = source_hash;
@@ -100,7 +135,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   // answered without baking; the text also records the axis that auto chose.
   const std::string canonical = settings.canonical();
   m.settings_hash = fnv1a64Hex(canonical.data(), canonical.size());
-  m.settings = canonical + (settings.bake_planar ? " chosen_axis=" + axisName(planar.axis) : "");
+  m.settings = canonical + (settings.bake_planar ? " chosen_axis=" + axisName(planar.axis) : "") + grown;
   m.box = box;
   m.lost_surface_fraction = m.report.at(0).lost_surface_fraction;
   m.max_depth_complexity = m.report.at(0).max_depth_complexity;
@@ -169,6 +204,7 @@ std::string BakeSettings::canonical() const {
   }
   if (deform) text += " deform=" + std::string(deformationName(*deform)) + " frames=" + std::to_string(frame_count);
   if (deform || frame_count > 1) text += " fps=" + std::to_string(frames_per_second);
+  if (fit_to_mesh) text += " fit";
   return text;
 }
 

@@ -21,14 +21,23 @@ struct BakeSettings {
   std::optional<Deformation> deform;  // with frame_count frames
   int frame_count = 1;
   int frames_per_second = 24;
+  // A still pack whose report falls short of the accuracy bar (bake_report.h) is baked once more
+  // where the mesh needs it: 8 planar layers where 4 lose surface, a cube map of twice the
+  // resolution; the larger bake is kept only where it measures better. Needs `report`. The command
+  // line turns it off when --layers or --cube-resolution is given.
+  bool fit_to_mesh = true;
   // Not part of the canonical text:
   bool report = true;             // run the reprojection check
   int threads = 0;                // per bake; 0 = every core
 
-  std::string canonical() const;  // planar-only still bakes: exactly PlanarBakeSettings::canonical()
+  std::string canonical() const;  // planar-only still bakes: PlanarBakeSettings::canonical() (+ " fit")
 };
 
 inline constexpr int kCubeLayers = 4;
+// What BakeSettings::fit_to_mesh grows to: the most planar layers the runtime draws, and the
+// largest cube map it bakes again (twice the default 128).
+inline constexpr int kMaxPlanarLayers = 8;
+inline constexpr int kMaxGrownCubeResolution = 256;
 
 // A mesh file, or (frames_pattern set) a printf-pattern mesh sequence (mesh_sequence.h).
 struct BakeSource {

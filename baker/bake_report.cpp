@@ -1,17 +1,24 @@
 #include "baker/bake_report.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <functional>
+#include <thread>
 
 #include "baker/ray_scene.h"
+#include "core/coverage.h"
 #include "shaders/shared/cube_raycast.h"
 
 namespace boxcast {
 namespace {
 
-constexpr int kLinearSteps = 96;
-constexpr int kRefineSteps = 10;
+// The camera of the accuracy tests and `bench accuracy` (runtime/image_metrics.h, cameraFor): the box
+// centre seen from 1.4 diagonals away with a 45 degree field of view, so that the report's figures
+// are what those images measure.
+constexpr float kViewDistanceDiagonals = 1.4f;
+constexpr float kFovYDegrees = 45.0f;
 
 std::vector<glm::vec3> viewDirections() {
   std::vector<glm::vec3> dirs;
@@ -35,43 +42,73 @@ std::vector<glm::vec4> rgba(const PlanarLayers& g, int l0) {
   return out;
 }
 
-// `castBaked(eye_box, back_box)` returns the hit fraction on eye -> back, or a negative miss.
+// `castBaked(eye_box, back_box, pixel_angle)` returns the hit fraction on eye -> back, or a negative
+// miss. Each view is a perspective image of pixels x pixels; its rays are cast in parallel rows.
 ReprojectionCheck compare(const TriangleMesh& mesh, const Box& box, int pixels,
-                          const std::function<float(glm::vec3, glm::vec3)>& castBaked) {
+                          const std::function<float(glm::vec3, glm::vec3, float)>& castBaked) {
   const RayScene rays(mesh);
   const float diagonal = box.diagonal();
   const glm::vec3 size = box.size();
+  const float tan_half = std::tan(glm::radians(kFovYDegrees) * 0.5f);
+  const float pixel_angle = 2.0f * tan_half / static_cast<float>(pixels);
+  const size_t count = size_t(pixels) * size_t(pixels);
   uint64_t both = 0, either = 0;
   std::vector<float> errors;
+  ReprojectionCheck check;
+  check.silhouette_iou = 1.0;
   const std::vector<glm::vec3> dirs = viewDirections();
   for (const glm::vec3& d : dirs) {
-    const glm::vec3 helper = std::abs(d.z) < 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(1, 0, 0);
-    const glm::vec3 right = glm::normalize(glm::cross(helper, d)), up = glm::cross(d, right);
-    for (int y = 0; y < pixels; ++y)
-      for (int x = 0; x < pixels; ++x) {
-        const float sx = ((static_cast<float>(x) + 0.5f) / static_cast<float>(pixels) - 0.5f) * diagonal;
-        const float sy = ((static_cast<float>(y) + 0.5f) / static_cast<float>(pixels) - 0.5f) * diagonal;
-        const glm::vec3 origin = box.centre() + sx * right + sy * up - d * diagonal;
-        const float t_mesh = firstHit(rays, origin, d, 2.0f * diagonal);
-        // Box coordinates are affine in model space: origin + s d <-> eye_box + s d_box.
-        const glm::vec3 eye_box = box.toUnit(origin), d_box = d / size;
-        const float s_in = shader::boxEntryT(eye_box, d_box), s_out = shader::boxExitT(eye_box, d_box);
-        float t_baked = -1.0f;
-        if (s_in < s_out) {
-          const float f = castBaked(eye_box, eye_box + s_out * d_box);
-          if (f >= 0.0f) t_baked = f * s_out;
-        }
-        const bool mesh_hit = t_mesh >= 0.0f, baked_hit = t_baked >= 0.0f;
-        either += mesh_hit || baked_hit;
-        if (mesh_hit && baked_hit) {
-          ++both;
-          errors.push_back(std::abs(t_baked - t_mesh) / diagonal);
-        }
-      }
+    // Looking down -d from the eye, with Camera::up()'s rule: +y unless the view is along y.
+    const glm::vec3 eye = box.centre() + d * (kViewDistanceDiagonals * diagonal);
+    const glm::vec3 forward = -d;
+    const glm::vec3 helper = std::abs(forward.y) > 0.999f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+    const glm::vec3 right = glm::normalize(glm::cross(forward, helper)), up = glm::cross(right, forward);
+    std::vector<uint8_t> mesh_mask(count), baked_mask(count);
+    std::vector<float> view_errors(count, -1.0f);
+    std::vector<std::thread> pool;
+    std::atomic<int> next_row{0};
+    for (unsigned t = 0; t < std::max(1u, std::thread::hardware_concurrency()); ++t)
+      pool.emplace_back([&] {
+        for (int y = next_row++; y < pixels; y = next_row++)
+          for (int x = 0; x < pixels; ++x) {
+            const float sx = (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(pixels) - 1.0f) * tan_half;
+            const float sy = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(pixels)) * tan_half;
+            const glm::vec3 dir = glm::normalize(forward + sx * right + sy * up);
+            const float t_mesh = firstHit(rays, eye, dir, 4.0f * diagonal);
+            // Box coordinates are affine in model space: eye + s dir <-> eye_box + s dir_box.
+            const glm::vec3 eye_box = box.toUnit(eye), d_box = dir / size;
+            const float s_in = shader::boxEntryT(eye_box, d_box), s_out = shader::boxExitT(eye_box, d_box);
+            float t_baked = -1.0f;
+            if (s_in < s_out) {
+              const float f = castBaked(eye_box, eye_box + s_out * d_box, pixel_angle);
+              if (f >= 0.0f) t_baked = f * s_out;
+            }
+            const size_t p = size_t(y) * size_t(pixels) + size_t(x);
+            mesh_mask[p] = t_mesh >= 0.0f;
+            baked_mask[p] = t_baked >= 0.0f;
+            if (mesh_mask[p] && baked_mask[p]) view_errors[p] = std::abs(t_baked - t_mesh) / diagonal;
+          }
+      });
+    for (std::thread& t : pool) t.join();
+    uint64_t view_both = 0, view_either = 0, view_mesh = 0;
+    for (size_t p = 0; p < count; ++p) {
+      view_mesh += mesh_mask[p];
+      view_both += mesh_mask[p] && baked_mask[p];
+      view_either += mesh_mask[p] || baked_mask[p];
+      if (view_errors[p] >= 0.0f) errors.push_back(view_errors[p]);
+    }
+    both += view_both;
+    either += view_either;
+    if (view_either > 0)
+      check.silhouette_iou = std::min(check.silhouette_iou, double(view_both) / double(view_either));
+    const CoverageDiff diff = coverageDiff(mesh_mask, baked_mask, pixels, pixels);
+    if (view_mesh > 0) {
+      check.hole_fraction = std::max(check.hole_fraction, double(diff.holes) / double(view_mesh));
+      check.phantom_fraction = std::max(check.phantom_fraction, double(diff.phantoms) / double(view_mesh));
+    }
   }
-  ReprojectionCheck check;
   check.view_count = static_cast<int>(dirs.size());
-  check.silhouette_iou = either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
+  check.pooled_iou = either == 0 ? 1.0 : static_cast<double>(both) / static_cast<double>(either);
   if (!errors.empty()) {
     std::sort(errors.begin(), errors.end());
     check.median_depth_error = errors[errors.size() / 2];
@@ -88,12 +125,14 @@ ReprojectionCheck checkPlanar(const TriangleMesh& mesh, const PlanarLayers& laye
   // union is the first of either.
   std::vector<std::vector<glm::vec4>> sets;
   for (int l0 = 0; l0 < layers.layer_count; l0 += 4) sets.push_back(rgba(layers, l0));
-  return compare(mesh, box, pixels, [&](glm::vec3 eye, glm::vec3 back) {
+  const shader::LayerPyramid no_pyramid;  // the default search reads none
+  return compare(mesh, box, pixels, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
     float best = -1.0f;
     for (const std::vector<glm::vec4>& set : sets) {
       const shader::LayerTexture tex{layers.resolution, layers.resolution, set.data()};
-      const shader::PlanarHit hit =
-          shader::castPlanarImpostor(tex, eye, back, 0.0f, layers.axis, kLinearSteps, kRefineSteps);
+      const shader::PlanarHit hit = shader::castPlanarImpostorSearch(
+          tex, no_pyramid, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, layers.axis, shader::kDefaultSearchMethod,
+          shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps, pixel_angle, box.size());
       if (hit.hit && (best < 0.0f || hit.t < best)) best = hit.t;
     }
     return best;
@@ -107,11 +146,49 @@ ReprojectionCheck checkCube(const TriangleMesh& mesh, const CubeLayers& cube, co
   for (int f = 0; f < kCubeFaces; ++f) faces.push_back(rgba(cube.faces[f], 0));
   for (int f = 0; f < kCubeFaces; ++f) tex.faces[f] = {cube.resolution, cube.resolution, faces[f].data()};
   const glm::vec3 centre_box = box.toUnit(cube.centre), box_to_radius = box.size() / cube.radius;
-  return compare(mesh, box, pixels, [&](glm::vec3 eye, glm::vec3 back) {
-    const shader::CubeHit hit = shader::castCubeImpostor(tex, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye,
-                                                         back, 0.0f, kLinearSteps, kRefineSteps);
+  return compare(mesh, box, pixels, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
+    const shader::CubeHit hit = shader::castCubeImpostorSearch(
+        tex, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye, back, 0.0f, shader::kDefaultSearchMethod,
+        shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps, pixel_angle, box.size());
     return hit.hit ? hit.t : -1.0f;
   });
+}
+
+bool meetsAccuracyBar(const ReprojectionCheck& c) {
+  return c.silhouette_iou >= kIouBar && c.hole_fraction <= kHoleBar && c.median_depth_error <= kDepthErrorBar;
+}
+
+bool meetsAccuracyBar(const RepresentationReport& r) {
+  return r.view_count == 0 ||
+         (r.silhouette_iou >= kIouBar && r.hole_fraction <= kHoleBar && r.median_depth_error <= kDepthErrorBar);
+}
+
+std::string shortfallWarning(const std::string& pack, const RepresentationReport& r, int layers, int resolution) {
+  if (meetsAccuracyBar(r)) return "";
+  const bool cube = r.representation == "cube";
+  std::string why;
+  char part[96];
+  if (r.silhouette_iou < kIouBar) {
+    std::snprintf(part, sizeof part, "worst-view IoU %.4f < %.2f", r.silhouette_iou, kIouBar);
+    why += part;
+  }
+  if (r.hole_fraction > kHoleBar) {
+    std::snprintf(part, sizeof part, "%sholes %.2f %% > %.0f %%", why.empty() ? "" : ", ", 100.0 * r.hole_fraction,
+                  100.0 * kHoleBar);
+    why += part;
+  }
+  if (r.median_depth_error > kDepthErrorBar) {
+    std::snprintf(part, sizeof part, "%smedian depth error %.4f > %.3f", why.empty() ? "" : ", ", r.median_depth_error,
+                  kDepthErrorBar);
+    why += part;
+  }
+  // Layers that dropped crossings lose whole parts; otherwise the parts are thinner than a texel.
+  const bool layers_short = !cube && layers < 8 && r.lost_surface_fraction > 1e-3;
+  const std::string fix = layers_short ? "--layers 8"
+                          : cube       ? "--cube-resolution " + std::to_string(2 * resolution)
+                                       : "--resolution " + std::to_string(2 * resolution);
+  return "WARNING: " + pack + ": " + r.representation + " falls short of the accuracy bar (" + why +
+         "); baking with " + fix + " would fix it";
 }
 
 std::string formatReport(const std::vector<RepresentationReport>& report) {
@@ -119,10 +196,10 @@ std::string formatReport(const std::vector<RepresentationReport>& report) {
   for (const RepresentationReport& r : report) {
     char line[320];
     std::snprintf(line, sizeof line,
-                  "  %-6s surface lost %.3f %%, max depth complexity %d, %d views: silhouette IoU %.4f, depth "
-                  "error median %.5f p99 %.5f (of the box diagonal)\n",
+                  "  %-6s surface lost %.3f %%, max depth complexity %d, %d views: worst-view IoU %.4f, holes "
+                  "%.2f %%, depth error median %.5f p99 %.5f (of the box diagonal)\n",
                   r.representation.c_str(), 100.0 * r.lost_surface_fraction, r.max_depth_complexity, r.view_count,
-                  r.silhouette_iou, r.median_depth_error, r.p99_depth_error);
+                  r.silhouette_iou, 100.0 * r.hole_fraction, r.median_depth_error, r.p99_depth_error);
     text += line;
   }
   return text;

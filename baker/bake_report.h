@@ -1,6 +1,8 @@
 // The bake report's reprojection check: the baked volume ray-cast on the CPU through the shared
-// shader code (raycast.h, cube_raycast.h) against the mesh ray-cast with Embree, in orthographic
-// views from the 6 axis and 8 diagonal directions.
+// shader code (raycast.h, cube_raycast.h) with the runtime's default search, its screen bound
+// included, against the mesh ray-cast with Embree, in the perspective views the accuracy tests
+// render (the 6 axis and 8 diagonal directions, 1.4 diagonals away, 45 degrees): the report
+// measures what the renderer draws.
 #pragma once
 
 #include "core/box.h"
@@ -12,17 +14,31 @@ namespace boxcast {
 
 struct ReprojectionCheck {
   int view_count = 0;
-  double silhouette_iou = 1.0;       // pixels hit by both / pixels hit by either
+  double silhouette_iou = 1.0;       // the worst view's pixels hit by both / pixels hit by either
+  double pooled_iou = 1.0;           // the same over all views' pixels together
+  double hole_fraction = 0.0;        // the worst view's holes / mesh pixels (core/coverage.h)
+  double phantom_fraction = 0.0;     // the worst view's phantoms / mesh pixels
   double median_depth_error = 0.0;   // |t_baked - t_mesh| / box diagonal over pixels hit by both
   double p99_depth_error = 0.0;
 };
 
-inline constexpr int kReportPixels = 64;  // per side of each view
+inline constexpr int kReportPixels = 256;  // per side of each view
+
+// The accuracy bar a pack is held to (tests/gpu/test_real_meshes.cpp holds the real-mesh corpus to
+// it): the worst view's IoU, its holes, and the median depth error over the box diagonal.
+inline constexpr double kIouBar = 0.97, kHoleBar = 0.01, kDepthErrorBar = 0.005;
+bool meetsAccuracyBar(const ReprojectionCheck& check);
+bool meetsAccuracyBar(const RepresentationReport& report);
 
 ReprojectionCheck checkPlanar(const TriangleMesh& mesh, const PlanarLayers& layers, const Box& box,
                               int pixels = kReportPixels);
 ReprojectionCheck checkCube(const TriangleMesh& mesh, const CubeLayers& cube, const Box& box,
                             int pixels = kReportPixels);
+
+// For a representation short of the bar, one warning line saying by how much and what would fix it
+// (more layers where the layers lost surface, else a finer bake); empty when it meets the bar.
+// `layers` and `resolution` are what the representation was baked with.
+std::string shortfallWarning(const std::string& pack, const RepresentationReport& report, int layers, int resolution);
 
 // One line per representation, as `bake` prints it.
 std::string formatReport(const std::vector<RepresentationReport>& report);

@@ -58,6 +58,7 @@ CubeBake bakeFrom(const RayScene& rays, const SurfaceShading& shading, const Box
           return storeIntervals(shading, found, 0.0f, 1.0f / cube.radius, -dir, bake, i, j);
         },
         out.stats, rows_done);
+    matchLayerSlots(bake);
     dilateEmptyPairs(bake);
     cube.faces[face] = std::move(bake.layers);
   }

@@ -1,6 +1,7 @@
 #include "baker/layer_grid_bake.h"
 
 #include <algorithm>
+#include <array>
 #include <thread>
 
 namespace boxcast {
@@ -68,6 +69,82 @@ BakeStats storeIntervals(const SurfaceShading& shading, const RayIntervals& foun
   stats.lost = static_cast<uint64_t>(lost);
   stats.max_complexity = crossing_count;
   return stats;
+}
+
+namespace {
+
+struct TexelIntervals {
+  int count = 0;
+  float entry[4], exit[4];
+  glm::vec3 normal[8], albedo[8];
+};
+
+}  // namespace
+
+void matchLayerSlots(GridBake& bake) {
+  PlanarLayers& layers = bake.layers;
+  const int r = layers.resolution, pairs = layers.layer_count / 2;
+  if (pairs < 2) return;
+  const bool has_albedo = !layers.albedo.empty();
+  // Every assignment of up to `pairs` intervals to slots: interval k goes to slot permutation[k].
+  std::vector<std::array<int, 4>> permutations;
+  std::array<int, 4> p = {0, 1, 2, 3};
+  do {
+    permutations.push_back(p);
+  } while (std::next_permutation(p.begin(), p.begin() + pairs));
+  const auto covered = [&](int i, int j, int slot) { return bake.covered[layers.index(i, j, 0) / 2 + slot] != 0; };
+  for (int sweep = 0; sweep < 2; ++sweep)
+    for (int j = 0; j < r; ++j)
+      for (int i = 0; i < r; ++i) {
+        TexelIntervals t;
+        for (int s = 0; s < pairs; ++s) {
+          if (!covered(i, j, s)) continue;
+          const size_t at = layers.index(i, j, 2 * s);
+          t.entry[t.count] = layers.depth[at];
+          t.exit[t.count] = layers.depth[at + 1];
+          for (int e = 0; e < 2; ++e) {
+            t.normal[2 * t.count + e] = layers.normal[at + e];
+            if (has_albedo) t.albedo[2 * t.count + e] = layers.albedo[at + e];
+          }
+          ++t.count;
+        }
+        if (t.count == 0) continue;
+        // Neighbours already placed: left and up on the first sweep, all four on the second.
+        const int offsets[4][2] = {{-1, 0}, {0, -1}, {1, 0}, {0, 1}};
+        int best = -1, best_score = 0;
+        for (size_t q = 0; q < permutations.size(); ++q) {
+          int score = 0;
+          for (int n = 0; n < (sweep == 0 ? 2 : 4); ++n) {
+            const int ni = i + offsets[n][0], nj = j + offsets[n][1];
+            if (ni < 0 || nj < 0 || ni >= r || nj >= r) continue;
+            for (int k = 0; k < t.count; ++k) {
+              const int slot = permutations[q][k];
+              if (!covered(ni, nj, slot)) continue;
+              const size_t at = layers.index(ni, nj, 2 * slot);
+              const bool overlap = t.entry[k] <= layers.depth[at + 1] && layers.depth[at] <= t.exit[k];
+              score += overlap ? 2 : -1;
+            }
+          }
+          // Ties keep the first assignment: the near-to-far order.
+          if (best < 0 || score > best_score) best = int(q), best_score = score;
+        }
+        for (int s = 0; s < pairs; ++s) {
+          const size_t at = layers.index(i, j, 2 * s);
+          layers.depth[at] = 1.0f, layers.depth[at + 1] = 0.0f;
+          layers.normal[at] = layers.normal[at + 1] = glm::vec3(0.0f);
+          bake.covered[layers.index(i, j, 0) / 2 + s] = 0;
+        }
+        for (int k = 0; k < t.count; ++k) {
+          const int s = permutations[size_t(best)][k];
+          const size_t at = layers.index(i, j, 2 * s);
+          layers.depth[at] = t.entry[k], layers.depth[at + 1] = t.exit[k];
+          for (int e = 0; e < 2; ++e) {
+            layers.normal[at + e] = t.normal[2 * k + e];
+            if (has_albedo) layers.albedo[at + e] = t.albedo[2 * k + e];
+          }
+          bake.covered[layers.index(i, j, 0) / 2 + s] = 1;
+        }
+      }
 }
 
 void dilateEmptyPairs(GridBake& bake) {

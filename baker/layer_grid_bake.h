@@ -46,6 +46,17 @@ struct GridBake {
 BakeStats storeIntervals(const SurfaceShading& shading, const RayIntervals& found, float t_offset, float depth_scale,
                          glm::vec3 normal_at_start, GridBake& out, int i, int j);
 
+// Puts each texel's intervals into the pair slots its neighbours hold the same surfaces in, so that
+// bilinear filtering interpolates a surface with itself. Sorted near to far, a texel in front of
+// which a leg starts holds (leg, body) where its neighbour holds (body, -): filtering slot 0 between
+// them sweeps a phantom sheet from the leg to the body ("skirts" in bands beside every part in front
+// of another). Matched, the neighbour's body moves to slot 1 and its slot 0 closes the leg's
+// silhouette half way, as at any edge. The inside test is a union over pairs, so any order of slots
+// draws the same volume at the texels themselves. Greedy: texels in scanline order, each taking the
+// assignment of its intervals to slots that overlaps the most of its left and upper neighbours' and
+// splits the fewest (covered in both, disjoint in depth), then a second sweep against all four.
+void matchLayerSlots(GridBake& bake);
+
 // Empty pairs next to a covered texel mirror the neighbours' interval about its middle, so that
 // bilinear filtering closes the interval half-way between the texel centres (planar_layers.h).
 void dilateEmptyPairs(GridBake& bake);

@@ -50,6 +50,7 @@ GridBake bakeAxis(const BakeInput& in, int axis, int resolution, int layer_count
         return storeIntervals(in.shading, found, margin, 1.0f / size[axis], glm::vec3(0.0f), bake, i, j);
       },
       bake.stats, rows_done);
+  matchLayerSlots(bake);
   dilateEmptyPairs(bake);
   return bake;
 }

@@ -27,7 +27,7 @@
 namespace boxcast {
 
 // 2: albedo images, mip files, cube map, animation atlases, per-representation bake report.
-inline constexpr int kPackFormatVersion = 2;
+inline constexpr int kPackFormatVersion = 3;
 
 // Hard limits for packs from unknown sources, checked before anything is allocated.
 inline constexpr int kMaxImageSide = 8192;
@@ -59,7 +59,8 @@ struct RepresentationReport {
   double lost_surface_fraction = 0.0;  // crossings dropped by the layer budget / all crossings
   int max_depth_complexity = 0;        // most crossings on one bake ray
   int view_count = 0;                  // reprojection views (0: not checked)
-  double silhouette_iou = 1.0;         // baked volume vs mesh, over all views
+  double silhouette_iou = 1.0;         // baked volume vs mesh, the worst view
+  double hole_fraction = 0.0;          // the worst view's holes / mesh pixels (core/coverage.h)
   double median_depth_error = 0.0;     // |depth difference| / box diagonal, pixels hit by both
   double p99_depth_error = 0.0;
 };

@@ -1,4 +1,4 @@
-// Manifest keys (format version 2). Every key listed here is written by writePack and required by
+// Manifest keys (format version 3). Every key listed here is written by writePack and required by
 // readPack unless marked optional:
 //
 //   format_version, source_mesh, source_hash, settings_hash, settings
@@ -6,7 +6,8 @@
 //   bake_report.lost_surface_fraction       of the first representation (compatibility)
 //   bake_report.max_depth_complexity
 //   bake_report.representations.<rep>       optional: lost_surface_fraction, max_depth_complexity,
-//                                           view_count, silhouette_iou, median_depth_error,
+//                                           view_count, silhouette_iou (worst view),
+//                                           hole_fraction (worst view), median_depth_error,
 //                                           p99_depth_error (errors as a fraction of the diagonal)
 //   planar (optional object)                resolution, layer_count, axis, mip_levels, depth_file,
 //                                           depth_file_1 (layer_count > 4), normal_files[L],
@@ -197,6 +198,7 @@ json manifestJson(const Pack& pack) {
                                            {"max_depth_complexity", rep.max_depth_complexity},
                                            {"view_count", rep.view_count},
                                            {"silhouette_iou", rep.silhouette_iou},
+                                           {"hole_fraction", rep.hole_fraction},
                                            {"median_depth_error", rep.median_depth_error},
                                            {"p99_depth_error", rep.p99_depth_error}};
   json root = {{"format_version", m.format_version},
@@ -261,6 +263,7 @@ ParsedManifest parseManifest(const fs::path& manifest_path, const json& root) {
       rep.max_depth_complexity = reader.integer(key + ".max_depth_complexity", 0, 1 << 30);
       rep.view_count = reader.integer(key + ".view_count", 0, 1 << 20);
       rep.silhouette_iou = reader.number(key + ".silhouette_iou");
+      rep.hole_fraction = reader.number(key + ".hole_fraction");
       rep.median_depth_error = reader.number(key + ".median_depth_error");
       rep.p99_depth_error = reader.number(key + ".p99_depth_error");
       m.report.push_back(rep);

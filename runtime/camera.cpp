@@ -24,6 +24,10 @@ glm::mat4 Camera::projection(float aspect) const {
   return p;
 }
 
+float pixelAngle(const Camera& camera, uint32_t height) {
+  return 2.0f * std::tan(glm::radians(camera.fov_y_degrees) * 0.5f) / static_cast<float>(std::max(height, 1u));
+}
+
 shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light, uint32_t width,
                                         uint32_t height, double time_s) {
   shader::FrameUniforms u{};
@@ -33,7 +37,8 @@ shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light
   u.eye_world = glm::vec4(camera.eye, 1.0f);
   u.light_dir = glm::vec4(glm::normalize(light.direction_to_light), 0.0f);
   u.light_color = glm::vec4(light.color, light.ambient);
-  u.viewport = glm::vec4(static_cast<float>(width), static_cast<float>(height), camera.near_plane, 0.0f);
+  u.viewport = glm::vec4(static_cast<float>(width), static_cast<float>(height), camera.near_plane,
+                         pixelAngle(camera, height));
   // Whole seconds wrap every 2^24 s (194 days) so they stay exact in a float; animation.h reduces
   // them modulo the frame count in integers, so the wrap only matters if 2^24 is not a multiple
   // of the loop length.

@@ -31,6 +31,10 @@ struct Light {
 shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light, uint32_t width,
                                         uint32_t height, double time_s = 0.0);
 
+// World units one pixel spans at unit distance from the eye, 2 tan(fov_y / 2) / height: the texel
+// search's screen bound (FrameUniforms::viewport.w).
+float pixelAngle(const Camera& camera, uint32_t height);
+
 // View depth from a reversed-Z infinite depth-buffer value (+inf for the background, 0).
 inline float viewDepthFromDepthBuffer(float z, float near_plane) {
   return z > 0.0f ? near_plane / z : INFINITY;

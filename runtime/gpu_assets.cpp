@@ -41,17 +41,20 @@ GpuImage uploadDepth(const VulkanContext& ctx, const std::vector<const PlanarLay
   return image;
 }
 
-// The planar depth layers with the skip pyramid (shaders/shared/cpu_layer_pyramid.h) as mip levels
-// 1..: level 0 is what every march samples (the sampler's maxLod = 0 keeps filtering there), the
-// coarser levels are min/max bounds that only kSearchMinMaxSkip reads, with texelFetch.
-GpuImage uploadDepthWithPyramid(const VulkanContext& ctx, const PlanarLayers& layers) {
+// Planar depth layers first..first+3 (those past the pack's count as empty, inverted pairs (1, 0))
+// with the skip pyramid (shaders/shared/cpu_layer_pyramid.h) as
+// mip levels 1..: level 0 is what every march samples (the sampler's maxLod = 0 keeps filtering
+// there), the coarser levels are min/max bounds that only kSearchMinMaxSkip reads, with texelFetch.
+GpuImage uploadDepthWithPyramid(const VulkanContext& ctx, const PlanarLayers& layers, int first) {
   const uint32_t res = uint32_t(layers.resolution);
   const size_t texels = size_t(res) * res;
   std::vector<uint64_t> half(texels);
   std::vector<glm::vec4> sampled(texels);  // exactly what the GPU samples: half-quantised
   for (size_t t = 0; t < texels; ++t) {
-    const float* d = &layers.depth[t * size_t(layers.layer_count)];
-    half[t] = glm::packHalf4x16(glm::vec4(d[0], d[1], d[2], d[3]));
+    glm::vec4 d(1.0f, 0.0f, 1.0f, 0.0f);
+    for (int c = 0; c < 4 && first + c < layers.layer_count; ++c)
+      d[c] = layers.depth[t * size_t(layers.layer_count) + size_t(first + c)];
+    half[t] = glm::packHalf4x16(d);
     sampled[t] = glm::unpackHalf4x16(half[t]);
   }
   const shader::LayerPyramid pyramid = shader::buildLayerPyramid(int(res), int(res), sampled.data());
@@ -126,9 +129,10 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
     throw InputError(name, std::string("the pack has no ") + (gpu.cube ? "cube map" : "planar layers") +
                                " to draw");
   const int layer_count = gpu.cube ? pack.cube->layer_count : planar.layer_count;
-  if (layer_count != 4)
-    throw InputError(name, "only 4-layer packs are drawn so far (this one has " +
-                               std::to_string(layer_count) + ")");
+  // The shader marches one RGBA texture of up to 4 layers, or (planar) two of them.
+  if (gpu.cube && layer_count != 4)
+    throw InputError(name, "a cube map is drawn with 4 layers (this one has " + std::to_string(layer_count) + ")");
+  gpu.eight_layers = !gpu.cube && layer_count > 4;
 
   std::vector<const PlanarLayers*> images;
   if (gpu.cube) {
@@ -137,18 +141,21 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
     gpu.depth_layers = standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D);
   } else {
     images.push_back(&planar);
-    gpu.depth_layers = uploadDepthWithPyramid(ctx, planar);
+    gpu.depth_layers = uploadDepthWithPyramid(ctx, planar, 0);
     gpu.cube_layers = standIn(ctx, 6, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
   }
+  gpu.depth_layers_high = gpu.eight_layers ? uploadDepthWithPyramid(ctx, planar, 4)
+                                           : standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D);
   gpu.normals = uploadSurface(ctx, images, false);
   gpu.albedo = uploadSurface(ctx, images, true);
 
   gpu.descriptors = allocateDescriptorSet(ctx.device(), pool, layout);
-  const uint32_t bindings[4] = {BC_BINDING_DEPTH_LAYERS, BC_BINDING_NORMALS, BC_BINDING_CUBE_LAYERS,
-                                BC_BINDING_ALBEDO};
-  const GpuImage* bound[4] = {&gpu.depth_layers, &gpu.normals, &gpu.cube_layers, &gpu.albedo};
-  DescriptorWrite writes[4];
-  for (int i = 0; i < 4; ++i)
+  const uint32_t bindings[5] = {BC_BINDING_DEPTH_LAYERS, BC_BINDING_NORMALS, BC_BINDING_CUBE_LAYERS,
+                                BC_BINDING_ALBEDO, BC_BINDING_DEPTH_LAYERS_HIGH};
+  const GpuImage* bound[5] = {&gpu.depth_layers, &gpu.normals, &gpu.cube_layers, &gpu.albedo,
+                              &gpu.depth_layers_high};
+  DescriptorWrite writes[5];
+  for (int i = 0; i < 5; ++i)
     writes[i] = imageDescriptor(bindings[i], VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sampler,
                                 bound[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   writeDescriptorSet(ctx.device(), gpu.descriptors, writes);
@@ -180,6 +187,7 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
 
 void destroyPack(const VulkanContext& ctx, GpuPack& pack) {
   destroyImage(ctx, pack.depth_layers);
+  destroyImage(ctx, pack.depth_layers_high);
   destroyImage(ctx, pack.cube_layers);
   destroyImage(ctx, pack.normals);
   destroyImage(ctx, pack.albedo);

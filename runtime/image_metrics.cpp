@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/coverage.h"
+
 namespace boxcast {
 
 ImageComparison compareImages(const ColorImage& impostor, std::span<const float> impostor_depth,
@@ -29,6 +31,18 @@ ImageComparison compareImages(const ColorImage& impostor, std::span<const float>
     r.color_samples += 3;
     if (a && b) errors.push_back(std::abs(impostor_depth[p] - mesh_depth[p]));
   }
+  if (size_t(mesh.width) * size_t(mesh.height) == mesh_depth.size()) {
+    std::vector<uint8_t> truth(mesh_depth.size()), test(mesh_depth.size());
+    for (size_t p = 0; p < mesh_depth.size(); ++p) {
+      truth[p] = mesh.rgba[p * 4 + 3] > 0;
+      test[p] = impostor.rgba[p * 4 + 3] > 0;
+    }
+    const CoverageDiff d = coverageDiff(truth, test, int(mesh.width), int(mesh.height));
+    r.holes = d.holes;
+    r.phantoms = d.phantoms;
+  }
+  r.hole_fraction = r.mesh_pixels ? double(r.holes) / double(r.mesh_pixels) : 0.0;
+  r.phantom_fraction = r.mesh_pixels ? double(r.phantoms) / double(r.mesh_pixels) : 0.0;
   r.iou = r.either_pixels ? double(r.both_pixels) / double(r.either_pixels) : 1.0;
   r.psnr = r.color_samples ? psnrFromMse(r.color_squared_error / double(r.color_samples))
                            : std::numeric_limits<double>::infinity();

@@ -24,6 +24,11 @@ namespace boxcast {
 struct ImageComparison {
   size_t impostor_pixels = 0, mesh_pixels = 0, both_pixels = 0, either_pixels = 0;
   double iou = 1.0;                 // both / either (1 when neither covers anything)
+  // Away from the 1-pixel silhouette band (core/coverage.h):
+  size_t holes = 0;     // the mesh covers it and its neighbours, the impostor does not
+  size_t phantoms = 0;  // the impostor covers it and its neighbours, the mesh does not
+  double hole_fraction = 0.0;     // holes / mesh_pixels (0 if the mesh covers nothing)
+  double phantom_fraction = 0.0;  // phantoms / mesh_pixels
   double median_depth_error = 0.0;  // world units, over pixels both cover (0 if none)
   double p99_depth_error = 0.0;
   double color_squared_error = 0.0;  // sum over the union's RGB channels, in (0..255)^2

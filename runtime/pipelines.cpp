@@ -28,6 +28,9 @@ namespace {
 
 // The enum and the shader's method ids are one table.
 static_assert(int(SearchMethod::linear_binary) == shader::kSearchLinearBinary);
+static_assert(int(SearchMethod::texel_secant) == shader::kSearchTexelSecant);
+static_assert(int(kDefaultSearch) == shader::kDefaultSearchMethod && kDefaultLinearSteps == shader::kDefaultSearchLinearSteps &&
+              kDefaultRefineSteps == shader::kDefaultSearchRefineSteps);
 static_assert(int(SearchMethod::linear_secant) == shader::kSearchLinearSecant);
 static_assert(int(SearchMethod::adaptive_binary) == shader::kSearchAdaptiveBinary);
 static_assert(int(SearchMethod::adaptive_secant) == shader::kSearchAdaptiveSecant);
@@ -60,6 +63,8 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
       {BC_BINDING_CUBE_LAYERS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
       {BC_BINDING_ALBEDO, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {BC_BINDING_DEPTH_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
   pack_set_layout_ = createSetLayout(device, pack_bindings);
   const VkDescriptorSetLayout sets[] = {frame_set_layout_, pack_set_layout_};
@@ -114,7 +119,8 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
                                     !variant.nearest_hit),
                             int32_t(variant.count_fragments), int32_t(variant.cube),
                             int32_t(variant.animated), int32_t(variant.search),
-                            int32_t(variant.nearest_hit && variant.front_faces)};
+                            int32_t(variant.nearest_hit && variant.front_faces),
+                            int32_t(variant.eight_layers && !variant.cube)};
   const VkSpecializationMapEntry entries[] = {
       {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
@@ -123,7 +129,8 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
       {BC_SPEC_CUBE, 4 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_ANIMATED, 5 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_SEARCH, 6 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_FRONT_FACES, 7 * sizeof(int32_t), sizeof(int32_t)}};
+      {BC_SPEC_FRONT_FACES, 7 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_EIGHT_LAYERS, 8 * sizeof(int32_t), sizeof(int32_t)}};
   VkSpecializationInfo specialization{uint32_t(std::size(entries)), entries, sizeof(values), values};
   const bool nearest = variant.write_depth && variant.nearest_hit;
   if (nearest && !impostor_nearest_frag_)

@@ -17,9 +17,9 @@ inline constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
 struct ImpostorVariant {
-  SearchMethod search = SearchMethod::linear_binary;
-  int linear_steps = 10;  // Risser's defaults: 10 linear + 8 binary
-  int refine_steps = 8;
+  SearchMethod search = kDefaultSearch;
+  int linear_steps = kDefaultLinearSteps;  // search_method.h: texel+secant 10 + 4
+  int refine_steps = kDefaultRefineSteps;
   bool write_depth = true;       // false: the baseline without true depth (box-face depth)
   // With write_depth: true depth through the nearest-hit buffer (runtime/nearest_hit.h), where
   // the device has 64-bit atomics (the Renderer turns it off elsewhere); false: gl_FragDepth.
@@ -31,9 +31,10 @@ struct ImpostorVariant {
   bool count_fragments = false;  // debug: count the fragments that march
   bool cube = false;             // per pack: cube-map representation (else planar)
   bool animated = false;         // per pack: frames in an atlas
+  bool eight_layers = false;     // per pack: planar layers 4..7 marched too
   auto key() const {
     return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
-                    front_faces, count_fragments, cube, animated);
+                    front_faces, count_fragments, cube, animated, eight_layers);
   }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };

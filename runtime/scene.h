@@ -51,8 +51,8 @@ struct Scene {
   std::vector<SceneInstanceSet> instance_sets;
   std::vector<std::string> effects;  // subset of kKnownEffects
   int width = 640, height = 480;
-  SearchMethod search = SearchMethod::linear_binary;  // "march": {"method": ...}
-  int linear_steps = 10, refine_steps = 8;
+  SearchMethod search = kDefaultSearch;  // "march": {"method": ...}
+  int linear_steps = kDefaultLinearSteps, refine_steps = kDefaultRefineSteps;
 };
 
 inline const char* const kKnownEffects[] = {"self-shadowing", "shadows",    "reflection",

@@ -19,17 +19,21 @@ namespace boxcast {
 //                capped at 4 x linear_steps (the default 10 gives 40, enough for 99 % of rays),
 //                after which the rest of the ray is marched with adaptive_secant (16 steps,
 //                refine_steps). Planar packs only: on a cube map it runs adaptive_secant with 16
-//                steps (cube_raycast.h).
+//                steps (cube_raycast.h);
+//   texel_secant: samples spaced by the finer of a texel of the bake and a pixel of the screen, at
+//                linear_steps samples per 10 such cells (10: one per cell), then refine_steps ITP
+//                steps; nothing that wide is stepped over, and small instances take few samples.
 enum class SearchMethod : int {
   linear_binary = 0,    // Risser / Policarpo: fixed linear steps, then binary refinement
   linear_secant = 1,    // fixed linear steps, then ITP (safeguarded false position)
   adaptive_binary = 2,  // step count from the ray's length in texels, then binary refinement
   adaptive_secant = 3,  // step count from the ray's length in texels, then ITP
   minmax_skip = 4,      // min/max pyramid empty-space skipping, exact bilinear intersection
+  texel_secant = 5,     // one sample per texel (or pixel, if coarser) along the ray, then ITP
 };
 inline constexpr SearchMethod kSearchMethods[] = {SearchMethod::linear_binary, SearchMethod::linear_secant,
                                                   SearchMethod::adaptive_binary, SearchMethod::adaptive_secant,
-                                                  SearchMethod::minmax_skip};
+                                                  SearchMethod::minmax_skip, SearchMethod::texel_secant};
 inline const char* searchMethodName(SearchMethod m) {
   switch (m) {
     case SearchMethod::linear_binary: return "linear+binary";
@@ -37,9 +41,17 @@ inline const char* searchMethodName(SearchMethod m) {
     case SearchMethod::adaptive_binary: return "adaptive+binary";
     case SearchMethod::adaptive_secant: return "adaptive+secant";
     case SearchMethod::minmax_skip: return "minmax-skip";
+    case SearchMethod::texel_secant: return "texel+secant";
   }
   return "?";
 }
+
+// The default search and budget, chosen on the real-mesh corpus (docs/results/accuracy.md): the
+// cheapest budget whose worst view keeps every part a texel and a pixel wide. Risser's 10 linear +
+// 8 binary steps over the whole box lose legs, ears and horns on real models.
+inline constexpr SearchMethod kDefaultSearch = SearchMethod::texel_secant;
+inline constexpr int kDefaultLinearSteps = 10;  // texel+secant: one sample per texel (or pixel)
+inline constexpr int kDefaultRefineSteps = 4;
 
 // The method a name (searchMethodName's spelling) stands for, if any.
 inline std::optional<SearchMethod> searchMethodFromName(std::string_view name) {

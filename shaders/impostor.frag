@@ -38,6 +38,7 @@ layout(constant_id = BC_SPEC_CUBE) const bool kCube = false;
 layout(constant_id = BC_SPEC_ANIMATED) const bool kAnimated = false;
 layout(constant_id = BC_SPEC_FRONT_FACES) const bool kFrontFaces = false;
 layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchLinearBinary;  // SearchMethod
+layout(constant_id = BC_SPEC_EIGHT_LAYERS) const bool kEightLayers = false;
 
 layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(set = 0, binding = BC_BINDING_OCCLUDER_DEPTH) uniform sampler2D occluder_depth;
@@ -46,6 +47,7 @@ layout(set = 1, binding = BC_BINDING_DEPTH_LAYERS) uniform sampler2D depth_layer
 layout(set = 1, binding = BC_BINDING_NORMALS) uniform sampler2DArray layer_normals;
 layout(set = 1, binding = BC_BINDING_CUBE_LAYERS) uniform sampler2DArray cube_layers;
 layout(set = 1, binding = BC_BINDING_ALBEDO) uniform sampler2DArray layer_albedo;
+layout(set = 1, binding = BC_BINDING_DEPTH_LAYERS_HIGH) uniform sampler2D depth_layers_high;
 layout(push_constant) uniform PackBlock { PackConstants pack; };
 
 layout(location = 0) in vec3 in_box;
@@ -145,10 +147,14 @@ void main() {
                              int(pack.cube_centre.w));
       tile = animationTileTransform(f, int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
     }
+    // The box's world extent (per box axis) and the pixel's world size per unit distance: the
+    // texel method's screen bound.
+    vec3 box_world = pack.box_size.xyz * abs(in_scale);
     if (kCube) {
       CubeHit c_hit = castCubeImpostorSearch(cube_layers, tile, pack.cube_centre.xyz,
                                              pack.cube_scale.xyz, in_eye_box, g_back_box, t_near,
-                                             kSearch, g_linear_steps, kRefineSteps);
+                                             kSearch, g_linear_steps, kRefineSteps, frame.viewport.w,
+                                             box_world);
       hit = c_hit.hit;
       hit_t = c_hit.t;
       CubeCoord c = cubeFaceUv((c_hit.point - pack.cube_centre.xyz) * pack.cube_scale.xyz);
@@ -157,7 +163,18 @@ void main() {
       // depth_layers twice: its mip levels 1.. are the skip pyramid (raycast.h).
       PlanarHit p_hit = castPlanarImpostorSearch(depth_layers, depth_layers, tile, in_eye_box, g_back_box,
                                                  t_near, pack.layer_info.x, kSearch, g_linear_steps,
-                                                 kRefineSteps);
+                                                 kRefineSteps, frame.viewport.w, box_world);
+      if (kEightLayers) {
+        // Layers 4..7 marched the same way: inside is the union of every pair, and both marches
+        // sample the same points, so the nearer hit is the first inside sample of the union.
+        PlanarHit high = castPlanarImpostorSearch(depth_layers_high, depth_layers_high, tile, in_eye_box,
+                                                  g_back_box, t_near, pack.layer_info.x, kSearch,
+                                                  g_linear_steps, kRefineSteps, frame.viewport.w, box_world);
+        if (high.hit && (!p_hit.hit || high.t < p_hit.t)) {
+          p_hit = high;
+          p_hit.layer += 4;
+        }
+      }
       hit = p_hit.hit;
       hit_t = p_hit.t;
       texel = vec3(tile.zw + p_hit.point.xy * tile.xy, float(p_hit.layer));

@@ -20,7 +20,9 @@ if(gpu_sources)
   target_link_libraries(boxcast_gpu_tests PRIVATE
     boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_shader_headers boxcast_warnings
     OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
-  target_compile_definitions(boxcast_gpu_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>")
+  # The real-mesh corpus (baker/mesh_corpus.h) is extracted here at test time, never committed.
+  target_compile_definitions(boxcast_gpu_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>"
+    BOXCAST_CORPUS_CACHE="${CMAKE_BINARY_DIR}/corpus")
   add_dependencies(boxcast_gpu_tests boxcast)
   gtest_discover_tests(boxcast_gpu_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "BOXCAST_VALIDATION=1")

@@ -22,6 +22,8 @@
 #include <unistd.h>
 
 #include "baker/bake_pack.h"
+#include "baker/mesh_corpus.h"
+#include "baker/mesh_loader.h"
 #include "bench_commands.h"
 #include "bench_output.h"
 #include "core/input_error.h"
@@ -53,7 +55,7 @@ struct Budget {
 
 struct Accumulated {
   std::vector<float> depth_errors;  // fraction of the diagonal, pooled
-  double iou_sum = 0.0, iou_min = 1.0, color_se = 0.0;
+  double iou_sum = 0.0, iou_min = 1.0, color_se = 0.0, holes_max = 0.0, phantoms_max = 0.0;
   size_t color_samples = 0, frames = 0;
 };
 
@@ -98,12 +100,35 @@ SearchMethod methodByName(const std::string& name) {
   throw InputError("--methods", unknownSearchMethod(name));
 }
 
+// `corpus` stands for every closed corpus mesh (baker/mesh_corpus.h), `open-corpus` for the open ones.
+std::vector<std::string> expandMeshNames(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const std::string& name : names) {
+    const std::vector<std::string>* group = name == "corpus" ? &corpusMeshes()
+                                            : name == "open-corpus" ? &openCorpusMeshes()
+                                                                    : nullptr;
+    if (group) out.insert(out.end(), group->begin(), group->end());
+    else out.push_back(name);
+  }
+  return out;
+}
+
+// A built-in shape, a corpus mesh, or a mesh file (loaded as `bake` loads it).
 TriangleMesh meshByName(const std::string& name) {
   if (name == "sphere") return makeSphere(1.0f, 96);
   if (name == "cube") return makeCube(1.5f);
   if (name == "torus") return makeTorus(1.0f, 0.4f, 96, 48);
   if (name == "asteroid") return makeAsteroid(7, 5);
-  throw InputError("--meshes", "unknown mesh '" + name + "' (known: sphere, cube, torus, asteroid)");
+  if (isCorpusMesh(name)) return loadMesh(corpusMeshPath(name, defaultCorpusCache()));
+  if (fs::is_regular_file(name)) return loadMesh(name);
+  throw InputError("--meshes", "unknown mesh '" + name +
+                                   "' (known: sphere, cube, torus, asteroid, corpus, open-corpus, a corpus "
+                                   "mesh's name, or a mesh file)");
+}
+
+// A short name for tables and folders: a file's stem.
+std::string meshLabel(const std::string& name) {
+  return fs::is_regular_file(name) ? fs::path(name).stem().string() : name;
 }
 
 // Marks the rows on the Pareto front of (time, error) within each representation: no other row
@@ -144,8 +169,10 @@ int runBenchAccuracy(const AccuracyOptions& given) {
   if (o.representation == "cube" || o.representation == "both") representations.push_back(Representation::cube);
   if (representations.empty())
     throw InputError("--representation", "expected planar, cube or both, got '" + o.representation + "'");
+  o.meshes = expandMeshNames(o.meshes);
   std::vector<TriangleMesh> meshes;
   for (const std::string& name : o.meshes) meshes.push_back(meshByName(name));
+  for (std::string& name : o.meshes) name = meshLabel(name);
   // Fail on an unwritable output before minutes of work, not after.
   for (const std::string& path : {o.csv, o.plot}) {
     if (path.empty()) continue;
@@ -234,7 +261,15 @@ int runBenchAccuracy(const AccuracyOptions& given) {
     }
   }
 
-  Table table({"method", "representation", "linear", "refine", "iou_mean", "iou_min", "depth_median",
+  // Per budget and mesh, the worst view: the bounds of the real-mesh corpus hold per mesh.
+  struct MeshAccuracy {
+    double iou_min = 1.0, holes_max = 0.0, phantoms_max = 0.0;
+    std::vector<float> depth_errors;
+  };
+  std::vector<std::vector<MeshAccuracy>> per_mesh(budgets.size(), std::vector<MeshAccuracy>(meshes.size()));
+  std::vector<double> holes_max(budgets.size()), phantoms_max(budgets.size());
+  Table table({"method", "representation", "linear", "refine", "iou_mean", "iou_min", "holes_max", "phantoms_max",
+               "depth_median",
                "depth_p99", "psnr_db", "ms", "pareto_median", "pareto_p99"});
   std::vector<double> ms(budgets.size()), median(budgets.size()), p99(budgets.size()), iou_mean(budgets.size()),
       iou_min(budgets.size()), psnr(budgets.size());
@@ -274,6 +309,13 @@ int runBenchAccuracy(const AccuracyOptions& given) {
           for (float e : c.depth_errors) acc.depth_errors.push_back(e / diagonal);
           acc.iou_sum += c.iou;
           acc.iou_min = std::min(acc.iou_min, c.iou);
+          acc.holes_max = std::max(acc.holes_max, c.hole_fraction);
+          acc.phantoms_max = std::max(acc.phantoms_max, c.phantom_fraction);
+          MeshAccuracy& m = per_mesh[b][i];
+          m.iou_min = std::min(m.iou_min, c.iou);
+          m.holes_max = std::max(m.holes_max, c.hole_fraction);
+          m.phantoms_max = std::max(m.phantoms_max, c.phantom_fraction);
+          for (float e : c.depth_errors) m.depth_errors.push_back(e / diagonal);
           acc.color_se += c.color_squared_error;
           acc.color_samples += c.color_samples;
           ++acc.frames;
@@ -289,6 +331,8 @@ int runBenchAccuracy(const AccuracyOptions& given) {
       p99[b] = quantile(acc.depth_errors, 0.99);
       iou_mean[b] = acc.iou_sum / double(acc.frames);
       iou_min[b] = acc.iou_min;
+      holes_max[b] = acc.holes_max;
+      phantoms_max[b] = acc.phantoms_max;
       psnr[b] = acc.color_samples ? psnrFromMse(acc.color_se / double(acc.color_samples)) : 0.0;
     }
   for (size_t b = 0; b < budgets.size(); ++b) {
@@ -304,10 +348,24 @@ int runBenchAccuracy(const AccuracyOptions& given) {
   for (size_t b = 0; b < budgets.size(); ++b)
     table.addRow({searchMethodName(budgets[b].method), representationName(budgets[b].representation),
                   budgets[b].linear, budgets[b].refine, Cell(iou_mean[b], 5), Cell(iou_min[b], 5),
+                  Cell(holes_max[b], 4), Cell(phantoms_max[b], 4),
                   Cell(median[b], 4), Cell(p99[b], 4), Cell(psnr[b], 4), Cell(ms[b], 4), int(front_median[b]),
                   int(front_p99[b])});
 
-  std::printf("\nAll budgets (depth errors are fractions of the box diagonal):\n%s", table.aligned().c_str());
+  std::printf("\nAll budgets (depth errors are fractions of the box diagonal; holes and phantoms are the\n"
+              "worst view's mesh-covered pixels the impostor misses, or shows where the mesh is not, outside\n"
+              "the 1-pixel silhouette band, over the mesh's pixels):\n%s",
+              table.aligned().c_str());
+  Table meshes_table({"method", "representation", "linear", "refine", "mesh", "iou_min", "holes_max",
+                      "phantoms_max", "depth_median"});
+  for (size_t b = 0; b < budgets.size(); ++b)
+    for (size_t i = 0; i < meshes.size(); ++i) {
+      MeshAccuracy& m = per_mesh[b][i];
+      meshes_table.addRow({searchMethodName(budgets[b].method), representationName(budgets[b].representation),
+                           budgets[b].linear, budgets[b].refine, o.meshes[i], Cell(m.iou_min, 5),
+                           Cell(m.holes_max, 4), Cell(m.phantoms_max, 4), Cell(quantile(m.depth_errors, 0.5), 4)});
+    }
+  std::printf("\nPer mesh, worst view:\n%s", meshes_table.aligned().c_str());
   // The fronts, fastest first.
   for (int which = 0; which < 2; ++which) {
     const std::vector<bool>& front = which == 0 ? front_median : front_p99;
@@ -391,7 +449,7 @@ Runner addBenchAccuracy(CLI::App& bench) {
   cmd->add_flag("--quick", o->quick, "a small set (2 meshes, 64^2 bakes, 96^2 images, 18 budgets): seconds");
   cmd->add_option("--representation", o->representation, "planar, cube or both (default planar)");
   cmd->add_option("--methods", *methods, "comma-separated search methods (default: all)");
-  cmd->add_option("--meshes", *meshes, "comma-separated: sphere, cube, torus, asteroid");
+  cmd->add_option("--meshes", *meshes, "comma-separated: sphere, cube, torus, asteroid, corpus, open-corpus, corpus mesh names, mesh files");
   cmd->add_option("--linear", *linear, "linear step counts, e.g. 4,10,16");
   cmd->add_option("--refine", *refine, "refinement step counts, e.g. 0,4,8");
   cmd->add_option("--skip-linear", *skip_linear, "minmax-skip: linear_steps (x4 walk steps), e.g. 4,8,12");

@@ -38,6 +38,7 @@ struct BakeOptions {
   std::string report;
   bool force = false;
   int jobs = 0;
+  bool sized_by_user = false;  // --layers or --cube-resolution given: no growing to fit the mesh
 };
 
 int axisFromName(const std::string& name) {
@@ -69,6 +70,7 @@ BakeSettings settingsFrom(const BakeOptions& o) {
     s.frame_count = o.frame_count;
   }
   s.frames_per_second = o.fps;
+  s.fit_to_mesh = !o.sized_by_user;
   return s;
 }
 
@@ -79,6 +81,7 @@ nlohmann::json reportJson(const std::string& source, const Pack& pack) {
                               {"max_depth_complexity", r.max_depth_complexity},
                               {"view_count", r.view_count},
                               {"silhouette_iou", r.silhouette_iou},
+                              {"hole_fraction", r.hole_fraction},
                               {"median_depth_error", r.median_depth_error},
                               {"p99_depth_error", r.p99_depth_error}};
   return {{"source", source}, {"representations", reps}};
@@ -204,6 +207,16 @@ int runBake(const BakeOptions& o) {
             std::string report = formatReport(pack.manifest.report);
             if (!report.empty() && report.back() == '\n') report.pop_back();
             board.line(std::string(head) + "\n" + report);
+            for (const RepresentationReport& r : pack.manifest.report) {
+              // Per frame: an animation's tile, else the whole image.
+              const bool cube = r.representation == "cube";
+              const std::optional<Animation>& a = pack.manifest.animation;
+              const int resolution = a ? (cube ? a->cube_tiles : a->planar_tiles).tile_resolution
+                                       : (cube ? pack.cube->resolution : pack.planar.resolution);
+              const int layers = cube ? kCubeLayers : (a ? pack.planar_atlas : pack.planar).layer_count;
+              const std::string warning = shortfallWarning(pack_dir.string(), r, layers, resolution);
+              if (!warning.empty()) board.line("boxcast: " + warning);
+            }
             // For scripts: one line per pack on stdout (on a terminal the report above says it).
             if (!stdout_tty) std::printf("baked %s -> %s\n", source.name().c_str(), pack_dir.string().c_str());
             std::lock_guard lock(report_mutex);
@@ -233,9 +246,15 @@ Runner addBakeCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bake", "bake meshes (OBJ, PLY, OFF, STL) into impostor packs");
   cmd->add_option("meshes", o->meshes, "mesh files");
   cmd->add_option("-o,--out", o->out, "pack folder (several meshes: a folder of packs)")->required();
-  cmd->add_option("--layers", o->layers, "planar depth layers per texel (2..8; the cube map has 4)");
+  CLI::Option* layers =
+      cmd->add_option("--layers", o->layers,
+                      "planar depth layers per texel (2..8; the cube map has 4). Default: 4, or 8 where the "
+                      "bake report shows 4 fall short");
   cmd->add_option("--resolution", o->resolution, "planar texels along each side (per frame)");
-  cmd->add_option("--cube-resolution", o->cube_resolution, "cube-map texels along each face side (per frame)");
+  CLI::Option* cube_resolution = cmd->add_option(
+      "--cube-resolution", o->cube_resolution,
+      "cube-map texels along each face side (per frame). Default: 128, or 256 where the bake report shows 128 "
+      "falls short");
   cmd->add_option("--axis", o->axis, "bake axis: auto, x, y or z");
   cmd->add_option("--representation", o->representation, "planar, cube or both");
   cmd->add_option("--frames", o->frames, "mesh sequence as a printf pattern, e.g. fish_%03d.obj");
@@ -245,7 +264,10 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_option("--report", o->report, "write the bake report as JSON");
   cmd->add_flag("--force", o->force, "bake even when the pack is up to date");
   cmd->add_option("--jobs", o->jobs, "meshes baked at once (default: cores)");
-  return [o] { return runBake(*o); };
+  return [o, layers, cube_resolution] {
+    o->sized_by_user = layers->count() > 0 || cube_resolution->count() > 0;
+    return runBake(*o);
+  };
 }
 
 }  // namespace boxcast::cli

@@ -23,8 +23,8 @@ struct RenderOptions {
   std::string eye, target;
   float fov = 45.0f;
   int width = 640, height = 480;
-  int linear_steps = 10, refine_steps = 8;
-  std::string search = searchMethodName(SearchMethod::linear_binary);
+  int linear_steps = kDefaultLinearSteps, refine_steps = kDefaultRefineSteps;
+  std::string search = searchMethodName(kDefaultSearch);
   SceneRunOptions run;
   CLI::Option* width_flag = nullptr;
   CLI::Option* height_flag = nullptr;
@@ -124,9 +124,10 @@ Runner addRenderCommand(CLI::App& app) {
   cmd->add_option("--target", o->target, "camera target X,Y,Z");
   cmd->add_option("--fov", o->fov, "vertical field of view, degrees");
   std::tie(o->width_flag, o->height_flag) = addImageSizeFlags(cmd, o->width, o->height);
-  o->search_flag = cmd->add_option("--search", o->search, "search method: " + searchMethodNames() + " (default linear+binary)");
-  o->linear_flag = cmd->add_option("--linear-steps", o->linear_steps, "linear search steps (default 10)");
-  o->refine_flag = cmd->add_option("--refine-steps", o->refine_steps, "refinement steps (default 8)");
+  o->search_flag = cmd->add_option("--search", o->search, "search method: " + searchMethodNames() + " (default " +
+                                           searchMethodName(kDefaultSearch) + ")");
+  o->linear_flag = cmd->add_option("--linear-steps", o->linear_steps, "linear search steps (default " + std::to_string(kDefaultLinearSteps) + ")");
+  o->refine_flag = cmd->add_option("--refine-steps", o->refine_steps, "refinement steps (default " + std::to_string(kDefaultRefineSteps) + ")");
   o->frames_flag = addSceneRunFlags(
       cmd, o->run, "colour image (PNG; alpha 0 where nothing is hit); with several frames a pattern like f_%04d.png");
   return [o] { return runRender(*o); };

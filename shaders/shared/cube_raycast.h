@@ -200,8 +200,12 @@ BC_INLINE float refineCube(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, v
 }
 
 // marchCubeLayers with the search method chosen (linear_binary gives exactly marchCubeLayers).
+// `footprint` (world units) and box_world give the texel method its pixel bound, as in
+// marchPlanarSearch: in cube space (bounding radius 1) a texel is 2 / R at unit radius, where the
+// cells are largest, and the pixel is measured along the box axis it is largest in.
 BC_INLINE CubeHit marchCubeSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
-                                  vec3 a, vec3 b, int method, int linear_steps, int refine_steps) {
+                                  vec3 a, vec3 b, int method, int linear_steps, int refine_steps,
+                                  float footprint, vec3 box_world) {
   CubeHit result;
   result.hit = false;
   result.t = 1.0f;
@@ -215,6 +219,12 @@ BC_INLINE CubeHit marchCubeSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre
   if (searchIsAdaptive(method)) {
     float across = float(cubeTextureWidth(cube_layers)) * tile.x;  // texels per diameter
     n = adaptiveStepCount(0.5f * length((b - a) * box_to_radius) * across, across, linear_steps);
+  }
+  if (searchFollowsTexels(method)) {
+    vec3 per_world = box_to_radius / box_world;  // cube units per world unit, per box axis
+    float cell = max(2.0f / (float(cubeTextureWidth(cube_layers)) * tile.x),
+                     kPixelCellFraction * footprint * max(max(per_world.x, per_world.y), per_world.z));
+    n = texelStepCount(vec3(length((b - a) * box_to_radius)), vec3(cell), linear_steps);
   }
   float t_out = 0.0f;
   float g_out = -1.0f;
@@ -247,7 +257,8 @@ BC_INLINE CubeHit marchCubeSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre
 // castCubeImpostor with the search method chosen.
 BC_INLINE CubeHit castCubeImpostorSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box,
                                          vec3 box_to_radius, vec3 eye_box, vec3 back_box, float t_near,
-                                         int method, int linear_steps, int refine_steps) {
+                                         int method, int linear_steps, int refine_steps,
+                                         float pixel_angle, vec3 box_world) {
   vec3 d = back_box - eye_box;
   float t0 = max(boxEntryT(eye_box, d), t_near);
   CubeHit result;
@@ -257,7 +268,8 @@ BC_INLINE CubeHit castCubeImpostorSearch(LAYER_CUBE cube_layers, vec4 tile, vec3
   result.layer = 0;
   if (t0 >= 1.0f) return result;
   result = marchCubeSearch(cube_layers, tile, centre_box, box_to_radius, eye_box + t0 * d, back_box,
-                           method, linear_steps, refine_steps);
+                           method, linear_steps, refine_steps,
+                           pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world), box_world);
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
 }

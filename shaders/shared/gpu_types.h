@@ -22,7 +22,8 @@ struct FrameUniforms {
   vec4 eye_world;    // xyz eye position (world units)
   vec4 light_dir;    // xyz unit vector towards the light (world)
   vec4 light_color;  // rgb light colour; w ambient intensity
-  vec4 viewport;     // x width (px), y height (px), z near plane (world units), w unused
+  vec4 viewport;     // x width (px), y height (px), z near plane (world units), w pixel angle:
+                     // world units per pixel at unit distance, 2 tan(fov_y / 2) / height
   vec4 time;         // x whole seconds (an integer below 2^24, exact in float), y fraction [0,1)
 };
 

@@ -195,7 +195,20 @@ BC_CONST int kSearchLinearSecant = 1;    // N linear samples, M false-position (
 BC_CONST int kSearchAdaptiveBinary = 2;  // N from the ray's length in texels, M bisections
 BC_CONST int kSearchAdaptiveSecant = 3;  // N from the ray's length in texels, M secant steps
 BC_CONST int kSearchMinMaxSkip = 4;      // min/max pyramid skip, exact cell solve; 4N walk steps
-BC_CONST int kSearchMethodCount = 5;
+BC_CONST int kSearchTexelSecant = 5;     // samples a texel (or a pixel, if coarser) apart, M ITP steps
+BC_CONST int kSearchMethodCount = 6;
+
+// The default search (runtime/search_method.h names it for the runtime; the bake report casts with
+// it): texel+secant, 10 samples per 10 resolved cells, 4 ITP steps.
+BC_CONST int kDefaultSearchMethod = kSearchTexelSecant;
+BC_CONST int kDefaultSearchLinearSteps = 10;
+BC_CONST int kDefaultSearchRefineSteps = 4;
+
+// The texel method's linear_steps are samples per kTexelStepUnit resolved cells: the default 10
+// samples once per cell, 20 twice, 5 every other cell.
+BC_CONST float kTexelStepUnit = 10.0f;
+// Its sample count is capped here (a diagonal ray through a 1024-texel bake at the default).
+BC_CONST int kTexelMaxSamples = 2048;
 
 // The skip's walk budget per linear step: linear_steps = 10 (the shared default) gives 40 steps,
 // which 99 % of rays need at most (tests/unit/test_search_property.cpp measures the tail).
@@ -208,11 +221,13 @@ BC_CONST int kSkipFallbackSteps = 16;
 // step, far below any error the benches can see.
 BC_CONST float kSkipSlack = 1e-5f;
 
+BC_INLINE bool searchFollowsTexels(int method) { return method == kSearchTexelSecant; }
 BC_INLINE bool searchIsAdaptive(int method) {
   return method == kSearchAdaptiveBinary || method == kSearchAdaptiveSecant;
 }
 BC_INLINE bool searchUsesSecant(int method) {
-  return method == kSearchLinearSecant || method == kSearchAdaptiveSecant || method == kSearchMinMaxSkip;
+  return method == kSearchLinearSecant || method == kSearchAdaptiveSecant || method == kSearchMinMaxSkip ||
+         method == kSearchTexelSecant;
 }
 
 // How far depth d lies inside the layer pairs (box depth units): >= 0 exactly where
@@ -231,6 +246,47 @@ BC_INLINE float insideMargin(vec4 layers, float d) {
 BC_INLINE int adaptiveStepCount(float length_texels, float texels_across, int linear_steps) {
   float n = ceil(float(linear_steps) * length_texels / max(texels_across, 1.0f));
   return int(clamp(n, float(linear_steps), float(2 * linear_steps)));
+}
+
+// ---- The texel method: nothing a texel of the bake and a pixel of the screen wide is stepped over.
+//
+// A fixed count of samples spread over the box (Risser's 10) steps over every part thinner than a
+// step, and on real meshes legs, ears and horns are (on an elongated box a step is twice a leg).
+// The texel method spaces its samples by the finer of what can still be told apart: a texel of the
+// bake (in every layer-space axis, the depth axis counted at the same density) or, when coarser, a
+// pixel of the screen where the ray enters the box. The count then follows the ray's length in those
+// cells, so a 4-pixel asteroid takes a few samples and a hero object as many as its texels
+// (Risser's "per-pixel level of detail"); the bracket it leaves is one cell wide, which few ITP steps
+// close.
+
+// The world size of one pixel where the ray enters the box: pixel_angle is the image plane's world
+// units per pixel at unit distance (2 tan(fov_y / 2) / height; 0 turns the pixel bound off), box_world
+// the box's world extent per box axis. The entry is the nearest point the march samples, so the
+// finest footprint it meets.
+BC_INLINE float pixelFootprint(float pixel_angle, vec3 eye_box, vec3 entry_box, vec3 box_world) {
+  return pixel_angle * length((entry_box - eye_box) * box_world);
+}
+
+// Samples for a segment of extent `span` (|b - a| per axis) with cells of size `cell` per axis:
+// linear_steps per kTexelStepUnit cells along the axis the segment crosses the most cells of.
+BC_INLINE int texelStepCount(vec3 span, vec3 cell, int linear_steps) {
+  vec3 cells = span / cell;
+  float n = ceil(max(max(cells.x, cells.y), cells.z) * float(linear_steps) / kTexelStepUnit);
+  return int(clamp(n, 1.0f, float(kTexelMaxSamples)));
+}
+
+// The part of a pixel that counts as the screen's resolved cell. A whole pixel is too coarse: a part
+// one pixel wide is crossed by chords about that long and shorter, which samples a pixel apart (up
+// to 1.7 pixels along a diagonal, the cell being measured per axis) step over. In a crowd of
+// 30-pixel objects a whole pixel took the worst view's IoU to 0.93 and half a pixel to 0.963; a
+// quarter gives what texel spacing alone gives (tests/gpu/test_real_meshes.cpp).
+BC_CONST float kPixelCellFraction = 0.25f;
+
+// The resolved cell of a planar pack in layer space: a texel (1 / texels_across) or the pixel's
+// resolved part (kPixelCellFraction of the footprint, world) over the box's world extent along each
+// layer-space axis, whichever is larger.
+BC_INLINE vec3 planarResolvedCell(float texels_across, float footprint, vec3 box_world_layer) {
+  return max(vec3(1.0f / texels_across), vec3(kPixelCellFraction * footprint) / box_world_layer);
 }
 
 // The planar layers at layer-space point p through the animation tile transform.
@@ -289,19 +345,22 @@ BC_INLINE float refinePlanar(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3
 // The linear methods on a -> b: linear_steps + 1 samples (or the adaptive count), then the
 // refinement between the last outside and the first inside sample. linear_binary gives exactly
 // what marchPlanarLayersTiled gives (the same samples and decisions).
+// `footprint` (world units) and box_world_layer (the box's world extent per layer-space axis) are
+// the texel method's pixel bound; the other methods ignore them.
 BC_INLINE PlanarHit marchPlanarSearch(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b,
-                                      int method, int linear_steps, int refine_steps) {
+                                      int method, int linear_steps, int refine_steps, float footprint,
+                                      vec3 box_world_layer) {
   PlanarHit result;
   result.hit = false;
   result.t = 1.0f;
   result.point = b;
   result.layer = 0;
   int n = linear_steps;
-  if (searchIsAdaptive(method)) {
-    // Texels across the box (one tile of an atlas); depth counts at the same density.
-    float across = float(layerTextureWidth(depth_layers)) * tile.x;
-    n = adaptiveStepCount(length(b - a) * across, across, linear_steps);
-  }
+  // Texels across the box (one tile of an atlas); depth counts at the same density.
+  float across = float(layerTextureWidth(depth_layers)) * tile.x;
+  if (searchIsAdaptive(method)) n = adaptiveStepCount(length(b - a) * across, across, linear_steps);
+  if (searchFollowsTexels(method))
+    n = texelStepCount(abs(b - a), planarResolvedCell(across, footprint, box_world_layer), linear_steps);
   float t_out = 0.0f;
   float g_out = -1.0f;
   float t_in = -1.0f;
@@ -593,17 +652,19 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
   // Out of traversal steps (or no pyramid): march the rest of the ray.
   vec3 rest = mix(a, b, t);
   PlanarHit tail = marchPlanarSearch(depth_layers, tile, rest, b, kSearchAdaptiveSecant,
-                                     kSkipFallbackSteps, refine_steps);
+                                     kSkipFallbackSteps, refine_steps, 0.0f, vec3(1.0f));
   tail.t = t + (1.0f - t) * tail.t;
   return tail;
 }
 
 // castPlanarImpostorTiled with the search method chosen: `pyramid` is the skip pyramid of
-// depth_layers (in GLSL the same sampler again; only kSearchMinMaxSkip reads it).
+// depth_layers (in GLSL the same sampler again; only kSearchMinMaxSkip reads it). pixel_angle and
+// box_world give the texel method its pixel bound (pixelFootprint); 0 and any extent leave it the
+// texel bound alone.
 BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid,
                                              vec4 tile, vec3 eye_box, vec3 back_box, float t_near,
                                              int axis, int method, int linear_steps,
-                                             int refine_steps) {
+                                             int refine_steps, float pixel_angle, vec3 box_world) {
   vec3 d = back_box - eye_box;
   float t0 = impostorEntryT(eye_box, back_box, t_near);
   PlanarHit result;
@@ -618,7 +679,9 @@ BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_P
     result = marchPlanarSkip(depth_layers, pyramid, tile, a, b, kSkipStepsPerLinearStep * linear_steps,
                              refine_steps);
   else
-    result = marchPlanarSearch(depth_layers, tile, a, b, method, linear_steps, refine_steps);
+    result = marchPlanarSearch(depth_layers, tile, a, b, method, linear_steps, refine_steps,
+                               pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world),
+                               toLayerSpace(box_world, axis));
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
 }

@@ -144,9 +144,13 @@ CpuImage castOnCpu(const Pack& pack, const Camera& camera, uint32_t width, uint3
   return img;
 }
 
+float referencePixelAngle(const Pack& pack) {
+  return pixelAngle(cameraFor(pack.manifest.box, glm::vec3(0, 0, 1)), kReferenceHeight);
+}
+
 void expectGpuMatchesCpu(VulkanContext& ctx, const ImpostorVariant& variant, const Pack& pack,
                          Representation representation, const BoxCast& cast) {
-  const uint32_t w = 160, h = 120;
+  const uint32_t w = kReferenceWidth, h = kReferenceHeight;
   Renderer renderer(ctx, w, h, variant);
   renderer.addPack(pack, glm::vec3(1.0f), representation);
   const char* method = searchMethodName(variant.search);

@@ -111,6 +111,11 @@ struct CpuImage {
 // box to its exit (the back-face point), then `cast`.
 CpuImage castOnCpu(const Pack& pack, const Camera& camera, uint32_t width, uint32_t height, const BoxCast& cast);
 
+// The size of expectGpuMatchesCpu's images, and the pixel angle (camera.h, pixelAngle) of their
+// cameras, for the CPU casts of a method with a screen bound (texel+secant).
+inline constexpr uint32_t kReferenceWidth = 160, kReferenceHeight = 120;
+float referencePixelAngle(const Pack& pack);
+
 // Renders `pack` (one instance at the origin, 160x120, `variant`) from four views and holds the GPU
 // image to the CPU cast of every pixel: coverage disagrees on at most 0.2 % of the pixels either
 // covers (more than 1000), depth within 1e-5 (median) and 1e-4 (99th percentile) of the box

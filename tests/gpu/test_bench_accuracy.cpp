@@ -60,8 +60,8 @@ TEST_F(BenchAccuracy, QuickRunWritesCsvPlotAndParetoFront) {
     rows.push_back(row);
   }
   EXPECT_TRUE(device_comment);
-  // 4 linear methods x (2 linear x 2 refine) + the skip's 2 step budgets.
-  ASSERT_EQ(rows.size(), 18u);
+  // 5 sampling methods (linear, adaptive, texel) x (2 linear x 2 refine) + the skip's 2 step budgets.
+  ASSERT_EQ(rows.size(), 22u);
   std::set<std::string> methods;
   int front = 0;
   double best_skip_median = 1.0, default_median = -1.0;
@@ -83,7 +83,7 @@ TEST_F(BenchAccuracy, QuickRunWritesCsvPlotAndParetoFront) {
     if (row.at("method") == "linear+binary" && row.at("linear") == "10" && row.at("refine") == "8")
       default_median = median;
   }
-  EXPECT_EQ(methods.size(), 5u);
+  EXPECT_EQ(methods.size(), 6u);
   EXPECT_GE(front, 1);
   // Real outcomes, not just a format: the default lands within 1 % of the diagonal, and the skip
   // (exact on the reconstruction) is at least as close as the default's search.

@@ -51,7 +51,14 @@ class NearestHit : public ::testing::Test {
 
   // batches < 0: the reference (gl_FragDepth, one batch: every fragment marches).
   Frame render(VulkanContext& ctx, const Camera& camera, int batches) {
+    // Linear + binary 10 + 8, which the tolerance below is derived from: the sample count of the
+    // texel search follows the segment's length, which the two paths compute a rounding apart, so
+    // its hits may sit a whole refined bracket apart. The corpus test (test_real_meshes.cpp) holds
+    // the default search on this pass to the mesh.
     ImpostorVariant variant;
+    variant.search = SearchMethod::linear_binary;
+    variant.linear_steps = 10;
+    variant.refine_steps = 8;
     variant.nearest_hit = batches >= 0;
     variant.count_fragments = true;
     Renderer renderer(ctx, 200, 150, variant);

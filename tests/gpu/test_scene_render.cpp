@@ -44,7 +44,7 @@ TEST(SceneRender, SceneFileRendersEveryFrameAndReportsStatistics) {
   // The flags override the scene's (default) march; the CPU's cull + sort is timed.
   EXPECT_EQ(stats["search"], "linear+secant");
   EXPECT_EQ(stats["linear_steps"], 12);
-  EXPECT_EQ(stats["refine_steps"], 8);
+  EXPECT_EQ(stats["refine_steps"], kDefaultRefineSteps);
   EXPECT_GT(stats["cpu_visibility_ms"].get<double>(), 0.0);
 }
 

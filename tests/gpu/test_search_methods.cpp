@@ -109,7 +109,8 @@ TEST(SearchMethodsCpuReference, GpuPlanarAgreesWithTheSharedRaycastForEveryMetho
                          [&](const ImpostorVariant& v, glm::vec3 eye, glm::vec3 back, float t_near) {
                            return shader::castPlanarImpostorSearch(tex, pyramid, glm::vec4(1, 1, 0, 0), eye, back,
                                                                    t_near, pack.planar.axis, int(v.search),
-                                                                   v.linear_steps, v.refine_steps);
+                                                                   v.linear_steps, v.refine_steps,
+                                                                   referencePixelAngle(pack), pack.manifest.box.size());
                          });
   std::filesystem::remove_all(dir);
 }
@@ -123,7 +124,8 @@ TEST(SearchMethodsCpuReference, GpuCubeMapAgreesWithTheSharedRaycastForEveryMeth
                          [&](const ImpostorVariant& v, glm::vec3 eye, glm::vec3 back, float t_near) {
                            return shader::castCubeImpostorSearch(ref.texture, glm::vec4(1, 1, 0, 0), ref.centre,
                                                                  ref.scale, eye, back, t_near, int(v.search),
-                                                                 v.linear_steps, v.refine_steps);
+                                                                 v.linear_steps, v.refine_steps,
+                                                                 referencePixelAngle(pack), pack.manifest.box.size());
                          });
   std::filesystem::remove_all(dir);
 }

@@ -109,7 +109,8 @@ TEST_F(BakeCli, BatchWithOneFailingMeshBakesTheOthersAndFails) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.status, -1);
   EXPECT_EQ(countLines(r.err, "broken.obj"), 1u) << r.err;
-  EXPECT_EQ(countLines(r.err, "boxcast: "), 1u) << r.err;  // the one error line
+  // The one error line (tiny bakes may add accuracy WARNING lines).
+  EXPECT_EQ(countLines(r.err, "boxcast: ") - countLines(r.err, "boxcast: WARNING: "), 1u) << r.err;
   EXPECT_NE(r.err.find("broken.obj: empty file"), std::string::npos) << r.err;
   EXPECT_NO_THROW(readPack(dir_ / "packs" / "ball"));
   EXPECT_NO_THROW(readPack(dir_ / "packs" / "box"));
@@ -234,7 +235,7 @@ TEST_F(BakeCli, OpenMeshWarnsAndStillBakes) {
         "f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
   const CliRun r = boxcast(std::string("bake open.obj -o open.pack") + kSmall);
   EXPECT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(countLines(r.err, "WARNING"), 1u) << r.err;
+  EXPECT_EQ(countLines(r.err, "open mesh"), 1u) << r.err;
   EXPECT_NE(r.err.find("open.obj: open mesh (4 boundary edges)"), std::string::npos) << r.err;
   EXPECT_NO_THROW(readPack(dir_ / "open.pack"));
 }
@@ -304,7 +305,7 @@ TEST_F(BakeCli, ReportAndInspectDumpOfATorusWithEightLayers) {
   const CliRun baked = boxcast("bake torus.obj -o torus.pack --layers 8 --resolution 32 --cube-resolution 16 "
                                "--report report.json");
   ASSERT_EQ(baked.status, 0) << baked.err;
-  EXPECT_NE(baked.err.find("silhouette IoU"), std::string::npos) << baked.err;  // the printed report
+  EXPECT_NE(baked.err.find("worst-view IoU"), std::string::npos) << baked.err;  // the printed report
   std::ifstream report_file(dir_ / "report.json");
   const nlohmann::json report = nlohmann::json::parse(report_file);
   for (const char* rep : {"planar", "cube"}) {
@@ -323,9 +324,9 @@ TEST_F(BakeCli, ReportAndInspectDumpOfATorusWithEightLayers) {
 
   const CliRun inspect = boxcast("inspect torus.pack --dump layers");
   ASSERT_EQ(inspect.status, 0) << inspect.err;
-  EXPECT_NE(inspect.out.find("\"format_version\": 2"), std::string::npos) << inspect.out;
+  EXPECT_NE(inspect.out.find("\"format_version\": 3"), std::string::npos) << inspect.out;
   EXPECT_NE(inspect.out.find("bake report"), std::string::npos) << inspect.out;
-  EXPECT_NE(inspect.out.find("silhouette IoU"), std::string::npos) << inspect.out;
+  EXPECT_NE(inspect.out.find("worst-view IoU"), std::string::npos) << inspect.out;
   for (const char* kind : {"depth", "normal", "albedo"}) {
     for (int l = 0; l < 8; ++l) {
       const fs::path png = dir_ / "layers" / ("planar_" + std::string(kind) + "_" + std::to_string(l) + ".png");

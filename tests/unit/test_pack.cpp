@@ -148,8 +148,9 @@ TEST_F(PackTest, BakedSphereRoundTrips) {
   settings.resolution = 32;
   const Pack written = bakePackFromMesh(makeSphere(1.0f, 32), "sphere", root_ / "sphere", settings);
   expectSamePack(written, readPack(root_ / "sphere"));
-  EXPECT_EQ(written.manifest.settings, "planar r=32 l=4 axis=auto chosen_axis=" + std::string(1, "xyz"[written.planar.axis]));
-  EXPECT_EQ(written.manifest.settings_hash, fnv1a64Hex("planar r=32 l=4 axis=auto", 25));
+  EXPECT_EQ(written.manifest.settings,
+            "planar r=32 l=4 axis=auto fit chosen_axis=" + std::string(1, "xyz"[written.planar.axis]));
+  EXPECT_EQ(written.manifest.settings_hash, fnv1a64Hex("planar r=32 l=4 axis=auto fit", 29));
   EXPECT_EQ(written.manifest.source_hash.size(), 16u);
 }
 

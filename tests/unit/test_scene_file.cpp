@@ -60,7 +60,7 @@ TEST(SceneFile, FullSceneParsesToWhatItSays) {
   EXPECT_EQ(s.linear_steps, 16);
   EXPECT_EQ(s.refine_steps, 6);
   EXPECT_EQ(parseScene(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]}})", "s.json").search,
-            SearchMethod::linear_binary) << "Risser's linear + binary is the default";
+            kDefaultSearch) << "the default search applies when a scene names none";
 }
 
 TEST(SceneFile, CameraPathInterpolatesAndHoldsAtTheEnds) {

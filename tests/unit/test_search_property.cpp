@@ -207,7 +207,7 @@ TEST(SearchMethods, LinearBinaryThroughTheMethodSwitchIsTheOriginalMarchBitForBi
           const int axis = c.bake.layers.axis;
           const shader::PlanarHit x = shader::castPlanarImpostor(c.tex, ray.eye, ray.back, 0.0f, axis, 10, 8);
           const shader::PlanarHit y = shader::castPlanarImpostorSearch(
-              c.tex, c.pyramid, glm::vec4(1, 1, 0, 0), ray.eye, ray.back, 0.0f, axis, shader::kSearchLinearBinary, 10, 8);
+              c.tex, c.pyramid, glm::vec4(1, 1, 0, 0), ray.eye, ray.back, 0.0f, axis, shader::kSearchLinearBinary, 10, 8, 0.0f, glm::vec3(1.0f));
           hits += x.hit;
           differ += x.hit != y.hit || x.t != y.t || x.layer != y.layer || x.point != y.point;
         },
@@ -239,14 +239,14 @@ TEST(SearchMethods, CubeLinearBinaryThroughTheMethodSwitchIsTheOriginalMarchBitF
         const glm::vec4 tile(1, 1, 0, 0);
         const shader::CubeHit x = shader::castCubeImpostor(cube, tile, centre, scale, ray.eye, ray.back, 0.0f, 10, 8);
         const shader::CubeHit y = shader::castCubeImpostorSearch(cube, tile, centre, scale, ray.eye, ray.back, 0.0f,
-                                                                 shader::kSearchLinearBinary, 10, 8);
+                                                                 shader::kSearchLinearBinary, 10, 8, 0.0f, glm::vec3(1.0f));
         hits += x.hit;
         differ += x.hit != y.hit || x.t != y.t || x.layer != y.layer || x.point != y.point;
         // The documented cube fallback of the skip: adaptive secant, kSkipFallbackSteps.
         const shader::CubeHit s = shader::castCubeImpostorSearch(cube, tile, centre, scale, ray.eye, ray.back, 0.0f,
-                                                                 shader::kSearchMinMaxSkip, 3, 6);
+                                                                 shader::kSearchMinMaxSkip, 3, 6, 0.0f, glm::vec3(1.0f));
         const shader::CubeHit f = shader::castCubeImpostorSearch(cube, tile, centre, scale, ray.eye, ray.back, 0.0f,
-                                                                 shader::kSearchAdaptiveSecant, shader::kSkipFallbackSteps, 6);
+                                                                 shader::kSearchAdaptiveSecant, shader::kSkipFallbackSteps, 6, 0.0f, glm::vec3(1.0f));
         skip_differs += s.hit != f.hit || s.t != f.t;
       },
       threadCount());
@@ -361,7 +361,7 @@ std::vector<MethodErrors> runMethods(const PlanarCase& c, const std::vector<Meth
           e.exact_hits += exact.hit;
           e.thick += thick;
           const shader::PlanarHit hit = shader::castPlanarImpostorSearch(
-              c.tex, c.pyramid, tile, ray.eye, ray.back, 0.0f, axis, runs[m].method, runs[m].linear, runs[m].refine);
+              c.tex, c.pyramid, tile, ray.eye, ray.back, 0.0f, axis, runs[m].method, runs[m].linear, runs[m].refine, 0.0f, glm::vec3(1.0f));
           if (!std::isfinite(hit.t) || !std::isfinite(hit.point.x) || !std::isfinite(hit.point.y) ||
               !std::isfinite(hit.point.z)) {
             ++e.non_finite;
