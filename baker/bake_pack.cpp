@@ -129,6 +129,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   if (settings.bake_planar) m.report.push_back(planar_report);
   if (settings.bake_cube) m.report.push_back(cube_report);
 
+  m.boundary_edges = boundaryEdgeCount(frames[0]);
   m.source_mesh = source_name;
   m.source_hash = source_hash;
   // The hash covers the settings as requested, so "were these settings baked already?" can be

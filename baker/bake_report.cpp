@@ -163,7 +163,8 @@ bool meetsAccuracyBar(const RepresentationReport& r) {
          (r.silhouette_iou >= kIouBar && r.hole_fraction <= kHoleBar && r.median_depth_error <= kDepthErrorBar);
 }
 
-std::string shortfallWarning(const std::string& pack, const RepresentationReport& r, int layers, int resolution) {
+std::string shortfallWarning(const std::string& pack, const RepresentationReport& r, int layers, int resolution,
+                             size_t open_edges) {
   if (meetsAccuracyBar(r)) return "";
   const bool cube = r.representation == "cube";
   std::string why;
@@ -187,8 +188,17 @@ std::string shortfallWarning(const std::string& pack, const RepresentationReport
   const std::string fix = layers_short ? "--layers 8"
                           : cube       ? "--cube-resolution " + std::to_string(2 * resolution)
                                        : "--resolution " + std::to_string(2 * resolution);
-  return "WARNING: " + pack + ": " + r.representation + " falls short of the accuracy bar (" + why +
-         "); baking with " + fix + " would fix it";
+  // Through an open mesh's holes its raster shows the inside of the far wall, which no volume has.
+  const std::string remedy = open_edges > 0 ? "closing the mesh's holes (" + std::to_string(open_edges) +
+                                                  " boundary edges) would fix it"
+                                            : "baking with " + fix + " would fix it";
+  return "WARNING: " + pack + ": " + r.representation + " falls short of the accuracy bar (" + why + "); " + remedy;
+}
+
+std::string surfaceDescription(uint64_t boundary_edges) {
+  return boundary_edges == 0 ? "closed"
+                             : "open, " + std::to_string(boundary_edges) +
+                                   " boundary edges: inside by the generalized winding number";
 }
 
 std::string formatReport(const std::vector<RepresentationReport>& report) {

@@ -38,7 +38,12 @@ ReprojectionCheck checkCube(const TriangleMesh& mesh, const CubeLayers& cube, co
 // For a representation short of the bar, one warning line saying by how much and what would fix it
 // (more layers where the layers lost surface, else a finer bake); empty when it meets the bar.
 // `layers` and `resolution` are what the representation was baked with.
-std::string shortfallWarning(const std::string& pack, const RepresentationReport& report, int layers, int resolution);
+// `open_edges`: the source's boundary edges (an open mesh's holes are in its images, not the bake's).
+std::string shortfallWarning(const std::string& pack, const RepresentationReport& report, int layers, int resolution,
+                             size_t open_edges);
+
+// "closed", or "open, N boundary edges: inside by the generalized winding number".
+std::string surfaceDescription(uint64_t boundary_edges);
 
 // One line per representation, as `bake` prints it.
 std::string formatReport(const std::vector<RepresentationReport>& report);

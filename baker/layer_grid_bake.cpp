@@ -16,7 +16,9 @@ double BakeStats::lostFraction() const {
   return crossings == 0 ? 0.0 : static_cast<double>(lost) / static_cast<double>(crossings);
 }
 
-SurfaceShading::SurfaceShading(const TriangleMesh& m, bool albedo) : mesh(m), with_albedo(albedo) {
+SurfaceShading::SurfaceShading(const TriangleMesh& m, bool albedo)
+    : mesh(m), with_albedo(albedo), boundary_edges(boundaryEdgeCount(m)) {
+  if (boundary_edges > 0) winding = std::make_unique<WindingNumber>(m);
   face_normal.reserve(mesh.triangles.size());
   for (const glm::uvec3& t : mesh.triangles)
     face_normal.push_back(

@@ -6,7 +6,10 @@
 #include <atomic>
 #include <functional>
 
+#include <memory>
+
 #include "baker/ray_scene.h"
+#include "baker/winding_number.h"
 #include "core/planar_layers.h"
 
 namespace boxcast {
@@ -25,6 +28,8 @@ struct SurfaceShading {
   const TriangleMesh& mesh;
   std::vector<glm::vec3> face_normal;  // unnormalised, CCW: points out of the mesh
   bool with_albedo = true;
+  size_t boundary_edges = 0;               // 0: closed
+  std::unique_ptr<WindingNumber> winding;  // open meshes: the inside rule where rays pass a hole
 
   explicit SurfaceShading(const TriangleMesh& mesh, bool albedo = true);
   glm::vec3 normal(const Crossing& c) const;

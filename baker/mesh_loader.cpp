@@ -200,18 +200,6 @@ void checkGeometry(const std::filesystem::path& path, const TriangleMesh& mesh) 
     throw InputError(path, "zero volume (the mesh is flat along one axis)");
 }
 
-// An edge used by one triangle only is a hole: the inside test of the bake assumes a closed
-// surface.
-size_t boundaryEdges(const TriangleMesh& mesh) {
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
-  for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k)
-      ++edges[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
-  size_t open = 0;
-  for (const auto& [edge, count] : edges) open += count == 1;
-  return open;
-}
-
 std::function<void(const std::string&)>& warningHandler() {
   static std::function<void(const std::string&)> handler;
   return handler;
@@ -271,7 +259,7 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
       lowerExtension(path) == ".obj" ? readObjSurface(path) : std::nullopt;
   TriangleMesh mesh = toTriangleMesh(om, importer, options.vertex_has_color(), surface);
   checkGeometry(path, mesh);
-  if (const size_t open = boundaryEdges(mesh); open > 0)
+  if (const size_t open = boundaryEdgeCount(mesh); open > 0)
     warn("boxcast: WARNING: " + path.string() + ": open mesh (" + std::to_string(open) +
          " boundary edges); inside/outside may be wrong where rays pass through the holes");
   computeCornerNormals(mesh);

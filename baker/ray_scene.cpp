@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "baker/winding_number.h"
+
 namespace boxcast {
 namespace {
 
@@ -143,6 +145,48 @@ void intervalsAlong(const std::vector<SurfaceEvent>& events, int initial_winding
   if (winding > 0) ++out.stray;
 }
 
+void intervalsByWindingNumber(const std::vector<SurfaceEvent>& events, const WindingNumber& winding, glm::vec3 o,
+                              glm::vec3 d, float t_far, bool from_inside, std::vector<Crossing>& caps,
+                              RayIntervals& out) {
+  constexpr int kCapBisections = 12;  // a 4096th of the stretch: below a half-float depth step
+  out.intervals.clear();
+  out.stray = 0;
+  caps.clear();
+  caps.reserve(2 * events.size() + 2);  // pointers into it must stay valid
+  const size_t n = events.size();
+  // Stretch k runs from event k-1 (or t = 0) to event k (or t_far).
+  const auto start = [&](size_t k) { return k == 0 ? 0.0f : events[k - 1].crossing->t; };
+  const auto end = [&](size_t k) { return k == n ? t_far : events[k].crossing->t; };
+  const auto inside = [&](float t) { return winding.at(o + t * d) > 0.5f; };
+  // Where the winding number crosses 1/2 on [t_in, t_out] (inside at t_in, outside at t_out).
+  const auto cap = [&](float t_in, float t_out, const Crossing& nearest) {
+    for (int k = 0; k < kCapBisections; ++k) {
+      const float mid = 0.5f * (t_in + t_out);
+      (inside(mid) ? t_in : t_out) = mid;
+    }
+    caps.push_back({0.5f * (t_in + t_out), nearest.prim, nearest.u, nearest.v});
+    return &caps.back();
+  };
+  const Crossing* entry = nullptr;
+  bool open = false;
+  for (size_t k = 0; k <= n; ++k) {
+    const float a = start(k), b = end(k);
+    const bool in = inside(0.5f * (a + b));
+    if (in && !open) {
+      open = true;
+      if (k > 0) entry = events[k - 1].crossing;
+      else if (from_inside && inside(0.0f)) entry = nullptr;
+      else if (n > 0) entry = cap(0.5f * (a + b), a, *events[0].crossing);
+      else open = false;  // no surface on the whole ray: nothing to draw
+    }
+    if (!in && open) {
+      out.intervals.push_back({entry, events[k - 1].crossing});
+      open = false;
+    }
+  }
+  if (open) out.intervals.push_back({entry, cap(0.5f * (start(n) + t_far), t_far, *events[n - 1].crossing)});
+}
+
 void castIntervals(const RayScene& scene, CrossingCollector& collector, const std::vector<glm::vec3>& face_normal,
                    const BakeRay& ray, RayIntervals& out) {
   thread_local std::vector<SurfaceEvent> events;
@@ -158,8 +202,14 @@ void castIntervals(const RayScene& scene, CrossingCollector& collector, const st
     cast(ray.origin + ray.nudge[k]);
     if (out.stray == 0) return;
   }
-  // Unbalanced from every origin: an open mesh really has a hole here; keep the unnudged cast.
+  // Unbalanced from every origin: an open mesh really has a hole here; keep the unnudged cast, or
+  // let the winding number decide what is inside.
   if (ray.nudge_count > 0) cast(ray.origin);
+  if (ray.winding) {
+    thread_local std::vector<Crossing> caps;
+    intervalsByWindingNumber(events, *ray.winding, ray.origin, ray.direction, ray.t_far, ray.inside_from_winding,
+                             caps, out);
+  }
 }
 
 }  // namespace boxcast

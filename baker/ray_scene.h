@@ -87,13 +87,28 @@ int originWinding(const std::vector<SurfaceEvent>& events);
 // first balanced cast. `nudge[k]` are the tiny offsets tried, in order; `inside_from_winding`
 // derives the initial winding from the events (cube map) instead of starting outside (planar).
 // Returns the crossings behind `out` (valid until the collector's next cast).
+class WindingNumber;
 struct BakeRay {
   glm::vec3 origin, direction;
   float t_far;
   const glm::vec3* nudge;  // origin offsets, `nudge_count` of them
   int nudge_count;
   bool inside_from_winding;
+  // An open mesh's winding number: a ray whose events stay unbalanced from every origin (it
+  // passes a hole) takes its intervals from it (intervalsByWindingNumber). Null: closed meshes.
+  const WindingNumber* winding = nullptr;
 };
+// Intervals inside an open mesh along o + t d, t in [0, t_far], by the generalized winding number
+// (winding_number.h): the stretch between two consecutive surface events (or the ray's ends) is
+// inside when the winding number at its middle exceeds 1/2, and consecutive inside stretches make
+// one interval. An interval that begins or ends where the ray has no surface (it crosses a hole)
+// begins or ends where the winding number crosses 1/2, found by bisection: a cap over the hole, at
+// a synthetic crossing in `caps` shaded like the nearest surface. `from_inside`: a ray that starts
+// inside starts its first interval at t = 0 (entry null), as intervalsAlong's initial winding.
+void intervalsByWindingNumber(const std::vector<SurfaceEvent>& events, const WindingNumber& winding, glm::vec3 o,
+                              glm::vec3 d, float t_far, bool from_inside, std::vector<Crossing>& caps,
+                              RayIntervals& out);
+
 void castIntervals(const RayScene& scene, CrossingCollector& collector, const std::vector<glm::vec3>& face_normal,
                    const BakeRay& ray, RayIntervals& out);
 

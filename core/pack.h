@@ -71,6 +71,9 @@ struct PackManifest {
   std::string source_hash;       // FNV-1a 64 of the mesh file's bytes, 16 hex digits
   std::string settings_hash;     // FNV-1a 64 of the canonical bake settings string
   std::string settings;          // the canonical bake settings string, e.g. "planar r=256 l=4 axis=auto"
+  // The source surface's boundary edges (0: closed). An open mesh is baked with the generalized
+  // winding number as its inside rule (baker/winding_number.h); surfaceDescription says so.
+  uint64_t boundary_edges = 0;
   Box box;                       // the impostor box in model units (mesh bounds plus padding)
   double lost_surface_fraction = 0.0;  // share of surface crossings dropped by the layer budget
   int max_depth_complexity = 0;        // most surface crossings seen on one bake ray

@@ -1,7 +1,7 @@
 // Manifest keys (format version 3). Every key listed here is written by writePack and required by
 // readPack unless marked optional:
 //
-//   format_version, source_mesh, source_hash, settings_hash, settings
+//   format_version, source_mesh, source_hash, settings_hash, settings, boundary_edges (optional, 0)
 //   box.min, box.max                        [x, y, z] model units
 //   bake_report.lost_surface_fraction       of the first representation (compatibility)
 //   bake_report.max_depth_complexity
@@ -206,6 +206,7 @@ json manifestJson(const Pack& pack) {
                {"source_hash", m.source_hash},
                {"settings_hash", m.settings_hash},
                {"settings", m.settings},
+               {"boundary_edges", m.boundary_edges},
                {"box", {{"min", vec3Json(m.box.min)}, {"max", vec3Json(m.box.max)}}},
                {"bake_report",
                 {{"lost_surface_fraction", m.lost_surface_fraction},
@@ -245,6 +246,7 @@ ParsedManifest parseManifest(const fs::path& manifest_path, const json& root) {
   m.source_hash = reader.string("source_hash");
   m.settings_hash = reader.string("settings_hash");
   m.settings = reader.string("settings");
+  if (reader.has("boundary_edges")) m.boundary_edges = uint64_t(reader.integer("boundary_edges", 0, 1 << 30));
   m.box.min = reader.vec3("box.min");
   m.box.max = reader.vec3("box.max");
   if (!glm::all(glm::lessThan(m.box.min, m.box.max))) reader.fail("box", "min must be below max on every axis");

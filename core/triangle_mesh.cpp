@@ -2,9 +2,21 @@
 // across sharp edges (a cube), so the bake and the ground-truth raster shade the same surface.
 #include "core/triangle_mesh.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace boxcast {
+
+size_t boundaryEdgeCount(const TriangleMesh& mesh) {
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (const glm::uvec3& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      ++edges[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+  size_t open = 0;
+  for (const auto& [edge, count] : edges) open += count == 1;
+  return open;
+}
 
 void computeCornerNormals(TriangleMesh& mesh, float crease_degrees) {
   const size_t triangle_count = mesh.triangles.size();

@@ -31,6 +31,10 @@ struct AlbedoImage {
 
 inline constexpr float kDefaultAlbedo = 0.75f;  // grey where a mesh carries no colour
 
+struct TriangleMesh;
+// Edges used by one triangle only: 0 for a closed mesh, the length of its holes' rims otherwise.
+size_t boundaryEdgeCount(const TriangleMesh& mesh);
+
 struct TriangleMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::uvec3> triangles;     // indices into positions, counter-clockwise = outside

@@ -151,11 +151,14 @@ int runBenchAccuracy(const AccuracyOptions& given) {
   AccuracyOptions o = given;
   // The presets: --quick is for the test (seconds); the full set for docs/results (minutes).
   if (o.meshes.empty()) o.meshes = o.quick ? std::vector<std::string>{"sphere", "torus"}
-                                           : std::vector<std::string>{"sphere", "cube", "torus", "asteroid"};
+                                           : std::vector<std::string>{"corpus", "asteroid"};
   if (o.linear.empty()) o.linear = o.quick ? std::vector<int>{4, 10} : std::vector<int>{4, 6, 8, 10, 12, 16, 24, 32, 48, 64};
   if (o.refine.empty()) o.refine = o.quick ? std::vector<int>{0, 8} : std::vector<int>{0, 2, 4, 6, 8, 10};
   if (o.skip_linear.empty()) o.skip_linear = o.quick ? std::vector<int>{4, 12} : std::vector<int>{2, 3, 4, 6, 8, 12, 16};
   if (o.skip_refine.empty()) o.skip_refine = {6};
+  // The full preset bakes as `bake` does by default (256 planar, 128 a cube face, grown where the
+  // report falls short); --resolution (and --quick) bake both at one size, as given.
+  const bool default_bake = o.resolution == 0 && !o.quick;
   if (o.resolution == 0) o.resolution = o.quick ? 64 : 256;
   if (o.size == 0) o.size = o.quick ? 96 : 256;
   if (o.repeats == 0) o.repeats = o.quick ? 1 : 3;
@@ -201,7 +204,9 @@ int runBenchAccuracy(const AccuracyOptions& given) {
       {"preset", o.quick ? "quick" : "full"},
       {"meshes", mesh_names},
       {"representation", o.representation},
-      {"bake resolution", std::to_string(o.resolution) + " (planar and cube faces), 4 layers"},
+      {"bake", default_bake ? std::string("the defaults: 256 planar, 128 a cube face, 4 layers, grown where the report "
+                                          "falls short (8 layers, 256 a face)")
+                            : std::to_string(o.resolution) + " (planar and cube faces), 4 layers"},
       {"image", std::to_string(o.size) + "x" + std::to_string(o.size) + ", one instance, 45 deg, 1.4 diagonals away"},
       {"views", std::to_string(views.size()) + " (6 axes + 8 diagonals)"},
       {"methods", method_names},
@@ -232,11 +237,14 @@ int runBenchAccuracy(const AccuracyOptions& given) {
   std::vector<Pack> packs;
   for (size_t i = 0; i < meshes.size(); ++i) {
     BakeSettings bake;
-    bake.planar.resolution = o.resolution;
-    bake.cube_resolution = o.resolution;
+    if (!default_bake) {
+      bake.planar.resolution = o.resolution;
+      bake.cube_resolution = o.resolution;
+      bake.fit_to_mesh = false;
+    }
     bake.bake_planar = std::find(representations.begin(), representations.end(), Representation::planar) != representations.end();
     bake.bake_cube = std::find(representations.begin(), representations.end(), Representation::cube) != representations.end();
-    bake.report = false;
+    bake.report = default_bake;  // the fit reads the report
     packs.push_back(bakePackFromMesh(meshes[i], o.meshes[i], scratch / o.meshes[i], bake));
     progress.step("baked " + o.meshes[i], bake_work * double(representations.size()));
   }

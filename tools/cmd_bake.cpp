@@ -204,7 +204,8 @@ int runBake(const BakeOptions& o) {
             char head[512];
             std::snprintf(head, sizeof head, "baked %s -> %s (%.2f s)", source.name().c_str(),
                           pack_dir.string().c_str(), seconds);
-            std::string report = formatReport(pack.manifest.report);
+            std::string report = "  surface " + surfaceDescription(pack.manifest.boundary_edges) + "\n" +
+                                 formatReport(pack.manifest.report);
             if (!report.empty() && report.back() == '\n') report.pop_back();
             board.line(std::string(head) + "\n" + report);
             for (const RepresentationReport& r : pack.manifest.report) {
@@ -214,7 +215,8 @@ int runBake(const BakeOptions& o) {
               const int resolution = a ? (cube ? a->cube_tiles : a->planar_tiles).tile_resolution
                                        : (cube ? pack.cube->resolution : pack.planar.resolution);
               const int layers = cube ? kCubeLayers : (a ? pack.planar_atlas : pack.planar).layer_count;
-              const std::string warning = shortfallWarning(pack_dir.string(), r, layers, resolution);
+              const std::string warning =
+                  shortfallWarning(pack_dir.string(), r, layers, resolution, pack.manifest.boundary_edges);
               if (!warning.empty()) board.line("boxcast: " + warning);
             }
             // For scripts: one line per pack on stdout (on a terminal the report above says it).

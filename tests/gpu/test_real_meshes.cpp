@@ -14,6 +14,8 @@
 // bound sits just under what was measured, so that a regression still fails, and shortfalls() says
 // why. Halving the default's samples fails these tests (TESTING.md).
 //
+// The open meshes (baker/mesh_corpus.h) are drawn too, held to what they measure (shortfalls()).
+//
 // The bake report must measure what the renderer draws: its worst-view IoU (the same views, the
 // same search, on the CPU) agrees with the GPU's within 0.01.
 #include <algorithm>
@@ -43,14 +45,23 @@ constexpr double kIouBar = 0.97, kHoleBar = 0.01, kDepthBar = 0.005;
 // Where a (mesh, representation, path) falls short of the bar with the default settings, the bound
 // it is held to instead: just under what was measured here. Keys: "mesh/representation/path".
 struct Bounds {
-  double iou = kIouBar, holes = kHoleBar;
+  double iou = kIouBar, holes = kHoleBar, depth = kDepthBar;
 };
 const std::map<std::string, Bounds>& shortfalls() {
   // homer's cube map: the bake grows it to 256 texels a face and it is still 1.3 % short in holes
   // from below (0.9697 IoU): its rays from the centre cross the surface up to 9 times, and a cube
   // map holds 4 layers; the warning names --cube-resolution 512.
+  // The open meshes: through their holes the raster shows the inside of the far wall, where the
+  // volume (inside by the generalized winding number) has a cap; elephant-with-holes is perforated
+  // all over (1353 boundary edges). Held to what they measure, so the inside rule cannot regress.
   static const std::map<std::string, Bounds> m = {
       {"homer/cube/one", {0.969, 0.0135}},
+      {"elephant-with-holes/planar/one", {0.860, 0.0665}},
+      {"elephant-with-holes/planar/crowd", {0.932}},
+      {"elephant-with-holes/cube/one", {0.850}},
+      {"elephant-with-holes/cube/crowd", {0.917}},
+      {"mech-holes-shark/planar/one", {0.956, kHoleBar, 0.0083}},
+      {"mech-holes-shark/cube/one", {0.957}},
   };
   return m;
 }
@@ -82,7 +93,7 @@ void expectWithin(const ViewFigures& f, const std::string& key) {
   SCOPED_TRACE(key);
   EXPECT_GE(f.iou_min, b.iou);
   EXPECT_LE(f.holes_max, b.holes);
-  EXPECT_LE(f.depth_max, kDepthBar);
+  EXPECT_LE(f.depth_max, b.depth);
 }
 
 class RealMeshes : public ::testing::TestWithParam<std::tuple<std::string, Representation>> {};
@@ -166,6 +177,7 @@ TEST_P(RealMeshes, LookLikeTheirMeshFromEveryViewAloneAndInACrowd) {
 std::vector<std::string> corpusAndAsteroid() {
   std::vector<std::string> names = corpusMeshes();
   names.push_back("asteroid");
+  for (const std::string& open : openCorpusMeshes()) names.push_back(open);
   return names;
 }
 

@@ -1,0 +1,101 @@
+#include "baker/winding_number.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace boxcast {
+namespace {
+
+constexpr int kLeafTriangles = 8;
+constexpr float kFarField = 2.0f;  // Barill et al.'s beta: a node counts as a dipole beyond 2 radii
+constexpr int kMaxDepth = 48;
+
+}  // namespace
+
+WindingNumber::WindingNumber(const TriangleMesh& mesh) : mesh_(mesh) {
+  const int n = static_cast<int>(mesh.triangles.size());
+  order_.resize(size_t(n));
+  centroid_.resize(size_t(n));
+  for (int t = 0; t < n; ++t) {
+    order_[size_t(t)] = t;
+    const glm::uvec3 tri = mesh.triangles[size_t(t)];
+    centroid_[size_t(t)] = (mesh.positions[tri.x] + mesh.positions[tri.y] + mesh.positions[tri.z]) / 3.0f;
+  }
+  nodes_.reserve(size_t(2 * n / kLeafTriangles + 2));
+  if (n > 0) build(0, n, 0);
+}
+
+int WindingNumber::build(int first, int count, int depth) {
+  const int index = static_cast<int>(nodes_.size());
+  nodes_.push_back({});
+  Node node;
+  node.first = first;
+  node.count = count;
+  float area_sum = 0.0f;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (int k = first; k < first + count; ++k) {
+    const int t = order_[size_t(k)];
+    const glm::uvec3 tri = mesh_.triangles[size_t(t)];
+    const glm::vec3 a = mesh_.positions[tri.x], b = mesh_.positions[tri.y], c = mesh_.positions[tri.z];
+    const glm::vec3 n2 = glm::cross(b - a, c - a);  // twice the area times the unit normal
+    const float area = 0.5f * glm::length(n2);
+    node.area_normal += 0.5f * n2;
+    node.centre += area * centroid_[size_t(t)];
+    area_sum += area;
+    lo = glm::min(lo, centroid_[size_t(t)]);
+    hi = glm::max(hi, centroid_[size_t(t)]);
+  }
+  node.centre = area_sum > 0.0f ? node.centre / area_sum : 0.5f * (lo + hi);
+  for (int k = first; k < first + count; ++k) {
+    const glm::uvec3 tri = mesh_.triangles[size_t(order_[size_t(k)])];
+    for (int v = 0; v < 3; ++v) node.radius = std::max(node.radius, glm::length(mesh_.positions[tri[v]] - node.centre));
+  }
+  if (count > kLeafTriangles && depth < kMaxDepth) {
+    // Split at the median centroid along the widest axis.
+    const glm::vec3 extent = hi - lo;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+    const int half = count / 2;
+    std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
+                     [&](int x, int y) { return centroid_[size_t(x)][axis] < centroid_[size_t(y)][axis]; });
+    node.left = build(first, half, depth + 1);
+    node.right = build(first + half, count - half, depth + 1);
+  }
+  nodes_[size_t(index)] = node;
+  return index;
+}
+
+// The solid angle of one triangle at p over 4 pi (Van Oosterom & Strackee, IEEE TBME 1983).
+float WindingNumber::exactAt(int triangle, glm::vec3 p) const {
+  const glm::uvec3 tri = mesh_.triangles[size_t(triangle)];
+  const glm::vec3 a = mesh_.positions[tri.x] - p, b = mesh_.positions[tri.y] - p, c = mesh_.positions[tri.z] - p;
+  const float la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+  const float numerator = glm::dot(a, glm::cross(b, c));
+  const float denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
+  return std::atan2(numerator, denominator) / (2.0f * std::numbers::pi_v<float>);
+}
+
+float WindingNumber::at(glm::vec3 p) const {
+  if (nodes_.empty()) return 0.0f;
+  float w = 0.0f;
+  int stack[2 * kMaxDepth + 4];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[size_t(stack[--top])];
+    const glm::vec3 r = node.centre - p;
+    const float distance = glm::length(r);
+    if (distance > kFarField * node.radius) {
+      // The node's dipole: its vector area seen from p.
+      w += glm::dot(r, node.area_normal) / (4.0f * std::numbers::pi_v<float> * distance * distance * distance);
+    } else if (node.left < 0) {
+      for (int k = node.first; k < node.first + node.count; ++k) w += exactAt(order_[size_t(k)], p);
+    } else {
+      stack[top++] = node.left;
+      stack[top++] = node.right;
+    }
+  }
+  return w;
+}
+
+}  // namespace boxcast
