@@ -278,7 +278,7 @@ int runBenchAccuracy(const AccuracyOptions& given) {
   std::vector<double> holes_max(budgets.size()), phantoms_max(budgets.size());
   Table table({"method", "representation", "linear", "refine", "iou_mean", "iou_min", "holes_max", "phantoms_max",
                "depth_median",
-               "depth_p99", "psnr_db", "ms", "pareto_median", "pareto_p99"});
+               "depth_p99", "psnr_db", "ms", "pareto_median", "pareto_p99", "pareto_iou", "pareto_holes"});
   std::vector<double> ms(budgets.size()), median(budgets.size()), p99(budgets.size()), iou_mean(budgets.size()),
       iou_min(budgets.size()), psnr(budgets.size());
   // Timing passes go over every budget in turn and each frame keeps its fastest pass: other work on
@@ -351,14 +351,28 @@ int runBenchAccuracy(const AccuracyOptions& given) {
   if (ctx.validationErrors() > 0)
     std::fprintf(stderr, "boxcast bench accuracy: %u validation errors\n", ctx.validationErrors());
 
-  const std::vector<bool> front_median = paretoFront(budgets, ms, median);
-  const std::vector<bool> front_p99 = paretoFront(budgets, ms, p99);
+  // What each front trades against time; all lower-is-better, so IoU enters as its loss.
+  struct Measure {
+    const char* title;
+    const char* y_label;
+    std::vector<double> values;
+  };
+  std::vector<double> iou_loss(budgets.size());
+  for (size_t b = 0; b < budgets.size(); ++b) iou_loss[b] = 1.0 - iou_min[b];
+  const std::vector<Measure> measures = {{"median depth error", "depth error / box diagonal", median},
+                                         {"99th percentile depth error", "depth error / box diagonal", p99},
+                                         {"1 - worst-view IoU", "1 - IoU (worst view of any mesh)", iou_loss},
+                                         {"worst-view holes", "holes / mesh pixels (worst view)", holes_max}};
+  std::vector<std::vector<bool>> fronts;
+  for (const Measure& m : measures) fronts.push_back(paretoFront(budgets, ms, m.values));
+  const std::vector<bool>& front_median = fronts[0];
+  const std::vector<bool>& front_p99 = fronts[1];
   for (size_t b = 0; b < budgets.size(); ++b)
     table.addRow({searchMethodName(budgets[b].method), representationName(budgets[b].representation),
                   budgets[b].linear, budgets[b].refine, Cell(iou_mean[b], 5), Cell(iou_min[b], 5),
                   Cell(holes_max[b], 4), Cell(phantoms_max[b], 4),
                   Cell(median[b], 4), Cell(p99[b], 4), Cell(psnr[b], 4), Cell(ms[b], 4), int(front_median[b]),
-                  int(front_p99[b])});
+                  int(front_p99[b]), int(fronts[2][b]), int(fronts[3][b])});
 
   std::printf("\nAll budgets (depth errors are fractions of the box diagonal; holes and phantoms are the\n"
               "worst view's mesh-covered pixels the impostor misses, or shows where the mesh is not, outside\n"
@@ -375,19 +389,19 @@ int runBenchAccuracy(const AccuracyOptions& given) {
     }
   std::printf("\nPer mesh, worst view:\n%s", meshes_table.aligned().c_str());
   // The fronts, fastest first.
-  for (int which = 0; which < 2; ++which) {
-    const std::vector<bool>& front = which == 0 ? front_median : front_p99;
+  for (size_t which = 0; which < measures.size(); ++which) {
+    const std::vector<bool>& front = fronts[which];
     for (Representation rep : representations) {
-      Table f({"method", "linear", "refine", "depth_median", "depth_p99", "iou_mean", "psnr_db", "ms"});
+      Table f({"method", "linear", "refine", "iou_min", "holes_max", "depth_median", "depth_p99", "ms"});
       std::vector<size_t> rows;
       for (size_t b = 0; b < budgets.size(); ++b)
         if (front[b] && budgets[b].representation == rep) rows.push_back(b);
       std::sort(rows.begin(), rows.end(), [&](size_t x, size_t y) { return ms[x] < ms[y]; });
       for (size_t b : rows)
-        f.addRow({searchMethodName(budgets[b].method), budgets[b].linear, budgets[b].refine, Cell(median[b], 4),
-                  Cell(p99[b], 4), Cell(iou_mean[b], 5), Cell(psnr[b], 4), Cell(ms[b], 4)});
-      std::printf("\nPareto front, %s, %s depth error against time:\n%s", representationName(rep),
-                  which == 0 ? "median" : "99th percentile", f.aligned().c_str());
+        f.addRow({searchMethodName(budgets[b].method), budgets[b].linear, budgets[b].refine, Cell(iou_min[b], 5),
+                  Cell(holes_max[b], 4), Cell(median[b], 4), Cell(p99[b], 4), Cell(ms[b], 4)});
+      std::printf("\nPareto front, %s, %s against time:\n%s", representationName(rep), measures[which].title,
+                  f.aligned().c_str());
     }
   }
 
@@ -398,16 +412,17 @@ int runBenchAccuracy(const AccuracyOptions& given) {
     std::printf("\nCSV: %s\n", o.csv.c_str());
   }
   if (!o.plot.empty()) {
-    // Per method its own front (its best budgets) and the overall front, for both percentiles.
+    // Per measure and representation, each method's own front (its best budgets).
     std::vector<PlotPanel> panels;
     for (Representation rep : representations)
-      for (int which = 0; which < 2; ++which) {
-        const std::vector<double>& error = which == 0 ? median : p99;
+      for (const Measure& measure : measures) {
+        // Log axes: a measure of exactly 0 (no holes) is drawn at 1e-5.
+        std::vector<double> error = measure.values;
+        for (double& e : error) e = std::max(e, 1e-5);
         PlotPanel panel;
-        panel.title = std::string(representationName(rep)) + ": " + (which == 0 ? "median" : "99th percentile") +
-                      " depth error against time";
+        panel.title = std::string(representationName(rep)) + ": " + measure.title + " against time";
         panel.x_label = "impostor pass, ms per frame";
-        panel.y_label = "depth error / box diagonal";
+        panel.y_label = measure.y_label;
         panel.log_y = true;
         for (SearchMethod m : methods) {
           std::vector<Budget> sub;
@@ -435,7 +450,7 @@ int runBenchAccuracy(const AccuracyOptions& given) {
       }
     PlotLayout layout;
     layout.title = "boxcast bench accuracy on " + ctx.deviceName() + " (each method's Pareto front)";
-    layout.columns = 2;
+    layout.columns = int(measures.size());  // a row per representation
     writePlotPng(o.plot, panels, layout);
     std::printf("plot: %s\n", o.plot.c_str());
   }
