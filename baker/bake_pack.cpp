@@ -86,8 +86,10 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     rep.p99_depth_error = c.p99_depth_error;
   };
   if (progress && settings.report) progress->phase = "checking";
-  if (settings.bake_planar && settings.report) fill(planar_report, checkPlanar(frames[0], planar_tiles[0], box));
-  if (settings.bake_cube && settings.report) fill(cube_report, checkCube(frames[0], cube_tiles[0], box));
+  // The mesh's side of every check below, cast once.
+  const ReportViews views = settings.report ? reportViews(frames[0], box) : ReportViews{};
+  if (settings.bake_planar && settings.report) fill(planar_report, checkPlanar(views, planar_tiles[0]));
+  if (settings.bake_cube && settings.report) fill(cube_report, checkCube(views, cube_tiles[0]));
 
   // Grown where the mesh needs it (BakeSettings::fit_to_mesh): the larger bake replaces the first
   // only if its report is better, so a pack that meets the bar, or that more would not help, keeps
@@ -105,7 +107,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     more.axis = settings.planar.axis;  // auto chooses again: with more layers another axis may lose less
     PlanarBakeResult r = bakePlanarInBox(frames[0], more, box);
     RepresentationReport rep{"planar", r.lost_surface_fraction, r.max_depth_complexity};
-    fill(rep, checkPlanar(frames[0], r.layers, box));
+    fill(rep, checkPlanar(views, r.layers));
     if (better(rep, planar_report)) {
       planar_report = rep;
       planar_tiles[0] = std::move(r.layers);
@@ -119,7 +121,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     more.resolution = kMaxGrownCubeResolution;
     CubeBakeResult r = bakeCube(frames[0], more, box);
     RepresentationReport rep{"cube", r.lost_surface_fraction, r.max_depth_complexity};
-    fill(rep, checkCube(frames[0], r.cube, box));
+    fill(rep, checkCube(views, r.cube));
     if (better(rep, cube_report)) {
       cube_report = rep;
       cube_tiles[0] = std::move(r.cube);

@@ -42,54 +42,68 @@ std::vector<glm::vec4> rgba(const PlanarLayers& g, int l0) {
   return out;
 }
 
+// Rows of `pixels` handed to every core in turn: body(y) for y in [0, pixels).
+void forEachRow(int pixels, const std::function<void(int)>& body) {
+  std::vector<std::thread> pool;
+  std::atomic<int> next_row{0};
+  for (unsigned t = 0; t < std::max(1u, std::thread::hardware_concurrency()); ++t)
+    pool.emplace_back([&] {
+      for (int y = next_row++; y < pixels; y = next_row++) body(y);
+    });
+  for (std::thread& t : pool) t.join();
+}
+
+// The ray of pixel (x, y) of the view from direction d: from the eye, through the pixel's centre.
+// Looking down -d with Camera::up()'s rule: +y unless the view is along y.
+struct ViewRay {
+  glm::vec3 eye, dir;
+};
+ViewRay viewRay(const Box& box, glm::vec3 d, int pixels, int x, int y) {
+  const float tan_half = std::tan(glm::radians(kFovYDegrees) * 0.5f);
+  const glm::vec3 eye = box.centre() + d * (kViewDistanceDiagonals * box.diagonal());
+  const glm::vec3 forward = -d;
+  const glm::vec3 helper = std::abs(forward.y) > 0.999f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+  const glm::vec3 right = glm::normalize(glm::cross(forward, helper)), up = glm::cross(right, forward);
+  const float sx = (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(pixels) - 1.0f) * tan_half;
+  const float sy = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(pixels)) * tan_half;
+  return {eye, glm::normalize(forward + sx * right + sy * up)};
+}
+
 // `castBaked(eye_box, back_box, pixel_angle)` returns the hit fraction on eye -> back, or a negative
-// miss. Each view is a perspective image of pixels x pixels; its rays are cast in parallel rows.
-ReprojectionCheck compare(const TriangleMesh& mesh, const Box& box, int pixels,
-                          const std::function<float(glm::vec3, glm::vec3, float)>& castBaked) {
-  const RayScene rays(mesh);
+// miss; the mesh's side comes from `views`.
+ReprojectionCheck compare(const ReportViews& views, const std::function<float(glm::vec3, glm::vec3, float)>& castBaked) {
+  const Box& box = views.box;
+  const int pixels = views.pixels;
   const float diagonal = box.diagonal();
   const glm::vec3 size = box.size();
-  const float tan_half = std::tan(glm::radians(kFovYDegrees) * 0.5f);
-  const float pixel_angle = 2.0f * tan_half / static_cast<float>(pixels);
+  const float pixel_angle = 2.0f * std::tan(glm::radians(kFovYDegrees) * 0.5f) / static_cast<float>(pixels);
   const size_t count = size_t(pixels) * size_t(pixels);
   uint64_t both = 0, either = 0;
   std::vector<float> errors;
   ReprojectionCheck check;
   check.silhouette_iou = 1.0;
   const std::vector<glm::vec3> dirs = viewDirections();
-  for (const glm::vec3& d : dirs) {
-    // Looking down -d from the eye, with Camera::up()'s rule: +y unless the view is along y.
-    const glm::vec3 eye = box.centre() + d * (kViewDistanceDiagonals * diagonal);
-    const glm::vec3 forward = -d;
-    const glm::vec3 helper = std::abs(forward.y) > 0.999f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
-    const glm::vec3 right = glm::normalize(glm::cross(forward, helper)), up = glm::cross(right, forward);
+  for (size_t v = 0; v < dirs.size(); ++v) {
+    const std::vector<float>& mesh_t = views.mesh_t[v];
     std::vector<uint8_t> mesh_mask(count), baked_mask(count);
     std::vector<float> view_errors(count, -1.0f);
-    std::vector<std::thread> pool;
-    std::atomic<int> next_row{0};
-    for (unsigned t = 0; t < std::max(1u, std::thread::hardware_concurrency()); ++t)
-      pool.emplace_back([&] {
-        for (int y = next_row++; y < pixels; y = next_row++)
-          for (int x = 0; x < pixels; ++x) {
-            const float sx = (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(pixels) - 1.0f) * tan_half;
-            const float sy = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(pixels)) * tan_half;
-            const glm::vec3 dir = glm::normalize(forward + sx * right + sy * up);
-            const float t_mesh = firstHit(rays, eye, dir, 4.0f * diagonal);
-            // Box coordinates are affine in model space: eye + s dir <-> eye_box + s dir_box.
-            const glm::vec3 eye_box = box.toUnit(eye), d_box = dir / size;
-            const float s_in = shader::boxEntryT(eye_box, d_box), s_out = shader::boxExitT(eye_box, d_box);
-            float t_baked = -1.0f;
-            if (s_in < s_out) {
-              const float f = castBaked(eye_box, eye_box + s_out * d_box, pixel_angle);
-              if (f >= 0.0f) t_baked = f * s_out;
-            }
-            const size_t p = size_t(y) * size_t(pixels) + size_t(x);
-            mesh_mask[p] = t_mesh >= 0.0f;
-            baked_mask[p] = t_baked >= 0.0f;
-            if (mesh_mask[p] && baked_mask[p]) view_errors[p] = std::abs(t_baked - t_mesh) / diagonal;
-          }
-      });
-    for (std::thread& t : pool) t.join();
+    forEachRow(pixels, [&](int y) {
+      for (int x = 0; x < pixels; ++x) {
+        const ViewRay ray = viewRay(box, dirs[v], pixels, x, y);
+        const size_t p = size_t(y) * size_t(pixels) + size_t(x);
+        // Box coordinates are affine in model space: eye + s dir <-> eye_box + s dir_box.
+        const glm::vec3 eye_box = box.toUnit(ray.eye), d_box = ray.dir / size;
+        const float s_in = shader::boxEntryT(eye_box, d_box), s_out = shader::boxExitT(eye_box, d_box);
+        float t_baked = -1.0f;
+        if (s_in < s_out) {
+          const float f = castBaked(eye_box, eye_box + s_out * d_box, pixel_angle);
+          if (f >= 0.0f) t_baked = f * s_out;
+        }
+        mesh_mask[p] = mesh_t[p] >= 0.0f;
+        baked_mask[p] = t_baked >= 0.0f;
+        if (mesh_mask[p] && baked_mask[p]) view_errors[p] = std::abs(t_baked - mesh_t[p]) / diagonal;
+      }
+    });
     uint64_t view_both = 0, view_either = 0, view_mesh = 0;
     for (size_t p = 0; p < count; ++p) {
       view_mesh += mesh_mask[p];
@@ -119,14 +133,38 @@ ReprojectionCheck compare(const TriangleMesh& mesh, const Box& box, int pixels,
 
 }  // namespace
 
+ReportViews reportViews(const TriangleMesh& mesh, const Box& box, int pixels) {
+  const RayScene rays(mesh);
+  ReportViews views{box, pixels, {}};
+  for (const glm::vec3& d : viewDirections()) {
+    std::vector<float>& t = views.mesh_t.emplace_back(size_t(pixels) * size_t(pixels));
+    forEachRow(pixels, [&](int y) {
+      for (int x = 0; x < pixels; ++x) {
+        const ViewRay ray = viewRay(box, d, pixels, x, y);
+        t[size_t(y) * size_t(pixels) + size_t(x)] = firstHit(rays, ray.eye, ray.dir, 4.0f * box.diagonal());
+      }
+    });
+  }
+  return views;
+}
+
 ReprojectionCheck checkPlanar(const TriangleMesh& mesh, const PlanarLayers& layers, const Box& box, int pixels) {
+  return checkPlanar(reportViews(mesh, box, pixels), layers);
+}
+
+ReprojectionCheck checkCube(const TriangleMesh& mesh, const CubeLayers& cube, const Box& box, int pixels) {
+  return checkCube(reportViews(mesh, box, pixels), cube);
+}
+
+ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& layers) {
+  const Box& box = views.box;
   // More than 4 layers: each RGBA set is marched on its own and the nearer hit kept. Inside is the
   // union of all pairs, and both marches sample the same points, so the first inside sample of the
   // union is the first of either.
   std::vector<std::vector<glm::vec4>> sets;
   for (int l0 = 0; l0 < layers.layer_count; l0 += 4) sets.push_back(rgba(layers, l0));
   const shader::LayerPyramid no_pyramid;  // the default search reads none
-  return compare(mesh, box, pixels, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
+  return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
     float best = -1.0f;
     for (const std::vector<glm::vec4>& set : sets) {
       const shader::LayerTexture tex{layers.resolution, layers.resolution, set.data()};
@@ -139,14 +177,15 @@ ReprojectionCheck checkPlanar(const TriangleMesh& mesh, const PlanarLayers& laye
   });
 }
 
-ReprojectionCheck checkCube(const TriangleMesh& mesh, const CubeLayers& cube, const Box& box, int pixels) {
+ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube) {
+  const Box& box = views.box;
   // The shared march reads one RGBA texel (layers 0..3): the cube map's GPU layout.
   std::vector<std::vector<glm::vec4>> faces;
   shader::CubeLayerTexture tex;
   for (int f = 0; f < kCubeFaces; ++f) faces.push_back(rgba(cube.faces[f], 0));
   for (int f = 0; f < kCubeFaces; ++f) tex.faces[f] = {cube.resolution, cube.resolution, faces[f].data()};
   const glm::vec3 centre_box = box.toUnit(cube.centre), box_to_radius = box.size() / cube.radius;
-  return compare(mesh, box, pixels, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
+  return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
     const shader::CubeHit hit = shader::castCubeImpostorSearch(
         tex, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye, back, 0.0f, shader::kDefaultSearchMethod,
         shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps, pixel_angle, box.size());

@@ -30,6 +30,17 @@ inline constexpr double kIouBar = 0.97, kHoleBar = 0.01, kDepthErrorBar = 0.005;
 bool meetsAccuracyBar(const ReprojectionCheck& check);
 bool meetsAccuracyBar(const RepresentationReport& report);
 
+// The mesh's side of the check, cast once and shared by every representation and re-bake: per view
+// (viewDirections order) and pixel (row-major), the first hit's distance from the eye, < 0: none.
+struct ReportViews {
+  Box box;
+  int pixels = kReportPixels;
+  std::vector<std::vector<float>> mesh_t;
+};
+ReportViews reportViews(const TriangleMesh& mesh, const Box& box, int pixels = kReportPixels);
+ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& layers);
+ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube);
+
 ReprojectionCheck checkPlanar(const TriangleMesh& mesh, const PlanarLayers& layers, const Box& box,
                               int pixels = kReportPixels);
 ReprojectionCheck checkCube(const TriangleMesh& mesh, const CubeLayers& cube, const Box& box,

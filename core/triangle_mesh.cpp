@@ -4,17 +4,27 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <vector>
 
 namespace boxcast {
 
 size_t boundaryEdgeCount(const TriangleMesh& mesh) {
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  // Every edge as one sorted 64-bit key (lower index high); an edge whose key appears once is open.
+  std::vector<uint64_t> edges;
+  edges.reserve(3 * mesh.triangles.size());
   for (const glm::uvec3& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k)
-      ++edges[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+    for (int k = 0; k < 3; ++k) {
+      const uint64_t a = std::min(t[k], t[(k + 1) % 3]), b = std::max(t[k], t[(k + 1) % 3]);
+      edges.push_back(a << 32 | b);
+    }
+  std::sort(edges.begin(), edges.end());
   size_t open = 0;
-  for (const auto& [edge, count] : edges) open += count == 1;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    open += j - i == 1;
+    i = j;
+  }
   return open;
 }
 
