@@ -95,8 +95,14 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   // only if its report is better, so a pack that meets the bar, or that more would not help, keeps
   // its size.
   std::string grown;
-  const auto better = [](const RepresentationReport& a, const RepresentationReport& b) {
-    return a.silhouette_iou > b.silhouette_iou + 1e-3 || a.hole_fraction < b.hole_fraction - 1e-3;
+  // The larger bake's report, put in place of `current` if it measures better.
+  const auto takeIfBetter = [&](RepresentationReport larger, const ReprojectionCheck& check,
+                                RepresentationReport& current) {
+    fill(larger, check);
+    if (larger.silhouette_iou <= current.silhouette_iou + 1e-3 && larger.hole_fraction >= current.hole_fraction - 1e-3)
+      return false;
+    current = larger;
+    return true;
   };
   const bool fit = settings.fit_to_mesh && settings.report && !animated;
   if (fit && settings.bake_planar && !meetsAccuracyBar(planar_report) && planar_report.lost_surface_fraction > 0.0 &&
@@ -106,10 +112,8 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     more.layers = kMaxPlanarLayers;
     more.axis = settings.planar.axis;  // auto chooses again: with more layers another axis may lose less
     PlanarBakeResult r = bakePlanarInBox(frames[0], more, box);
-    RepresentationReport rep{"planar", r.lost_surface_fraction, r.max_depth_complexity};
-    fill(rep, checkPlanar(views, r.layers));
-    if (better(rep, planar_report)) {
-      planar_report = rep;
+    if (takeIfBetter({"planar", r.lost_surface_fraction, r.max_depth_complexity}, checkPlanar(views, r.layers),
+                     planar_report)) {
       planar_tiles[0] = std::move(r.layers);
       planar.axis = planar_tiles[0].axis;
       grown += " grown_layers=" + std::to_string(kMaxPlanarLayers);
@@ -120,10 +124,8 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     CubeBakeSettings more = cube;
     more.resolution = kMaxGrownCubeResolution;
     CubeBakeResult r = bakeCube(frames[0], more, box);
-    RepresentationReport rep{"cube", r.lost_surface_fraction, r.max_depth_complexity};
-    fill(rep, checkCube(views, r.cube));
-    if (better(rep, cube_report)) {
-      cube_report = rep;
+    if (takeIfBetter({"cube", r.lost_surface_fraction, r.max_depth_complexity}, checkCube(views, r.cube),
+                     cube_report)) {
       cube_tiles[0] = std::move(r.cube);
       grown += " grown_cube_resolution=" + std::to_string(more.resolution);
     }

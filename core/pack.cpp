@@ -201,4 +201,11 @@ std::string fnv1a64Hex(const void* data, size_t size) {
   return text;
 }
 
+uint64_t packDiskBytes(const std::filesystem::path& dir) {
+  uint64_t bytes = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.is_regular_file()) bytes += entry.file_size();
+  return bytes;
+}
+
 }  // namespace boxcast

@@ -95,6 +95,9 @@ void writePack(const std::filesystem::path& dir, const Pack& pack);
 // Reads and validates a pack folder. Throws InputError("<file>: <field/problem>") on any mismatch.
 Pack readPack(const std::filesystem::path& dir);
 
+// The bytes of every file in the pack folder.
+uint64_t packDiskBytes(const std::filesystem::path& dir);
+
 // FNV-1a 64-bit, as 16 lower-case hex digits. Used for the source and settings hashes.
 std::string fnv1a64Hex(const void* data, size_t size);
 

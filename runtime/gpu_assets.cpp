@@ -185,6 +185,27 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
   return gpu;
 }
 
+uint64_t packGpuBytes(const Pack& pack, bool cube) {
+  constexpr uint64_t kDepthTexel = 8, kSurfaceTexel = 4, kStandIn = kDepthTexel * 6 + 2 * kDepthTexel;
+  const PlanarLayers& planar = pack.manifest.animation ? pack.planar_atlas : pack.planar;
+  if (cube) {
+    if (!pack.cube) return 0;
+    const uint64_t texels = uint64_t(pack.cube->resolution) * uint64_t(pack.cube->resolution) * kCubeFaces;
+    return texels * (kDepthTexel + 2 * kSurfaceTexel * uint64_t(pack.cube->layer_count)) + kStandIn;
+  }
+  if (planar.resolution == 0) return 0;
+  // Level 0, then the pyramid's levels: halved while the side stays even (cpu_layer_pyramid.h).
+  uint64_t depth_texels = uint64_t(planar.resolution) * uint64_t(planar.resolution);
+  for (int side = planar.resolution / 2;; side /= 2) {
+    depth_texels += uint64_t(side) * uint64_t(side);
+    if (side < 2 || side % 2 != 0) break;
+  }
+  const uint64_t depth_images = planar.layer_count > 4 ? 2 : 1;
+  const uint64_t texels = uint64_t(planar.resolution) * uint64_t(planar.resolution);
+  return depth_images * depth_texels * kDepthTexel + texels * 2 * kSurfaceTexel * uint64_t(planar.layer_count) +
+         kStandIn;
+}
+
 void destroyPack(const VulkanContext& ctx, GpuPack& pack) {
   destroyImage(ctx, pack.depth_layers);
   destroyImage(ctx, pack.depth_layers_high);

@@ -33,6 +33,11 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
                    VkDescriptorSetLayout layout, VkSampler sampler, glm::vec3 tint);
 void destroyPack(const VulkanContext& ctx, GpuPack& pack);
 
+// The bytes uploadPack allocates on the GPU for `pack` drawn as a cube map or as planar layers: the
+// depth images (RGBA16F; planar with its skip pyramid as mips, twice for 8 layers), the normals and
+// the albedo (RGBA8 per layer), and the 1-texel stand-ins.
+uint64_t packGpuBytes(const Pack& pack, bool cube);
+
 // Non-indexed triangles (3 vertices each: position, corner normal), so creases stay sharp.
 struct GpuMesh {
   GpuBuffer vertices;

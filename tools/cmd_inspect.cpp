@@ -11,6 +11,7 @@
 #include "cli_common.h"
 #include "core/input_error.h"
 #include "core/pack.h"
+#include "runtime/gpu_assets.h"
 
 namespace boxcast::cli {
 namespace {
@@ -62,7 +63,13 @@ Runner addInspectCommand(CLI::App& app) {
     const Pack pack = readPack(*pack_dir);
     std::ifstream manifest(std::filesystem::path(*pack_dir) / "manifest.json");
     std::printf("pack %s\n%s\n", pack_dir->c_str(), std::string(std::istreambuf_iterator<char>(manifest), {}).c_str());
-    std::printf("bake report:\n%s", formatReport(pack.manifest.report).c_str());
+    std::printf("bake report:\n  surface %s\n%s", surfaceDescription(pack.manifest.boundary_edges).c_str(),
+                formatReport(pack.manifest.report).c_str());
+    std::printf("bytes: %llu on disk", static_cast<unsigned long long>(packDiskBytes(*pack_dir)));
+    for (const bool cube : {false, true})
+      if (const uint64_t gpu = packGpuBytes(pack, cube); gpu > 0)
+        std::printf(", %llu on the GPU drawn as %s", static_cast<unsigned long long>(gpu), cube ? "a cube map" : "planar layers");
+    std::printf("\n");
     if (!dump->empty()) {
       std::filesystem::create_directories(*dump);
       const PlanarLayers& planar = pack.manifest.animation ? pack.planar_atlas : pack.planar;

@@ -23,6 +23,7 @@
 #include "core/pack.h"
 #include "cli_fixture.h"
 #include "demo_scenes/shapes.h"
+#include "runtime/gpu_assets.h"
 
 namespace boxcast {
 namespace {
@@ -339,6 +340,18 @@ TEST_F(BakeCli, ReportAndInspectDumpOfATorusWithEightLayers) {
     ASSERT_TRUE(cube) << kind;
     EXPECT_EQ(cube->spec().height, 6 * 16);  // six faces stacked
   }
+  // What the pack takes: the folder's files, and the GPU images as counted by hand. Planar: two
+  // RGBA16F depth images (8 layers) of 32^2 with the pyramid 16^2 .. 1^2 (1365 texels), normals
+  // and albedo RGBA8 for 8 layers; cube: 6 faces of 16^2, depth and 4 layers of each; plus the
+  // 1-texel stand-ins (64 bytes).
+  EXPECT_EQ(packGpuBytes(pack, false), 2u * 1365u * 8u + 32u * 32u * 2u * 4u * 8u + 64u);
+  EXPECT_EQ(packGpuBytes(pack, true), 6u * 16u * 16u * (8u + 2u * 4u * 4u) + 64u);
+  EXPECT_NE(inspect.out.find("bytes: " + std::to_string(packDiskBytes(dir_ / "torus.pack")) + " on disk, " +
+                             std::to_string(packGpuBytes(pack, false)) + " on the GPU drawn as planar layers, " +
+                             std::to_string(packGpuBytes(pack, true)) + " on the GPU drawn as a cube map"),
+            std::string::npos)
+      << inspect.out;
+  EXPECT_NE(inspect.out.find("surface closed"), std::string::npos) << inspect.out;
 }
 
 // Points 1 and 3: one representation only; a built-in deformation and a mesh sequence become
