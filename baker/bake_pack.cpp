@@ -94,7 +94,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   // Grown where the mesh needs it (BakeSettings::fit_to_mesh): the larger bake replaces the first
   // only if its report is better, so a pack that meets the bar, or that more would not help, keeps
   // its size.
-  std::string grown;
+  std::string grown, grown_cube;
   // The larger bake's report, put in place of `current` if it measures better.
   const auto takeIfBetter = [&](RepresentationReport larger, const ReprojectionCheck& check,
                                 RepresentationReport& current) {
@@ -119,17 +119,21 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
       grown += " grown_layers=" + std::to_string(kMaxPlanarLayers);
     }
   }
-  if (fit && settings.bake_cube && !meetsAccuracyBar(cube_report) && cube.resolution < kMaxGrownCubeResolution) {
-    if (progress) progress->rows_total += kCubeFaces * kMaxGrownCubeResolution;
+  for (const int resolution : kGrownCubeResolutions) {
+    if (!fit || !settings.bake_cube || meetsAccuracyBar(cube_report)) break;
+    if (resolution <= cube.resolution) continue;
+    if (progress) progress->rows_total += kCubeFaces * resolution;
     CubeBakeSettings more = cube;
-    more.resolution = kMaxGrownCubeResolution;
+    more.resolution = resolution;
     CubeBakeResult r = bakeCube(frames[0], more, box);
-    if (takeIfBetter({"cube", r.lost_surface_fraction, r.max_depth_complexity}, checkCube(views, r.cube),
-                     cube_report)) {
-      cube_tiles[0] = std::move(r.cube);
-      grown += " grown_cube_resolution=" + std::to_string(more.resolution);
-    }
+    if (!takeIfBetter({"cube", r.lost_surface_fraction, r.max_depth_complexity}, checkCube(views, r.cube),
+                      cube_report))
+      break;
+    cube_tiles[0] = std::move(r.cube);
+    cube.resolution = resolution;
+    grown_cube = " grown_cube_resolution=" + std::to_string(resolution);
   }
+  grown += grown_cube;
   if (settings.bake_planar) m.report.push_back(planar_report);
   if (settings.bake_cube) m.report.push_back(cube_report);
 

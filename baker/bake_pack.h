@@ -34,10 +34,13 @@ struct BakeSettings {
 };
 
 inline constexpr int kCubeLayers = 4;
-// What BakeSettings::fit_to_mesh grows to: the most planar layers the runtime draws, and the
-// largest cube map it bakes again (twice the default 128).
+// What BakeSettings::fit_to_mesh grows to: the most planar layers the runtime draws, and the cube
+// map's resolutions tried in turn above the default 128, while each measures better and the bar is
+// still not met.
 inline constexpr int kMaxPlanarLayers = 8;
-inline constexpr int kMaxGrownCubeResolution = 256;
+// A third step was tried and dropped: it bought homer's cube map too little for its memory and bake
+// time (docs/results/real_meshes.md).
+inline constexpr int kGrownCubeResolutions[] = {256};
 
 // A mesh file, or (frames_pattern set) a printf-pattern mesh sequence (mesh_sequence.h).
 struct BakeSource {

@@ -224,13 +224,13 @@ std::string shortfallWarning(const std::string& pack, const RepresentationReport
   }
   // Layers that dropped crossings lose whole parts; otherwise the parts are thinner than a texel.
   const bool layers_short = !cube && layers < 8 && r.lost_surface_fraction > 1e-3;
-  const std::string fix = layers_short ? "--layers 8"
-                          : cube       ? "--cube-resolution " + std::to_string(2 * resolution)
-                                       : "--resolution " + std::to_string(2 * resolution);
+  const std::string fix = layers_short ? "more layers: --layers 8"
+                          : cube       ? "more texels: --cube-resolution " + std::to_string(2 * resolution)
+                                       : "more texels: --resolution " + std::to_string(2 * resolution);
   // Through an open mesh's holes its raster shows the inside of the far wall, which no volume has.
-  const std::string remedy = open_edges > 0 ? "closing the mesh's holes (" + std::to_string(open_edges) +
-                                                  " boundary edges) would fix it"
-                                            : "baking with " + fix + " would fix it";
+  const std::string remedy = open_edges > 0 ? "the mesh is open (" + std::to_string(open_edges) +
+                                                  " boundary edges): closing its holes is the fix"
+                                            : "the likely fix is " + fix;
   return "WARNING: " + pack + ": " + r.representation + " falls short of the accuracy bar (" + why + "); " + remedy;
 }
 
