@@ -127,7 +127,7 @@ void matchLayerSlots(GridBake& bake) {
               score += overlap ? 2 : -1;
             }
           }
-          // Ties keep the first assignment: the near-to-far order.
+          // Ties keep the first: the order the texel holds (near to far before the first sweep).
           if (best < 0 || score > best_score) best = int(q), best_score = score;
         }
         for (int s = 0; s < pairs; ++s) {

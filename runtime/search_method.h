@@ -20,7 +20,8 @@ namespace boxcast {
 //                after which the rest of the ray is marched with adaptive_secant (16 steps,
 //                refine_steps). Planar packs only: on a cube map it runs adaptive_secant with 16
 //                steps (cube_raycast.h);
-//   texel_secant: samples spaced by the finer of a texel of the bake and a pixel of the screen, at
+//   texel_secant: samples spaced by a texel of the bake, or a quarter pixel of the screen where that
+//                is coarser (raycast.h, kPixelCellFraction), at
 //                linear_steps samples per 10 such cells (10: one per cell), then refine_steps ITP
 //                steps; nothing that wide is stepped over, and small instances take few samples.
 enum class SearchMethod : int {
@@ -29,7 +30,7 @@ enum class SearchMethod : int {
   adaptive_binary = 2,  // step count from the ray's length in texels, then binary refinement
   adaptive_secant = 3,  // step count from the ray's length in texels, then ITP
   minmax_skip = 4,      // min/max pyramid empty-space skipping, exact bilinear intersection
-  texel_secant = 5,     // one sample per texel (or pixel, if coarser) along the ray, then ITP
+  texel_secant = 5,     // one sample per texel (or quarter pixel, if coarser) along the ray, then ITP
 };
 inline constexpr SearchMethod kSearchMethods[] = {SearchMethod::linear_binary, SearchMethod::linear_secant,
                                                   SearchMethod::adaptive_binary, SearchMethod::adaptive_secant,
@@ -46,11 +47,12 @@ inline const char* searchMethodName(SearchMethod m) {
   return "?";
 }
 
-// The default search and budget, chosen on the real-mesh corpus (docs/results/accuracy.md): the
-// cheapest budget whose worst view keeps every part a texel and a pixel wide. Risser's 10 linear +
+// The default search and budget, chosen on the real-mesh corpus (README, "Accuracy against time, on
+// real meshes"): the cheapest budget whose worst view, alone and in a crowd, keeps every part a
+// texel and a pixel wide. Risser's 10 linear +
 // 8 binary steps over the whole box lose legs, ears and horns on real models.
 inline constexpr SearchMethod kDefaultSearch = SearchMethod::texel_secant;
-inline constexpr int kDefaultLinearSteps = 10;  // texel+secant: one sample per texel (or pixel)
+inline constexpr int kDefaultLinearSteps = 10;  // texel+secant: one sample per resolved cell
 inline constexpr int kDefaultRefineSteps = 4;
 
 // The method a name (searchMethodName's spelling) stands for, if any.
