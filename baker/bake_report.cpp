@@ -1,12 +1,11 @@
 #include "baker/bake_report.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <thread>
 
+#include "baker/layer_grid_bake.h"
 #include "baker/ray_scene.h"
 #include "core/coverage.h"
 #include "shaders/shared/cube_raycast.h"
@@ -42,15 +41,16 @@ std::vector<glm::vec4> rgba(const PlanarLayers& g, int l0) {
   return out;
 }
 
-// Rows of `pixels` handed to every core in turn: body(y) for y in [0, pixels).
-void forEachRow(int pixels, const std::function<void(int)>& body) {
-  std::vector<std::thread> pool;
-  std::atomic<int> next_row{0};
-  for (unsigned t = 0; t < std::max(1u, std::thread::hardware_concurrency()); ++t)
-    pool.emplace_back([&] {
-      for (int y = next_row++; y < pixels; y = next_row++) body(y);
-    });
-  for (std::thread& t : pool) t.join();
+// body(x, y) for every pixel of a view, rows handed to every core in turn (the bake's own loop).
+void forEachPixel(int pixels, const std::function<void(int, int)>& body) {
+  BakeStats unused;
+  forEachTexel(
+      pixels, 0,
+      [&](int x, int y, CrossingCollector&) {
+        body(x, y);
+        return BakeStats{};
+      },
+      unused);
 }
 
 // The ray of pixel (x, y) of the view from direction d: from the eye, through the pixel's centre.
@@ -87,22 +87,20 @@ ReprojectionCheck compare(const ReportViews& views, const std::function<float(gl
     const std::vector<float>& mesh_t = views.mesh_t[v];
     std::vector<uint8_t> mesh_mask(count), baked_mask(count);
     std::vector<float> view_errors(count, -1.0f);
-    forEachRow(pixels, [&](int y) {
-      for (int x = 0; x < pixels; ++x) {
-        const ViewRay ray = viewRay(box, dirs[v], pixels, x, y);
-        const size_t p = size_t(y) * size_t(pixels) + size_t(x);
-        // Box coordinates are affine in model space: eye + s dir <-> eye_box + s dir_box.
-        const glm::vec3 eye_box = box.toUnit(ray.eye), d_box = ray.dir / size;
-        const float s_in = shader::boxEntryT(eye_box, d_box), s_out = shader::boxExitT(eye_box, d_box);
-        float t_baked = -1.0f;
-        if (s_in < s_out) {
-          const float f = castBaked(eye_box, eye_box + s_out * d_box, pixel_angle);
-          if (f >= 0.0f) t_baked = f * s_out;
-        }
-        mesh_mask[p] = mesh_t[p] >= 0.0f;
-        baked_mask[p] = t_baked >= 0.0f;
-        if (mesh_mask[p] && baked_mask[p]) view_errors[p] = std::abs(t_baked - mesh_t[p]) / diagonal;
+    forEachPixel(pixels, [&](int x, int y) {
+      const ViewRay ray = viewRay(box, dirs[v], pixels, x, y);
+      const size_t p = size_t(y) * size_t(pixels) + size_t(x);
+      // Box coordinates are affine in model space: eye + s dir <-> eye_box + s dir_box.
+      const glm::vec3 eye_box = box.toUnit(ray.eye), d_box = ray.dir / size;
+      const float s_in = shader::boxEntryT(eye_box, d_box), s_out = shader::boxExitT(eye_box, d_box);
+      float t_baked = -1.0f;
+      if (s_in < s_out) {
+        const float f = castBaked(eye_box, eye_box + s_out * d_box, pixel_angle);
+        if (f >= 0.0f) t_baked = f * s_out;
       }
+      mesh_mask[p] = mesh_t[p] >= 0.0f;
+      baked_mask[p] = t_baked >= 0.0f;
+      if (mesh_mask[p] && baked_mask[p]) view_errors[p] = std::abs(t_baked - mesh_t[p]) / diagonal;
     });
     uint64_t view_both = 0, view_either = 0, view_mesh = 0;
     for (size_t p = 0; p < count; ++p) {
@@ -138,11 +136,9 @@ ReportViews reportViews(const TriangleMesh& mesh, const Box& box, int pixels) {
   ReportViews views{box, pixels, {}};
   for (const glm::vec3& d : viewDirections()) {
     std::vector<float>& t = views.mesh_t.emplace_back(size_t(pixels) * size_t(pixels));
-    forEachRow(pixels, [&](int y) {
-      for (int x = 0; x < pixels; ++x) {
-        const ViewRay ray = viewRay(box, d, pixels, x, y);
-        t[size_t(y) * size_t(pixels) + size_t(x)] = firstHit(rays, ray.eye, ray.dir, 4.0f * box.diagonal());
-      }
+    forEachPixel(pixels, [&](int x, int y) {
+      const ViewRay ray = viewRay(box, d, pixels, x, y);
+      t[size_t(y) * size_t(pixels) + size_t(x)] = firstHit(rays, ray.eye, ray.dir, 4.0f * box.diagonal());
     });
   }
   return views;

@@ -27,6 +27,7 @@
 #include <gtest/gtest.h>
 
 #include "baker/bake_pack.h"
+#include "baker/bake_report.h"
 #include "baker/mesh_corpus.h"
 #include "baker/mesh_loader.h"
 #include "demo_scenes/asteroid.h"
@@ -40,12 +41,13 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr uint32_t kImageSide = 256;
-constexpr double kIouBar = 0.97, kHoleBar = 0.01, kDepthBar = 0.005;
+// The bar (kIouBar, kHoleBar, kDepthErrorBar) is the bake's own, bake_report.h: the report and this
+// test hold packs to the same one.
 
 // Where a (mesh, representation, path) falls short of the bar with the default settings, the bound
 // it is held to instead: just under what was measured here. Keys: "mesh/representation/path".
 struct Bounds {
-  double iou = kIouBar, holes = kHoleBar, depth = kDepthBar;
+  double iou = kIouBar, holes = kHoleBar, depth = kDepthErrorBar;
 };
 const std::map<std::string, Bounds>& shortfalls() {
   // homer's cube map: the bake grows it to 256 texels a face and it is still 1.3 % short in holes
