@@ -42,9 +42,9 @@ GpuImage uploadDepth(const VulkanContext& ctx, const std::vector<const PlanarLay
 }
 
 // Planar depth layers first..first+3 (those past the pack's count as empty, inverted pairs (1, 0))
-// with the skip pyramid (shaders/shared/cpu_layer_pyramid.h) as
-// mip levels 1..: level 0 is what every march samples (the sampler's maxLod = 0 keeps filtering
-// there), the coarser levels are min/max bounds that only kSearchMinMaxSkip reads, with texelFetch.
+// with the skip pyramid (shaders/shared/cpu_layer_pyramid.h) as mip levels 1..: level 0 is what
+// every march samples (the sampler's maxLod = 0 keeps filtering there), the coarser levels are
+// min/max bounds that only kSearchMinMaxSkip reads, with texelFetch.
 GpuImage uploadDepthWithPyramid(const VulkanContext& ctx, const PlanarLayers& layers, int first) {
   const uint32_t res = uint32_t(layers.resolution);
   const size_t texels = size_t(res) * res;
