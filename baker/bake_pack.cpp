@@ -9,6 +9,7 @@
 #include "baker/animation_atlas.h"
 #include "baker/bake_report.h"
 #include "baker/cube_bake.h"
+#include "baker/layer_grid_bake.h"
 #include "baker/mesh_loader.h"
 #include "baker/mesh_sequence.h"
 #include "baker/obj_materials.h"
@@ -61,17 +62,21 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   cube.layers = kCubeLayers;
   cube.threads = settings.threads;
   cube.rows_done = rows;
+  // Frame 0's rays and shading, kept for the report and any re-bake below.
+  std::optional<BakeMesh> first;
   for (const TriangleMesh& frame : frames) {
+    std::optional<BakeMesh> other;
+    const BakeMesh& mesh = first ? other.emplace(frame) : first.emplace(frame);
     if (settings.bake_planar) {
-      PlanarBakeResult r = bakePlanarInBox(frame, planar, box);
+      PlanarBakeResult r = bakePlanarInBox(mesh, planar, box);
       planar.axis = r.layers.axis;  // auto chooses on frame 0; the others follow
       planar_report.lost_surface_fraction += r.lost_surface_fraction / static_cast<double>(frames.size());
       planar_report.max_depth_complexity = std::max(planar_report.max_depth_complexity, r.max_depth_complexity);
       planar_tiles.push_back(std::move(r.layers));
     }
     if (settings.bake_cube) {
-      if (!cube.centre) cube.centre = chooseCubeCentre(frame, box, kCubeLayers, settings.threads);
-      CubeBakeResult r = bakeCube(frame, cube, box);
+      if (!cube.centre) cube.centre = chooseCubeCentre(mesh, box, kCubeLayers, settings.threads);
+      CubeBakeResult r = bakeCube(mesh, cube, box);
       cube_report.lost_surface_fraction += r.lost_surface_fraction / static_cast<double>(frames.size());
       cube_report.max_depth_complexity = std::max(cube_report.max_depth_complexity, r.max_depth_complexity);
       cube_tiles.push_back(std::move(r.cube));
@@ -87,7 +92,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   };
   if (progress && settings.report) progress->phase = "checking";
   // The mesh's side of every check below, cast once.
-  const ReportViews views = settings.report ? reportViews(frames[0], box) : ReportViews{};
+  const ReportViews views = settings.report ? reportViews(first->rays, box) : ReportViews{};
   if (settings.bake_planar && settings.report) fill(planar_report, checkPlanar(views, planar_tiles[0]));
   if (settings.bake_cube && settings.report) fill(cube_report, checkCube(views, cube_tiles[0]));
 
@@ -111,7 +116,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     PlanarBakeSettings more = planar;
     more.layers = kMaxPlanarLayers;
     more.axis = settings.planar.axis;  // auto chooses again: with more layers another axis may lose less
-    PlanarBakeResult r = bakePlanarInBox(frames[0], more, box);
+    PlanarBakeResult r = bakePlanarInBox(*first, more, box);
     if (takeIfBetter({"planar", r.lost_surface_fraction, r.max_depth_complexity}, checkPlanar(views, r.layers),
                      planar_report)) {
       planar_tiles[0] = std::move(r.layers);
@@ -125,7 +130,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     if (progress) progress->rows_total += kCubeFaces * resolution;
     CubeBakeSettings more = cube;
     more.resolution = resolution;
-    CubeBakeResult r = bakeCube(frames[0], more, box);
+    CubeBakeResult r = bakeCube(*first, more, box);
     if (!takeIfBetter({"cube", r.lost_surface_fraction, r.max_depth_complexity}, checkCube(views, r.cube),
                       cube_report))
       break;
@@ -137,7 +142,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   if (settings.bake_planar) m.report.push_back(planar_report);
   if (settings.bake_cube) m.report.push_back(cube_report);
 
-  m.boundary_edges = boundaryEdgeCount(frames[0]);
+  m.boundary_edges = first->shading.boundary_edges;
   m.source_mesh = source_name;
   m.source_hash = source_hash;
   // The hash covers the settings as requested, so "were these settings baked already?" can be

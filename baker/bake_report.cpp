@@ -53,21 +53,45 @@ void forEachPixel(int pixels, const std::function<void(int, int)>& body) {
       unused);
 }
 
-// The ray of pixel (x, y) of the view from direction d: from the eye, through the pixel's centre.
-// Looking down -d with Camera::up()'s rule: +y unless the view is along y.
+// The rays of the view from direction d: from the eye, through each pixel's centre. Looking down -d
+// with Camera::up()'s rule: +y unless the view is along y.
 struct ViewRay {
   glm::vec3 eye, dir;
 };
-ViewRay viewRay(const Box& box, glm::vec3 d, int pixels, int x, int y) {
-  const float tan_half = std::tan(glm::radians(kFovYDegrees) * 0.5f);
-  const glm::vec3 eye = box.centre() + d * (kViewDistanceDiagonals * box.diagonal());
-  const glm::vec3 forward = -d;
-  const glm::vec3 helper = std::abs(forward.y) > 0.999f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
-  const glm::vec3 right = glm::normalize(glm::cross(forward, helper)), up = glm::cross(right, forward);
-  const float sx = (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(pixels) - 1.0f) * tan_half;
-  const float sy = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(pixels)) * tan_half;
-  return {eye, glm::normalize(forward + sx * right + sy * up)};
-}
+class ViewRays {
+ public:
+  ViewRays(const Box& box, glm::vec3 d, int pixels)
+      : pixels_(static_cast<float>(pixels)),
+        tan_half_(std::tan(glm::radians(kFovYDegrees) * 0.5f)),
+        eye_(box.centre() + d * (kViewDistanceDiagonals * box.diagonal())),
+        forward_(-d) {
+    const glm::vec3 helper = std::abs(forward_.y) > 0.999f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+    right_ = glm::normalize(glm::cross(forward_, helper));
+    up_ = glm::cross(right_, forward_);
+  }
+  ViewRay operator()(int x, int y) const {
+    const float sx = (2.0f * (static_cast<float>(x) + 0.5f) / pixels_ - 1.0f) * tan_half_;
+    const float sy = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / pixels_) * tan_half_;
+    return {eye_, glm::normalize(forward_ + sx * right_ + sy * up_)};
+  }
+
+ private:
+  float pixels_, tan_half_;
+  glm::vec3 eye_, forward_, right_, up_;
+};
+
+// Layers l0..l0+3 of a grid as RGBA texels, with the flags that let the CPU sampler skip filtering
+// where every texel is empty (the march's decisions are unchanged: cpu_layer_texture.h).
+struct ReportTexture {
+  std::vector<glm::vec4> texels;
+  std::vector<unsigned char> empty_cells;
+  int resolution = 0;
+  ReportTexture(const PlanarLayers& g, int l0)
+      : texels(rgba(g, l0)),
+        empty_cells(shader::emptyFilterCells(g.resolution, g.resolution, texels.data())),
+        resolution(g.resolution) {}
+  shader::LayerTexture texture() const { return {resolution, resolution, texels.data(), empty_cells.data()}; }
+};
 
 // `castBaked(eye_box, back_box, pixel_angle)` returns the hit fraction on eye -> back, or a negative
 // miss; the mesh's side comes from `views`.
@@ -87,8 +111,9 @@ ReprojectionCheck compare(const ReportViews& views, const std::function<float(gl
     const std::vector<float>& mesh_t = views.mesh_t[v];
     std::vector<uint8_t> mesh_mask(count), baked_mask(count);
     std::vector<float> view_errors(count, -1.0f);
+    const ViewRays rays(box, dirs[v], pixels);
     forEachPixel(pixels, [&](int x, int y) {
-      const ViewRay ray = viewRay(box, dirs[v], pixels, x, y);
+      const ViewRay ray = rays(x, y);
       const size_t p = size_t(y) * size_t(pixels) + size_t(x);
       // Box coordinates are affine in model space: eye + s dir <-> eye_box + s dir_box.
       const glm::vec3 eye_box = box.toUnit(ray.eye), d_box = ray.dir / size;
@@ -132,12 +157,16 @@ ReprojectionCheck compare(const ReportViews& views, const std::function<float(gl
 }  // namespace
 
 ReportViews reportViews(const TriangleMesh& mesh, const Box& box, int pixels) {
-  const RayScene rays(mesh);
+  return reportViews(RayScene(mesh), box, pixels);
+}
+
+ReportViews reportViews(const RayScene& rays, const Box& box, int pixels) {
   ReportViews views{box, pixels, {}};
   for (const glm::vec3& d : viewDirections()) {
     std::vector<float>& t = views.mesh_t.emplace_back(size_t(pixels) * size_t(pixels));
+    const ViewRays view(box, d, pixels);
     forEachPixel(pixels, [&](int x, int y) {
-      const ViewRay ray = viewRay(box, d, pixels, x, y);
+      const ViewRay ray = view(x, y);
       t[size_t(y) * size_t(pixels) + size_t(x)] = firstHit(rays, ray.eye, ray.dir, 4.0f * box.diagonal());
     });
   }
@@ -157,13 +186,13 @@ ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& laye
   // More than 4 layers: each RGBA set is marched on its own and the nearer hit kept. Inside is the
   // union of all pairs, and both marches sample the same points, so the first inside sample of the
   // union is the first of either.
-  std::vector<std::vector<glm::vec4>> sets;
-  for (int l0 = 0; l0 < layers.layer_count; l0 += 4) sets.push_back(rgba(layers, l0));
+  std::vector<ReportTexture> sets;
+  for (int l0 = 0; l0 < layers.layer_count; l0 += 4) sets.emplace_back(layers, l0);
   const shader::LayerPyramid no_pyramid;  // the default search reads none
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
     float best = -1.0f;
-    for (const std::vector<glm::vec4>& set : sets) {
-      const shader::LayerTexture tex{layers.resolution, layers.resolution, set.data()};
+    for (const ReportTexture& set : sets) {
+      const shader::LayerTexture tex = set.texture();
       const shader::PlanarHit hit = shader::castPlanarImpostorSearch(
           tex, no_pyramid, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, layers.axis, shader::kDefaultSearchMethod,
           shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps, pixel_angle, box.size());
@@ -176,10 +205,10 @@ ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& laye
 ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube) {
   const Box& box = views.box;
   // The shared march reads one RGBA texel (layers 0..3): the cube map's GPU layout.
-  std::vector<std::vector<glm::vec4>> faces;
+  std::vector<ReportTexture> faces;
   shader::CubeLayerTexture tex;
-  for (int f = 0; f < kCubeFaces; ++f) faces.push_back(rgba(cube.faces[f], 0));
-  for (int f = 0; f < kCubeFaces; ++f) tex.faces[f] = {cube.resolution, cube.resolution, faces[f].data()};
+  for (int f = 0; f < kCubeFaces; ++f) faces.emplace_back(cube.faces[f], 0);
+  for (int f = 0; f < kCubeFaces; ++f) tex.faces[f] = faces[f].texture();
   const glm::vec3 centre_box = box.toUnit(cube.centre), box_to_radius = box.size() / cube.radius;
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
     const shader::CubeHit hit = shader::castCubeImpostorSearch(
@@ -191,11 +220,6 @@ ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube) {
 
 bool meetsAccuracyBar(const ReprojectionCheck& c) {
   return c.silhouette_iou >= kIouBar && c.hole_fraction <= kHoleBar && c.median_depth_error <= kDepthErrorBar;
-}
-
-bool meetsAccuracyBar(const RepresentationReport& r) {
-  return r.view_count == 0 ||
-         (r.silhouette_iou >= kIouBar && r.hole_fraction <= kHoleBar && r.median_depth_error <= kDepthErrorBar);
 }
 
 std::string shortfallWarning(const std::string& pack, const RepresentationReport& r, int layers, int resolution,
@@ -247,6 +271,11 @@ std::string formatReport(const std::vector<RepresentationReport>& report) {
                   r.silhouette_iou, 100.0 * r.hole_fraction, r.median_depth_error, r.p99_depth_error);
     text += line;
   }
+  const auto has = [&](const char* name) {
+    return std::any_of(report.begin(), report.end(), [&](const RepresentationReport& r) { return r.representation == name; });
+  };
+  if (has("planar") && has("cube"))
+    text += "  representation auto draws " + automaticRepresentation(report, true, true) + " (it measures better, or as well)\n";
   return text;
 }
 

@@ -5,12 +5,15 @@
 // measures what the renderer draws.
 #pragma once
 
+#include "core/accuracy_bar.h"
 #include "core/box.h"
 #include "core/cube_layers.h"
 #include "core/pack.h"
 #include "core/triangle_mesh.h"
 
 namespace boxcast {
+
+class RayScene;  // baker/ray_scene.h
 
 struct ReprojectionCheck {
   int view_count = 0;
@@ -24,11 +27,8 @@ struct ReprojectionCheck {
 
 inline constexpr int kReportPixels = 256;  // per side of each view
 
-// The accuracy bar a pack is held to (tests/gpu/test_real_meshes.cpp holds the real-mesh corpus to
-// it): the worst view's IoU, its holes, and the median depth error over the box diagonal.
-inline constexpr double kIouBar = 0.97, kHoleBar = 0.01, kDepthErrorBar = 0.005;
+// The accuracy bar (kIouBar, kHoleBar, kDepthErrorBar) is core/accuracy_bar.h's.
 bool meetsAccuracyBar(const ReprojectionCheck& check);
-bool meetsAccuracyBar(const RepresentationReport& report);
 
 // The mesh's side of the check, cast once and shared by every representation and re-bake: per view
 // (viewDirections order) and pixel (row-major), the first hit's distance from the eye, < 0: none.
@@ -38,6 +38,7 @@ struct ReportViews {
   std::vector<std::vector<float>> mesh_t;
 };
 ReportViews reportViews(const TriangleMesh& mesh, const Box& box, int pixels = kReportPixels);
+ReportViews reportViews(const RayScene& mesh_rays, const Box& box, int pixels = kReportPixels);
 ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& layers);
 ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube);
 

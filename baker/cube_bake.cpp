@@ -32,8 +32,9 @@ struct CubeBake {
   BakeStats stats;
 };
 
+// `albedo` false bakes no colour (the centre search only counts what is lost).
 CubeBake bakeFrom(const RayScene& rays, const SurfaceShading& shading, const Box& box, glm::vec3 centre,
-                  int resolution, int layer_count, int threads, std::atomic<int>* rows_done) {
+                  int resolution, int layer_count, int threads, std::atomic<int>* rows_done, bool albedo) {
   CubeBake out;
   CubeLayers& cube = out.cube;
   cube.centre = centre;
@@ -41,7 +42,7 @@ CubeBake bakeFrom(const RayScene& rays, const SurfaceShading& shading, const Box
   cube.resolution = resolution;
   cube.layer_count = layer_count;
   for (int face = 0; face < kCubeFaces; ++face) {
-    GridBake bake(resolution, layer_count, 0, shading.with_albedo);
+    GridBake bake(resolution, layer_count, 0, albedo);
     forEachTexel(
         resolution, threads,
         [&](int i, int j, CrossingCollector& collector) {
@@ -81,8 +82,11 @@ std::string CubeBakeSettings::canonical() const {
 }
 
 glm::vec3 chooseCubeCentre(const TriangleMesh& mesh, const Box& box, int layers, int threads) {
-  const RayScene rays(mesh);
-  const SurfaceShading shading(mesh, false);
+  return chooseCubeCentre(BakeMesh(mesh), box, layers, threads);
+}
+
+glm::vec3 chooseCubeCentre(const BakeMesh& bake_mesh, const Box& box, int layers, int threads) {
+  const TriangleMesh& mesh = bake_mesh.mesh;
   std::vector<glm::vec3> candidates = {box.centre()};
   glm::vec3 centroid(0.0f);
   for (const glm::vec3& p : mesh.positions) centroid += p;
@@ -95,7 +99,9 @@ glm::vec3 chooseCubeCentre(const TriangleMesh& mesh, const Box& box, int layers,
   glm::vec3 best = candidates[0];
   double best_loss = 2.0;
   for (const glm::vec3& c : candidates) {
-    const double loss = bakeFrom(rays, shading, box, c, kCentreSearchResolution, layers, threads, nullptr).stats.lostFraction();
+    const double loss =
+        bakeFrom(bake_mesh.rays, bake_mesh.shading, box, c, kCentreSearchResolution, layers, threads, nullptr, false)
+            .stats.lostFraction();
     const bool nearer = glm::length(c - box.centre()) < glm::length(best - box.centre());
     if (loss < best_loss - kCentreTie || (loss <= best_loss + kCentreTie && nearer)) {
       best = c;
@@ -109,11 +115,16 @@ CubeBakeResult bakeCube(const TriangleMesh& mesh, const CubeBakeSettings& settin
   checkSettings(settings);
   if (mesh.triangles.empty() || mesh.corner_normals.size() != 3 * mesh.triangles.size())
     throw std::invalid_argument("bakeCube: mesh has no triangles or no corner normals");
+  return bakeCube(BakeMesh(mesh), settings, box);
+}
+
+CubeBakeResult bakeCube(const BakeMesh& mesh, const CubeBakeSettings& settings, const Box& box) {
+  checkSettings(settings);
+  if (mesh.mesh.triangles.empty() || mesh.mesh.corner_normals.size() != 3 * mesh.mesh.triangles.size())
+    throw std::invalid_argument("bakeCube: mesh has no triangles or no corner normals");
   const glm::vec3 centre = settings.centre ? *settings.centre : chooseCubeCentre(mesh, box, settings.layers, settings.threads);
-  const RayScene rays(mesh);
-  const SurfaceShading shading(mesh);
-  CubeBake bake = bakeFrom(rays, shading, box, centre, settings.resolution, settings.layers, settings.threads,
-                           settings.rows_done);
+  CubeBake bake = bakeFrom(mesh.rays, mesh.shading, box, centre, settings.resolution, settings.layers, settings.threads,
+                           settings.rows_done, true);
   CubeBakeResult result;
   result.cube = std::move(bake.cube);
   result.lost_surface_fraction = bake.stats.lostFraction();

@@ -11,6 +11,8 @@
 
 namespace boxcast {
 
+struct BakeMesh;  // baker/layer_grid_bake.h
+
 struct CubeBakeSettings {
   int resolution = 128;  // texels along each side of each face
   int layers = 4;        // depth layers (even, 2..8)
@@ -32,9 +34,12 @@ struct CubeBakeResult {
 // vertex centroid and a 3x3x3 grid of points in the middle half of the box; on a tie (within 0.1%
 // of the surface) the candidate nearest the box centre.
 glm::vec3 chooseCubeCentre(const TriangleMesh& mesh, const Box& box, int layers, int threads = 0);
+glm::vec3 chooseCubeCentre(const BakeMesh& mesh, const Box& box, int layers, int threads = 0);
 
 // Bakes from settings.centre (or the chosen centre); radius = distance to the farthest box corner,
 // so every point of the box has a normalised radial distance <= 1.
 CubeBakeResult bakeCube(const TriangleMesh& mesh, const CubeBakeSettings& settings, const Box& box);
+// The same with the mesh's ray scene and shading built once (several bakes of one mesh).
+CubeBakeResult bakeCube(const BakeMesh& mesh, const CubeBakeSettings& settings, const Box& box);
 
 }  // namespace boxcast

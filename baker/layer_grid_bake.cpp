@@ -16,8 +16,7 @@ double BakeStats::lostFraction() const {
   return crossings == 0 ? 0.0 : static_cast<double>(lost) / static_cast<double>(crossings);
 }
 
-SurfaceShading::SurfaceShading(const TriangleMesh& m, bool albedo)
-    : mesh(m), with_albedo(albedo), boundary_edges(boundaryEdgeCount(m)) {
+SurfaceShading::SurfaceShading(const TriangleMesh& m) : mesh(m), boundary_edges(boundaryEdgeCount(m)) {
   if (boundary_edges > 0) winding = std::make_unique<WindingNumber>(m);
   face_normal.reserve(mesh.triangles.size());
   for (const glm::uvec3& t : mesh.triangles)
@@ -56,7 +55,7 @@ BakeStats storeIntervals(const SurfaceShading& shading, const RayIntervals& foun
     layers.depth[at + 1] = (in.exit->t - t_offset) * depth_scale;
     layers.normal[at] = in.entry ? shading.normal(*in.entry) : normal_at_start;
     layers.normal[at + 1] = shading.normal(*in.exit);
-    if (shading.with_albedo) {
+    if (!layers.albedo.empty()) {  // a grid made without colour (GridBake) takes none
       layers.albedo[at] = shading.albedo(in.entry ? *in.entry : *in.exit);
       layers.albedo[at + 1] = shading.albedo(*in.exit);
     }

@@ -27,13 +27,22 @@ struct BakeStats {
 struct SurfaceShading {
   const TriangleMesh& mesh;
   std::vector<glm::vec3> face_normal;  // unnormalised, CCW: points out of the mesh
-  bool with_albedo = true;
   size_t boundary_edges = 0;               // 0: closed
   std::unique_ptr<WindingNumber> winding;  // open meshes: the inside rule where rays pass a hole
 
-  explicit SurfaceShading(const TriangleMesh& mesh, bool albedo = true);
+  explicit SurfaceShading(const TriangleMesh& mesh);
   glm::vec3 normal(const Crossing& c) const;
   glm::vec3 albedo(const Crossing& c) const { return mesh.albedoAt(c.prim, c.u, c.v); }
+};
+
+// A mesh as the bakes cast rays into it: its ray scene and its shading, built once per mesh and
+// shared by the planar bake, the cube map's centre search and bake, any larger re-bake and the bake
+// report (each built its own before, four Embree scenes and three shadings a bake).
+struct BakeMesh {
+  explicit BakeMesh(const TriangleMesh& m) : mesh(m), rays(m), shading(m) {}
+  const TriangleMesh& mesh;
+  RayScene rays;
+  SurfaceShading shading;
 };
 
 struct GridBake {

@@ -22,9 +22,10 @@ struct BakeInput {
   Box box;
 };
 
+// `albedo` false bakes no colour (the axis search only counts what is lost).
 GridBake bakeAxis(const BakeInput& in, int axis, int resolution, int layer_count, int threads,
-                  std::atomic<int>* rows_done) {
-  GridBake bake(resolution, layer_count, axis, in.shading.with_albedo);
+                  std::atomic<int>* rows_done, bool albedo) {
+  GridBake bake(resolution, layer_count, axis, albedo);
   const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
   const glm::vec3 size = in.box.size();
   const float margin = 1e-3f * size[axis];  // start just outside the box
@@ -60,7 +61,7 @@ GridBake bakeAxis(const BakeInput& in, int axis, int resolution, int layer_count
 int chooseAxis(const BakeInput& in, int layer_count, int threads) {
   double loss[3];
   for (int axis = 0; axis < 3; ++axis)
-    loss[axis] = bakeAxis(in, axis, kAutoAxisResolution, layer_count, threads, nullptr).stats.lostFraction();
+    loss[axis] = bakeAxis(in, axis, kAutoAxisResolution, layer_count, threads, nullptr, false).stats.lostFraction();
   const double best = std::min({loss[0], loss[1], loss[2]});
   const glm::vec3 size = in.box.size();
   int chosen = -1;
@@ -105,11 +106,15 @@ Box paddedBounds(const Box& bounds, int resolution) {
 PlanarBakeResult bakePlanarInBox(const TriangleMesh& mesh, const PlanarBakeSettings& settings, const Box& box) {
   checkSettings(settings);
   checkMesh(mesh);
-  const RayScene rays(mesh);
-  const SurfaceShading shading(mesh);
-  const BakeInput in{rays, shading, box};
+  return bakePlanarInBox(BakeMesh(mesh), settings, box);
+}
+
+PlanarBakeResult bakePlanarInBox(const BakeMesh& mesh, const PlanarBakeSettings& settings, const Box& box) {
+  checkSettings(settings);
+  checkMesh(mesh.mesh);
+  const BakeInput in{mesh.rays, mesh.shading, box};
   const int axis = settings.axis >= 0 ? settings.axis : chooseAxis(in, settings.layers, settings.threads);
-  GridBake bake = bakeAxis(in, axis, settings.resolution, settings.layers, settings.threads, settings.rows_done);
+  GridBake bake = bakeAxis(in, axis, settings.resolution, settings.layers, settings.threads, settings.rows_done, true);
   PlanarBakeResult result;
   result.layers = std::move(bake.layers);
   result.box = box;

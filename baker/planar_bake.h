@@ -10,6 +10,8 @@
 
 namespace boxcast {
 
+struct BakeMesh;  // baker/layer_grid_bake.h
+
 struct PlanarBakeSettings {
   int resolution = 256;  // texels along u and v
   int layers = 4;        // depth layers (even)
@@ -39,5 +41,7 @@ PlanarBakeResult bakePlanar(const TriangleMesh& mesh, const PlanarBakeSettings& 
 
 // Bakes in a given box (animation frames share one box that bounds them all).
 PlanarBakeResult bakePlanarInBox(const TriangleMesh& mesh, const PlanarBakeSettings& settings, const Box& box);
+// The same with the mesh's ray scene and shading built once (several bakes of one mesh).
+PlanarBakeResult bakePlanarInBox(const BakeMesh& mesh, const PlanarBakeSettings& settings, const Box& box);
 
 }  // namespace boxcast

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <random>
 #include <sstream>
 
@@ -60,20 +61,26 @@ Pack withMips(const Pack& pack) {
 
 void writeImages(const fs::path& dir, const Pack& pack) {
   const PlanarLayers& planar = pack.manifest.animation ? pack.planar_atlas : pack.planar;
-  if (planar.resolution > 0) {
-    checkGrid(planar, "planar");
-    writeLayerImages(dir, layerImageNames("planar", planar.layer_count), {&planar});
-  }
-  if (pack.cube) {
-    const CubeLayers& c = *pack.cube;
-    std::vector<const PlanarLayers*> faces;
-    for (const PlanarLayers& face : c.faces) {
+  if (planar.resolution == 0 && !pack.cube) throw std::invalid_argument("writePack: the pack has no representation");
+  if (planar.resolution > 0) checkGrid(planar, "planar");
+  std::vector<const PlanarLayers*> faces;
+  if (pack.cube)
+    for (const PlanarLayers& face : pack.cube->faces) {
       checkGrid(face, "cube");
       faces.push_back(&face);
     }
-    writeLayerImages(dir, layerImageNames("cube", c.layer_count), faces);
+  // The two representations' files are written side by side: encoding them (zip, deflate) is most
+  // of a pack's write time, and every file is written by its own encoder.
+  std::future<void> cube;
+  if (pack.cube)
+    cube = std::async(std::launch::async, [&] { writeLayerImages(dir, layerImageNames("cube", pack.cube->layer_count), faces); });
+  try {
+    if (planar.resolution > 0) writeLayerImages(dir, layerImageNames("planar", planar.layer_count), {&planar});
+  } catch (...) {
+    if (cube.valid()) cube.wait();  // its files are in `dir`, which the caller removes
+    throw;
   }
-  if (planar.resolution == 0 && !pack.cube) throw std::invalid_argument("writePack: the pack has no representation");
+  if (cube.valid()) cube.get();
 }
 
 void readLevels(const fs::path& dir, const ManifestGrid& g, const std::string& key, std::vector<PlanarLayers*> stack) {

@@ -8,6 +8,7 @@
 
 #include "bindings.h"
 #include "cpu_layer_pyramid.h"
+#include "core/accuracy_bar.h"
 #include "core/input_error.h"
 #include "runtime/vk_descriptors.h"
 
@@ -124,7 +125,8 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
   const bool has_planar = planar.resolution > 0;
   const bool has_cube = pack.cube.has_value() && pack.cube->resolution > 0;
   gpu.cube = representation == Representation::cube ||
-             (representation == Representation::automatic && !has_planar);
+             (representation == Representation::automatic &&
+              automaticRepresentation(pack.manifest.report, has_planar, has_cube) == "cube");
   if (gpu.cube ? !has_cube : !has_planar)
     throw InputError(name, std::string("the pack has no ") + (gpu.cube ? "cube map" : "planar layers") +
                                " to draw");

@@ -25,7 +25,7 @@ struct SceneMesh {
 struct ScenePack {
   std::string path;        // pack folder, resolved against the scene's folder
   glm::vec3 albedo{1.0f};  // tint multiplied with the baked albedo
-  std::string representation = "auto";  // auto (planar if baked, else cube), planar or cube
+  std::string representation = "auto";  // auto (the better measured, core/accuracy_bar.h), planar or cube
 };
 
 struct SceneInstanceSet {

@@ -5,15 +5,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <glm/glm.hpp>
 
 namespace boxcast::shader {
 
+// A texel whose layer pairs are all empty: (entry 1, exit 0), which no depth lies inside.
+inline constexpr glm::vec4 kEmptyLayerTexel{1.0f, 0.0f, 1.0f, 0.0f};
+
 struct LayerTexture {
   int width = 0;
   int height = 0;
   const glm::vec4* texels = nullptr;  // width * height RGBA, row j at texels[j * width]
+  // Optional (emptyFilterCells): (width + 1) x (height + 1) flags, cell (i, j) for i in -1..width-1
+  // at [(j + 1) * (width + 1) + i + 1], set where the four texels a bilinear fetch at cell (i, j)
+  // reads (after clamping) are all empty. Most of a march's samples land in such cells, and
+  // sampleLayers answers them without filtering; see there.
+  const unsigned char* empty_cells = nullptr;
 
   glm::vec4 fetch(int i, int j) const {
     i = std::clamp(i, 0, width - 1);
@@ -31,9 +40,29 @@ inline glm::vec4 sampleLayers(const LayerTexture& tex, glm::vec2 uv) {
   const float fy = y - y0;
   const int i = static_cast<int>(x0);
   const int j = static_cast<int>(y0);
+  // Filtering four empty texels gives (1, 0, 1, 0) up to rounding in the entries (1 (1 - f) + 1 f),
+  // while the exits stay exactly 0: no depth is inside either way, so the march decides the same.
+  if (tex.empty_cells && i >= -1 && i < tex.width && j >= -1 && j < tex.height &&
+      tex.empty_cells[static_cast<size_t>(j + 1) * static_cast<size_t>(tex.width + 1) + static_cast<size_t>(i + 1)])
+    return kEmptyLayerTexel;
   const glm::vec4 top = glm::mix(tex.fetch(i, j), tex.fetch(i + 1, j), fx);
   const glm::vec4 bottom = glm::mix(tex.fetch(i, j + 1), tex.fetch(i + 1, j + 1), fx);
   return glm::mix(top, bottom, fy);
+}
+
+// The empty_cells flags of `texels` (width * height RGBA), for LayerTexture::empty_cells.
+inline std::vector<unsigned char> emptyFilterCells(int width, int height, const glm::vec4* texels) {
+  const auto empty = [&](int i, int j) {
+    i = std::clamp(i, 0, width - 1);
+    j = std::clamp(j, 0, height - 1);
+    return texels[static_cast<size_t>(j) * width + i] == kEmptyLayerTexel;
+  };
+  std::vector<unsigned char> cells(static_cast<size_t>(width + 1) * static_cast<size_t>(height + 1));
+  for (int j = -1; j < height; ++j)
+    for (int i = -1; i < width; ++i)
+      cells[static_cast<size_t>(j + 1) * static_cast<size_t>(width + 1) + static_cast<size_t>(i + 1)] =
+          empty(i, j) && empty(i + 1, j) && empty(i, j + 1) && empty(i + 1, j + 1);
+  return cells;
 }
 
 // The CPU stand-in for the cube map's sampler2DArray (cube_raycast.h): six faces, each sampled

@@ -41,8 +41,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr uint32_t kImageSide = 256;
-// The bar (kIouBar, kHoleBar, kDepthErrorBar) is the bake's own, bake_report.h: the report and this
-// test hold packs to the same one.
+// The bar (kIouBar, kHoleBar, kDepthErrorBar) is the bake's own, core/accuracy_bar.h: the report and
+// this test hold packs to the same one.
 
 // Where a (mesh, representation, path) falls short of the bar with the default settings, the bound
 // it is held to instead: just under what was measured here. Keys: "mesh/representation/path".
@@ -174,6 +174,36 @@ TEST_P(RealMeshes, LookLikeTheirMeshFromEveryViewAloneAndInACrowd) {
   EXPECT_NEAR(report.silhouette_iou, one.iou_min, 0.01) << "the bake report measures what the renderer draws";
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
+}
+
+// `auto` draws the representation its bake report measures better (core/accuracy_bar.h): on every
+// closed corpus mesh baked both ways with the defaults, that one meets the bar (homer's cube map does
+// not), and on some of them it is the cube map (knot1 and the dragon measure better as cube maps).
+TEST(RealMeshesAuto, DrawsTheRepresentationThatMeasuresBetter) {
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  Renderer renderer(ctx, 64, 64);
+  std::vector<std::string> cube_drawn;
+  for (const std::string& name : corpusMeshes()) {
+    SCOPED_TRACE(name);
+    const auto dir = scratchFolder("real_auto_" + name);
+    const Pack pack = bakePackFromMesh(corpusMesh(name), name, dir / "pack", BakeSettings{});
+    ASSERT_EQ(pack.manifest.report.size(), 2u);
+    const RepresentationReport& planar = pack.manifest.report[0];
+    const RepresentationReport& cube = pack.manifest.report[1];
+    const bool drawn_cube = renderer.pack(renderer.addPack(pack, glm::vec3(1.0f), Representation::automatic)).cube;
+    const RepresentationReport& drawn = drawn_cube ? cube : planar;
+    const RepresentationReport& other = drawn_cube ? planar : cube;
+    EXPECT_TRUE(meetsAccuracyBar(drawn)) << (drawn_cube ? "cube" : "planar") << " IoU " << drawn.silhouette_iou;
+    if (meetsAccuracyBar(other)) {
+      EXPECT_GE(drawn.silhouette_iou, other.silhouette_iou - kRepresentationTie);
+    }
+    if (drawn_cube) cube_drawn.push_back(name);
+    fs::remove_all(dir);
+  }
+  EXPECT_GE(cube_drawn.size(), 1u) << "no corpus mesh measured better as a cube map";
+  EXPECT_EQ(ctx.validationErrors(), 0u);
 }
 
 std::vector<std::string> corpusAndAsteroid() {

@@ -1,0 +1,34 @@
+#include "core/accuracy_bar.h"
+
+namespace boxcast {
+namespace {
+
+const RepresentationReport* reportFor(const std::vector<RepresentationReport>& report,
+                                      const std::string& representation) {
+  for (const RepresentationReport& r : report)
+    if (r.representation == representation && r.view_count > 0) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+bool meetsAccuracyBar(const RepresentationReport& r) {
+  return r.view_count == 0 ||
+         (r.silhouette_iou >= kIouBar && r.hole_fraction <= kHoleBar && r.median_depth_error <= kDepthErrorBar);
+}
+
+std::string automaticRepresentation(const std::vector<RepresentationReport>& report, bool has_planar, bool has_cube) {
+  if (!has_cube) return "planar";
+  if (!has_planar) return "cube";
+  const RepresentationReport* planar = reportFor(report, "planar");
+  const RepresentationReport* cube = reportFor(report, "cube");
+  if (!planar || !cube) return "planar";
+  const bool planar_meets = meetsAccuracyBar(*planar), cube_meets = meetsAccuracyBar(*cube);
+  if (planar_meets != cube_meets) return cube_meets ? "cube" : "planar";
+  const double iou = cube->silhouette_iou - planar->silhouette_iou;
+  if (iou > kRepresentationTie) return "cube";
+  if (iou < -kRepresentationTie) return "planar";
+  return cube->hole_fraction < planar->hole_fraction - kRepresentationTie ? "cube" : "planar";
+}
+
+}  // namespace boxcast
