@@ -21,7 +21,7 @@ struct LayerTexture {
   // Optional (emptyFilterCells): (width + 1) x (height + 1) flags, cell (i, j) for i in -1..width-1
   // at [(j + 1) * (width + 1) + i + 1], set where the four texels a bilinear fetch at cell (i, j)
   // reads (after clamping) are all empty. Most of a march's samples land in such cells, and
-  // sampleLayers answers them without filtering; see there.
+  // sampleLayers answers them without fetching; see there.
   const unsigned char* empty_cells = nullptr;
 
   glm::vec4 fetch(int i, int j) const {
@@ -40,8 +40,8 @@ inline glm::vec4 sampleLayers(const LayerTexture& tex, glm::vec2 uv) {
   const float fy = y - y0;
   const int i = static_cast<int>(x0);
   const int j = static_cast<int>(y0);
-  // Filtering four empty texels gives (1, 0, 1, 0) up to rounding in the entries (1 (1 - f) + 1 f),
-  // while the exits stay exactly 0: no depth is inside either way, so the march decides the same.
+  // Filtering four empty texels gives exactly (1, 0, 1, 0): the entries are (1 - f) + f, which
+  // rounds to 1 for every f in [0, 1], and the exits 0. The shortcut changes nothing but the time.
   if (tex.empty_cells && i >= -1 && i < tex.width && j >= -1 && j < tex.height &&
       tex.empty_cells[static_cast<size_t>(j + 1) * static_cast<size_t>(tex.width + 1) + static_cast<size_t>(i + 1)])
     return kEmptyLayerTexel;

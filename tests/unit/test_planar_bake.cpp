@@ -1,5 +1,7 @@
 // Planar bakes of shapes with analytic answers: sphere depths and normals, torus intervals,
-// cube faces, the silhouette dilation, auto axis choice, and the shapes themselves.
+// cube faces, the silhouette dilation, auto axis choice, the shapes themselves, and the CPU
+// sampler's shortcut through empty texels.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -7,10 +9,12 @@
 #include <gtest/gtest.h>
 
 #include "mesh_checks.h"
+#include "split_mix.h"
 
 #include "baker/planar_bake.h"
 #include "demo_scenes/shapes.h"
 #include "shaders/shared/cpu_layer_texture.h"
+#include "raycast.h"
 
 namespace boxcast {
 namespace {
@@ -266,6 +270,48 @@ TEST(PlanarBakeSettings, CanonicalText) {
   settings.axis = 0;
   settings.resolution = 64;
   EXPECT_EQ(settings.canonical(), "planar r=64 l=4 axis=x");
+}
+
+// The bake report's CPU sampler answers a fetch among four empty texels without filtering
+// (LayerTexture::empty_cells). On a torus (a hole, empty space all round) every sample is
+// bit-identical to full filtering, and the default search hits the same points on rays through the
+// whole box.
+TEST(PlanarBake, EmptyCellShortcutDecidesAsFullFiltering) {
+  const PlanarBakeResult result = bake(makeTorus(1.0f, 0.3f, 48, 24), 64, 2);
+  const std::vector<glm::vec4> texels = rgbaTexels(result.layers);
+  const std::vector<unsigned char> cells = shader::emptyFilterCells(64, 64, texels.data());
+  const shader::LayerTexture full{64, 64, texels.data()};
+  const shader::LayerTexture shortcut{64, 64, texels.data(), cells.data()};
+  size_t empty = 0, filtered = 0;
+  test::SplitMix64 rng(7);
+  for (int k = 0; k < 200000; ++k) {
+    const glm::vec2 uv(static_cast<float>(rng.unit() * 1.02 - 0.01), static_cast<float>(rng.unit() * 1.02 - 0.01));
+    const float d = static_cast<float>(rng.unit());
+    const glm::vec4 a = shader::sampleLayers(full, uv), b = shader::sampleLayers(shortcut, uv);
+    ASSERT_EQ(a, b) << uv.x << " " << uv.y;
+    ASSERT_EQ(shader::insideMargin(a, d), shader::insideMargin(b, d));
+    ++(b == shader::kEmptyLayerTexel ? empty : filtered);
+  }
+  EXPECT_GT(empty, 10000u) << "samples among empty texels";
+  EXPECT_GT(filtered, 10000u);
+  EXPECT_GT(std::count(cells.begin(), cells.end(), 1), static_cast<long>(cells.size() / 4)) << "the hole and the corners";
+  int hits = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const glm::vec3 eye(rng.unit() * 4.0 - 1.5, rng.unit() * 4.0 - 1.5, -1.0 - rng.unit());
+    const glm::vec3 back(rng.unit(), rng.unit(), 1.0f);
+    const auto cast = [&](const shader::LayerTexture& tex) {
+      return shader::castPlanarImpostorSearch(tex, shader::LayerPyramid{}, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, 2,
+                                              shader::kDefaultSearchMethod, shader::kDefaultSearchLinearSteps,
+                                              shader::kDefaultSearchRefineSteps, 0.0f, glm::vec3(2.6f, 2.6f, 0.6f));
+    };
+    const shader::PlanarHit a = cast(full), b = cast(shortcut);
+    ASSERT_EQ(a.hit, b.hit) << k;
+    if (a.hit) {
+      ++hits;
+      EXPECT_EQ(a.t, b.t) << k;
+    }
+  }
+  EXPECT_GT(hits, 2000) << "rays that reach the torus";
 }
 
 }  // namespace
