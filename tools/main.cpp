@@ -9,6 +9,7 @@
 #include "cli_common.h"
 #include "core/input_error.h"
 #include "runtime/vk_check.h"
+#include "version.h"
 
 int main(int argc, char** argv) {
   // lavapipe frees and re-faults its per-frame memory; keeping it mapped was measured here to cut
@@ -24,11 +25,14 @@ int main(int argc, char** argv) {
   runners["demo"] = boxcast::cli::addDemoCommand(app);
   runners["inspect"] = boxcast::cli::addInspectCommand(app);
   runners["bench"] = boxcast::cli::addBenchCommand(app);
+  boxcast::cli::addVersionFlag(app);  // after the subcommands: they get it too
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "boxcast: %s\n", e.what());
