@@ -172,7 +172,9 @@ void writePack(const fs::path& dir, const Pack& input) {
   }
 }
 
-Pack readPack(const fs::path& dir) {
+namespace {
+
+ParsedManifest readManifestOf(const fs::path& dir) {
   const fs::path manifest_path = dir / kManifestName;
   if (!fs::is_regular_file(manifest_path)) throw InputError(manifest_path, "missing (not a pack folder?)");
   std::error_code error;
@@ -184,7 +186,15 @@ Pack readPack(const fs::path& dir) {
   } catch (const json::exception& e) {
     throw InputError(manifest_path, std::string("malformed JSON: ") + e.what());
   }
-  ParsedManifest parsed = parseManifest(manifest_path, root);
+  return parseManifest(manifest_path, root);
+}
+
+}  // namespace
+
+PackManifest readPackManifest(const fs::path& dir) { return readManifestOf(dir).pack.manifest; }
+
+Pack readPack(const fs::path& dir) {
+  ParsedManifest parsed = readManifestOf(dir);
   Pack& pack = parsed.pack;
   // Names, sizes and limits are all checked by now; only then are pixels read.
   if (parsed.planar.present) readLevels(dir, parsed.planar, "planar", {pack.manifest.animation ? &pack.planar_atlas : &pack.planar});

@@ -94,6 +94,8 @@ void writePack(const std::filesystem::path& dir, const Pack& pack);
 
 // Reads and validates a pack folder. Throws InputError("<file>: <field/problem>") on any mismatch.
 Pack readPack(const std::filesystem::path& dir);
+// Its manifest only, validated as readPack validates it, without reading a pixel.
+PackManifest readPackManifest(const std::filesystem::path& dir);
 
 // The bytes of every file in the pack folder.
 uint64_t packDiskBytes(const std::filesystem::path& dir);

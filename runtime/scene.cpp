@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/input_error.h"
+#include "core/pack_index.h"
 
 namespace boxcast {
 namespace {
@@ -205,9 +206,21 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
     const Field packs = root["packs"];
     for (size_t i = 0; i < packs.arraySize(); ++i) {
       const Field p = packs[i];
-      p.expectObject({"path", "albedo", "representation"});
+      p.expectObject({"path", "index", "name", "albedo", "representation"});
       ScenePack pack;
-      pack.path = p["path"].text();
+      if (p.has("index")) {
+        // A pack of a batch bake, by its name in the folder's index.json (core/pack_index.h).
+        if (p.has("path")) p["path"].fail("a pack is named by 'path' or by 'index' and 'name', not both");
+        const std::string index = p["index"].text();
+        const std::string name = p["name"].text();
+        const std::filesystem::path dir = file.parent_path() / index;  // an absolute index stays as it is
+        const std::optional<std::filesystem::path> folder = findInPackIndex(dir, name);
+        if (!folder) p["name"].fail("no pack '" + name + "' in " + (dir / kPackIndexName).string());
+        pack.path = std::filesystem::absolute(*folder).lexically_normal().string();  // already resolved
+      } else {
+        if (p.has("name")) p["name"].fail("'name' picks a pack from an 'index'; this pack has none");
+        pack.path = p["path"].text();
+      }
       if (pack.path.empty()) p["path"].fail("expected a pack folder");
       if (p.has("albedo")) pack.albedo = p["albedo"].vec<3>(0.0, 4.0);
       if (p.has("representation")) {

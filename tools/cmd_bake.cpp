@@ -1,5 +1,6 @@
 // boxcast bake MESH... -o PACK: one source into one pack folder; several meshes into PACK/<stem>/
-// each, baked by a pool of workers (meshes in parallel; each bake splits the remaining cores).
+// each, baked by a pool of workers (meshes in parallel; each bake splits the remaining cores), and
+// listed in PACK/index.json.
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "baker/mesh_loader.h"
 #include "cli_common.h"
 #include "core/input_error.h"
+#include "core/pack_index.h"
 
 namespace boxcast::cli {
 namespace {
@@ -163,6 +165,49 @@ class ProgressBoard {
   std::thread drawer_;
 };
 
+// The pack names of a batch: each source's stem ("frames" for a sequence). Two sources with one
+// stem would bake into one folder, the second replacing the first: refused before anything bakes.
+std::vector<std::string> batchNames(const std::vector<BakeSource>& sources) {
+  std::vector<std::string> names;
+  for (const BakeSource& source : sources) {
+    const std::string name =
+        std::filesystem::path(source.frames_pattern.empty() ? source.mesh : "frames").stem().string();
+    for (size_t k = 0; k < names.size(); ++k)
+      if (names[k] == name)
+        throw InputError(source.name(), "has the stem '" + name + "' of " + sources[k].name() +
+                                            ": both would bake into the pack folder '" + name +
+                                            "' (rename one, or bake them into two folders)");
+    names.push_back(name);
+  }
+  return names;
+}
+
+// The batch's index.json (core/pack_index.h): every pack of this batch that is baked or up to date,
+// and the entries of an earlier index whose packs are still there and not part of this batch.
+void writeBatchIndex(const std::filesystem::path& out, const std::vector<std::string>& names) {
+  std::vector<PackIndexEntry> entries;
+  for (const std::string& name : names) {
+    try {
+      entries.push_back(packIndexEntry(name, name, readPackManifest(out / name)));
+    } catch (const InputError&) {
+      // failed to bake: said above, and not indexed
+    }
+  }
+  std::vector<PackIndexEntry> earlier;
+  try {
+    earlier = readPackIndex(out);
+  } catch (const InputError&) {
+    // none yet, or one this bake replaces
+  }
+  for (const PackIndexEntry& e : earlier) {
+    std::error_code error;
+    if (std::find(names.begin(), names.end(), e.name) == names.end() &&
+        std::filesystem::is_regular_file(out / e.folder / "manifest.json", error))
+      entries.push_back(e);
+  }
+  writePackIndex(out, entries);
+}
+
 int runBake(const BakeOptions& o) {
   const BakeSettings base = settingsFrom(o);
   std::vector<BakeSource> sources;
@@ -170,6 +215,7 @@ int runBake(const BakeOptions& o) {
   for (const std::string& mesh : o.meshes) sources.push_back({mesh, ""});
   if (sources.empty()) throw InputError("bake", "no mesh given (MESH... or --frames PATTERN)");
   const bool many = sources.size() > 1;
+  const std::vector<std::string> names = many ? batchNames(sources) : std::vector<std::string>{};
 
   // Meshes in parallel, each bake with its share of the cores, so the pool never runs more
   // threads than cores (plus the board's thread that only redraws the bar).
@@ -191,7 +237,7 @@ int runBake(const BakeOptions& o) {
       for (size_t k = next++; k < sources.size(); k = next++) {
         const BakeSource& source = sources[k];
         std::filesystem::path pack_dir = o.out;
-        if (many) pack_dir /= std::filesystem::path(source.frames_pattern.empty() ? source.mesh : "frames").stem();
+        if (many) pack_dir /= names[k];
         BakeProgress progress;
         try {
           if (!o.force && packUpToDate(source, pack_dir, settings)) {
@@ -233,6 +279,7 @@ int runBake(const BakeOptions& o) {
     });
   for (std::thread& t : pool) t.join();
   setMeshWarningHandler(nullptr);
+  if (many) writeBatchIndex(o.out, names);
   if (!o.report.empty()) {
     std::ofstream out(o.report);
     out << (reports.size() == 1 && !many ? reports[0] : reports).dump(2) << "\n";

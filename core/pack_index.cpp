@@ -1,0 +1,150 @@
+#include "core/pack_index.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "core/accuracy_bar.h"
+#include "core/input_error.h"
+
+namespace boxcast {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr const char* kFormat = "boxcast pack index";
+constexpr int kVersion = 1;
+
+const RepresentationReport* reportOf(const PackIndexEntry& e, const std::string& representation) {
+  for (const RepresentationReport& r : e.report)
+    if (r.representation == representation) return &r;
+  return nullptr;
+}
+
+// A field of an entry, checked for its type; `where` names it in the error ("packs[2].name").
+const json& field(const fs::path& file, const json& object, const std::string& where, const char* key,
+                  json::value_t type) {
+  const auto it = object.find(key);
+  if (it == object.end()) throw InputError(file, "field '" + where + "." + key + "': missing");
+  const bool number = type == json::value_t::number_float && it->is_number();
+  if (!number && it->type() != type) throw InputError(file, "field '" + where + "." + key + "': wrong type");
+  return *it;
+}
+
+}  // namespace
+
+PackIndexEntry packIndexEntry(const std::string& name, const std::string& folder, const PackManifest& manifest) {
+  PackIndexEntry e;
+  e.name = name;
+  e.folder = folder;
+  e.source = manifest.source_mesh;
+  e.settings = manifest.settings;
+  e.report = manifest.report;
+  const bool planar = reportOf(e, "planar") != nullptr, cube = reportOf(e, "cube") != nullptr;
+  e.automatic = automaticRepresentation(manifest.report, planar || !cube, cube);
+  const RepresentationReport* drawn = reportOf(e, e.automatic);
+  e.meets_bar = drawn == nullptr || meetsAccuracyBar(*drawn);
+  return e;
+}
+
+std::vector<PackIndexEntry> readPackIndex(const fs::path& dir) {
+  const fs::path file = dir / kPackIndexName;
+  std::ifstream in(file);
+  if (!in) throw InputError(file, fs::exists(file) ? "cannot read" : "no such file (not a folder of packs?)");
+  json root;
+  try {
+    root = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(file, std::string("malformed JSON: ") + e.what());
+  }
+  if (!root.is_object() || root.value("format", "") != kFormat)
+    throw InputError(file, std::string("not a pack index (field 'format' is not \"") + kFormat + "\")");
+  if (!root.contains("version") || root["version"] != kVersion)
+    throw InputError(file, "field 'version': expected " + std::to_string(kVersion));
+  const json& packs = field(file, root, "index", "packs", json::value_t::array);
+  std::vector<PackIndexEntry> entries;
+  std::set<std::string> names;
+  for (size_t i = 0; i < packs.size(); ++i) {
+    const std::string where = "packs[" + std::to_string(i) + "]";
+    if (!packs[i].is_object()) throw InputError(file, "field '" + where + "': expected an object");
+    PackIndexEntry e;
+    e.name = field(file, packs[i], where, "name", json::value_t::string).get<std::string>();
+    e.folder = field(file, packs[i], where, "folder", json::value_t::string).get<std::string>();
+    e.source = field(file, packs[i], where, "source", json::value_t::string).get<std::string>();
+    e.settings = field(file, packs[i], where, "settings", json::value_t::string).get<std::string>();
+    e.automatic = field(file, packs[i], where, "auto", json::value_t::string).get<std::string>();
+    e.meets_bar = field(file, packs[i], where, "meets_bar", json::value_t::boolean).get<bool>();
+    if (e.name.empty()) throw InputError(file, "field '" + where + ".name': empty");
+    const fs::path folder(e.folder);
+    if (e.folder.empty() || folder.is_absolute() ||
+        std::any_of(folder.begin(), folder.end(), [](const fs::path& part) { return part == ".."; }))
+      throw InputError(file, "field '" + where + ".folder': expected a folder inside the index's folder");
+    if (!names.insert(e.name).second) throw InputError(file, "field '" + where + ".name': '" + e.name + "' twice");
+    const json& report = field(file, packs[i], where, "report", json::value_t::object);
+    for (const auto& [representation, r] : report.items()) {
+      const std::string at = where + ".report." + representation;
+      if (!r.is_object()) throw InputError(file, "field '" + at + "': expected an object");
+      RepresentationReport rep;
+      rep.representation = representation;
+      rep.view_count = 1;  // summarised: checked
+      rep.silhouette_iou = field(file, r, at, "silhouette_iou", json::value_t::number_float).get<double>();
+      rep.hole_fraction = field(file, r, at, "hole_fraction", json::value_t::number_float).get<double>();
+      rep.median_depth_error = field(file, r, at, "median_depth_error", json::value_t::number_float).get<double>();
+      rep.lost_surface_fraction = field(file, r, at, "lost_surface_fraction", json::value_t::number_float).get<double>();
+      e.report.push_back(rep);
+    }
+    // Planar first, as a manifest lists them (JSON objects keep no order).
+    std::stable_sort(e.report.begin(), e.report.end(), [](const RepresentationReport& a, const RepresentationReport& b) {
+      return a.representation == "planar" && b.representation != "planar";
+    });
+    entries.push_back(std::move(e));
+  }
+  return entries;
+}
+
+void writePackIndex(const fs::path& dir, std::vector<PackIndexEntry> entries) {
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+  json packs = json::array();
+  for (const PackIndexEntry& e : entries) {
+    json report = json::object();
+    for (const RepresentationReport& r : e.report)
+      report[r.representation] = {{"silhouette_iou", r.silhouette_iou},
+                                  {"hole_fraction", r.hole_fraction},
+                                  {"median_depth_error", r.median_depth_error},
+                                  {"lost_surface_fraction", r.lost_surface_fraction}};
+    packs.push_back({{"name", e.name},
+                     {"folder", e.folder},
+                     {"source", e.source},
+                     {"settings", e.settings},
+                     {"auto", e.automatic},
+                     {"meets_bar", e.meets_bar},
+                     {"report", report}});
+  }
+  const json root = {{"format", kFormat}, {"version", kVersion}, {"packs", packs}};
+  fs::create_directories(dir);
+  const fs::path file = dir / kPackIndexName;
+  const fs::path tmp = dir / (std::string(kPackIndexName) + ".tmp-" + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp);
+    out << root.dump(2) << "\n";
+    if (!out.flush()) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw InputError(file, "cannot write");
+    }
+  }
+  fs::rename(tmp, file);
+}
+
+std::optional<fs::path> findInPackIndex(const fs::path& dir, const std::string& name) {
+  for (const PackIndexEntry& e : readPackIndex(dir))
+    if (e.name == name) return dir / e.folder;
+  return std::nullopt;
+}
+
+}  // namespace boxcast
