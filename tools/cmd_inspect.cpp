@@ -1,5 +1,7 @@
-// boxcast inspect PACK [--dump DIR]: what a pack holds and how good its bake was; --dump writes
+// boxcast inspect PACK [--json] [--dump DIR]: what a pack holds and how good its bake was, for a
+// person (pack_summary.h), or its manifest as JSON; a folder of packs as a table. --dump writes
 // every layer of mip 0 as viewable PNGs (depth as grey, normals, albedo; per representation).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,10 @@
 #include "cli_common.h"
 #include "core/input_error.h"
 #include "core/pack.h"
+#include "contact_sheet.h"
+#include "pack_summary.h"
+#include "baker/mesh_loader.h"
+#include "runtime/image_files.h"
 #include "runtime/gpu_assets.h"
 
 namespace boxcast::cli {
@@ -51,25 +57,65 @@ void dumpGrids(const std::filesystem::path& dir, const std::string& prefix, cons
     }
 }
 
+Representation representationFromName(const std::string& name) {
+  if (name == "auto") return Representation::automatic;
+  if (name == "planar") return Representation::planar;
+  if (name == "cube") return Representation::cube;
+  throw InputError("--representation", "expected auto, planar or cube, got '" + name + "'");
+}
+
+int writeSheet(const std::filesystem::path& dir, const Pack& pack, const std::filesystem::path& out,
+               const std::string& mesh_flag, const std::string& representation) {
+  const Representation chosen = representationFromName(representation);
+  const std::filesystem::path mesh_path(mesh_flag.empty() ? pack.manifest.source_mesh : mesh_flag);
+  std::error_code error;
+  if (mesh_flag.empty() && !std::filesystem::is_regular_file(mesh_path, error))
+    throw InputError("--sheet", "the pack's source mesh " + mesh_path.string() + " is not there (give --mesh)");
+  const TriangleMesh mesh = loadMesh(mesh_path);
+  VulkanContext ctx(ContextOptions{});
+  const ContactSheet sheet = renderContactSheet(ctx, pack, mesh, chosen, dir.filename().string());
+  if (ctx.validationErrors() > 0) {
+    std::fprintf(stderr, "boxcast: %u Vulkan validation error(s)\n", ctx.validationErrors());
+    return 1;
+  }
+  writeColorImage(out, sheet.image);
+  std::fprintf(stderr, "contact sheet written to %s (worst view IoU %.4f)\n", out.string().c_str(),
+               *std::min_element(sheet.iou.begin(), sheet.iou.end()));
+  return 0;
+}
+
 }  // namespace
 
 Runner addInspectCommand(CLI::App& app) {
   auto pack_dir = std::make_shared<std::string>();
   auto dump = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("inspect", "print a pack's manifest and bake report");
-  cmd->add_option("pack", *pack_dir, "pack folder")->required();
+  auto json = std::make_shared<bool>(false);
+  auto sheet = std::make_shared<std::string>();
+  auto mesh = std::make_shared<std::string>();
+  auto representation = std::make_shared<std::string>("auto");
+  CLI::App* cmd = app.add_subcommand("inspect", "summarise a pack (or a folder of packs) and its bake report");
+  cmd->add_option("pack", *pack_dir, "pack folder, or a folder of packs (a batch bake's)")->required();
   cmd->add_option("--dump", *dump, "write every layer (mip 0) as PNG into this folder");
-  return [pack_dir, dump] {
+  cmd->add_flag("--json", *json, "print the manifest as JSON instead of the summary");
+  cmd->add_option("--sheet", *sheet, "write a contact sheet (PNG): the 14 views, impostor beside mesh and their difference");
+  cmd->add_option("--mesh", *mesh, "with --sheet: the mesh to compare with (default: the pack's source)");
+  cmd->add_option("--representation", *representation, "with --sheet: auto, planar or cube");
+  return [pack_dir, dump, json, sheet, mesh, representation] {
+    if ((!mesh->empty() || *representation != "auto") && sheet->empty())
+      throw InputError(mesh->empty() ? "--representation" : "--mesh", "only used with --sheet");
+    if (isFolderOfPacks(*pack_dir)) {
+      if (*json || !dump->empty() || !sheet->empty())
+        throw InputError(*json ? "--json" : !dump->empty() ? "--dump" : "--sheet", "takes one pack, not a folder of packs");
+      std::printf("%s", folderTable(*pack_dir).c_str());
+      return 0;
+    }
     const Pack pack = readPack(*pack_dir);
-    std::ifstream manifest(std::filesystem::path(*pack_dir) / "manifest.json");
-    std::printf("pack %s\n%s\n", pack_dir->c_str(), std::string(std::istreambuf_iterator<char>(manifest), {}).c_str());
-    std::printf("bake report:\n  surface %s\n%s", surfaceDescription(pack.manifest.boundary_edges).c_str(),
-                formatReport(pack.manifest.report).c_str());
-    std::printf("bytes: %llu on disk", static_cast<unsigned long long>(packDiskBytes(*pack_dir)));
-    for (const bool cube : {false, true})
-      if (const uint64_t gpu = packGpuBytes(pack, cube); gpu > 0)
-        std::printf(", %llu on the GPU drawn as %s", static_cast<unsigned long long>(gpu), cube ? "a cube map" : "planar layers");
-    std::printf("\n");
+    if (*json) {
+      std::ifstream manifest(std::filesystem::path(*pack_dir) / "manifest.json");
+      std::printf("%s", std::string(std::istreambuf_iterator<char>(manifest), {}).c_str());
+    } else {
+      std::printf("%s", packSummary(*pack_dir, pack).c_str());
+    }
     if (!dump->empty()) {
       std::filesystem::create_directories(*dump);
       const PlanarLayers& planar = pack.manifest.animation ? pack.planar_atlas : pack.planar;
@@ -79,8 +125,9 @@ Runner addInspectCommand(CLI::App& app) {
         for (const PlanarLayers& f : pack.cube->faces) faces.push_back(&f);
         dumpGrids(*dump, "cube", faces);
       }
-      std::printf("layers written to %s\n", dump->c_str());
+      std::fprintf(stderr, "layers written to %s\n", dump->c_str());
     }
+    if (!sheet->empty()) return writeSheet(*pack_dir, pack, *sheet, *mesh, *representation);
     return 0;
   };
 }

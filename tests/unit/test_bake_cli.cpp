@@ -325,9 +325,10 @@ TEST_F(BakeCli, ReportAndInspectDumpOfATorusWithEightLayers) {
 
   const CliRun inspect = boxcast("inspect torus.pack --dump layers");
   ASSERT_EQ(inspect.status, 0) << inspect.err;
-  EXPECT_NE(inspect.out.find("\"format_version\": 3"), std::string::npos) << inspect.out;
-  EXPECT_NE(inspect.out.find("bake report"), std::string::npos) << inspect.out;
-  EXPECT_NE(inspect.out.find("worst-view IoU"), std::string::npos) << inspect.out;
+  EXPECT_NE(inspect.out.find("  accuracy     planar: IoU "), std::string::npos) << inspect.out;
+  const CliRun json = boxcast("inspect torus.pack --json");
+  ASSERT_EQ(json.status, 0) << json.err;
+  EXPECT_EQ(nlohmann::json::parse(json.out), nlohmann::json::parse(slurp(dir_ / "torus.pack" / "manifest.json")));
   for (const char* kind : {"depth", "normal", "albedo"}) {
     for (int l = 0; l < 8; ++l) {
       const fs::path png = dir_ / "layers" / ("planar_" + std::string(kind) + "_" + std::to_string(l) + ".png");
@@ -346,12 +347,12 @@ TEST_F(BakeCli, ReportAndInspectDumpOfATorusWithEightLayers) {
   // 1-texel stand-ins (64 bytes).
   EXPECT_EQ(packGpuBytes(pack, false), 2u * 1365u * 8u + 32u * 32u * 2u * 4u * 8u + 64u);
   EXPECT_EQ(packGpuBytes(pack, true), 6u * 16u * 16u * (8u + 2u * 4u * 4u) + 64u);
-  EXPECT_NE(inspect.out.find("bytes: " + std::to_string(packDiskBytes(dir_ / "torus.pack")) + " on disk, " +
+  EXPECT_NE(inspect.out.find("  bytes: " + std::to_string(packDiskBytes(dir_ / "torus.pack")) + " on disk, " +
                              std::to_string(packGpuBytes(pack, false)) + " on the GPU drawn as planar layers, " +
                              std::to_string(packGpuBytes(pack, true)) + " on the GPU drawn as a cube map"),
             std::string::npos)
       << inspect.out;
-  EXPECT_NE(inspect.out.find("surface closed"), std::string::npos) << inspect.out;
+  EXPECT_NE(inspect.out.find("  surface      closed"), std::string::npos) << inspect.out;
 }
 
 // Points 1 and 3: one representation only; a built-in deformation and a mesh sequence become

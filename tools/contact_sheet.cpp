@@ -1,0 +1,95 @@
+#include "contact_sheet.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "bitmap_font.h"
+#include "runtime/image_metrics.h"
+
+namespace boxcast::cli {
+namespace {
+
+constexpr uint8_t kWhite[4] = {235, 235, 235, 255};
+
+// Copies a rendered view into the sheet at (x, y); uncovered pixels (alpha 0) take the background.
+void blit(ColorImage& sheet, const ColorImage& view, int x, int y) {
+  for (uint32_t j = 0; j < view.height; ++j)
+    for (uint32_t i = 0; i < view.width; ++i) {
+      const uint8_t* src = &view.rgba[(size_t(j) * view.width + i) * 4];
+      uint8_t* dst = &sheet.rgba[(size_t(y + int(j)) * sheet.width + size_t(x + int(i))) * 4];
+      for (int c = 0; c < 4; ++c) dst[c] = src[3] > 0 ? (c == 3 ? 255 : src[c]) : kSheetBackground[c];
+    }
+}
+
+// Red where only the mesh covers, green where only the impostor does, grey where both (flat, so the
+// colours read the same in a view lit from behind).
+ColorImage difference(const ColorImage& impostor, const ColorImage& mesh) {
+  ColorImage out{impostor.width, impostor.height, std::vector<uint8_t>(impostor.rgba.size())};
+  for (size_t p = 0; p < size_t(impostor.width) * impostor.height; ++p) {
+    const bool a = impostor.rgba[4 * p + 3] > 0, b = mesh.rgba[4 * p + 3] > 0;
+    uint8_t* dst = &out.rgba[4 * p];
+    for (int c = 0; c < 4; ++c)
+      dst[c] = a && b   ? kCoveredColour[c]
+               : b      ? kMissingColour[c]
+               : a      ? kPhantomColour[c]
+                        : 0;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string directionLabel(glm::vec3 d) {
+  std::string label;
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(d[a]) > 1e-6f) label += std::string(d[a] > 0 ? "+" : "-") + "XYZ"[a];
+  return label;
+}
+
+ContactSheet renderContactSheet(VulkanContext& ctx, const Pack& pack, const TriangleMesh& mesh,
+                                Representation representation, const std::string& title) {
+  ContactSheet sheet;
+  sheet.image = {uint32_t(kSheetWidth), uint32_t(kSheetHeight), {}};
+  sheet.image.rgba.resize(size_t(kSheetWidth) * kSheetHeight * 4);
+  for (size_t p = 0; p < size_t(kSheetWidth) * kSheetHeight; ++p)
+    std::copy(kSheetBackground, kSheetBackground + 4, &sheet.image.rgba[4 * p]);
+  Renderer renderer(ctx, kSheetImage, kSheetImage);
+  sheet.drew_cube = renderer.pack(renderer.addPack(pack, glm::vec3(1.0f), representation)).cube;
+  const uint32_t mesh_index = renderer.addMesh(mesh);
+  const Box& box = pack.manifest.box;
+  VisibleSet one;
+  one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
+  one.pack_offsets = {0, 1};
+  const std::vector<glm::vec3> views = fourteenViewDirections();
+  for (size_t k = 0; k < views.size(); ++k) {
+    FrameInput frame;
+    frame.camera = cameraFor(box, views[k]);
+    frame.impostors = &one;
+    renderer.render(frame);
+    const ColorImage impostor = renderer.readColor();
+    const std::vector<float> impostor_depth = renderer.readViewDepth();
+    FrameInput truth;
+    truth.camera = frame.camera;
+    truth.meshes = {{mesh_index, glm::mat4(1.0f), glm::vec3(0.75f)}};
+    renderer.render(truth);
+    const ColorImage mesh_image = renderer.readColor();
+    const std::vector<float> mesh_depth = renderer.readViewDepth();
+    const double iou = compareImages(impostor, impostor_depth, mesh_image, mesh_depth).iou;
+    sheet.iou.push_back(iou);
+    char label[64];
+    std::snprintf(label, sizeof label, "%s  IOU %.4f", directionLabel(views[k]).c_str(), iou);
+    sheet.labels.push_back(label);
+    const int x = sheetCellX(int(k)), y = sheetCellY(int(k));
+    drawText(sheet.image.rgba, sheet.image.width, sheet.image.height, x + 2, y + 3, label, kWhite);
+    blit(sheet.image, impostor, x, y + kSheetLabel);
+    blit(sheet.image, mesh_image, x + kSheetImage, y + kSheetLabel);
+    blit(sheet.image, difference(impostor, mesh_image), x + 2 * kSheetImage, y + kSheetLabel);
+  }
+  char head[256];
+  std::snprintf(head, sizeof head, "%s  %s  WORST IOU %.4f   IMPOSTOR / MESH / DIFFERENCE (RED: MISSING, GREEN: EXTRA)",
+                title.c_str(), sheet.drew_cube ? "CUBE" : "PLANAR", *std::min_element(sheet.iou.begin(), sheet.iou.end()));
+  drawText(sheet.image.rgba, sheet.image.width, sheet.image.height, kSheetMargin, 6, head, kWhite);
+  return sheet;
+}
+
+}  // namespace boxcast::cli

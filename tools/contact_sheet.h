@@ -1,0 +1,48 @@
+// The contact sheet (`inspect PACK --sheet SHEET.png`): the 14 standard views (runtime/
+// image_metrics.h), each as the impostor, the mesh, and their difference (red where the mesh shows
+// and the impostor does not, green for the reverse), labelled with the direction and the view's
+// silhouette IoU. The picture a person looks at instead of reading the report's numbers.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/pack.h"
+#include "core/triangle_mesh.h"
+#include "runtime/gpu_assets.h"
+#include "runtime/renderer.h"
+#include "runtime/vk_context.h"
+
+namespace boxcast::cli {
+
+// The layout: a title strip, then 7 rows of 2 cells; a cell is a label strip over three square
+// images (impostor, mesh, difference), with margins between cells.
+inline constexpr int kSheetImage = 160, kSheetLabel = 14, kSheetMargin = 8, kSheetTitle = 22, kSheetColumns = 2,
+                     kSheetRows = 7;
+inline constexpr int kSheetCellWidth = 3 * kSheetImage, kSheetCellHeight = kSheetLabel + kSheetImage;
+inline constexpr int kSheetWidth = kSheetMargin + kSheetColumns * (kSheetCellWidth + kSheetMargin);
+inline constexpr int kSheetHeight = kSheetTitle + kSheetRows * (kSheetCellHeight + kSheetMargin);
+// The difference image's colours.
+inline constexpr uint8_t kMissingColour[4] = {230, 40, 40, 255};  // the mesh shows, the impostor does not
+inline constexpr uint8_t kPhantomColour[4] = {40, 210, 60, 255};  // the impostor shows, the mesh does not
+inline constexpr uint8_t kCoveredColour[4] = {110, 110, 118, 255};  // both show
+inline constexpr uint8_t kSheetBackground[4] = {28, 28, 32, 255};
+
+// The top-left corner of view k's cell (its label strip).
+inline int sheetCellX(int k) { return kSheetMargin + (k % kSheetColumns) * (kSheetCellWidth + kSheetMargin); }
+inline int sheetCellY(int k) { return kSheetTitle + (k / kSheetColumns) * (kSheetCellHeight + kSheetMargin); }
+
+struct ContactSheet {
+  ColorImage image;           // kSheetWidth x kSheetHeight
+  std::vector<double> iou;    // per view, fourteenViewDirections order
+  std::vector<std::string> labels;
+  bool drew_cube = false;
+};
+
+// "+X", "-Y", "+X-Y+Z": a view direction as its label names it.
+std::string directionLabel(glm::vec3 direction);
+
+ContactSheet renderContactSheet(VulkanContext& ctx, const Pack& pack, const TriangleMesh& mesh,
+                                Representation representation, const std::string& title);
+
+}  // namespace boxcast::cli
