@@ -54,6 +54,7 @@ Window::Window(VulkanContext& ctx, uint32_t width, uint32_t height, const std::s
 Window::~Window() {
   vkDeviceWaitIdle(ctx_->device());
   destroySwapchain();
+  destroyBuffer(*ctx_, staging_);
   vkDestroySemaphore(ctx_->device(), acquired_, nullptr);
   vkDestroySemaphore(ctx_->device(), rendered_, nullptr);
   if (surface_) vkDestroySurfaceKHR(ctx_->instance(), surface_, nullptr);
@@ -94,6 +95,7 @@ void Window::createSwapchain() {
   info.minImageCount = std::max(caps.minImageCount, 2u);
   if (caps.maxImageCount) info.minImageCount = std::min(info.minImageCount, caps.maxImageCount);
   info.imageFormat = format.format;
+  format_ = format.format;
   info.imageColorSpace = format.colorSpace;
   info.imageExtent = extent_;
   info.imageArrayLayers = 1;
@@ -164,6 +166,26 @@ void Window::moveCamera(Camera& camera, double seconds) {
   v_down_ = v;
 }
 
+bool Window::keyTapped(char key) {
+  const bool down = glfwGetKey(window_, key) == GLFW_PRESS;  // GLFW_KEY_0.. and GLFW_KEY_A.. are ASCII
+  const bool was = std::find(keys_down_.begin(), keys_down_.end(), key) != keys_down_.end();
+  if (down && !was) keys_down_.push_back(key);
+  if (!down && was) std::erase(keys_down_, key);
+  return down && !was;
+}
+
+void Window::presentImage(Renderer& renderer, const ColorImage& image) {
+  const VkDeviceSize bytes = VkDeviceSize(image.width) * image.height * 4;
+  if (staging_.size < bytes) {
+    vkDeviceWaitIdle(ctx_->device());
+    destroyBuffer(*ctx_, staging_);
+    staging_ = createBuffer(*ctx_, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  }
+  shown_ = &image;
+  present(renderer, FrameInput{});  // an empty frame: only its command buffer is wanted
+  shown_ = nullptr;
+}
+
 bool Window::screenshotRequested() {
   const bool p = glfwGetKey(window_, GLFW_KEY_P) == GLFW_PRESS;
   const bool requested = p && !p_down_;
@@ -198,19 +220,35 @@ void Window::present(Renderer& renderer, const FrameInput& frame) {
   target.image = images_[index];
   target.aspect = VK_IMAGE_ASPECT_COLOR_BIT;
   const VkExtent2D extent = extent_;
+  if (shown_) {  // presentImage: the texels in the swapchain's channel order (a copy converts nothing)
+    const bool bgra = format_ == VK_FORMAT_B8G8R8A8_UNORM || format_ == VK_FORMAT_B8G8R8A8_SRGB;
+    auto* out = static_cast<uint8_t*>(staging_.mapped);
+    for (size_t p = 0; p < size_t(shown_->width) * shown_->height; ++p)
+      for (int c = 0; c < 4; ++c) out[4 * p + size_t(c)] = shown_->rgba[4 * p + size_t(bgra && c < 3 ? 2 - c : c)];
+  }
+  const ColorImage* shown = shown_;
+  const VkBuffer staging = staging_.buffer;
   renderer.render(
       frame,
       [&](VkCommandBuffer cmd, const GpuImage& color) {
         imageBarrier(cmd, target, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                      VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_NONE,
                      VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-        VkImageBlit blit{};
-        blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        blit.srcOffsets[1] = {int32_t(color.width), int32_t(color.height), 1};
-        blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        blit.dstOffsets[1] = {int32_t(extent.width), int32_t(extent.height), 1};
-        vkCmdBlitImage(cmd, color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target.image,
-                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+        if (shown) {
+          VkBufferImageCopy copy{};
+          copy.bufferRowLength = shown->width;
+          copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+          copy.imageExtent = {std::min(shown->width, extent.width), std::min(shown->height, extent.height), 1};
+          vkCmdCopyBufferToImage(cmd, staging, target.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+        } else {
+          VkImageBlit blit{};
+          blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+          blit.srcOffsets[1] = {int32_t(color.width), int32_t(color.height), 1};
+          blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+          blit.dstOffsets[1] = {int32_t(extent.width), int32_t(extent.height), 1};
+          vkCmdBlitImage(cmd, color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target.image,
+                         VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+        }
         imageBarrier(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                      VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);

@@ -10,6 +10,7 @@
 #include <vulkan/vulkan.h>
 
 #include "runtime/renderer.h"
+#include "runtime/vk_resources.h"
 #include "runtime/vk_context.h"
 
 struct GLFWwindow;
@@ -38,6 +39,12 @@ class Window {
   bool screenshotRequested();
   // Renders `frame` at the window's size (the renderer follows resizes) and presents it.
   void present(Renderer& renderer, const FrameInput& frame);
+  // Presents an image made on the CPU (the viewer's difference overlay), copied to the swapchain
+  // image from its top-left corner; `renderer` gives the frame its command buffer and follows the
+  // window's size, so an image made at renderer's size fills the window.
+  void presentImage(Renderer& renderer, const ColorImage& image);
+  // A key pressed since the last call (edge, not level): '1'..'9', 'A'..'Z'.
+  bool keyTapped(char key);
 
  private:
   void createSwapchain();
@@ -50,6 +57,10 @@ class Window {
   VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
   VkExtent2D extent_{};
   std::vector<VkImage> images_;
+  VkFormat format_ = VK_FORMAT_UNDEFINED;
+  const ColorImage* shown_ = nullptr;  // presentImage's image, copied in place of the blit
+  GpuBuffer staging_;                  // its texels in the swapchain's channel order
+  std::vector<char> keys_down_;
   VkSemaphore acquired_ = VK_NULL_HANDLE, rendered_ = VK_NULL_HANDLE;
   double last_x_ = 0, last_y_ = 0;
   bool dragging_ = false;

@@ -21,6 +21,7 @@ Runner addBakeCommand(CLI::App& app);
 Runner addRenderCommand(CLI::App& app);
 Runner addDemoCommand(CLI::App& app);
 Runner addInspectCommand(CLI::App& app);
+Runner addViewCommand(CLI::App& app);   // tools/cmd_view.cpp
 Runner addBenchCommand(CLI::App& app);  // tools/cmd_bench.cpp
 
 }  // namespace boxcast::cli

@@ -11,33 +11,35 @@ namespace {
 
 constexpr uint8_t kWhite[4] = {235, 235, 235, 255};
 
-// Copies a rendered view into the sheet at (x, y); uncovered pixels (alpha 0) take the background.
+// Copies a view (opaque) into the sheet at (x, y).
 void blit(ColorImage& sheet, const ColorImage& view, int x, int y) {
   for (uint32_t j = 0; j < view.height; ++j)
-    for (uint32_t i = 0; i < view.width; ++i) {
-      const uint8_t* src = &view.rgba[(size_t(j) * view.width + i) * 4];
-      uint8_t* dst = &sheet.rgba[(size_t(y + int(j)) * sheet.width + size_t(x + int(i))) * 4];
-      for (int c = 0; c < 4; ++c) dst[c] = src[3] > 0 ? (c == 3 ? 255 : src[c]) : kSheetBackground[c];
-    }
+    std::copy_n(&view.rgba[size_t(j) * view.width * 4], size_t(view.width) * 4,
+                &sheet.rgba[(size_t(y + int(j)) * sheet.width + size_t(x)) * 4]);
 }
 
-// Red where only the mesh covers, green where only the impostor does, grey where both (flat, so the
-// colours read the same in a view lit from behind).
-ColorImage difference(const ColorImage& impostor, const ColorImage& mesh) {
+}  // namespace
+
+// Grey where both cover is flat, so the colours read the same in a view lit from behind.
+ColorImage differenceImage(const ColorImage& impostor, const ColorImage& mesh) {
   ColorImage out{impostor.width, impostor.height, std::vector<uint8_t>(impostor.rgba.size())};
   for (size_t p = 0; p < size_t(impostor.width) * impostor.height; ++p) {
     const bool a = impostor.rgba[4 * p + 3] > 0, b = mesh.rgba[4 * p + 3] > 0;
-    uint8_t* dst = &out.rgba[4 * p];
-    for (int c = 0; c < 4; ++c)
-      dst[c] = a && b   ? kCoveredColour[c]
-               : b      ? kMissingColour[c]
-               : a      ? kPhantomColour[c]
-                        : 0;
+    const uint8_t* colour = a && b ? kCoveredColour : b ? kMissingColour : a ? kPhantomColour : kSheetBackground;
+    std::copy(colour, colour + 4, &out.rgba[4 * p]);
   }
   return out;
 }
 
-}  // namespace
+ColorImage onBackground(const ColorImage& image) {
+  ColorImage out = image;
+  for (size_t p = 0; p < size_t(image.width) * image.height; ++p) {
+    uint8_t* px = &out.rgba[4 * p];
+    if (px[3] == 0) std::copy(kSheetBackground, kSheetBackground + 4, px);
+    px[3] = 255;
+  }
+  return out;
+}
 
 std::string directionLabel(glm::vec3 d) {
   std::string label;
@@ -81,9 +83,9 @@ ContactSheet renderContactSheet(VulkanContext& ctx, const Pack& pack, const Tria
     sheet.labels.push_back(label);
     const int x = sheetCellX(int(k)), y = sheetCellY(int(k));
     drawText(sheet.image.rgba, sheet.image.width, sheet.image.height, x + 2, y + 3, label, kWhite);
-    blit(sheet.image, impostor, x, y + kSheetLabel);
-    blit(sheet.image, mesh_image, x + kSheetImage, y + kSheetLabel);
-    blit(sheet.image, difference(impostor, mesh_image), x + 2 * kSheetImage, y + kSheetLabel);
+    blit(sheet.image, onBackground(impostor), x, y + kSheetLabel);
+    blit(sheet.image, onBackground(mesh_image), x + kSheetImage, y + kSheetLabel);
+    blit(sheet.image, differenceImage(impostor, mesh_image), x + 2 * kSheetImage, y + kSheetLabel);
   }
   char head[256];
   std::snprintf(head, sizeof head, "%s  %s  WORST IOU %.4f   IMPOSTOR / MESH / DIFFERENCE (RED: MISSING, GREEN: EXTRA)",

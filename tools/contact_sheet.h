@@ -39,6 +39,12 @@ struct ContactSheet {
   bool drew_cube = false;
 };
 
+// Red where only the mesh covers, green where only the impostor does, grey where both, the sheet's
+// background where neither (`boxcast view` shows the same).
+ColorImage differenceImage(const ColorImage& impostor, const ColorImage& mesh);
+// `image` with its uncovered pixels (alpha 0) in the sheet's background, opaque.
+ColorImage onBackground(const ColorImage& image);
+
 // "+X", "-Y", "+X-Y+Z": a view direction as its label names it.
 std::string directionLabel(glm::vec3 direction);
 

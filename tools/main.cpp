@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   runners["render"] = boxcast::cli::addRenderCommand(app);
   runners["demo"] = boxcast::cli::addDemoCommand(app);
   runners["inspect"] = boxcast::cli::addInspectCommand(app);
+  runners["view"] = boxcast::cli::addViewCommand(app);
   runners["bench"] = boxcast::cli::addBenchCommand(app);
   boxcast::cli::addVersionFlag(app);  // after the subcommands: they get it too
   try {
