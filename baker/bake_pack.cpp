@@ -59,7 +59,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   planar.rows_done = rows;
   CubeBakeSettings cube;
   cube.resolution = settings.cube_resolution;
-  cube.layers = kCubeLayers;
+  cube.layers = settings.cube_layers;
   cube.threads = settings.threads;
   cube.rows_done = rows;
   // Frame 0's rays and shading, kept for the report and any re-bake below.
@@ -75,7 +75,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
       planar_tiles.push_back(std::move(r.layers));
     }
     if (settings.bake_cube) {
-      if (!cube.centre) cube.centre = chooseCubeCentre(mesh, box, kCubeLayers, settings.threads);
+      if (!cube.centre) cube.centre = chooseCubeCentre(mesh, box, cube.layers, settings.threads);
       CubeBakeResult r = bakeCube(mesh, cube, box);
       cube_report.lost_surface_fraction += r.lost_surface_fraction / static_cast<double>(frames.size());
       cube_report.max_depth_complexity = std::max(cube_report.max_depth_complexity, r.max_depth_complexity);
@@ -124,6 +124,19 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
       grown += " grown_layers=" + std::to_string(kMaxPlanarLayers);
     }
   }
+  if (fit && settings.bake_cube && !meetsAccuracyBar(cube_report) && cube_report.lost_surface_fraction > 0.0 &&
+      cube.layers < kMaxCubeLayers) {
+    if (progress) progress->rows_total += kCubeFaces * cube.resolution;
+    CubeBakeSettings more = cube;  // the same centre: one chosen for 4 layers loses least with 8 too
+    more.layers = kMaxCubeLayers;
+    CubeBakeResult r = bakeCube(*first, more, box);
+    if (takeIfBetter({"cube", r.lost_surface_fraction, r.max_depth_complexity}, checkCube(views, r.cube),
+                     cube_report)) {
+      cube_tiles[0] = std::move(r.cube);
+      cube.layers = kMaxCubeLayers;
+      grown_cube = " grown_cube_layers=" + std::to_string(kMaxCubeLayers);
+    }
+  }
   for (const int resolution : kGrownCubeResolutions) {
     if (!fit || !settings.bake_cube || meetsAccuracyBar(cube_report)) break;
     if (resolution <= cube.resolution) continue;
@@ -136,7 +149,24 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
       break;
     cube_tiles[0] = std::move(r.cube);
     cube.resolution = resolution;
-    grown_cube = " grown_cube_resolution=" + std::to_string(resolution);
+    grown_cube += " grown_cube_resolution=" + std::to_string(resolution);
+  }
+  // Grown in both: the finer texels may have been what the mesh needed, and then the 4 layers do at
+  // that resolution, in half the memory.
+  if (fit && settings.bake_cube && cube.layers > settings.cube_layers && cube.resolution > settings.cube_resolution &&
+      meetsAccuracyBar(cube_report)) {
+    if (progress) progress->rows_total += kCubeFaces * cube.resolution;
+    CubeBakeSettings fewer = cube;
+    fewer.layers = settings.cube_layers;
+    CubeBakeResult r = bakeCube(*first, fewer, box);
+    RepresentationReport smaller{"cube", r.lost_surface_fraction, r.max_depth_complexity};
+    fill(smaller, checkCube(views, r.cube));
+    if (meetsAccuracyBar(smaller)) {
+      cube_tiles[0] = std::move(r.cube);
+      cube_report = smaller;
+      cube.layers = settings.cube_layers;
+      grown_cube = " grown_cube_resolution=" + std::to_string(cube.resolution);
+    }
   }
   grown += grown_cube;
   if (settings.bake_planar) m.report.push_back(planar_report);
@@ -188,6 +218,9 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
 
 void checkSettings(const BakeSettings& s) {
   if (!s.bake_planar && !s.bake_cube) throw InputError("--representation", "nothing to bake");
+  if (s.cube_layers != 4 && s.cube_layers != 8)
+    throw InputError("--cube-layers", "expected 4 or 8 (the layers a cube map is drawn with), got " +
+                                          std::to_string(s.cube_layers));
   if (s.frame_count < 1 || s.frame_count > 4096) throw InputError("--frame-count", "expected 1..4096");
   if (s.frames_per_second < 1 || s.frames_per_second > 1000) throw InputError("--fps", "expected 1..1000");
 }
@@ -213,7 +246,7 @@ std::string BakeSettings::canonical() const {
   if (bake_cube) {
     CubeBakeSettings cube;
     cube.resolution = cube_resolution;
-    cube.layers = kCubeLayers;
+    cube.layers = cube_layers;
     text += (text.empty() ? "" : " + ") + cube.canonical();
   }
   if (deform) text += " deform=" + std::string(deformationName(*deform)) + " frames=" + std::to_string(frame_count);

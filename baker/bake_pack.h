@@ -17,14 +17,15 @@ struct BakeSettings {
   PlanarBakeSettings planar;      // resolution, layers (planar), axis
   bool bake_planar = true;
   bool bake_cube = true;
-  int cube_resolution = 128;      // the cube map always has 4 layers (one RGBA texel per face texel)
+  int cube_resolution = 128;
+  int cube_layers = 4;            // 4 or 8: one RGBA texel per face texel, or two
   std::optional<Deformation> deform;  // with frame_count frames
   int frame_count = 1;
   int frames_per_second = 24;
   // A still pack whose report falls short of the accuracy bar (bake_report.h) is baked once more
-  // where the mesh needs it: 8 planar layers where 4 lose surface, a cube map of twice the
-  // resolution; the larger bake is kept only where it measures better. Needs `report`. The command
-  // line turns it off when --layers or --cube-resolution is given.
+  // where the mesh needs it: 8 layers where 4 lose surface (planar, and the cube map), then a cube
+  // map of twice the resolution; each larger bake is kept only where it measures better. Needs
+  // `report`. The command line turns it off when --layers, --cube-layers or --cube-resolution is given.
   bool fit_to_mesh = true;
   // Not part of the canonical text:
   bool report = true;             // run the reprojection check
@@ -34,10 +35,11 @@ struct BakeSettings {
 };
 
 inline constexpr int kCubeLayers = 4;
-// What BakeSettings::fit_to_mesh grows to: the most planar layers the runtime draws, and the cube
-// map's resolutions tried in turn above the default 128, while each measures better and the bar is
-// still not met.
+// What BakeSettings::fit_to_mesh grows to: the most layers the runtime draws (planar and cube), and
+// the cube map's resolutions tried in turn above the default 128, while each measures better and
+// the bar is still not met.
 inline constexpr int kMaxPlanarLayers = 8;
+inline constexpr int kMaxCubeLayers = 8;
 // A third step was tried and dropped: it bought homer's cube map too little for its memory and bake
 // time (docs/results/real_meshes.md).
 inline constexpr int kGrownCubeResolutions[] = {256};

@@ -204,17 +204,28 @@ ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& laye
 
 ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube) {
   const Box& box = views.box;
-  // The shared march reads one RGBA texel (layers 0..3): the cube map's GPU layout.
-  std::vector<ReportTexture> faces;
-  shader::CubeLayerTexture tex;
-  for (int f = 0; f < kCubeFaces; ++f) faces.emplace_back(cube.faces[f], 0);
-  for (int f = 0; f < kCubeFaces; ++f) tex.faces[f] = faces[f].texture();
+  // The shared march reads one RGBA texel (layers 0..3, then 4..7 of an 8-layer cube map): the
+  // cube map's GPU layout; the nearer hit of the two marches, as the shader keeps it.
+  std::vector<std::vector<ReportTexture>> sets;
+  std::vector<shader::CubeLayerTexture> textures;
+  for (int l0 = 0; l0 < cube.layer_count; l0 += 4) {
+    std::vector<ReportTexture>& faces = sets.emplace_back();
+    for (int f = 0; f < kCubeFaces; ++f) faces.emplace_back(cube.faces[f], l0);
+  }
+  for (const std::vector<ReportTexture>& faces : sets) {
+    shader::CubeLayerTexture& tex = textures.emplace_back();
+    for (int f = 0; f < kCubeFaces; ++f) tex.faces[f] = faces[size_t(f)].texture();
+  }
   const glm::vec3 centre_box = box.toUnit(cube.centre), box_to_radius = box.size() / cube.radius;
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
-    const shader::CubeHit hit = shader::castCubeImpostorSearch(
-        tex, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye, back, 0.0f, shader::kDefaultSearchMethod,
-        shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps, pixel_angle, box.size());
-    return hit.hit ? hit.t : -1.0f;
+    float best = -1.0f;
+    for (const shader::CubeLayerTexture& tex : textures) {
+      const shader::CubeHit hit = shader::castCubeImpostorSearch(
+          tex, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye, back, 0.0f, shader::kDefaultSearchMethod,
+          shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps, pixel_angle, box.size());
+      if (hit.hit && (best < 0.0f || hit.t < best)) best = hit.t;
+    }
+    return best;
   });
 }
 
@@ -243,8 +254,8 @@ std::string shortfallWarning(const std::string& pack, const RepresentationReport
     why += part;
   }
   // Layers that dropped crossings lose whole parts; otherwise the parts are thinner than a texel.
-  const bool layers_short = !cube && layers < 8 && r.lost_surface_fraction > 1e-3;
-  const std::string fix = layers_short ? "more layers: --layers 8"
+  const bool layers_short = layers < 8 && r.lost_surface_fraction > 1e-3;
+  const std::string fix = layers_short ? (cube ? "more layers: --cube-layers 8" : "more layers: --layers 8")
                           : cube       ? "more texels: --cube-resolution " + std::to_string(2 * resolution)
                                        : "more texels: --resolution " + std::to_string(2 * resolution);
   // Through an open mesh's holes its raster shows the inside of the far wall, which no volume has.

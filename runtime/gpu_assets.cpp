@@ -24,17 +24,19 @@ GpuImage sampledImage(const VulkanContext& ctx, uint32_t side, uint32_t layers, 
                      VK_IMAGE_ASPECT_COLOR_BIT, type, levels);
 }
 
-// Depth layers 0..3 of each image in `images`, as half floats, one array layer per image.
+// Depth layers first..first+3 of each image in `images` (those past its count as empty, inverted
+// pairs (1, 0)), as half floats, one array layer per image.
 GpuImage uploadDepth(const VulkanContext& ctx, const std::vector<const PlanarLayers*>& images,
-                     VkImageViewType type) {
+                     VkImageViewType type, int first = 0) {
   const uint32_t res = uint32_t(images[0]->resolution);
   const size_t texels = size_t(res) * res;
   std::vector<uint64_t> half(texels * images.size());
   for (size_t i = 0; i < images.size(); ++i) {
     const PlanarLayers& l = *images[i];
     for (size_t t = 0; t < texels; ++t) {
-      const float* d = &l.depth[t * size_t(l.layer_count)];
-      half[i * texels + t] = glm::packHalf4x16(glm::vec4(d[0], d[1], d[2], d[3]));
+      glm::vec4 d(1.0f, 0.0f, 1.0f, 0.0f);
+      for (int c = 0; c < 4 && first + c < l.layer_count; ++c) d[c] = l.depth[t * size_t(l.layer_count) + size_t(first + c)];
+      half[i * texels + t] = glm::packHalf4x16(d);
     }
   }
   GpuImage image = sampledImage(ctx, res, uint32_t(images.size()), VK_FORMAT_R16G16B16A16_SFLOAT, type);
@@ -131,33 +133,36 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
     throw InputError(name, std::string("the pack has no ") + (gpu.cube ? "cube map" : "planar layers") +
                                " to draw");
   const int layer_count = gpu.cube ? pack.cube->layer_count : planar.layer_count;
-  // The shader marches one RGBA texture of up to 4 layers, or (planar) two of them.
-  if (gpu.cube && layer_count != 4)
-    throw InputError(name, "a cube map is drawn with 4 layers (this one has " + std::to_string(layer_count) + ")");
-  gpu.eight_layers = !gpu.cube && layer_count > 4;
+  // The shader marches one RGBA texture of up to 4 layers, or two of them.
+  if (gpu.cube && layer_count != 4 && layer_count != 8)
+    throw InputError(name, "a cube map is drawn with 4 or 8 layers (this one has " + std::to_string(layer_count) + ")");
+  gpu.eight_layers = layer_count > 4;
 
   std::vector<const PlanarLayers*> images;
   if (gpu.cube) {
     for (const PlanarLayers& face : pack.cube->faces) images.push_back(&face);
     gpu.cube_layers = uploadDepth(ctx, images, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
+    gpu.cube_layers_high = gpu.eight_layers ? uploadDepth(ctx, images, VK_IMAGE_VIEW_TYPE_2D_ARRAY, 4)
+                                            : standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
     gpu.depth_layers = standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D);
   } else {
     images.push_back(&planar);
     gpu.depth_layers = uploadDepthWithPyramid(ctx, planar, 0);
     gpu.cube_layers = standIn(ctx, 6, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
+    gpu.cube_layers_high = standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D_ARRAY);
   }
-  gpu.depth_layers_high = gpu.eight_layers ? uploadDepthWithPyramid(ctx, planar, 4)
-                                           : standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D);
+  gpu.depth_layers_high = gpu.eight_layers && !gpu.cube ? uploadDepthWithPyramid(ctx, planar, 4)
+                                                        : standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D);
   gpu.normals = uploadSurface(ctx, images, false);
   gpu.albedo = uploadSurface(ctx, images, true);
 
   gpu.descriptors = allocateDescriptorSet(ctx.device(), pool, layout);
-  const uint32_t bindings[5] = {BC_BINDING_DEPTH_LAYERS, BC_BINDING_NORMALS, BC_BINDING_CUBE_LAYERS,
-                                BC_BINDING_ALBEDO, BC_BINDING_DEPTH_LAYERS_HIGH};
-  const GpuImage* bound[5] = {&gpu.depth_layers, &gpu.normals, &gpu.cube_layers, &gpu.albedo,
-                              &gpu.depth_layers_high};
-  DescriptorWrite writes[5];
-  for (int i = 0; i < 5; ++i)
+  const uint32_t bindings[6] = {BC_BINDING_DEPTH_LAYERS, BC_BINDING_NORMALS,          BC_BINDING_CUBE_LAYERS,
+                                BC_BINDING_ALBEDO,       BC_BINDING_DEPTH_LAYERS_HIGH, BC_BINDING_CUBE_LAYERS_HIGH};
+  const GpuImage* bound[6] = {&gpu.depth_layers, &gpu.normals,           &gpu.cube_layers,
+                              &gpu.albedo,       &gpu.depth_layers_high, &gpu.cube_layers_high};
+  DescriptorWrite writes[6];
+  for (int i = 0; i < 6; ++i)
     writes[i] = imageDescriptor(bindings[i], VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sampler,
                                 bound[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   writeDescriptorSet(ctx.device(), gpu.descriptors, writes);
@@ -188,12 +193,15 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
 }
 
 uint64_t packGpuBytes(const Pack& pack, bool cube) {
-  constexpr uint64_t kDepthTexel = 8, kSurfaceTexel = 4, kStandIn = kDepthTexel * 6 + 2 * kDepthTexel;
+  // The stand-ins uploadPack binds: 1 texel each, the cube map's stand-in 6.
+  constexpr uint64_t kDepthTexel = 8, kSurfaceTexel = 4;
   const PlanarLayers& planar = pack.manifest.animation ? pack.planar_atlas : pack.planar;
   if (cube) {
     if (!pack.cube) return 0;
     const uint64_t texels = uint64_t(pack.cube->resolution) * uint64_t(pack.cube->resolution) * kCubeFaces;
-    return texels * (kDepthTexel + 2 * kSurfaceTexel * uint64_t(pack.cube->layer_count)) + kStandIn;
+    const uint64_t depth_images = pack.cube->layer_count > 4 ? 2 : 1;
+    const uint64_t stand_ins = (depth_images == 2 ? 2 : 3) * kDepthTexel;
+    return texels * (depth_images * kDepthTexel + 2 * kSurfaceTexel * uint64_t(pack.cube->layer_count)) + stand_ins;
   }
   if (planar.resolution == 0) return 0;
   // Level 0, then the pyramid's levels: halved while the side stays even (cpu_layer_pyramid.h).
@@ -204,14 +212,16 @@ uint64_t packGpuBytes(const Pack& pack, bool cube) {
   }
   const uint64_t depth_images = planar.layer_count > 4 ? 2 : 1;
   const uint64_t texels = uint64_t(planar.resolution) * uint64_t(planar.resolution);
+  const uint64_t stand_ins = (6 + 1 + (depth_images == 2 ? 0 : 1)) * kDepthTexel;
   return depth_images * depth_texels * kDepthTexel + texels * 2 * kSurfaceTexel * uint64_t(planar.layer_count) +
-         kStandIn;
+         stand_ins;
 }
 
 void destroyPack(const VulkanContext& ctx, GpuPack& pack) {
   destroyImage(ctx, pack.depth_layers);
   destroyImage(ctx, pack.depth_layers_high);
   destroyImage(ctx, pack.cube_layers);
+  destroyImage(ctx, pack.cube_layers_high);
   destroyImage(ctx, pack.normals);
   destroyImage(ctx, pack.albedo);
   pack.descriptors = VK_NULL_HANDLE;  // freed with its pool

@@ -17,13 +17,14 @@ struct GpuPack {
   GpuImage depth_layers;  // RGBA16F 2D: planar layers 0..3 (a 1-texel stand-in for a cube pack)
   GpuImage depth_layers_high;  // RGBA16F 2D: planar layers 4..7 (a stand-in below 8 layers)
   GpuImage cube_layers;   // RGBA16F array of 6 faces (a 1-texel stand-in for a planar pack)
+  GpuImage cube_layers_high;  // RGBA16F array of 6 faces: cube layers 4..7 (a stand-in below 8 layers)
   GpuImage normals;       // RGBA8 array, indexed as BC_BINDING_NORMALS says
   GpuImage albedo;        // RGBA8 array, indexed like the normals
   VkDescriptorSet descriptors = VK_NULL_HANDLE;
   shader::PackConstants constants{};
   bool cube = false;      // drawn as a cube map
   bool animated = false;  // frames in an atlas
-  bool eight_layers = false;  // planar, layers 4..7 in depth_layers_high
+  bool eight_layers = false;  // layers 4..7 in depth_layers_high (planar) or cube_layers_high
   float bounding_radius = 0.0f;  // about the model origin, bounds the whole box
 };
 

@@ -65,6 +65,8 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
       {BC_BINDING_ALBEDO, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
       {BC_BINDING_DEPTH_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {BC_BINDING_CUBE_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
   pack_set_layout_ = createSetLayout(device, pack_bindings);
   const VkDescriptorSetLayout sets[] = {frame_set_layout_, pack_set_layout_};
@@ -120,7 +122,7 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
                             int32_t(variant.count_fragments), int32_t(variant.cube),
                             int32_t(variant.animated), int32_t(variant.search),
                             int32_t(variant.nearest_hit && variant.front_faces),
-                            int32_t(variant.eight_layers && !variant.cube)};
+                            int32_t(variant.eight_layers)};
   const VkSpecializationMapEntry entries[] = {
       {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},

@@ -31,7 +31,7 @@ struct ImpostorVariant {
   bool count_fragments = false;  // debug: count the fragments that march
   bool cube = false;             // per pack: cube-map representation (else planar)
   bool animated = false;         // per pack: frames in an atlas
-  bool eight_layers = false;     // per pack: planar layers 4..7 marched too
+  bool eight_layers = false;     // per pack: layers 4..7 marched too (planar or cube)
   auto key() const {
     return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
                     front_faces, count_fragments, cube, animated, eight_layers);

@@ -39,7 +39,7 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   const VkDescriptorPoolSize sizes[] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4},
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 5 * kMaxPacks + 1}};
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6 * kMaxPacks + 1}};  // six per pack (bindings.h)
   pool_ = createDescriptorPool(device, 1 + kMaxPacks, sizes);
   frame_set_ = allocateDescriptorSet(device, pool_, pipelines_.frameSetLayout());
 

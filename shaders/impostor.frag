@@ -48,6 +48,7 @@ layout(set = 1, binding = BC_BINDING_NORMALS) uniform sampler2DArray layer_norma
 layout(set = 1, binding = BC_BINDING_CUBE_LAYERS) uniform sampler2DArray cube_layers;
 layout(set = 1, binding = BC_BINDING_ALBEDO) uniform sampler2DArray layer_albedo;
 layout(set = 1, binding = BC_BINDING_DEPTH_LAYERS_HIGH) uniform sampler2D depth_layers_high;
+layout(set = 1, binding = BC_BINDING_CUBE_LAYERS_HIGH) uniform sampler2DArray cube_layers_high;
 layout(push_constant) uniform PackBlock { PackConstants pack; };
 
 layout(location = 0) in vec3 in_box;
@@ -155,6 +156,17 @@ void main() {
                                              pack.cube_scale.xyz, in_eye_box, g_back_box, t_near,
                                              kSearch, g_linear_steps, kRefineSteps, frame.viewport.w,
                                              box_world);
+      if (kEightLayers) {
+        // Layers 4..7, as for planar packs below: the nearer hit of two marches over the same samples.
+        CubeHit high = castCubeImpostorSearch(cube_layers_high, tile, pack.cube_centre.xyz,
+                                              pack.cube_scale.xyz, in_eye_box, g_back_box, t_near,
+                                              kSearch, g_linear_steps, kRefineSteps, frame.viewport.w,
+                                              box_world);
+        if (high.hit && (!c_hit.hit || high.t < c_hit.t)) {
+          c_hit = high;
+          c_hit.layer += 4;
+        }
+      }
       hit = c_hit.hit;
       hit_t = c_hit.t;
       CubeCoord c = cubeFaceUv((c_hit.point - pack.cube_centre.xyz) * pack.cube_scale.xyz);

@@ -31,6 +31,7 @@ struct BakeOptions {
   int layers = 4;
   int resolution = 256;
   int cube_resolution = 128;
+  int cube_layers = 4;
   std::string axis = "auto";
   std::string representation = "both";
   std::string frames;
@@ -40,7 +41,7 @@ struct BakeOptions {
   std::string report;
   bool force = false;
   int jobs = 0;
-  bool sized_by_user = false;  // --layers or --cube-resolution given: no growing to fit the mesh
+  bool sized_by_user = false;  // --layers, --cube-layers or --cube-resolution given: no growing to fit the mesh
 };
 
 int axisFromName(const std::string& name) {
@@ -61,6 +62,7 @@ BakeSettings settingsFrom(const BakeOptions& o) {
   s.bake_planar = o.representation != "cube";
   s.bake_cube = o.representation != "planar";
   s.cube_resolution = o.cube_resolution;
+  s.cube_layers = o.cube_layers;
   if (o.layers < 2 || o.layers > 8 || o.layers % 2 != 0)
     throw InputError("--layers", "expected 2, 4, 6 or 8, got " + std::to_string(o.layers));
   if (o.resolution < 8 || o.resolution > 4096)
@@ -260,7 +262,7 @@ int runBake(const BakeOptions& o) {
               const std::optional<Animation>& a = pack.manifest.animation;
               const int resolution = a ? (cube ? a->cube_tiles : a->planar_tiles).tile_resolution
                                        : (cube ? pack.cube->resolution : pack.planar.resolution);
-              const int layers = cube ? kCubeLayers : (a ? pack.planar_atlas : pack.planar).layer_count;
+              const int layers = cube ? pack.cube->layer_count : (a ? pack.planar_atlas : pack.planar).layer_count;
               const std::string warning =
                   shortfallWarning(pack_dir.string(), r, layers, resolution, pack.manifest.boundary_edges);
               if (!warning.empty()) board.line("boxcast: " + warning);
@@ -297,8 +299,11 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_option("-o,--out", o->out, "pack folder (several meshes: a folder of packs)")->required();
   CLI::Option* layers =
       cmd->add_option("--layers", o->layers,
-                      "planar depth layers per texel (2..8; the cube map has 4). Default: 4, or 8 where the "
-                      "bake report shows 4 fall short");
+                      "planar depth layers per texel (2..8). Default: 4, or 8 where the bake report shows 4 "
+                      "fall short");
+  CLI::Option* cube_layers = cmd->add_option(
+      "--cube-layers", o->cube_layers,
+      "cube-map depth layers per texel (4 or 8). Default: 4, or 8 where the bake report shows 4 fall short");
   cmd->add_option("--resolution", o->resolution, "planar texels along each side (per frame)");
   CLI::Option* cube_resolution = cmd->add_option(
       "--cube-resolution", o->cube_resolution,
@@ -313,8 +318,8 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_option("--report", o->report, "write the bake report as JSON");
   cmd->add_flag("--force", o->force, "bake even when the pack is up to date");
   cmd->add_option("--jobs", o->jobs, "meshes baked at once (default: cores)");
-  return [o, layers, cube_resolution] {
-    o->sized_by_user = layers->count() > 0 || cube_resolution->count() > 0;
+  return [o, layers, cube_layers, cube_resolution] {
+    o->sized_by_user = layers->count() > 0 || cube_layers->count() > 0 || cube_resolution->count() > 0;
     return runBake(*o);
   };
 }

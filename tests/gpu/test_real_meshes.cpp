@@ -50,14 +50,10 @@ struct Bounds {
   double iou = kIouBar, holes = kHoleBar, depth = kDepthErrorBar;
 };
 const std::map<std::string, Bounds>& shortfalls() {
-  // homer's cube map: the bake grows it to 256 texels a face and it is still 1.3 % short in holes
-  // from below (0.9697 IoU): its rays from the centre cross the surface up to 9 times, and a cube
-  // map holds 4 layers; the warning names --cube-resolution 512.
   // The open meshes: through their holes the raster shows the inside of the far wall, where the
   // volume (inside by the generalized winding number) has a cap; elephant-with-holes is perforated
   // all over (1353 boundary edges). Held to what they measure, so the inside rule cannot regress.
   static const std::map<std::string, Bounds> m = {
-      {"homer/cube/one", {0.969, 0.0135}},
       {"elephant-with-holes/planar/one", {0.860, 0.0665}},
       {"elephant-with-holes/planar/crowd", {0.932}},
       {"elephant-with-holes/cube/one", {0.850}},

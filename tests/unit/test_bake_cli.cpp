@@ -322,6 +322,14 @@ TEST_F(BakeCli, ReportAndInspectDumpOfATorusWithEightLayers) {
   const Pack pack = readPack(dir_ / "torus.pack");
   EXPECT_EQ(pack.planar.layer_count, 8);
   ASSERT_TRUE(pack.cube);
+  EXPECT_EQ(pack.cube->layer_count, 4);
+  ASSERT_EQ(boxcast("bake torus.obj -o cube8.pack --representation cube --cube-layers 8 --cube-resolution 16").status, 0);
+  const Pack cube8 = readPack(dir_ / "cube8.pack");
+  ASSERT_TRUE(cube8.cube);
+  EXPECT_EQ(cube8.cube->layer_count, 8);
+  // Two depth arrays of 6 x 16^2, 8 layers of normals and albedo, the stand-ins for the planar depth
+  // and its layers 4..7.
+  EXPECT_EQ(packGpuBytes(cube8, true), 6u * 16u * 16u * (2u * 8u + 2u * 4u * 8u) + 2u * 8u);
 
   const CliRun inspect = boxcast("inspect torus.pack --dump layers");
   ASSERT_EQ(inspect.status, 0) << inspect.err;
@@ -343,10 +351,11 @@ TEST_F(BakeCli, ReportAndInspectDumpOfATorusWithEightLayers) {
   }
   // What the pack takes: the folder's files, and the GPU images as counted by hand. Planar: two
   // RGBA16F depth images (8 layers) of 32^2 with the pyramid 16^2 .. 1^2 (1365 texels), normals
-  // and albedo RGBA8 for 8 layers; cube: 6 faces of 16^2, depth and 4 layers of each; plus the
-  // 1-texel stand-ins (64 bytes).
-  EXPECT_EQ(packGpuBytes(pack, false), 2u * 1365u * 8u + 32u * 32u * 2u * 4u * 8u + 64u);
-  EXPECT_EQ(packGpuBytes(pack, true), 6u * 16u * 16u * (8u + 2u * 4u * 4u) + 64u);
+  // and albedo RGBA8 for 8 layers, and the stand-ins for the cube map (6 texels) and its layers
+  // 4..7 (1); cube: 6 faces of 16^2, depth and 4 layers of each, and the stand-ins for the planar
+  // depth, its layers 4..7 and the cube map's layers 4..7 (a texel each).
+  EXPECT_EQ(packGpuBytes(pack, false), 2u * 1365u * 8u + 32u * 32u * 2u * 4u * 8u + 7u * 8u);
+  EXPECT_EQ(packGpuBytes(pack, true), 6u * 16u * 16u * (8u + 2u * 4u * 4u) + 3u * 8u);
   EXPECT_NE(inspect.out.find("  bytes: " + std::to_string(packDiskBytes(dir_ / "torus.pack")) + " on disk, " +
                              std::to_string(packGpuBytes(pack, false)) + " on the GPU drawn as planar layers, " +
                              std::to_string(packGpuBytes(pack, true)) + " on the GPU drawn as a cube map"),

@@ -80,6 +80,14 @@ TEST_F(CliErrors, BadAxisFlag) {
   expectNoPack();
 }
 
+TEST_F(CliErrors, BadCubeLayersFlag) {
+  write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  const CliRun r = boxcast("bake tri.obj -o out.pack --cube-layers 6");
+  expectOneLineError(r, "--cube-layers: expected 4 or 8");
+  EXPECT_EQ(r.status, 2);
+  expectNoPack();
+}
+
 TEST_F(CliErrors, UnknownFlag) {
   expectOneLineError(boxcast("bake a.obj -o out.pack --no-such-flag"), "--no-such-flag");
 }
