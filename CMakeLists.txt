@@ -14,6 +14,14 @@ if(BOXCAST_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# OFF: the CPU's cull and sort (runtime/visibility.cpp) uses no SSE intrinsics, the path every
+# non-x86 machine (arm64) takes. ctest checks that path in every build anyway
+# (boxcast_visibility_portable_tests).
+option(BOXCAST_SIMD "Use the SSE path of the CPU cull on x86-64" ON)
+if(NOT BOXCAST_SIMD)
+  add_compile_definitions(BOXCAST_NO_SIMD)
+endif()
+
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
 find_package(OpenMesh REQUIRED)

@@ -38,7 +38,17 @@
 #include <thread>
 
 #include <glm/gtc/matrix_access.hpp>
+#include <stdexcept>
+#include <string>
+
+// SSE is the x86-64 baseline; elsewhere (arm64), or built with -DBOXCAST_SIMD=OFF, the scalar
+// loops do all the work, with the same result bit for bit.
+#if defined(__SSE2__) && !defined(BOXCAST_NO_SIMD)
+#define BOXCAST_SSE 1
 #include <immintrin.h>
+#else
+#define BOXCAST_SSE 0
+#endif
 
 namespace boxcast {
 
@@ -139,6 +149,15 @@ void parallelFor(VisibilityWorkers* workers, unsigned count, Body& body) {
       count, [](void* context, unsigned w) { (*static_cast<Body*>(context))(w); }, &body);
 }
 
+// A hint to the core that this thread is spinning.
+inline void cpuRelax() {
+#if BOXCAST_SSE
+  _mm_pause();
+#elif defined(__aarch64__)
+  __asm__ __volatile__("yield");
+#endif
+}
+
 // Separates the phases of one job. Spins briefly (the phases are balanced, so the other thread is
 // usually microseconds away), then yields so that an oversubscribed machine still progresses.
 class SpinBarrier {
@@ -154,7 +173,7 @@ class SpinBarrier {
     }
     for (unsigned spin = 0; phase_.load(std::memory_order_acquire) == phase; ++spin) {
       if (spin < 2048) {
-        _mm_pause();
+        cpuRelax();
       } else {
         std::this_thread::yield();
       }
@@ -168,15 +187,19 @@ class SpinBarrier {
 
 // Copies one instance; streaming stores bypass the caches (dst must be 16-byte aligned).
 inline void copyInstance(InstanceData* dst, const InstanceData* src, bool streaming) {
+#if BOXCAST_SSE
   if (streaming) {
     const float* from = reinterpret_cast<const float*>(src);
     float* to = reinterpret_cast<float*>(dst);
     _mm_stream_ps(to, _mm_loadu_ps(from));
     _mm_stream_ps(to + 4, _mm_loadu_ps(from + 4));
     _mm_stream_ps(to + 8, _mm_loadu_ps(from + 8));
-  } else {
-    *dst = *src;
+    return;
   }
+#else
+  (void)streaming;
+#endif
+  *dst = *src;
 }
 
 // Everything one frame's job shares; per-thread results live in arrays indexed by thread.
@@ -207,6 +230,8 @@ struct Job {
   SpinBarrier* barrier = nullptr;
 
   std::array<uint32_t, kMaxThreads> kept{};
+  // Instances that cannot be drawn: no such pack, or a scale that is not positive on every axis.
+  std::array<uint32_t, kMaxThreads> refused{};
   std::array<float, kMaxThreads> near{}, far{};
   uint32_t total = 0;
   float depth_min = 0.0f, depth_scale = 0.0f, depth_max_key = 0.0f;
@@ -228,7 +253,12 @@ struct Job {
 //
 // Four instances at a time in SSE (the x86-64 baseline), lanes transposed from the instances. Every
 // arithmetic step is the scalar one, in the scalar order (Frustum::intersectsSphere, glm::dot), so
-// the result is bit-for-bit the scalar loop's, which still handles the slice's tail.
+// the result is bit-for-bit the scalar loop's, which still handles the slice's tail (and, without
+// SSE, the whole slice).
+//
+// An instance is drawable when its pack exists and its scale is positive on every axis (a mirror
+// would flip the box's winding, and the passes cull faces by winding); the others are counted,
+// and cullAndSort refuses the frame.
 void cullSlice(Job& job, unsigned t) {
   const uint32_t begin = sliceBegin(job.n, job.threads, t), end = sliceBegin(job.n, job.threads, t + 1);
   const Frustum frustum = job.frustum;  // a local copy: no aliasing with the stores below
@@ -239,9 +269,11 @@ void cullSlice(Job& job, unsigned t) {
   uint64_t* items = job.items_tmp;
   uint32_t* packs = job.packs;
   const float inf = std::numeric_limits<float>::infinity();
-  uint32_t kept = begin;
+  uint32_t kept = begin, refused = 0;
   uint32_t i = begin;
+  float near = inf, far = -inf;
 
+#if BOXCAST_SSE
   const int plane_count = frustum.plane_count;
   __m128 px[6], py[6], pz[6], pw[6];
   for (int k = 0; k < plane_count; ++k) {
@@ -253,7 +285,6 @@ void cullSlice(Job& job, unsigned t) {
   const __m128 dx = _mm_set1_ps(depth_row.x), dy = _mm_set1_ps(depth_row.y);
   const __m128 dz = _mm_set1_ps(depth_row.z), dw = _mm_set1_ps(depth_row.w);
   const __m128 zero = _mm_setzero_ps(), limit = _mm_set1_ps(pack_limit);
-  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7FFFFFFF));
   __m128 near4 = _mm_set1_ps(inf), far4 = _mm_set1_ps(-inf);
   for (; i + 4 <= end; i += 4) {
     const float* base = reinterpret_cast<const float*>(instances + i);
@@ -264,9 +295,11 @@ void cullSlice(Job& job, unsigned t) {
     __m128 sx = _mm_loadu_ps(base + 8), sy = _mm_loadu_ps(base + kStride + 8);
     __m128 sz = _mm_loadu_ps(base + 2 * kStride + 8), pack4 = _mm_loadu_ps(base + 3 * kStride + 8);
     _MM_TRANSPOSE4_PS(sx, sy, sz, pack4);
-    // !(pack >= 0 && pack < count): also drops NaN packs.
+    // pack >= 0 && pack < count and every scale > 0: false for NaN too.
     __m128 keep = _mm_and_ps(_mm_cmpge_ps(pack4, zero), _mm_cmplt_ps(pack4, limit));
+    keep = _mm_and_ps(keep, _mm_and_ps(_mm_cmpgt_ps(sx, zero), _mm_and_ps(_mm_cmpgt_ps(sy, zero), _mm_cmpgt_ps(sz, zero))));
     int lanes = _mm_movemask_ps(keep);
+    refused += 4 - unsigned(std::popcount(unsigned(lanes)));
     if (lanes == 0) continue;
     alignas(16) int32_t pack_index[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(pack_index),
@@ -275,9 +308,7 @@ void cullSlice(Job& job, unsigned t) {
                                            pack_radius[pack_index[2]], pack_radius[pack_index[3]]);
     // std::max({a, b, c}) keeps the first of equals and ignores a NaN after the first: max(b, a)
     // in SSE returns its second operand when unordered, as std::max returns its first.
-    const __m128 ax = _mm_and_ps(sx, abs_mask), ay = _mm_and_ps(sy, abs_mask);
-    const __m128 az = _mm_and_ps(sz, abs_mask);
-    const __m128 largest = _mm_max_ps(az, _mm_max_ps(ay, ax));
+    const __m128 largest = _mm_max_ps(sz, _mm_max_ps(sy, sx));
     const __m128 minus_radius = _mm_xor_ps(_mm_mul_ps(lane_radius, largest), _mm_set1_ps(-0.0f));
     for (int k = 0; k < plane_count; ++k) {
       const __m128 distance = _mm_add_ps(
@@ -304,16 +335,20 @@ void cullSlice(Job& job, unsigned t) {
   alignas(16) float lanes_near[4], lanes_far[4];
   _mm_store_ps(lanes_near, near4);
   _mm_store_ps(lanes_far, far4);
-  float near = std::min({lanes_near[0], lanes_near[1], lanes_near[2], lanes_near[3]});
-  float far = std::max({lanes_far[0], lanes_far[1], lanes_far[2], lanes_far[3]});
+  near = std::min({lanes_near[0], lanes_near[1], lanes_near[2], lanes_near[3]});
+  far = std::max({lanes_far[0], lanes_far[1], lanes_far[2], lanes_far[3]});
+#endif
 
   for (; i < end; ++i) {
     const InstanceData& instance = instances[i];
     const float pack_value = instance.scale_pack.w;
-    if (!(pack_value >= 0.0f && pack_value < pack_limit)) continue;  // no pack to draw
+    const glm::vec3 scale(instance.scale_pack);
+    if (!(pack_value >= 0.0f && pack_value < pack_limit && scale.x > 0.0f && scale.y > 0.0f && scale.z > 0.0f)) {
+      ++refused;
+      continue;
+    }
     const uint32_t pack = static_cast<uint32_t>(pack_value);
     const glm::vec3 centre(instance.position_phase);
-    const glm::vec3 scale = glm::abs(glm::vec3(instance.scale_pack));
     const float radius = pack_radius[pack] * std::max({scale.x, scale.y, scale.z});
     if (!frustum.intersectsSphere(centre, radius)) continue;
     const float depth = glm::dot(depth_row, glm::vec4(centre, 1.0f));
@@ -324,6 +359,7 @@ void cullSlice(Job& job, unsigned t) {
     ++kept;
   }
   job.kept[t] = kept - begin;
+  job.refused[t] = refused;
   job.near[t] = near;
   job.far[t] = far;
 }
@@ -477,7 +513,26 @@ void Job::run(unsigned t) {
     }
     copyInstance(to + i, from + uint32_t(src[i]), stream);
   }
+#if BOXCAST_SSE
   if (stream) _mm_sfence();  // streaming stores are weakly ordered: publish them before returning
+#else
+  (void)stream;
+#endif
+}
+
+// Names the first instance the cull could not draw (cullSlice), and how many there were.
+[[noreturn]] void refuseUndrawable(std::span<const InstanceData> instances, uint32_t pack_count, uint32_t refused) {
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const glm::vec4& s = instances[i].scale_pack;
+    const std::string which = "instance " + std::to_string(i) + " (one of " + std::to_string(refused) + " refused): ";
+    if (!(s.w >= 0.0f && s.w < float(pack_count)))
+      throw std::invalid_argument(which + "pack " + std::to_string(s.w) + ", but there are " +
+                                  std::to_string(pack_count) + " packs");
+    if (!(s.x > 0.0f && s.y > 0.0f && s.z > 0.0f))
+      throw std::invalid_argument(which + "scale (" + std::to_string(s.x) + ", " + std::to_string(s.y) + ", " +
+                                  std::to_string(s.z) + ") must be positive on every axis (a mirrored box would be culled by its winding)");
+  }
+  throw std::logic_error("cullAndSort counted refused instances it cannot find");
 }
 
 // Runs the frame; returns the sorted items (valid until the scratch is used again) and the count.
@@ -521,6 +576,9 @@ uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const fl
 
   auto body = [&job](unsigned t) { job.run(t); };
   parallelFor(scratch.workers.get(), job.threads, body);
+  uint32_t refused = 0;
+  for (unsigned t = 0; t < job.threads; ++t) refused += job.refused[t];
+  if (refused > 0) refuseUndrawable(instances, job.pack_count, refused);
 
   const uint32_t total = job.total;
   pack_offsets[job.pack_count] = total;
@@ -537,6 +595,8 @@ uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const fl
 }
 
 }  // namespace
+
+bool visibilityUsesSimd() { return BOXCAST_SSE != 0; }
 
 int visibilityDepthBits(uint32_t pack_count) {
   // Up to 1024 packs the key fits two digits; beyond, three digits of 32-bit keys.

@@ -68,6 +68,9 @@ struct VisibilityScratch {
 
 // pack_radius[p]: radius about the model origin that bounds pack p's box; an instance's sphere is
 // radius * max(scale) about its position. view: world to view (camera looks down -z).
+// Throws std::invalid_argument naming the first instance whose pack is not in pack_radius, or
+// whose scale is not positive on every axis (NaN included): such an instance cannot be drawn, and
+// dropping it silently would hide the caller's mistake.
 // Sorting is an LSD radix sort on quantised (pack, view depth) keys, parallel over `threads`
 // (0: one per hardware thread).
 void cullAndSortFrontToBack(std::span<const InstanceData> instances,
@@ -99,5 +102,9 @@ uint32_t cullAndSortDrawOrder(std::span<const InstanceData> instances, std::span
 void cullAndSortDrawOrder(std::span<const InstanceData> instances, std::span<const float> pack_radius,
                           const glm::mat4& view, const glm::mat4& view_proj, DrawOrder& out,
                           VisibilityScratch& scratch, unsigned threads = 0);
+
+// Whether the cull runs four instances at a time in SSE (x86-64, unless built with
+// -DBOXCAST_SIMD=OFF) or the portable scalar loop alone; both give the same result.
+bool visibilityUsesSimd();
 
 }  // namespace boxcast

@@ -13,6 +13,17 @@ add_dependencies(boxcast_unit_tests boxcast)
 gtest_discover_tests(boxcast_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "BOXCAST_VALIDATION=1")
 
+# The cull and sort without its SSE path (what arm64 builds), against the same tests: a few files,
+# so every build checks the portable path without a second build tree.
+add_executable(boxcast_visibility_portable_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_visibility.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/visibility.cpp ${PROJECT_SOURCE_DIR}/runtime/camera.cpp)
+target_include_directories(boxcast_visibility_portable_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(boxcast_visibility_portable_tests PRIVATE BOXCAST_NO_SIMD)
+target_link_libraries(boxcast_visibility_portable_tests PRIVATE
+  boxcast_shader_headers boxcast_warnings glm::glm Threads::Threads GTest::gtest GTest::gtest_main)
+gtest_discover_tests(boxcast_visibility_portable_tests TEST_PREFIX "portable." DISCOVERY_MODE PRE_TEST
+  DISCOVERY_TIMEOUT 60)
+
 # GPU tests on lavapipe, validation layers on: bake, render both modes, compare.
 file(GLOB gpu_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
 if(gpu_sources)

@@ -11,6 +11,8 @@
 #include <new>
 #include <random>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -192,7 +194,6 @@ TEST(Visibility, SimpleCameraKeepsExactlyTheSpheresInView) {
       makeInstance({0, 0, 0.2f}, 0.5f, 0, 5),     // behind the eye, reaching past near: kept
       makeInstance({0, 0, -1e6f}, 1.0f, 0, 6),    // very far (infinite far plane): kept
       makeInstance({0, 30, -10}, 1.0f, 0, 7),     // above: dropped
-      makeInstance({0, 0, -10}, 1.0f, 3, 8),      // no such pack: dropped
       makeInstance({0, 0, -0.03f}, 0.02f, 0, 9),  // inside the side planes, before near: dropped
   };
   const float pack_radius[] = {1.0f};
@@ -414,10 +415,56 @@ TEST(Visibility, EmptyInputAndNoPacks) {
   cullAndSortFrontToBack({}, pack_radius, v.view(), v.viewProj(), set, scratch);
   EXPECT_TRUE(set.instances.empty());
   EXPECT_EQ(set.pack_offsets, (std::vector<uint32_t>{0, 0, 0}));
+  // An instance without packs to draw it with is the caller's mistake (below), not a cull.
   const std::vector<InstanceData> one = {makeInstance({0, 0, -5}, 1.0f, 0, 0)};
-  cullAndSortFrontToBack(one, {}, v.view(), v.viewProj(), set, scratch);
-  EXPECT_TRUE(set.instances.empty());
-  EXPECT_EQ(set.pack_offsets, (std::vector<uint32_t>{0}));
+  EXPECT_THROW(cullAndSortFrontToBack(one, {}, v.view(), v.viewProj(), set, scratch), std::invalid_argument);
+}
+
+// boxcast_visibility_portable_tests runs this file against the build without SSE (what arm64
+// builds): it must really be that path.
+TEST(Visibility, BuildRunsTheExpectedPath) {
+#if defined(BOXCAST_NO_SIMD) || !defined(__SSE2__)
+  EXPECT_FALSE(visibilityUsesSimd());
+#else
+  EXPECT_TRUE(visibilityUsesSimd());
+#endif
+}
+
+// An instance naming a pack that does not exist, or with a scale that is not positive (a mirror
+// flips the box's winding, and every pass culls faces by winding), is refused with its index,
+// never silently dropped; in the four-wide loop and in the scalar tail alike.
+TEST(Visibility, UndrawableInstancesAreRefusedNamingThem) {
+  const View v = simpleView();
+  const float pack_radius[] = {1.0f, 1.0f};
+  const struct {
+    const char* what;
+    float pack;
+    glm::vec3 scale;
+  } cases[] = {{"pack 3", 3.0f, glm::vec3(1.0f)},
+               {"pack -1", -1.0f, glm::vec3(1.0f)},
+               {"pack nan", NAN, glm::vec3(1.0f)},
+               {"scale (-1.0", 0.0f, glm::vec3(-1.0f, 1.0f, 1.0f)},
+               {"scale (1.000000, 0.0", 1.0f, glm::vec3(1.0f, 0.0f, 1.0f)},
+               {"must be positive", 1.0f, glm::vec3(1.0f, 1.0f, NAN)}};
+  for (const auto& c : cases)
+    for (uint32_t at : {1u, 9u}) {  // lanes 0..7 go four at a time, 8 and 9 through the tail
+      SCOPED_TRACE(std::string(c.what) + " at " + std::to_string(at));
+      std::vector<InstanceData> instances;
+      for (uint32_t i = 0; i < 10; ++i) instances.push_back(makeInstance({0, 0, -5.0f - float(i)}, 1.0f, i % 2, i));
+      instances[at].scale_pack = glm::vec4(c.scale, c.pack);
+      for (unsigned threads : {1u, 2u}) {
+        VisibleSet set;
+        VisibilityScratch scratch;
+        try {
+          cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(), set, scratch, threads);
+          ADD_FAILURE() << "not refused";
+        } catch (const std::invalid_argument& e) {
+          const std::string message = e.what();
+          EXPECT_NE(message.find("instance " + std::to_string(at) + " "), std::string::npos) << message;
+          EXPECT_NE(message.find(c.what), std::string::npos) << message;
+        }
+      }
+    }
 }
 
 }  // namespace
