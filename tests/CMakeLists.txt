@@ -3,11 +3,13 @@ include(GoogleTest)
 
 # CPU tests: baker, pack, shared ray-cast reference, sorting, bad input through the CLI.
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-# tools/ is the command line, not a library: the bench output helpers its tests cover come along.
-add_executable(boxcast_unit_tests ${unit_sources} ${PROJECT_SOURCE_DIR}/tools/bench_output.cpp)
+# tools/ is the command line, not a library: the pieces its tests cover (bench output, exit
+# statuses, the demo's pack cache) come along.
+add_executable(boxcast_unit_tests ${unit_sources} ${PROJECT_SOURCE_DIR}/tools/bench_output.cpp
+  ${PROJECT_SOURCE_DIR}/tools/cli_common.cpp ${PROJECT_SOURCE_DIR}/tools/asteroid_packs.cpp)
 target_link_libraries(boxcast_unit_tests PRIVATE
   boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_shader_headers boxcast_warnings
-  GTest::gtest GTest::gtest_main)
+  CLI11::CLI11 GTest::gtest GTest::gtest_main)
 target_compile_definitions(boxcast_unit_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>")
 add_dependencies(boxcast_unit_tests boxcast)
 gtest_discover_tests(boxcast_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/input_error.h"
+#include "runtime/vk_check.h"
 
 namespace boxcast::cli {
 
@@ -17,6 +18,21 @@ glm::vec3 parseVec3(const std::string& flag, const std::string& text) {
       !std::isfinite(v.y) || !std::isfinite(v.z))
     throw InputError(flag, "expected three numbers X,Y,Z, got '" + text + "'");
   return v;
+}
+
+int exitStatusOf(const std::exception& e) {
+  if (dynamic_cast<const InputError*>(&e)) return 2;
+  if (dynamic_cast<const VulkanError*>(&e)) return 3;
+  return 1;
+}
+
+std::string errorLine(const std::exception& e) {
+  return std::string("boxcast: ") + (dynamic_cast<const VulkanError*>(&e) ? "Vulkan: " : "") + e.what();
+}
+
+int worseExitStatus(int a, int b) {
+  auto rank = [](int status) { return status == 0 ? 0 : status == 2 ? 1 : status == 1 ? 2 : 3; };
+  return rank(a) >= rank(b) ? a : b;
 }
 
 std::string buildFolder() {

@@ -1,6 +1,7 @@
 // Shared pieces of the boxcast subcommands.
 #pragma once
 
+#include <exception>
 #include <functional>
 #include <string>
 
@@ -11,6 +12,15 @@ namespace boxcast::cli {
 
 // Parses "X,Y,Z" (three finite numbers); throws InputError naming the flag otherwise.
 glm::vec3 parseVec3(const std::string& flag, const std::string& text);
+
+// The exit status every command gives for an error that stops it: 2 for anything the user gave
+// wrong (InputError), 3 for a Vulkan failure (VulkanError), 1 for an internal failure (anything
+// else). errorLine is the one line it prints, starting "boxcast: ".
+int exitStatusOf(const std::exception& e);
+std::string errorLine(const std::exception& e);
+// Of several failures (a batch bake), the status to exit with: an internal or Vulkan failure
+// outranks the user's mistakes, so a script can tell a bug from a bad file.
+int worseExitStatus(int a, int b);
 
 // Where the demo keeps baked packs and writes its images: beside the build's tools/ folder.
 std::string buildFolder();

@@ -182,7 +182,7 @@ int runBake(const BakeOptions& o) {
   setMeshWarningHandler([&board](const std::string& text) { board.line(text); });
   const bool stdout_tty = ::isatty(1) != 0;
   std::atomic<size_t> next{0};
-  std::atomic<int> failures{0};
+  std::atomic<int> status{0};  // the worst failure so far (worseExitStatus)
   std::mutex report_mutex;
   nlohmann::json reports = nlohmann::json::array();
   std::vector<std::thread> pool;
@@ -225,8 +225,10 @@ int runBake(const BakeOptions& o) {
             reports.push_back(reportJson(source.name(), pack));
           }
         } catch (const std::exception& e) {
-          board.line(std::string("boxcast: ") + e.what());
-          ++failures;
+          board.line(errorLine(e));
+          const int failed = exitStatusOf(e);
+          for (int seen = status.load(); !status.compare_exchange_weak(seen, worseExitStatus(seen, failed));) {
+          }
         }
         board.finished(&progress);
       }
@@ -238,7 +240,7 @@ int runBake(const BakeOptions& o) {
     out << (reports.size() == 1 && !many ? reports[0] : reports).dump(2) << "\n";
     if (!out) throw InputError(o.report, "cannot write the report");
   }
-  return failures > 0 ? 2 : 0;
+  return status.load();
 }
 
 }  // namespace

@@ -7,8 +7,6 @@
 #include <map>
 
 #include "cli_common.h"
-#include "core/input_error.h"
-#include "runtime/vk_check.h"
 
 int main(int argc, char** argv) {
   // lavapipe frees and re-faults its per-frame memory; keeping it mapped was measured here to cut
@@ -36,15 +34,9 @@ int main(int argc, char** argv) {
   }
   try {
     for (CLI::App* sub : app.get_subcommands()) return runners.at(sub->get_name())();
-  } catch (const boxcast::InputError& e) {
-    std::fprintf(stderr, "boxcast: %s\n", e.what());
-    return 2;
-  } catch (const boxcast::VulkanError& e) {
-    std::fprintf(stderr, "boxcast: Vulkan: %s\n", e.what());
-    return 3;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "boxcast: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "%s\n", boxcast::cli::errorLine(e).c_str());
+    return boxcast::cli::exitStatusOf(e);
   }
   return 0;
 }

@@ -1,5 +1,6 @@
 // A scratch folder per test and a way to run the real `boxcast` binary in it (BOXCAST_EXE), for
-// the tests that check what users see: exit status, stdout, stderr.
+// the tests that check what users see: exit status, stdout, stderr. Every run has the Vulkan
+// validation layers on, and a validation error in one fails the test (whatever it exits with).
 #pragma once
 
 #include <sys/wait.h>
@@ -44,10 +45,11 @@ class CliFixture : public ::testing::Test {
     return ss.str();
   }
 
-  // Runs `boxcast ARGS` in the scratch folder.
-  CliRun boxcast(const std::string& args) {
-    const std::string cmd = "cd '" + dir_.string() + "' && '" + BOXCAST_EXE + "' " + args +
-                            " > stdout.txt 2> stderr.txt";
+  // Runs `boxcast ARGS` in the scratch folder, with the validation layers on and `env`
+  // (NAME=VALUE ...) in its environment.
+  CliRun boxcast(const std::string& args, const std::string& env = "") {
+    const std::string cmd = "cd '" + dir_.string() + "' && BOXCAST_VALIDATION=1 " + env + " '" + BOXCAST_EXE +
+                            "' " + args + " > stdout.txt 2> stderr.txt";
     CliRun r;
     const int raw = std::system(cmd.c_str());
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -55,6 +57,9 @@ class CliFixture : public ::testing::Test {
     r.err = slurp(dir_ / "stderr.txt");
     std::filesystem::remove(dir_ / "stdout.txt");
     std::filesystem::remove(dir_ / "stderr.txt");
+    if (env.find("BOXCAST_VALIDATION_SELF_TEST") == std::string::npos) {
+      EXPECT_EQ(r.err.find("vulkan validation error"), std::string::npos) << "boxcast " << args << ":\n" << r.err;
+    }
     return r;
   }
 

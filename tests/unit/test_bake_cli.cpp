@@ -89,10 +89,9 @@ class BakeCli : public test::CliFixture {
     return false;
   }
 
-  // Non-zero exit, no crash, exactly one line on stderr and it names `what`.
+  // Exit status 2 (the user's input), exactly one line on stderr and it names `what`.
   static void expectOneErrorLine(const CliRun& r, const std::string& what) {
-    EXPECT_NE(r.status, 0) << r.err;
-    EXPECT_NE(r.status, -1) << "crashed";
+    EXPECT_EQ(r.status, 2) << r.err;
     ASSERT_FALSE(r.err.empty());
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line:\n" << r.err;
     EXPECT_NE(r.err.find(what), std::string::npos) << r.err;

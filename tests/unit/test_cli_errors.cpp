@@ -19,10 +19,9 @@ using boxcast::test::CliRun;
 
 class CliErrors : public boxcast::test::CliFixture {
  protected:
-  // Exactly one line, naming `what`, non-zero exit.
+  // Exactly one line, naming `what`, exit status 2.
   void expectOneLineError(const CliRun& r, const std::string& what) {
-    EXPECT_NE(r.status, 0);
-    EXPECT_NE(r.status, -1) << "crashed";
+    EXPECT_EQ(r.status, 2) << r.err;
     ASSERT_FALSE(r.err.empty());
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line:\n" << r.err;
     EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
@@ -96,6 +95,37 @@ TEST_F(CliErrors, RenderUnknownSearchMethod) {
 TEST_F(CliErrors, RenderBadEye) {
   fs::create_directories(dir_ / "p");
   expectOneLineError(boxcast("render --pack p --eye 1,2 --out x.png"), "--eye");
+}
+
+// The same exit status in every command, by whose fault it is: 2 for the user's input, 1 for an
+// internal failure (here a full disk: the pack's images cannot be written), 3 for Vulkan (here no
+// driver). bake turned every failure into 2.
+TEST_F(CliErrors, ExitStatusSaysWhoseFaultItIs) {
+  write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  write("empty.obj", "");
+  EXPECT_EQ(boxcast("bake empty.obj -o out.pack").status, 2);
+  // 1 KiB per file at most, and writing past it fails instead of killing the process (SIGXFSZ).
+  const std::string full_disk = "cd '" + dir_.string() + "' && bash -c \"trap '' XFSZ; ulimit -f 1; exec '" +
+                                BOXCAST_EXE + "' bake tri.obj -o out.pack --resolution 16 --cube-resolution 8\"" +
+                                " > stdout.txt 2> stderr.txt";
+  const int raw = std::system(full_disk.c_str());
+  CliRun r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.err = slurp(dir_ / "stderr.txt");
+  fs::remove(dir_ / "stdout.txt");
+  fs::remove(dir_ / "stderr.txt");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "more than one line:\n" << r.err;
+  EXPECT_NE(r.err.find("write failed"), std::string::npos) << r.err;
+  expectNoPack();
+
+  ASSERT_EQ(boxcast("bake tri.obj -o p.pack --resolution 16 --cube-resolution 8").status, 0);
+  // Without a driver the loader itself reports to the validation messenger: leave the layers off.
+  const CliRun no_driver = boxcast("render --pack p.pack --out x.png",
+                                   "BOXCAST_VALIDATION=0 VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json");
+  EXPECT_EQ(no_driver.status, 3) << no_driver.err;
+  EXPECT_EQ(no_driver.err.rfind("boxcast: Vulkan: ", 0), 0u) << no_driver.err;
+  EXPECT_EQ(no_driver.err.find('\n'), no_driver.err.size() - 1) << no_driver.err;
 }
 
 }  // namespace
