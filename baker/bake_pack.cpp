@@ -26,12 +26,6 @@ std::string fileBytes(const std::filesystem::path& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-std::string meshHash(const TriangleMesh& mesh) {
-  std::string bytes(reinterpret_cast<const char*>(mesh.positions.data()), mesh.positions.size() * sizeof(glm::vec3));
-  bytes.append(reinterpret_cast<const char*>(mesh.triangles.data()), mesh.triangles.size() * sizeof(glm::uvec3));
-  return fnv1a64Hex(bytes.data(), bytes.size());
-}
-
 Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& source_name,
                 const std::string& source_hash, const std::filesystem::path& pack_dir, const BakeSettings& settings,
                 bool animated, const std::string& animation_source, BakeProgress* progress) {
@@ -207,6 +201,12 @@ void appendSourceBytes(const std::filesystem::path& mesh, std::string& all) {
 }
 
 }  // namespace
+
+std::string meshHash(const TriangleMesh& mesh) {
+  std::string bytes(reinterpret_cast<const char*>(mesh.positions.data()), mesh.positions.size() * sizeof(glm::vec3));
+  bytes.append(reinterpret_cast<const char*>(mesh.triangles.data()), mesh.triangles.size() * sizeof(glm::uvec3));
+  return fnv1a64Hex(bytes.data(), bytes.size());
+}
 
 std::string BakeSettings::canonical() const {
   std::string text = bake_planar ? planar.canonical() : "";

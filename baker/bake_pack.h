@@ -65,6 +65,9 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
 // FNV-1a of the source's bytes (every frame of a sequence, in order); InputError if unreadable.
 std::string sourceHash(const BakeSource& source);
 
+// FNV-1a of an in-memory mesh's positions and triangles: the source hash bakePackFromMesh records.
+std::string meshHash(const TriangleMesh& mesh);
+
 // True when `pack_dir` loads and was baked from these very bytes with these settings.
 bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings);
 

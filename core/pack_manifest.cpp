@@ -279,8 +279,12 @@ ParsedManifest parseManifest(const fs::path& manifest_path, const json& root) {
   if (reader.has("animation")) {
     Animation a;
     a.frame_count = reader.integer("animation.frame_count", 1, 1 << 16);
-    a.frames_per_second = static_cast<float>(reader.number("animation.frames_per_second"));
-    if (!(a.frames_per_second > 0.0f)) reader.fail("animation.frames_per_second", "must be positive");
+    // The shader plays whole frames a second (shaders/shared/animation.h): a fraction would be
+    // dropped there, so it is refused here. 1..1000 is what `bake --fps` takes.
+    const double fps = reader.number("animation.frames_per_second");
+    if (fps != std::floor(fps) || fps < 1.0 || fps > 1000.0)
+      reader.fail("animation.frames_per_second", "expected a whole number 1..1000, got " + json(fps).dump());
+    a.frames_per_second = static_cast<float>(fps);
     a.source = reader.string("animation.source");
     m.animation = a;
   }

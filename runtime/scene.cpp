@@ -101,8 +101,7 @@ glm::vec4 rotation(const Field& f) {
 
 glm::vec3 scale(const Field& f, const char* key) {
   if (!f.has(key)) return glm::vec3(1.0f);
-  const Field s = f[key];
-  return s.arraySize() == 3 ? s.vec<3>(1e-6, kBig) : glm::vec3(1.0f);
+  return f[key].vec<3>(1e-6, kBig);  // [x, y, z]: a wrong length is refused, never read as 1
 }
 
 void readCamera(const Field& f, Scene& scene) {

@@ -37,8 +37,10 @@ struct BakeOptions {
   int fps = 24;
   std::string report;
   bool force = false;
+  bool strict = false;
   int jobs = 0;
   bool sized_by_user = false;  // --layers or --cube-resolution given: no growing to fit the mesh
+  bool frame_count_given = false, fps_given = false;
 };
 
 int axisFromName(const std::string& name) {
@@ -65,6 +67,14 @@ BakeSettings settingsFrom(const BakeOptions& o) {
     throw InputError("--resolution", "expected 8..4096, got " + std::to_string(o.resolution));
   if (o.cube_resolution < 8 || o.cube_resolution > 4096)
     throw InputError("--cube-resolution", "expected 8..4096, got " + std::to_string(o.cube_resolution));
+  // An animation comes from a sequence or from a deformation, never both; its flags mean nothing
+  // for a still mesh.
+  if (!o.frames.empty() && !o.deform.empty())
+    throw InputError("--frames", "not with --deform (an animation is a mesh sequence or a deformation)");
+  if (o.frame_count_given && o.deform.empty())
+    throw InputError("--frame-count", "only with --deform (a sequence has as many frames as files)");
+  if (o.fps_given && o.deform.empty() && o.frames.empty())
+    throw InputError("--fps", "only for an animation (--frames or --deform)");
   if (!o.deform.empty()) {
     s.deform = deformationFromName(o.deform);
     s.frame_count = o.frame_count;
@@ -263,13 +273,16 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_option("--representation", o->representation, "planar, cube or both");
   cmd->add_option("--frames", o->frames, "mesh sequence as a printf pattern, e.g. fish_%03d.obj");
   cmd->add_option("--deform", o->deform, "built-in deformation: swim, flap or wobble");
-  cmd->add_option("--frame-count", o->frame_count, "frames of --deform");
-  cmd->add_option("--fps", o->fps, "animation frames per second (whole number)");
+  CLI::Option* frame_count = cmd->add_option("--frame-count", o->frame_count, "frames of --deform");
+  CLI::Option* fps = cmd->add_option("--fps", o->fps, "animation frames per second (whole number)");
   cmd->add_option("--report", o->report, "write the bake report as JSON");
   cmd->add_flag("--force", o->force, "bake even when the pack is up to date");
+  cmd->add_flag("--strict", o->strict, "a texture the OBJ's materials name but that is missing is an error (else a warning)");
   cmd->add_option("--jobs", o->jobs, "meshes baked at once (default: cores)");
-  return [o, layers, cube_resolution] {
+  return [o, layers, cube_resolution, frame_count, fps] {
     o->sized_by_user = layers->count() > 0 || cube_resolution->count() > 0;
+    o->frame_count_given = frame_count->count() > 0;
+    o->fps_given = fps->count() > 0;
     return runBake(*o);
   };
 }

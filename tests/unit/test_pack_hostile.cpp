@@ -275,6 +275,8 @@ TEST_F(PackV2, AnimationTilesMustMatchTheAtlas) {
       {"planar.tiles", [](json& j) { j["animation"]["frame_count"] = 99; }},
       {"cube.tiles", [](json& j) { j.erase("planar"), j["animation"]["frame_count"] = 99; }},
       {"animation.frames_per_second", [](json& j) { j["animation"]["frames_per_second"] = 0; }},
+      // The shader plays whole frames a second: 12.5 would be played as 12.
+      {"animation.frames_per_second", [](json& j) { j["animation"]["frames_per_second"] = 12.5; }},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.field);

@@ -110,6 +110,15 @@ TEST(SceneFile, EveryMalformedFieldIsNamed) {
   expectRefused("{" + cam + R"(, "march": {"method": "bisection"}})", "march.method");
   expectRefused("{" + cam + R"(, "march": {"method": 3}})", "march.method");
   expectRefused("{" + cam + R"(, "meshes": [{"source": "procedural:sphere", "scale": [1, 0, 1]}]})", "meshes[0].scale");
+  // A scale of the wrong length was read as (1, 1, 1); a negative one (a mirror) is refused too.
+  expectRefused("{" + cam + R"(, "meshes": [{"source": "procedural:sphere", "scale": [2, 2]}]})",
+                "field 'meshes[0].scale': expected 3 numbers");
+  expectRefused("{" + cam + R"(, "packs": [{"path": "a"}], "instances": [{"list": [{"position": [0, 0, 0], "scale": [2, 2, 2, 2]}]}]})",
+                "field 'instances[0].list[0].scale': expected 3 numbers");
+  expectRefused("{" + cam + R"(, "packs": [{"path": "a"}], "instances": [{"list": [{"position": [0, 0, 0], "scale": 2}]}]})",
+                "instances[0].list[0].scale");
+  expectRefused("{" + cam + R"(, "packs": [{"path": "a"}], "instances": [{"list": [{"position": [0, 0, 0], "scale": [-1, 1, 1]}]}]})",
+                "instances[0].list[0].scale[0]");
   expectRefused(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "path": [{"time": 2, "eye": [1, 0, 0], "target": [0, 0, 0]}, {"time": 1, "eye": [2, 0, 0], "target": [0, 0, 0]}]}})",
                 "camera.path[1].time");
 }
