@@ -231,8 +231,25 @@ std::string sourceHash(const BakeSource& source) {
 }
 
 
+// Whether an OBJ source names a material library or texture that is not there.
+static bool missesADependency(const BakeSource& source) {
+  std::vector<std::filesystem::path> meshes;
+  if (source.frames_pattern.empty()) meshes.push_back(source.mesh);
+  else meshes = sequenceFrames(source.frames_pattern);
+  for (const std::filesystem::path& mesh : meshes) {
+    if (mesh.extension() != ".obj" && mesh.extension() != ".OBJ") continue;
+    for (const std::filesystem::path& dependency : objDependencies(mesh)) {
+      std::error_code error;
+      if (!std::filesystem::is_regular_file(dependency, error)) return true;
+    }
+  }
+  return false;
+}
+
 bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings) {
   try {
+    // A pack baked without a missing texture is not what --strict asks for: bake, and fail.
+    if (settings.strict && missesADependency(source)) return false;
     const Pack pack = readPack(pack_dir);
     const std::string canonical = settings.canonical();
     return pack.manifest.settings_hash == fnv1a64Hex(canonical.data(), canonical.size()) &&
@@ -250,12 +267,12 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
   bool animated = false;
   std::string source_name;
   if (!source.frames_pattern.empty()) {
-    for (const std::filesystem::path& path : sequenceFrames(source.frames_pattern)) frames.push_back(loadMesh(path));
+    for (const std::filesystem::path& path : sequenceFrames(source.frames_pattern)) frames.push_back(loadMesh(path, settings.strict));
     animated = true;
     animation_source = "sequence " + source.frames_pattern;
     source_name = std::filesystem::absolute(formatFramePath(source.frames_pattern, 0)).lexically_normal().string();
   } else {
-    frames.push_back(loadMesh(source.mesh));  // validates first: a bad mesh writes nothing
+    frames.push_back(loadMesh(source.mesh, settings.strict));  // validates first: a bad mesh writes nothing
     // Absolute, so `render --mode mesh` finds the source from any working folder.
     source_name = std::filesystem::absolute(source.mesh).lexically_normal().string();
   }

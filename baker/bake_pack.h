@@ -29,6 +29,7 @@ struct BakeSettings {
   // Not part of the canonical text:
   bool report = true;             // run the reprojection check
   int threads = 0;                // per bake; 0 = every core
+  bool strict = false;            // an OBJ's missing texture is an error, not a warning (loadMesh)
 
   std::string canonical() const;  // planar-only still bakes: PlanarBakeSettings::canonical() (+ " fit")
 };

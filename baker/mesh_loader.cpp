@@ -218,7 +218,9 @@ void setMeshWarningHandler(std::function<void(const std::string&)> handler) {
   warningHandler() = std::move(handler);
 }
 
-TriangleMesh loadMesh(const std::filesystem::path& path) {
+void warnAboutMesh(const std::string& line) { warn(line); }
+
+TriangleMesh loadMesh(const std::filesystem::path& path, bool strict) {
   checkFile(path);
   const std::optional<ObjCounts> obj_counts = checkBeforeOpenMesh(path);
   silenceOpenMesh();
@@ -254,9 +256,9 @@ TriangleMesh loadMesh(const std::filesystem::path& path) {
     throw InputError(path, std::to_string(importer.faces_with_bad_index) +
                                " face(s) with a vertex index beyond the vertex count");
   // Colour comes after the geometry checks' inputs are known good; an OBJ that names a texture it
-  // cannot read is an error (naming the texture).
+  // cannot read is an error (naming the texture), one that is missing a warning unless strict.
   const std::optional<ObjSurface> surface =
-      lowerExtension(path) == ".obj" ? readObjSurface(path) : std::nullopt;
+      lowerExtension(path) == ".obj" ? readObjSurface(path, strict) : std::nullopt;
   TriangleMesh mesh = toTriangleMesh(om, importer, options.vertex_has_color(), surface);
   checkGeometry(path, mesh);
   if (const size_t open = boundaryEdgeCount(mesh); open > 0)

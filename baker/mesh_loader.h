@@ -13,11 +13,15 @@ namespace boxcast {
 // InputError naming the file for: a missing or unreadable file, an empty file, a file OpenMesh
 // cannot parse, an unknown extension, no triangles, NaN/Inf coordinates, or zero extent.
 // An open mesh only warns (one line naming the file): the bake goes on.
-TriangleMesh loadMesh(const std::filesystem::path& path);
+// An OBJ's missing texture warns and the mesh takes its material's colour; `strict` makes it an
+// InputError instead (readObjSurface).
+TriangleMesh loadMesh(const std::filesystem::path& path, bool strict = false);
 
 // Where warnings go (one line each, without a trailing newline); default: stderr. The CLI routes
 // them through its progress display so that they never land in the middle of a redrawn bar. Set
 // it before loading starts; the handler may be called from several threads at once.
 void setMeshWarningHandler(std::function<void(const std::string&)> handler);
+// Sends one warning line to that handler (the mesh readers' warnings).
+void warnAboutMesh(const std::string& line);
 
 }  // namespace boxcast

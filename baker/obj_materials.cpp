@@ -1,11 +1,14 @@
 #include "baker/obj_materials.h"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <OpenImageIO/imageio.h>
 
+#include "baker/mesh_loader.h"
 #include "core/input_error.h"
 #include "core/png_check.h"
 
@@ -18,6 +21,7 @@ struct Material {
   glm::vec3 kd{kDefaultAlbedo};
   bool has_kd = false;
   std::string map_kd;
+  fs::path library;  // the MTL that names map_kd
 };
 
 std::string restOfLine(std::istringstream& in) {
@@ -29,6 +33,20 @@ std::string restOfLine(std::istringstream& in) {
 }
 
 std::string textureName(std::istringstream& words);
+
+// A file an OBJ or MTL names, as exporters write them: Windows separators (`map_Kd .\tex.jpg`,
+// `mtllib ..\mats\a.mtl`) work as '/', and a path that only held on the exporter's machine
+// (`C:\Users\me\tex.jpg`) falls back to its file name beside the naming file, as Blender and
+// assimp resolve it. Where neither exists, the path as written (a missing file names it).
+fs::path assetPath(const fs::path& folder, std::string name) {
+  std::replace(name.begin(), name.end(), '\\', '/');
+  const fs::path as_written = folder / name;
+  std::error_code error;
+  if (fs::exists(as_written, error)) return as_written.lexically_normal();
+  const fs::path beside = folder / fs::path(name).filename();
+  if (!fs::path(name).filename().empty() && fs::exists(beside, error)) return beside;
+  return as_written.lexically_normal();
+}
 
 void readMtl(const fs::path& path, std::map<std::string, Material>& materials) {
   std::ifstream in(path);
@@ -44,7 +62,8 @@ void readMtl(const fs::path& path, std::map<std::string, Material>& materials) {
       glm::vec3 kd;
       if (words >> kd.x >> kd.y >> kd.z) current->kd = glm::clamp(kd, 0.0f, 1.0f), current->has_kd = true;
     } else if (current && key == "map_Kd") {
-      current->map_kd = (path.parent_path() / textureName(words)).string();
+      current->map_kd = assetPath(path.parent_path(), textureName(words)).string();
+      current->library = path;
     }
   }
 }
@@ -67,14 +86,14 @@ std::vector<fs::path> objDependencies(const fs::path& obj_path) {
     std::string key;
     words >> key;
     if (key != "mtllib") continue;
-    const fs::path mtl = obj_path.parent_path() / restOfLine(words);
+    const fs::path mtl = assetPath(obj_path.parent_path(), restOfLine(words));
     files.push_back(mtl);
     std::ifstream in(mtl);
     for (std::string mtl_line; std::getline(in, mtl_line);) {
       std::istringstream mtl_words(mtl_line);
       std::string mtl_key;
       mtl_words >> mtl_key;
-      if (mtl_key == "map_Kd") files.push_back(mtl.parent_path() / textureName(mtl_words));
+      if (mtl_key == "map_Kd") files.push_back(assetPath(mtl.parent_path(), textureName(mtl_words)));
     }
   }
   return files;
@@ -101,8 +120,9 @@ std::shared_ptr<const AlbedoImage> readAlbedoImage(const fs::path& path) {
   return image;
 }
 
-std::optional<ObjSurface> readObjSurface(const fs::path& obj_path) {
+std::optional<ObjSurface> readObjSurface(const fs::path& obj_path, bool strict) {
   std::ifstream in(obj_path);
+  std::set<std::string> missing_textures;  // each warned about once
   std::map<std::string, Material> materials;
   std::vector<glm::vec2> uvs;
   ObjSurface surface;
@@ -113,13 +133,26 @@ std::optional<ObjSurface> readObjSurface(const fs::path& obj_path) {
     std::string key;
     words >> key;
     if (key == "mtllib") {
-      readMtl(obj_path.parent_path() / restOfLine(words), materials);
+      readMtl(assetPath(obj_path.parent_path(), restOfLine(words)), materials);
     } else if (key == "usemtl") {
       const auto found = materials.find(restOfLine(words));
       current = found == materials.end() ? nullptr : &found->second;
       if (current) {
         any_material = true;
-        if (!current->map_kd.empty() && !surface.texture) surface.texture = readAlbedoImage(current->map_kd);
+        std::error_code error;
+        const bool missing = !current->map_kd.empty() && !fs::is_regular_file(current->map_kd, error);
+        if (missing && strict) {
+          throw InputError(current->map_kd, "texture named by " + current->library.filename().string() +
+                                                " is missing (--strict)");
+        } else if (missing) {
+          // What Blender and assimp do: the mesh still bakes, coloured by the material's Kd.
+          if (missing_textures.insert(current->map_kd).second)
+            warnAboutMesh("boxcast: WARNING: " + current->map_kd + ": texture named by " +
+                          current->library.filename().string() +
+                          " is missing; baking with the material's colour (--strict refuses)");
+        } else if (!current->map_kd.empty() && !surface.texture) {
+          surface.texture = readAlbedoImage(current->map_kd);
+        }
       }
     } else if (key == "vt") {
       glm::vec2 uv(0.0f);

@@ -21,9 +21,12 @@ struct ObjSurface {
   std::shared_ptr<const AlbedoImage> texture;  // the first map_Kd used by a face
 };
 
-// Reads the colour of `obj_path`. Missing or unreadable MTL files and textures are InputErrors
-// naming that file (a mesh that names a texture expects to be coloured by it).
-std::optional<ObjSurface> readObjSurface(const std::filesystem::path& obj_path);
+// Reads the colour of `obj_path`. Paths in `mtllib` and `map_Kd` may use Windows separators, and
+// a path from the exporter's machine falls back to its file name beside the naming file. A
+// missing or unreadable MTL file and an unreadable texture are InputErrors naming that file; a
+// missing texture is a warning naming it (the faces take the material's Kd), or with `strict`
+// an InputError.
+std::optional<ObjSurface> readObjSurface(const std::filesystem::path& obj_path, bool strict = false);
 
 // The files an OBJ's colour depends on besides itself: every material library it names and every
 // diffuse texture those name, in file order (the bake's source hash covers their bytes, so editing

@@ -81,6 +81,7 @@ BakeSettings settingsFrom(const BakeOptions& o) {
   }
   s.frames_per_second = o.fps;
   s.fit_to_mesh = !o.sized_by_user;
+  s.strict = o.strict;
   return s;
 }
 

@@ -211,12 +211,55 @@ TEST_F(BakeCli, NextBakeRemovesTemporariesOfDeadProcessesOnly) {
   EXPECT_NO_THROW(readPack(dir_ / "box.pack"));
 }
 
-TEST_F(BakeCli, MissingTextureIsOneErrorNamingIt) {
-  writeTexturedCube("gone.png");
-  const CliRun r = boxcast(std::string("bake cube.obj -o cube.pack") + kSmall);
-  expectOneErrorLine(r, "gone.png");
-  EXPECT_FALSE(fs::exists(dir_ / "cube.pack"));
-  EXPECT_FALSE(hasTemporaries("cube.pack"));
+// The colour of the first surface the middle texel's ray meets (a face of the cube).
+glm::vec3 middleAlbedo(const Pack& pack) {
+  const PlanarLayers& p = pack.planar;
+  const size_t middle = size_t(p.resolution / 2) * p.resolution + p.resolution / 2;
+  return p.albedo.at(middle * p.layer_count);
+}
+
+// As Blender and assimp do: a texture that is missing is one warning naming it, and the mesh
+// bakes with its material's colour. --strict makes it the one error line, and no pack.
+TEST_F(BakeCli, MissingTextureWarnsNamingItAndBakesWithTheMaterialColour) {
+  write("cube.obj", kTexturedCube);
+  write("cube.mtl", "newmtl skin\nKd 0.2 0.8 0.2\nmap_Kd gone.png\n");
+  const CliRun r = boxcast(std::string("bake cube.obj -o cube.pack --representation planar") + kSmall);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(countLines(r.err, "gone.png"), 1u) << r.err;
+  EXPECT_NE(r.err.find("boxcast: WARNING: gone.png: texture named by cube.mtl is missing"), std::string::npos) << r.err;
+  const glm::vec3 albedo = middleAlbedo(readPack(dir_ / "cube.pack"));
+  EXPECT_NEAR(albedo.g, 0.8f, 0.05f);  // Kd, not the default grey
+  EXPECT_NEAR(albedo.r, 0.2f, 0.05f);
+
+  // --strict: an error, even though an up-to-date pack from the lenient bake is there.
+  const CliRun strict = boxcast(std::string("bake cube.obj -o strict.pack --strict") + kSmall);
+  expectOneErrorLine(strict, "gone.png");
+  EXPECT_EQ(strict.status, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "strict.pack"));
+  EXPECT_FALSE(hasTemporaries("strict.pack"));
+  const CliRun again = boxcast(std::string("bake cube.obj -o cube.pack --representation planar --strict") + kSmall);
+  expectOneErrorLine(again, "gone.png");
+  EXPECT_EQ(again.err.find("up to date"), std::string::npos) << again.err;
+}
+
+// Material libraries written on Windows: backslashes (`mtllib mats\cube.mtl`, `map_Kd .\skin.png`)
+// and a path that only held on the exporter's machine, which falls back to the file beside the MTL.
+TEST_F(BakeCli, WindowsPathsInMaterialLibrariesResolve) {
+  fs::create_directories(dir_ / "mats");
+  writeTexture("mats/skin.png", 1.0f);  // red 1, green and blue 0.5
+  const std::string cube = std::string(kTexturedCube).substr(std::string(kTexturedCube).find('\n') + 1);
+  for (const std::string& map_kd : {std::string(".\\skin.png"), std::string("C:\\Users\\artist\\Desktop\\skin.png")}) {
+    SCOPED_TRACE(map_kd);
+    write("cube.obj", "mtllib mats\\cube.mtl\n" + cube);
+    write("mats/cube.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd " + map_kd + "\n");
+    fs::remove_all(dir_ / "cube.pack");
+    const CliRun r = boxcast(std::string("bake cube.obj -o cube.pack --representation planar") + kSmall);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err.find("texture"), std::string::npos) << r.err;
+    const glm::vec3 albedo = middleAlbedo(readPack(dir_ / "cube.pack"));
+    EXPECT_GT(albedo.r, 0.9f);  // the texture's colour, not Kd's white
+    EXPECT_NEAR(albedo.g, 0.5f, 0.05f);
+  }
 }
 
 TEST_F(BakeCli, CorruptTextureIsOneErrorNamingIt) {
