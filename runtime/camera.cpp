@@ -24,6 +24,27 @@ glm::mat4 Camera::projection(float aspect) const {
   return p;
 }
 
+float minimumOrbitDistance(const glm::vec3& target) {
+  // A hundred float ulps of the target's largest coordinate: eye - target stays non-zero.
+  const glm::vec3 a = glm::abs(target);
+  return std::max(1e-6f, 1e-5f * std::max({a.x, a.y, a.z}));
+}
+
+void orbitCamera(Camera& camera, float yaw_delta, float pitch_delta, double zoom_steps) {
+  const float min_distance = minimumOrbitDistance(camera.target);
+  glm::vec3 offset = camera.eye - camera.target;
+  float distance = glm::length(offset);
+  if (!(distance >= min_distance)) {  // on the target (or NaN): step back along +z
+    offset = glm::vec3(0.0f, 0.0f, min_distance);
+    distance = min_distance;
+  }
+  const float yaw = std::atan2(offset.x, offset.z) + yaw_delta;
+  const float pitch = std::clamp(std::asin(std::clamp(offset.y / distance, -1.0f, 1.0f)) + pitch_delta, -1.5f, 1.5f);
+  distance = std::max(min_distance, float(double(distance) * std::pow(0.9, zoom_steps)));
+  camera.eye = camera.target + distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
+                                                    std::cos(pitch) * std::cos(yaw));
+}
+
 float pixelAngle(const Camera& camera, uint32_t height) {
   return 2.0f * std::tan(glm::radians(camera.fov_y_degrees) * 0.5f) / static_cast<float>(std::max(height, 1u));
 }
@@ -39,11 +60,14 @@ shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light
   u.light_color = glm::vec4(light.color, light.ambient);
   u.viewport = glm::vec4(static_cast<float>(width), static_cast<float>(height), camera.near_plane,
                          pixelAngle(camera, height));
-  // Whole seconds wrap every 2^24 s (194 days) so they stay exact in a float; animation.h reduces
-  // them modulo the frame count in integers, so the wrap only matters if 2^24 is not a multiple
-  // of the loop length.
-  const double whole = std::floor(std::max(time_s, 0.0));
-  u.time = glm::vec4(float(std::fmod(whole, 16777216.0)), float(std::max(time_s, 0.0) - whole), 0.0f, 0.0f);
+  // Whole seconds in two floats, low and high 24 bits, each exact: one float would have to wrap at
+  // 2^24 s (194 days), which jumps the animation unless 2^24 is a multiple of its loop. The shader
+  // reduces both modulo the frame count in integers (animation.h, wholeSecondsModulo). Beyond
+  // 2^48 s (8.9 million years) time stands still.
+  constexpr double kLow = 16777216.0;
+  const double t = std::clamp(time_s, 0.0, kLow * kLow - 1.0);
+  const double whole = std::floor(t);
+  u.time = glm::vec4(float(std::fmod(whole, kLow)), float(t - whole), float(std::floor(whole / kLow)), 0.0f);
   return u;
 }
 

@@ -31,6 +31,14 @@ struct Light {
 shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light, uint32_t width,
                                         uint32_t height, double time_s = 0.0);
 
+// The window's orbit about the target: yaw and pitch turned by the deltas (radians; pitch kept
+// within +-1.5), the distance scaled by 0.9^zoom_steps. The eye never reaches the target, where
+// the view direction (and every angle derived from it) would be NaN: an eye on the target moves
+// back along +z, and zooming in stops at a distance the floats around the target still resolve.
+void orbitCamera(Camera& camera, float yaw_delta, float pitch_delta, double zoom_steps);
+// The smallest eye-target distance orbitCamera keeps (relative to the target's magnitude).
+float minimumOrbitDistance(const glm::vec3& target);
+
 // World units one pixel spans at unit distance from the eye, 2 tan(fov_y / 2) / height: the texel
 // search's screen bound (FrameUniforms::viewport.w).
 float pixelAngle(const Camera& camera, uint32_t height);

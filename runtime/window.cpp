@@ -123,24 +123,16 @@ void Window::moveCamera(Camera& camera, double seconds) {
   double x, y;
   glfwGetCursorPos(window_, &x, &y);
   const bool down = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-  glm::vec3 offset = camera.eye - camera.target;
-  float distance = glm::length(offset);
-  float yaw = std::atan2(offset.x, offset.z);
-  float pitch = std::asin(std::clamp(offset.y / distance, -1.0f, 1.0f));
   const bool orbiting = down && dragging_ && (x != last_x_ || y != last_y_);
-  if (orbiting) {
-    yaw -= float(x - last_x_) * 0.005f;
-    pitch = std::clamp(pitch + float(y - last_y_) * 0.005f, -1.5f, 1.5f);
-  }
+  // Leave the camera exactly as it is when nothing moved it, unless its eye sits on the target.
+  if (orbiting || scroll_ != 0.0 || !(glm::length(camera.eye - camera.target) >= minimumOrbitDistance(camera.target)))
+    orbitCamera(camera, orbiting ? -float(x - last_x_) * 0.005f : 0.0f, orbiting ? float(y - last_y_) * 0.005f : 0.0f,
+                scroll_);
+  scroll_ = 0;
   dragging_ = down;
   last_x_ = x;
   last_y_ = y;
-  if (orbiting || scroll_ != 0.0) {  // leave the camera exactly as it is when nothing moved it
-    distance *= float(std::pow(0.9, scroll_));
-    scroll_ = 0;
-    camera.eye = camera.target + distance * glm::vec3(std::cos(pitch) * std::sin(yaw), std::sin(pitch),
-                                                      std::cos(pitch) * std::cos(yaw));
-  }
+  const float distance = glm::length(camera.eye - camera.target);
   // Fly: a quarter of the distance to the target per second, so speed suits any scene scale.
   const glm::vec3 forward = glm::normalize(camera.target - camera.eye);
   const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up()));

@@ -28,6 +28,7 @@
 #if BC_WRITE_DEPTH == 2
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
+#include "nearest_word.h"
 #endif
 
 layout(constant_id = BC_SPEC_LINEAR_STEPS) const int kLinearSteps = 10;
@@ -143,7 +144,8 @@ void main() {
     if (kCountFragments) atomicAdd(shaded_fragments, 1u);
     vec4 tile = vec4(1.0, 1.0, 0.0, 0.0);
     if (kAnimated) {
-      int f = animationFrame(int(frame.time.x), frame.time.y, in_phase, pack.layer_info.z,
+      int seconds = wholeSecondsModulo(int(frame.time.z), int(frame.time.x), max(pack.layer_info.z, 1));
+      int f = animationFrame(seconds, frame.time.y, in_phase, pack.layer_info.z,
                              int(pack.cube_centre.w));
       tile = animationTileTransform(f, int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
     }
@@ -194,11 +196,10 @@ void main() {
   vec3 color = shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo,
                                frame.light_color.rgb, frame.light_color.w);
 #if BC_WRITE_DEPTH == 2
-  // Depth bits above colour: the largest value is the nearest hit, and its colour comes with it.
-  // Opaque alpha keeps the colour word non-zero, which marks the pixel as an impostor's.
-  uint64_t packed = (uint64_t(floatBitsToUint(depthAt(hit_t))) << 32) |
-                    uint64_t(packUnorm4x8(vec4(color, 1.0)));
-  atomicMax(nearest[pixelIndex()], packed);
+  // Depth bits above colour: the largest value is the nearest hit, and its colour comes with it
+  // (a NaN depth never wins). Opaque alpha keeps the colour word non-zero, which marks the pixel
+  // as an impostor's.
+  atomicMax(nearest[pixelIndex()], nearestHitWord(depthAt(hit_t), packUnorm4x8(vec4(color, 1.0))));
 #else
   out_color = vec4(color, 1.0);
 #endif

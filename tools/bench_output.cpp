@@ -319,11 +319,6 @@ void printBenchHeader(std::FILE* out, const std::string& bench, const std::strin
   std::fflush(out);
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? NAN : v[v.size() / 2];
-}
-
 void checkOutputFolders(std::initializer_list<std::string> paths) {
   for (const std::string& path : paths)
     if (!path.empty()) {

@@ -22,6 +22,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/median.h"
+
 namespace boxcast::cli {
 
 // One table cell: text, or a number. A number keeps its value (for plots and tests) and its
@@ -160,7 +162,6 @@ void printBenchHeader(std::FILE* out, const std::string& bench, const std::strin
                       std::span<const Setting> settings);
 
 // The middle value of `v` (the upper one of an even count); NaN for none.
-double median(std::vector<double> v);
 
 // Refuses an output file (--csv, --plot) whose folder does not exist before the run, not after it:
 // InputError naming the path. Empty paths (not given) pass.

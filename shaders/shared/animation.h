@@ -35,6 +35,16 @@ BC_INLINE int positiveMod(int a, int n) {
   return n - 1 - (-(a + 1)) % n;
 }
 
+// Whole seconds W = high * 2^24 + low modulo n (n >= 1), exactly: the frame uniforms carry W in
+// two floats (FrameUniforms::time), because one float holds whole numbers exactly only up to 2^24
+// (194 days), and wrapping W there would jump the animation unless 2^24 were a multiple of n.
+// Requires n <= 65536 (what the pack format allows), so the product fits 32 bits unsigned.
+BC_INLINE int wholeSecondsModulo(int high, int low, int n) {
+  uint h = uint(positiveMod(high, n));
+  uint r = uint(16777216 % n);
+  return int((h * r + uint(positiveMod(low, n))) % uint(n));
+}
+
 // The frame shown at global time T = time_whole_s + time_fraction_s (whole seconds as an int >= 0,
 // fraction in [0,1)) plus a per-instance phase in seconds, playing frames_per_second (a whole
 // number) frames a second, looping over frame_count frames: floor((T + phase) * fps) mod count.

@@ -24,7 +24,8 @@ struct FrameUniforms {
   vec4 light_color;  // rgb light colour; w ambient intensity
   vec4 viewport;     // x width (px), y height (px), z near plane (world units), w pixel angle:
                      // world units per pixel at unit distance, 2 tan(fov_y / 2) / height
-  vec4 time;         // x whole seconds (an integer below 2^24, exact in float), y fraction [0,1)
+  vec4 time;         // whole seconds = z * 2^24 + x (each a whole number below 2^24, exact in a
+                     // float; animation.h, wholeSecondsModulo), y the fraction [0,1)
 };
 
 // Per pack, push constant: 112 bytes.

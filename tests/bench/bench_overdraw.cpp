@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "baker/bake_pack.h"
+#include "core/median.h"
 #include "demo_scenes/asteroid.h"
 #include "runtime/renderer.h"
 #include "runtime/visibility.h"
@@ -34,10 +35,6 @@ struct Variant {
   }
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 
@@ -46,6 +43,10 @@ int main(int argc, char** argv) {
   const int frames = argc > 2 ? std::atoi(argv[2]) : 5;
   // Spacing between asteroid centres (their size is about 1): larger spreads them thinner.
   const float spacing = argc > 3 ? float(std::atof(argv[3])) : 1.6f;
+  if (side < 2 || frames < 1 || !(spacing > 0.0f)) {
+    std::fprintf(stderr, "usage: bench_overdraw [SIDE >= 2] [FRAMES >= 1] [SPACING > 0]\n");
+    return 2;
+  }
   const auto dir = std::filesystem::temp_directory_path() /
                    ("boxcast_bench_overdraw_" + std::to_string(getpid()));
   PlanarBakeSettings settings;

@@ -10,6 +10,7 @@
 #include <limits>
 #include <thread>
 
+#include "core/median.h"
 #include "demo_scenes/asteroid_ring.h"
 #include "runtime/camera.h"
 #include "runtime/visibility.h"
@@ -235,10 +236,7 @@ BENCHMARK(BM_CullAndKeysOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 // machine load: each counter is the median of kRounds wall-clock timings (ms). The radix sort is
 // fused with the cull and the gather, so its sort-only time is derived: radix total minus what
 // surrounds the sort, which is std_sort_ms - std_sort_only_ms (the same code on both sides).
-double medianMs(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2] * 1e3;
-}
+double medianMs(std::vector<double> v) { return median(std::move(v)) * 1e3; }
 
 void BM_Summary(benchmark::State& state) {
   const Scene& s = scene();

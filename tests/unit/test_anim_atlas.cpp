@@ -10,6 +10,7 @@
 #include "core/input_error.h"
 #include "core/layer_mips.h"
 #include "demo_scenes/shapes.h"
+#include "runtime/camera.h"
 #include "shaders/shared/animation.h"
 #include "shaders/shared/cpu_layer_texture.h"
 
@@ -40,6 +41,26 @@ TEST(AnimationFrame, DoesNotDriftAfterDaysAndMonths) {
       }
     }
   }
+}
+
+// Time as the renderer hands it to the shader (makeFrameUniforms, then wholeSecondsModulo as in
+// impostor.frag): past 2^24 s, where one float stops holding whole seconds, and far beyond it,
+// the frame is still exactly floor(T * fps) mod n, for loops that do not divide 2^24.
+TEST(AnimationFrame, TimeDoesNotWrapAtTwoToTheTwentyFourSeconds) {
+  constexpr long double kWrap = 16777216.0L;
+  for (const long double t0 : {kWrap - 3.0L, kWrap, 3.0L * kWrap + 17.0L, 1e12L})
+    for (int k = 0; k < 200; ++k) {
+      const long double t = double(t0 + k * 0.0173L);  // the time a caller holds, a double
+      const shader::FrameUniforms u = makeFrameUniforms(Camera{}, Light{}, 64, 64, double(t));
+      for (const auto [n, fps] : {std::pair{7, 24}, {12, 30}, {100, 29}, {65536, 1}}) {
+        const int seconds = shader::wholeSecondsModulo(int(u.time.z), int(u.time.x), n);
+        const int got = shader::animationFrame(seconds, u.time.y, 0.0f, n, fps);
+        const long double x = t * fps;
+        if (std::abs(x - std::round(x)) > 1e-3L) {
+          EXPECT_EQ(got, exactFrame(t, 0.0L, n, fps)) << "t=" << double(t) << " n=" << n;
+        }
+      }
+    }
 }
 
 TEST(AnimationAtlas, TileUvsMapInsideTheirTileAndGuttersReplicateEdges) {
