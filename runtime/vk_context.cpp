@@ -96,6 +96,17 @@ VulkanContext::VulkanContext(const ContextOptions& options) {
     auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
     VK_CHECK(create(instance_, &messenger_info, nullptr, &messenger_));
+    // For the tests that prove a command fails on a validation error: one error sent down the
+    // same path the layers' messages take (the loader's messenger chain into our callback).
+    if (envFlag("BOXCAST_VALIDATION_SELF_TEST")) {
+      auto submit = reinterpret_cast<PFN_vkSubmitDebugUtilsMessageEXT>(
+          vkGetInstanceProcAddr(instance_, "vkSubmitDebugUtilsMessageEXT"));
+      VkDebugUtilsMessengerCallbackDataEXT data{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CALLBACK_DATA_EXT};
+      data.pMessageIdName = "boxcast-self-test";
+      data.pMessage = "BOXCAST_VALIDATION_SELF_TEST: an error reported on purpose";
+      submit(instance_, VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT,
+             VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT, &data);
+    }
   }
 
   uint32_t device_count = 0;

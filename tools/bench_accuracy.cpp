@@ -348,8 +348,6 @@ int runBenchAccuracy(const AccuracyOptions& given) {
     for (double t : best[b]) sum += t;
     ms[b] = sum / double(frames);
   }
-  if (ctx.validationErrors() > 0)
-    std::fprintf(stderr, "boxcast bench accuracy: %u validation errors\n", ctx.validationErrors());
 
   // What each front trades against time; all lower-is-better, so IoU enters as its loss.
   struct Measure {
@@ -454,8 +452,8 @@ int runBenchAccuracy(const AccuracyOptions& given) {
     writePlotPng(o.plot, panels, layout);
     std::printf("plot: %s\n", o.plot.c_str());
   }
-  std::printf("done in %s\n", formatDuration(progress.elapsedSeconds()).c_str());
-  return 0;
+  // Like every bench: non-zero after validation errors, which the figures cannot be trusted with.
+  return finishBench(progress, ctx.validationEnabled(), ctx.validationErrors());
 }
 
 }  // namespace

@@ -27,6 +27,7 @@ int runDemo(const DemoOptions& o) {
   if (o.instances < 1 || o.instances > 2000000) throw InputError("--instances", "expected 1..2000000");
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
     throw InputError("--width/--height", "expected 16..8192");
+  checkSceneRunFlags(o.run);
 
   const std::filesystem::path build = buildFolder();
   Scene scene;

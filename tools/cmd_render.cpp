@@ -32,6 +32,8 @@ struct RenderOptions {
   CLI::Option* search_flag = nullptr;
   CLI::Option* linear_flag = nullptr;
   CLI::Option* refine_flag = nullptr;
+  // The one-object flags, which a scene file's own camera, packs and meshes replace.
+  std::vector<CLI::Option*> single_object_flags;
 };
 
 // --search, --linear-steps and --refine-steps: what the flags give (a scene file's "march" unless
@@ -92,15 +94,20 @@ int runRender(const RenderOptions& o) {
   if (!o.run.window && o.run.out.empty() && o.run.depth_out.empty() && !o.run.stats &&
       o.run.stats_json.empty())
     throw InputError("render", "nothing to do: give --out IMAGE, --depth-out, --stats or --window");
+  checkSceneRunFlags(o.run);
   SceneRunOptions run = o.run;
   if (run.window && !o.frames_flag->count()) run.frames = 0;  // a window runs until closed
   if (!o.scene.empty()) {
+    for (const CLI::Option* flag : o.single_object_flags)
+      if (flag->count())
+        throw InputError(flag->get_name(), "not used with a scene file (the scene gives the camera, packs and meshes)");
     Scene scene = loadScene(o.scene);
     if (o.width_flag->count()) scene.width = o.width;
     if (o.height_flag->count()) scene.height = o.height;
     applyMarchFlags(o, scene);
     return runScene(scene, run);
   }
+  if (!o.mesh.empty() && o.mode != "mesh") throw InputError("--mesh", "only with --mode mesh (the impostor comes from --pack)");
   if (!o.eye.empty()) parseVec3("--eye", o.eye);  // a bad flag is named before a bad pack
   if (!o.target.empty()) parseVec3("--target", o.target);
   Pack pack = readPack(o.pack);
@@ -117,12 +124,13 @@ Runner addRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "render a scene, or a pack (impostor) or its mesh (ground truth)");
   cmd->add_option("scene", o->scene, "scene file (JSON, see README)");
   cmd->add_option("--pack", o->pack, "pack folder");
-  cmd->add_option("--mesh", o->mesh, "mesh for --mode mesh (default: the pack's source mesh)");
-  cmd->add_option("--mode", o->mode, "impostor or mesh");
-  cmd->add_option("--representation", o->representation, "auto (planar if baked), planar or cube");
-  cmd->add_option("--eye", o->eye, "camera position X,Y,Z");
-  cmd->add_option("--target", o->target, "camera target X,Y,Z");
-  cmd->add_option("--fov", o->fov, "vertical field of view, degrees");
+  o->single_object_flags = {
+      cmd->add_option("--mesh", o->mesh, "mesh for --mode mesh (default: the pack's source mesh)"),
+      cmd->add_option("--mode", o->mode, "impostor or mesh"),
+      cmd->add_option("--representation", o->representation, "auto (planar if baked), planar or cube"),
+      cmd->add_option("--eye", o->eye, "camera position X,Y,Z"),
+      cmd->add_option("--target", o->target, "camera target X,Y,Z"),
+      cmd->add_option("--fov", o->fov, "vertical field of view, degrees")};
   std::tie(o->width_flag, o->height_flag) = addImageSizeFlags(cmd, o->width, o->height);
   o->search_flag = cmd->add_option("--search", o->search, "search method: " + searchMethodNames() + " (default " +
                                            searchMethodName(kDefaultSearch) + ")");

@@ -1,5 +1,7 @@
 #include "scene_runner.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +15,7 @@
 
 #include "baker/mesh_loader.h"
 #include "core/input_error.h"
+#include "core/median.h"
 #include "demo_scenes/asteroid_ring.h"
 #include "demo_scenes/shapes.h"
 #include "runtime/image_files.h"
@@ -72,10 +75,20 @@ class SceneInstances {
   std::vector<std::pair<AsteroidRing, std::vector<uint32_t>>> rings_;
 };
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+// With the validation layers on (BOXCAST_VALIDATION=1), any error they reported fails the run:
+// images made by a run that misused Vulkan cannot be trusted. Same line and status as a bench's.
+int validationStatus(const VulkanContext& ctx) {
+  if (!ctx.validationEnabled() || ctx.validationErrors() == 0) return 0;
+  std::fprintf(stderr, "boxcast: %u Vulkan validation errors (see above)\n", ctx.validationErrors());
+  return 1;
+}
+
+// This process's resident memory (Linux /proc/self/statm), in MiB; 0 where it cannot be read.
+double residentMegabytes() {
+  std::ifstream statm("/proc/self/statm");
+  double pages_total = 0.0, pages_resident = 0.0;
+  if (!(statm >> pages_total >> pages_resident)) return 0.0;
+  return pages_resident * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
 }
 
 // Pixels something was drawn into (finite view depth), whatever the background colour.
@@ -111,13 +124,33 @@ CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run, const std::st
                 "true depth by gl_FragDepth instead of the nearest-hit buffer (slower on lavapipe)");
   cmd->add_option("--occlusion-batches", run.occlusion_batches,
                   "front-to-back batches with a depth update between them (0 = default)");
+  cmd->add_option("--progress-seconds", run.progress_seconds,
+                  "headless: a progress line on stderr this often while frames render (default 3)");
   return cmd->add_option("--frames", run.frames, "frames to render (window: 0 = until closed)");
 }
 
+void checkSceneRunFlags(const SceneRunOptions& o) {
+  if (o.window) {
+    const std::pair<const char*, bool> headless_only[] = {{"--out", !o.out.empty()},
+                                                           {"--depth-out", !o.depth_out.empty()},
+                                                           {"--stats", o.stats},
+                                                           {"--stats-json", !o.stats_json.empty()}};
+    for (const auto& [flag, given] : headless_only)
+      if (given) throw InputError(flag, "not with --window (a window shows its frame time in the title; save a frame with --screenshot)");
+  } else if (!o.screenshot.empty()) {
+    throw InputError("--screenshot", "only with --window (headless, use --out)");
+  }
+  if (o.occlusion_batches != 0 && !o.write_depth)
+    throw InputError("--occlusion-batches", "not with --no-depth-output (the batches exist for the depth output)");
+}
+
 int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs) {
+  checkSceneRunFlags(o);
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");
+  if (!(o.progress_seconds > 0.0 && o.progress_seconds <= 1e6))
+    throw InputError("--progress-seconds", "expected a positive number of seconds");
   // snprintf gets the pattern, so it must hold exactly one %d and nothing else with a '%'.
   if (o.out.find('%') != std::string::npos &&
       !std::regex_match(o.out, std::regex("[^%]*%0?[0-9]*d[^%]*")))
@@ -175,11 +208,22 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     f.ordered = &visible;
   };
   frame.camera = cameraAt(scene, 0.0);
-  if (window) return runViewerLoop(*window, renderer, frame, {o.frames, o.screenshot}, simulate);
+  if (window) {
+    const int status = runViewerLoop(*window, renderer, frame, {o.frames, o.screenshot}, simulate);
+    return status != 0 ? status : validationStatus(ctx);
+  }
 
   simulate(0.0, frame);
   renderer.render(frame);  // warm-up: the first draw of a pipeline compiles it
   std::vector<double> frame_ms, mesh_ms, impostor_ms;
+  frame_ms.reserve(size_t(o.frames)), mesh_ms.reserve(size_t(o.frames)), impostor_ms.reserve(size_t(o.frames));
+  visibility_ms.reserve(size_t(o.frames) + 1);
+  // Memory over a long run: resident size once the first tenth of the frames has warmed every
+  // cache and pool, and at the end (statistics: rss_mb).
+  const int warm_frames = std::max(1, o.frames / 10);
+  double rss_after_warmup_mb = 0.0;
+  const auto started = std::chrono::steady_clock::now();
+  auto last_progress = started;
   for (int f = 0; f < o.frames; ++f) {
     simulate(f / o.frames_per_second, frame);
     frame.time_s = f / o.frames_per_second;
@@ -191,6 +235,14 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     const bool every_frame = o.out.find('%') != std::string::npos;
     if (!o.out.empty() && (every_frame || f + 1 == o.frames))
       writeColorImage(framePath(o.out, f), renderer.readColor());
+    if (f + 1 == warm_frames) rss_after_warmup_mb = residentMegabytes();
+    const auto now = std::chrono::steady_clock::now();
+    if (f + 1 < o.frames && std::chrono::duration<double>(now - last_progress).count() >= o.progress_seconds) {
+      last_progress = now;
+      const double elapsed = std::chrono::duration<double>(now - started).count();
+      std::fprintf(stderr, "boxcast: frame %d of %d (%.0f %%), %.1f s, about %.0f s left\n", f + 1, o.frames,
+                   100.0 * (f + 1) / o.frames, elapsed, elapsed / (f + 1) * (o.frames - f - 1));
+    }
   }
   if (!o.depth_out.empty())
     writeDepthImage(o.depth_out, renderer.width(), renderer.height(), renderer.readViewDepth());
@@ -215,6 +267,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
                         : renderer.nearestHitLastFrame() ? "nearest_hit"
                                                          : "frag_depth";
     s["occlusion_batches"] = renderer.impostorBatches();
+    s["rss_mb"] = {{"after_warmup", rss_after_warmup_mb}, {"end", residentMegabytes()}, {"warmup_frames", warm_frames}};
     if (o.stats) std::printf("%s\n", s.dump(2).c_str());
     if (!o.stats_json.empty()) {
       std::ofstream out(o.stats_json);
@@ -227,7 +280,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
                 o.frames, scene.width, scene.height, ctx.deviceName().c_str(), median(frame_ms),
                 median(mesh_ms), median(impostor_ms), visible.order.size(), instances_total);
   }
-  return 0;
+  return validationStatus(ctx);
 }
 
 }  // namespace boxcast::cli

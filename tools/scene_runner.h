@@ -29,6 +29,8 @@ struct SceneRunOptions {
   // Front-to-back batches of the impostor pass with a depth update between them (Renderer::
   // setOcclusionBatches): 0 = the renderer's default (nearest-hit 8, gl_FragDepth 1).
   int occlusion_batches = 0;
+  // Headless runs of several frames print a progress line on stderr this often (seconds).
+  double progress_seconds = 3.0;
 };
 
 // --width and --height (the image's size in pixels) into `width` and `height`. Returns the two
@@ -40,6 +42,11 @@ std::pair<CLI::Option*, CLI::Option*> addImageSizeFlags(CLI::App* cmd, int& widt
 // --count-fragments, --no-depth-output, --frag-depth, --occlusion-batches. Returns --frames, whose
 // default differs per command (the caller checks ->count()).
 CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run, const std::string& out_help);
+
+// Refuses flags that the chosen way of running would ignore (--out with --window, --screenshot
+// without it, ...), so that nothing a user asked for is silently dropped. runScene calls it too;
+// a command calls it first to name a bad combination before any work.
+void checkSceneRunFlags(const SceneRunOptions& options);
 
 // `packs` may hold the scene's packs already read (same order as scene.packs); else they are read.
 int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pack> packs = {});

@@ -1,5 +1,6 @@
 // `boxcast render SCENE.json` end to end: packs, a procedural mesh, listed and simulated
-// instances, several frames to a pattern, and the statistics the issue lists.
+// instances, several frames to a pattern, and the statistics the issue lists. Validation is on:
+// an error from the layers makes render exit 1, which fails the test.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +26,7 @@ TEST(SceneRender, SceneFileRendersEveryFrameAndReportsStatistics) {
     "instances": [{"list": [{"position": [0, 12, 0]}, {"position": [3, 12, 0], "scale": [2, 1, 1]}]},
                   {"simulation": "asteroid-ring", "count": 300, "packs": [0]}]
   })";
-  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + BOXCAST_EXE +
+  const std::string cmd = std::string("cd '") + dir.string() + "' && BOXCAST_VALIDATION=1 '" + BOXCAST_EXE +
                           "' render scene.json --frames 3 --out 'f_%02d.png' --stats-json stats.json "
                           "--count-fragments --search linear+secant --linear-steps 12 > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
@@ -52,7 +53,7 @@ TEST(SceneRender, BadSceneFieldIsOneLineNamingFileAndField) {
   const auto dir = scratchFolder("scene_bad");
   std::ofstream(dir / "bad.json") << R"({"camera": {"eye": [0, 8, 40], "target": [0, 0, 0]},
                                         "packs": [{"path": "none.pack"}]})";
-  const std::string cmd = std::string("cd '") + dir.string() + "' && '" + BOXCAST_EXE +
+  const std::string cmd = std::string("cd '") + dir.string() + "' && BOXCAST_VALIDATION=1 '" + BOXCAST_EXE +
                           "' render bad.json --out x.png 2> err.txt";
   EXPECT_NE(std::system(cmd.c_str()), 0);
   std::ifstream in(dir / "err.txt");

@@ -79,9 +79,9 @@ TEST(Window, ScreenshotOfPresentedFramesMatchesHeadlessRender) {
   bakePackFromMesh(makeTorus(1.0f, 0.4f, 64, 32), "torus", dir / "pack", PlanarBakeSettings{});
   const std::string common = std::string("'") + BOXCAST_EXE + "' render --pack '" +
                              (dir / "pack").string() + "' --eye 2,1.5,3 --width 320 --height 240";
-  const std::string windowed = "DISPLAY=" + x.display() + " " + common +
+  const std::string windowed = "DISPLAY=" + x.display() + " BOXCAST_VALIDATION=1 " + common +
                                " --window --frames 4 --screenshot '" + (dir / "window.png").string() + "'";
-  const std::string headless = "env -u DISPLAY " + common + " --out '" + (dir / "headless.png").string() + "'";
+  const std::string headless = "env -u DISPLAY BOXCAST_VALIDATION=1 " + common + " --out '" + (dir / "headless.png").string() + "'";
   ASSERT_EQ(std::system(windowed.c_str()), 0);
   ASSERT_EQ(std::system(headless.c_str()), 0);
 

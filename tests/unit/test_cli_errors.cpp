@@ -1,5 +1,6 @@
 // Bad input through the real command line: one error line on stderr naming the file (or flag)
-// and the problem, a non-zero exit status, and no pack left behind.
+// and the problem, exit status 2 (what the user gave wrong), and no pack left behind. Flags that
+// the run would ignore are refused the same way.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -126,6 +127,47 @@ TEST_F(CliErrors, ExitStatusSaysWhoseFaultItIs) {
   EXPECT_EQ(no_driver.status, 3) << no_driver.err;
   EXPECT_EQ(no_driver.err.rfind("boxcast: Vulkan: ", 0), 0u) << no_driver.err;
   EXPECT_EQ(no_driver.err.find('\n'), no_driver.err.size() - 1) << no_driver.err;
+}
+
+// Each of these was silently ignored: now each is refused before any work, naming the flag.
+TEST_F(CliErrors, FlagsTheRunWouldIgnoreAreRefused) {
+  write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  write("scene.json", R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]}})");
+  fs::create_directories(dir_ / "p");
+  const struct {
+    const char* args;
+    const char* names;
+  } cases[] = {
+      // bake: an animation is a sequence or a deformation; its flags mean nothing for a still mesh
+      {"bake tri.obj -o out.pack --frames tri_%d.obj --deform swim", "boxcast: --frames"},
+      {"bake tri.obj -o out.pack --frame-count 4", "boxcast: --frame-count"},
+      {"bake tri.obj -o out.pack --fps 12", "boxcast: --fps"},
+      {"bake tri.obj -o out.pack --deform swim --fps 12.5", "--fps = 12.5"},  // CLI11 words it so
+      // render SCENE: the scene gives the camera, the packs and the meshes
+      {"render scene.json --out x.png --mode mesh", "boxcast: --mode"},
+      {"render scene.json --out x.png --representation cube", "boxcast: --representation"},
+      {"render scene.json --out x.png --eye 1,2,3", "boxcast: --eye"},
+      {"render scene.json --out x.png --target 0,0,0", "boxcast: --target"},
+      {"render scene.json --out x.png --fov 30", "boxcast: --fov"},
+      {"render scene.json --out x.png --mesh tri.obj", "boxcast: --mesh"},
+      {"render --pack p --out x.png --mesh tri.obj", "boxcast: --mesh"},  // the impostor ignores it
+      // a window writes no images or statistics; a screenshot needs a window
+      {"render --pack p --window --out x.png", "boxcast: --out"},
+      {"render --pack p --window --depth-out d.exr", "boxcast: --depth-out"},
+      {"render --pack p --window --stats", "boxcast: --stats:"},
+      {"render --pack p --window --stats-json s.json", "boxcast: --stats-json"},
+      {"render --pack p --out x.png --screenshot s.png", "boxcast: --screenshot"},
+      {"render --pack p --out x.png --occlusion-batches 4 --no-depth-output", "boxcast: --occlusion-batches"},
+      {"demo --window --out x.png", "boxcast: --out"},
+      {"demo --screenshot s.png", "boxcast: --screenshot"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const CliRun r = boxcast(c.args);
+    expectOneLineError(r, c.names);
+    expectNoPack();
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  }
 }
 
 }  // namespace
