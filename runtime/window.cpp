@@ -47,15 +47,14 @@ Window::Window(VulkanContext& ctx, uint32_t width, uint32_t height, const std::s
   if (!supported) throw VulkanError("the graphics queue cannot present to this window");
   VkSemaphoreCreateInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
   VK_CHECK(vkCreateSemaphore(ctx.device(), &info, nullptr, &acquired_));
-  VK_CHECK(vkCreateSemaphore(ctx.device(), &info, nullptr, &rendered_));
   createSwapchain();
 }
 
 Window::~Window() {
   vkDeviceWaitIdle(ctx_->device());
   destroySwapchain();
+  destroyBuffer(*ctx_, capture_);
   vkDestroySemaphore(ctx_->device(), acquired_, nullptr);
-  vkDestroySemaphore(ctx_->device(), rendered_, nullptr);
   if (surface_) vkDestroySurfaceKHR(ctx_->instance(), surface_, nullptr);
   if (window_) glfwDestroyWindow(window_);
   glfwTerminate();
@@ -97,7 +96,9 @@ void Window::createSwapchain() {
   info.imageColorSpace = format.colorSpace;
   info.imageExtent = extent_;
   info.imageArrayLayers = 1;
-  info.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  readable_ = (caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) != 0;
+  format_ = format.format;
+  info.imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | (readable_ ? VK_IMAGE_USAGE_TRANSFER_SRC_BIT : 0);
   info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.preTransform = caps.currentTransform;
   info.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
@@ -107,12 +108,17 @@ void Window::createSwapchain() {
   VK_CHECK(vkGetSwapchainImagesKHR(ctx_->device(), swapchain_, &count, nullptr));
   images_.resize(count);
   VK_CHECK(vkGetSwapchainImagesKHR(ctx_->device(), swapchain_, &count, images_.data()));
+  VkSemaphoreCreateInfo semaphore{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  rendered_.resize(count);
+  for (VkSemaphore& s : rendered_) VK_CHECK(vkCreateSemaphore(ctx_->device(), &semaphore, nullptr, &s));
 }
 
 void Window::destroySwapchain() {
   if (swapchain_) vkDestroySwapchainKHR(ctx_->device(), swapchain_, nullptr);
   swapchain_ = VK_NULL_HANDLE;
   images_.clear();
+  for (VkSemaphore s : rendered_) vkDestroySemaphore(ctx_->device(), s, nullptr);
+  rendered_.clear();
 }
 
 bool Window::open() const { return !glfwWindowShouldClose(window_); }
@@ -163,7 +169,12 @@ bool Window::screenshotRequested() {
   return requested;
 }
 
-void Window::present(Renderer& renderer, const FrameInput& frame) {
+void Window::setSize(uint32_t width, uint32_t height) { glfwSetWindowSize(window_, int(width), int(height)); }
+void Window::hide() { glfwHideWindow(window_); }
+void Window::show() { glfwShowWindow(window_); }
+
+void Window::present(Renderer& renderer, const FrameInput& frame, bool capture) {
+  if (capture) presented_ = ColorImage{};  // stays empty unless this frame reaches the swapchain
   int fb_width = 0, fb_height = 0;
   glfwGetFramebufferSize(window_, &fb_width, &fb_height);
   if (fb_width > 0 && fb_height > 0) renderer.resize(uint32_t(fb_width), uint32_t(fb_height));
@@ -190,6 +201,12 @@ void Window::present(Renderer& renderer, const FrameInput& frame) {
   target.image = images_[index];
   target.aspect = VK_IMAGE_ASPECT_COLOR_BIT;
   const VkExtent2D extent = extent_;
+  capture = capture && readable_;
+  const VkDeviceSize capture_bytes = VkDeviceSize(extent.width) * extent.height * 4;
+  if (capture && capture_.size < capture_bytes) {
+    destroyBuffer(*ctx_, capture_);
+    capture_ = createBuffer(*ctx_, capture_bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  }
   renderer.render(
       frame,
       [&](VkCommandBuffer cmd, const GpuImage& color) {
@@ -203,15 +220,41 @@ void Window::present(Renderer& renderer, const FrameInput& frame) {
         blit.dstOffsets[1] = {int32_t(extent.width), int32_t(extent.height), 1};
         vkCmdBlitImage(cmd, color.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, target.image,
                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
-        imageBarrier(cmd, target, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                     VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
-                     VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
+        VkImageLayout layout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+        if (capture) {  // the image as it will be presented, into the host-visible buffer
+          imageBarrier(cmd, target, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                       VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                       VK_ACCESS_2_TRANSFER_READ_BIT);
+          layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+          VkBufferImageCopy copy{};
+          copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+          copy.imageExtent = {extent.width, extent.height, 1};
+          vkCmdCopyImageToBuffer(cmd, target.image, layout, capture_.buffer, 1, &copy);
+          memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        }
+        imageBarrier(cmd, target, layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                     VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_NONE,
+                     VK_ACCESS_2_NONE);
       },
-      std::span<const VkSemaphore>(&acquired_, 1), std::span<const VkSemaphore>(&rendered_, 1));
+      std::span<const VkSemaphore>(&acquired_, 1), std::span<const VkSemaphore>(&rendered_[index], 1));
+  if (capture) {  // render() has waited for the frame, copy included
+    presented_.width = extent.width;
+    presented_.height = extent.height;
+    presented_.rgba.resize(size_t(capture_bytes));
+    const uint8_t* texels = static_cast<const uint8_t*>(capture_.mapped);
+    const bool bgra = format_ == VK_FORMAT_B8G8R8A8_UNORM || format_ == VK_FORMAT_B8G8R8A8_SRGB;
+    for (size_t p = 0; p < size_t(capture_bytes); p += 4) {
+      presented_.rgba[p + 0] = texels[p + (bgra ? 2 : 0)];
+      presented_.rgba[p + 1] = texels[p + 1];
+      presented_.rgba[p + 2] = texels[p + (bgra ? 0 : 2)];
+      presented_.rgba[p + 3] = texels[p + 3];
+    }
+  }
 
   VkPresentInfoKHR present{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
   present.waitSemaphoreCount = 1;
-  present.pWaitSemaphores = &rendered_;
+  present.pWaitSemaphores = &rendered_[index];
   present.swapchainCount = 1;
   present.pSwapchains = &swapchain_;
   present.pImageIndices = &index;
@@ -227,6 +270,20 @@ void Window::present(Renderer& renderer, const FrameInput& frame) {
   }
 }
 
+namespace {
+
+// The presented image; while minimised nothing is presented, so the frame the window would show.
+void writeScreenshot(const Window& window, Renderer& renderer, const std::string& path) {
+  if (!window.presentedImage().rgba.empty()) {
+    writeColorImage(path, window.presentedImage());
+  } else {
+    writeColorImage(path, renderer.readColor());
+    std::printf("screenshot %s: the window is minimised, so this is the frame it would show\n", path.c_str());
+  }
+}
+
+}  // namespace
+
 int runViewerLoop(Window& window, Renderer& renderer, FrameInput& frame, const ViewerOptions& options,
                   const std::function<void(double, FrameInput&)>& update) {
   const auto start = std::chrono::steady_clock::now();
@@ -238,10 +295,14 @@ int runViewerLoop(Window& window, Renderer& renderer, FrameInput& frame, const V
     const auto now = std::chrono::steady_clock::now();
     window.moveCamera(frame.camera, std::chrono::duration<double>(now - last).count());
     if (update) update(std::chrono::duration<double>(now - start).count(), frame);
-    window.present(renderer, frame);
-    if (window.screenshotRequested()) {
+    // Screenshots are the swapchain image as presented: the frame a P press or the last frame of
+    // --screenshot asks for is copied back as it is presented (until closed: every frame).
+    const bool key_shot = window.screenshotRequested();
+    const bool last_shot = !options.screenshot.empty() && (options.frames == 0 || frames + 1 == options.frames);
+    window.present(renderer, frame, key_shot || last_shot);
+    if (key_shot) {
       const std::string name = "boxcast_screenshot_" + std::to_string(screenshots++) + ".png";
-      writeColorImage(name, renderer.readColor());
+      writeScreenshot(window, renderer, name);
       std::printf("screenshot: %s\n", name.c_str());
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - last).count();
@@ -252,7 +313,7 @@ int runViewerLoop(Window& window, Renderer& renderer, FrameInput& frame, const V
     window.setTitle(title);
     ++frames;
   }
-  if (!options.screenshot.empty()) writeColorImage(options.screenshot, renderer.readColor());
+  if (!options.screenshot.empty()) writeScreenshot(window, renderer, options.screenshot);
   return 0;
 }
 

@@ -11,6 +11,7 @@
 
 #include "runtime/renderer.h"
 #include "runtime/vk_context.h"
+#include "runtime/vk_resources.h"
 
 struct GLFWwindow;
 
@@ -36,8 +37,23 @@ class Window {
   void moveCamera(Camera& camera, double seconds);
   // One-shot keys since the last call: V toggles vsync, P asks for a screenshot, Esc closes.
   bool screenshotRequested();
-  // Renders `frame` at the window's size (the renderer follows resizes) and presents it.
-  void present(Renderer& renderer, const FrameInput& frame);
+  // Renders `frame` at the window's size (the renderer follows resizes) and presents it. With
+  // `capture`, the swapchain image as presented is copied back too (presentedImage()).
+  void present(Renderer& renderer, const FrameInput& frame, bool capture = false);
+  // The last captured frame exactly as the swapchain image held it when presented (RGBA, row 0 at
+  // the top); empty until a frame is captured, and while minimised (nothing is presented).
+  const ColorImage& presentedImage() const { return presented_; }
+
+  // For tests and scripted runs: the window's size in screen coordinates, and hiding (what a
+  // minimised window is to X11: unmapped) and showing it again.
+  void setSize(uint32_t width, uint32_t height);
+  void hide();
+  void show();
+  // The swapchain now: its extent (0 x 0 while there is none) and its images, each with its own
+  // "rendered" semaphore.
+  VkExtent2D swapchainExtent() const { return swapchain_ ? extent_ : VkExtent2D{0, 0}; }
+  size_t swapchainImageCount() const { return images_.size(); }
+  size_t renderedSemaphoreCount() const { return rendered_.size(); }
 
  private:
   void createSwapchain();
@@ -50,7 +66,16 @@ class Window {
   VkSwapchainKHR swapchain_ = VK_NULL_HANDLE;
   VkExtent2D extent_{};
   std::vector<VkImage> images_;
-  VkSemaphore acquired_ = VK_NULL_HANDLE, rendered_ = VK_NULL_HANDLE;
+  VkFormat format_ = VK_FORMAT_UNDEFINED;
+  bool readable_ = false;  // the swapchain images can be copied from (capture)
+  // One acquire semaphore serves every frame: render() waits for its frame before returning, so
+  // its wait is done before the next acquire. Presentation may still wait on a frame's "rendered"
+  // semaphore after that, so each swapchain image has its own, reused only when that image is
+  // acquired again.
+  VkSemaphore acquired_ = VK_NULL_HANDLE;
+  std::vector<VkSemaphore> rendered_;
+  GpuBuffer capture_;
+  ColorImage presented_;
   double last_x_ = 0, last_y_ = 0;
   bool dragging_ = false;
   double scroll_ = 0;
