@@ -1,7 +1,9 @@
-// Property test of the shared ray-cast (shaders/shared/raycast.h, the code the fragment shader
-// compiles) against analytic shapes: a sphere, a cube and a torus, each baked at three
-// resolutions, each shot with over a million seeded random rays (10.8 M in all): from outside, from
-// inside the box, along exact axes (zero direction components) and grazing the surface.
+// Property test of the shared ray-cast (shaders/shared/raycast.h and cube_raycast.h, the code the
+// fragment shader compiles) against analytic shapes: a sphere, a cube and a torus, each baked as
+// planar layers at three resolutions (over a million seeded random rays each, 10.8 M in all) and
+// as a cube map at two (400 k each): from outside, from inside the box, along exact axes (zero
+// direction components) and grazing the surface; a quarter of the rays start at a near plane that
+// cuts the segment anywhere (the camera's near plane through a box), which the march must start at.
 //
 // What is checked, per ray, in double precision against the analytic signed distance f(p):
 //   * hit.t and hit.point are finite; a hit lies inside the box.
@@ -11,6 +13,14 @@
 //     (inside {f <= -eps}) that is at least one linear step long (no stepping through solid).
 //   * A miss happens only when every deep interval is shorter than one linear step: the ray misses
 //     or grazes within the bound (it can fall between linear samples).
+//   * No hit lies in front of the near plane; the intervals above are those behind it.
+//
+// The cube map's eps: its texels are directions, a texel spans at most 2 / R radians (R texels a
+// face side, at the face's centre), so at the bounding radius it is h = 2 radius / R wide sideways.
+// A reconstructed point is the interpolated radius along an interpolated direction: within a cell
+// diagonal of the four texels' surface points' convex combination (sqrt(2) h, as for planar
+// layers), plus the distance from that combination along the texels' own directions to the
+// interpolated one, another sqrt(2) h at most. Depths are half floats of the radius (2^-12 of it).
 //
 // Derivation of eps, the distance between the impostor's volume and the analytic one:
 //   h       texel size across the bake axis (model units, the larger of u and v).
@@ -37,8 +47,10 @@
 #include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
+#include "baker/cube_bake.h"
 #include "baker/planar_bake.h"
 #include "demo_scenes/shapes.h"
+#include "cube_raycast.h"
 #include "raycast.h"
 #include "split_mix.h"
 
@@ -51,6 +63,7 @@ constexpr int kLinearSteps = 10;  // the shader's defaults (impostor.frag)
 constexpr int kRefineSteps = 8;
 constexpr uint64_t kSeed = 0x5eed0fb0c5ca57ull;
 constexpr uint64_t kRaysPerBake = 1'200'000;
+constexpr uint64_t kCubeRaysPerBake = 400'000;
 
 enum class ShapeKind { kSphere, kCube, kTorus };
 
@@ -136,7 +149,7 @@ struct Random : test::SplitMix64 {
 
 struct Stats {
   uint64_t rays = 0, hits = 0, misses_grazing = 0, axis_rays = 0, inside_rays = 0, grazing_rays = 0;
-  uint64_t failures = 0, entering_rays = 0;
+  uint64_t failures = 0, entering_rays = 0, near_rays = 0;
   double worst_surface = 0.0;  // max |f(hit)| / (eps + bracket)
   double worst_t_error = 0.0;  // max |hit - analytic hit| / ((eps + bracket) / cos), entering rays
   std::string first_failure;
@@ -144,7 +157,7 @@ struct Stats {
   void merge(const Stats& o) {
     rays += o.rays, hits += o.hits, misses_grazing += o.misses_grazing, axis_rays += o.axis_rays;
     inside_rays += o.inside_rays, grazing_rays += o.grazing_rays, failures += o.failures;
-    entering_rays += o.entering_rays;
+    entering_rays += o.entering_rays, near_rays += o.near_rays;
     worst_surface = std::max(worst_surface, o.worst_surface);
     worst_t_error = std::max(worst_t_error, o.worst_t_error);
     if (first_failure.empty()) first_failure = o.first_failure;
@@ -156,9 +169,22 @@ struct BakeCase {
   PlanarBakeResult bake;
   std::vector<glm::vec4> texels;  // half-quantised, as the GPU samples them
   double h = 0.0, eps = 0.0;
+  // cube_resolution > 0: the cube map of the same mesh and box is what gets cast.
+  int cube_resolution = 0;
+  CubeLayers cube;
+  std::vector<glm::vec4> cube_texels[6];
 };
 
-BakeCase makeCase(ShapeKind kind, int resolution) {
+std::vector<glm::vec4> halfTexels(const PlanarLayers& layers) {
+  std::vector<glm::vec4> texels(size_t(layers.resolution) * layers.resolution);
+  for (size_t t = 0; t < texels.size(); ++t) {
+    const glm::vec4 v(layers.depth[t * 4], layers.depth[t * 4 + 1], layers.depth[t * 4 + 2], layers.depth[t * 4 + 3]);
+    texels[t] = glm::unpackHalf4x16(glm::packHalf4x16(v));
+  }
+  return texels;
+}
+
+BakeCase makeCase(ShapeKind kind, int resolution, int cube_resolution = 0) {
   BakeCase c;
   TriangleMesh mesh;
   constexpr double kPi = 3.141592653589793;
@@ -180,12 +206,19 @@ BakeCase makeCase(ShapeKind kind, int resolution) {
   settings.resolution = resolution;
   c.bake = bakePlanar(mesh, settings);
   const PlanarLayers& layers = c.bake.layers;
-  c.texels.resize(size_t(resolution) * resolution);
-  for (size_t t = 0; t < c.texels.size(); ++t) {
-    const glm::vec4 v(layers.depth[t * 4], layers.depth[t * 4 + 1], layers.depth[t * 4 + 2], layers.depth[t * 4 + 3]);
-    c.texels[t] = glm::unpackHalf4x16(glm::packHalf4x16(v));
-  }
+  c.texels = halfTexels(layers);
   const dvec3 size(c.bake.box.size());
+  if (cube_resolution > 0) {
+    CubeBakeSettings cube_settings;
+    cube_settings.resolution = cube_resolution;
+    cube_settings.centre = c.bake.box.centre();
+    c.cube_resolution = cube_resolution;
+    c.cube = bakeCube(mesh, cube_settings, c.bake.box).cube;
+    for (int f = 0; f < 6; ++f) c.cube_texels[f] = halfTexels(c.cube.faces[f]);
+    c.h = 2.0 * c.cube.radius / cube_resolution;
+    c.eps = 2.0 * std::sqrt(2.0) * c.h + std::ldexp(1.0, -12) * c.cube.radius + c.shape.tess + 1e-5 * glm::length(size);
+    return c;
+  }
   const int axis = layers.axis;
   c.h = std::max(size[(axis + 1) % 3], size[(axis + 2) % 3]) / resolution;
   const double recon = std::sqrt(2.0) * c.h;
@@ -211,7 +244,8 @@ bool rayHitsBox(const dvec3& o, const dvec3& d, double& t_in, double& t_out) {
   return t_out > t_in + 1e-9;
 }
 
-void castOne(const BakeCase& c, const shader::LayerTexture& tex, uint64_t index, Stats& s) {
+void castOne(const BakeCase& c, const shader::LayerTexture& tex, const shader::CubeLayerTexture& cube_tex,
+             uint64_t index, Stats& s) {
   Random rng{kSeed ^ (index * 0xd1342543de82ef95ull)};
   const Box& box = c.bake.box;
   const dvec3 lo(box.min), hi(box.max), centre = 0.5 * (lo + hi);
@@ -254,21 +288,40 @@ void castOne(const BakeCase& c, const shader::LayerTexture& tex, uint64_t index,
     eye = p - dir * (diag * (0.6 + rng.uniform()));
     grazing = true;
   }
+  // A quarter of the rays: the near plane cuts the eye -> back-face segment anywhere.
+  const float t_near = rng.next() % 4 == 0 ? float(rng.uniform()) : 0.0f;
   const dvec3 size = hi - lo;
   const dvec3 eye_box = (eye - lo) / size, d_box = dir / size;
   double t_in, t_out;
   if (!rayHitsBox(eye_box, d_box, t_in, t_out)) return;
-  ++s.rays;
-  s.axis_rays += axis_ray, s.inside_rays += inside, s.grazing_rays += grazing;
-
   // What the rasteriser gives the shader: the eye and the back-face point, in box coordinates.
   const glm::vec3 eye_f(eye_box), back_f(eye_box + t_out * d_box);
-  const shader::PlanarHit hit = shader::castPlanarImpostor(tex, eye_f, back_f, 0.0f, c.bake.layers.axis,
-                                                           kLinearSteps, kRefineSteps);
+  if (shader::impostorEntryT(eye_f, back_f, t_near) >= 1.0f) return;  // the near plane clips it all
+  ++s.rays;
+  s.axis_rays += axis_ray, s.inside_rays += inside, s.grazing_rays += grazing, s.near_rays += t_near > 0.0f;
+
+  // The hit, its t on the eye -> back-face segment and its point in box coordinates.
+  bool hit_found = false;
+  float hit_t = 1.0f;
+  glm::vec3 hit_box(0.0f);
+  if (c.cube_resolution > 0) {
+    const shader::CubeHit hit = shader::castCubeImpostor(
+        cube_tex, glm::vec4(1, 1, 0, 0), c.bake.box.toUnit(c.cube.centre), c.bake.box.size() / c.cube.radius, eye_f,
+        back_f, t_near, kLinearSteps, kRefineSteps);
+    hit_found = hit.hit, hit_t = hit.t, hit_box = hit.point;
+  } else {
+    const shader::PlanarHit hit = shader::castPlanarImpostor(tex, eye_f, back_f, t_near, c.bake.layers.axis,
+                                                             kLinearSteps, kRefineSteps);
+    hit_found = hit.hit, hit_t = hit.t, hit_box = shader::fromLayerSpace(hit.point, c.bake.layers.axis);
+  }
+  struct {
+    bool hit;
+    float t;
+  } hit{hit_found, hit_t};
   // The same segment in model units, t = 0 at the eye, 1 at the back point.
   const dvec3 o = lo + dvec3(eye_f) * size, d = lo + dvec3(back_f) * size - o;
   const RayTracer tracer{c.shape, o, d, glm::length(d), 1e-9 * diag};
-  const double t0 = std::max(double(shader::boxEntryT(eye_f, back_f - eye_f)), 0.0);
+  const double t0 = std::max(double(shader::impostorEntryT(eye_f, back_f, t_near)), 0.0);
   const double seg = (1.0 - t0);  // marched part, in t
   const double step = seg / kLinearSteps, bracket = step / double(1 << kRefineSteps);
   const double bracket_len = bracket * tracer.len;
@@ -285,8 +338,7 @@ void castOne(const BakeCase& c, const shader::LayerTexture& tex, uint64_t index,
     }
   };
 
-  if (!std::isfinite(hit.t) || !std::isfinite(hit.point.x) || !std::isfinite(hit.point.y) ||
-      !std::isfinite(hit.point.z))
+  if (!std::isfinite(hit.t) || !std::isfinite(hit_box.x) || !std::isfinite(hit_box.y) || !std::isfinite(hit_box.z))
     return fail("non-finite result", hit.t, 0.0);
   const double deep = tracer.firstLongInterval(t0, 1.0, -c.eps, step * (1.0 + 1e-6));
   if (!hit.hit) {
@@ -295,10 +347,11 @@ void castOne(const BakeCase& c, const shader::LayerTexture& tex, uint64_t index,
     return;
   }
   ++s.hits;
-  const glm::vec3 q = hit.point;
+  if (double(hit.t) < double(t_near) - 1e-6) return fail("hit in front of the near plane", hit.t, t_near);
+  const glm::vec3 q = hit_box;
   for (int k = 0; k < 3; ++k)
     if (!(q[k] >= -1e-6f && q[k] <= 1.0f + 1e-6f)) return fail("hit outside the box", q[k], 1.0);
-  const dvec3 p_hit = lo + dvec3(shader::fromLayerSpace(q, c.bake.layers.axis)) * size;
+  const dvec3 p_hit = lo + dvec3(q) * size;
   const double f_hit = c.shape.sdf(p_hit);
   const double slack = 1e-6 * diag;
   const bool starts_inside = hit.t <= t0 + 1e-6;  // the march began in solid: hit at the start
@@ -333,8 +386,11 @@ void castOne(const BakeCase& c, const shader::LayerTexture& tex, uint64_t index,
   }
 }
 
-Stats runCase(const BakeCase& c) {
+Stats runCase(const BakeCase& c, uint64_t ray_count) {
   const shader::LayerTexture tex{c.bake.layers.resolution, c.bake.layers.resolution, c.texels.data()};
+  shader::CubeLayerTexture cube_tex;
+  for (int f = 0; f < 6 && c.cube_resolution > 0; ++f)
+    cube_tex.faces[f] = {c.cube_resolution, c.cube_resolution, c.cube_texels[f].data()};
   const unsigned threads = std::max(2u, std::thread::hardware_concurrency());
   std::vector<Stats> per_thread(threads);
   std::atomic<uint64_t> next{0};
@@ -342,8 +398,8 @@ Stats runCase(const BakeCase& c) {
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t)
     pool.emplace_back([&, t] {
-      for (uint64_t start = next.fetch_add(kChunk); start < kRaysPerBake; start = next.fetch_add(kChunk))
-        for (uint64_t i = start; i < std::min(start + kChunk, kRaysPerBake); ++i) castOne(c, tex, i, per_thread[t]);
+      for (uint64_t start = next.fetch_add(kChunk); start < ray_count; start = next.fetch_add(kChunk))
+        for (uint64_t i = start; i < std::min(start + kChunk, ray_count); ++i) castOne(c, tex, cube_tex, i, per_thread[t]);
     });
   for (std::thread& t : pool) t.join();
   Stats total;
@@ -351,34 +407,57 @@ Stats runCase(const BakeCase& c) {
   return total;
 }
 
+const char* shapeName(ShapeKind kind) {
+  return kind == ShapeKind::kSphere ? "Sphere" : kind == ShapeKind::kCube ? "Cube" : "Torus";
+}
+
+void expectWithinTheBound(const BakeCase& c, int resolution, uint64_t ray_count) {
+  const Stats s = runCase(c, ray_count);
+  std::printf("%s %s r=%d: %llu rays (%llu axis, %llu inside, %llu grazing, %llu cut by the near plane), %llu hits, "
+              "%llu misses (all miss or graze within eps); eps %.3g (h %.3g); worst |f(hit)| %.3f of eps+bracket; "
+              "worst hit-distance error %.3f of its bound (%llu entering rays)\n",
+              shapeName(c.shape.kind), c.cube_resolution > 0 ? "cube map" : "planar", resolution,
+              (unsigned long long)s.rays, (unsigned long long)s.axis_rays, (unsigned long long)s.inside_rays,
+              (unsigned long long)s.grazing_rays, (unsigned long long)s.near_rays, (unsigned long long)s.hits,
+              (unsigned long long)s.misses_grazing, c.eps, c.h, s.worst_surface, s.worst_t_error,
+              (unsigned long long)s.entering_rays);
+  EXPECT_EQ(s.failures, 0u) << s.first_failure;
+  EXPECT_GT(s.rays, ray_count * 7 / 10);  // most rays meet the box
+  EXPECT_GT(s.hits, s.rays / 4);          // and many meet the shape: the test has teeth
+  EXPECT_GT(s.axis_rays, 0u);
+  EXPECT_GT(s.grazing_rays, 0u);
+  EXPECT_GT(s.near_rays, s.rays / 5);
+  EXPECT_GT(s.entering_rays, s.hits / 4);
+}
+
 class RaycastProperty : public ::testing::TestWithParam<std::tuple<ShapeKind, int>> {};
 
 TEST_P(RaycastProperty, SeededRandomRaysAgreeWithTheAnalyticShapeWithinTheDerivedBound) {
   const auto [kind, resolution] = GetParam();
-  const BakeCase c = makeCase(kind, resolution);
-  const Stats s = runCase(c);
-  std::printf("%s r=%d axis %c: %llu rays (%llu axis, %llu inside, %llu grazing), %llu hits, %llu misses (all miss or graze within eps); "
-              "eps %.3g (h %.3g); worst |f(hit)| %.3f of eps+bracket; worst hit-distance error %.3f of its bound "
-              "(%llu entering rays)\n",
-              kind == ShapeKind::kSphere ? "sphere" : kind == ShapeKind::kCube ? "cube" : "torus", resolution,
-              "xyz"[c.bake.layers.axis], (unsigned long long)s.rays, (unsigned long long)s.axis_rays,
-              (unsigned long long)s.inside_rays, (unsigned long long)s.grazing_rays, (unsigned long long)s.hits,
-              (unsigned long long)s.misses_grazing, c.eps, c.h, s.worst_surface, s.worst_t_error,
-              (unsigned long long)s.entering_rays);
-  EXPECT_EQ(s.failures, 0u) << s.first_failure;
-  EXPECT_GT(s.rays, kRaysPerBake * 8 / 10);  // most rays meet the box
-  EXPECT_GT(s.hits, s.rays / 4);              // and many meet the shape: the test has teeth
-  EXPECT_GT(s.axis_rays, 0u);
-  EXPECT_GT(s.grazing_rays, 0u);
-  EXPECT_GT(s.entering_rays, s.hits / 4);
+  expectWithinTheBound(makeCase(kind, resolution), resolution, kRaysPerBake);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, RaycastProperty,
                          ::testing::Combine(::testing::Values(ShapeKind::kSphere, ShapeKind::kCube, ShapeKind::kTorus),
                                             ::testing::Values(48, 128, 256)),
                          [](const auto& param_info) {
-                           const ShapeKind k = std::get<0>(param_info.param);
-                           return std::string(k == ShapeKind::kSphere ? "Sphere" : k == ShapeKind::kCube ? "Cube" : "Torus") +
+                           return std::string(shapeName(std::get<0>(param_info.param))) +
+                                  std::to_string(std::get<1>(param_info.param));
+                         });
+
+// The cube map (castCubeImpostor) against the same shapes; the planar bake supplies the box.
+class CubeRaycastProperty : public ::testing::TestWithParam<std::tuple<ShapeKind, int>> {};
+
+TEST_P(CubeRaycastProperty, SeededRandomRaysAgreeWithTheAnalyticShapeWithinTheDerivedBound) {
+  const auto [kind, resolution] = GetParam();
+  expectWithinTheBound(makeCase(kind, 48, resolution), resolution, kCubeRaysPerBake);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, CubeRaycastProperty,
+                         ::testing::Combine(::testing::Values(ShapeKind::kSphere, ShapeKind::kCube, ShapeKind::kTorus),
+                                            ::testing::Values(64, 128)),
+                         [](const auto& param_info) {
+                           return std::string(shapeName(std::get<0>(param_info.param))) +
                                   std::to_string(std::get<1>(param_info.param));
                          });
 

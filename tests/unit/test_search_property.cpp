@@ -11,8 +11,11 @@
 // axis, and within 1e-4 of an axis, where a ray's texel travel is almost zero in one direction):
 //   * linear_binary through castPlanarImpostorSearch / castCubeImpostorSearch is bit for bit
 //     castPlanarImpostor / castCubeImpostor (one code path for the default);
-//   * every hit of every method is finite and inside the volume: the margin at a search's hit
-//     sample is >= 0, at the skip's root >= -1e-4 (float precision where a layer is steep);
+//   * every hit of every method is finite and inside the volume: its depth lies between the entry
+//     and the exit of one sampled layer pair (insideLayerPairs below, written from DESIGN.md's
+//     definition and not with raycast.h's insideMargin, which the searches themselves evaluate,
+//     so that a wrong margin cannot pass its own check), at the skip's root within 1e-4 (float
+//     precision where a layer is steep);
 //   * the secant (ITP) methods land orders of magnitude closer to the exact entry than the same
 //     number of bisections in the median, and no more than ITP's bound (2x) behind in the tail;
 //   * the skip pyramid bounds every bilinear sample: random points inside the volume lie inside
@@ -61,6 +64,13 @@ std::vector<glm::vec4> halfTexels(const PlanarLayers& layers) {
     texels[t] = glm::unpackHalf4x16(glm::packHalf4x16(glm::vec4(d[0], d[1], d[2], d[3])));
   }
   return texels;
+}
+
+// DESIGN.md's inside test, independently of raycast.h: depth d lies between layer 2k and 2k+1 for
+// some k, each end widened by `tolerance`.
+bool insideLayerPairs(const glm::vec4& layers, float d, float tolerance) {
+  return (d >= layers[0] - tolerance && d <= layers[1] + tolerance) ||
+         (d >= layers[2] - tolerance && d <= layers[3] + tolerance);
 }
 
 // A ray as the rasteriser hands it to the shader: eye and back-face point in box coordinates.
@@ -281,7 +291,7 @@ TEST(SearchMethods, SkipPyramidBoundsEveryBilinearSample) {
           for (int k = 0; k < 2; ++k) {
             if (!(layers[2 * k] <= layers[2 * k + 1])) continue;
             const float d = glm::mix(layers[2 * k], layers[2 * k + 1], rng.uniform());
-            if (shader::insideMargin(layers, d) < 0.0f) continue;
+            if (!insideLayerPairs(layers, d, 0.0f)) continue;
             ++inside;
             const glm::vec2 x = uv * float(r) - 0.5f;
             for (int level = 1; level < shader::pyramidLevels(c.pyramid); ++level) {
@@ -377,8 +387,7 @@ std::vector<MethodErrors> runMethods(const PlanarCase& c, const std::vector<Meth
           // is a root on the reconstructed surface, to float precision: where a layer changes by
           // ~1 per texel (the cube's walls) 1e-5 texels of position are 1e-5 of depth.
           const float slack = runs[m].method == shader::kSearchMinMaxSkip ? -1e-4f : 0.0f;
-          if (shader::insideMargin(shader::sampleLayers(c.tex, glm::vec2(hit.point.x, hit.point.y)), hit.point.z) <
-              slack)
+          if (!insideLayerPairs(shader::sampleLayers(c.tex, glm::vec2(hit.point.x, hit.point.y)), hit.point.z, -slack))
             ++e.outside_hits;
           if (thick) {
             if (t < exact.t - 1e-4f) ++e.early_hits;  // found an interval thinner than the reference spacing
