@@ -122,8 +122,11 @@ TEST_F(CliErrors, ExitStatusSaysWhoseFaultItIs) {
 
   ASSERT_EQ(boxcast("bake tri.obj -o p.pack --resolution 16 --cube-resolution 8").status, 0);
   // Without a driver the loader itself reports to the validation messenger: leave the layers off.
-  const CliRun no_driver = boxcast("render --pack p.pack --out x.png",
-                                   "BOXCAST_VALIDATION=0 VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json");
+  // (Under ASan, what the loader keeps after a failed vkCreateInstance is not ours to free.)
+  const CliRun no_driver =
+      boxcast("render --pack p.pack --out x.png",
+              "BOXCAST_VALIDATION=0 VK_ICD_FILENAMES=/nonexistent.json VK_DRIVER_FILES=/nonexistent.json "
+              "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\"");
   EXPECT_EQ(no_driver.status, 3) << no_driver.err;
   EXPECT_EQ(no_driver.err.rfind("boxcast: Vulkan: ", 0), 0u) << no_driver.err;
   EXPECT_EQ(no_driver.err.find('\n'), no_driver.err.size() - 1) << no_driver.err;
