@@ -272,13 +272,15 @@ void Window::present(Renderer& renderer, const FrameInput& frame, bool capture) 
 
 namespace {
 
-// The presented image; while minimised nothing is presented, so the frame the window would show.
+// The presented image; where none could be read back (minimised: nothing is presented; or a
+// surface whose images cannot be copied from), the frame the window would show, and it says so.
 void writeScreenshot(const Window& window, Renderer& renderer, const std::string& path) {
   if (!window.presentedImage().rgba.empty()) {
     writeColorImage(path, window.presentedImage());
   } else {
     writeColorImage(path, renderer.readColor());
-    std::printf("screenshot %s: the window is minimised, so this is the frame it would show\n", path.c_str());
+    std::printf("screenshot %s: no presented image to read back (minimised?), so the frame the window would show\n",
+                path.c_str());
   }
 }
 
