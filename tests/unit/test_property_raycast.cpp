@@ -422,7 +422,7 @@ void expectWithinTheBound(const BakeCase& c, int resolution, uint64_t ray_count)
               (unsigned long long)s.misses_grazing, c.eps, c.h, s.worst_surface, s.worst_t_error,
               (unsigned long long)s.entering_rays);
   EXPECT_EQ(s.failures, 0u) << s.first_failure;
-  EXPECT_GT(s.rays, ray_count * 7 / 10);  // most rays meet the box
+  EXPECT_GT(s.rays, ray_count * 8 / 10);  // most rays meet the box
   EXPECT_GT(s.hits, s.rays / 4);          // and many meet the shape: the test has teeth
   EXPECT_GT(s.axis_rays, 0u);
   EXPECT_GT(s.grazing_rays, 0u);
