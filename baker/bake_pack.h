@@ -30,6 +30,7 @@ struct BakeSettings {
   // Not part of the canonical text:
   bool report = true;             // run the reprojection check
   int threads = 0;                // per bake; 0 = every core
+  bool strict = false;            // an OBJ's missing texture is an error, not a warning (loadMesh)
 
   std::string canonical() const;  // planar-only still bakes: PlanarBakeSettings::canonical() (+ " fit")
 };
@@ -66,6 +67,9 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
 
 // FNV-1a of the source's bytes (every frame of a sequence, in order); InputError if unreadable.
 std::string sourceHash(const BakeSource& source);
+
+// FNV-1a of an in-memory mesh's positions and triangles: the source hash bakePackFromMesh records.
+std::string meshHash(const TriangleMesh& mesh);
 
 // True when `pack_dir` loads and was baked from these very bytes with these settings.
 bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings);

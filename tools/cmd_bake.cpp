@@ -40,8 +40,10 @@ struct BakeOptions {
   int fps = 24;
   std::string report;
   bool force = false;
+  bool strict = false;
   int jobs = 0;
   bool sized_by_user = false;  // --layers, --cube-layers or --cube-resolution given: no growing to fit the mesh
+  bool frame_count_given = false, fps_given = false;
 };
 
 int axisFromName(const std::string& name) {
@@ -69,12 +71,21 @@ BakeSettings settingsFrom(const BakeOptions& o) {
     throw InputError("--resolution", "expected 8..4096, got " + std::to_string(o.resolution));
   if (o.cube_resolution < 8 || o.cube_resolution > 4096)
     throw InputError("--cube-resolution", "expected 8..4096, got " + std::to_string(o.cube_resolution));
+  // An animation comes from a sequence or from a deformation, never both; its flags mean nothing
+  // for a still mesh.
+  if (!o.frames.empty() && !o.deform.empty())
+    throw InputError("--frames", "not with --deform (an animation is a mesh sequence or a deformation)");
+  if (o.frame_count_given && o.deform.empty())
+    throw InputError("--frame-count", "only with --deform (a sequence has as many frames as files)");
+  if (o.fps_given && o.deform.empty() && o.frames.empty())
+    throw InputError("--fps", "only for an animation (--frames or --deform)");
   if (!o.deform.empty()) {
     s.deform = deformationFromName(o.deform);
     s.frame_count = o.frame_count;
   }
   s.frames_per_second = o.fps;
   s.fit_to_mesh = !o.sized_by_user;
+  s.strict = o.strict;
   return s;
 }
 
@@ -230,7 +241,7 @@ int runBake(const BakeOptions& o) {
   setMeshWarningHandler([&board](const std::string& text) { board.line(text); });
   const bool stdout_tty = ::isatty(1) != 0;
   std::atomic<size_t> next{0};
-  std::atomic<int> failures{0};
+  std::atomic<int> status{0};  // the worst failure so far (worseExitStatus)
   std::mutex report_mutex;
   nlohmann::json reports = nlohmann::json::array();
   std::vector<std::thread> pool;
@@ -273,8 +284,10 @@ int runBake(const BakeOptions& o) {
             reports.push_back(reportJson(source.name(), pack));
           }
         } catch (const std::exception& e) {
-          board.line(std::string("boxcast: ") + e.what());
-          ++failures;
+          board.line(errorLine(e));
+          const int failed = exitStatusOf(e);
+          for (int seen = status.load(); !status.compare_exchange_weak(seen, worseExitStatus(seen, failed));) {
+          }
         }
         board.finished(&progress);
       }
@@ -287,7 +300,7 @@ int runBake(const BakeOptions& o) {
     out << (reports.size() == 1 && !many ? reports[0] : reports).dump(2) << "\n";
     if (!out) throw InputError(o.report, "cannot write the report");
   }
-  return failures > 0 ? 2 : 0;
+  return status.load();
 }
 
 }  // namespace
@@ -313,13 +326,16 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_option("--representation", o->representation, "planar, cube or both");
   cmd->add_option("--frames", o->frames, "mesh sequence as a printf pattern, e.g. fish_%03d.obj");
   cmd->add_option("--deform", o->deform, "built-in deformation: swim, flap or wobble");
-  cmd->add_option("--frame-count", o->frame_count, "frames of --deform");
-  cmd->add_option("--fps", o->fps, "animation frames per second (whole number)");
+  CLI::Option* frame_count = cmd->add_option("--frame-count", o->frame_count, "frames of --deform");
+  CLI::Option* fps = cmd->add_option("--fps", o->fps, "animation frames per second (whole number)");
   cmd->add_option("--report", o->report, "write the bake report as JSON");
   cmd->add_flag("--force", o->force, "bake even when the pack is up to date");
+  cmd->add_flag("--strict", o->strict, "a texture the OBJ's materials name but that is missing is an error (else a warning)");
   cmd->add_option("--jobs", o->jobs, "meshes baked at once (default: cores)");
-  return [o, layers, cube_layers, cube_resolution] {
+  return [o, layers, cube_layers, cube_resolution, frame_count, fps] {
     o->sized_by_user = layers->count() > 0 || cube_layers->count() > 0 || cube_resolution->count() > 0;
+    o->frame_count_given = frame_count->count() > 0;
+    o->fps_given = fps->count() > 0;
     return runBake(*o);
   };
 }

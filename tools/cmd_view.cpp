@@ -38,6 +38,11 @@ ViewMode modeFromName(const std::string& name) {
   throw InputError("--mode", "expected impostor, mesh or difference, got '" + name + "'");
 }
 
+// What the window presented, or (nothing was: minimised) the image it was given.
+const ColorImage& presented(const Window& window, const ColorImage& shown) {
+  return window.presentedImage().rgba.empty() ? shown : window.presentedImage();
+}
+
 int runView(const ViewOptions& o) {
   ViewMode mode = modeFromName(o.mode);
   if (o.representation != "auto" && o.representation != "planar" && o.representation != "cube")
@@ -103,10 +108,13 @@ int runView(const ViewOptions& o) {
     shown = mode == ViewMode::impostor ? onBackground(impostor)
             : mode == ViewMode::mesh   ? onBackground(mesh_image)
                                        : differenceImage(impostor, mesh_image);
-    window.presentImage(renderer, shown);
-    if (window.screenshotRequested()) {
+    // Screenshots are the swapchain image as presented (Window::presentedImage).
+    const bool key_shot = window.screenshotRequested();
+    const bool last_shot = !o.screenshot.empty() && (o.frames == 0 || frames + 1 == o.frames);
+    window.presentImage(renderer, shown, key_shot || last_shot);
+    if (key_shot) {
       const std::string name = "boxcast_view_" + std::to_string(screenshots++) + ".png";
-      writeColorImage(name, shown);
+      writeColorImage(name, presented(window, shown));
       std::printf("screenshot: %s\n", name.c_str());
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - last).count();
@@ -121,7 +129,7 @@ int runView(const ViewOptions& o) {
     std::fprintf(stderr, "%s\n", title);
     ++frames;
   }
-  if (!o.screenshot.empty() && !shown.rgba.empty()) writeColorImage(o.screenshot, shown);
+  if (!o.screenshot.empty() && !shown.rgba.empty()) writeColorImage(o.screenshot, presented(window, shown));
   if (ctx.validationErrors() > 0) {
     std::fprintf(stderr, "boxcast: %u Vulkan validation error(s)\n", ctx.validationErrors());
     return 1;

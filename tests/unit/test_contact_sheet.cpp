@@ -56,13 +56,7 @@ Cell cell(const Sheet& s, int k) {
   return c;
 }
 
-class ContactSheetCli : public CliFixture {
- protected:
-  void SetUp() override {
-    CliFixture::SetUp();
-    ::setenv("BOXCAST_VALIDATION", "1", 1);  // a validation error fails the command
-  }
-};
+class ContactSheetCli : public CliFixture {};  // the fixture runs with validation on
 
 TEST_F(ContactSheetCli, FourteenLabelledViewsAndRedWhereThePackHasAHole) {
   writeObj(makeSphere(1.0f, 48), dir_ / "ball.obj");
