@@ -1,16 +1,13 @@
 #include "core/accuracy_bar.h"
 
 namespace boxcast {
-namespace {
 
 const RepresentationReport* reportFor(const std::vector<RepresentationReport>& report,
                                       const std::string& representation) {
   for (const RepresentationReport& r : report)
-    if (r.representation == representation && r.view_count > 0) return &r;
+    if (r.representation == representation) return &r;
   return nullptr;
 }
-
-}  // namespace
 
 bool meetsAccuracyBar(const RepresentationReport& r) {
   return r.view_count == 0 ||
@@ -22,7 +19,7 @@ std::string automaticRepresentation(const std::vector<RepresentationReport>& rep
   if (!has_planar) return "cube";
   const RepresentationReport* planar = reportFor(report, "planar");
   const RepresentationReport* cube = reportFor(report, "cube");
-  if (!planar || !cube) return "planar";
+  if (!planar || !cube || planar->view_count == 0 || cube->view_count == 0) return "planar";
   const bool planar_meets = meetsAccuracyBar(*planar), cube_meets = meetsAccuracyBar(*cube);
   if (planar_meets != cube_meets) return cube_meets ? "cube" : "planar";
   const double iou = cube->silhouette_iou - planar->silhouette_iou;

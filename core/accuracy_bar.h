@@ -14,6 +14,10 @@ namespace boxcast {
 // its holes, and the median depth error over the box diagonal.
 inline constexpr double kIouBar = 0.97, kHoleBar = 0.01, kDepthErrorBar = 0.005;
 
+// The report of `representation` ("planar" or "cube") in `report`, or nullptr.
+const RepresentationReport* reportFor(const std::vector<RepresentationReport>& report,
+                                      const std::string& representation);
+
 // True for a report that meets the bar, and for one that was not checked (view_count 0).
 bool meetsAccuracyBar(const RepresentationReport& report);
 

@@ -20,12 +20,6 @@ namespace fs = std::filesystem;
 constexpr const char* kFormat = "boxcast pack index";
 constexpr int kVersion = 1;
 
-const RepresentationReport* reportOf(const PackIndexEntry& e, const std::string& representation) {
-  for (const RepresentationReport& r : e.report)
-    if (r.representation == representation) return &r;
-  return nullptr;
-}
-
 // A field of an entry, checked for its type; `where` names it in the error ("packs[2].name").
 const json& field(const fs::path& file, const json& object, const std::string& where, const char* key,
                   json::value_t type) {
@@ -45,9 +39,9 @@ PackIndexEntry packIndexEntry(const std::string& name, const std::string& folder
   e.source = manifest.source_mesh;
   e.settings = manifest.settings;
   e.report = manifest.report;
-  const bool planar = reportOf(e, "planar") != nullptr, cube = reportOf(e, "cube") != nullptr;
+  const bool planar = reportFor(e.report, "planar") != nullptr, cube = reportFor(e.report, "cube") != nullptr;
   e.automatic = automaticRepresentation(manifest.report, planar || !cube, cube);
-  const RepresentationReport* drawn = reportOf(e, e.automatic);
+  const RepresentationReport* drawn = reportFor(e.report, e.automatic);
   e.meets_bar = drawn == nullptr || meetsAccuracyBar(*drawn);
   return e;
 }

@@ -118,6 +118,13 @@ GpuImage standIn(const VulkanContext& ctx, uint32_t layers, VkImageViewType type
 
 }  // namespace
 
+Representation representationFromName(const std::string& field, const std::string& name) {
+  if (name == "auto") return Representation::automatic;
+  if (name == "planar") return Representation::planar;
+  if (name == "cube") return Representation::cube;
+  throw InputError(field, "expected auto, planar or cube, got '" + name + "'");
+}
+
 GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string& name,
                    Representation representation, VkDescriptorPool pool,
                    VkDescriptorSetLayout layout, VkSampler sampler, glm::vec3 tint) {

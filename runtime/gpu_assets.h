@@ -12,6 +12,8 @@ namespace boxcast {
 
 // Which of a pack's representations to draw. automatic: planar when the pack has it, else cube.
 enum class Representation { automatic, planar, cube };
+// "auto", "planar" or "cube"; throws InputError naming `field` (a flag or scene field) otherwise.
+Representation representationFromName(const std::string& field, const std::string& name);
 
 struct GpuPack {
   GpuImage depth_layers;  // RGBA16F 2D: planar layers 0..3 (a 1-texel stand-in for a cube pack)

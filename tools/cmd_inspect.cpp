@@ -57,16 +57,9 @@ void dumpGrids(const std::filesystem::path& dir, const std::string& prefix, cons
     }
 }
 
-Representation representationFromName(const std::string& name) {
-  if (name == "auto") return Representation::automatic;
-  if (name == "planar") return Representation::planar;
-  if (name == "cube") return Representation::cube;
-  throw InputError("--representation", "expected auto, planar or cube, got '" + name + "'");
-}
-
 int writeSheet(const std::filesystem::path& dir, const Pack& pack, const std::filesystem::path& out,
                const std::string& mesh_flag, const std::string& representation) {
-  const Representation chosen = representationFromName(representation);
+  const Representation chosen = representationFromName("--representation", representation);
   const std::filesystem::path mesh_path(mesh_flag.empty() ? pack.manifest.source_mesh : mesh_flag);
   std::error_code error;
   if (mesh_flag.empty() && !std::filesystem::is_regular_file(mesh_path, error))

@@ -9,6 +9,7 @@
 #include "cli_common.h"
 #include "core/input_error.h"
 #include "core/pack.h"
+#include "runtime/gpu_assets.h"
 #include "scene_runner.h"
 
 namespace boxcast::cli {
@@ -78,8 +79,7 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
 }
 
 int runRender(const RenderOptions& o) {
-  if (o.representation != "auto" && o.representation != "planar" && o.representation != "cube")
-    throw InputError("--representation", "expected auto, planar or cube, got '" + o.representation + "'");
+  representationFromName("--representation", o.representation);  // checked before any work
   if (o.mode != "impostor" && o.mode != "mesh")
     throw InputError("--mode", "expected impostor or mesh, got '" + o.mode + "'");
   if (o.width < 1 || o.width > 8192 || o.height < 1 || o.height > 8192)
@@ -127,7 +127,7 @@ Runner addRenderCommand(CLI::App& app) {
   o->single_object_flags = {
       cmd->add_option("--mesh", o->mesh, "mesh for --mode mesh (default: the pack's source mesh)"),
       cmd->add_option("--mode", o->mode, "impostor or mesh"),
-      cmd->add_option("--representation", o->representation, "auto (planar if baked), planar or cube"),
+      cmd->add_option("--representation", o->representation, "auto (the one whose bake report measures better), planar or cube"),
       cmd->add_option("--eye", o->eye, "camera position X,Y,Z"),
       cmd->add_option("--target", o->target, "camera target X,Y,Z"),
       cmd->add_option("--fov", o->fov, "vertical field of view, degrees")};

@@ -45,8 +45,7 @@ const ColorImage& presented(const Window& window, const ColorImage& shown) {
 
 int runView(const ViewOptions& o) {
   ViewMode mode = modeFromName(o.mode);
-  if (o.representation != "auto" && o.representation != "planar" && o.representation != "cube")
-    throw InputError("--representation", "expected auto, planar or cube, got '" + o.representation + "'");
+  const Representation first = representationFromName("--representation", o.representation);
   if (o.frames < 0) throw InputError("--frames", "expected a count >= 0 (0: until the window is closed)");
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
     throw InputError(o.width < 16 || o.width > 8192 ? "--width" : "--height", "expected 16..8192");
@@ -63,9 +62,6 @@ int runView(const ViewOptions& o) {
   // Every representation the pack has, as its own pack index; `auto` picks which one shows first.
   std::vector<uint32_t> packs;
   std::vector<bool> cube;
-  const Representation first = o.representation == "planar" ? Representation::planar
-                               : o.representation == "cube"  ? Representation::cube
-                                                             : Representation::automatic;
   packs.push_back(renderer.addPack(pack, glm::vec3(1.0f), first));
   cube.push_back(renderer.pack(packs[0]).cube);
   const bool has_other = cube[0] ? pack.planar.resolution > 0 || pack.planar_atlas.resolution > 0 : pack.cube.has_value();
@@ -89,25 +85,11 @@ int runView(const ViewOptions& o) {
     if (window.keyTapped('M')) mode = ViewMode((int(mode) + 1) % 3);
     if (window.keyTapped('R')) shown_pack = (shown_pack + 1) % packs.size();
 
-    VisibleSet one;
-    one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
-    one.pack_offsets.assign(packs.size() + 1, 0);
-    for (size_t k = shown_pack + 1; k < one.pack_offsets.size(); ++k) one.pack_offsets[k] = 1;
-    FrameInput frame;
-    frame.camera = camera;
-    frame.impostors = &one;
-    renderer.render(frame);
-    const ColorImage impostor = renderer.readColor();
-    const std::vector<float> impostor_depth = renderer.readViewDepth();
-    FrameInput truth;
-    truth.camera = camera;
-    truth.meshes = {{mesh_index, glm::mat4(1.0f), glm::vec3(0.75f)}};
-    renderer.render(truth);
-    const ColorImage mesh_image = renderer.readColor();
-    const double iou = compareImages(impostor, impostor_depth, mesh_image, renderer.readViewDepth()).iou;
-    shown = mode == ViewMode::impostor ? onBackground(impostor)
-            : mode == ViewMode::mesh   ? onBackground(mesh_image)
-                                       : differenceImage(impostor, mesh_image);
+    const ViewPair pair = renderViewPair(renderer, camera, packs[shown_pack], uint32_t(packs.size()), mesh_index);
+    const double iou = pair.iou;
+    shown = mode == ViewMode::impostor ? onBackground(pair.impostor)
+            : mode == ViewMode::mesh   ? onBackground(pair.mesh)
+                                       : differenceImage(pair.impostor, pair.mesh);
     // Screenshots are the swapchain image as presented (Window::presentedImage).
     const bool key_shot = window.screenshotRequested();
     const bool last_shot = !o.screenshot.empty() && (o.frames == 0 || frames + 1 == o.frames);

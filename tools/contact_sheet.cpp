@@ -41,6 +41,27 @@ ColorImage onBackground(const ColorImage& image) {
   return out;
 }
 
+ViewPair renderViewPair(Renderer& renderer, const Camera& camera, uint32_t pack, uint32_t pack_count,
+                        uint32_t mesh_index) {
+  VisibleSet one;
+  one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
+  for (uint32_t k = 0; k <= pack_count; ++k) one.pack_offsets.push_back(k > pack ? 1 : 0);
+  FrameInput frame;
+  frame.camera = camera;
+  frame.impostors = &one;
+  renderer.render(frame);
+  ViewPair pair;
+  pair.impostor = renderer.readColor();
+  const std::vector<float> impostor_depth = renderer.readViewDepth();
+  FrameInput truth;
+  truth.camera = camera;
+  truth.meshes = {{mesh_index, glm::mat4(1.0f), glm::vec3(0.75f)}};
+  renderer.render(truth);
+  pair.mesh = renderer.readColor();
+  pair.iou = compareImages(pair.impostor, impostor_depth, pair.mesh, renderer.readViewDepth()).iou;
+  return pair;
+}
+
 std::string directionLabel(glm::vec3 d) {
   std::string label;
   for (int a = 0; a < 3; ++a)
@@ -58,34 +79,19 @@ ContactSheet renderContactSheet(VulkanContext& ctx, const Pack& pack, const Tria
   Renderer renderer(ctx, kSheetImage, kSheetImage);
   sheet.drew_cube = renderer.pack(renderer.addPack(pack, glm::vec3(1.0f), representation)).cube;
   const uint32_t mesh_index = renderer.addMesh(mesh);
-  const Box& box = pack.manifest.box;
-  VisibleSet one;
-  one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
-  one.pack_offsets = {0, 1};
   const std::vector<glm::vec3> views = fourteenViewDirections();
   for (size_t k = 0; k < views.size(); ++k) {
-    FrameInput frame;
-    frame.camera = cameraFor(box, views[k]);
-    frame.impostors = &one;
-    renderer.render(frame);
-    const ColorImage impostor = renderer.readColor();
-    const std::vector<float> impostor_depth = renderer.readViewDepth();
-    FrameInput truth;
-    truth.camera = frame.camera;
-    truth.meshes = {{mesh_index, glm::mat4(1.0f), glm::vec3(0.75f)}};
-    renderer.render(truth);
-    const ColorImage mesh_image = renderer.readColor();
-    const std::vector<float> mesh_depth = renderer.readViewDepth();
-    const double iou = compareImages(impostor, impostor_depth, mesh_image, mesh_depth).iou;
+    const ViewPair pair = renderViewPair(renderer, cameraFor(pack.manifest.box, views[k]), 0, 1, mesh_index);
+    const double iou = pair.iou;
     sheet.iou.push_back(iou);
     char label[64];
     std::snprintf(label, sizeof label, "%s  IOU %.4f", directionLabel(views[k]).c_str(), iou);
     sheet.labels.push_back(label);
     const int x = sheetCellX(int(k)), y = sheetCellY(int(k));
     drawText(sheet.image.rgba, sheet.image.width, sheet.image.height, x + 2, y + 3, label, kWhite);
-    blit(sheet.image, onBackground(impostor), x, y + kSheetLabel);
-    blit(sheet.image, onBackground(mesh_image), x + kSheetImage, y + kSheetLabel);
-    blit(sheet.image, differenceImage(impostor, mesh_image), x + 2 * kSheetImage, y + kSheetLabel);
+    blit(sheet.image, onBackground(pair.impostor), x, y + kSheetLabel);
+    blit(sheet.image, onBackground(pair.mesh), x + kSheetImage, y + kSheetLabel);
+    blit(sheet.image, differenceImage(pair.impostor, pair.mesh), x + 2 * kSheetImage, y + kSheetLabel);
   }
   char head[256];
   std::snprintf(head, sizeof head, "%s  %s  WORST IOU %.4f   IMPOSTOR / MESH / DIFFERENCE (RED: MISSING, GREEN: EXTRA)",

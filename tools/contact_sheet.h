@@ -45,6 +45,16 @@ ColorImage differenceImage(const ColorImage& impostor, const ColorImage& mesh);
 // `image` with its uncovered pixels (alpha 0) in the sheet's background, opaque.
 ColorImage onBackground(const ColorImage& image);
 
+// One view of a pack against its mesh: pack `pack` of the renderer's `pack_count` as one unrotated
+// instance at the origin, then mesh `mesh_index` there in the ground truth's grey, both seen by
+// `camera` and read back, and the silhouette IoU between them (runtime/image_metrics.h).
+struct ViewPair {
+  ColorImage impostor, mesh;
+  double iou = 1.0;
+};
+ViewPair renderViewPair(Renderer& renderer, const Camera& camera, uint32_t pack, uint32_t pack_count,
+                        uint32_t mesh_index);
+
 // "+X", "-Y", "+X-Y+Z": a view direction as its label names it.
 std::string directionLabel(glm::vec3 direction);
 

@@ -51,12 +51,6 @@ std::string gridText(const Pack& pack, bool cube) {
   return format("%d^2 x %d %c", a ? a->planar_tiles.tile_resolution : p.resolution, p.layer_count, "xyz"[p.axis]);
 }
 
-const RepresentationReport* reportFor(const PackManifest& m, const std::string& representation) {
-  for (const RepresentationReport& r : m.report)
-    if (r.representation == representation) return &r;
-  return nullptr;
-}
-
 }  // namespace
 
 std::string humanBytes(uint64_t bytes) {
@@ -138,7 +132,7 @@ std::string folderTable(const fs::path& dir) {
       const Pack pack = readPack(p);
       const bool has_planar = planarOf(pack).resolution > 0, has_cube = pack.cube && pack.cube->resolution > 0;
       const std::string drawn = automaticRepresentation(pack.manifest.report, has_planar, has_cube);
-      const RepresentationReport* r = reportFor(pack.manifest, drawn);
+      const RepresentationReport* r = reportFor(pack.manifest.report, drawn);
       const bool checked = r && r->view_count > 0;
       text += format("%-20s %-13s %-15s %-15s %-6s %-7s %-7s %-10s %-10s %s\n", name.c_str(),
                      has_planar && has_cube ? "planar+cube" : has_cube ? "cube" : "planar",

@@ -176,10 +176,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   renderer.setOcclusionBatches(o.occlusion_batches);
   for (size_t i = 0; i < packs.size(); ++i) {
     const ScenePack& p = scene.packs[i];
-    const Representation r = p.representation == "planar" ? Representation::planar
-                             : p.representation == "cube" ? Representation::cube
-                                                          : Representation::automatic;
-    renderer.addPack(packs[i], p.albedo, r, p.path);
+    renderer.addPack(packs[i], p.albedo, representationFromName("representation", p.representation), p.path);
   }
   const std::vector<float> radii = renderer.packRadii();
 
