@@ -325,17 +325,20 @@ void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_vers
   ensureCapacity(list.instance_count, list.draw_count + near_instances_.size());
   const bool unchanged = instances_version != 0 && list.instances == uploaded_instances_ &&
                          list.instance_count == uploaded_count_ && instances_version == uploaded_version_;
-  if (!unchanged)
+  // memcpy from a null pointer is undefined even for 0 bytes, and a frame of meshes only has no
+  // instances (nor near ones): copy only what there is.
+  if (!unchanged && list.instance_count > 0)
     std::memcpy(instances_.mapped, list.instances, list.instance_count * sizeof(shader::InstanceData));
   uploaded_instances_ = list.instances;
   uploaded_count_ = list.instance_count;
   uploaded_version_ = instances_version;
   uint32_t* order = static_cast<uint32_t*>(draw_order_.mapped);
-  if (list.order)
+  if (list.order && list.draw_count > 0)
     std::memcpy(order, list.order, list.draw_count * sizeof(uint32_t));
-  else
+  else if (!list.order)
     for (uint32_t i = 0; i < list.draw_count; ++i) order[i] = i;
-  std::memcpy(order + list.draw_count, near_instances_.data(), near_instances_.size() * sizeof(uint32_t));
+  if (!near_instances_.empty())
+    std::memcpy(order + list.draw_count, near_instances_.data(), near_instances_.size() * sizeof(uint32_t));
 }
 
 void Renderer::render(const FrameInput& frame,
