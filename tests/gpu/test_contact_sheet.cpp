@@ -1,12 +1,13 @@
 // `inspect PACK --sheet SHEET.png` (tools/contact_sheet.h): the sheet's size, 14 labelled cells
 // each with its own label, and a pack with a known hole shows red in its difference images where a
-// good one shows next to none.
+// good one shows next to none. A GPU test: it renders (the sanitizer build runs only the unit tests,
+// and lavapipe leaks there).
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "cli_fixture.h"
+#include "../unit/cli_fixture.h"
 #include "core/mesh_writer.h"
 #include "demo_scenes/shapes.h"
 #include "tools/contact_sheet.h"
