@@ -2,13 +2,13 @@
 // runtime and later bakes tell which source and settings a pack came from.
 #include "baker/bake_pack.h"
 
-#include <cctype>
 #include <fstream>
 #include <iterator>
 
 #include "baker/animation_atlas.h"
 #include "baker/bake_report.h"
 #include "baker/cube_bake.h"
+#include "baker/format_checks.h"
 #include "baker/layer_grid_bake.h"
 #include "baker/mesh_loader.h"
 #include "baker/mesh_sequence.h"
@@ -223,9 +223,7 @@ void checkSettings(const BakeSettings& s) {
 // by its name, so that editing, adding or renaming a texture changes the hash.
 void appendSourceBytes(const std::filesystem::path& mesh, std::string& all) {
   all += fileBytes(mesh);
-  std::string ext = mesh.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext != ".obj") return;
+  if (lowerExtension(mesh) != ".obj") return;
   for (const std::filesystem::path& dependency : objDependencies(mesh)) {
     all += '\0' + dependency.filename().string() + '\0';
     std::error_code error;
@@ -270,7 +268,7 @@ static bool missesADependency(const BakeSource& source) {
   if (source.frames_pattern.empty()) meshes.push_back(source.mesh);
   else meshes = sequenceFrames(source.frames_pattern);
   for (const std::filesystem::path& mesh : meshes) {
-    if (mesh.extension() != ".obj" && mesh.extension() != ".OBJ") continue;
+    if (lowerExtension(mesh) != ".obj") continue;
     for (const std::filesystem::path& dependency : objDependencies(mesh)) {
       std::error_code error;
       if (!std::filesystem::is_regular_file(dependency, error)) return true;
