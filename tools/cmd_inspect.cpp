@@ -67,10 +67,7 @@ int writeSheet(const std::filesystem::path& dir, const Pack& pack, const std::fi
   const TriangleMesh mesh = loadMesh(mesh_path);
   VulkanContext ctx(ContextOptions{});
   const ContactSheet sheet = renderContactSheet(ctx, pack, mesh, chosen, dir.filename().string());
-  if (ctx.validationErrors() > 0) {
-    std::fprintf(stderr, "boxcast: %u Vulkan validation error(s)\n", ctx.validationErrors());
-    return 1;
-  }
+  if (const int status = validationStatus(ctx)) return status;  // nothing written from a misused device
   writeColorImage(out, sheet.image);
   std::fprintf(stderr, "contact sheet written to %s (worst view IoU %.4f)\n", out.string().c_str(),
                *std::min_element(sheet.iou.begin(), sheet.iou.end()));

@@ -112,11 +112,7 @@ int runView(const ViewOptions& o) {
     ++frames;
   }
   if (!o.screenshot.empty() && !shown.rgba.empty()) writeColorImage(o.screenshot, presented(window, shown));
-  if (ctx.validationErrors() > 0) {
-    std::fprintf(stderr, "boxcast: %u Vulkan validation error(s)\n", ctx.validationErrors());
-    return 1;
-  }
-  return 0;
+  return validationStatus(ctx);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "baker/mesh_loader.h"
+#include "cli_common.h"
 #include "core/input_error.h"
 #include "core/median.h"
 #include "demo_scenes/asteroid_ring.h"
@@ -74,14 +75,6 @@ class SceneInstances {
   std::vector<shader::InstanceData> fixed_, all_;
   std::vector<std::pair<AsteroidRing, std::vector<uint32_t>>> rings_;
 };
-
-// With the validation layers on (BOXCAST_VALIDATION=1), any error they reported fails the run:
-// images made by a run that misused Vulkan cannot be trusted. Same line and status as a bench's.
-int validationStatus(const VulkanContext& ctx) {
-  if (!ctx.validationEnabled() || ctx.validationErrors() == 0) return 0;
-  std::fprintf(stderr, "boxcast: %u Vulkan validation errors (see above)\n", ctx.validationErrors());
-  return 1;
-}
 
 // This process's resident memory (Linux /proc/self/statm), in MiB; 0 where it cannot be read.
 double residentMegabytes() {
