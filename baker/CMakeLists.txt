@@ -4,4 +4,4 @@ add_library(boxcast_baker STATIC
   deform.cpp mesh_sequence.cpp animation_atlas.cpp bake_report.cpp bake_pack.cpp mesh_corpus.cpp winding_number.cpp)
 target_link_libraries(boxcast_baker
   PUBLIC boxcast_core
-  PRIVATE boxcast_warnings OpenMeshCore embree Threads::Threads OpenImageIO::OpenImageIO)
+  PRIVATE boxcast_warnings OpenMeshCore embree Threads::Threads)

@@ -6,9 +6,9 @@
 #include <set>
 #include <sstream>
 
-#include <OpenImageIO/imageio.h>
 
 #include "baker/mesh_loader.h"
+#include "core/image_codec.h"
 #include "core/input_error.h"
 #include "core/png_check.h"
 
@@ -102,15 +102,22 @@ std::vector<fs::path> objDependencies(const fs::path& obj_path) {
 std::shared_ptr<const AlbedoImage> readAlbedoImage(const fs::path& path) {
   if (!fs::is_regular_file(path)) throw InputError(path, "texture named by the material library is missing");
   checkPngStructure(path);
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path, "cannot read texture: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 || spec.nchannels < 1)
+  std::unique_ptr<ImageReader> in;
+  try {
+    in = imageCodec().open(path);
+  } catch (const ImageCodecError& e) {
+    throw InputError(path, std::string("cannot read texture: ") + e.what());
+  }
+  const ImageFormat& spec = in->format();
+  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 || spec.channels < 1)
     throw InputError(path, "texture size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " refused");
-  const int channels = std::min(spec.nchannels, 3);
+  const int channels = std::min(spec.channels, 3);
   std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
-    throw InputError(path, "cannot read texture pixels (corrupt?): " + in->geterror());
+  try {
+    in->readFloat(channels, pixels.data());
+  } catch (const ImageCodecError& e) {
+    throw InputError(path, std::string("cannot read texture pixels (corrupt?): ") + e.what());
+  }
   auto image = std::make_shared<AlbedoImage>();
   image->width = spec.width;
   image->height = spec.height;

@@ -1,4 +1,4 @@
-// Layer grids <-> OpenImageIO images (layout in pack_images.h).
+// Layer grids <-> image files (layout in pack_images.h), through core/image_codec.h.
 #include "core/pack_images.h"
 
 #include <algorithm>
@@ -8,8 +8,7 @@
 #include <iterator>
 #include <stdexcept>
 
-#include <OpenImageIO/imageio.h>
-
+#include "core/image_codec.h"
 #include "core/input_error.h"
 #include "core/png_check.h"
 #include "core/triangle_mesh.h"
@@ -21,13 +20,14 @@ namespace {
 
 constexpr int kChannelsPerDepthFile = 4;
 
-void writeImage(const fs::path& path, int width, int height, int channels, OIIO::TypeDesc file_type,
-                OIIO::TypeDesc buffer_type, const void* pixels) {
-  auto out = OIIO::ImageOutput::create(path.string());
-  if (!out) throw std::runtime_error(path.string() + ": cannot create image writer: " + OIIO::geterror());
-  const OIIO::ImageSpec spec(width, height, channels, file_type);
-  if (!out->open(path.string(), spec) || !out->write_image(buffer_type, pixels) || !out->close())
-    throw std::runtime_error(path.string() + ": image write failed: " + out->geterror());
+void writeImage(const fs::path& path, int width, int height, int channels, SampleType file_type,
+                SampleType buffer_type, const void* pixels) {
+  try {
+    imageCodec().write(path, path, ImageFormat{width, height, channels, file_type, {}}, buffer_type, pixels);
+  } catch (const ImageCodecError& e) {
+    throw std::runtime_error(path.string() + (e.unknownFormat() ? ": cannot create image writer: " : ": image write failed: ") +
+                             e.what());
+  }
 }
 
 // OpenEXR allocates (and clears) as many bytes as a header attribute claims before reading it, so a
@@ -67,19 +67,23 @@ void checkExrAttributeSizes(const fs::path& path) {
 }
 
 // Opens an image and checks its header (existence, size, channels) against the manifest.
-std::unique_ptr<OIIO::ImageInput> openChecked(const fs::path& path, const std::string& name_field,
+std::unique_ptr<ImageReader> openChecked(const fs::path& path, const std::string& name_field,
                                               const std::string& field, int width, int height, int channels) {
   if (!fs::is_regular_file(path)) throw InputError(path, "missing (named by manifest field " + name_field + ")");
   checkExrAttributeSizes(path);
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw InputError(path, "cannot read image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
+  std::unique_ptr<ImageReader> in;
+  try {
+    in = imageCodec().open(path);
+  } catch (const ImageCodecError& e) {
+    throw InputError(path, std::string("cannot read image: ") + e.what());
+  }
+  const ImageFormat& spec = in->format();
   if (spec.width != width || spec.height != height)
     throw InputError(path, "size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                                " does not match manifest field '" + field + "' (expected " + std::to_string(width) +
                                "x" + std::to_string(height) + ")");
-  if (spec.nchannels != channels)
-    throw InputError(path, std::to_string(spec.nchannels) + " channels, expected " + std::to_string(channels) +
+  if (spec.channels != channels)
+    throw InputError(path, std::to_string(spec.channels) + " channels, expected " + std::to_string(channels) +
                                " (manifest field " + name_field + ")");
   return in;
 }
@@ -89,8 +93,11 @@ std::vector<float> readImage(const fs::path& path, const std::string& name_field
                              int height, int channels) {
   auto in = openChecked(path, name_field, field, width, height, channels);
   std::vector<float> pixels(static_cast<size_t>(width) * height * channels);
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
-    throw InputError(path, "cannot read pixels: " + in->geterror());
+  try {
+    in->readFloat(channels, pixels.data());
+  } catch (const ImageCodecError& e) {
+    throw InputError(path, std::string("cannot read pixels: ") + e.what());
+  }
   return pixels;
 }
 
@@ -143,7 +150,7 @@ void writeLayerImages(const fs::path& dir, const LayerImageNames& names, const s
           }
       }
       writeImage(dir / mipFileName(names.depth[f], mip), r, r * static_cast<int>(stack.size()), kChannelsPerDepthFile,
-                 OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT, rgba.data());
+                 SampleType::Half, SampleType::Float, rgba.data());
     }
     std::vector<uint8_t> rgb(total * 3);
     for (int l = 0; l < layers; ++l) {
@@ -162,8 +169,8 @@ void writeLayerImages(const fs::path& dir, const LayerImageNames& names, const s
           }
         }
         const std::string& name = kind == 0 ? names.normal[l] : names.albedo[l];
-        writeImage(dir / mipFileName(name, mip), r, r * static_cast<int>(stack.size()), 3, OIIO::TypeDesc::UINT8,
-                   OIIO::TypeDesc::UINT8, rgb.data());
+        writeImage(dir / mipFileName(name, mip), r, r * static_cast<int>(stack.size()), 3, SampleType::UInt8,
+                   SampleType::UInt8, rgb.data());
       }
     }
   }

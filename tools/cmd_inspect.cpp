@@ -7,10 +7,10 @@
 #include <fstream>
 #include <memory>
 
-#include <OpenImageIO/imageio.h>
 
 #include "baker/bake_report.h"
 #include "cli_common.h"
+#include "core/image_codec.h"
 #include "core/input_error.h"
 #include "core/pack.h"
 #include "contact_sheet.h"
@@ -23,10 +23,11 @@ namespace boxcast::cli {
 namespace {
 
 void writePng(const std::filesystem::path& path, int width, int height, const std::vector<uint8_t>& rgb) {
-  auto out = OIIO::ImageOutput::create(path.string());
-  const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-  if (!out || !out->open(path.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
-    throw InputError(path, "cannot write image");
+  try {
+    imageCodec().write(path, path, ImageFormat{width, height, 3, SampleType::UInt8, {}}, SampleType::UInt8, rgb.data());
+  } catch (const ImageCodecError& e) {
+    throw InputError(path, std::string("cannot write image: ") + e.what());
+  }
 }
 
 // The grids of one representation stacked vertically (cube: 6 faces) as grey depth, normal, albedo.

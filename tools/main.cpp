@@ -7,6 +7,7 @@
 #include <map>
 
 #include "cli_common.h"
+#include "core/image_codec.h"
 #include "version.h"
 
 int main(int argc, char** argv) {
@@ -37,6 +38,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "boxcast: %s\n", e.what());
     return 2;
   }
+  // Every command reads or writes images sooner or later; the codec loads while it starts working.
+  boxcast::preloadImageCodec();
   try {
     for (CLI::App* sub : app.get_subcommands()) return runners.at(sub->get_name())();
   } catch (const std::exception& e) {
