@@ -84,7 +84,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     rep.median_depth_error = c.median_depth_error;
     rep.p99_depth_error = c.p99_depth_error;
   };
-  if (progress && settings.report) progress->phase = "checking";
+  if (settings.report) enterPhase(progress, "checking");
   // The mesh's side of every check below, cast once.
   const ReportViews views = settings.report ? reportViews(first->rays, box) : ReportViews{};
   if (settings.bake_planar && settings.report) fill(planar_report, checkPlanar(views, planar_tiles[0]));
@@ -205,8 +205,9 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     }
     m.animation = a;
   }
-  if (progress) progress->phase = "writing";
+  enterPhase(progress, "writing");
   writePack(pack_dir, pack);
+  enterPhase(progress, nullptr);
   return pack;
 }
 
@@ -293,6 +294,7 @@ bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_di
 Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings,
                         BakeProgress* progress) {
   checkSettings(settings);
+  enterPhase(progress, "loading");
   std::vector<TriangleMesh> frames;
   std::string animation_source;
   bool animated = false;
@@ -314,7 +316,17 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
     animated = true;
     animation_source = std::string("deform ") + deformationName(*settings.deform);
   }
-  return bakeFrames(frames, source_name, sourceHash(source), pack_dir, settings, animated, animation_source, progress);
+  const std::string hash = sourceHash(source);
+  enterPhase(progress, "baking");
+  return bakeFrames(frames, source_name, hash, pack_dir, settings, animated, animation_source, progress);
+}
+
+void BakeProgress::enter(const char* next) {
+  const auto now = std::chrono::steady_clock::now();
+  const char* current = phase.load();
+  if (*current) phase_seconds.emplace_back(current, std::chrono::duration<double>(now - phase_start_).count());
+  phase_start_ = now;
+  phase = next ? next : "";
 }
 
 Pack bakePackFromFile(const std::filesystem::path& mesh_path, const std::filesystem::path& pack_dir,

@@ -3,9 +3,12 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "baker/deform.h"
 #include "baker/planar_bake.h"
@@ -55,10 +58,23 @@ struct BakeSource {
 struct BakeProgress {
   std::atomic<int> rows_done{0};
   std::atomic<int> rows_total{0};
-  // After the rays: "checking" (the reprojection report), then "writing" (mips and images), which
-  // take a while at high resolution with every row already done.
+  // "loading", "baking" (the rays), "checking" (the reprojection report), "writing" (mips and
+  // images); the last two take a while at high resolution with every row already done.
   std::atomic<const char*> phase{""};
+  // Each phase's wall time, in order (written by the baking thread; read once the bake returns).
+  std::vector<std::pair<const char*, double>> phase_seconds;
+
+  // Ends the current phase (if any) and starts `next` (nullptr: none).
+  void enter(const char* next);
+
+ private:
+  std::chrono::steady_clock::time_point phase_start_;
 };
+
+// Enters `phase` on `progress` when there is one.
+inline void enterPhase(BakeProgress* progress, const char* phase) {
+  if (progress) progress->enter(phase);
+}
 
 // Loads and bakes `source` and writes the pack at `pack_dir` atomically. On any InputError nothing
 // is written.

@@ -55,7 +55,11 @@ CubeBake bakeFrom(const RayScene& rays, const SurfaceShading& shading, const Box
           const float step = 2e-3f * cube.radius / static_cast<float>(resolution);
           const glm::vec3 nudge[2] = {step * (across + 0.618f * across2), step * (across2 - 0.618f * across)};
           thread_local RayIntervals found;
-          castIntervals(rays, collector, shading.face_normal, {centre, dir, cube.radius, nudge, 2, true, shading.winding.get()}, found);
+          // Depth is radial over the radius: its cell at this resolution is radius / resolution.
+          castIntervals(rays, collector, shading.face_normal,
+                        {centre, dir, cube.radius, nudge, 2, true, shading.winding.get(),
+                         kSurfaceShellCells * cube.radius / static_cast<float>(resolution)},
+                        found);
           return storeIntervals(shading, found, 0.0f, 1.0f / cube.radius, -dir, bake, i, j);
         },
         out.stats, rows_done);

@@ -47,7 +47,9 @@ GridBake bakeAxis(const BakeInput& in, int axis, int resolution, int layer_count
         origin[axis] = in.box.min[axis] - margin;
         thread_local RayIntervals found;
         castIntervals(in.rays, collector, in.shading.face_normal,
-                      {origin, direction, size[axis] + 2.0f * margin, nudge, 2, false, in.shading.winding.get()}, found);
+                      {origin, direction, size[axis] + 2.0f * margin, nudge, 2, false, in.shading.winding.get(),
+                       kSurfaceShellCells * size[axis] / static_cast<float>(resolution)},
+                      found);
         return storeIntervals(in.shading, found, margin, 1.0f / size[axis], glm::vec3(0.0f), bake, i, j);
       },
       bake.stats, rows_done);

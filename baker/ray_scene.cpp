@@ -145,47 +145,126 @@ void intervalsAlong(const std::vector<SurfaceEvent>& events, int initial_winding
   if (winding > 0) ++out.stray;
 }
 
+namespace {
+
+float entryT(const RayIntervals::Interval& i) { return i.entry ? i.entry->t : 0.0f; }
+
+// Surface the winding number left outside every interval (intervalsByWindingNumber says when) gets
+// a shell `shell` thick on its inner side (behind an entry, in front of an exit), shortened to half
+// the free stretch to its neighbours, so the ray still shows it. Keeps the intervals in order.
+void addSurfaceShells(const std::vector<SurfaceEvent>& events, float shell, float t_far, std::vector<Crossing>& caps,
+                      RayIntervals& out) {
+  const size_t volume_intervals = out.intervals.size();
+  for (size_t k = 0; k < events.size(); ++k) {
+    const float t = events[k].crossing->t;
+    // Room on either side: up to the ray's ends, or half way to the neighbouring surface or interval.
+    float before = k == 0 ? t : 0.5f * (t - events[k - 1].crossing->t);
+    float after = k + 1 == events.size() ? t_far - t : 0.5f * (events[k + 1].crossing->t - t);
+    bool covered = false;
+    for (size_t i = 0; i < volume_intervals && !covered; ++i) {
+      const float a = entryT(out.intervals[i]), b = out.intervals[i].exit->t;
+      covered = a <= t && t <= b;
+      if (b < t) before = std::min(before, 0.5f * (t - b));
+      if (a > t) after = std::min(after, 0.5f * (a - t));
+    }
+    if (covered) continue;
+    const Crossing& c = *events[k].crossing;
+    if (events[k].side < 0) {
+      caps.push_back({t + std::min(shell, after), c.prim, c.u, c.v});
+      out.intervals.push_back({&c, &caps.back()});
+    } else {
+      caps.push_back({t - std::min(shell, before), c.prim, c.u, c.v});
+      out.intervals.push_back({&caps.back(), &c});
+    }
+  }
+  std::sort(out.intervals.begin(), out.intervals.end(),
+            [](const RayIntervals::Interval& a, const RayIntervals::Interval& b) { return entryT(a) < entryT(b); });
+}
+
+}  // namespace
+
 void intervalsByWindingNumber(const std::vector<SurfaceEvent>& events, const WindingNumber& winding, glm::vec3 o,
-                              glm::vec3 d, float t_far, bool from_inside, std::vector<Crossing>& caps,
+                              glm::vec3 d, float t_far, bool from_inside, float shell, std::vector<Crossing>& caps,
                               RayIntervals& out) {
   constexpr int kCapBisections = 12;  // a 4096th of the stretch: below a half-float depth step
+  // Samples of the winding number per stretch between two events: a stretch can pass a hole (the
+  // ray leaves the body where its wall is missing, and goes on through the gap to the next part),
+  // and one sample at its middle made the whole stretch inside or outside (a sheet across the gap
+  // between an elephant's trunk and its head in the cube map).
+  constexpr int kStretchSamples = 8;
   out.intervals.clear();
   out.stray = 0;
   caps.clear();
-  caps.reserve(2 * events.size() + 2);  // pointers into it must stay valid
   const size_t n = events.size();
+  if (n == 0) return;  // no surface on the whole ray: nothing to draw
+  // Pointers into `caps` must stay valid: a cap per sample step, a shell per event at most.
+  caps.reserve((n + 1) * (kStretchSamples + 1) + n);
   // Stretch k runs from event k-1 (or t = 0) to event k (or t_far).
   const auto start = [&](size_t k) { return k == 0 ? 0.0f : events[k - 1].crossing->t; };
   const auto end = [&](size_t k) { return k == n ? t_far : events[k].crossing->t; };
   const auto inside = [&](float t) { return winding.at(o + t * d) > 0.5f; };
-  // Where the winding number crosses 1/2 on [t_in, t_out] (inside at t_in, outside at t_out).
-  const auto cap = [&](float t_in, float t_out, const Crossing& nearest) {
+  // Where the winding number crosses 1/2 between t_in (inside) and t_out (outside), shaded like the
+  // stretch's nearer event.
+  const auto cap = [&](float t_in, float t_out, size_t stretch) {
     for (int k = 0; k < kCapBisections; ++k) {
       const float mid = 0.5f * (t_in + t_out);
       (inside(mid) ? t_in : t_out) = mid;
     }
-    caps.push_back({0.5f * (t_in + t_out), nearest.prim, nearest.u, nearest.v});
+    const float t = 0.5f * (t_in + t_out);
+    const Crossing* nearest = stretch == n || (stretch > 0 && t - start(stretch) < end(stretch) - t)
+                                  ? events[stretch - 1].crossing
+                                  : events[stretch].crossing;
+    caps.push_back({t, nearest->prim, nearest->u, nearest->v});
     return &caps.back();
   };
   const Crossing* entry = nullptr;
   bool open = false;
+  float previous_t = 0.0f;  // the sample before, across stretches
   for (size_t k = 0; k <= n; ++k) {
     const float a = start(k), b = end(k);
-    const bool in = inside(0.5f * (a + b));
-    if (in && !open) {
-      open = true;
-      if (k > 0) entry = events[k - 1].crossing;
-      else if (from_inside && inside(0.0f)) entry = nullptr;
-      else if (n > 0) entry = cap(0.5f * (a + b), a, *events[0].crossing);
-      else open = false;  // no surface on the whole ray: nothing to draw
-    }
-    if (!in && open) {
-      out.intervals.push_back({entry, events[k - 1].crossing});
-      open = false;
+    // Samples at the middles of kStretchSamples equal parts of [a, b].
+    for (int i = 0; i < kStretchSamples; ++i) {
+      const float t = a + (static_cast<float>(i) + 0.5f) / kStretchSamples * (b - a);
+      const bool in = inside(t);
+      if (in && !open) {
+        open = true;
+        if (i > 0) entry = cap(t, previous_t, k);
+        else if (k > 0) entry = events[k - 1].crossing;
+        else if (from_inside && inside(0.0f)) entry = nullptr;
+        else entry = cap(t, a, k);
+      } else if (!in && open) {
+        out.intervals.push_back({entry, i > 0 ? cap(previous_t, t, k) : events[k - 1].crossing});
+        open = false;
+      }
+      previous_t = t;
     }
   }
-  if (open) out.intervals.push_back({entry, cap(0.5f * (start(n) + t_far), t_far, *events[n - 1].crossing)});
+  if (open) out.intervals.push_back({entry, cap(previous_t, t_far, n)});
+  if (shell > 0.0f) addSurfaceShells(events, shell, t_far, caps, out);
 }
+
+namespace {
+
+// Whether a balanced cast's intervals agree with an open mesh's winding number: each stretch between
+// events (and the ray's two ends) inside an interval iff the winding number at its middle says so.
+// Balance alone is not enough where the ray's inside is derived from its events (cube map): a ray
+// from the centre that leaves the body through its wall and a trunk through a hole in the trunk's
+// near side counts two exits, so it starts "inside twice" and fills the gap between them.
+bool agreesWithWindingNumber(const std::vector<SurfaceEvent>& events, const RayIntervals& found,
+                             const WindingNumber& winding, glm::vec3 o, glm::vec3 d, float t_far) {
+  if (events.empty()) return true;  // no surface: nothing to draw, whatever the volume (as below)
+  size_t interval = 0;
+  for (size_t k = 0; k <= events.size(); ++k) {
+    const float a = k == 0 ? 0.0f : events[k - 1].crossing->t, b = k == events.size() ? t_far : events[k].crossing->t;
+    const float mid = 0.5f * (a + b);
+    while (interval < found.intervals.size() && found.intervals[interval].exit->t < mid) ++interval;
+    const bool in_interval = interval < found.intervals.size() && entryT(found.intervals[interval]) <= mid;
+    if (in_interval != (winding.at(o + mid * d) > 0.5f)) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 void castIntervals(const RayScene& scene, CrossingCollector& collector, const std::vector<glm::vec3>& face_normal,
                    const BakeRay& ray, RayIntervals& out) {
@@ -196,19 +275,24 @@ void castIntervals(const RayScene& scene, CrossingCollector& collector, const st
     surfaceEvents(crossings, face_normal, ray.direction, t_epsilon, events);
     intervalsAlong(events, ray.inside_from_winding ? originWinding(events) : 0, out);
   };
+  // Balanced, and on an open mesh also what its winding number says: kept.
+  const auto settled = [&] {
+    return out.stray == 0 &&
+           (!ray.winding || agreesWithWindingNumber(events, out, *ray.winding, ray.origin, ray.direction, ray.t_far));
+  };
   cast(ray.origin);
-  if (out.stray == 0) return;
+  if (settled()) return;
   for (int k = 0; k < ray.nudge_count; ++k) {
     cast(ray.origin + ray.nudge[k]);
-    if (out.stray == 0) return;
+    if (settled()) return;
   }
-  // Unbalanced from every origin: an open mesh really has a hole here; keep the unnudged cast, or
-  // let the winding number decide what is inside.
+  // Unbalanced (or at odds with the winding number) from every origin: an open mesh really has a
+  // hole here; keep the unnudged cast, or let the winding number decide what is inside.
   if (ray.nudge_count > 0) cast(ray.origin);
   if (ray.winding) {
     thread_local std::vector<Crossing> caps;
     intervalsByWindingNumber(events, *ray.winding, ray.origin, ray.direction, ray.t_far, ray.inside_from_winding,
-                             caps, out);
+                             ray.surface_shell, caps, out);
   }
 }
 

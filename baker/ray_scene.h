@@ -97,7 +97,13 @@ struct BakeRay {
   // An open mesh's winding number: a ray whose events stay unbalanced from every origin (it
   // passes a hole) takes its intervals from it (intervalsByWindingNumber). Null: closed meshes.
   const WindingNumber* winding = nullptr;
+  // The thickness (along the ray) of the shell that surface outside the winding number's volume
+  // gets (intervalsByWindingNumber): a couple of the bake's depth cells, so the search finds it.
+  float surface_shell = 0.0f;
 };
+// That shell in depth cells (the bake's depth extent over its resolution): the texel search samples
+// a ray at least once per cell, so two cells are found from any direction.
+inline constexpr float kSurfaceShellCells = 2.0f;
 // Intervals inside an open mesh along o + t d, t in [0, t_far], by the generalized winding number
 // (winding_number.h): the stretch between two consecutive surface events (or the ray's ends) is
 // inside when the winding number at its middle exceeds 1/2, and consecutive inside stretches make
@@ -105,8 +111,12 @@ struct BakeRay {
 // begins or ends where the winding number crosses 1/2, found by bisection: a cap over the hole, at
 // a synthetic crossing in `caps` shaded like the nearest surface. `from_inside`: a ray that starts
 // inside starts its first interval at t = 0 (entry null), as intervalsAlong's initial winding.
+// Surface that no interval holds (a wall seen from inside through a hole, a thin part whose holes
+// keep the winding number under 1/2 all through it) would vanish, though a renderer of the mesh
+// shows it: with `shell` > 0 each such crossing gets an interval of its own, `shell` thick on the
+// side the volume would be (behind an entry, in front of an exit).
 void intervalsByWindingNumber(const std::vector<SurfaceEvent>& events, const WindingNumber& winding, glm::vec3 o,
-                              glm::vec3 d, float t_far, bool from_inside, std::vector<Crossing>& caps,
+                              glm::vec3 d, float t_far, bool from_inside, float shell, std::vector<Crossing>& caps,
                               RayIntervals& out);
 
 void castIntervals(const RayScene& scene, CrossingCollector& collector, const std::vector<glm::vec3>& face_normal,

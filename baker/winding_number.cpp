@@ -65,6 +65,24 @@ int WindingNumber::build(int first, int count, int depth) {
   return index;
 }
 
+namespace {
+
+// atan2 by a minimax polynomial on [0, 1] after octant reduction, within 1e-5 rad: libm's atan2 was
+// a quarter of an open mesh's bake, and "w > 1/2" over a few hundred triangles' angles can spare
+// a few thousandths.
+float fastAtan2(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float big = std::max(ax, ay), small = std::min(ax, ay);
+  if (big == 0.0f) return 0.0f;
+  const float q = small / big, q2 = q * q;
+  float a = q * (0.99997726f + q2 * (-0.33262347f + q2 * (0.19354346f + q2 * (-0.11643287f + q2 * (0.05265332f + q2 * -0.01172120f)))));
+  if (ay > ax) a = 0.5f * std::numbers::pi_v<float> - a;
+  if (x < 0.0f) a = std::numbers::pi_v<float> - a;
+  return y < 0.0f ? -a : a;
+}
+
+}  // namespace
+
 // The solid angle of one triangle at p over 4 pi (Van Oosterom & Strackee, IEEE TBME 1983).
 float WindingNumber::exactAt(int triangle, glm::vec3 p) const {
   const glm::uvec3 tri = mesh_.triangles[size_t(triangle)];
@@ -72,7 +90,7 @@ float WindingNumber::exactAt(int triangle, glm::vec3 p) const {
   const float la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
   const float numerator = glm::dot(a, glm::cross(b, c));
   const float denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
-  return std::atan2(numerator, denominator) / (2.0f * std::numbers::pi_v<float>);
+  return fastAtan2(numerator, denominator) / (2.0f * std::numbers::pi_v<float>);
 }
 
 float WindingNumber::at(glm::vec3 p) const {

@@ -261,12 +261,19 @@ int runBake(const BakeOptions& o) {
             const Pack pack = bakePackFromSource(source, pack_dir, settings, &progress);
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             char head[512];
-            std::snprintf(head, sizeof head, "baked %s -> %s (%.2f s)", source.name().c_str(),
+            std::snprintf(head, sizeof head, "baked %s -> %s (%.2f s", source.name().c_str(),
                           pack_dir.string().c_str(), seconds);
+            std::string timing = head;
+            for (size_t p = 0; p < progress.phase_seconds.size(); ++p) {
+              std::snprintf(head, sizeof head, "%s %s %.2f", p == 0 ? ":" : ",", progress.phase_seconds[p].first,
+                            progress.phase_seconds[p].second);
+              timing += head;
+            }
+            timing += ")";
             std::string report = "  surface " + surfaceDescription(pack.manifest.boundary_edges) + "\n" +
                                  formatReport(pack.manifest.report);
             if (!report.empty() && report.back() == '\n') report.pop_back();
-            board.line(std::string(head) + "\n" + report);
+            board.line(timing + "\n" + report);
             for (const RepresentationReport& r : pack.manifest.report) {
               // Per frame: an animation's tile, else the whole image.
               const bool cube = r.representation == "cube";

@@ -50,15 +50,16 @@ struct Bounds {
   double iou = kIouBar, holes = kHoleBar, depth = kDepthErrorBar;
 };
 const std::map<std::string, Bounds>& shortfalls() {
-  // The open meshes: through their holes the raster shows the inside of the far wall, where the
-  // volume (inside by the generalized winding number) has a cap; elephant-with-holes is perforated
-  // all over (1353 boundary edges). Held to what they measure, so the inside rule cannot regress.
+  // The open meshes: where a hole goes through both walls the raster shows the background, and the
+  // volume (inside by the generalized winding number) has a cap there; elephant-with-holes is
+  // perforated all over (1353 boundary edges). Holes and depth meet the bar; the IoU is held to what
+  // it measures, so the inside rule cannot regress.
   static const std::map<std::string, Bounds> m = {
-      {"elephant-with-holes/planar/one", {0.860, 0.0665}},
-      {"elephant-with-holes/planar/crowd", {0.932}},
-      {"elephant-with-holes/cube/one", {0.850}},
-      {"elephant-with-holes/cube/crowd", {0.917}},
-      {"mech-holes-shark/planar/one", {0.956, kHoleBar, 0.0083}},
+      {"elephant-with-holes/planar/one", {0.950}},
+      {"elephant-with-holes/planar/crowd", {0.961}},
+      {"elephant-with-holes/cube/one", {0.950}},
+      {"elephant-with-holes/cube/crowd", {0.964}},
+      {"mech-holes-shark/planar/one", {0.956}},
       {"mech-holes-shark/cube/one", {0.957}},
   };
   return m;

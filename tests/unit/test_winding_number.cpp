@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include "baker/cube_bake.h"
 #include "baker/planar_bake.h"
+#include "baker/ray_scene.h"
 #include "baker/winding_number.h"
 #include "demo_scenes/shapes.h"
+#include "shaders/shared/cube_raycast.h"
 
 namespace boxcast {
 namespace {
@@ -98,6 +101,109 @@ TEST(WindingNumber, AnOpenBoxBakesAClosedVolumeWithACapOverItsHole) {
         EXPECT_LT(exit, top + 0.1f);
       }
       EXPECT_EQ(intervals, 1);
+    }
+}
+
+// Appends the axis-aligned box [lo, hi] to `mesh`, outward-facing, without the faces `skip` names
+// (0..5: -x, +x, -y, +y, -z, +z).
+void addBox(TriangleMesh& mesh, glm::vec3 lo, glm::vec3 hi, std::vector<int> skip = {}) {
+  const TriangleMesh unit = makeCube(2.0f);  // [-1, 1]^3, outward
+  const uint32_t base = static_cast<uint32_t>(mesh.positions.size());
+  for (const glm::vec3& p : unit.positions) mesh.positions.push_back(lo + (p + 1.0f) * 0.5f * (hi - lo));
+  for (const glm::uvec3& t : unit.triangles) {
+    const glm::vec3 c = (unit.positions[t.x] + unit.positions[t.y] + unit.positions[t.z]) / 3.0f;
+    int face = -1;
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(c[a]) > 0.99f) face = 2 * a + (c[a] > 0.0f ? 1 : 0);
+    if (std::find(skip.begin(), skip.end(), face) != skip.end()) continue;
+    mesh.triangles.push_back(t + glm::uvec3(base));
+  }
+}
+
+TEST(WindingNumber, ALoneSheetKeepsItsSurfaceAsAShell) {
+  // Two lone squares at z = -1 (facing +z) and z = +1 (facing -z), facing each other: open sheets
+  // whose winding number stays under 1/2 everywhere (the gap sees both fronts, each outer side one
+  // back and one front), so the volume alone has no inside and dropped them, though a renderer of
+  // the mesh shows both. Each is kept as a shell two depth cells thick on its back side.
+  TriangleMesh sheets;
+  for (float z : {-1.0f, 1.0f}) {
+    const uint32_t b = static_cast<uint32_t>(sheets.positions.size());
+    for (glm::vec2 c : {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)})
+      sheets.positions.emplace_back(c.x, c.y, z);
+    if (z < 0.0f) {
+      sheets.triangles.push_back({b, b + 1, b + 2});
+      sheets.triangles.push_back({b, b + 2, b + 3});
+    } else {
+      sheets.triangles.push_back({b, b + 2, b + 1});
+      sheets.triangles.push_back({b, b + 3, b + 2});
+    }
+  }
+  computeCornerNormals(sheets);
+  PlanarBakeSettings settings;
+  settings.resolution = 32;
+  settings.axis = 2;
+  const PlanarBakeResult bake = bakePlanar(sheets, settings);
+  EXPECT_EQ(bake.lost_surface_fraction, 0.0);
+  const PlanarLayers& l = bake.layers;
+  const float shell = kSurfaceShellCells / static_cast<float>(settings.resolution);
+  const float bottom = (-1.0f - bake.box.min.z) / bake.box.size().z, top = (1.0f - bake.box.min.z) / bake.box.size().z;
+  for (int i : {8, 16, 24})
+    for (int j : {8, 16, 24}) {
+      SCOPED_TRACE(testing::Message() << "texel " << i << ", " << j);
+      std::vector<std::pair<float, float>> pairs;
+      for (int k = 0; k < l.layer_count / 2; ++k) {
+        const float entry = l.depth[l.index(i, j, 2 * k)], exit = l.depth[l.index(i, j, 2 * k + 1)];
+        if (entry <= exit) pairs.emplace_back(entry, exit);
+      }
+      std::sort(pairs.begin(), pairs.end());
+      ASSERT_EQ(pairs.size(), 2u);
+      EXPECT_NEAR(pairs[0].first, bottom - shell, 1e-4f);  // the ray leaves the bottom sheet's back
+      EXPECT_NEAR(pairs[0].second, bottom, 1e-4f);
+      EXPECT_NEAR(pairs[1].first, top, 1e-4f);  // and enters the top sheet's
+      EXPECT_NEAR(pairs[1].second, top + shell, 1e-4f);
+    }
+}
+
+TEST(WindingNumber, ACubeMapRayThroughAHoleDoesNotFillTheGapItCrosses) {
+  // A closed cube about the cube map's centre and, beyond a gap along +x, a cup open towards it.
+  // The ray along +x leaves the cube, enters the cup through its opening (no surface) and leaves
+  // through its far wall: two exits and no entry, which balance as "started inside twice" and
+  // filled the gap 0.2 .. 1.0 between them. The winding number says the gap is outside.
+  TriangleMesh mesh;
+  addBox(mesh, glm::vec3(-0.2f), glm::vec3(0.2f));
+  addBox(mesh, glm::vec3(1.0f, -0.3f, -0.3f), glm::vec3(1.5f, 0.3f, 0.3f), {0});
+  computeCornerNormals(mesh);
+  Box box{glm::vec3(1e30f), glm::vec3(-1e30f)};
+  for (const glm::vec3& p : mesh.positions) {
+    box.min = glm::min(box.min, p);
+    box.max = glm::max(box.max, p);
+  }
+  CubeBakeSettings settings;
+  settings.resolution = 32;
+  settings.centre = glm::vec3(0.0f);
+  const CubeBakeResult bake = bakeCube(mesh, settings, box);
+  int face = -1;
+  for (int f = 0; f < kCubeFaces; ++f)
+    if (shader::cubeDirection(f, glm::vec2(0.5f)).x > 0.9f) face = f;
+  ASSERT_GE(face, 0);
+  const PlanarLayers& l = bake.cube.faces[size_t(face)];
+  const float r = bake.cube.radius;
+  for (int i : {14, 16, 18})
+    for (int j : {14, 16, 18}) {
+      SCOPED_TRACE(testing::Message() << "texel " << i << ", " << j);
+      const glm::vec3 d = glm::normalize(shader::cubeDirection(
+          face, glm::vec2((float(i) + 0.5f) / float(settings.resolution), (float(j) + 0.5f) / float(settings.resolution))));
+      std::vector<std::pair<float, float>> pairs;
+      for (int k = 0; k < l.layer_count / 2; ++k) {
+        const float entry = l.depth[l.index(i, j, 2 * k)], exit = l.depth[l.index(i, j, 2 * k + 1)];
+        if (entry <= exit) pairs.emplace_back(entry * r, exit * r);  // radial distances
+      }
+      std::sort(pairs.begin(), pairs.end());
+      ASSERT_EQ(pairs.size(), 2u) << "the cube, then the cup";
+      EXPECT_NEAR(pairs[0].first, 0.0f, 1e-3f);
+      EXPECT_NEAR(pairs[0].second, 0.2f / d.x, 2e-3f) << "the cube's wall ends the first interval";
+      EXPECT_GT(pairs[1].first, 0.9f / d.x) << "nothing in the gap";
+      EXPECT_NEAR(pairs[1].second, 1.5f / d.x, 2e-3f) << "the cup's far wall";
     }
 }
 
