@@ -102,22 +102,13 @@ std::vector<fs::path> objDependencies(const fs::path& obj_path) {
 std::shared_ptr<const AlbedoImage> readAlbedoImage(const fs::path& path) {
   if (!fs::is_regular_file(path)) throw InputError(path, "texture named by the material library is missing");
   checkPngStructure(path);
-  std::unique_ptr<ImageReader> in;
-  try {
-    in = imageCodec().open(path);
-  } catch (const ImageCodecError& e) {
-    throw InputError(path, std::string("cannot read texture: ") + e.what());
-  }
+  const std::unique_ptr<ImageReader> in = openImage(path, "cannot read texture");
   const ImageFormat& spec = in->format();
   if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 || spec.channels < 1)
     throw InputError(path, "texture size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " refused");
   const int channels = std::min(spec.channels, 3);
   std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * channels);
-  try {
-    in->readFloat(channels, pixels.data());
-  } catch (const ImageCodecError& e) {
-    throw InputError(path, std::string("cannot read texture pixels (corrupt?): ") + e.what());
-  }
+  readImagePixels(*in, path, channels, pixels.data(), "cannot read texture pixels (corrupt?)");
   auto image = std::make_shared<AlbedoImage>();
   image->width = spec.width;
   image->height = spec.height;

@@ -8,6 +8,8 @@
 #include <mutex>
 #include <thread>
 
+#include "core/input_error.h"
+
 namespace boxcast {
 namespace {
 
@@ -76,6 +78,23 @@ const ImageCodec& imageCodec() {
   s.loaded.wait(lock, [&] { return s.done; });
   if (!s.codec) throw std::runtime_error(s.error);
   return *s.codec;
+}
+
+std::unique_ptr<ImageReader> openImage(const std::filesystem::path& path, const std::string& failure) {
+  try {
+    return imageCodec().open(path);
+  } catch (const ImageCodecError& e) {
+    throw InputError(path, failure + ": " + e.what());
+  }
+}
+
+void readImagePixels(ImageReader& image, const std::filesystem::path& path, int channels, float* pixels,
+                     const std::string& failure) {
+  try {
+    image.readFloat(channels, pixels);
+  } catch (const ImageCodecError& e) {
+    throw InputError(path, failure + ": " + e.what());
+  }
 }
 
 }  // namespace boxcast

@@ -57,6 +57,12 @@ class ImageCodec {
   virtual std::unique_ptr<ImageReader> open(const std::filesystem::path& path) const = 0;
 };
 
+// The codec's open() and readFloat() for a file the user gave: a failure is bad input, an
+// InputError naming `path` with `failure` ("cannot read texture") and the codec's reason.
+std::unique_ptr<ImageReader> openImage(const std::filesystem::path& path, const std::string& failure);
+void readImagePixels(ImageReader& image, const std::filesystem::path& path, int channels, float* pixels,
+                     const std::string& failure);
+
 // The codec, loaded on the first call (waiting for a preload under way). Throws std::runtime_error
 // when the module cannot be loaded: an installation fault, not bad input.
 const ImageCodec& imageCodec();

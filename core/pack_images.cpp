@@ -68,15 +68,10 @@ void checkExrAttributeSizes(const fs::path& path) {
 
 // Opens an image and checks its header (existence, size, channels) against the manifest.
 std::unique_ptr<ImageReader> openChecked(const fs::path& path, const std::string& name_field,
-                                              const std::string& field, int width, int height, int channels) {
+                                         const std::string& field, int width, int height, int channels) {
   if (!fs::is_regular_file(path)) throw InputError(path, "missing (named by manifest field " + name_field + ")");
   checkExrAttributeSizes(path);
-  std::unique_ptr<ImageReader> in;
-  try {
-    in = imageCodec().open(path);
-  } catch (const ImageCodecError& e) {
-    throw InputError(path, std::string("cannot read image: ") + e.what());
-  }
+  std::unique_ptr<ImageReader> in = openImage(path, "cannot read image");
   const ImageFormat& spec = in->format();
   if (spec.width != width || spec.height != height)
     throw InputError(path, "size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
@@ -93,11 +88,7 @@ std::vector<float> readImage(const fs::path& path, const std::string& name_field
                              int height, int channels) {
   auto in = openChecked(path, name_field, field, width, height, channels);
   std::vector<float> pixels(static_cast<size_t>(width) * height * channels);
-  try {
-    in->readFloat(channels, pixels.data());
-  } catch (const ImageCodecError& e) {
-    throw InputError(path, std::string("cannot read pixels: ") + e.what());
-  }
+  readImagePixels(*in, path, channels, pixels.data(), "cannot read pixels");
   return pixels;
 }
 
