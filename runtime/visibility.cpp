@@ -27,14 +27,14 @@
 //   writes need not be read for ownership first.
 #include "runtime/visibility.h"
 
+#include "core/thread_pool.h"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <bit>
 #include <cassert>
-#include <condition_variable>
 #include <limits>
-#include <mutex>
 #include <thread>
 
 #include <glm/gtc/matrix_access.hpp>
@@ -52,74 +52,6 @@
 
 namespace boxcast {
 
-// The caller is worker 0 of every job; helpers wait on a condition variable between jobs.
-class VisibilityWorkers {
- public:
-  using Task = void (*)(void* context, unsigned worker);
-
-  VisibilityWorkers() = default;
-  VisibilityWorkers(const VisibilityWorkers&) = delete;
-  VisibilityWorkers& operator=(const VisibilityWorkers&) = delete;
-  ~VisibilityWorkers() {
-    {
-      std::lock_guard lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    for (std::thread& helper : helpers_) helper.join();
-  }
-
-  // Runs task(context, w) for every w < workers and returns when all have finished.
-  void run(unsigned workers, Task task, void* context) {
-    std::lock_guard job(job_mutex_);
-    uint64_t generation;
-    {
-      std::lock_guard lock(mutex_);
-      task_ = task;
-      context_ = context;
-      participants_ = workers;
-      pending_ = workers - 1;
-      generation = ++generation_;
-    }
-    // Started under job_mutex_ and told the current generation, so a new helper joins this job.
-    while (helpers_.size() + 1 < workers) {
-      const unsigned index = static_cast<unsigned>(helpers_.size()) + 1;
-      helpers_.emplace_back([this, index, generation] { serve(index, generation - 1); });
-    }
-    wake_.notify_all();
-    task(context, 0);
-    std::unique_lock lock(mutex_);
-    done_.wait(lock, [this] { return pending_ == 0; });
-  }
-
- private:
-  void serve(unsigned index, uint64_t seen) {
-    std::unique_lock lock(mutex_);
-    for (;;) {
-      wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-      if (stopping_) return;
-      seen = generation_;
-      if (index >= participants_) continue;
-      const Task task = task_;
-      void* const context = context_;
-      lock.unlock();
-      task(context, index);
-      lock.lock();
-      if (--pending_ == 0) done_.notify_one();
-    }
-  }
-
-  std::mutex job_mutex_;  // one job at a time
-  std::mutex mutex_;      // guards everything below
-  std::condition_variable wake_, done_;
-  std::vector<std::thread> helpers_;
-  Task task_ = nullptr;
-  void* context_ = nullptr;
-  unsigned participants_ = 0, pending_ = 0;
-  uint64_t generation_ = 0;
-  bool stopping_ = false;
-};
-
 namespace {
 
 constexpr int kDigitBits = 11;
@@ -129,25 +61,11 @@ constexpr unsigned kMaxThreads = 64;
 constexpr uint32_t kMinInstancesPerThread = 16384;
 
 unsigned threadCount(unsigned requested, uint32_t n) {
-  const unsigned wanted = requested ? requested : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned wanted = ThreadPool::resolveThreads(requested);
   return std::min({wanted, kMaxThreads, std::max(1u, n / kMinInstancesPerThread)});
 }
 
-uint32_t sliceBegin(uint32_t n, unsigned slices, unsigned slice) {
-  return static_cast<uint32_t>(uint64_t(n) * slice / slices);
-}
-
 int packBits(uint32_t pack_count) { return std::bit_width(pack_count > 1 ? pack_count - 1 : 0u); }
-
-template <class Body>
-void parallelFor(VisibilityWorkers* workers, unsigned count, Body& body) {
-  if (count == 1) {
-    body(0u);
-    return;
-  }
-  workers->run(
-      count, [](void* context, unsigned w) { (*static_cast<Body*>(context))(w); }, &body);
-}
 
 // A hint to the core that this thread is spinning.
 inline void cpuRelax() {
@@ -560,7 +478,7 @@ uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const fl
   job.direct_order = order && !job.use_std_sort && job.depth_bits >= (job.passes - 1) * kDigitBits;
   job.group_offsets = pack_offsets.data();
 
-  if (job.threads > 1 && !scratch.workers) scratch.workers = std::make_shared<VisibilityWorkers>();
+  if (job.threads > 1 && !scratch.workers) scratch.workers = std::make_shared<ThreadPool>();
   for (std::vector<uint64_t>* v : {&scratch.items, &scratch.items_tmp}) {
     if (v->size() < job.n) v->resize(job.n);
   }
@@ -575,7 +493,11 @@ uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const fl
   job.barrier = &barrier;
 
   auto body = [&job](unsigned t) { job.run(t); };
-  parallelFor(scratch.workers.get(), job.threads, body);
+  if (job.threads == 1) {
+    body(0u);
+  } else {
+    scratch.workers->forEachWorker(job.threads, body);
+  }
   uint32_t refused = 0;
   for (unsigned t = 0; t < job.threads; ++t) refused += job.refused[t];
   if (refused > 0) refuseUndrawable(instances, job.pack_count, refused);

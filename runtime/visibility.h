@@ -43,9 +43,8 @@ struct DrawOrder {
   std::vector<uint32_t> pack_offsets;   // group p is order[pack_offsets[p], pack_offsets[p+1])
 };
 
-// Persistent worker threads (runtime/visibility.cpp), started on first parallel use, so a frame
-// spawns no threads. Jobs from different callers sharing one pool run one after another.
-class VisibilityWorkers;
+// The project's worker pool (core/thread_pool.h): persistent threads, so a frame spawns none.
+class ThreadPool;
 
 // Sort keys: pack index in the top bits, the view depth quantised linearly over the visible depth
 // range below, kSortKeyBits in all so that two 11-bit radix passes sort them. With P packs the
@@ -60,7 +59,7 @@ struct VisibilityScratch {
   std::vector<uint64_t> items, items_tmp;  // (key << 32) | instance index; the cull's depths
   std::vector<uint32_t> packs;             // per survivor, before keys exist
   std::vector<uint32_t> histograms;        // per thread and pass, one count per radix digit
-  std::shared_ptr<VisibilityWorkers> workers;  // copies of a scratch share the pool
+  std::shared_ptr<ThreadPool> workers;  // copies of a scratch share the pool
   // For benchmarks: sort the same items with std::sort (one thread, everything else unchanged), to
   // compare the radix sort with like for like.
   bool use_std_sort = false;

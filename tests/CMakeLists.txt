@@ -18,7 +18,8 @@ gtest_discover_tests(boxcast_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOU
 # The cull and sort without its SSE path (what arm64 builds), against the same tests: a few files,
 # so every build checks the portable path without a second build tree.
 add_executable(boxcast_visibility_portable_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_visibility.cpp
-  ${PROJECT_SOURCE_DIR}/runtime/visibility.cpp ${PROJECT_SOURCE_DIR}/runtime/camera.cpp)
+  ${PROJECT_SOURCE_DIR}/runtime/visibility.cpp ${PROJECT_SOURCE_DIR}/runtime/camera.cpp
+  ${PROJECT_SOURCE_DIR}/core/thread_pool.cpp)
 target_include_directories(boxcast_visibility_portable_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(boxcast_visibility_portable_tests PRIVATE BOXCAST_NO_SIMD)
 target_link_libraries(boxcast_visibility_portable_tests PRIVATE
