@@ -9,27 +9,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "demo_scenes/split_mix.h"
+
 namespace boxcast {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr float kAnimationPeriod = 60.0f;  // s: phases are spread over one period
-
-// Deterministic on every standard library, unlike std::uniform_real_distribution.
-struct SplitMix64 {
-  uint64_t state;
-  uint64_t next() {
-    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1p-53; }
-  glm::dvec3 unitVector() {  // uniform on the sphere (Archimedes: z uniform in [-1, 1])
-    const double z = uniform(-1, 1), phi = uniform(0, kTwoPi), ring = std::sqrt(1 - z * z);
-    return {ring * std::cos(phi), z, ring * std::sin(phi)};
-  }
-};
 
 }  // namespace
 

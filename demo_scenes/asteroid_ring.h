@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "demo_scenes/simulation.h"
 #include "gpu_types.h"
 
 namespace boxcast {
@@ -23,7 +24,7 @@ struct AsteroidRingSettings {
   uint32_t seed = 1;
 };
 
-class AsteroidRing {
+class AsteroidRing final : public Simulation {
  public:
   // Gravitational parameter G*M of the planet (units^3 / s^2): an orbit at r = 16 takes ~40 s.
   static constexpr double kGravitationalParameter = 100.0;
@@ -36,9 +37,9 @@ class AsteroidRing {
   // Positions and rotations at time_s (seconds since the start; any magnitude, angles are reduced
   // in double precision). Scale, pack and phase do not change.
   void update(double time_s);
+  void advanceTo(double time_s) override { update(time_s); }
+  std::span<const shader::InstanceData> instances() const override { return instances_; }
 
-  std::vector<shader::InstanceData>& instances() { return instances_; }
-  const std::vector<shader::InstanceData>& instances() const { return instances_; }
   const AsteroidRingSettings& settings() const { return settings_; }
 
  private:

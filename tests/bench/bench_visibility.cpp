@@ -38,7 +38,7 @@ const Scene& scene() {
     camera.eye = {0.0f, 6.0f, 40.0f};
     camera.target = {0.0f, 0.0f, 0.0f};
     camera.near_plane = 0.05f;
-    return Scene{ring.instances(), camera.view(), camera.projection(16.0f / 9.0f) * camera.view()};
+    return Scene{{ring.instances().begin(), ring.instances().end()}, camera.view(), camera.projection(16.0f / 9.0f) * camera.view()};
   }();
   return s;
 }

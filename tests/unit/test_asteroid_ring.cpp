@@ -110,7 +110,7 @@ TEST(AsteroidRing, OrbitFollowsKeplerAnalytically) {
   settings.count = 200;
   settings.thickness = 0.0f;  // flat: the orbit angle is the angle in the x-z plane
   AsteroidRing ring(settings);
-  const std::vector<shader::InstanceData> start = ring.instances();
+  const std::vector<shader::InstanceData> start(ring.instances().begin(), ring.instances().end());
   for (double time : {10.0, 500.0, 1e6}) {
     ring.update(time);
     for (size_t i = 0; i < start.size(); ++i) {
@@ -132,7 +132,7 @@ TEST(AsteroidRing, OrbitFollowsKeplerAnalytically) {
 
 TEST(AsteroidRing, InclinedOrbitsStayCircularAtLargeTimes) {
   AsteroidRing ring(AsteroidRingSettings{});
-  const std::vector<shader::InstanceData> start = ring.instances();
+  const std::vector<shader::InstanceData> start(ring.instances().begin(), ring.instances().end());
   ring.update(1e6);
   for (size_t i = 0; i < start.size(); ++i) {
     const glm::vec3 p0(start[i].position_phase), p(ring.instances()[i].position_phase);

@@ -1,0 +1,470 @@
+// Boids (Reynolds 1987), stepped at a fixed time step on a uniform grid, in parallel.
+//
+// Each step: (1) counting-sort the boids into cells of the neighbour radius (neighbour_grid.h);
+// (2) copy them in cell order into arrays of x, y, z, vx, ... (one pass, in parallel), so that the
+// runs of the 27 cells around a boid are contiguous memory that the inner loop streams through
+// and the compiler vectorises; (3) move the predator (one thread); (4) in parallel over slices of
+// the sorted boids, sum each boid's neighbours and integrate it. Step 4 reads only the sorted
+// copy and writes only the boid's own state, so slices never race and no slicing changes a bit.
+//
+// The rules are accelerations. Separation: the sum of -d / |d|^2 over boids closer than the
+// separation radius (the inverse distance weighting of Reynolds' paper). Alignment: the mean
+// velocity of the neighbours of the same species minus the boid's own. Cohesion: their mean
+// offset. Those three, weighted, are clamped to max_acceleration together, and the avoidance terms
+// (walls, obstacles, the predator) come on top unclamped: avoidance has priority over flocking
+// (Reynolds' "prioritized acceleration allocation"), so a dense school cannot push a boid through
+// a wall.
+#include "demo_scenes/flock.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "core/thread_pool.h"
+#include "demo_scenes/split_mix.h"
+
+namespace boxcast {
+namespace {
+
+// The neighbour sums run in kLanes independent partial sums, added up in lane order at the end:
+// the compiler vectorises them, and the order is fixed, so the result is too.
+constexpr uint32_t kLanes = 8;
+// Below this many boids per worker, waking a helper costs more than it saves.
+constexpr uint32_t kMinBoidsPerWorker = 2048;
+// The lateral acceleration (units/s^2) that banks a boid by 0.7 kMaxBank; the bank stays under
+// kMaxBank and follows its target with a time constant of 1 / kBankRate seconds.
+constexpr float kBankReference = 10.0f;
+constexpr float kMaxBank = 1.0f;  // radians
+constexpr float kBankRate = 4.0f;
+
+// A direction fixed by a boid's index, for the cases that have none of their own (coincident
+// boids, a boid at an obstacle's centre, zero velocity): deterministic and different per boid.
+glm::vec3 fallbackDirection(uint32_t id) {
+  SplitMix64 random{0xF10C4ull + uint64_t(id) * 0x9E3779B97F4A7C15ull};
+  return glm::vec3(random.unitVector());
+}
+
+float square(float x) { return x * x; }
+
+}  // namespace
+
+// One boid as the neighbour sums read it: 32 bytes, two to a cache line. The snapshot of the
+// flock is an array of these in cell order: the runs of the 27 cells around a boid lie apart in
+// memory, and one line per run beats seven (one per array) when a cell holds a boid or two.
+struct SnapshotBoid {
+  float x, y, z, species;  // species as float, so the lanes compare it like the rest
+  float vx, vy, vz, unused;
+};
+
+// The candidates around one cell (or, for brute force, the whole flock) as structure of arrays,
+// padded to whole blocks of kLanes with boids too far away to count (see sumCandidates).
+struct Flock::Sorted {
+  static constexpr float kFar = 1e18f;  // squared, still finite in float
+  std::vector<float> x, y, z, vx, vy, vz;
+  std::vector<float> species;
+  uint32_t size = 0;  // without the padding
+  void pad() {  // the padding of the last block only: what sumCandidates reads
+    for (size_t i = size, end = paddedSize(); i < end; ++i) x[i] = y[i] = z[i] = kFar, vx[i] = vy[i] = vz[i] = 0.0f, species[i] = -1.0f;
+  }
+  void clear() { size = 0; }
+  void append(const SnapshotBoid* from, uint32_t begin, uint32_t end) {
+    const uint32_t count = end - begin, at = size;
+    size += count;
+    const size_t padded = paddedSize();
+    if (x.size() < padded) {
+      for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &species}) v->resize(std::max(padded, 2 * x.size()));
+    }
+    for (uint32_t i = 0; i < count; ++i) {
+      const SnapshotBoid& b = from[begin + i];
+      x[at + i] = b.x, y[at + i] = b.y, z[at + i] = b.z;
+      vx[at + i] = b.vx, vy[at + i] = b.vy, vz[at + i] = b.vz;
+      species[at + i] = b.species;
+    }
+  }
+  uint32_t paddedSize() const { return uint32_t((size_t(size) + kLanes - 1) / kLanes * kLanes); }
+  std::vector<SnapshotBoid> snapshot;  // the whole flock in cell order (only in Flock::sorted_)
+};
+
+namespace {
+
+struct NeighbourSums {
+  float count = 0, coincident = 0;  // same-species neighbours; boids at distance exactly 0
+  float ox = 0, oy = 0, oz = 0;     // their offsets (cohesion)
+  float ax = 0, ay = 0, az = 0;     // their velocities (alignment)
+  float sx = 0, sy = 0, sz = 0;     // separation: sum of -d / |d|^2 over every species
+};
+
+// The candidates [0, count) (count a multiple of kLanes) against the boid at p. The sums are
+// locals and the arrays restrict-qualified, so they stay in registers and the lanes vectorise.
+// Padding boids lie kFar away: they add zeros, never a NaN.
+void sumCandidates(const float* __restrict xs, const float* __restrict ys, const float* __restrict zs,
+                   const float* __restrict vxs, const float* __restrict vys, const float* __restrict vzs,
+                   const float* __restrict sps, uint32_t count, glm::vec3 p, float species, float r2,
+                   float sep2, NeighbourSums& out) {
+  float n[kLanes] = {}, zero[kLanes] = {}, ox[kLanes] = {}, oy[kLanes] = {}, oz[kLanes] = {};
+  float ax[kLanes] = {}, ay[kLanes] = {}, az[kLanes] = {}, sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {};
+  for (uint32_t j = 0; j < count; j += kLanes) {
+    for (uint32_t l = 0; l < kLanes; ++l) {
+      const uint32_t i = j + l;
+      const float dx = xs[i] - p.x, dy = ys[i] - p.y, dz = zs[i] - p.z;
+      const float d2 = dx * dx + dy * dy + dz * dz;
+      // Conditions as 0/1 products, not branches, so the lanes vectorise.
+      const float near = float(int(d2 < r2) & int(sps[i] == species));
+      n[l] += near;
+      ox[l] += near * dx, oy[l] += near * dy, oz[l] += near * dz;
+      ax[l] += near * vxs[i], ay[l] += near * vys[i], az[l] += near * vzs[i];
+      const float push = float(int(d2 < sep2) & int(d2 > 0.0f)) / std::max(d2, 1e-30f);
+      sx[l] -= push * dx, sy[l] -= push * dy, sz[l] -= push * dz;
+      zero[l] += float(d2 == 0.0f);
+    }
+  }
+  for (uint32_t l = 0; l < kLanes; ++l) {
+    out.count += n[l], out.coincident += zero[l];
+    out.ox += ox[l], out.oy += oy[l], out.oz += oz[l];
+    out.ax += ax[l], out.ay += ay[l], out.az += az[l];
+    out.sx += sx[l], out.sy += sy[l], out.sz += sz[l];
+  }
+}
+
+}  // namespace
+
+void checkFlockSettings(const FlockSettings& s) {
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("flock: ") + what);
+  };
+  require(s.count >= 1 && s.count <= 4000000, "count must be 1..4000000");
+  require(s.pack_count >= 1 && s.pack_count <= 255, "pack_count must be 1..255");
+  require(s.neighbour_radius > 0 && std::isfinite(s.neighbour_radius), "neighbour_radius must be positive");
+  require(s.separation_radius > 0 && s.separation_radius <= s.neighbour_radius,
+          "separation_radius must be positive and at most neighbour_radius");
+  for (float w : {s.separation_weight, s.alignment_weight, s.cohesion_weight, s.wall_weight, s.obstacle_weight,
+                  s.predator_weight})
+    require(w >= 0 && std::isfinite(w), "weights must be finite and >= 0");
+  require(s.wall_margin > 0 && s.obstacle_margin > 0 && s.predator_radius > 0, "margins and radii must be positive");
+  require(s.min_speed >= 0 && s.max_speed > 0 && s.min_speed <= s.max_speed && std::isfinite(s.max_speed),
+          "speeds must satisfy 0 <= min_speed <= max_speed");
+  require(s.predator_speed > 0 && std::isfinite(s.predator_speed), "predator_speed must be positive");
+  require(s.max_acceleration > 0 && std::isfinite(s.max_acceleration), "max_acceleration must be positive");
+  require(s.time_step > 0 && s.time_step <= 1, "time_step must be in (0, 1] s");
+  const glm::vec3 extent = s.domain_max - s.domain_min;
+  require(extent.x > 0 && extent.y > 0 && extent.z > 0, "domain_max must exceed domain_min on every axis");
+  for (const SphereObstacle& o : s.obstacles) require(o.radius > 0 && std::isfinite(o.radius), "obstacle radii must be positive");
+  require(s.min_scale > 0 && s.min_scale <= s.max_scale, "scales must satisfy 0 < min_scale <= max_scale");
+  require(s.pack_scale.empty() || s.pack_scale.size() == s.pack_count, "pack_scale needs one entry per pack");
+  require(s.animation_period_s >= 0, "animation_period_s must be >= 0");
+}
+
+glm::vec3 flockDomainHalfSize(uint32_t count, float neighbour_radius, float per_neighbourhood, float aspect_y) {
+  // volume = count / per_neighbourhood * r^3 = (2h)^2 * (2h * aspect_y)
+  const double volume = double(count) / double(per_neighbourhood) * std::pow(double(neighbour_radius), 3.0);
+  const float h = float(0.5 * std::cbrt(volume / double(aspect_y)));
+  return {h, h * aspect_y, h};
+}
+
+Flock::Flock(const FlockSettings& settings) : settings_(settings), sorted_(std::make_unique<Sorted>()) {
+  checkFlockSettings(settings_);
+  const FlockSettings& s = settings_;
+  grid_.configure(s.domain_min, s.domain_max, s.neighbour_radius);
+  SplitMix64 random{0xB01D5ull ^ (uint64_t(s.seed) << 24)};
+  const uint32_t n = s.count;
+  position_.resize(n);
+  velocity_.resize(n);
+  species_.resize(n);
+  scale_.resize(n);
+  bank_.assign(n, 0.0f);
+  clock_.resize(n);
+  ids_.resize(n);
+  // Start inside the walls' margin where the domain is wide enough, and outside the obstacles.
+  glm::vec3 lo = s.domain_min, hi = s.domain_max;
+  for (int a = 0; a < 3; ++a)
+    if (hi[a] - lo[a] > 4.0f * s.wall_margin) lo[a] += s.wall_margin, hi[a] -= s.wall_margin;
+  const double clock_span = s.animation_period_s > 0 ? s.animation_period_s : 10.0;
+  for (uint32_t i = 0; i < n; ++i) {
+    glm::vec3 p;
+    for (int attempt = 0; attempt < 32; ++attempt) {
+      p = {float(random.uniform(lo.x, hi.x)), float(random.uniform(lo.y, hi.y)), float(random.uniform(lo.z, hi.z))};
+      bool clear = true;
+      for (const SphereObstacle& o : s.obstacles) clear &= glm::length(p - o.centre) > o.radius + s.obstacle_margin;
+      if (clear) break;
+    }
+    position_[i] = p;
+    velocity_[i] = glm::vec3(random.unitVector() * random.uniform(s.min_speed, s.max_speed));
+    species_[i] = uint8_t(random.next() % s.pack_count);
+    const float species_scale = s.pack_scale.empty() ? 1.0f : s.pack_scale[species_[i]];
+    scale_[i] = float(random.uniform(s.min_scale, s.max_scale)) * species_scale;
+    clock_[i] = random.uniform(0.0, clock_span);
+    ids_[i] = i;
+  }
+  random_state_ = random.state;
+  predator_position_ = s.domain_min + 0.1f * (s.domain_max - s.domain_min);
+  predator_velocity_ = glm::normalize(s.domain_max - s.domain_min) * s.predator_speed;
+  predator_active_ = s.predator;
+  const unsigned threads = ThreadPool::resolveThreads(s.threads);
+  worker_contacts_.assign(threads, 0);
+  if (threads > 1) pool_ = std::make_shared<ThreadPool>();
+  updateInstances();
+}
+
+Flock::Flock(Flock&&) noexcept = default;
+Flock& Flock::operator=(Flock&&) noexcept = default;
+Flock::~Flock() = default;
+
+void Flock::setPredator(bool active) { predator_active_ = active; }
+
+uint32_t Flock::slotOf(uint32_t id) const {
+  return uint32_t(std::find(ids_.begin(), ids_.end(), id) - ids_.begin());
+}
+
+bool Flock::trigger(std::string_view action) {
+  if (action != "predator") return false;
+  setPredator(!predator_active_);
+  return true;
+}
+
+void Flock::advanceTo(double time_s) {
+  const double dt = settings_.time_step;
+  // The steps that fit in time_s, counted (not summed), so no rounding drift decides a step.
+  const uint64_t target = time_s > 0 ? uint64_t(std::floor(time_s / dt + 1e-9)) : 0;
+  while (steps_ < target) step();
+  shown_time_s_ = std::max(time_s, 0.0);
+  updateInstances();
+}
+
+void Flock::step() {
+  const FlockSettings& s = settings_;
+  const uint32_t n = size();
+  const unsigned workers = std::min<unsigned>(ThreadPool::resolveThreads(s.threads),
+                                              std::max(1u, n / kMinBoidsPerWorker));
+  grid_.build(position_);
+  // The state itself is kept in cell order: each step moves boids little, so this gather reads
+  // nearly in sequence, and the integration below writes in sequence, where writes by boid index
+  // scattered over the whole flock (at 100k boids that cost more than the neighbour sums).
+  Sorted& sorted = *sorted_;
+  sorted.snapshot.resize(n);
+  const std::span<const uint32_t> order = grid_.sorted();
+  const std::span<const uint32_t> cells = grid_.cells();
+  next_position_.resize(n), next_velocity_.resize(n), next_species_.resize(n), next_scale_.resize(n);
+  next_bank_.resize(n), next_clock_.resize(n), next_ids_.resize(n), slot_cell_.resize(n);
+  auto gather = [&](unsigned w) {
+    for (uint32_t k = sliceBegin(n, workers, w), end = sliceBegin(n, workers, w + 1); k < end; ++k) {
+      const uint32_t from = order[k];
+      const glm::vec3 p = position_[from], v = velocity_[from];
+      next_position_[k] = p, next_velocity_[k] = v;
+      next_species_[k] = species_[from], next_scale_[k] = scale_[from], next_bank_[k] = bank_[from];
+      next_clock_[k] = clock_[from], next_ids_[k] = ids_[from], slot_cell_[k] = cells[from];
+      sorted.snapshot[k] = {p.x, p.y, p.z, float(species_[from]), v.x, v.y, v.z, 0.0f};
+    }
+  };
+  if (workers > 1) pool_->forEachWorker(workers, gather); else gather(0);
+  position_.swap(next_position_), velocity_.swap(next_velocity_), species_.swap(next_species_);
+  scale_.swap(next_scale_), bank_.swap(next_bank_), clock_.swap(next_clock_), ids_.swap(next_ids_);
+  if (s.search == NeighbourSearch::kBruteForce) {  // every boid is a candidate of every boid
+    sorted.clear();
+    sorted.append(sorted.snapshot.data(), 0, n);
+    sorted.pad();
+  }
+
+  if (predator_active_) {
+    // The predator chases one boid, a new one every few seconds, as fast as it can turn.
+    const uint64_t retarget_steps = std::max<uint64_t>(1, uint64_t(4.0 / s.time_step));
+    if (steps_ % retarget_steps == 0) {
+      SplitMix64 random{random_state_};
+      predator_target_ = uint32_t(random.next() % n);
+      random_state_ = random.state;
+    }
+    const glm::vec3 to_target = position_[predator_target_] - predator_position_;
+    const float distance = glm::length(to_target);
+    const glm::vec3 desired = distance > 1e-6f ? to_target / distance * s.predator_speed : predator_velocity_;
+    glm::vec3 steer = desired - predator_velocity_;
+    const float steer_length = glm::length(steer), turn = 1.5f * s.max_acceleration;
+    if (steer_length > turn) steer *= turn / steer_length;
+    predator_velocity_ += steer * float(s.time_step);
+    const float speed = glm::length(predator_velocity_);
+    if (speed > s.predator_speed) predator_velocity_ *= s.predator_speed / speed;
+    predator_position_ = glm::clamp(predator_position_ + predator_velocity_ * float(s.time_step), s.domain_min,
+                                    s.domain_max);
+  }
+
+  std::fill(worker_contacts_.begin(), worker_contacts_.end(), 0);
+  auto integrate = [&](unsigned w) { stepRange(w, sliceBegin(n, workers, w), sliceBegin(n, workers, w + 1)); };
+  if (workers > 1) pool_->forEachWorker(workers, integrate); else integrate(0);
+  for (uint64_t c : worker_contacts_) contacts_ += c;
+  ++steps_;
+  time_s_ = double(steps_) * s.time_step;
+}
+
+void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
+  const FlockSettings& s = settings_;
+  const Sorted& S = *sorted_;
+  // The candidates around the current cell, gathered once for all the boids in it (in the
+  // grid's fixed order of runs): one long loop instead of nine short ones per boid.
+  thread_local Sorted around;
+  uint32_t around_cell = UINT32_MAX;
+  const float r2 = square(s.neighbour_radius), sep2 = square(s.separation_radius);
+  const float dt = float(s.time_step);
+  const float cruise = 0.5f * (s.min_speed + s.max_speed);
+  uint64_t contacts = 0;
+  for (uint32_t k = begin; k < end; ++k) {
+    const SnapshotBoid& self = S.snapshot[k];
+    const glm::vec3 p(self.x, self.y, self.z), v(self.vx, self.vy, self.vz);
+    const float species = self.species;
+    const uint32_t id = ids_[k];  // the boid's own index, for its fallback direction
+    // Sums over the candidates; the boid itself is among them (d = 0) and is taken out below.
+    const Sorted* candidates = &S;  // brute force: every boid
+    if (s.search == NeighbourSearch::kGrid) {
+      const uint32_t cell = slot_cell_[k];
+      if (cell != around_cell) {
+        around_cell = cell;
+        around.clear();
+        grid_.forEachRun(grid_.cellCoords(p), [&](uint32_t run_begin, uint32_t run_end) {
+          around.append(S.snapshot.data(), run_begin, run_end);
+        });
+        around.pad();
+      }
+      candidates = &around;
+    }
+    const Sorted& c = *candidates;
+    NeighbourSums sums;
+    sumCandidates(c.x.data(), c.y.data(), c.z.data(), c.vx.data(), c.vy.data(), c.vz.data(), c.species.data(),
+                  c.paddedSize(), p, species, r2, sep2, sums);
+    const float count = sums.count, coincident = sums.coincident;
+    const float ox = sums.ox, oy = sums.oy, oz = sums.oz, ax = sums.ax, ay = sums.ay, az = sums.az;
+    const float sx = sums.sx, sy = sums.sy, sz = sums.sz;
+    glm::vec3 separation(sx, sy, sz);
+    // Boids at exactly this point (besides itself) have no direction to be pushed from: each
+    // takes its own fixed direction, so they part instead of dividing by zero.
+    if (coincident > 1.0f) separation += fallbackDirection(id) * ((coincident - 1.0f) / (0.01f * sep2));
+    glm::vec3 rules = s.separation_weight * separation;
+    const float others = count - 1.0f;
+    if (others > 0.0f) {
+      const glm::vec3 mean_velocity = (glm::vec3(ax, ay, az) - v) / others;
+      rules += s.alignment_weight * (mean_velocity - v) + s.cohesion_weight * (glm::vec3(ox, oy, oz) / others);
+    }
+    const float rules_length = glm::length(rules);
+    if (rules_length > s.max_acceleration) rules *= s.max_acceleration / rules_length;
+
+    // Avoidance: soft walls, obstacles, the predator; each grows quadratically across its margin.
+    glm::vec3 avoid(0.0f);
+    for (int a = 0; a < 3; ++a) {
+      const float below = p[a] - s.domain_min[a], above = s.domain_max[a] - p[a];
+      if (below < s.wall_margin) avoid[a] += s.wall_weight * square(1.0f - std::max(below, 0.0f) / s.wall_margin);
+      if (above < s.wall_margin) avoid[a] -= s.wall_weight * square(1.0f - std::max(above, 0.0f) / s.wall_margin);
+    }
+    for (const SphereObstacle& o : s.obstacles) {
+      const glm::vec3 off = p - o.centre;
+      const float distance = glm::length(off), gap = distance - o.radius;
+      if (gap >= s.obstacle_margin) continue;
+      const glm::vec3 out = distance > 1e-6f ? off / distance : fallbackDirection(id);
+      avoid += s.obstacle_weight * square(1.0f - std::max(gap, 0.0f) / s.obstacle_margin) * out;
+    }
+    if (predator_active_) {
+      const glm::vec3 off = p - predator_position_;
+      const float distance = glm::length(off);
+      if (distance < s.predator_radius) {
+        const glm::vec3 away = distance > 1e-6f ? off / distance : fallbackDirection(id);
+        avoid += s.predator_weight * (1.0f - distance / s.predator_radius) * away;
+      }
+    }
+    // Head-on to what it avoids, a boid held above its minimum speed would brake forever and
+    // never turn: avoidance that opposes the heading gets a sideways part, the boid's own side.
+    const float avoid_length = glm::length(avoid), v_length = glm::length(v);
+    if (avoid_length > 0.0f && v_length > 1e-6f && glm::dot(avoid, v) < -0.9f * avoid_length * v_length) {
+      const glm::vec3 side = glm::cross(v / v_length, fallbackDirection(id));
+      const float side_length = glm::length(side);
+      if (side_length > 1e-3f) avoid += side * (0.7f * avoid_length / side_length);
+    }
+    const glm::vec3 acceleration = rules + avoid;
+
+    // Speed limits; a boid at rest keeps its heading if it has one, else takes its own.
+    glm::vec3 velocity = v + acceleration * dt;
+    float speed = glm::length(velocity);
+    if (speed > s.max_speed) {
+      velocity *= s.max_speed / speed;
+      speed = s.max_speed;
+    } else if (speed < s.min_speed) {
+      const glm::vec3 heading = speed > 1e-6f ? velocity / speed : fallbackDirection(id);
+      velocity = heading * s.min_speed;
+      speed = s.min_speed;
+    }
+    glm::vec3 position = p + velocity * dt;
+    // The hard boundary: the soft walls should have turned the boid; if not, it stops at the wall.
+    for (int a = 0; a < 3; ++a) {
+      if (position[a] < s.domain_min[a]) {
+        position[a] = s.domain_min[a], velocity[a] = std::abs(velocity[a]), ++contacts;
+      } else if (position[a] > s.domain_max[a]) {
+        position[a] = s.domain_max[a], velocity[a] = -std::abs(velocity[a]), ++contacts;
+      }
+    }
+    for (const SphereObstacle& o : s.obstacles) {
+      const glm::vec3 off = position - o.centre;
+      const float distance = glm::length(off);
+      if (distance >= o.radius) continue;
+      const glm::vec3 out = distance > 1e-6f ? off / distance : fallbackDirection(id);
+      position = o.centre + out * o.radius;
+      velocity -= std::min(glm::dot(velocity, out), 0.0f) * out;
+      ++contacts;
+    }
+    position_[k] = position;
+    velocity_[k] = velocity;
+
+    // Bank into the turn: roll by the lateral acceleration, smoothed.
+    const glm::vec3 forward = velocity / std::max(glm::length(velocity), 1e-20f);
+    const glm::vec3 side = glm::cross(forward, glm::vec3(0, 1, 0));
+    const float side_length = glm::length(side);
+    const float lateral = side_length > 1e-4f ? glm::dot(acceleration, side / side_length) : 0.0f;
+    // x / sqrt(1 + x^2): smooth, odd and saturating like atan, without a call into libm per boid.
+    const float x = lateral / kBankReference;
+    const float target_bank = kMaxBank * x / std::sqrt(1.0f + x * x);
+    bank_[k] += (target_bank - bank_[k]) * std::min(1.0f, kBankRate * dt);
+    clock_[k] += double(dt) * double(speed / cruise);
+  }
+  worker_contacts_[worker] += contacts;
+}
+
+void Flock::updateInstances() {
+  const FlockSettings& s = settings_;
+  const uint32_t n = size();
+  instances_.resize(n + (predator_active_ ? 1 : 0));
+  const double period = s.animation_period_s;
+  auto orient = [](glm::vec3 velocity, float bank, uint32_t id) {
+    const float speed = glm::length(velocity);
+    const glm::vec3 forward = speed > 1e-6f ? velocity / speed : glm::vec3(1, 0, 0);
+    glm::vec3 side = glm::cross(forward, glm::vec3(0, 1, 0));
+    const float side_length = glm::length(side);
+    // Straight up or down: any side will do; the boid's own keeps neighbours from matching.
+    side = side_length > 1e-4f ? side / side_length
+                               : glm::normalize(glm::cross(forward, fallbackDirection(id)) + glm::vec3(0, 0, 1e-3f));
+    const glm::vec3 level_up = glm::cross(side, forward);
+    const glm::vec3 up = std::cos(bank) * level_up + std::sin(bank) * side;
+    // Model +x along the heading, +y up, +z = x cross y.
+    const glm::quat q = glm::quat_cast(glm::mat3(forward, up, glm::cross(forward, up)));
+    return glm::vec4(q.x, q.y, q.z, q.w);
+  };
+  const unsigned workers = pool_ ? std::min<unsigned>(unsigned(worker_contacts_.size()),
+                                                      std::max(1u, n / kMinBoidsPerWorker))
+                                 : 1u;
+  auto fill = [&](unsigned w) {
+    for (uint32_t i = sliceBegin(n, workers, w), end = sliceBegin(n, workers, w + 1); i < end; ++i) {
+      // The shader shows frame floor((time + phase) * fps): phase = clock - time plays the clock.
+      double phase = clock_[i] - shown_time_s_;
+      if (period > 0) phase -= std::floor(phase / period) * period;
+      shader::InstanceData& out = instances_[i];
+      out.position_phase = glm::vec4(position_[i], float(phase));
+      out.rotation = orient(velocity_[i], bank_[i], ids_[i]);
+      out.scale_pack = glm::vec4(glm::vec3(scale_[i]), float(species_[i]));
+    }
+  };
+  if (workers > 1) pool_->forEachWorker(workers, fill); else fill(0);
+  if (predator_active_) {
+    // Drawn as a boid of the first species, three times the largest.
+    const float scale = 3.0f * s.max_scale * (s.pack_scale.empty() ? 1.0f : s.pack_scale[0]);
+    instances_[n] = {glm::vec4(predator_position_, 0.0f), orient(predator_velocity_, 0.0f, n),
+                     glm::vec4(glm::vec3(scale), 0.0f)};
+  }
+}
+
+}  // namespace boxcast

@@ -1,0 +1,148 @@
+// A school of fish (or a flock of birds): Reynolds' boids ("Flocks, Herds, and Schools: A
+// Distributed Behavioral Model", SIGGRAPH 1987) with what a real school needs beyond his three
+// rules: a bounded domain with soft walls, obstacles to steer around, a predator it scatters from,
+// speed limits, a fixed time step and a seed that fixes every run.
+//
+// Neighbours come from a uniform grid of cells the size of the neighbour radius, rebuilt by a
+// counting sort every step (neighbour_grid.h); the step runs in parallel on the project's worker
+// pool (core/thread_pool.h). Every boid's new state depends only on the previous step's, summed in
+// the grid's fixed order, so the result is the same bit for bit on any thread count.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "demo_scenes/neighbour_grid.h"
+#include "demo_scenes/simulation.h"
+#include "gpu_types.h"
+
+namespace boxcast {
+
+class ThreadPool;
+
+struct SphereObstacle {
+  glm::vec3 centre{0.0f};
+  float radius = 1.0f;  // units
+};
+
+enum class NeighbourSearch { kGrid, kBruteForce };
+
+struct FlockSettings {
+  uint32_t count = 10000;
+  uint32_t seed = 1;
+  uint32_t pack_count = 1;  // boids are spread over packs (species) 0..pack_count-1
+  // A boid aligns with and is drawn to the boids of its own species within neighbour_radius, and
+  // keeps clear of every boid within separation_radius (<= neighbour_radius). Units.
+  float neighbour_radius = 2.0f;
+  float separation_radius = 0.8f;
+  // Weights of the rules (accelerations, units/s^2 per unit of the rule's vector).
+  float separation_weight = 6.0f, alignment_weight = 2.0f, cohesion_weight = 1.0f;
+  // Soft walls: within wall_margin of a face of the domain a boid is pushed inwards, up to
+  // wall_weight units/s^2 at the face. Obstacles likewise within obstacle_margin of their surface.
+  float wall_weight = 40.0f, wall_margin = 4.0f;
+  float obstacle_weight = 60.0f, obstacle_margin = 2.0f;
+  // The predator chases the school at predator_speed; boids within predator_radius flee, up to
+  // predator_weight units/s^2 close to it.
+  float predator_weight = 40.0f, predator_radius = 8.0f, predator_speed = 7.0f;
+  bool predator = false;  // released from the start (else trigger("predator") releases it)
+  float min_speed = 2.0f, max_speed = 5.0f;  // units/s
+  float max_acceleration = 12.0f;            // of the three rules together (units/s^2)
+  double time_step = 1.0 / 60.0;             // seconds
+  glm::vec3 domain_min{-30.0f, -12.0f, -30.0f}, domain_max{30.0f, 12.0f, 30.0f};
+  std::vector<SphereObstacle> obstacles;
+  // Sizes: each boid's scale is uniform in [min_scale, max_scale], times its species' pack_scale
+  // (empty: 1 for every species).
+  float min_scale = 0.8f, max_scale = 1.2f;
+  std::vector<float> pack_scale;
+  // Instance phases are wrapped modulo this (the packs' animation loop, frame_count / fps
+  // seconds) so they stay small; 0: not wrapped.
+  double animation_period_s = 0.0;
+  unsigned threads = 0;  // 0: one per hardware thread
+  NeighbourSearch search = NeighbourSearch::kGrid;
+};
+
+// Throws std::invalid_argument naming the first setting out of range (scene files check their
+// fields first, with the field's name).
+void checkFlockSettings(const FlockSettings& settings);
+
+// The cube of side `side` centred on the origin scaled so that `count` boids fill it at about
+// `per_neighbourhood` boids per neighbour_radius^3: how the demo and the bench size a domain.
+glm::vec3 flockDomainHalfSize(uint32_t count, float neighbour_radius, float per_neighbourhood, float aspect_y);
+
+class Flock final : public Simulation {
+ public:
+  explicit Flock(const FlockSettings& settings);
+  Flock(Flock&&) noexcept;
+  Flock& operator=(Flock&&) noexcept;
+  ~Flock() override;
+
+  // Simulation: fixed steps up to time_s, then the instances. Each boid's model +x points along
+  // its velocity and +y up, banked into its turn; its phase advances with its speed (a boid at
+  // twice the cruise speed plays its animation twice as fast).
+  void advanceTo(double time_s) override;
+  std::span<const shader::InstanceData> instances() const override { return instances_; }
+  bool trigger(std::string_view action) override;
+
+  // One fixed step of settings().time_step.
+  void step();
+
+  // The state is kept in the grid's cell order of the last step ("slots"): slot k holds boid
+  // ids()[k]. Before the first step slot k is boid k. instances() are in slot order too.
+  uint32_t size() const { return uint32_t(position_.size()); }
+  std::span<const glm::vec3> positions() const { return position_; }
+  std::span<const glm::vec3> velocities() const { return velocity_; }
+  std::span<const uint32_t> ids() const { return ids_; }
+  std::span<glm::vec3> mutablePositions() { return position_; }  // tests: set up layouts
+  std::span<glm::vec3> mutableVelocities() { return velocity_; }
+  // Boid `id`'s slot (a linear search: for tests and tools, not per frame).
+  uint32_t slotOf(uint32_t id) const;
+  glm::vec3 positionOf(uint32_t id) const { return position_[slotOf(id)]; }
+  glm::vec3 velocityOf(uint32_t id) const { return velocity_[slotOf(id)]; }
+  double time() const { return time_s_; }
+  uint64_t steps() const { return steps_; }
+  // Times the hard boundary had to catch a boid that the soft walls or an obstacle's margin did
+  // not turn in time (0 in a well-tuned flock; the positions stay inside regardless).
+  uint64_t boundaryContacts() const { return contacts_; }
+  bool predatorActive() const { return predator_active_; }
+  glm::vec3 predatorPosition() const { return predator_position_; }
+  glm::vec3 predatorVelocity() const { return predator_velocity_; }
+  void setPredator(bool active);
+  const FlockSettings& settings() const { return settings_; }
+  // Writes instances() from the current state (advanceTo does it; tests call it after step()).
+  void updateInstances();
+
+ private:
+  struct Sorted;  // the boids in the grid's order, structure of arrays
+  void stepRange(unsigned worker, uint32_t begin, uint32_t end);
+
+  FlockSettings settings_;
+  std::vector<glm::vec3> position_, velocity_;
+  std::vector<uint8_t> species_;
+  std::vector<float> scale_, bank_;   // bank: roll about the heading (radians), smoothed
+  std::vector<double> clock_;         // animation time (s): advances at speed / cruise speed
+  std::vector<uint32_t> ids_;         // the boid in each slot
+  std::vector<uint32_t> slot_cell_;   // the grid cell of each slot
+  // The next order's arrays, swapped in each step (kept to allocate nothing once warm).
+  std::vector<glm::vec3> next_position_, next_velocity_;
+  std::vector<uint8_t> next_species_;
+  std::vector<float> next_scale_, next_bank_;
+  std::vector<double> next_clock_;
+  std::vector<uint32_t> next_ids_;
+  std::unique_ptr<Sorted> sorted_;
+  NeighbourGrid grid_;
+  std::vector<shader::InstanceData> instances_;
+  std::vector<uint64_t> worker_contacts_;
+  std::shared_ptr<ThreadPool> pool_;
+  double time_s_ = 0.0, shown_time_s_ = 0.0;  // simulated; last asked by advanceTo
+  uint64_t steps_ = 0, contacts_ = 0;
+  bool predator_active_ = false;
+  glm::vec3 predator_position_{0.0f}, predator_velocity_{0.0f};
+  uint32_t predator_target_ = 0;
+  uint64_t random_state_ = 0;
+};
+
+}  // namespace boxcast

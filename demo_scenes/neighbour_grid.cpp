@@ -1,0 +1,89 @@
+#include "demo_scenes/neighbour_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace boxcast {
+
+void NeighbourGrid::configure(const glm::vec3& lo, const glm::vec3& hi, float cell_size, uint64_t max_cells) {
+  if (!(cell_size > 0.0f) || !std::isfinite(cell_size)) throw std::invalid_argument("grid cell size must be positive");
+  const glm::vec3 extent = hi - lo;
+  if (!(extent.x > 0.0f && extent.y > 0.0f && extent.z > 0.0f)) throw std::invalid_argument("grid box is empty");
+  uint64_t cells = 1;
+  glm::ivec3 dims;
+  for (int a = 0; a < 3; ++a) {
+    const double n = std::ceil(double(extent[a]) / double(cell_size));
+    if (!(n <= double(max_cells))) throw std::invalid_argument("grid too fine for its box");
+    dims[a] = std::max(1, int(n));
+    cells *= uint64_t(dims[a]);
+    if (cells > max_cells) throw std::invalid_argument("grid too fine for its box");
+  }
+  lo_ = lo;
+  cell_size_ = cell_size;
+  inverse_cell_ = 1.0f / cell_size;
+  dims_ = dims;
+  start_.assign(cells + 1, 0);
+}
+
+glm::ivec3 NeighbourGrid::cellCoords(const glm::vec3& p) const {
+  glm::ivec3 c;
+  for (int a = 0; a < 3; ++a) {
+    const float f = (p[a] - lo_[a]) * inverse_cell_;
+    // NaN and anything outside go to the nearest border cell.
+    c[a] = f >= 0.0f ? std::min(int(std::min(f, 1e9f)), dims_[a] - 1) : 0;
+  }
+  return c;
+}
+
+uint32_t NeighbourGrid::cellOf(const glm::vec3& p) const {
+  const glm::ivec3 c = cellCoords(p);
+  return cellIndex(c.x, c.y, c.z);
+}
+
+void NeighbourGrid::build(std::span<const glm::vec3> positions) {
+  const uint32_t n = uint32_t(positions.size());
+  cell_of_.resize(n);
+  sorted_.resize(n);
+  std::fill(start_.begin(), start_.end(), 0u);
+  // Count into start_[c + 1], so the prefix sum leaves start_[c] = the first slot of cell c.
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t c = cellOf(positions[i]);
+    cell_of_[i] = c;
+    ++start_[c + 1];
+  }
+  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  // Scatter with a moving cursor per cell (start_[c] advances to the next cell's start), then
+  // shift back: one array serves as both the offsets and the cursors.
+  for (uint32_t i = 0; i < n; ++i) sorted_[start_[cell_of_[i]]++] = i;
+  for (size_t c = start_.size() - 1; c > 0; --c) start_[c] = start_[c - 1];
+  start_[0] = 0;
+}
+
+std::vector<uint32_t> NeighbourGrid::neighbours(std::span<const glm::vec3> positions, uint32_t i,
+                                                float radius) const {
+  std::vector<uint32_t> out;
+  const glm::vec3 p = positions[i];
+  const float r2 = radius * radius;
+  forEachRun(cellCoords(p), [&](uint32_t begin, uint32_t end) {
+    for (uint32_t s = begin; s < end; ++s) {
+      const uint32_t j = sorted_[s];
+      const glm::vec3 d = positions[j] - p;
+      if (j != i && glm::dot(d, d) < r2) out.push_back(j);
+    }
+  });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<uint32_t> bruteForceNeighbours(std::span<const glm::vec3> positions, uint32_t i, float radius) {
+  std::vector<uint32_t> out;
+  const float r2 = radius * radius;
+  for (uint32_t j = 0; j < positions.size(); ++j) {
+    const glm::vec3 d = positions[j] - positions[i];
+    if (j != i && glm::dot(d, d) < r2) out.push_back(j);
+  }
+  return out;
+}
+
+}  // namespace boxcast
