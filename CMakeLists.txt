@@ -56,6 +56,7 @@ add_subdirectory(core)
 add_subdirectory(baker)
 add_subdirectory(runtime)
 add_subdirectory(demo_scenes)
+add_subdirectory(scene_runner)
 add_subdirectory(tools)
 add_subdirectory(tests)
 

@@ -63,6 +63,10 @@ class Field {
     if (v < lo || v > hi) fail("expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return v;
   }
+  bool flag() const {
+    if (!value_.is_boolean()) fail("expected true or false");
+    return value_.get<bool>();
+  }
   std::string text() const {
     if (!value_.is_string()) fail("expected a string");
     return value_.get<std::string>();
@@ -127,6 +131,74 @@ void readCamera(const Field& f, Scene& scene) {
   }
 }
 
+// "simulation": "flock" and its parameters (README, "Scene files"); every value is checked here,
+// cross-field rules too, so that each error names its field.
+void readFlock(const Field& f, FlockSettings& flock) {
+  if (f.has("radii")) {
+    const Field radii = f["radii"];
+    radii.expectObject({"neighbour", "separation"});
+    if (radii.has("neighbour")) flock.neighbour_radius = float(radii["neighbour"].number(1e-3, 1e6));
+    if (radii.has("separation")) flock.separation_radius = float(radii["separation"].number(1e-3, 1e6));
+    if (flock.separation_radius > flock.neighbour_radius)
+      radii[radii.has("separation") ? "separation" : "neighbour"].fail(
+          "the separation radius must not exceed the neighbour radius");
+  }
+  if (f.has("weights")) {
+    const Field w = f["weights"];
+    w.expectObject({"separation", "alignment", "cohesion", "walls", "obstacles", "predator"});
+    const std::pair<const char*, float*> weights[] = {
+        {"separation", &flock.separation_weight}, {"alignment", &flock.alignment_weight},
+        {"cohesion", &flock.cohesion_weight},     {"walls", &flock.wall_weight},
+        {"obstacles", &flock.obstacle_weight},    {"predator", &flock.predator_weight}};
+    for (const auto& [key, value] : weights)
+      if (w.has(key)) *value = float(w[key].number(0.0, 1e6));
+  }
+  if (f.has("speed")) {
+    const Field speed = f["speed"];
+    speed.expectObject({"min", "max"});
+    if (speed.has("min")) flock.min_speed = float(speed["min"].number(0.0, 1e6));
+    if (speed.has("max")) flock.max_speed = float(speed["max"].number(1e-3, 1e6));
+    if (flock.min_speed > flock.max_speed) speed[speed.has("min") ? "min" : "max"].fail("min must not exceed max");
+  }
+  if (f.has("max_acceleration")) flock.max_acceleration = float(f["max_acceleration"].number(1e-3, 1e6));
+  if (f.has("time_step")) flock.time_step = f["time_step"].number(1e-4, 1.0);
+  if (f.has("wall_margin")) flock.wall_margin = float(f["wall_margin"].number(1e-3, 1e6));
+  if (f.has("domain")) {
+    const Field domain = f["domain"];
+    domain.expectObject({"min", "max"});
+    flock.domain_min = domain["min"].vec<3>(-kBig, kBig);
+    flock.domain_max = domain["max"].vec<3>(-kBig, kBig);
+    if (!glm::all(glm::lessThan(flock.domain_min, flock.domain_max)))
+      domain["max"].fail("expected more than 'min' on every axis");
+  }
+  // The grid has cells the size of the neighbour radius over the domain: refuse a grid too fine.
+  const glm::dvec3 cells = glm::ceil(glm::dvec3(flock.domain_max - flock.domain_min) / double(flock.neighbour_radius));
+  if (cells.x * cells.y * cells.z > double(1u << 26))
+    (f.has("radii") ? f["radii"] : f["domain"]).fail("the domain holds more than 2^26 grid cells of the neighbour radius");
+  if (f.has("obstacles")) {
+    const Field obstacles = f["obstacles"];
+    for (size_t i = 0; i < obstacles.arraySize(); ++i) {
+      const Field o = obstacles[i];
+      o.expectObject({"centre", "radius"});
+      flock.obstacles.push_back({o["centre"].vec<3>(-kBig, kBig), float(o["radius"].number(1e-3, kBig))});
+    }
+  }
+  if (f.has("predator")) {
+    const Field predator = f["predator"];
+    predator.expectObject({"released", "speed", "radius"});
+    if (predator.has("released")) flock.predator = predator["released"].flag();
+    if (predator.has("speed")) flock.predator_speed = float(predator["speed"].number(1e-3, 1e6));
+    if (predator.has("radius")) flock.predator_radius = float(predator["radius"].number(1e-3, 1e6));
+  }
+  if (f.has("scale")) {
+    const Field scale = f["scale"];
+    scale.expectObject({"min", "max"});
+    if (scale.has("min")) flock.min_scale = float(scale["min"].number(1e-6, 1e6));
+    if (scale.has("max")) flock.max_scale = float(scale["max"].number(1e-6, 1e6));
+    if (flock.min_scale > flock.max_scale) scale[scale.has("min") ? "min" : "max"].fail("min must not exceed max");
+  }
+}
+
 SceneInstanceSet readInstanceSet(const Field& f, size_t pack_count) {
   SceneInstanceSet set;
   auto packIndex = [&](const Field& p) {
@@ -134,16 +206,24 @@ SceneInstanceSet readInstanceSet(const Field& f, size_t pack_count) {
     return uint32_t(p.whole(0, int64_t(pack_count) - 1));
   };
   if (f.has("simulation")) {
-    f.expectObject({"simulation", "count", "seed", "packs"});
     set.simulation = f["simulation"].text();
     if (std::find(std::begin(kKnownSimulations), std::end(kKnownSimulations), set.simulation) ==
         std::end(kKnownSimulations))
-      f["simulation"].fail("unknown simulation '" + set.simulation + "' (known: asteroid-ring)");
-    set.count = uint32_t(f["count"].whole(1, 2000000));
+      f["simulation"].fail("unknown simulation '" + set.simulation + "' (known: asteroid-ring, flock)");
+    const bool flock = set.simulation == "flock";
+    if (flock) {
+      f.expectObject({"simulation", "count", "seed", "packs", "radii", "weights", "speed", "max_acceleration",
+                      "time_step", "wall_margin", "domain", "obstacles", "predator", "scale"});
+    } else {
+      f.expectObject({"simulation", "count", "seed", "packs"});
+    }
+    set.count = uint32_t(f["count"].whole(1, flock ? 4000000 : 2000000));
     if (f.has("seed")) set.seed = uint32_t(f["seed"].whole(0, UINT32_MAX));
     const Field packs = f["packs"];
     if (packs.arraySize() == 0) packs.fail("expected at least one pack index");
+    if (flock && packs.arraySize() > 255) packs.fail("a flock has at most 255 species (packs)");
     for (size_t i = 0; i < packs.arraySize(); ++i) set.packs.push_back(packIndex(packs[i]));
+    if (flock) readFlock(f, set.flock);
     return set;
   }
   f.expectObject({"list"});

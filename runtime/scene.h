@@ -10,16 +10,27 @@
 
 #include <glm/glm.hpp>
 
+#include "demo_scenes/flock.h"
 #include "gpu_types.h"
 #include "runtime/camera.h"
 #include "runtime/search_method.h"
 
 namespace boxcast {
 
+// A polygon mesh that animates as a pack does (the ground truth of an animated pack): the frame
+// shown at time T is animationFrame(T, phase 0) of shaders/shared/animation.h, the impostor's rule.
+struct SceneMeshAnimation {
+  std::string deform;               // "swim", "flap" or "wobble": frame k is the mesh deformed (baker/deform.h)
+  std::vector<std::string> frames;  // else a sequence: one mesh file per frame
+  int frame_count = 1;
+  int frames_per_second = 24;
+};
+
 struct SceneMesh {
   std::string source;  // mesh file (resolved against the scene's folder) or "procedural:sphere"
   glm::mat4 model{1.0f};
   glm::vec3 albedo{0.8f};
+  std::optional<SceneMeshAnimation> animation;  // none: the mesh stands still
 };
 
 struct ScenePack {
@@ -29,10 +40,11 @@ struct ScenePack {
 };
 
 struct SceneInstanceSet {
-  std::string simulation;             // "" = listed below; "asteroid-ring" = generated
+  std::string simulation;             // "" = listed below; "asteroid-ring" or "flock" = generated
   uint32_t count = 0;                 // for a simulation
   uint32_t seed = 1;                  // for a simulation
   std::vector<uint32_t> packs;        // for a simulation: the packs its instances spread over
+  FlockSettings flock;                // "flock": its parameters (count, seed, packs: the fields above)
   std::vector<shader::InstanceData> instances;  // listed instances (pack index in scale_pack.w)
 };
 
@@ -57,7 +69,7 @@ struct Scene {
 
 inline const char* const kKnownEffects[] = {"self-shadowing", "shadows",    "reflection",
                                             "refraction",     "absorption", "animation"};
-inline const char* const kKnownSimulations[] = {"asteroid-ring"};
+inline const char* const kKnownSimulations[] = {"asteroid-ring", "flock"};
 
 // The camera at time_s: the path's keys interpolated linearly (held before the first key and
 // after the last), or the fixed camera when there is no path.

@@ -1,4 +1,4 @@
-#include "scene_runner.h"
+#include "scene_runner/scene_runner.h"
 
 #include <unistd.h>
 
@@ -13,18 +13,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "animation.h"
+#include "baker/deform.h"
 #include "baker/mesh_loader.h"
-#include "cli_common.h"
 #include "core/input_error.h"
 #include "core/median.h"
-#include "demo_scenes/asteroid_ring.h"
 #include "demo_scenes/shapes.h"
 #include "runtime/image_files.h"
 #include "runtime/renderer.h"
 #include "runtime/visibility.h"
 #include "runtime/window.h"
+#include "scene_runner/scene_instances.h"
 
-namespace boxcast::cli {
+namespace boxcast {
 namespace {
 
 TriangleMesh sceneMesh(const std::string& source) {
@@ -36,45 +37,21 @@ TriangleMesh sceneMesh(const std::string& source) {
   return loadMesh(source);
 }
 
-// Instances of every set, and the simulations that move some of them.
-class SceneInstances {
- public:
-  explicit SceneInstances(const Scene& scene) {
-    for (const SceneInstanceSet& set : scene.instance_sets) {
-      if (set.simulation.empty()) {
-        fixed_.insert(fixed_.end(), set.instances.begin(), set.instances.end());
-        continue;
-      }
-      AsteroidRingSettings settings;
-      settings.count = set.count;
-      settings.seed = set.seed;
-      settings.pack_count = uint32_t(set.packs.size());
-      rings_.push_back({AsteroidRing(settings), set.packs});
-    }
+// The frames of a scene mesh: one, or every frame of its animation.
+std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
+  if (!m.animation) return {sceneMesh(m.source)};
+  const SceneMeshAnimation& a = *m.animation;
+  std::vector<TriangleMesh> frames;
+  if (!a.deform.empty()) {
+    const TriangleMesh rest = sceneMesh(m.source);
+    const Deformation deformation = deformationFromName(a.deform);
+    for (int k = 0; k < a.frame_count; ++k) frames.push_back(deformFrame(rest, deformation, k, a.frame_count));
+  } else {
+    for (const std::string& file : a.frames) frames.push_back(sceneMesh(file));
   }
-
-  const std::vector<shader::InstanceData>& at(double time_s) {
-    if (rings_.empty()) return fixed_;  // nothing moves: no per-frame copy (and version() stays 1)
-    ++updates_;
-    all_ = fixed_;
-    for (auto& [ring, packs] : rings_) {
-      ring.update(time_s);
-      for (shader::InstanceData inst : ring.instances()) {
-        inst.scale_pack.w = float(packs[size_t(inst.scale_pack.w)]);  // ring pack k -> scene pack
-        all_.push_back(inst);
-      }
-    }
-    return all_;
-  }
-  // Changes whenever at() may have returned different instances (DrawOrder::instances_version):
-  // listed instances never move, so the renderer uploads them once.
-  uint64_t version() const { return rings_.empty() ? 1 : updates_; }
-
- private:
-  uint64_t updates_ = 0;
-  std::vector<shader::InstanceData> fixed_, all_;
-  std::vector<std::pair<AsteroidRing, std::vector<uint32_t>>> rings_;
-};
+  if (frames.empty()) throw InputError(m.source, "an animated mesh without frames");
+  return frames;
+}
 
 // This process's resident memory (Linux /proc/self/statm), in MiB; 0 where it cannot be read.
 double residentMegabytes() {
@@ -93,33 +70,22 @@ size_t coveredPixels(const std::vector<float>& view_depth) {
 
 }  // namespace
 
+int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_per_second) {
+  // makeFrameUniforms' split of the time (whole seconds as 2^24 * high + low, and the fraction),
+  // then the shader's own functions (shaders/shared/animation.h), compiled here as C++.
+  constexpr double kLow = 16777216.0;
+  const double t = std::clamp(time_s, 0.0, kLow * kLow - 1.0);
+  const double whole = std::floor(t);
+  const int n = std::max(frame_count, 1);
+  const int seconds = shader::wholeSecondsModulo(int(std::floor(whole / kLow)), int(std::fmod(whole, kLow)), n);
+  return shader::animationFrame(seconds, float(t - whole), phase_s, n, frames_per_second);
+}
+
 std::string framePath(const std::string& pattern, int frame) {
   if (pattern.find('%') == std::string::npos) return pattern;
   char buf[4096];
   std::snprintf(buf, sizeof(buf), pattern.c_str(), frame);
   return buf;
-}
-
-std::pair<CLI::Option*, CLI::Option*> addImageSizeFlags(CLI::App* cmd, int& width, int& height) {
-  return {cmd->add_option("--width", width, "image width (px)"), cmd->add_option("--height", height, "image height (px)")};
-}
-
-CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run, const std::string& out_help) {
-  cmd->add_option("--out", run.out, out_help);
-  cmd->add_option("--depth-out", run.depth_out, "view depth of the last frame (EXR, world units, +inf = background)");
-  cmd->add_flag("--window", run.window, "show in a window instead of rendering headless");
-  cmd->add_option("--screenshot", run.screenshot, "with --window: save the last frame here");
-  cmd->add_flag("--stats", run.stats, "print frame statistics (JSON)");
-  cmd->add_option("--stats-json", run.stats_json, "write frame statistics (JSON)");
-  cmd->add_flag("--count-fragments", run.count_fragments, "count the fragments that march (debug variant)");
-  cmd->add_flag("!--no-depth-output", run.write_depth, "baseline: no gl_FragDepth (wrong intersections, early-z on)");
-  cmd->add_flag("--frag-depth", run.frag_depth,
-                "true depth by gl_FragDepth instead of the nearest-hit buffer (slower on lavapipe)");
-  cmd->add_option("--occlusion-batches", run.occlusion_batches,
-                  "front-to-back batches with a depth update between them (0 = default)");
-  cmd->add_option("--progress-seconds", run.progress_seconds,
-                  "headless: a progress line on stderr this often while frames render (default 3)");
-  return cmd->add_option("--frames", run.frames, "frames to render (window: 0 = until closed)");
 }
 
 void checkSceneRunFlags(const SceneRunOptions& o) {
@@ -137,7 +103,7 @@ void checkSceneRunFlags(const SceneRunOptions& o) {
     throw InputError("--occlusion-batches", "not with --no-depth-output (the batches exist for the depth output)");
 }
 
-int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs) {
+int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs, SceneRunStats* stats) {
   checkSceneRunFlags(o);
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
@@ -150,9 +116,9 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     throw InputError("--out", "a frame pattern takes one %d (e.g. frame_%04d.png)");
   if (packs.empty())
     for (const ScenePack& p : scene.packs) packs.push_back(readPack(p.path));
-  std::vector<TriangleMesh> meshes;
-  for (const SceneMesh& m : scene.meshes) meshes.push_back(sceneMesh(m.source));
-  SceneInstances instances(scene);
+  std::vector<std::vector<TriangleMesh>> meshes;  // per scene mesh, its frames
+  for (const SceneMesh& m : scene.meshes) meshes.push_back(sceneMeshFrames(m));
+  SceneInstances instances(scene, packs);
 
   VulkanContext ctx(o.window ? Window::contextOptions() : ContextOptions{});
   std::unique_ptr<Window> window;
@@ -176,17 +142,34 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   FrameInput frame;
   frame.light = scene.light;
   frame.clear_color = scene.background;
-  for (size_t i = 0; i < meshes.size(); ++i)
-    frame.meshes.push_back({renderer.addMesh(meshes[i]), scene.meshes[i].model, scene.meshes[i].albedo});
+  std::vector<std::vector<uint32_t>> mesh_frames(meshes.size());
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    for (const TriangleMesh& m : meshes[i]) mesh_frames[i].push_back(renderer.addMesh(m));
+    frame.meshes.push_back({mesh_frames[i][0], scene.meshes[i].model, scene.meshes[i].albedo});
+  }
+  meshes.clear();  // on the GPU now
   // The renderer draws through the sorted indices: the CPU never gathers the instances.
   DrawOrder visible;
   VisibilityScratch scratch;
   size_t instances_total = 0;
-  std::vector<double> visibility_ms;  // CPU: cull + sort per frame
+  std::vector<double> visibility_ms, simulation_ms;  // CPU: cull + sort, simulations, per frame
+  bool triggered = false;
   auto simulate = [&](double time_s, FrameInput& f) {
     f.time_s = time_s;
     if (!window) f.camera = cameraAt(scene, time_s);  // a window's camera belongs to the user
+    // The animated meshes show the frame the impostors' rule picks at this time (phase 0).
+    for (size_t i = 0; i < mesh_frames.size(); ++i)
+      if (const auto& a = scene.meshes[i].animation)
+        f.meshes[i].mesh = mesh_frames[i][size_t(animationFrameAt(time_s, 0.0f, int(mesh_frames[i].size()),
+                                                                  a->frames_per_second))];
+    if (window ? window->keyTapped('F') : (!triggered && o.trigger_at_s >= 0.0 && time_s >= o.trigger_at_s)) {
+      triggered = true;
+      instances.trigger(o.trigger_action);
+    }
+    const auto simulation_start = std::chrono::steady_clock::now();
     const std::vector<shader::InstanceData>& all = instances.at(time_s);
+    simulation_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - simulation_start).count());
     instances_total = all.size();
     const glm::mat4 view = f.camera.view();
     const glm::mat4 view_proj =
@@ -237,6 +220,10 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   if (!o.depth_out.empty())
     writeDepthImage(o.depth_out, renderer.width(), renderer.height(), renderer.readViewDepth());
 
+  if (stats) {
+    *stats = {ctx.deviceName(), o.frames, median(frame_ms), median(impostor_ms), median(mesh_ms),
+              median(simulation_ms), median(visibility_ms), instances_total, visible.order.size()};
+  }
   if (o.stats || !o.stats_json.empty()) {
     nlohmann::json s;
     s["device"] = ctx.deviceName();
@@ -248,6 +235,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     s["instances_total"] = instances_total;
     s["instances_drawn"] = visible.order.size();
     s["cpu_visibility_ms"] = median(visibility_ms);
+    s["cpu_simulation_ms"] = median(simulation_ms);
     s["covered_pixels"] = coveredPixels(renderer.readViewDepth());
     if (o.count_fragments) s["shaded_fragments"] = renderer.lastShadedFragments();
     s["search"] = searchMethodName(scene.search);
@@ -273,4 +261,4 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   return validationStatus(ctx);
 }
 
-}  // namespace boxcast::cli
+}  // namespace boxcast

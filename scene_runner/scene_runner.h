@@ -1,18 +1,17 @@
-// Runs a Scene: loads its packs and meshes, simulates, culls and sorts, renders N frames headless
-// (or in a window), writes images and statistics. `render --pack` builds a one-object Scene and
-// comes through here too, so both paths behave the same.
+// Runs a Scene: loads its packs and meshes, advances its simulations (demo_scenes/simulation.h),
+// culls and sorts, renders N frames headless (or in a window), writes images and statistics.
+// `render --pack` builds a one-object Scene and comes through here too, so both paths behave the
+// same; the command line (tools/scene_flags.h) only fills SceneRunOptions from its flags.
 #pragma once
 
 #include <string>
-#include <utility>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "core/pack.h"
 #include "runtime/scene.h"
+#include "scene_runner/validation_status.h"
 
-namespace boxcast::cli {
+namespace boxcast {
 
 struct SceneRunOptions {
   int frames = 1;
@@ -31,27 +30,40 @@ struct SceneRunOptions {
   int occlusion_batches = 0;
   // Headless runs of several frames print a progress line on stderr this often (seconds).
   double progress_seconds = 3.0;
+  // Headless: the simulations' action (Simulation::trigger) at the first frame at or after this
+  // time (s), e.g. the flock's predator released mid-run; < 0: never. A window triggers on a key.
+  double trigger_at_s = -1.0;
+  std::string trigger_action = "predator";
 };
 
-// --width and --height (the image's size in pixels) into `width` and `height`. Returns the two
-// options, for a command that tells a given size from its default (->count()).
-std::pair<CLI::Option*, CLI::Option*> addImageSizeFlags(CLI::App* cmd, int& width, int& height);
+// What a headless run measured (the figures --stats prints), for a program or bench that runs a
+// scene and wants them as numbers.
+struct SceneRunStats {
+  std::string device;
+  int frames = 0;
+  double frame_ms_median = 0.0;     // GPU timestamps
+  double impostor_ms_median = 0.0, mesh_ms_median = 0.0;
+  double cpu_simulation_ms = 0.0;   // the simulations' advance, per frame (median)
+  double cpu_visibility_ms = 0.0;   // cull and sort, per frame (median)
+  size_t instances_total = 0, instances_drawn = 0;
+};
 
-// The flags every scene-running command shares: --out (its help text `out_help`, which names the
-// command's default), --depth-out, --window, --screenshot, --stats, --stats-json,
-// --count-fragments, --no-depth-output, --frag-depth, --occlusion-batches. Returns --frames, whose
-// default differs per command (the caller checks ->count()).
-CLI::Option* addSceneRunFlags(CLI::App* cmd, SceneRunOptions& run, const std::string& out_help);
-
-// Refuses flags that the chosen way of running would ignore (--out with --window, --screenshot
+// Refuses options that the chosen way of running would ignore (--out with --window, --screenshot
 // without it, ...), so that nothing a user asked for is silently dropped. runScene calls it too;
-// a command calls it first to name a bad combination before any work.
+// a command calls it first to name a bad combination before any work. Errors name the flag.
 void checkSceneRunFlags(const SceneRunOptions& options);
 
 // `packs` may hold the scene's packs already read (same order as scene.packs); else they are read.
-int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pack> packs = {});
+// Returns the process exit status (validationStatus at the end).
+// Headless runs fill `stats` when given.
+int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pack> packs = {},
+             SceneRunStats* stats = nullptr);
+
+// The animation frame an instance of phase phase_s shows at time_s: what the impostor shader
+// computes from the frame uniforms (and what an animated SceneMesh shows, at phase 0).
+int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_per_second);
 
 // The file name for frame f of `pattern` (printf-style with one %d), or the pattern itself.
 std::string framePath(const std::string& pattern, int frame);
 
-}  // namespace boxcast::cli
+}  // namespace boxcast

@@ -11,12 +11,6 @@
 
 namespace boxcast::cli {
 
-int validationStatus(const VulkanContext& ctx) {
-  if (!ctx.validationEnabled() || ctx.validationErrors() == 0) return 0;
-  std::fprintf(stderr, "boxcast: %u Vulkan validation errors (see above)\n", ctx.validationErrors());
-  return 1;
-}
-
 glm::vec3 parseVec3(const std::string& flag, const std::string& text) {
   glm::vec3 v;
   std::istringstream in(text);

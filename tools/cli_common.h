@@ -8,9 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <glm/glm.hpp>
 
-namespace boxcast {
-class VulkanContext;
-}
+#include "scene_runner/validation_status.h"
 
 namespace boxcast::cli {
 
@@ -29,10 +27,8 @@ int worseExitStatus(int a, int b);
 // Where the demo keeps baked packs and writes its images: beside the build's tools/ folder.
 std::string buildFolder();
 
-// With the validation layers on (BOXCAST_VALIDATION=1), any error they reported fails the run:
-// images made by a run that misused Vulkan cannot be trusted. 0, or 1 after one line on stderr
-// (the same line and status as a bench's).
-int validationStatus(const VulkanContext& ctx);
+// scene_runner/validation_status.h: 0, or 1 after one line when the validation layers reported.
+using boxcast::validationStatus;
 
 // Subcommands register their flags on `app` and return what runs them.
 using Runner = std::function<int()>;

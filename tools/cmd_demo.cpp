@@ -1,6 +1,7 @@
 // boxcast demo asteroid-ring: asteroids baked on first run (cached in the build folder), orbiting
-// a polygon planet; culled and sorted front to back on the CPU every frame. The scene is built
-// here and run like any scene file (scene_runner.h).
+// a polygon planet; culled and sorted front to back on the CPU every frame.
+// boxcast demo flock: a school of animated fish steered by boids around rocks, birds above
+// (flock_scene.h). Each scene is built here and run like any scene file (scene_runner.h).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -8,7 +9,8 @@
 #include "asteroid_packs.h"
 #include "cli_common.h"
 #include "core/input_error.h"
-#include "scene_runner.h"
+#include "flock_scene.h"
+#include "scene_flags.h"
 
 namespace boxcast::cli {
 namespace {
@@ -16,19 +18,54 @@ namespace {
 struct DemoOptions {
   std::string scene = "asteroid-ring";
   int instances = 10000;
+  int boids = 10000;
+  double predator_at = -1.0;
+  uint32_t seed = 1;
   int width = 1024, height = 768;
   SceneRunOptions run;
   CLI::Option* frames_flag = nullptr;
+  CLI::Option* instances_flag = nullptr;
+  CLI::Option* boids_flag = nullptr;
+  CLI::Option* predator_flag = nullptr;
 };
 
+void defaultFrames(const DemoOptions& o, SceneRunOptions& run) {
+  if (!run.window && !o.frames_flag->count()) run.frames = 10;
+  if (run.window && !o.frames_flag->count()) run.frames = 0;  // until closed
+}
+
+int runFlockDemo(const DemoOptions& o) {
+  if (o.instances_flag->count()) throw InputError("--instances", "not for the flock (its count is --boids)");
+  if (o.boids < 1 || o.boids > 4000000) throw InputError("--boids", "expected 1..4000000");
+  if (o.predator_flag->count() && !(o.predator_at >= 0.0 && o.predator_at < 1e6))
+    throw InputError("--predator-at", "expected a time in seconds >= 0");
+  if (o.predator_flag->count() && o.run.window)
+    throw InputError("--predator-at", "headless only (in the window, F releases the predator)");
+  std::vector<Pack> packs;
+  const Scene scene = flockScene({o.boids, o.width, o.height, o.seed, false}, packs);
+  SceneRunOptions run = o.run;
+  if (!run.window && run.out.empty()) run.out = (std::filesystem::path(buildFolder()) / "flock.png").string();
+  defaultFrames(o, run);
+  run.trigger_at_s = o.predator_at;
+  run.trigger_action = "predator";
+  std::printf("flock: %d fish and %u birds around three rocks, %dx%d%s\n", o.boids,
+              scene.instance_sets[1].count, o.width, o.height,
+              run.window ? " (drag: orbit, F: release or recall the predator)" : "");
+  const int status = runScene(scene, run, std::move(packs));
+  if (!run.window) std::printf("image: %s\n", framePath(run.out, run.frames - 1).c_str());
+  return status;
+}
+
 int runDemo(const DemoOptions& o) {
-  if (o.scene != "asteroid-ring")
-    throw InputError("demo", "unknown scene '" + o.scene + "' (available: asteroid-ring)");
-  if (o.instances < 1 || o.instances > 2000000) throw InputError("--instances", "expected 1..2000000");
+  if (o.scene != "asteroid-ring" && o.scene != "flock")
+    throw InputError("demo", "unknown scene '" + o.scene + "' (available: asteroid-ring, flock)");
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
     throw InputError("--width/--height", "expected 16..8192");
   checkSceneRunFlags(o.run);
-
+  if (o.scene == "flock") return runFlockDemo(o);
+  if (o.boids_flag->count()) throw InputError("--boids", "only for the flock (the ring's count is --instances)");
+  if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
+  if (o.instances < 1 || o.instances > 2000000) throw InputError("--instances", "expected 1..2000000");
   const std::filesystem::path build = buildFolder();
   Scene scene;
   scene.width = o.width;
@@ -56,8 +93,7 @@ int runDemo(const DemoOptions& o) {
 
   SceneRunOptions run = o.run;
   if (!run.window && run.out.empty()) run.out = (build / "asteroid_ring.png").string();
-  if (!run.window && !o.frames_flag->count()) run.frames = 10;
-  if (run.window && !o.frames_flag->count()) run.frames = 0;  // until closed
+  defaultFrames(o, run);
   std::printf("asteroid ring: %d asteroids around a polygon planet, %dx%d\n", o.instances, o.width, o.height);
   const int status = runScene(scene, run, std::move(packs));
   if (!run.window) std::printf("image: %s\n", framePath(run.out, run.frames - 1).c_str());
@@ -69,11 +105,14 @@ int runDemo(const DemoOptions& o) {
 Runner addDemoCommand(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand("demo", "run a demo scene (default asteroid-ring)");
-  cmd->add_option("scene", o->scene, "asteroid-ring");
-  cmd->add_option("--instances", o->instances, "number of asteroids");
+  cmd->add_option("scene", o->scene, "asteroid-ring or flock");
+  o->instances_flag = cmd->add_option("--instances", o->instances, "asteroid-ring: number of asteroids");
+  o->boids_flag = cmd->add_option("--boids", o->boids, "flock: number of fish (default 10000)");
+  o->predator_flag = cmd->add_option("--predator-at", o->predator_at, "flock, headless: release the predator at this time (s)");
+  cmd->add_option("--seed", o->seed, "flock: random seed");
   addImageSizeFlags(cmd, o->width, o->height);
   o->frames_flag = addSceneRunFlags(
-      cmd, o->run, "headless: image (default build/asteroid_ring.png; a %04d pattern keeps every frame)");
+      cmd, o->run, "headless: image (default build/asteroid_ring.png or build/flock.png; a %04d pattern keeps every frame)");
   return [o] { return runDemo(*o); };
 }
 

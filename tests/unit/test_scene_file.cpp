@@ -141,3 +141,97 @@ TEST(SceneFile, LoadSceneResolvesPathsAgainstTheScenesFolderAndNamesAMissingFile
 
 }  // namespace
 }  // namespace boxcast
+
+namespace boxcast {
+namespace {
+
+const char* kFlockScene = R"({
+  "camera": {"eye": [0, 2, 40], "target": [0, 0, 0]},
+  "packs": [{"path": "fish.pack"}, {"path": "bird.pack"}],
+  "instances": [{"simulation": "flock", "count": 2500, "seed": 9, "packs": [0, 1],
+                 "radii": {"neighbour": 3, "separation": 1},
+                 "weights": {"separation": 5, "alignment": 1.5, "cohesion": 0.5, "walls": 30, "obstacles": 50, "predator": 20},
+                 "speed": {"min": 1, "max": 4}, "max_acceleration": 9, "time_step": 0.01, "wall_margin": 3,
+                 "domain": {"min": [-20, -5, -20], "max": [20, 5, 20]},
+                 "obstacles": [{"centre": [0, 0, 0], "radius": 2}, {"centre": [5, 1, 5], "radius": 1.5}],
+                 "predator": {"released": true, "speed": 6, "radius": 7},
+                 "scale": {"min": 0.5, "max": 1.5}}]
+})";
+
+TEST(SceneFile, FlockParametersParseToWhatTheySay) {
+  const Scene s = parseScene(kFlockScene, "flock.json");
+  ASSERT_EQ(s.instance_sets.size(), 1u);
+  const SceneInstanceSet& set = s.instance_sets[0];
+  EXPECT_EQ(set.simulation, "flock");
+  EXPECT_EQ(set.count, 2500u);
+  EXPECT_EQ(set.seed, 9u);
+  EXPECT_EQ(set.packs, (std::vector<uint32_t>{0, 1}));
+  const FlockSettings& f = set.flock;
+  EXPECT_FLOAT_EQ(f.neighbour_radius, 3.0f);
+  EXPECT_FLOAT_EQ(f.separation_radius, 1.0f);
+  EXPECT_FLOAT_EQ(f.separation_weight, 5.0f);
+  EXPECT_FLOAT_EQ(f.alignment_weight, 1.5f);
+  EXPECT_FLOAT_EQ(f.cohesion_weight, 0.5f);
+  EXPECT_FLOAT_EQ(f.wall_weight, 30.0f);
+  EXPECT_FLOAT_EQ(f.obstacle_weight, 50.0f);
+  EXPECT_FLOAT_EQ(f.predator_weight, 20.0f);
+  EXPECT_FLOAT_EQ(f.min_speed, 1.0f);
+  EXPECT_FLOAT_EQ(f.max_speed, 4.0f);
+  EXPECT_FLOAT_EQ(f.max_acceleration, 9.0f);
+  EXPECT_DOUBLE_EQ(f.time_step, 0.01);
+  EXPECT_FLOAT_EQ(f.wall_margin, 3.0f);
+  EXPECT_EQ(f.domain_min, glm::vec3(-20, -5, -20));
+  EXPECT_EQ(f.domain_max, glm::vec3(20, 5, 20));
+  ASSERT_EQ(f.obstacles.size(), 2u);
+  EXPECT_EQ(f.obstacles[1].centre, glm::vec3(5, 1, 5));
+  EXPECT_FLOAT_EQ(f.obstacles[1].radius, 1.5f);
+  EXPECT_TRUE(f.predator);
+  EXPECT_FLOAT_EQ(f.predator_speed, 6.0f);
+  EXPECT_FLOAT_EQ(f.predator_radius, 7.0f);
+  EXPECT_FLOAT_EQ(f.min_scale, 0.5f);
+  EXPECT_FLOAT_EQ(f.max_scale, 1.5f);
+}
+
+TEST(SceneFile, EveryBadFlockValueIsNamed) {
+  const std::string head = R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]}, "packs": [{"path": "a"}], "instances": [{"simulation": "flock", "count": 10, "packs": [0], )";
+  auto refused = [&](const std::string& fields, const std::string& field) {
+    SCOPED_TRACE(fields);
+    try {
+      parseScene(head + fields + "}]}", "flock.json");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("flock.json"), std::string::npos) << what;
+      EXPECT_NE(what.find(field), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << "one line";
+    }
+  };
+  refused(R"("radii": {"neighbour": 0})", "instances[0].radii.neighbour");
+  refused(R"("radii": {"neighbour": 1, "separation": 2})", "instances[0].radii.separation");
+  refused(R"("radii": {"sight": 1})", "unknown key 'sight'");
+  refused(R"("weights": {"cohesion": -1})", "instances[0].weights.cohesion");
+  refused(R"("weights": {"alignment": "lots"})", "instances[0].weights.alignment");
+  refused(R"("speed": {"min": 5, "max": 2})", "instances[0].speed.min");
+  refused(R"("speed": {"max": 0})", "instances[0].speed.max");
+  refused(R"("time_step": 0)", "instances[0].time_step");
+  refused(R"("domain": {"min": [0, 0, 0], "max": [10, 0, 10]})", "instances[0].domain.max");
+  refused(R"("domain": {"min": [0, 0, 0]})", "missing 'max'");
+  refused(R"("domain": {"min": [-1e6, -1e6, -1e6], "max": [1e6, 1e6, 1e6]})", "grid cells");
+  refused(R"("obstacles": [{"centre": [0, 0, 0], "radius": 0}])", "instances[0].obstacles[0].radius");
+  refused(R"("obstacles": [{"centre": [0, 0], "radius": 1}])", "instances[0].obstacles[0].centre");
+  refused(R"("predator": {"released": 1})", "instances[0].predator.released");
+  refused(R"("scale": {"min": 2, "max": 1})", "instances[0].scale.min");
+  refused(R"("seed": -1)", "instances[0].seed");
+  refused(R"("flap": 1)", "unknown key 'flap'");
+  // The ring takes none of the flock's keys.
+  try {
+    parseScene(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]}, "packs": [{"path": "a"}], "instances": [{"simulation": "asteroid-ring", "count": 10, "packs": [0], "radii": {}}]})",
+               "ring.json");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'radii'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace boxcast

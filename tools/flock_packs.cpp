@@ -1,0 +1,59 @@
+#include "flock_packs.h"
+
+#include <cstdio>
+
+#include "baker/bake_pack.h"
+#include "baker/deform.h"
+#include "cli_common.h"
+#include "core/input_error.h"
+#include "demo_scenes/creatures.h"
+
+namespace boxcast::cli {
+
+std::string speciesName(Species species) {
+  switch (species) {
+    case Species::kSlenderFish: return "fish_slender";
+    case Species::kDeepFish: return "fish_deep";
+    case Species::kBird: return "bird";
+  }
+  return "?";
+}
+
+TriangleMesh speciesMesh(Species species) {
+  switch (species) {
+    case Species::kSlenderFish: return makeFish(0);
+    case Species::kDeepFish: return makeFish(1);
+    case Species::kBird: return makeBird();
+  }
+  return {};
+}
+
+std::filesystem::path speciesPackFolder(Species species) {
+  return std::filesystem::path(buildFolder()) / "demo_cache" / speciesName(species);
+}
+
+// A cached pack is reused only if it loads and was baked from the same mesh (the generator's
+// output, by its hash: a change to the generator rebakes) and the same settings.
+Pack speciesPack(Species species, const std::filesystem::path& dir) {
+  BakeSettings settings;
+  settings.planar.resolution = 96;  // a fish is a few dozen pixels across in the demo
+  settings.bake_cube = false;
+  settings.deform = species == Species::kBird ? Deformation::kFlap : Deformation::kSwim;
+  settings.frame_count = kCreatureFrames;
+  settings.frames_per_second = kCreatureFps;
+  const std::string source = "procedural:" + speciesName(species);
+  const std::string canonical = settings.canonical();
+  const TriangleMesh mesh = speciesMesh(species);
+  try {
+    Pack cached = readPack(dir);
+    if (cached.manifest.source_mesh == source && cached.manifest.source_hash == meshHash(mesh) &&
+        cached.manifest.settings_hash == fnv1a64Hex(canonical.data(), canonical.size()))
+      return cached;
+  } catch (const InputError&) {
+    // not baked yet, or by an older build: bake it again
+  }
+  std::printf("baking %s into %s\n", speciesName(species).c_str(), dir.string().c_str());
+  return bakePackFromMesh(mesh, source, dir, settings);
+}
+
+}  // namespace boxcast::cli
