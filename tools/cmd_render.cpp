@@ -1,16 +1,18 @@
 // boxcast render (SCENE.json | --pack PACK [--mesh MESH]) [--mode impostor|mesh]: a scene file, or
 // one object seen by one camera. `--mode mesh` rasterises the source mesh with the same camera
-// and shading: the ground truth. Both paths run through runScene.
+// and shading: the ground truth, and of an animated pack the mesh of the frame shown at each
+// frame's time. Both paths run through runScene.
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <tuple>
 
+#include "baker/mesh_sequence.h"
 #include "cli_common.h"
 #include "core/input_error.h"
 #include "core/pack.h"
 #include "runtime/gpu_assets.h"
-#include "scene_runner.h"
+#include "scene_flags.h"
 
 namespace boxcast::cli {
 namespace {
@@ -48,6 +50,29 @@ void applyMarchFlags(const RenderOptions& o, Scene& scene) {
 // The baker's grey for meshes without colours, so both modes shade alike.
 constexpr glm::vec3 kGroundTruthAlbedo{0.75f};
 
+// The ground truth of an animated pack animates too: the mesh of the frame the impostor shows at
+// that time (the deformation of the rest mesh, or the sequence's file). A --mesh given for a
+// sequence is one still mesh; for a deformation it is the rest mesh deformed.
+std::optional<SceneMeshAnimation> meshAnimation(const Pack& pack, bool mesh_given) {
+  if (!pack.manifest.animation) return std::nullopt;
+  const Animation& a = *pack.manifest.animation;
+  SceneMeshAnimation out;
+  out.frame_count = a.frame_count;
+  out.frames_per_second = int(a.frames_per_second);
+  if (a.source.rfind("deform ", 0) == 0) {
+    out.deform = a.source.substr(7);
+  } else if (a.source.rfind("sequence ", 0) == 0) {
+    if (mesh_given) return std::nullopt;
+    for (const auto& path : sequenceFrames(a.source.substr(9), a.frame_count)) out.frames.push_back(path.string());
+    if (int(out.frames.size()) != a.frame_count)
+      throw InputError(a.source.substr(9), "the sequence has " + std::to_string(out.frames.size()) +
+                                               " frames, the pack " + std::to_string(a.frame_count));
+  } else {
+    throw InputError(pack.manifest.source_mesh, "unknown animation source '" + a.source + "'");
+  }
+  return out;
+}
+
 // One object at the origin, seen from --eye (default: off a diagonal, far enough to see it all).
 Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
   const std::optional<glm::vec3> eye =
@@ -72,8 +97,9 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
     one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
     scene.instance_sets.push_back(one);
   } else {
-    scene.meshes.push_back({o.mesh.empty() ? pack.manifest.source_mesh : o.mesh, glm::mat4(1.0f),
-                            kGroundTruthAlbedo});
+    SceneMesh mesh{o.mesh.empty() ? pack.manifest.source_mesh : o.mesh, glm::mat4(1.0f), kGroundTruthAlbedo};
+    mesh.animation = meshAnimation(pack, !o.mesh.empty());
+    scene.meshes.push_back(mesh);
   }
   return scene;
 }
