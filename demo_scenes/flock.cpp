@@ -156,6 +156,7 @@ void checkFlockSettings(const FlockSettings& s) {
   require(s.min_scale > 0 && s.min_scale <= s.max_scale, "scales must satisfy 0 < min_scale <= max_scale");
   require(s.pack_scale.empty() || s.pack_scale.size() == s.pack_count, "pack_scale needs one entry per pack");
   require(s.animation_period_s >= 0, "animation_period_s must be >= 0");
+  require(s.settle_s >= 0 && s.settle_s <= 3600, "settle_s must be in [0, 3600] s");
 }
 
 glm::vec3 flockDomainHalfSize(uint32_t count, float neighbour_radius, float per_neighbourhood, float aspect_y) {
@@ -206,6 +207,9 @@ Flock::Flock(const FlockSettings& settings) : settings_(settings), sorted_(std::
   const unsigned threads = ThreadPool::resolveThreads(s.threads);
   worker_contacts_.assign(threads, 0);
   if (threads > 1) pool_ = std::make_shared<ThreadPool>();
+  const uint64_t settle_steps = uint64_t(std::floor(s.settle_s / s.time_step + 1e-9));
+  for (uint64_t i = 0; i < settle_steps; ++i) step();
+  steps_ = 0, time_s_ = 0.0;  // the settling happened before time 0
   updateInstances();
 }
 

@@ -61,6 +61,9 @@ struct FlockSettings {
   // Instance phases are wrapped modulo this (the packs' animation loop, frame_count / fps
   // seconds) so they stay small; 0: not wrapped.
   double animation_period_s = 0.0;
+  // Seconds simulated before time 0 (in fixed steps, when the flock is made), so that a scene
+  // opens on a school that has formed rather than on the random start.
+  double settle_s = 0.0;
   unsigned threads = 0;  // 0: one per hardware thread
   NeighbourSearch search = NeighbourSearch::kGrid;
 };

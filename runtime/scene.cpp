@@ -163,6 +163,7 @@ void readFlock(const Field& f, FlockSettings& flock) {
   if (f.has("max_acceleration")) flock.max_acceleration = float(f["max_acceleration"].number(1e-3, 1e6));
   if (f.has("time_step")) flock.time_step = f["time_step"].number(1e-4, 1.0);
   if (f.has("wall_margin")) flock.wall_margin = float(f["wall_margin"].number(1e-3, 1e6));
+  if (f.has("settle")) flock.settle_s = f["settle"].number(0.0, 3600.0);
   if (f.has("domain")) {
     const Field domain = f["domain"];
     domain.expectObject({"min", "max"});
@@ -213,7 +214,7 @@ SceneInstanceSet readInstanceSet(const Field& f, size_t pack_count) {
     const bool flock = set.simulation == "flock";
     if (flock) {
       f.expectObject({"simulation", "count", "seed", "packs", "radii", "weights", "speed", "max_acceleration",
-                      "time_step", "wall_margin", "domain", "obstacles", "predator", "scale"});
+                      "time_step", "wall_margin", "settle", "domain", "obstacles", "predator", "scale"});
     } else {
       f.expectObject({"simulation", "count", "seed", "packs"});
     }

@@ -31,6 +31,8 @@ Scene flockScene(const FlockSceneOptions& o, std::vector<Pack>& packs) {
   fish.separation_radius = 0.9f;
   fish.pack_scale = {1.0f, 1.4f};  // the deep-bodied species is larger
   fish.predator = o.predator;
+  // Open on a school that has formed: a few seconds settled first, where that costs little.
+  fish.settle_s = o.boids <= 20000 ? 4.0 : 0.0;
   const glm::vec3 half = flockDomainHalfSize(uint32_t(o.boids), fish.neighbour_radius, 1.5f, 0.25f);
   fish.domain_min = -half;
   fish.domain_max = half;
@@ -71,7 +73,7 @@ Scene flockScene(const FlockSceneOptions& o, std::vector<Pack>& packs) {
 
   // From the side and a little above the school, the birds' layer at the top of the picture.
   scene.camera.target = {0.0f, 0.3f * half.y, 0.0f};
-  scene.camera.eye = {0.0f, 0.9f * half.y, 1.55f * half.x};
+  scene.camera.eye = {0.0f, 1.1f * half.y, 1.9f * half.x};
   scene.camera.fov_y_degrees = 50.0f;
   scene.camera.near_plane = 0.1f;
   return scene;

@@ -1,4 +1,4 @@
-// `boxcast bench instances --quick` and `boxcast bench fill --quick` end to end, as a user runs
+// `boxcast bench instances|fill|boids --quick` end to end, as a user runs
 // them: the real binary under validation (a validation error makes a bench exit 1), its header,
 // progress, CSV and PNG, and numbers that mean something: every drawn row has a positive, finite
 // time and fill rate and covers pixels; the polygon peer covers what the impostors cover; the
@@ -172,6 +172,38 @@ TEST_F(BenchCli, FillQuickMeasuresEverySearchMethodBelowTheCeiling) {
   }
 }
 
+// The flock's bench: ms per step on the grid and by brute force on each thread count, and the
+// demo's frame rendered; the grid beats brute force already at 4k boids.
+TEST_F(BenchCli, BoidsQuickStepsGridAndBruteForceAndRendersTheFlock) {
+  const CliRun r = boxcast("bench boids --quick --csv boids.csv --plot boids.png");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("boxcast bench boids"), std::string::npos);
+  EXPECT_NE(r.out.find("device: llvmpipe"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("brute force: up to 4000 boids"), std::string::npos) << "settings are printed: " << r.out;
+  EXPECT_NE(r.err.find("[boids 100%"), std::string::npos) << "progress reaches the end: " << r.err;
+  EXPECT_TRUE(isPng(dir_ / "boids.png"));
+  const Csv csv = readCsv(dir_ / "boids.csv");
+  EXPECT_TRUE(hasComment(csv, "# device: llvmpipe"));
+  std::set<std::string> cases;
+  size_t frames = 0;
+  for (const Row& row : csv.rows) {
+    if (row.at("what") == "frame") {
+      ++frames;
+      EXPECT_GT(number(row, "frame_ms"), 0.0);
+      EXPECT_GT(number(row, "drawn"), 100.0) << "the flock is in view";
+      EXPECT_GE(number(row, "cpu_simulation_ms"), 0.0);
+      continue;
+    }
+    cases.insert(row.at("boids") + "/" + row.at("search") + "/" + row.at("threads"));
+    EXPECT_GT(number(row, "ms_per_step"), 0.0);
+    EXPECT_GT(number(row, "neighbours_mean"), 1.0) << "a flock at the demo's density has neighbours";
+    if (row.at("search") == "brute force" && row.at("boids") == "4000")
+      EXPECT_GT(number(row, "grid_speedup"), 2.0) << "the grid should win at 4k boids";
+  }
+  EXPECT_EQ(cases.size(), 8u);  // 1k and 4k, grid and brute force, 1 and 2 threads
+  EXPECT_EQ(frames, 1u);
+}
+
 TEST_F(BenchCli, BadFlagsAreOneLineAndExitTwoBeforeAnyWork) {
   struct Case {
     const char* args;
@@ -187,6 +219,10 @@ TEST_F(BenchCli, BadFlagsAreOneLineAndExitTwoBeforeAnyWork) {
       {"bench fill --resolutions 640by480", "--resolutions"},
       {"bench fill --methods bogus", "--methods"},
       {"bench fill --plot no_such_folder/x.png", "no_such_folder"},
+      {"bench boids --counts 0", "--counts"},
+      {"bench boids --threads 0", "--threads"},
+      {"bench boids --render 0", "--render"},
+      {"bench boids --csv no_such_folder/x.csv", "no_such_folder"},
   };
   for (const Case& c : cases) {
     const CliRun r = boxcast(c.args);

@@ -141,6 +141,28 @@ TEST_F(CliErrors, ExitStatusSaysWhoseFaultItIs) {
 }
 
 // Each of these was silently ignored: now each is refused before any work, naming the flag.
+// The flock's own values: one line naming the flag or the scene file's field, exit 2, before any
+// bake or render.
+TEST_F(CliErrors, BadFlockValuesAreNamed) {
+  write("flock.json", R"({"camera": {"eye": [0, 0, 50], "target": [0, 0, 0]}, "packs": [{"path": "p"}],
+    "instances": [{"simulation": "flock", "count": 100, "packs": [0], "radii": {"neighbour": 1, "separation": 3}}]})");
+  const struct {
+    const char* args;
+    const char* names;
+  } cases[] = {
+      {"demo flock --boids 0", "boxcast: --boids"},
+      {"demo flock --boids 5000000", "boxcast: --boids"},
+      {"demo flock --predator-at -1", "boxcast: --predator-at"},
+      {"demo shoal", "boxcast: demo: unknown scene 'shoal'"},
+      {"render flock.json --out x.png", "flock.json: field 'instances[0].radii.separation'"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    expectOneLineError(boxcast(c.args), c.names);
+    EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+  }
+}
+
 TEST_F(CliErrors, FlagsTheRunWouldIgnoreAreRefused) {
   write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   write("scene.json", R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]}})");
@@ -171,6 +193,11 @@ TEST_F(CliErrors, FlagsTheRunWouldIgnoreAreRefused) {
       {"render --pack p --out x.png --occlusion-batches 4 --no-depth-output", "boxcast: --occlusion-batches"},
       {"demo --window --out x.png", "boxcast: --out"},
       {"demo --screenshot s.png", "boxcast: --screenshot"},
+      // the flock's count is --boids, the ring's --instances; the predator key is the window's
+      {"demo flock --instances 5", "boxcast: --instances"},
+      {"demo --boids 5", "boxcast: --boids"},
+      {"demo --predator-at 1", "boxcast: --predator-at"},
+      {"demo flock --window --predator-at 1", "boxcast: --predator-at"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.args);

@@ -85,7 +85,9 @@ TEST(NeighbourGrid, CountingSortIsStableAndCoversEveryPoint) {
     if (k > 0) {
       const uint32_t previous = grid.sorted()[k - 1];
       ASSERT_LE(grid.cells()[previous], grid.cells()[i]);
-      if (grid.cells()[previous] == grid.cells()[i]) ASSERT_LT(previous, i) << "not stable";
+      if (grid.cells()[previous] == grid.cells()[i]) {
+        ASSERT_LT(previous, i) << "not stable";
+      }
     }
   }
   EXPECT_EQ(std::count(seen.begin(), seen.end(), true), long(points.size()));

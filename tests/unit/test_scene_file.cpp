@@ -151,7 +151,7 @@ const char* kFlockScene = R"({
   "instances": [{"simulation": "flock", "count": 2500, "seed": 9, "packs": [0, 1],
                  "radii": {"neighbour": 3, "separation": 1},
                  "weights": {"separation": 5, "alignment": 1.5, "cohesion": 0.5, "walls": 30, "obstacles": 50, "predator": 20},
-                 "speed": {"min": 1, "max": 4}, "max_acceleration": 9, "time_step": 0.01, "wall_margin": 3,
+                 "speed": {"min": 1, "max": 4}, "max_acceleration": 9, "time_step": 0.01, "wall_margin": 3, "settle": 2,
                  "domain": {"min": [-20, -5, -20], "max": [20, 5, 20]},
                  "obstacles": [{"centre": [0, 0, 0], "radius": 2}, {"centre": [5, 1, 5], "radius": 1.5}],
                  "predator": {"released": true, "speed": 6, "radius": 7},
@@ -180,6 +180,7 @@ TEST(SceneFile, FlockParametersParseToWhatTheySay) {
   EXPECT_FLOAT_EQ(f.max_acceleration, 9.0f);
   EXPECT_DOUBLE_EQ(f.time_step, 0.01);
   EXPECT_FLOAT_EQ(f.wall_margin, 3.0f);
+  EXPECT_DOUBLE_EQ(f.settle_s, 2.0);
   EXPECT_EQ(f.domain_min, glm::vec3(-20, -5, -20));
   EXPECT_EQ(f.domain_max, glm::vec3(20, 5, 20));
   ASSERT_EQ(f.obstacles.size(), 2u);
@@ -214,6 +215,7 @@ TEST(SceneFile, EveryBadFlockValueIsNamed) {
   refused(R"("speed": {"min": 5, "max": 2})", "instances[0].speed.min");
   refused(R"("speed": {"max": 0})", "instances[0].speed.max");
   refused(R"("time_step": 0)", "instances[0].time_step");
+  refused(R"("settle": -1)", "instances[0].settle");
   refused(R"("domain": {"min": [0, 0, 0], "max": [10, 0, 10]})", "instances[0].domain.max");
   refused(R"("domain": {"min": [0, 0, 0]})", "missing 'max'");
   refused(R"("domain": {"min": [-1e6, -1e6, -1e6], "max": [1e6, 1e6, 1e6]})", "grid cells");
