@@ -32,7 +32,7 @@ namespace {
 
 // The neighbour sums run in kLanes independent partial sums, added up in lane order at the end:
 // the compiler vectorises them, and the order is fixed, so the result is too.
-constexpr uint32_t kLanes = 8;
+constexpr uint32_t kLanes = 4;
 // Below this many boids per worker, waking a helper costs more than it saves.
 constexpr uint32_t kMinBoidsPerWorker = 2048;
 // The lateral acceleration (units/s^2) that banks a boid by 0.7 kMaxBank; the bank stays under
