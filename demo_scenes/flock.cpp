@@ -34,7 +34,7 @@ namespace {
 // the compiler vectorises them, and the order is fixed, so the result is too.
 constexpr uint32_t kLanes = 4;
 // Below this many boids per worker, waking a helper costs more than it saves.
-constexpr uint32_t kMinBoidsPerWorker = 2048;
+constexpr uint32_t kMinBoidsPerWorker = 1024;
 // The lateral acceleration (units/s^2) that banks a boid by 0.7 kMaxBank; the bank stays under
 // kMaxBank and follows its target with a time constant of 1 / kBankRate seconds.
 constexpr float kBankReference = 10.0f;
