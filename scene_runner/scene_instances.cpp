@@ -59,9 +59,9 @@ const std::vector<shader::InstanceData>& SceneInstances::at(double time_s) {
 }
 
 bool SceneInstances::trigger(std::string_view action) {
-  bool taken = false;
-  for (auto& entry : simulations_) taken |= entry.first->trigger(action);
-  return taken;
+  for (auto& entry : simulations_)
+    if (entry.first->trigger(action)) return true;
+  return false;
 }
 
 }  // namespace boxcast

@@ -26,7 +26,8 @@ class SceneInstances {
   // Changes whenever at() may have returned different instances (DrawOrder::instances_version):
   // listed instances never move, so the renderer uploads them once.
   uint64_t version() const { return simulations_.empty() ? 1 : updates_; }
-  // Passes the action to every simulation; true when one of them took it.
+  // Passes the action to the first simulation, in the scene's order, that has it (the demo's
+  // predator hunts the fish, not the birds listed after them); false when none has it.
   bool trigger(std::string_view action);
 
  private:

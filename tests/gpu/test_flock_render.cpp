@@ -10,6 +10,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "../unit/cli_fixture.h"
 #include "baker/bake_pack.h"
@@ -222,6 +223,38 @@ TEST_F(AnimatedGroundTruth, RenderModeMeshDrawsTheFrameShown) {
   }
   std::printf("mesh frames 2 and 6: IoU %.4f; mesh against impostor, frame 2: %.4f, frame 6: %.4f\n",
               iou(mesh[2], mesh[6]), iou(mesh[2], impostor[2]), iou(mesh[6], impostor[6]));
+}
+
+class FlockRuns : public CliFixture {
+ protected:
+  nlohmann::json stats(const std::string& file) { return nlohmann::json::parse(slurp(dir_ / file)); }
+};
+
+// The demo and a scene file run the flock through the scene runner: the counts drawn are the
+// fish, the birds and, once released headless, the predator.
+TEST_F(FlockRuns, DemoAndSceneFileRunTheFlockAndReleaseThePredator) {
+  ASSERT_EQ(boxcast("demo flock --boids 500 --frames 2 --width 256 --height 192 --stats-json calm.json").status, 0);
+  EXPECT_EQ(stats("calm.json")["instances_total"], 500 + 100);  // birds: at least 100
+  ASSERT_EQ(boxcast("demo flock --boids 500 --frames 2 --width 256 --height 192 --predator-at 0 "
+                    "--stats-json chase.json --out chase.png").status, 0);
+  EXPECT_EQ(stats("chase.json")["instances_total"], 500 + 100 + 1) << "the predator is drawn";
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "chase.png"));
+
+  writeObj(makeFish(0), dir_ / "fish.obj");
+  ASSERT_EQ(boxcast("bake fish.obj -o fish.pack --representation planar --resolution 64 --deform swim "
+                    "--frame-count 8 --fps 8").status, 0);
+  write("school.json", R"({"camera": {"eye": [0, 10, 40], "target": [0, 0, 0]},
+    "image": {"width": 256, "height": 192},
+    "packs": [{"path": "fish.pack"}],
+    "instances": [{"simulation": "flock", "count": 800, "seed": 3, "packs": [0],
+                   "domain": {"min": [-15, -5, -15], "max": [15, 5, 15]},
+                   "obstacles": [{"centre": [0, 0, 0], "radius": 3}],
+                   "predator": {"released": true}}]})");
+  ASSERT_EQ(boxcast("render school.json --frames 3 --stats-json school_stats.json").status, 0);
+  const nlohmann::json s = stats("school_stats.json");
+  EXPECT_EQ(s["instances_total"], 801);
+  EXPECT_GT(s["instances_drawn"].get<int>(), 400);
+  EXPECT_GT(s["covered_pixels"].get<int>(), 1000);
 }
 
 TEST(AnimatedRealMesh, ASwimmingArmadilloMeetsTheRealMeshBarFrameByFrame) {
