@@ -70,6 +70,28 @@ TEST(Window, ScreenshotOfPresentedFramesMatchesHeadlessRender) {
   EXPECT_LE(differing, covered / 200) << differing << " of " << covered << " pixels differ";
 }
 
+// The flock in a window: the scene runner advances it each presented frame and polls the
+// predator's key (F), under validation; the screenshot shows the school.
+TEST(Window, FlockDemoRunsInAWindow) {
+  PrivateXServer x;
+  ASSERT_FALSE(x.display().empty()) << "could not start Xvfb (Debian package xvfb)";
+  const auto dir = scratchFolder("window_flock");
+  const std::string cmd = "DISPLAY=" + x.display() + " BOXCAST_VALIDATION=1 '" + BOXCAST_EXE +
+                          "' demo flock --boids 300 --width 320 --height 240 --window --frames 4 --screenshot '" +
+                          (dir / "flock.png").string() + "' > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  int w = 0, h = 0;
+  const auto px = readRgba(dir / "flock.png", w, h);
+  ASSERT_EQ(w, 320);
+  ASSERT_EQ(h, 240);
+  // The water is one colour; fish and rocks are not.
+  size_t other = 0;
+  for (size_t p = 0; p < px.size() / 4; ++p)
+    other += std::abs(int(px[p * 4]) - int(px[0])) + std::abs(int(px[p * 4 + 2]) - int(px[2])) > 12;
+  EXPECT_GT(other, 2000u) << "the school and its rocks should show";
+  std::filesystem::remove_all(dir);
+}
+
 // Pixels (of `covered` where the offscreen frame drew something) whose RGBA differ by more than 2.
 size_t differingPixels(const ColorImage& a, const ColorImage& b, size_t& covered) {
   size_t differing = 0;
