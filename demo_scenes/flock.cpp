@@ -1,11 +1,12 @@
 // Boids (Reynolds 1987), stepped at a fixed time step on a uniform grid, in parallel.
 //
 // Each step: (1) counting-sort the boids into cells of the neighbour radius (neighbour_grid.h);
-// (2) copy them in cell order into arrays of x, y, z, vx, ... (one pass, in parallel), so that the
-// runs of the 27 cells around a boid are contiguous memory that the inner loop streams through
-// and the compiler vectorises; (3) move the predator (one thread); (4) in parallel over slices of
-// the sorted boids, sum each boid's neighbours and integrate it. Step 4 reads only the sorted
-// copy and writes only the boid's own state, so slices never race and no slicing changes a bit.
+// (2) permute the state into that cell order and copy a snapshot of positions, velocities and
+// species (one pass, in parallel); (3) move the predator (one thread); (4) in parallel over slices
+// of the sorted boids: gather the snapshot's 27 cells around each cell once into a padded
+// structure of arrays (`around`), sum each boid's neighbours over it in vectorised lanes, and
+// integrate the boid. Step 4 reads only the snapshot and writes only the boid's own slot, so
+// slices never race and no slicing changes a bit.
 //
 // The rules are accelerations. Separation: the sum of -d / |d|^2 over boids closer than the
 // separation radius (the inverse distance weighting of Reynolds' paper). Alignment: the mean
