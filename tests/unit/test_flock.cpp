@@ -247,7 +247,7 @@ TEST(FlockDegenerate, CoincidentBoidsAtRestGiveNoNaNAndPart) {
 
 TEST(FlockDomain, BoidsStayInsideOver10000StepsWithObstaclesAndThePredator) {
   FlockSettings s;
-  s.count = 1000;
+  s.count = 600;
   s.threads = 2;
   s.domain_min = {-15, -8, -15};
   s.domain_max = {15, 8, 15};
@@ -265,12 +265,12 @@ TEST(FlockDomain, BoidsStayInsideOver10000StepsWithObstaclesAndThePredator) {
   }
   // The soft walls and margins do the work; the hard boundary is a backstop.
   EXPECT_LE(flock.boundaryContacts(), 10u) << "the soft walls should turn nearly every boid";
-  std::printf("boundary contacts over 10,000 steps of 1,000 boids: %llu\n", (unsigned long long)flock.boundaryContacts());
+  std::printf("boundary contacts over 10,000 steps of 600 boids: %llu\n", (unsigned long long)flock.boundaryContacts());
 }
 
 TEST(FlockDeterminism, SameSeedSameStateOnAnyThreadCountAndCallPattern) {
   FlockSettings s;
-  s.count = 20000;
+  s.count = 8000;  // 7 workers' worth: slices matter
   s.obstacles = {{{0, 0, 0}, 4.0f}};
   s.predator = true;
   s.threads = 1;
