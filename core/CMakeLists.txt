@@ -1,8 +1,8 @@
-add_library(boxcast_core STATIC accuracy_bar.cpp image_codec.cpp pack_index.cpp triangle_mesh.cpp mesh_writer.cpp pack.cpp pack_images.cpp pack_manifest.cpp layer_mips.cpp png_check.cpp coverage.cpp)
+add_library(boxcast_core STATIC accuracy_bar.cpp image_codec.cpp thread_pool.cpp pack_index.cpp triangle_mesh.cpp mesh_writer.cpp pack.cpp pack_images.cpp pack_manifest.cpp layer_mips.cpp png_check.cpp coverage.cpp)
 target_include_directories(boxcast_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boxcast_core
-  PUBLIC glm::glm
-  PRIVATE boxcast_warnings nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} Threads::Threads)
+  PUBLIC glm::glm Threads::Threads
+  PRIVATE boxcast_warnings nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 # OpenImageIO lives in a module of its own, loaded when a program first reads or writes an image
 # (core/image_codec.h says why); nothing else links it.
