@@ -349,6 +349,20 @@ Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
                     settings.deform ? std::string("deform ") + deformationName(*settings.deform) : "", nullptr);
 }
 
+std::optional<Pack> cachedPackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
+                                       const std::filesystem::path& pack_dir, const BakeSettings& settings) {
+  const std::string canonical = settings.canonical();
+  try {
+    Pack cached = readPack(pack_dir);
+    if (cached.manifest.source_mesh == source_name && cached.manifest.source_hash == meshHash(mesh) &&
+        cached.manifest.settings_hash == fnv1a64Hex(canonical.data(), canonical.size()))
+      return cached;
+  } catch (const InputError&) {
+    // not baked yet, or by an older build
+  }
+  return std::nullopt;
+}
+
 Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
                       const std::filesystem::path& pack_dir, const PlanarBakeSettings& settings) {
   BakeSettings all;

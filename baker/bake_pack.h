@@ -94,6 +94,12 @@ bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_di
 Pack bakePackFromFile(const std::filesystem::path& mesh_path, const std::filesystem::path& pack_dir,
                       const PlanarBakeSettings& settings);
 
+// The pack in `pack_dir` if it loads and was baked by bakePackFromMesh from this very mesh (by its
+// hash: a change to a generator rebakes), source name and settings; nullopt otherwise (not baked
+// yet, baked from something else, or by an older build). For procedural packs cached between runs.
+std::optional<Pack> cachedPackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
+                                       const std::filesystem::path& pack_dir, const BakeSettings& settings);
+
 // Bakes an in-memory mesh (procedural asteroids, tests); `source_name` and the hash of the mesh's
 // own arrays stand in for the source file.
 Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,

@@ -5,7 +5,6 @@
 #include "baker/bake_pack.h"
 #include "baker/deform.h"
 #include "cli_common.h"
-#include "core/input_error.h"
 #include "demo_scenes/creatures.h"
 
 namespace boxcast::cli {
@@ -32,8 +31,7 @@ std::filesystem::path speciesPackFolder(Species species) {
   return std::filesystem::path(buildFolder()) / "demo_cache" / speciesName(species);
 }
 
-// A cached pack is reused only if it loads and was baked from the same mesh (the generator's
-// output, by its hash: a change to the generator rebakes) and the same settings.
+// Reused while it was baked from the same mesh and settings (cachedPackFromMesh).
 Pack speciesPack(Species species, const std::filesystem::path& dir) {
   BakeSettings settings;
   settings.planar.resolution = 96;  // a fish is a few dozen pixels across in the demo
@@ -42,16 +40,8 @@ Pack speciesPack(Species species, const std::filesystem::path& dir) {
   settings.frame_count = kCreatureFrames;
   settings.frames_per_second = kCreatureFps;
   const std::string source = "procedural:" + speciesName(species);
-  const std::string canonical = settings.canonical();
   const TriangleMesh mesh = speciesMesh(species);
-  try {
-    Pack cached = readPack(dir);
-    if (cached.manifest.source_mesh == source && cached.manifest.source_hash == meshHash(mesh) &&
-        cached.manifest.settings_hash == fnv1a64Hex(canonical.data(), canonical.size()))
-      return cached;
-  } catch (const InputError&) {
-    // not baked yet, or by an older build: bake it again
-  }
+  if (std::optional<Pack> cached = cachedPackFromMesh(mesh, source, dir, settings)) return std::move(*cached);
   std::printf("baking %s into %s\n", speciesName(species).c_str(), dir.string().c_str());
   return bakePackFromMesh(mesh, source, dir, settings);
 }
