@@ -275,20 +275,22 @@ void castIntervals(const RayScene& scene, CrossingCollector& collector, const st
     surfaceEvents(crossings, face_normal, ray.direction, t_epsilon, events);
     intervalsAlong(events, ray.inside_from_winding ? originWinding(events) : 0, out);
   };
-  // Balanced, and on an open mesh also what its winding number says: kept.
-  const auto settled = [&] {
-    return out.stray == 0 &&
-           (!ray.winding || agreesWithWindingNumber(events, out, *ray.winding, ray.origin, ray.direction, ray.t_far));
-  };
   cast(ray.origin);
-  if (settled()) return;
-  for (int k = 0; k < ray.nudge_count; ++k) {
+  bool balanced = out.stray == 0, at_origin = true;
+  for (int k = 0; !balanced && k < ray.nudge_count; ++k) {
     cast(ray.origin + ray.nudge[k]);
-    if (settled()) return;
+    balanced = out.stray == 0;
+    at_origin = false;
   }
-  // Unbalanced (or at odds with the winding number) from every origin: an open mesh really has a
+  // Balanced, and on an open mesh also what its winding number says: kept. (A cast at odds with
+  // the winding number is not re-cast nudged: it passes a hole, which a thousandth of a texel
+  // does not change.)
+  if (balanced && (!ray.winding || agreesWithWindingNumber(events, out, *ray.winding, ray.origin, ray.direction,
+                                                           ray.t_far)))
+    return;
+  // Unbalanced from every origin, or at odds with the winding number: an open mesh really has a
   // hole here; keep the unnudged cast, or let the winding number decide what is inside.
-  if (ray.nudge_count > 0) cast(ray.origin);
+  if (!at_origin) cast(ray.origin);
   if (ray.winding) {
     thread_local std::vector<Crossing> caps;
     intervalsByWindingNumber(events, *ray.winding, ray.origin, ray.direction, ray.t_far, ray.inside_from_winding,
