@@ -4,7 +4,6 @@
 #include "mesh_checks.h"
 
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <utility>
 
@@ -16,7 +15,6 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-using test::signedVolume;
 
 TEST(Asteroid, IsClosedAndConsistentlyWound) {
   for (int subdivisions : {0, 2, 4}) {
@@ -25,18 +23,7 @@ TEST(Asteroid, IsClosedAndConsistentlyWound) {
     ASSERT_EQ(mesh.triangles.size(), faces);
     EXPECT_EQ(mesh.positions.size(), faces / 2 + 2);  // Euler: V - E + F = 2, E = 3F/2
     EXPECT_EQ(mesh.corner_normals.size(), 3 * faces);
-    // Closed and consistently wound: each directed edge appears once and its reverse once.
-    std::map<std::pair<uint32_t, uint32_t>, int> directed;
-    for (const glm::uvec3& t : mesh.triangles) {
-      ++directed[{t.x, t.y}];
-      ++directed[{t.y, t.z}];
-      ++directed[{t.z, t.x}];
-    }
-    for (const auto& [edge, count] : directed) {
-      ASSERT_EQ(count, 1) << "edge used twice in one direction";
-      ASSERT_EQ(directed.count({edge.second, edge.first}), 1u) << "edge with one triangle";
-    }
-    EXPECT_GT(signedVolume(mesh), 0.0);
+    test::expectClosedAndOutward(mesh);
   }
 }
 

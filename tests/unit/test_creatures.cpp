@@ -6,7 +6,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -20,18 +19,16 @@ namespace boxcast {
 namespace {
 
 void expectClosedAndOutward(const TriangleMesh& mesh) {
-  std::map<std::pair<uint32_t, uint32_t>, int> directed;
-  for (const glm::uvec3& t : mesh.triangles) {
-    ++directed[{t.x, t.y}];
-    ++directed[{t.y, t.z}];
-    ++directed[{t.z, t.x}];
-  }
-  for (const auto& [edge, count] : directed) {
-    ASSERT_EQ(count, 1) << "edge used twice in one direction";
-    ASSERT_EQ(directed.count({edge.second, edge.first}), 1u) << "edge with one triangle";
-  }
-  EXPECT_GT(test::signedVolume(mesh), 0.0);
+  test::expectClosedAndOutward(mesh);
   EXPECT_EQ(mesh.corner_colors.size(), 3 * mesh.triangles.size());
+}
+
+// The largest move of any vertex along `axis` between two frames of one mesh.
+float maxMove(const TriangleMesh& from, const TriangleMesh& to, int axis) {
+  float most = 0.0f;
+  for (size_t i = 0; i < from.positions.size(); ++i)
+    most = std::max(most, std::abs(to.positions[i][axis] - from.positions[i][axis]));
+  return most;
 }
 
 TEST(Creatures, FishAreClosedAndSwimSideways) {
@@ -44,13 +41,8 @@ TEST(Creatures, FishAreClosedAndSwimSideways) {
     EXPECT_GT(size.y, 0.15f);
     // Swim moves the tail sideways (z), not up and down.
     const TriangleMesh bent = deformFrame(fish, Deformation::kSwim, 2, 8);
-    float dz = 0, dy = 0;
-    for (size_t i = 0; i < fish.positions.size(); ++i) {
-      dz = std::max(dz, std::abs(bent.positions[i].z - fish.positions[i].z));
-      dy = std::max(dy, std::abs(bent.positions[i].y - fish.positions[i].y));
-    }
-    EXPECT_GT(dz, 0.05f);
-    EXPECT_EQ(dy, 0.0f);
+    EXPECT_GT(maxMove(fish, bent, 2), 0.05f);
+    EXPECT_EQ(maxMove(fish, bent, 1), 0.0f);
   }
 }
 
@@ -61,13 +53,8 @@ TEST(Creatures, BirdIsClosedAndFlapsUpAndDown) {
   EXPECT_NEAR(size.z, 1.0f, 0.01f);  // the wingspan
   EXPECT_LT(size.y, size.x);
   const TriangleMesh up = deformFrame(bird, Deformation::kFlap, 2, 8);
-  float dy = 0, dx = 0;
-  for (size_t i = 0; i < bird.positions.size(); ++i) {
-    dy = std::max(dy, std::abs(up.positions[i].y - bird.positions[i].y));
-    dx = std::max(dx, std::abs(up.positions[i].x - bird.positions[i].x));
-  }
-  EXPECT_GT(dy, 0.1f);
-  EXPECT_EQ(dx, 0.0f);
+  EXPECT_GT(maxMove(bird, up, 1), 0.1f);
+  EXPECT_EQ(maxMove(bird, up, 0), 0.0f);
 }
 
 TEST(Creatures, SpeciesPacksAreAnimatedAndRebakedWhenTheGeneratorChanges) {
