@@ -1,6 +1,6 @@
 // Boids (Reynolds 1987), stepped at a fixed time step on a uniform grid, in parallel.
 //
-// Each step: (1) counting-sort the boids into cells of the neighbour radius (neighbour_grid.h);
+// Each step: (1) counting-sort the boids into cells of the neighbour radius, in parallel (neighbour_grid.h);
 // (2) permute the state into that cell order and copy a snapshot of positions, velocities and
 // species (one pass, in parallel); (3) move the predator (one thread); (4) in parallel over slices
 // of the sorted boids: gather the snapshot's 27 cells around each cell once into a padded
@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -53,41 +54,44 @@ float square(float x) { return x * x; }
 
 }  // namespace
 
-// One boid as the neighbour sums read it: 32 bytes, two to a cache line. The snapshot of the
-// flock is an array of these in cell order: the runs of the 27 cells around a boid lie apart in
-// memory, and one line per run beats seven (one per array) when a cell holds a boid or two.
-struct SnapshotBoid {
-  float x, y, z, species;  // species as float, so the lanes compare it like the rest
-  float vx, vy, vz, unused;
-};
-
-// The candidates around one cell (or, for brute force, the whole flock) as structure of arrays,
-// padded to whole blocks of kLanes with boids too far away to count (see sumCandidates).
+// The boids as the neighbour sums read them, structure of arrays: the whole flock in cell order
+// (the snapshot, Flock::sorted_) or the candidates around one cell (`around` in stepRange), padded
+// to whole blocks of kLanes with boids too far away to count (see sumCandidates).
 struct Flock::Sorted {
   static constexpr float kFar = 1e18f;  // squared, still finite in float
+  // Runs are copied in whole blocks of kCopyBlock floats (one or two vector moves per array, where
+  // a run holds a few boids), past their end: the next run or the padding overwrites the excess.
+  // So every array keeps kCopyBlock readable (and writable) floats beyond its padded size.
+  static constexpr uint32_t kCopyBlock = 16;
   std::vector<float> x, y, z, vx, vy, vz;
-  std::vector<float> species;
-  uint32_t size = 0;  // without the padding
-  void pad() {  // the padding of the last block only: what sumCandidates reads
-    for (size_t i = size, end = paddedSize(); i < end; ++i) x[i] = y[i] = z[i] = kFar, vx[i] = vy[i] = vz[i] = 0.0f, species[i] = -1.0f;
+  std::vector<float> species;  // as float, so the lanes compare it like the rest
+  uint32_t size = 0;           // without the padding
+  void reserve(size_t count) {  // room for `count` boids, their padding and one block's excess
+    const size_t need = (count + kLanes - 1) / kLanes * kLanes + kCopyBlock;
+    if (x.size() < need)
+      for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &species}) v->resize(std::max(need, 2 * x.size()));
+  }
+  void pad() {  // the padding of the last block: what sumCandidates reads (the excess is never summed)
+    for (size_t i = size, end = paddedSize(); i < end; ++i)
+      x[i] = y[i] = z[i] = kFar, vx[i] = vy[i] = vz[i] = 0.0f, species[i] = -1.0f;
   }
   void clear() { size = 0; }
-  void append(const SnapshotBoid* from, uint32_t begin, uint32_t end) {
+  void append(const Sorted& from, uint32_t begin, uint32_t end) {
     const uint32_t count = end - begin, at = size;
     size += count;
-    const size_t padded = paddedSize();
-    if (x.size() < padded) {
-      for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &species}) v->resize(std::max(padded, 2 * x.size()));
-    }
-    for (uint32_t i = 0; i < count; ++i) {
-      const SnapshotBoid& b = from[begin + i];
-      x[at + i] = b.x, y[at + i] = b.y, z[at + i] = b.z;
-      vx[at + i] = b.vx, vy[at + i] = b.vy, vz[at + i] = b.vz;
-      species[at + i] = b.species;
-    }
+    reserve(size);
+    const auto copy = [&](std::vector<float>& to, const std::vector<float>& source) {
+      float* __restrict d = to.data() + at;
+      const float* __restrict f = source.data() + begin;
+      // The first block unconditionally: a run rarely fills it, and a loop whose trip count
+      // changes from run to run (0, 1 or 2 blocks) costs a mispredicted branch per run.
+      std::memcpy(d, f, kCopyBlock * sizeof(float));
+      for (size_t i = kCopyBlock; i < count; i += kCopyBlock) std::memcpy(d + i, f + i, kCopyBlock * sizeof(float));
+    };
+    copy(x, from.x), copy(y, from.y), copy(z, from.z);
+    copy(vx, from.vx), copy(vy, from.vy), copy(vz, from.vz), copy(species, from.species);
   }
   uint32_t paddedSize() const { return uint32_t((size_t(size) + kLanes - 1) / kLanes * kLanes); }
-  std::vector<SnapshotBoid> snapshot;  // the whole flock in cell order (only in Flock::sorted_)
 };
 
 namespace {
@@ -244,12 +248,14 @@ void Flock::step() {
   const uint32_t n = size();
   const unsigned workers = std::min<unsigned>(ThreadPool::resolveThreads(s.threads),
                                               std::max(1u, n / kMinBoidsPerWorker));
-  grid_.build(position_);
+  grid_.build(position_, pool_.get(), workers);
   // The state itself is kept in cell order: each step moves boids little, so this gather reads
   // nearly in sequence, and the integration below writes in sequence, where writes by boid index
   // scattered over the whole flock (at 100k boids that cost more than the neighbour sums).
   Sorted& sorted = *sorted_;
-  sorted.snapshot.resize(n);
+  sorted.clear();
+  sorted.reserve(n);
+  sorted.size = n;
   const std::span<const uint32_t> order = grid_.sorted();
   const std::span<const uint32_t> cells = grid_.cells();
   next_position_.resize(n), next_velocity_.resize(n), next_species_.resize(n), next_scale_.resize(n);
@@ -261,17 +267,14 @@ void Flock::step() {
       next_position_[k] = p, next_velocity_[k] = v;
       next_species_[k] = species_[from], next_scale_[k] = scale_[from], next_bank_[k] = bank_[from];
       next_clock_[k] = clock_[from], next_ids_[k] = ids_[from], slot_cell_[k] = cells[from];
-      sorted.snapshot[k] = {p.x, p.y, p.z, float(species_[from]), v.x, v.y, v.z, 0.0f};
+      sorted.x[k] = p.x, sorted.y[k] = p.y, sorted.z[k] = p.z, sorted.species[k] = float(species_[from]);
+      sorted.vx[k] = v.x, sorted.vy[k] = v.y, sorted.vz[k] = v.z;
     }
   };
   if (workers > 1) pool_->forEachWorker(workers, gather); else gather(0);
   position_.swap(next_position_), velocity_.swap(next_velocity_), species_.swap(next_species_);
   scale_.swap(next_scale_), bank_.swap(next_bank_), clock_.swap(next_clock_), ids_.swap(next_ids_);
-  if (s.search == NeighbourSearch::kBruteForce) {  // every boid is a candidate of every boid
-    sorted.clear();
-    sorted.append(sorted.snapshot.data(), 0, n);
-    sorted.pad();
-  }
+  sorted.pad();  // brute force reads the whole snapshot as the candidates of every boid
 
   if (predator_active_) {
     // The predator chases one boid, a new one every few seconds, as fast as it can turn.
@@ -314,9 +317,8 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
   const float cruise = 0.5f * (s.min_speed + s.max_speed);
   uint64_t contacts = 0;
   for (uint32_t k = begin; k < end; ++k) {
-    const SnapshotBoid& self = S.snapshot[k];
-    const glm::vec3 p(self.x, self.y, self.z), v(self.vx, self.vy, self.vz);
-    const float species = self.species;
+    const glm::vec3 p(S.x[k], S.y[k], S.z[k]), v(S.vx[k], S.vy[k], S.vz[k]);
+    const float species = S.species[k];
     const uint32_t id = ids_[k];  // the boid's own index, for its fallback direction
     // Sums over the candidates; the boid itself is among them (d = 0) and is taken out below.
     const Sorted* candidates = &S;  // brute force: every boid
@@ -326,7 +328,7 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
         around_cell = cell;
         around.clear();
         grid_.forEachRun(grid_.cellCoords(p), [&](uint32_t run_begin, uint32_t run_end) {
-          around.append(S.snapshot.data(), run_begin, run_end);
+          around.append(S, run_begin, run_end);
         });
         around.pad();
       }

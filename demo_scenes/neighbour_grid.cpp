@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/thread_pool.h"
+
 namespace boxcast {
 
 void NeighbourGrid::configure(const glm::vec3& lo, const glm::vec3& hi, float cell_size, uint64_t max_cells) {
@@ -41,23 +43,44 @@ uint32_t NeighbourGrid::cellOf(const glm::vec3& p) const {
   return cellIndex(c.x, c.y, c.z);
 }
 
-void NeighbourGrid::build(std::span<const glm::vec3> positions) {
+void NeighbourGrid::build(std::span<const glm::vec3> positions, ThreadPool* pool, unsigned workers) {
   const uint32_t n = uint32_t(positions.size());
+  const size_t cells = start_.size() - 1;
+  if (!pool) workers = 1;
+  workers = std::max(1u, workers);
   cell_of_.resize(n);
   sorted_.resize(n);
-  std::fill(start_.begin(), start_.end(), 0u);
-  // Count into start_[c + 1], so the prefix sum leaves start_[c] = the first slot of cell c.
-  for (uint32_t i = 0; i < n; ++i) {
-    const uint32_t c = cellOf(positions[i]);
-    cell_of_[i] = c;
-    ++start_[c + 1];
+  // Worker w counts the points of its slice per cell into counts_[w]; a prefix sum over (cell,
+  // worker) turns the counts into each worker's first slot per cell; then each worker scatters its
+  // slice with its own cursors. Slices are in index order and each worker goes through its slice
+  // in order, so the result is the one stable counting sort, for any number of workers.
+  counts_.resize(workers);
+  auto count = [&](unsigned w) {
+    std::vector<uint32_t>& c = counts_[w];
+    c.assign(cells, 0u);
+    for (uint32_t i = sliceBegin(n, workers, w), end = sliceBegin(n, workers, w + 1); i < end; ++i) {
+      const uint32_t cell = cellOf(positions[i]);
+      cell_of_[i] = cell;
+      ++c[cell];
+    }
+  };
+  if (workers > 1) pool->forEachWorker(workers, count); else count(0);
+  uint32_t next = 0;
+  for (size_t c = 0; c < cells; ++c) {
+    start_[c] = next;
+    for (unsigned w = 0; w < workers; ++w) {
+      const uint32_t k = counts_[w][c];
+      counts_[w][c] = next;  // now worker w's cursor in cell c
+      next += k;
+    }
   }
-  for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-  // Scatter with a moving cursor per cell (start_[c] advances to the next cell's start), then
-  // shift back: one array serves as both the offsets and the cursors.
-  for (uint32_t i = 0; i < n; ++i) sorted_[start_[cell_of_[i]]++] = i;
-  for (size_t c = start_.size() - 1; c > 0; --c) start_[c] = start_[c - 1];
-  start_[0] = 0;
+  start_[cells] = next;
+  auto scatter = [&](unsigned w) {
+    std::vector<uint32_t>& cursor = counts_[w];
+    for (uint32_t i = sliceBegin(n, workers, w), end = sliceBegin(n, workers, w + 1); i < end; ++i)
+      sorted_[cursor[cell_of_[i]]++] = i;
+  };
+  if (workers > 1) pool->forEachWorker(workers, scatter); else scatter(0);
 }
 
 std::vector<uint32_t> NeighbourGrid::neighbours(std::span<const glm::vec3> positions, uint32_t i,

@@ -1,7 +1,7 @@
 // A uniform grid over a box for fixed-radius neighbour search: cells as wide as the search
 // radius, so every neighbour of a point lies in its own cell or one of the 26 around it. Rebuilt
 // from scratch by a counting sort (count per cell, exclusive prefix sum, scatter), which is O(n +
-// cells) and stable: within a cell points keep their index order, so everything computed from the
+// cells), parallel, and stable: within a cell points keep their index order, so everything computed from the
 // grid in cell order is the same on every run and thread count.
 #pragma once
 
@@ -13,6 +13,8 @@
 
 namespace boxcast {
 
+class ThreadPool;
+
 class NeighbourGrid {
  public:
   // Cells of side `cell_size` covering [lo, hi] (points outside are put in the nearest cell, so a
@@ -20,8 +22,9 @@ class NeighbourGrid {
   // empty, the size not positive, or the grid would exceed max_cells.
   void configure(const glm::vec3& lo, const glm::vec3& hi, float cell_size, uint64_t max_cells = 1u << 26);
 
-  // The counting sort of `positions` into cells.
-  void build(std::span<const glm::vec3> positions);
+  // The counting sort of `positions` into cells, on `workers` workers of `pool` when given (the
+  // same order for any number of them).
+  void build(std::span<const glm::vec3> positions, ThreadPool* pool = nullptr, unsigned workers = 1);
 
   uint32_t cellOf(const glm::vec3& p) const;
   glm::ivec3 cellCoords(const glm::vec3& p) const;
@@ -35,8 +38,8 @@ class NeighbourGrid {
   // Of each point (by index), its cell.
   std::span<const uint32_t> cells() const { return cell_of_; }
 
-  // Calls visit(begin, end) for each of the (up to) nine runs of sorted() that hold the 27 cells
-  // around cell coordinates c: rows along x are contiguous in cell order, so three cells make
+  // Calls visit(begin, end) for each of the (up to) nine runs, empty ones included, of sorted()
+  // that hold the 27 cells around cell coordinates c: rows along x are contiguous in cell order, so three cells make
   // one run.
   template <class Visit>
   void forEachRun(const glm::ivec3& c, Visit&& visit) const {
@@ -46,7 +49,7 @@ class NeighbourGrid {
       for (int y = c.y - 1; y <= c.y + 1; ++y) {
         if (y < 0 || y >= dims_.y) continue;
         const uint32_t begin = start_[cellIndex(x0, y, z)], end = start_[cellIndex(x1, y, z) + 1];
-        if (begin < end) visit(begin, end);
+        visit(begin, end);  // empty runs too: a branch on emptiness mispredicts, a visit is cheap
       }
     }
   }
@@ -62,6 +65,7 @@ class NeighbourGrid {
   std::vector<uint32_t> start_;    // cells + 1 entries
   std::vector<uint32_t> cell_of_;  // per point
   std::vector<uint32_t> sorted_;   // point indices in cell order
+  std::vector<std::vector<uint32_t>> counts_;  // per worker: its count, then its cursor, per cell
 };
 
 // The same set by testing every pair: what the grid must agree with.

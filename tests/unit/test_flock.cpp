@@ -8,6 +8,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include "core/thread_pool.h"
 #include "demo_scenes/flock.h"
 #include "demo_scenes/neighbour_grid.h"
 
@@ -91,6 +92,24 @@ TEST(NeighbourGrid, CountingSortIsStableAndCoversEveryPoint) {
     }
   }
   EXPECT_EQ(std::count(seen.begin(), seen.end(), true), long(points.size()));
+}
+
+TEST(NeighbourGrid, ParallelCountingSortGivesTheSerialOrder) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> u(0.0f, 7.0f);
+  std::vector<glm::vec3> points(5003);
+  for (glm::vec3& p : points) p = {u(random), u(random), std::floor(u(random))};  // crowded cells
+  NeighbourGrid serial, parallel;
+  serial.configure(glm::vec3(0.0f), glm::vec3(7.0f), 1.0f);
+  parallel.configure(glm::vec3(0.0f), glm::vec3(7.0f), 1.0f);
+  serial.build(points);
+  ThreadPool pool;
+  for (unsigned workers : {2u, 3u, 5u}) {
+    parallel.build(points, &pool, workers);
+    ASSERT_TRUE(std::equal(serial.sorted().begin(), serial.sorted().end(), parallel.sorted().begin())) << workers;
+    ASSERT_TRUE(std::equal(serial.cells().begin(), serial.cells().end(), parallel.cells().begin())) << workers;
+    for (uint32_t c = 0; c <= 7 * 7 * 7; ++c) ASSERT_EQ(serial.cellStart(c), parallel.cellStart(c)) << c;
+  }
 }
 
 TEST(FlockRules, SeparationPushesAClosePairApart) {
