@@ -84,13 +84,23 @@ class ViewRays {
 // where every texel is empty (the march's decisions are unchanged: cpu_layer_texture.h).
 struct ReportTexture {
   std::vector<glm::vec4> texels;
-  std::vector<unsigned char> empty_cells;
+  std::vector<unsigned char> empty_cells, empty_distance;
+  std::vector<glm::vec4> depth_bounds, block_bounds;
   int resolution = 0;
   ReportTexture(const PlanarLayers& g, int l0)
       : texels(rgba(g, l0)),
         empty_cells(shader::emptyFilterCells(g.resolution, g.resolution, texels.data())),
-        resolution(g.resolution) {}
-  shader::LayerTexture texture() const { return {resolution, resolution, texels.data(), empty_cells.data()}; }
+        empty_distance(shader::emptyCellDistance(g.resolution, g.resolution, empty_cells)),
+        depth_bounds(shader::cellDepthBounds(g.resolution, g.resolution, texels.data())),
+        resolution(g.resolution) {
+    block_bounds = shader::blockDepthBounds(texture(), depth_bounds);
+  }
+  shader::LayerTexture texture() const {
+    shader::LayerTexture t{resolution, resolution, texels.data(), empty_cells.data(), empty_distance.data(),
+                           depth_bounds.data()};
+    t.block_bounds = block_bounds.empty() ? nullptr : block_bounds.data();
+    return t;
+  }
 };
 
 // `castBaked(eye_box, back_box, pixel_angle)` returns the hit fraction on eye -> back, or a negative

@@ -23,6 +23,22 @@ struct LayerTexture {
   // reads (after clamping) are all empty. Most of a march's samples land in such cells, and
   // sampleLayers answers them without fetching; see there.
   const unsigned char* empty_cells = nullptr;
+  // Optional (emptyCellDistance, needs empty_cells): per cell, indexed the same way, its chessboard
+  // distance in cells to the nearest cell that is not empty (0 for such a cell, at most 255): every
+  // cell closer than that is empty. The march skips the samples that land there (raycast.h,
+  // skipEmptyPlanarSamples).
+  const unsigned char* empty_distance = nullptr;
+  // Optional (cellDepthBounds): per cell, indexed the same way, per layer pair of the four texels
+  // (the least entry, the greatest exit): (pair 0, pair 1). Filtering is a convex combination, so a
+  // depth outside a pair's bounds is outside that pair whatever the filter weights.
+  const glm::vec4* depth_bounds = nullptr;
+  // Optional (blockDepthBounds): the same bounds over blocks of kBoundsBlock x kBoundsBlock cells,
+  // block (bi, bj) holding cells bi * kBoundsBlock - 1 ... (the cells start at -1), row-major with
+  // blocksAcross() blocks per row.
+  static constexpr int kBoundsBlock = 8;
+  const glm::vec4* block_bounds = nullptr;
+  int blocksAcross() const { return (width + kBoundsBlock) / kBoundsBlock; }
+  int blocksDown() const { return (height + kBoundsBlock) / kBoundsBlock; }
 
   glm::vec4 fetch(int i, int j) const {
     i = std::clamp(i, 0, width - 1);
@@ -63,6 +79,66 @@ inline std::vector<unsigned char> emptyFilterCells(int width, int height, const 
       cells[static_cast<size_t>(j + 1) * static_cast<size_t>(width + 1) + static_cast<size_t>(i + 1)] =
           empty(i, j) && empty(i + 1, j) && empty(i, j + 1) && empty(i + 1, j + 1);
   return cells;
+}
+
+// The empty_distance of `cells` (emptyFilterCells of a width x height texture): a two-pass chessboard
+// distance transform (Rosenfeld & Pfaltz), capped at 255.
+inline std::vector<unsigned char> emptyCellDistance(int width, int height, const std::vector<unsigned char>& cells) {
+  const int w = width + 1, h = height + 1;
+  std::vector<int> d(cells.size());
+  for (size_t c = 0; c < cells.size(); ++c) d[c] = cells[c] ? 255 : 0;
+  const auto at = [&](int i, int j) -> int& { return d[static_cast<size_t>(j) * static_cast<size_t>(w) + static_cast<size_t>(i)]; };
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      int& v = at(i, j);
+      if (i > 0) v = std::min(v, at(i - 1, j) + 1);
+      if (j > 0) {
+        v = std::min(v, at(i, j - 1) + 1);
+        if (i > 0) v = std::min(v, at(i - 1, j - 1) + 1);
+        if (i + 1 < w) v = std::min(v, at(i + 1, j - 1) + 1);
+      }
+    }
+  for (int j = h - 1; j >= 0; --j)
+    for (int i = w - 1; i >= 0; --i) {
+      int& v = at(i, j);
+      if (i + 1 < w) v = std::min(v, at(i + 1, j) + 1);
+      if (j + 1 < h) {
+        v = std::min(v, at(i, j + 1) + 1);
+        if (i + 1 < w) v = std::min(v, at(i + 1, j + 1) + 1);
+        if (i > 0) v = std::min(v, at(i - 1, j + 1) + 1);
+      }
+    }
+  return std::vector<unsigned char>(d.begin(), d.end());
+}
+
+// The depth_bounds of a width x height texture of layer pairs (entry, exit, entry, exit).
+inline std::vector<glm::vec4> cellDepthBounds(int width, int height, const glm::vec4* texels) {
+  const auto at = [&](int i, int j) {
+    return texels[static_cast<size_t>(std::clamp(j, 0, height - 1)) * width + std::clamp(i, 0, width - 1)];
+  };
+  std::vector<glm::vec4> bounds(static_cast<size_t>(width + 1) * static_cast<size_t>(height + 1));
+  for (int j = -1; j < height; ++j)
+    for (int i = -1; i < width; ++i) {
+      glm::vec4 b(3.0e38f, -3.0e38f, 3.0e38f, -3.0e38f);
+      for (const glm::vec4& t : {at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)})
+        b = glm::vec4(std::min(b.x, t.x), std::max(b.y, t.y), std::min(b.z, t.z), std::max(b.w, t.w));
+      bounds[static_cast<size_t>(j + 1) * static_cast<size_t>(width + 1) + static_cast<size_t>(i + 1)] = b;
+    }
+  return bounds;
+}
+
+// The block_bounds of a texture from its depth_bounds (cellDepthBounds).
+inline std::vector<glm::vec4> blockDepthBounds(const LayerTexture& tex, const std::vector<glm::vec4>& cells) {
+  const int side = LayerTexture::kBoundsBlock, across = tex.blocksAcross(), down = tex.blocksDown();
+  std::vector<glm::vec4> blocks(static_cast<size_t>(across) * static_cast<size_t>(down),
+                                glm::vec4(3.0e38f, -3.0e38f, 3.0e38f, -3.0e38f));
+  for (int j = 0; j <= tex.height; ++j)
+    for (int i = 0; i <= tex.width; ++i) {
+      const glm::vec4& c = cells[static_cast<size_t>(j) * static_cast<size_t>(tex.width + 1) + static_cast<size_t>(i)];
+      glm::vec4& b = blocks[static_cast<size_t>(j / side) * static_cast<size_t>(across) + static_cast<size_t>(i / side)];
+      b = glm::vec4(std::min(b.x, c.x), std::max(b.y, c.y), std::min(b.z, c.z), std::max(b.w, c.w));
+    }
+  return blocks;
 }
 
 // The CPU stand-in for the cube map's sampler2DArray (cube_raycast.h): six faces, each sampled

@@ -342,6 +342,74 @@ BC_INLINE float refinePlanar(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3
   return t_in;
 }
 
+#ifdef __cplusplus
+// CPU only (the bake report's march; the GPU marches every sample): after sample i of n on a -> b,
+// found outside, skips the samples after it that are sure to be outside too, and returns the last
+// one skipped (i when none), with t_out and g_out set to what the march computes there (one fetch).
+// Sure means: in a cell closer than LayerTexture::empty_distance (all empty), or still in sample i's
+// block of cells, or cell, with the depth still outside each layer pair's bounds there
+// (LayerTexture::block_bounds, depth_bounds). So the search takes the same steps to the same hit,
+// bit for bit, with fewer fetches (docs/results/real_meshes.md, point 6, counts them).
+inline int skipEmptyPlanarSamples(const LayerTexture& tex, vec4 tile, vec3 a, vec3 b, int i, int n, float& t_out,
+                                  float& g_out) {
+  if (!tex.empty_distance || !tex.depth_bounds || i >= n) return i;
+  const vec3 p = mix(a, b, float(i) / float(n));
+  const vec2 texel = (vec2(tile.z, tile.w) + vec2(p.x, p.y) * vec2(tile.x, tile.y)) *
+                         vec2(float(tex.width), float(tex.height)) - 0.5f;
+  const int ci = int(std::floor(texel.x)), cj = int(std::floor(texel.y));
+  if (ci < -1 || ci >= tex.width || cj < -1 || cj >= tex.height) return i;
+  const size_t cell = size_t(cj + 1) * size_t(tex.width + 1) + size_t(ci + 1);
+  // Per sample: texels moved along each axis, depth moved. Positions come from mix, which rounds;
+  // every bound below keeps a margin far above that rounding (1e-7 of the box).
+  const vec2 step = vec2(b.x - a.x, b.y - a.y) * vec2(tile.x, tile.y) * vec2(float(tex.width), float(tex.height)) /
+                    float(n);
+  const float dz = (b.z - a.z) / float(n);
+  constexpr float kTexelMargin = 1e-2f, kDepthMargin = 1e-5f;
+  float steps = float(n - i);  // how many more samples are sure to be outside
+  if (tex.empty_distance[cell] >= 2) {
+    // Samples m steps on lie within m * step texels per axis, so in a cell within ceil of that.
+    const float largest = max(abs(step.x), abs(step.y));
+    if (largest > 0.0f) steps = min(steps, (float(tex.empty_distance[cell]) - 1.0f - kTexelMargin) / largest);
+  } else {
+    // The steps for which the depth stays outside both pairs' bounds and the samples stay in the
+    // square of cells [x0, x0 + side) x [y0, y0 + side); 0 when sample i is not sure to be outside.
+    const auto within = [&](const vec4& bounds, int x0, int y0, int side) {
+      float s = float(n - i);
+      for (int pair = 0; pair < 2; ++pair) {
+        const float lo = bounds[2 * pair] - kDepthMargin, hi = bounds[2 * pair + 1] + kDepthMargin;
+        if (p.z < lo) {
+          if (dz > 0.0f) s = min(s, (lo - p.z) / dz);
+        } else if (p.z > hi) {
+          if (dz < 0.0f) s = min(s, (p.z - hi) / -dz);
+        } else {
+          return 0.0f;
+        }
+      }
+      for (int axis = 0; axis < 2; ++axis) {
+        const float x = texel[axis], lo = float(axis == 0 ? x0 : y0);
+        if (step[axis] > 0.0f) s = min(s, (lo + float(side) - kTexelMargin - x) / step[axis]);
+        if (step[axis] < 0.0f) s = min(s, (x - lo - kTexelMargin) / -step[axis]);
+      }
+      return s;
+    };
+    // A block of cells first (it may hold the ray for several samples), else the cell itself.
+    const int side = LayerTexture::kBoundsBlock, bi = (ci + 1) / side, bj = (cj + 1) / side;
+    float s = tex.block_bounds ? within(tex.block_bounds[size_t(bj) * size_t(tex.blocksAcross()) + size_t(bi)],
+                                        bi * side - 1, bj * side - 1, side)
+                               : 0.0f;
+    if (s < 2.0f) s = within(tex.depth_bounds[cell], ci, cj, 1);
+    steps = min(steps, s);
+  }
+  const int m = steps >= 1.0f ? int(steps) : 0;
+  if (m <= 0) return i;
+  i += m;
+  t_out = float(i) / float(n);
+  const vec3 q = mix(a, b, t_out);
+  g_out = insideMargin(planarLayersAt(tex, tile, q), q.z);
+  return i;
+}
+#endif
+
 // The linear methods on a -> b: linear_steps + 1 samples (or the adaptive count), then the
 // refinement between the last outside and the first inside sample. linear_binary gives exactly
 // what marchPlanarLayersTiled gives (the same samples and decisions).
@@ -379,6 +447,9 @@ BC_INLINE PlanarHit marchPlanarSearch(LAYER_TEXTURE depth_layers, vec4 tile, vec
     }
     t_out = t;
     g_out = g;
+#ifdef __cplusplus
+    i = skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t_out, g_out);
+#endif
   }
   if (t_in < 0.0f) return result;
   if (t_in > 0.0f)

@@ -314,5 +314,53 @@ TEST(PlanarBake, EmptyCellShortcutDecidesAsFullFiltering) {
   EXPECT_GT(hits, 2000) << "rays that reach the torus";
 }
 
+// The bake report's CPU march also skips samples that are sure to be outside (empty_distance,
+// depth_bounds, block_bounds; raycast.h, skipEmptyPlanarSamples). It must take the search to the
+// same hit, bit for bit: on two tori stacked along the bake axis (two layer pairs, a gap between
+// them, a hole through both) and a thin plate, from rays in every direction, grazing ones included.
+TEST(PlanarBake, SkippingSureOutsideSamplesKeepsEveryHit) {
+  TriangleMesh mesh = makeTorus(1.0f, 0.3f, 48, 24);
+  const TriangleMesh upper = makeTorus(0.8f, 0.15f, 40, 16);
+  const uint32_t base = static_cast<uint32_t>(mesh.positions.size());
+  for (const glm::vec3& p : upper.positions) mesh.positions.push_back(p + glm::vec3(0.0f, 0.0f, 0.7f));
+  for (const glm::uvec3& t : upper.triangles) mesh.triangles.push_back(t + glm::uvec3(base));
+  mesh.corner_normals.insert(mesh.corner_normals.end(), upper.corner_normals.begin(), upper.corner_normals.end());
+  const PlanarBakeResult result = bake(mesh, 96, 2);
+  const std::vector<glm::vec4> texels = rgbaTexels(result.layers);
+  const std::vector<unsigned char> cells = shader::emptyFilterCells(96, 96, texels.data());
+  const std::vector<unsigned char> distance = shader::emptyCellDistance(96, 96, cells);
+  const std::vector<glm::vec4> bounds = shader::cellDepthBounds(96, 96, texels.data());
+  const shader::LayerTexture full{96, 96, texels.data(), cells.data()};
+  shader::LayerTexture skipping{96, 96, texels.data(), cells.data(), distance.data(), bounds.data()};
+  const std::vector<glm::vec4> blocks = shader::blockDepthBounds(skipping, bounds);
+  skipping.block_bounds = blocks.data();
+  EXPECT_GT(std::count_if(distance.begin(), distance.end(), [](unsigned char d) { return d >= 8; }), 500)
+      << "empty space wide enough to skip";
+  test::SplitMix64 rng(11);
+  int hits = 0;
+  for (int k = 0; k < 40000; ++k) {
+    // Eyes all round the box (its layer space is [0,1]^3), through random points of it; a quarter
+    // of the rays nearly parallel to the texture plane (the long walks through empty space).
+    const glm::vec3 target(rng.unit(), rng.unit(), rng.unit());
+    glm::vec3 dir = glm::normalize(glm::vec3(rng.unit() - 0.5, rng.unit() - 0.5, rng.unit() - 0.5));
+    if (k % 4 == 0) dir.z *= 1e-3f;
+    const glm::vec3 eye = target - 2.5f * glm::normalize(dir);
+    const glm::vec3 back = target + 2.5f * glm::normalize(dir);
+    const auto cast = [&](const shader::LayerTexture& tex) {
+      return shader::castPlanarImpostorSearch(tex, shader::LayerPyramid{}, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, 2,
+                                              shader::kDefaultSearchMethod, shader::kDefaultSearchLinearSteps,
+                                              shader::kDefaultSearchRefineSteps, 0.0f, glm::vec3(2.6f, 2.6f, 1.3f));
+    };
+    const shader::PlanarHit a = cast(full), b = cast(skipping);
+    ASSERT_EQ(a.hit, b.hit) << k;
+    if (a.hit) {
+      ++hits;
+      ASSERT_EQ(a.t, b.t) << k;
+      ASSERT_EQ(a.layer, b.layer) << k;
+    }
+  }
+  EXPECT_GT(hits, 8000) << "rays that reach the tori";
+}
+
 }  // namespace
 }  // namespace boxcast
