@@ -24,6 +24,12 @@ constexpr size_t kNearestHitBatches = 16, kNearestHitMaxBatches = 64, kInstances
 // Fewer visible instances than this draw with gl_FragDepth when the batch count is automatic.
 constexpr size_t kNearestHitMinInstances = 64;
 
+// The unit box's 12 triangles, counter-clockwise seen from outside, as corners c at
+// (c & 1, (c >> 1) & 1, (c >> 2) & 1): what impostor.vert's gl_VertexIndex names.
+constexpr uint32_t kBoxIndexCount = 36;
+constexpr uint16_t kBoxCornerIndices[kBoxIndexCount] = {4, 6, 2, 4, 2, 0, 1, 3, 7, 1, 7, 5, 1, 5, 4, 1, 4, 0,
+                                                        2, 6, 7, 2, 7, 3, 2, 3, 1, 2, 1, 0, 4, 5, 7, 4, 7, 6};
+
 }  // namespace
 
 Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, ImpostorVariant variant)
@@ -35,6 +41,11 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
       createBuffer(ctx, sizeof(shader::FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   counters_ =
       createBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  // The box's 12 triangles as indices into its 8 corners (impostor.vert): an indexed draw shades
+  // each corner once where 36 vertices shaded each corner four or five times, and lavapipe's
+  // vertex stage runs on one thread.
+  box_indices_ = createBuffer(ctx, sizeof(kBoxCornerIndices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  std::memcpy(box_indices_.mapped, kBoxCornerIndices, sizeof(kBoxCornerIndices));
 
   const VkDescriptorPoolSize sizes[] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
@@ -113,6 +124,7 @@ Renderer::~Renderer() {
   destroyBuffer(ctx_, draw_order_);
   destroyBuffer(ctx_, frame_uniforms_);
   destroyBuffer(ctx_, counters_);
+  destroyBuffer(ctx_, box_indices_);
   destroyTargets();
 }
 
@@ -263,7 +275,8 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
                             &pack.descriptors, 0, nullptr);
     vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(pack.constants),
                        &pack.constants);
-    vkCmdDraw(cmd, 36, count, 0, first);
+    vkCmdBindIndexBuffer(cmd, box_indices_.buffer, 0, VK_INDEX_TYPE_UINT16);
+    vkCmdDrawIndexed(cmd, kBoxIndexCount, count, 0, 0, first);
   };
   for (int b = 0; b < batch_count; ++b) {
     // Batch b takes the b-th slice of every pack's near-to-far range, so a batch holds instances

@@ -139,6 +139,7 @@ class Renderer {
   GpuBuffer frame_uniforms_;
   GpuBuffer instances_;
   GpuBuffer draw_order_;  // uint32 per drawn box (BC_BINDING_DRAW_ORDER)
+  GpuBuffer box_indices_;  // the box's triangles over its corners (kBoxCornerIndices)
   // The DrawOrder instances last uploaded (pointer, count, version), to skip unchanged uploads.
   const void* uploaded_instances_ = nullptr;
   size_t uploaded_count_ = 0;

@@ -24,14 +24,11 @@ layout(location = 3) flat out vec4 out_rotation;  // instance rotation (for norm
 layout(location = 4) flat out vec3 out_scale;     // instance scale (for normals)
 layout(location = 5) flat out float out_phase;     // animation phase (s)
 
-// The unit cube's 12 triangles, counter-clockwise seen from outside. Corner c is at
-// (c & 1, (c >> 1) & 1, (c >> 2) & 1).
-const int kCubeCorners[36] = int[](4, 6, 2, 4, 2, 0, 1, 3, 7, 1, 7, 5, 1, 5, 4, 1, 4, 0,
-                                   2, 6, 7, 2, 7, 3, 2, 3, 1, 2, 1, 0, 4, 5, 7, 4, 7, 6);
-
 void main() {
   InstanceData inst = instances[draw_order[gl_InstanceIndex]];
-  int c = kCubeCorners[gl_VertexIndex];
+  // An indexed draw of the box's 12 triangles (runtime/renderer.cpp, kBoxCornerIndices): the
+  // vertex is corner c, at (c & 1, (c >> 1) & 1, (c >> 2) & 1).
+  int c = gl_VertexIndex;
   vec3 q = vec3(float(c & 1), float((c >> 1) & 1), float((c >> 2) & 1));
   vec3 model = pack.box_min.xyz + q * pack.box_size.xyz;
   vec3 world = inst.position_phase.xyz + rotateByQuat(inst.rotation, inst.scale_pack.xyz * model);
