@@ -21,6 +21,7 @@
 #include "impostor_vert_spv.h"
 #include "mesh_frag_spv.h"
 #include "mesh_vert_spv.h"
+#include "impostor_small_comp_spv.h"
 #include "nearest_depth_frag_spv.h"
 
 namespace boxcast {
@@ -39,47 +40,65 @@ static_assert(std::size(kSearchMethods) == size_t(shader::kSearchMethodCount));
 
 }  // namespace
 
+// The specialization constants of every impostor pipeline, one 32-bit slot each (booleans are
+// VkBool32), in ImpostorSpecialization::values' order.
+const VkSpecializationMapEntry ImpostorSpecialization::kEntries[9] = {
+    {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_COUNT_FRAGMENTS, 3 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_CUBE, 4 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_ANIMATED, 5 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_SEARCH, 6 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_FRONT_FACES, 7 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_EIGHT_LAYERS, 8 * sizeof(int32_t), sizeof(int32_t)}};
+
 Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   VkDevice device = ctx.device();
-  const VkShaderStageFlags all = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  const VkShaderStageFlags all = kPushStages;
+  // The small-instance pass (impostor_small.comp) reads what the box pass's two stages read.
+  const VkShaderStageFlags compute = VK_SHADER_STAGE_COMPUTE_BIT;
   const VkDescriptorSetLayoutBinding frame_bindings[] = {
       {BC_BINDING_FRAME, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, all, nullptr},
-      {BC_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT,
+      {BC_BINDING_INSTANCES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | compute,
        nullptr},
       {BC_BINDING_OCCLUDER_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
-      {BC_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
+      {BC_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT | compute,
        nullptr},
-      {BC_BINDING_NEAREST_HIT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
+      {BC_BINDING_NEAREST_HIT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT | compute,
        nullptr},
-      {BC_BINDING_DRAW_ORDER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT,
+      {BC_BINDING_DRAW_ORDER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | compute,
        nullptr}};
   frame_set_layout_ = createSetLayout(device, frame_bindings);
   const VkDescriptorSetLayoutBinding pack_bindings[] = {
       {BC_BINDING_DEPTH_LAYERS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
       {BC_BINDING_NORMALS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
       {BC_BINDING_CUBE_LAYERS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
       {BC_BINDING_ALBEDO, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
       {BC_BINDING_DEPTH_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
       {BC_BINDING_CUBE_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr}};
   pack_set_layout_ = createSetLayout(device, pack_bindings);
   const VkDescriptorSetLayout sets[] = {frame_set_layout_, pack_set_layout_};
+  // The pack's constants and, for the small-instance pass, its span of draw slots (impostor_common.glsl).
   const VkPushConstantRange push{all, 0,
-                                 static_cast<uint32_t>(std::max(sizeof(shader::PackConstants),
-                                                                sizeof(shader::MeshConstants)))};
+                                 static_cast<uint32_t>(std::max(kPackPushBytes, sizeof(shader::MeshConstants)))};
   layout_ = createPipelineLayout(device, sets, &push);
 
   impostor_vert_ = createShaderModule(device, impostor_vert_spv);
   impostor_frag_ = createShaderModule(device, impostor_frag_spv);
   impostor_nodepth_frag_ = createShaderModule(device, impostor_nodepth_frag_spv);
   // Its SPIR-V declares 64-bit atomics: a device without them must not even see the module.
-  if (ctx.int64Atomics()) impostor_nearest_frag_ = createShaderModule(device, impostor_nearest_frag_spv);
+  if (ctx.int64Atomics()) {
+    impostor_nearest_frag_ = createShaderModule(device, impostor_nearest_frag_spv);
+    impostor_small_comp_ = createShaderModule(device, impostor_small_comp_spv);
+  }
   mesh_vert_ = createShaderModule(device, mesh_vert_spv);
   mesh_frag_ = createShaderModule(device, mesh_frag_spv);
 
@@ -112,28 +131,31 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   }
 }
 
+VkPipeline Pipelines::impostorSmall(const ImpostorVariant& variant) {
+  ImpostorVariant key = variant;
+  key.front_faces = false;  // the pass finds each pixel's whole segment itself
+  key.occlusion_test = false;
+  auto found = small_impostors_.find(key);
+  if (found != small_impostors_.end()) return found->second;
+  if (!impostor_small_comp_) throw VulkanError("the small-instance pass needs 64-bit buffer atomics");
+  const ImpostorSpecialization spec(key);
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = impostor_small_comp_;
+  info.stage.pName = "main";
+  info.stage.pSpecializationInfo = &spec.info;
+  info.layout = layout_;
+  VkPipeline pipeline;
+  VK_CHECK(vkCreateComputePipelines(ctx_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
+  small_impostors_.emplace(key, pipeline);
+  return pipeline;
+}
+
 VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
   auto found = impostors_.find(variant);
   if (found != impostors_.end()) return found->second;
-  // Booleans are 32-bit VkBool32 in specialization data.
-  const int32_t values[] = {variant.linear_steps, variant.refine_steps,
-                            int32_t(variant.occlusion_test && variant.write_depth &&
-                                    !variant.nearest_hit),
-                            int32_t(variant.count_fragments), int32_t(variant.cube),
-                            int32_t(variant.animated), int32_t(variant.search),
-                            int32_t(variant.nearest_hit && variant.front_faces),
-                            int32_t(variant.eight_layers)};
-  const VkSpecializationMapEntry entries[] = {
-      {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_COUNT_FRAGMENTS, 3 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_CUBE, 4 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_ANIMATED, 5 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_SEARCH, 6 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_FRONT_FACES, 7 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_EIGHT_LAYERS, 8 * sizeof(int32_t), sizeof(int32_t)}};
-  VkSpecializationInfo specialization{uint32_t(std::size(entries)), entries, sizeof(values), values};
+  const ImpostorSpecialization spec(variant);
   const bool nearest = variant.write_depth && variant.nearest_hit;
   if (nearest && !impostor_nearest_frag_)
     throw VulkanError("the nearest-hit impostor pass needs 64-bit buffer atomics");
@@ -151,18 +173,28 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
   desc.depth_test = !nearest || front;
   desc.depth_write = !nearest;
   desc.color_write = !nearest;
-  desc.frag_specialization = &specialization;
+  desc.frag_specialization = &spec.info;
   VkPipeline pipeline = createGraphicsPipeline(ctx_.device(), layout_, desc);
   impostors_.emplace(variant, pipeline);
   return pipeline;
 }
 
+ImpostorSpecialization::ImpostorSpecialization(const ImpostorVariant& variant)
+    : values{variant.linear_steps, variant.refine_steps,
+             int32_t(variant.occlusion_test && variant.write_depth && !variant.nearest_hit),
+             int32_t(variant.count_fragments), int32_t(variant.cube), int32_t(variant.animated),
+             int32_t(variant.search), int32_t(variant.nearest_hit && variant.front_faces),
+             int32_t(variant.eight_layers)} {
+  info = {uint32_t(std::size(kEntries)), kEntries, sizeof(values), values};
+}
+
 Pipelines::~Pipelines() {
   VkDevice device = ctx_.device();
   for (auto& [variant, pipeline] : impostors_) vkDestroyPipeline(device, pipeline, nullptr);
+  for (auto& [variant, pipeline] : small_impostors_) vkDestroyPipeline(device, pipeline, nullptr);
   vkDestroyPipeline(device, mesh_, nullptr);
   if (nearest_depth_) vkDestroyPipeline(device, nearest_depth_, nullptr);
-  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_, impostor_nearest_frag_,
+  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_, impostor_nearest_frag_, impostor_small_comp_,
                            mesh_vert_, mesh_frag_, full_screen_vert_, nearest_depth_frag_})
     if (m) vkDestroyShaderModule(device, m, nullptr);
   vkDestroyPipelineLayout(device, layout_, nullptr);

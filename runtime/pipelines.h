@@ -8,6 +8,9 @@
 
 #include <vulkan/vulkan.h>
 
+#include <glm/glm.hpp>
+
+#include "gpu_types.h"
 #include "runtime/search_method.h"
 #include "runtime/vk_context.h"
 
@@ -39,6 +42,22 @@ struct ImpostorVariant {
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };
 
+// The push constants of an impostor draw or dispatch: the pack's constants, then the small-instance
+// pass's span of draw slots (impostor_common.glsl, PackBlock). Every stage that draws sees them.
+inline constexpr size_t kPackPushBytes = sizeof(shader::PackConstants) + sizeof(glm::uvec4);
+inline constexpr VkShaderStageFlags kPushStages =
+    VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+
+// The specialization constants of a variant, for its pipeline's creation (info points into this).
+struct ImpostorSpecialization {
+  explicit ImpostorSpecialization(const ImpostorVariant& variant);
+  ImpostorSpecialization(const ImpostorSpecialization&) = delete;
+  ImpostorSpecialization& operator=(const ImpostorSpecialization&) = delete;
+  static const VkSpecializationMapEntry kEntries[9];
+  int32_t values[9];
+  VkSpecializationInfo info;
+};
+
 class Pipelines {
  public:
   explicit Pipelines(const VulkanContext& ctx);
@@ -51,6 +70,9 @@ class Pipelines {
   VkPipelineLayout layout() const { return layout_; }
   VkPipeline mesh() const { return mesh_; }
   VkPipeline impostor(const ImpostorVariant& variant);  // built on first use
+  // The small-instance pass of a variant (shaders/impostor_small.comp), built on first use; needs
+  // 64-bit atomics. Front faces and the occlusion test do not apply to it.
+  VkPipeline impostorSmall(const ImpostorVariant& variant);
   // The nearest-hit pass's depth update (shaders/nearest_depth.frag); null without 64-bit atomics.
   VkPipeline nearestDepth() const { return nearest_depth_; }
 
@@ -62,10 +84,11 @@ class Pipelines {
   VkShaderModule impostor_vert_ = VK_NULL_HANDLE, impostor_frag_ = VK_NULL_HANDLE;
   VkShaderModule impostor_nodepth_frag_ = VK_NULL_HANDLE;
   VkShaderModule impostor_nearest_frag_ = VK_NULL_HANDLE;  // only where 64-bit atomics exist
+  VkShaderModule impostor_small_comp_ = VK_NULL_HANDLE;    // likewise
   VkShaderModule mesh_vert_ = VK_NULL_HANDLE, mesh_frag_ = VK_NULL_HANDLE;
   VkShaderModule full_screen_vert_ = VK_NULL_HANDLE, nearest_depth_frag_ = VK_NULL_HANDLE;
   VkPipeline mesh_ = VK_NULL_HANDLE, nearest_depth_ = VK_NULL_HANDLE;
-  std::map<ImpostorVariant, VkPipeline> impostors_;
+  std::map<ImpostorVariant, VkPipeline> impostors_, small_impostors_;
 };
 
 }  // namespace boxcast

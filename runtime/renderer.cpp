@@ -7,6 +7,7 @@
 #include "bindings.h"
 #include "core/input_error.h"
 #include "runtime/vk_check.h"
+#include "runtime/small_instances.h"
 #include "runtime/vk_descriptors.h"
 #include "transform.h"
 
@@ -260,7 +261,7 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
   const bool nearest = nearest_this_frame_;
   const bool fragdepth_occlusion = variant_.occlusion_test && variant_.write_depth && !nearest;
   const int batch_count = impostorBatches();
-  const VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  const VkShaderStageFlags push_stages = kPushStages;
   const size_t pack_count = std::min(list.pack_offsets.size() - 1, packs_.size());
   auto draw = [&](size_t p, bool front_faces, uint32_t first, uint32_t count) {
     const GpuPack& pack = packs_[p];
@@ -335,7 +336,7 @@ Renderer::ImpostorList Renderer::impostorList(const FrameInput& frame) {
 }
 
 void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_version) {
-  ensureCapacity(list.instance_count, list.draw_count + near_instances_.size());
+  ensureCapacity(list.instance_count, list.draw_count + near_instances_.size() + split_.smallCount());
   const bool unchanged = instances_version != 0 && list.instances == uploaded_instances_ &&
                          list.instance_count == uploaded_count_ && instances_version == uploaded_version_;
   // memcpy from a null pointer is undefined even for 0 bytes, and a frame of meshes only has no
@@ -352,6 +353,9 @@ void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_vers
     for (uint32_t i = 0; i < list.draw_count; ++i) order[i] = i;
   if (!near_instances_.empty())
     std::memcpy(order + list.draw_count, near_instances_.data(), near_instances_.size() * sizeof(uint32_t));
+  if (split_.smallCount() > 0)
+    std::memcpy(order + list.draw_count + near_instances_.size(), split_.small_order.data(),
+                split_.smallCount() * sizeof(uint32_t));
 }
 
 void Renderer::render(const FrameInput& frame,
@@ -361,12 +365,24 @@ void Renderer::render(const FrameInput& frame,
   const shader::FrameUniforms uniforms =
       makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
   std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));
-  const ImpostorList list = impostorList(frame);
+  ImpostorList list = impostorList(frame);
   // With a handful of instances there is little to reject early and nothing for batches to share
   // out, and gl_FragDepth alone was measured faster there (one screen-filling object: ~1.3x).
   nearest_this_frame_ = nearest_hit_ && list.draw_count > 0 &&
                         (occlusion_batches_ > 0 || list.draw_count >= kNearestHitMinInstances);
-  if (list.draw_count > 0) {
+  split_.small_order.clear();
+  if (nearest_this_frame_ && small_instance_radius_px_ > 0.0f) {
+    // Instances a few pixels across go to the small-instance pass; the boxes are the rest.
+    const std::vector<float> radii = packRadii();
+    splitSmallInstances(list.instances, list.order, list.pack_offsets, radii, frame.camera, height_,
+                        small_instance_radius_px_, split_);
+    if (split_.smallCount() > 0) {
+      list.order = split_.box_order.data();
+      list.draw_count = uint32_t(split_.box_order.size());
+      list.pack_offsets = split_.box_offsets;
+    }
+  }
+  if (list.draw_count > 0 || split_.smallCount() > 0) {
     // The nearest-hit pass draws the boxes the near plane cuts once more, from behind the rest.
     if (nearest_this_frame_)
       planNearestHit(list, frame.camera);
@@ -385,7 +401,7 @@ void Renderer::render(const FrameInput& frame,
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), 0, 1,
                             &frame_set_, 0, nullptr);
   };
-  const VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  const VkShaderStageFlags push_stages = kPushStages;
 
   // Pass 1: polygon meshes.
   beginPass(true);
@@ -405,10 +421,13 @@ void Renderer::render(const FrameInput& frame,
 
   // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch), between
   // the nearest-hit seed and resolve where that is on.
-  const bool impostors = list.draw_count > 0;
+  const bool impostors = list.draw_count > 0 || split_.smallCount() > 0;
   const bool nearest = impostors && nearest_this_frame_;
   if (nearest) nearest_hit_->recordSeed(cmd, !frame.meshes.empty());
   if (impostors) recordImpostors(cmd, list, beginPass);
+  if (nearest)
+    recordSmallInstances(cmd, pipelines_, variant_, frame_set_, packs_, split_,
+                         list.draw_count + uint32_t(near_instances_.size()));
   if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
   writeTimestamp(frame_, 2);
 

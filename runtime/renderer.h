@@ -3,6 +3,7 @@
 // view depth serves tests, benchmarks and `render --out`; a window blits the same target.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "runtime/gpu_frame.h"
 #include "runtime/nearest_hit.h"
 #include "runtime/pipelines.h"
+#include "runtime/small_instances.h"
 #include "runtime/visibility.h"
 #include "runtime/vk_context.h"
 
@@ -81,6 +83,11 @@ class Renderer {
   // occlusion_test: its occluder copy). 1 = one draw per pack; 0 = the default (nearest-hit:
   // 16, fewer for under 512 instances, up to 64 past 24k, gl_FragDepth for under 64; else 1).
   void setOcclusionBatches(int batches) { occlusion_batches_ = batches < 0 ? 0 : batches; }
+  // Instances up to this radius in pixels go to the small-instance pass (runtime/small_instances.h)
+  // where the nearest-hit pass runs; 0 draws every instance as a box.
+  void setSmallInstanceRadius(float pixels) { small_instance_radius_px_ = std::max(pixels, 0.0f); }
+  // How many instances the last frame's small-instance pass ray-cast.
+  size_t lastSmallInstances() const { return split_.smallCount(); }
   // Batches the impostor pass runs in (what the setting above resolves to).
   int impostorBatches() const;
   // The variant in use (nearest_hit off where the device lacks 64-bit atomics).
@@ -131,6 +138,8 @@ class Renderer {
   GpuBuffer counters_;                           // debug counters written by the impostor shader
   VkSampler nearest_ = VK_NULL_HANDLE;
   int occlusion_batches_ = 0;
+  InstanceSplit split_;  // this frame's instances for the small-instance pass (and the boxes)
+  float small_instance_radius_px_ = kSmallInstanceRadiusPixels;
   std::vector<uint32_t> near_instances_;  // boxes the near plane cuts, per pack (instance indices)
   std::vector<uint32_t> near_offsets_;
   int auto_batches_ = 1;

@@ -19,7 +19,7 @@ function(boxcast_shader src symbol)
     COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 --quiet ${defines}
             -I${CMAKE_CURRENT_SOURCE_DIR}/shared --vn ${symbol}_spv
             -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${shared_headers}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${shared_headers} ${CMAKE_CURRENT_SOURCE_DIR}/impostor_common.glsl
     COMMENT "glslang ${src} -> ${symbol}"
     VERBATIM)
   set(generated_headers ${generated_headers} ${out} PARENT_SCOPE)
@@ -29,6 +29,7 @@ boxcast_shader(impostor.vert impostor_vert)
 boxcast_shader(impostor.frag impostor_frag BC_WRITE_DEPTH=1)
 boxcast_shader(impostor.frag impostor_nodepth_frag BC_WRITE_DEPTH=0)
 boxcast_shader(impostor.frag impostor_nearest_frag BC_WRITE_DEPTH=2)
+boxcast_shader(impostor_small.comp impostor_small_comp)  # small instances, into the nearest-hit buffer
 boxcast_shader(nearest_seed.comp nearest_seed_comp)
 boxcast_shader(nearest_resolve.comp nearest_resolve_comp)
 boxcast_shader(nearest_depth.frag nearest_depth_frag)  # the depth update between batches

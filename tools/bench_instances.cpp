@@ -48,6 +48,7 @@ struct InstancesOptions {
   int frames = 3, warmup = 1;
   double max_seconds = 10.0;  // per measurement: no further timed frames once this is spent
   double lod_error_px = 1.0;      // mesh-lod: coarsest LOD whose error projects to <= this
+  double small_radius_px = kSmallInstanceRadiusPixels;  // impostor: the small-instance pass's bound
   double max_triangles = 1.2e8;   // mesh-full/-lod rows above this many triangles a frame: skipped
   uint32_t seed = 1;
   bool quick = false;
@@ -225,6 +226,8 @@ int runInstances(InstancesOptions o) {
   if (o.frames < 1 || o.frames > 1000) throw InputError("--frames", "expected 1..1000");
   if (o.warmup < 0 || o.warmup > 100) throw InputError("--warmup", "expected 0..100");
   if (!(o.lod_error_px > 0)) throw InputError("--lod-error", "expected a positive number of pixels");
+  if (!(o.small_radius_px >= 0) || !std::isfinite(o.small_radius_px))
+    throw InputError("--small-radius", "expected a radius in pixels >= 0");
   if (!(o.max_triangles > 0)) throw InputError("--max-triangles", "expected a positive number");
   if (!(o.max_seconds > 0)) throw InputError("--max-seconds", "expected a positive number of seconds");
   // Refuse a bad output path now, not after the whole run.
@@ -248,6 +251,9 @@ int runInstances(InstancesOptions o) {
   Renderer impostors(ctx, width, height), impostors_tiny(ctx, tiny_w, tiny_h),
       impostors_counting(ctx, width, height, counting_variant);
   InstancedMeshes meshes(ctx, width, height), meshes_tiny(ctx, tiny_w, tiny_h), meshes_counting(ctx, width, height, true);
+  for (Renderer* r : {&impostors, &impostors_counting}) r->setSmallInstanceRadius(float(o.small_radius_px));
+  // The tiny target sends the instances the full one does to the small-instance pass.
+  impostors_tiny.setSmallInstanceRadius(float(o.small_radius_px) * float(tiny_h) / float(height));
   for (int k = 0; k < kAsteroidKinds; ++k) {
     for (Renderer* r : {&impostors, &impostors_tiny, &impostors_counting})
       r->addPack(packs[size_t(k)], rock_colors[k], Representation::automatic, asteroidPackFolder(k).string());
@@ -278,7 +284,8 @@ int runInstances(InstancesOptions o) {
       {"impostor", std::string("the renderer's default variant: 3 planar packs (128^2, 4 layers), ") +
                        searchMethodName(ImpostorVariant{}.search) + " " + std::to_string(ImpostorVariant{}.linear_steps) +
                        "+" + std::to_string(ImpostorVariant{}.refine_steps) + " steps, " +
-                       (ImpostorVariant{}.write_depth ? "true depth output" : "box-face depth")},
+                       (ImpostorVariant{}.write_depth ? "true depth output" : "box-face depth") +
+                       ", instances up to " + Cell(o.small_radius_px, 3).text() + " px radius by the small-instance pass"},
       {"mesh", "indexed, back faces culled, early depth, front to back; asteroid LODs (kind 0): " + lod_text},
       {"mesh-lod rule", "coarsest LOD whose error projects to <= " + Cell(o.lod_error_px).text() + " px"},
       {"mesh skipped above", Cell(o.max_triangles, 3).text() + " triangles a frame (--max-triangles)"},
@@ -467,6 +474,9 @@ Runner addBenchInstances(CLI::App& bench) {
   cmd->add_option("--warmup", o->warmup, "untimed frames before them, where a frame takes under 2 s (default 1)");
   cmd->add_option("--max-seconds", o->max_seconds, "per measurement: no more timed frames once this is spent (default 10)");
   cmd->add_option("--lod-error", o->lod_error_px, "mesh-lod: largest projected LOD error in pixels (default 1)");
+  cmd->add_option("--small-radius", o->small_radius_px,
+                  "impostor: instances up to this radius (px) are ray-cast by the small-instance pass, 0 = none "
+                  "(default " + Cell(double(kSmallInstanceRadiusPixels), 3).text() + ")");
   cmd->add_option("--max-triangles", o->max_triangles, "skip mesh rows above this many triangles a frame (default 1.2e8)");
   cmd->add_option("--seed", o->seed, "rotations (default 1)");
   cmd->add_flag("--quick", o->quick, "a small run for tests: 300 and 3000 instances at 320x240, 2 frames (unless given)");

@@ -14,6 +14,7 @@
 #include "demo_scenes/asteroid.h"
 #include "demo_scenes/shapes.h"
 #include "render_compare.h"
+#include "runtime/small_instances.h"
 #include "runtime/vk_context.h"
 
 namespace boxcast::test {
@@ -23,6 +24,7 @@ struct Frame {
   ColorImage color;
   std::vector<float> depth;
   uint64_t marched = 0;
+  size_t small = 0;  // instances the small-instance pass ray-cast
 };
 
 // A 6 x 6 x 3 block of asteroids spaced closer than their size: every pixel is covered many times.
@@ -49,8 +51,11 @@ class NearestHit : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete pack_; }
 
-  // batches < 0: the reference (gl_FragDepth, one batch: every fragment marches).
-  Frame render(VulkanContext& ctx, const Camera& camera, int batches) {
+  // batches < 0: the reference (gl_FragDepth, one batch: every fragment marches). small_radius_px:
+  // the small-instance pass's bound (runtime/small_instances.h; 0 draws every instance as a box).
+  Frame render(VulkanContext& ctx, const Camera& camera, int batches,
+               float small_radius_px = kSmallInstanceRadiusPixels,
+               const std::vector<shader::InstanceData>& instances = asteroidBlock()) {
     // Linear + binary 10 + 8, which the tolerance below is derived from: the sample count of the
     // texel search follows the segment's length, which the two paths compute a rounding apart, so
     // its hits may sit a whole refined bracket apart. The corpus test (test_real_meshes.cpp) holds
@@ -65,6 +70,7 @@ class NearestHit : public ::testing::Test {
     EXPECT_EQ(renderer.variant().nearest_hit, batches >= 0) << "lavapipe has 64-bit atomics";
     renderer.addPack(*pack_, glm::vec3(1.0f, 0.8f, 0.6f));
     renderer.setOcclusionBatches(std::max(batches, 0));
+    renderer.setSmallInstanceRadius(small_radius_px);
     const uint32_t sphere = renderer.addMesh(makeSphere(1.0f, 48));
     FrameInput frame;
     frame.camera = camera;
@@ -73,13 +79,14 @@ class NearestHit : public ::testing::Test {
     VisibleSet visible;
     VisibilityScratch scratch;
     const std::vector<float> radii = renderer.packRadii();
-    cullAndSortFrontToBack(asteroidBlock(), radii, camera.view(),
+    cullAndSortFrontToBack(instances, radii, camera.view(),
                            camera.projection(200.0f / 150.0f) * camera.view(), visible, scratch);
     EXPECT_GT(visible.instances.size(), 50u);
     frame.impostors = &visible;
     renderer.render(frame);
     EXPECT_EQ(renderer.nearestHitLastFrame(), batches >= 0);
-    return {renderer.readColor(), renderer.readViewDepth(), renderer.lastShadedFragments()};
+    return {renderer.readColor(), renderer.readViewDepth(), renderer.lastShadedFragments(),
+            renderer.lastSmallInstances()};
   }
 
   static void expectSame(const Frame& got, const Frame& want, const std::string& what) {
@@ -107,6 +114,32 @@ class NearestHit : public ::testing::Test {
         worst = std::max(worst, std::abs(got.depth[i] - want.depth[i]));
     EXPECT_EQ(depth_differ, 0u) << what << " worst " << worst;
     EXPECT_EQ(color_differ, 0u) << what;
+  }
+
+  // The small-instance pass finds each pixel's ray from the pixel centre where the box pass takes
+  // the rasteriser's interpolation: the rays differ by a rounding, and the hits of a few pixels with
+  // them (a silhouette texel either side, a normal a texel over). Pixels whose depth differs beyond
+  // expectSame's tolerance or whose colour differs by more than 8 levels must stay under
+  // max_fraction of the covered pixels.
+  static void expectClose(const Frame& got, const Frame& want, const std::string& what, double max_fraction) {
+    const float tolerance = 2.0f * 1.1f * pack_->manifest.box.diagonal() / (10.0f * 256.0f);
+    size_t depth_differ = 0, color_differ = 0, covered = 0;
+    for (size_t i = 0; i < want.depth.size(); ++i) {
+      const float a = got.depth[i], b = want.depth[i];
+      covered += std::isfinite(b);
+      if (std::isfinite(a) != std::isfinite(b) || (std::isfinite(b) && std::abs(a - b) > tolerance))
+        ++depth_differ;
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(int(got.color.rgba[i * 4 + c]) - int(want.color.rgba[i * 4 + c])) > 8) {
+          ++color_differ;
+          break;
+        }
+    }
+    std::printf("%s: %zu covered, depth differs at %zu, colour at %zu\n", what.c_str(), covered, depth_differ,
+                color_differ);
+    EXPECT_GT(covered, want.depth.size() / 3) << what;
+    EXPECT_LE(double(depth_differ), max_fraction * double(covered)) << what;
+    EXPECT_LE(double(color_differ), max_fraction * double(covered)) << what;
   }
 
   static Pack* pack_;
@@ -143,6 +176,60 @@ TEST_F(NearestHit, AnEyeInsideABoxAndANearPlaneCuttingOthersStayExact) {
   for (int batches : {1, 4})
     expectSame(render(ctx, inside, batches), reference,
                "inside, batches " + std::to_string(batches));
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+}
+
+// The small-instance pass (a compute pass that ray-casts instances a few pixels across) gives the
+// frame of drawing them as boxes, and of the reference: far away, where most instances are small
+// and the rest are boxes; with every instance small that the near plane leaves whole (an eye among
+// the boxes: the ones it cuts stay boxes); and with the pass off, nothing goes to it.
+TEST_F(NearestHit, TheSmallInstancePassGivesTheFrameOfTheBoxes) {
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  // A field of 40 x 30 x 2 asteroids seen from afar: each a few pixels across.
+  std::vector<shader::InstanceData> field;
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 30; ++y)
+      for (int x = 0; x < 40; ++x) {
+        const float s = 0.9f + 0.04f * float((x * 7 + y * 13 + z * 5) % 10);
+        field.push_back({glm::vec4(1.5f * (x - 19.5f), 1.5f * (y - 14.5f), -1.8f * z, 0.0f),
+                         glm::normalize(glm::vec4(x % 3, y % 5, 1.0f + z % 2, 2.0f)),
+                         glm::vec4(s, s * 0.8f, s * 1.1f, 0.0f)});
+      }
+  Camera far_away;
+  far_away.eye = {1.0f, 2.0f, 60.0f};
+  far_away.target = {0.0f, 0.0f, -1.0f};
+  far_away.near_plane = 0.05f;
+  const Frame reference = render(ctx, far_away, -1, 0.0f, field);
+  const Frame boxes = render(ctx, far_away, 0, 0.0f, field);
+  EXPECT_EQ(boxes.small, 0u);
+  const Frame small = render(ctx, far_away, 0, 8.0f, field);
+  EXPECT_GT(small.small, field.size() * 7 / 10) << "nearly every asteroid is a few pixels across";
+  expectClose(boxes, reference, "far away, boxes", 0.001);
+  expectClose(small, reference, "far away, small instances", 0.002);
+  expectClose(small, boxes, "far away, small instances against boxes", 0.002);
+
+  // The block, close: the nearer part as boxes, the rest small; and with every instance small that
+  // the near plane leaves whole, from an eye among them (the boxes it cuts stay boxes).
+  Camera outside;
+  outside.eye = {1.0f, 2.0f, 12.0f};
+  outside.target = {0.0f, 0.0f, -1.5f};
+  outside.near_plane = 0.05f;
+  const Frame block_reference = render(ctx, outside, -1, 0.0f);
+  const Frame mixed = render(ctx, outside, 0, 35.0f);
+  EXPECT_GT(mixed.small, 20u);
+  EXPECT_LT(mixed.small, 100u);
+  expectClose(mixed, block_reference, "block, mixed", 0.002);
+  Camera inside;
+  inside.eye = {0.75f, 0.75f, 0.4f};
+  inside.target = {0.0f, 0.0f, -4.0f};
+  inside.near_plane = 0.3f;
+  const Frame inside_reference = render(ctx, inside, -1, 0.0f);
+  const Frame inside_small = render(ctx, inside, 4, 1000.0f);
+  EXPECT_GT(inside_small.small, 20u);
+  EXPECT_LT(inside_small.small, 108u) << "the boxes the near plane cuts";
+  expectClose(inside_small, inside_reference, "inside, all small that the near plane leaves whole", 0.002);
   EXPECT_EQ(ctx.validationErrors(), 0u);
 }
 

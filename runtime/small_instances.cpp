@@ -1,0 +1,83 @@
+#include "runtime/small_instances.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/vk_resources.h"
+
+namespace boxcast {
+namespace {
+
+// Workgroups per row of a dispatch (impostor_small.comp, kGroupsPerRow): the rest go in rows.
+constexpr uint32_t kGroupsPerRow = 32768;
+constexpr uint32_t kInstancesPerGroup = 64;  // impostor_small.comp: one invocation per instance
+
+}  // namespace
+
+void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* order,
+                         std::span<const uint32_t> pack_offsets, std::span<const float> pack_radius,
+                         const Camera& camera, uint32_t height_px, float max_radius_px, InstanceSplit& out) {
+  out.box_order.clear();
+  out.small_order.clear();
+  out.box_offsets.assign(1, 0);
+  out.small_offsets.assign(1, 0);
+  const glm::mat4 view = camera.view();
+  const glm::vec3 view_z(view[0][2], view[1][2], view[2][2]);  // view z of world point p: dot(view_z, p) + view[3][2]
+  // Pixels per world unit at unit view depth.
+  const float pixels_per_unit = float(height_px) / (2.0f * std::tan(glm::radians(camera.fov_y_degrees) * 0.5f));
+  // A box within rounding of the near plane may lose front faces to clipping; such boxes stay with
+  // the box pass, which handles them (Renderer::planNearestHit).
+  const float near_margin = camera.near_plane * 1.01f;
+  const size_t packs = std::min(pack_offsets.size() - 1, pack_radius.size());
+  for (size_t p = 0; p < packs; ++p) {
+    for (uint32_t i = pack_offsets[p]; i < pack_offsets[p + 1]; ++i) {
+      const uint32_t index = order ? order[i] : i;
+      const shader::InstanceData& inst = instances[index];
+      const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
+      const float r = pack_radius[p] * std::max({s.x, s.y, s.z});
+      const float depth = -(glm::dot(view_z, glm::vec3(inst.position_phase)) + view[3][2]);
+      const bool small = depth - r > near_margin && r * pixels_per_unit <= max_radius_px * depth;
+      (small ? out.small_order : out.box_order).push_back(index);
+    }
+    out.box_offsets.push_back(uint32_t(out.box_order.size()));
+    out.small_offsets.push_back(uint32_t(out.small_order.size()));
+  }
+}
+
+void recordSmallInstances(VkCommandBuffer cmd, Pipelines& pipelines, const ImpostorVariant& variant,
+                          VkDescriptorSet frame_set, std::span<const GpuPack> packs, const InstanceSplit& split,
+                          uint32_t draw_slot_base) {
+  if (split.smallCount() == 0) return;
+  // The box pass's hits (fragment storage writes) are read and raised by this pass.
+  constexpr VkAccessFlags2 kStorage = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 0, 1, &frame_set, 0, nullptr);
+  const size_t pack_count = std::min(split.small_offsets.size() - 1, packs.size());
+  for (size_t p = 0; p < pack_count; ++p) {
+    const uint32_t first = split.small_offsets[p], count = split.small_offsets[p + 1] - first;
+    if (count == 0) continue;
+    const GpuPack& pack = packs[p];
+    ImpostorVariant v = variant;
+    v.cube = pack.cube;
+    v.animated = pack.animated;
+    v.eight_layers = pack.eight_layers;
+    v.nearest_hit = true;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.impostorSmall(v));
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 1, 1, &pack.descriptors, 0,
+                            nullptr);
+    struct {
+      shader::PackConstants pack;
+      glm::uvec4 span;
+    } push{pack.constants, glm::uvec4(draw_slot_base + first, count, 0, 0)};
+    static_assert(sizeof(push) == kPackPushBytes);
+    vkCmdPushConstants(cmd, pipelines.layout(), kPushStages, 0, sizeof(push), &push);
+    const uint32_t groups = (count + kInstancesPerGroup - 1) / kInstancesPerGroup;
+    vkCmdDispatch(cmd, std::min(groups, kGroupsPerRow), (groups + kGroupsPerRow - 1) / kGroupsPerRow, 1);
+  }
+  // The resolve reads what this pass wrote.
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+}
+
+}  // namespace boxcast

@@ -1,0 +1,49 @@
+// The small-instance pass: instances a few pixels across are ray-cast by a compute pass
+// (shaders/impostor_small.comp) straight into the nearest-hit buffer, instead of being drawn as
+// boxes. lavapipe shades a box's vertices on one thread and sets up its 12 triangles for the few
+// pixels they cover; the compute pass runs on every core and marches each such pixel once.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "gpu_types.h"
+#include "runtime/camera.h"
+#include "runtime/gpu_assets.h"
+#include "runtime/pipelines.h"
+
+namespace boxcast {
+
+// An instance whose bounding sphere spans at most this radius in pixels (measured at its centre's
+// view depth) goes to the small-instance pass. Past it, crowds overlap so much that the box pass's
+// early depth test, which rejects hidden pixels before they run a shader, wins
+// (docs/results/small_instances.md).
+inline constexpr float kSmallInstanceRadiusPixels = 5.0f;
+
+// A draw order split in two, each part grouped by pack like the whole (part p is
+// order[offsets[p], offsets[p + 1]), near to far as it was).
+struct InstanceSplit {
+  std::vector<uint32_t> box_order, box_offsets;      // drawn as boxes
+  std::vector<uint32_t> small_order, small_offsets;  // ray-cast by the small-instance pass
+  size_t smallCount() const { return small_order.size(); }
+};
+
+// Splits the draw order (slot i is instances[order[i]], order null: instances[i]; pack p's slots
+// are [pack_offsets[p], pack_offsets[p + 1])) by screen size. Small means: wholly in front of the
+// near plane (with a margin), and at most max_radius_px across its bounding sphere's radius
+// (pack_radius[p] times the largest scale). height_px: the image height.
+void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* order,
+                         std::span<const uint32_t> pack_offsets, std::span<const float> pack_radius,
+                         const Camera& camera, uint32_t height_px, float max_radius_px, InstanceSplit& out);
+
+// Records the small-instance pass between the box pass and the nearest-hit resolve: one dispatch
+// per pack over its slots of the draw order, which start at draw_slot_base in the uploaded order
+// buffer. frame_set: descriptor set 0 (frame, instances, draw order, nearest-hit buffer).
+void recordSmallInstances(VkCommandBuffer cmd, Pipelines& pipelines, const ImpostorVariant& variant,
+                          VkDescriptorSet frame_set, std::span<const GpuPack> packs, const InstanceSplit& split,
+                          uint32_t draw_slot_base);
+
+}  // namespace boxcast

@@ -1,0 +1,165 @@
+// The impostor ray-cast of one pixel, shared by the box pass (impostor.frag: the rasteriser gives
+// the pixel and its back-face point) and the small-instance pass (impostor_small.comp: a compute
+// pass walks each small instance's screen rectangle and finds the back-face point itself).
+// Representation, animation and search are specialization constants: a pipeline is built per
+// combination a scene draws, and pays for nothing else.
+#include "animation.h"
+#include "bindings.h"
+#include "cube_raycast.h"
+#include "gpu_types.h"
+#include "raycast.h"
+#include "shading.h"
+#include "transform.h"
+
+layout(constant_id = BC_SPEC_LINEAR_STEPS) const int kLinearSteps = 10;
+layout(constant_id = BC_SPEC_REFINE_STEPS) const int kRefineSteps = 8;
+layout(constant_id = BC_SPEC_OCCLUSION_TEST) const bool kOcclusionTest = false;
+layout(constant_id = BC_SPEC_COUNT_FRAGMENTS) const bool kCountFragments = false;
+layout(constant_id = BC_SPEC_CUBE) const bool kCube = false;
+layout(constant_id = BC_SPEC_ANIMATED) const bool kAnimated = false;
+layout(constant_id = BC_SPEC_FRONT_FACES) const bool kFrontFaces = false;
+layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchLinearBinary;  // SearchMethod
+layout(constant_id = BC_SPEC_EIGHT_LAYERS) const bool kEightLayers = false;
+
+layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
+layout(std430, set = 0, binding = BC_BINDING_COUNTERS) buffer CounterBlock { uint shaded_fragments; };
+layout(set = 1, binding = BC_BINDING_DEPTH_LAYERS) uniform sampler2D depth_layers;
+layout(set = 1, binding = BC_BINDING_NORMALS) uniform sampler2DArray layer_normals;
+layout(set = 1, binding = BC_BINDING_CUBE_LAYERS) uniform sampler2DArray cube_layers;
+layout(set = 1, binding = BC_BINDING_ALBEDO) uniform sampler2DArray layer_albedo;
+layout(set = 1, binding = BC_BINDING_DEPTH_LAYERS_HIGH) uniform sampler2D depth_layers_high;
+layout(set = 1, binding = BC_BINDING_CUBE_LAYERS_HIGH) uniform sampler2DArray cube_layers_high;
+// `span`: the small-instance pass's slots of the draw order (x first, y count); unused by the box pass.
+layout(push_constant) uniform PackBlock {
+  PackConstants pack;
+  uvec4 span;
+};
+
+// The eye -> back-face segment a pixel's march runs along, in box and world coordinates, with the
+// near plane as a fraction of it (t_near) and the linear step count (fewer where the nearest-hit
+// pass cuts the segment).
+struct ImpostorRay {
+  vec3 eye_box;
+  vec3 back_box;
+  vec3 back_world;
+  float t_near;
+  int linear_steps;
+};
+
+ImpostorRay impostorRay(vec3 eye_box, vec3 back_box, vec3 back_world) {
+  ImpostorRay r;
+  r.eye_box = eye_box;
+  r.back_box = back_box;
+  r.back_world = back_world;
+  // View depth is linear in t along the segment.
+  float back_depth = -(frame.view * vec4(back_world, 1.0)).z;
+  r.t_near = frame.viewport.z / max(back_depth, 1e-30);
+  r.linear_steps = kLinearSteps;
+  return r;
+}
+
+// Reversed-Z depth of a point at fraction t of the segment.
+float depthAt(ImpostorRay r, float t) {
+  vec4 clip = frame.view_proj * vec4(mix(frame.eye_world.xyz, r.back_world, t), 1.0);
+  return clip.z / clip.w;
+}
+
+// Whether anything of the box can show in front of nearest_depth, the nearest hit so far at this
+// pixel (reversed-Z: larger is nearer; a mesh seeded it, or an impostor drawn before this one). A
+// hit behind it cannot show, so the linear search may stop at the first of its samples past that
+// depth: the segment is cut there and the step count with it, which keeps every sample where the
+// whole segment would have put it (view depth is linear in t, so the nearest hit is at t_near /
+// depth). Adaptive counts depend on the segment's length and the skip walks its own way: those
+// march the whole segment. A stale nearest_depth only lets more through, never hides a hit.
+bool liveBeforeNearest(inout ImpostorRay r, float nearest_depth) {
+  float entry_t = impostorEntryT(r.eye_box, r.back_box, r.t_near);
+  bool live = entry_t < 1.0 && nearest_depth <= depthAt(r, entry_t);
+  bool fixed_count = kSearch == kSearchLinearBinary || kSearch == kSearchLinearSecant;
+  float t_limit = nearest_depth > 0.0 ? r.t_near / nearest_depth : 2.0;
+  if (fixed_count && live && t_limit < 1.0) {
+    float s_limit = (t_limit - entry_t) / (1.0 - entry_t);
+    int k = clamp(int(ceil(s_limit * float(kLinearSteps))), 1, kLinearSteps);
+    if (k < kLinearSteps) {
+      float t_cut = entry_t + (1.0 - entry_t) * float(k) / float(kLinearSteps);
+      r.back_box = mix(r.eye_box, r.back_box, t_cut);
+      r.back_world = mix(frame.eye_world.xyz, r.back_world, t_cut);
+      r.t_near /= t_cut;
+      r.linear_steps = k;
+    }
+  }
+  return live;
+}
+
+struct ImpostorHit {
+  bool hit;
+  float t;     // fraction of the segment
+  vec3 texel;  // uv and array layer of the hit's normal and albedo
+};
+
+// The march through the pack's layers (planar or cube map, 4 or 8 layers, still or animated) of an
+// instance of `scale` at animation `phase`.
+ImpostorHit castImpostor(ImpostorRay r, vec3 scale, float phase) {
+  ImpostorHit h;
+  h.hit = false;
+  h.t = 1.0;
+  h.texel = vec3(0.0);
+  if (kCountFragments) atomicAdd(shaded_fragments, 1u);
+  vec4 tile = vec4(1.0, 1.0, 0.0, 0.0);
+  if (kAnimated) {
+    int seconds = wholeSecondsModulo(int(frame.time.z), int(frame.time.x), max(pack.layer_info.z, 1));
+    int f = animationFrame(seconds, frame.time.y, phase, pack.layer_info.z, int(pack.cube_centre.w));
+    tile = animationTileTransform(f, int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
+  }
+  // The box's world extent (per box axis) and the pixel's world size per unit distance: the
+  // texel method's screen bound.
+  vec3 box_world = pack.box_size.xyz * abs(scale);
+  if (kCube) {
+    CubeHit c_hit = castCubeImpostorSearch(cube_layers, tile, pack.cube_centre.xyz, pack.cube_scale.xyz, r.eye_box,
+                                           r.back_box, r.t_near, kSearch, r.linear_steps, kRefineSteps,
+                                           frame.viewport.w, box_world);
+    if (kEightLayers) {
+      // Layers 4..7, as for planar packs below: the nearer hit of two marches over the same samples.
+      CubeHit high = castCubeImpostorSearch(cube_layers_high, tile, pack.cube_centre.xyz, pack.cube_scale.xyz,
+                                            r.eye_box, r.back_box, r.t_near, kSearch, r.linear_steps, kRefineSteps,
+                                            frame.viewport.w, box_world);
+      if (high.hit && (!c_hit.hit || high.t < c_hit.t)) {
+        c_hit = high;
+        c_hit.layer += 4;
+      }
+    }
+    h.hit = c_hit.hit;
+    h.t = c_hit.t;
+    CubeCoord c = cubeFaceUv((c_hit.point - pack.cube_centre.xyz) * pack.cube_scale.xyz);
+    h.texel = vec3(tile.zw + c.uv * tile.xy, float(c.face * pack.layer_info.y + c_hit.layer));
+  } else {
+    // depth_layers twice: its mip levels 1.. are the skip pyramid (raycast.h).
+    PlanarHit p_hit = castPlanarImpostorSearch(depth_layers, depth_layers, tile, r.eye_box, r.back_box, r.t_near,
+                                               pack.layer_info.x, kSearch, r.linear_steps, kRefineSteps,
+                                               frame.viewport.w, box_world);
+    if (kEightLayers) {
+      // Layers 4..7 marched the same way: inside is the union of every pair, and both marches
+      // sample the same points, so the nearer hit is the first inside sample of the union.
+      PlanarHit high = castPlanarImpostorSearch(depth_layers_high, depth_layers_high, tile, r.eye_box, r.back_box,
+                                                r.t_near, pack.layer_info.x, kSearch, r.linear_steps, kRefineSteps,
+                                                frame.viewport.w, box_world);
+      if (high.hit && (!p_hit.hit || high.t < p_hit.t)) {
+        p_hit = high;
+        p_hit.layer += 4;
+      }
+    }
+    h.hit = p_hit.hit;
+    h.t = p_hit.t;
+    h.texel = vec3(tile.zw + p_hit.point.xy * tile.xy, float(p_hit.layer));
+  }
+  return h;
+}
+
+// Blinn-Phong with the baked normal and albedo at the hit.
+vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale) {
+  vec3 world_hit = mix(frame.eye_world.xyz, r.back_world, h.t);
+  vec3 n_model = textureLod(layer_normals, h.texel, 0.0).xyz * 2.0 - 1.0;
+  vec3 albedo = textureLod(layer_albedo, h.texel, 0.0).rgb * pack.albedo.rgb;
+  vec3 n_world = normalToWorld(n_model, rotation, scale);
+  vec3 to_eye = normalize(frame.eye_world.xyz - world_hit);
+  return shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo, frame.light_color.rgb, frame.light_color.w);
+}

@@ -1,0 +1,67 @@
+#version 460
+// The small-instance pass (runtime/renderer.h, "small instances"): instances a few pixels across
+// are ray-cast here instead of being drawn as boxes. On lavapipe a box costs its vertices on one
+// thread and its 12 tiny triangles in setup, for a handful of pixels; a compute pass runs on every
+// core. One invocation per instance walks the instance's screen rectangle (the projection of its
+// box); each pixel finds its ray's way through the box by slab test and then marches, shades and
+// writes the nearest-hit buffer exactly as impostor.frag does.
+#extension GL_GOOGLE_include_directive : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#extension GL_EXT_shader_atomic_int64 : require
+#include "impostor_common.glsl"
+#include "nearest_word.h"
+
+// One invocation per instance: a workgroup per instance (its pixels as invocations) cost lavapipe
+// more in setup than a small instance's pixels cost to march (docs/results/small_instances.md).
+layout(local_size_x = 64) in;
+
+layout(std430, set = 0, binding = BC_BINDING_INSTANCES) readonly buffer InstanceBlock { InstanceData instances[]; };
+layout(std430, set = 0, binding = BC_BINDING_DRAW_ORDER) readonly buffer DrawOrderBlock { uint draw_order[]; };
+layout(std430, set = 0, binding = BC_BINDING_NEAREST_HIT) buffer NearestBlock { uint64_t nearest[]; };
+
+// Workgroups per row of the dispatch (a dispatch's x is limited; rows take the rest).
+const uint kGroupsPerRow = 32768u;
+
+void main() {
+  uint slot = (gl_WorkGroupID.y * kGroupsPerRow + gl_WorkGroupID.x) * 64u + gl_LocalInvocationIndex;
+  if (slot >= span.y) return;
+  InstanceData inst = instances[draw_order[span.x + slot]];
+  vec3 position = inst.position_phase.xyz, scale = inst.scale_pack.xyz;
+  // The screen rectangle: the box's eight corners projected (the renderer sends here only boxes
+  // wholly in front of the near plane, so every w is positive). Every invocation projects them:
+  // sharing the work would take a barrier, which costs more on lavapipe than the eight products.
+  vec2 lo = vec2(3.0e38), hi = vec2(-3.0e38);
+  for (int c = 0; c < 8; ++c) {
+    vec3 q = vec3(float(c & 1), float((c >> 1) & 1), float((c >> 2) & 1));
+    vec3 world = position + rotateByQuat(inst.rotation, scale * (pack.box_min.xyz + q * pack.box_size.xyz));
+    vec4 clip = frame.view_proj * vec4(world, 1.0);
+    vec2 pixel = (clip.xy / clip.w * 0.5 + 0.5) * frame.viewport.xy;
+    lo = min(lo, pixel);
+    hi = max(hi, pixel);
+  }
+  // Pixels whose centre the rectangle may hold (a centre on its edge counts, as it may be the box's).
+  ivec2 first = max(ivec2(ceil(lo - 0.5)), ivec2(0));
+  ivec2 last = min(ivec2(floor(hi - 0.5)), ivec2(frame.viewport.xy) - 1);
+
+  vec3 eye = frame.eye_world.xyz;
+  vec3 eye_box = worldToBox(eye, position, inst.rotation, scale, pack.box_min.xyz, pack.box_size.xyz);
+  // The view's axes in world space (the view is a rotation and a translation).
+  mat3 view_to_world = transpose(mat3(frame.view));
+  for (int y = first.y; y <= last.y; ++y) {
+    for (int x = first.x; x <= last.x; ++x) {
+      // The pixel centre's ray (the projection is symmetric: clip x = proj[0][0] x_view, y likewise).
+      vec2 ndc = (vec2(x, y) + 0.5) / frame.viewport.xy * 2.0 - 1.0;
+      vec3 dir = view_to_world * vec3(ndc.x / frame.proj[0][0], ndc.y / frame.proj[1][1], -1.0);
+      vec3 d_box = worldToBox(eye + dir, position, inst.rotation, scale, pack.box_min.xyz, pack.box_size.xyz) - eye_box;
+      float s_in = boxEntryT(eye_box, d_box), s_out = boxExitT(eye_box, d_box);
+      if (!(s_in < s_out)) continue;
+      ImpostorRay ray = impostorRay(eye_box, eye_box + s_out * d_box, eye + s_out * dir);
+      uint pixel = uint(y) * uint(frame.viewport.x) + uint(x);
+      if (!liveBeforeNearest(ray, uintBitsToFloat(uint(nearest[pixel] >> 32)))) continue;
+      ImpostorHit hit = castImpostor(ray, scale, inst.position_phase.w);
+      if (!hit.hit) continue;
+      vec3 color = shadeImpostor(ray, hit, inst.rotation, scale);
+      atomicMax(nearest[pixel], nearestHitWord(depthAt(ray, hit.t), packUnorm4x8(vec4(color, 1.0))));
+    }
+  }
+}
