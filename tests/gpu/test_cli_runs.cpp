@@ -61,7 +61,9 @@ TEST_F(CliRuns, LongHeadlessRunPrintsProgressAndKeepsMemoryFlat) {
     "packs": [{"path": "torus.pack"}],
     "instances": [{"simulation": "asteroid-ring", "count": 300, "packs": [0]}]
   })");
-  const CliRun r = boxcast("render scene.json --frames 300 --progress-seconds 0.1 --stats-json stats.json");
+  // Progress every 0.02 s: 300 frames of 64x48 take a few tenths of a second (the small-instance
+  // pass draws these 300 tiny tori in about a millisecond a frame).
+  const CliRun r = boxcast("render scene.json --frames 300 --progress-seconds 0.02 --stats-json stats.json");
   ASSERT_EQ(r.status, 0) << r.err;
   const size_t lines = countLines(r.err, "boxcast: frame ");
   EXPECT_GE(lines, 2u) << r.err;
