@@ -11,6 +11,8 @@ namespace {
 // Workgroups per row of a dispatch (impostor_small.comp, kGroupsPerRow): the rest go in rows.
 constexpr uint32_t kGroupsPerRow = 32768;
 constexpr uint32_t kInstancesPerGroup = 64;  // impostor_small.comp: one invocation per instance
+// Batches: one per kInstancesPerBatch small instances, at most kMaxBatches.
+constexpr size_t kInstancesPerBatch = 16384, kMaxBatches = 16;
 
 }  // namespace
 
@@ -54,26 +56,37 @@ void recordSmallInstances(VkCommandBuffer cmd, Pipelines& pipelines, const Impos
                 VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 0, 1, &frame_set, 0, nullptr);
   const size_t pack_count = std::min(split.small_offsets.size() - 1, packs.size());
-  for (size_t p = 0; p < pack_count; ++p) {
-    const uint32_t first = split.small_offsets[p], count = split.small_offsets[p + 1] - first;
-    if (count == 0) continue;
-    const GpuPack& pack = packs[p];
-    ImpostorVariant v = variant;
-    v.cube = pack.cube;
-    v.animated = pack.animated;
-    v.eight_layers = pack.eight_layers;
-    v.nearest_hit = true;
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.impostorSmall(v));
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 1, 1, &pack.descriptors, 0,
-                            nullptr);
-    struct {
-      shader::PackConstants pack;
-      glm::uvec4 span;
-    } push{pack.constants, glm::uvec4(draw_slot_base + first, count, 0, 0)};
-    static_assert(sizeof(push) == kPackPushBytes);
-    vkCmdPushConstants(cmd, pipelines.layout(), kPushStages, 0, sizeof(push), &push);
-    const uint32_t groups = (count + kInstancesPerGroup - 1) / kInstancesPerGroup;
-    vkCmdDispatch(cmd, std::min(groups, kGroupsPerRow), (groups + kGroupsPerRow - 1) / kGroupsPerRow, 1);
+  // In front-to-back batches with a barrier between them, as the box pass: a batch's hits are all
+  // in the buffer before the next batch's pixels test against it (within one dispatch the workers
+  // take instances side by side, and a far one need not wait for the near one that hides it).
+  const uint32_t batches = uint32_t(std::clamp<size_t>(split.smallCount() / kInstancesPerBatch, 1, kMaxBatches));
+  for (uint32_t b = 0; b < batches; ++b) {
+    if (b > 0)
+      memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);
+    for (size_t p = 0; p < pack_count; ++p) {
+      const uint64_t begin = split.small_offsets[p], end = split.small_offsets[p + 1];
+      const uint32_t first = uint32_t(begin + (end - begin) * b / batches);
+      const uint32_t count = uint32_t(begin + (end - begin) * (b + 1) / batches) - first;
+      if (count == 0) continue;
+      const GpuPack& pack = packs[p];
+      ImpostorVariant v = variant;
+      v.cube = pack.cube;
+      v.animated = pack.animated;
+      v.eight_layers = pack.eight_layers;
+      v.nearest_hit = true;
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.impostorSmall(v));
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 1, 1, &pack.descriptors, 0,
+                              nullptr);
+      struct {
+        shader::PackConstants pack;
+        glm::uvec4 span;
+      } push{pack.constants, glm::uvec4(draw_slot_base + first, count, 0, 0)};
+      static_assert(sizeof(push) == kPackPushBytes);
+      vkCmdPushConstants(cmd, pipelines.layout(), kPushStages, 0, sizeof(push), &push);
+      const uint32_t groups = (count + kInstancesPerGroup - 1) / kInstancesPerGroup;
+      vkCmdDispatch(cmd, std::min(groups, kGroupsPerRow), (groups + kGroupsPerRow - 1) / kGroupsPerRow, 1);
+    }
   }
   // The resolve reads what this pass wrote.
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
