@@ -234,6 +234,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     s["passes"] = {{"mesh_ms", median(mesh_ms)}, {"impostor_ms", median(impostor_ms)}};
     s["instances_total"] = instances_total;
     s["instances_drawn"] = visible.order.size();
+    s["small_instances"] = renderer.lastSmallInstances();  // ray-cast by the small-instance pass
     s["cpu_visibility_ms"] = median(visibility_ms);
     s["cpu_simulation_ms"] = median(simulation_ms);
     s["covered_pixels"] = coveredPixels(renderer.readViewDepth());

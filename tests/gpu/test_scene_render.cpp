@@ -33,12 +33,13 @@ TEST(SceneRender, SceneFileRendersEveryFrameAndReportsStatistics) {
   for (const char* f : {"f_00.png", "f_01.png", "f_02.png"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   const nlohmann::json stats = nlohmann::json::parse(std::ifstream(dir / "stats.json"));
   for (const char* key : {"device", "width", "height", "frame_ms_median", "passes", "instances_total",
-                          "instances_drawn", "covered_pixels", "shaded_fragments"})
+                          "instances_drawn", "small_instances", "covered_pixels", "shaded_fragments"})
     EXPECT_TRUE(stats.contains(key)) << key;
   EXPECT_EQ(stats["width"], 160);
   EXPECT_EQ(stats["instances_total"], 302);
   EXPECT_GT(stats["instances_drawn"].get<int>(), 100);
   EXPECT_LE(stats["instances_drawn"].get<int>(), 302);
+  EXPECT_LE(stats["small_instances"].get<int>(), stats["instances_drawn"].get<int>());
   EXPECT_GT(stats["covered_pixels"].get<int>(), 2000);  // the planet alone covers more
   EXPECT_GT(stats["shaded_fragments"].get<int>(), 0);
   EXPECT_GT(stats["passes"]["impostor_ms"].get<double>(), 0.0);
