@@ -265,10 +265,7 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
   const size_t pack_count = std::min(list.pack_offsets.size() - 1, packs_.size());
   auto draw = [&](size_t p, bool front_faces, uint32_t first, uint32_t count) {
     const GpuPack& pack = packs_[p];
-    ImpostorVariant variant = variant_;
-    variant.cube = pack.cube;
-    variant.animated = pack.animated;
-    variant.eight_layers = pack.eight_layers;
+    ImpostorVariant variant = packVariant(variant_, pack);
     variant.nearest_hit = nearest;
     variant.front_faces = front_faces;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant));

@@ -70,10 +70,7 @@ void recordSmallInstances(VkCommandBuffer cmd, Pipelines& pipelines, const Impos
       const uint32_t count = uint32_t(begin + (end - begin) * (b + 1) / batches) - first;
       if (count == 0) continue;
       const GpuPack& pack = packs[p];
-      ImpostorVariant v = variant;
-      v.cube = pack.cube;
-      v.animated = pack.animated;
-      v.eight_layers = pack.eight_layers;
+      ImpostorVariant v = packVariant(variant, pack);
       v.nearest_hit = true;
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.impostorSmall(v));
       vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 1, 1, &pack.descriptors, 0,

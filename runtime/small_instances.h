@@ -17,6 +17,14 @@
 
 namespace boxcast {
 
+// `variant` as pack `pack` draws it: its representation, animation and layer count.
+inline ImpostorVariant packVariant(ImpostorVariant variant, const GpuPack& pack) {
+  variant.cube = pack.cube;
+  variant.animated = pack.animated;
+  variant.eight_layers = pack.eight_layers;
+  return variant;
+}
+
 // An instance whose bounding sphere spans at most this radius in pixels (measured at its centre's
 // view depth) goes to the small-instance pass. Past it, crowds overlap so much that the box pass's
 // early depth test, which rejects hidden pixels before they run a shader, wins

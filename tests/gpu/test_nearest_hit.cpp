@@ -89,31 +89,41 @@ class NearestHit : public ::testing::Test {
             renderer.lastSmallInstances()};
   }
 
+  struct Differences {
+    size_t covered = 0, depth = 0, color = 0;  // covered pixels; pixels whose depth or colour differs
+    float worst_depth = 0.0f;                  // the largest depth difference where both are covered
+  };
+  // Pixels of `got` whose depth differs from `want`'s beyond `tolerance` (or one is covered and the
+  // other not), and whose colour differs by more than `color_levels` in any of `channels`.
+  static Differences differences(const Frame& got, const Frame& want, float tolerance, int color_levels,
+                                 int channels) {
+    Differences d;
+    for (size_t i = 0; i < want.depth.size(); ++i) {
+      const float a = got.depth[i], b = want.depth[i];
+      d.covered += std::isfinite(b);
+      if (std::isfinite(a) != std::isfinite(b) || (std::isfinite(b) && std::abs(a - b) > tolerance)) ++d.depth;
+      if (std::isfinite(a) && std::isfinite(b)) d.worst_depth = std::max(d.worst_depth, std::abs(a - b));
+      for (int c = 0; c < channels; ++c)
+        if (std::abs(int(got.color.rgba[i * 4 + c]) - int(want.color.rgba[i * 4 + c])) > color_levels) {
+          ++d.color;
+          break;
+        }
+    }
+    return d;
+  }
+
+  // The hits' tolerance: see expectSame.
+  static float depthTolerance() { return 2.0f * 1.1f * pack_->manifest.box.diagonal() / (10.0f * 256.0f); }
+
   static void expectSame(const Frame& got, const Frame& want, const std::string& what) {
     // Both march the same rays, but front faces find the segment's end by a slab test where the
     // reference takes the rasterised back face, so the samples sit a rounding apart and the hits
     // agree to the refinement's resolution: twice a segment (at most the largest instance's box
     // diagonal) over 10 linear steps and 2^8 bisections.
-    const float tolerance = 2.0f * 1.1f * pack_->manifest.box.diagonal() / (10.0f * 256.0f);
-    size_t depth_differ = 0, color_differ = 0, covered = 0;
-    for (size_t i = 0; i < want.depth.size(); ++i) {
-      const float a = got.depth[i], b = want.depth[i];
-      covered += std::isfinite(b);
-      if (std::isfinite(a) != std::isfinite(b) || (std::isfinite(b) && std::abs(a - b) > tolerance))
-        ++depth_differ;
-      for (int c = 0; c < 4; ++c)
-        if (std::abs(int(got.color.rgba[i * 4 + c]) - int(want.color.rgba[i * 4 + c])) > 1) {
-          ++color_differ;
-          break;
-        }
-    }
-    EXPECT_GT(covered, want.depth.size() / 2) << what << ": the block should fill most of the view";
-    float worst = 0.0f;
-    for (size_t i = 0; i < want.depth.size(); ++i)
-      if (std::isfinite(want.depth[i]) && std::isfinite(got.depth[i]))
-        worst = std::max(worst, std::abs(got.depth[i] - want.depth[i]));
-    EXPECT_EQ(depth_differ, 0u) << what << " worst " << worst;
-    EXPECT_EQ(color_differ, 0u) << what;
+    const Differences d = differences(got, want, depthTolerance(), 1, 4);
+    EXPECT_GT(d.covered, want.depth.size() / 2) << what << ": the block should fill most of the view";
+    EXPECT_EQ(d.depth, 0u) << what << " worst " << d.worst_depth;
+    EXPECT_EQ(d.color, 0u) << what;
   }
 
   // The small-instance pass finds each pixel's ray from the pixel centre where the box pass takes
@@ -122,24 +132,11 @@ class NearestHit : public ::testing::Test {
   // expectSame's tolerance or whose colour differs by more than 8 levels must stay under
   // max_fraction of the covered pixels.
   static void expectClose(const Frame& got, const Frame& want, const std::string& what, double max_fraction) {
-    const float tolerance = 2.0f * 1.1f * pack_->manifest.box.diagonal() / (10.0f * 256.0f);
-    size_t depth_differ = 0, color_differ = 0, covered = 0;
-    for (size_t i = 0; i < want.depth.size(); ++i) {
-      const float a = got.depth[i], b = want.depth[i];
-      covered += std::isfinite(b);
-      if (std::isfinite(a) != std::isfinite(b) || (std::isfinite(b) && std::abs(a - b) > tolerance))
-        ++depth_differ;
-      for (int c = 0; c < 3; ++c)
-        if (std::abs(int(got.color.rgba[i * 4 + c]) - int(want.color.rgba[i * 4 + c])) > 8) {
-          ++color_differ;
-          break;
-        }
-    }
-    std::printf("%s: %zu covered, depth differs at %zu, colour at %zu\n", what.c_str(), covered, depth_differ,
-                color_differ);
-    EXPECT_GT(covered, want.depth.size() / 3) << what;
-    EXPECT_LE(double(depth_differ), max_fraction * double(covered)) << what;
-    EXPECT_LE(double(color_differ), max_fraction * double(covered)) << what;
+    const Differences d = differences(got, want, depthTolerance(), 8, 3);
+    std::printf("%s: %zu covered, depth differs at %zu, colour at %zu\n", what.c_str(), d.covered, d.depth, d.color);
+    EXPECT_GT(d.covered, want.depth.size() / 3) << what;
+    EXPECT_LE(double(d.depth), max_fraction * double(d.covered)) << what;
+    EXPECT_LE(double(d.color), max_fraction * double(d.covered)) << what;
   }
 
   static Pack* pack_;
