@@ -71,6 +71,12 @@ void preloadImageCodec() {
   if (claim(s)) std::thread([&s] { load(s); }).detach();
 }
 
+void awaitImageCodecPreload() {
+  CodecLoad& s = state();
+  std::unique_lock lock(s.mutex);
+  s.loaded.wait(lock, [&] { return !s.started || s.done; });
+}
+
 const ImageCodec& imageCodec() {
   CodecLoad& s = state();
   if (claim(s)) load(s);

@@ -71,6 +71,12 @@ const ImageCodec& imageCodec();
 // for it. Calling it again, or after the codec is loaded, does nothing.
 void preloadImageCodec();
 
+// Waits until a preload under way has finished (returns at once when none was started). A program
+// must call it before it exits: exit() runs the static destructors while the preload thread may
+// still be inside dlopen running the modules' static constructors, which read the state being torn
+// down (ASan caught libproj's, under OpenImageIO, crashing a bad-input exit this way).
+void awaitImageCodecPreload();
+
 // The module's entry point, looked up by name after dlopen.
 inline constexpr const char* kImageCodecEntry = "boxcast_image_codec";
 

@@ -39,7 +39,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   // Every command reads or writes images sooner or later; the codec loads while it starts working.
+  // Whichever way main returns, the load is over first (image_codec.h, awaitImageCodecPreload).
   boxcast::preloadImageCodec();
+  struct AwaitPreload {
+    ~AwaitPreload() { boxcast::awaitImageCodecPreload(); }
+  } await_preload;
   try {
     for (CLI::App* sub : app.get_subcommands()) return runners.at(sub->get_name())();
   } catch (const std::exception& e) {
