@@ -27,19 +27,23 @@ struct Frame {
   size_t small = 0;  // instances the small-instance pass ray-cast
 };
 
-// A 6 x 6 x 3 block of asteroids spaced closer than their size: every pixel is covered many times.
-std::vector<shader::InstanceData> asteroidBlock() {
+// An nx x ny x nz grid of asteroids, centred on the z axis, spaced closer than their size, each
+// turned and scaled its own way.
+std::vector<shader::InstanceData> asteroidGrid(int nx, int ny, int nz) {
   std::vector<shader::InstanceData> all;
-  for (int z = 0; z < 3; ++z)
-    for (int y = 0; y < 6; ++y)
-      for (int x = 0; x < 6; ++x) {
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
         const float s = 0.9f + 0.04f * float((x * 7 + y * 13 + z * 5) % 10);
-        all.push_back({glm::vec4(1.5f * (x - 2.5f), 1.5f * (y - 2.5f), -1.8f * z, 0.0f),
+        all.push_back({glm::vec4(1.5f * (x - 0.5f * float(nx - 1)), 1.5f * (y - 0.5f * float(ny - 1)), -1.8f * z, 0.0f),
                        glm::normalize(glm::vec4(x % 3, y % 5, 1.0f + z % 2, 2.0f)),
                        glm::vec4(s, s * 0.8f, s * 1.1f, 0.0f)});
       }
   return all;
 }
+
+// A 6 x 6 x 3 block: every pixel is covered many times.
+std::vector<shader::InstanceData> asteroidBlock() { return asteroidGrid(6, 6, 3); }
 
 class NearestHit : public ::testing::Test {
  protected:
@@ -185,15 +189,7 @@ TEST_F(NearestHit, TheSmallInstancePassGivesTheFrameOfTheBoxes) {
   options.validation = true;
   VulkanContext ctx(options);
   // A field of 40 x 30 x 2 asteroids seen from afar: each a few pixels across.
-  std::vector<shader::InstanceData> field;
-  for (int z = 0; z < 2; ++z)
-    for (int y = 0; y < 30; ++y)
-      for (int x = 0; x < 40; ++x) {
-        const float s = 0.9f + 0.04f * float((x * 7 + y * 13 + z * 5) % 10);
-        field.push_back({glm::vec4(1.5f * (x - 19.5f), 1.5f * (y - 14.5f), -1.8f * z, 0.0f),
-                         glm::normalize(glm::vec4(x % 3, y % 5, 1.0f + z % 2, 2.0f)),
-                         glm::vec4(s, s * 0.8f, s * 1.1f, 0.0f)});
-      }
+  const std::vector<shader::InstanceData> field = asteroidGrid(40, 30, 2);
   Camera far_away;
   far_away.eye = {1.0f, 2.0f, 60.0f};
   far_away.target = {0.0f, 0.0f, -1.0f};
