@@ -45,6 +45,23 @@ std::vector<shader::InstanceData> asteroidGrid(int nx, int ny, int nz) {
 // A 6 x 6 x 3 block: every pixel is covered many times.
 std::vector<shader::InstanceData> asteroidBlock() { return asteroidGrid(6, 6, 3); }
 
+// The block seen from outside, and from an eye among its front layer's boxes (inside at least one)
+// with a near plane that cuts through the neighbours' boxes too.
+Camera blockFromOutside() {
+  Camera c;
+  c.eye = {1.0f, 2.0f, 12.0f};
+  c.target = {0.0f, 0.0f, -1.5f};
+  c.near_plane = 0.05f;
+  return c;
+}
+Camera blockFromInside() {
+  Camera c;
+  c.eye = {0.75f, 0.75f, 0.4f};
+  c.target = {0.0f, 0.0f, -4.0f};
+  c.near_plane = 0.3f;
+  return c;
+}
+
 class NearestHit : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -152,10 +169,7 @@ TEST_F(NearestHit, EveryBatchCountGivesTheDepthAndColourOfMarchingEveryFragment)
   ContextOptions options;
   options.validation = true;
   VulkanContext ctx(options);
-  Camera outside;
-  outside.eye = {1.0f, 2.0f, 12.0f};
-  outside.target = {0.0f, 0.0f, -1.5f};
-  outside.near_plane = 0.05f;
+  const Camera outside = blockFromOutside();
   const Frame reference = render(ctx, outside, -1);
   for (int batches : {1, 3, 16, 0}) {
     const Frame got = render(ctx, outside, batches);
@@ -169,10 +183,7 @@ TEST_F(NearestHit, AnEyeInsideABoxAndANearPlaneCuttingOthersStayExact) {
   ContextOptions options;
   options.validation = true;
   VulkanContext ctx(options);
-  Camera inside;
-  inside.eye = {0.75f, 0.75f, 0.4f};  // among the front layer's boxes, inside at least one
-  inside.target = {0.0f, 0.0f, -4.0f};
-  inside.near_plane = 0.3f;  // cuts through the neighbours' boxes too
+  const Camera inside = blockFromInside();
   const Frame reference = render(ctx, inside, -1);
   for (int batches : {1, 4})
     expectSame(render(ctx, inside, batches), reference,
@@ -205,19 +216,13 @@ TEST_F(NearestHit, TheSmallInstancePassGivesTheFrameOfTheBoxes) {
 
   // The block, close: the nearer part as boxes, the rest small; and with every instance small that
   // the near plane leaves whole, from an eye among them (the boxes it cuts stay boxes).
-  Camera outside;
-  outside.eye = {1.0f, 2.0f, 12.0f};
-  outside.target = {0.0f, 0.0f, -1.5f};
-  outside.near_plane = 0.05f;
+  const Camera outside = blockFromOutside();
   const Frame block_reference = render(ctx, outside, -1, 0.0f);
   const Frame mixed = render(ctx, outside, 0, 35.0f);
   EXPECT_GT(mixed.small, 20u);
   EXPECT_LT(mixed.small, 100u);
   expectClose(mixed, block_reference, "block, mixed", 0.002);
-  Camera inside;
-  inside.eye = {0.75f, 0.75f, 0.4f};
-  inside.target = {0.0f, 0.0f, -4.0f};
-  inside.near_plane = 0.3f;
+  const Camera inside = blockFromInside();
   const Frame inside_reference = render(ctx, inside, -1, 0.0f);
   const Frame inside_small = render(ctx, inside, 4, 1000.0f);
   EXPECT_GT(inside_small.small, 20u);
@@ -239,14 +244,8 @@ TEST_F(NearestHit, ADrawOrderGivesTheFrameOfTheGatheredInstances) {
   // Reversed, so that the draw order is no identity.
   std::vector<shader::InstanceData> block = asteroidBlock();
   std::reverse(block.begin(), block.end());
-  Camera inside;
-  inside.eye = {0.75f, 0.75f, 0.4f};
-  inside.target = {0.0f, 0.0f, -4.0f};
-  inside.near_plane = 0.3f;
-  Camera outside;
-  outside.eye = {1.0f, 2.0f, 12.0f};
-  outside.target = {0.0f, 0.0f, -1.5f};
-  outside.near_plane = 0.05f;
+  const Camera inside = blockFromInside();
+  const Camera outside = blockFromOutside();
   VisibilityScratch scratch;
   auto renderGathered = [&](const Camera& camera) {
     VisibleSet visible;
