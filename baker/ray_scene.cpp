@@ -149,6 +149,12 @@ namespace {
 
 float entryT(const RayIntervals::Interval& i) { return i.entry ? i.entry->t : 0.0f; }
 
+// Samples of the winding number per stretch between two events: a stretch can pass a hole (the
+// ray leaves the body where its wall is missing, and goes on through the gap to the next part),
+// and one sample at its middle made the whole stretch inside or outside (a sheet across the gap
+// between an elephant's trunk and its head in the cube map).
+constexpr int kStretchSamples = 8;
+
 // Surface the winding number left outside every interval (intervalsByWindingNumber says when) gets
 // a shell `shell` thick on its inner side (behind an entry, in front of an exit), shortened to half
 // the free stretch to its neighbours, so the ray still shows it. Keeps the intervals in order.
@@ -187,11 +193,6 @@ void intervalsByWindingNumber(const std::vector<SurfaceEvent>& events, const Win
                               glm::vec3 d, float t_far, bool from_inside, float shell, std::vector<Crossing>& caps,
                               RayIntervals& out) {
   constexpr int kCapBisections = 12;  // a 4096th of the stretch: below a half-float depth step
-  // Samples of the winding number per stretch between two events: a stretch can pass a hole (the
-  // ray leaves the body where its wall is missing, and goes on through the gap to the next part),
-  // and one sample at its middle made the whole stretch inside or outside (a sheet across the gap
-  // between an elephant's trunk and its head in the cube map).
-  constexpr int kStretchSamples = 8;
   out.intervals.clear();
   out.stray = 0;
   caps.clear();
@@ -246,10 +247,14 @@ void intervalsByWindingNumber(const std::vector<SurfaceEvent>& events, const Win
 namespace {
 
 // Whether a balanced cast's intervals agree with an open mesh's winding number: each stretch between
-// events (and the ray's two ends) inside an interval iff the winding number at its middle says so.
-// Balance alone is not enough where the ray's inside is derived from its events (cube map): a ray
-// from the centre that leaves the body through its wall and a trunk through a hole in the trunk's
-// near side counts two exits, so it starts "inside twice" and fills the gap between them.
+// events (and the ray's two ends) inside an interval iff the winding number says so, at the
+// kStretchSamples points intervalsByWindingNumber samples it at. Balance alone is not enough where
+// the ray's inside is derived from its events (cube map): a ray from the centre that leaves the body
+// through its wall and a trunk through a hole in the trunk's near side counts two exits, so it
+// starts "inside twice" and fills the gap between them. Nor is one sample per stretch: a ray that
+// leaves the body through a hole and enters a leg through another crosses the gap between them in
+// the middle of one balanced stretch, which filled the gap (phantom bands between an elephant's leg
+// and its belly, drawn where the mesh shows the background).
 bool agreesWithWindingNumber(const std::vector<SurfaceEvent>& events, const RayIntervals& found,
                              const WindingNumber& winding, glm::vec3 o, glm::vec3 d, float t_far) {
   if (events.empty()) return true;  // no surface: nothing to draw, whatever the volume (as below)
@@ -259,7 +264,10 @@ bool agreesWithWindingNumber(const std::vector<SurfaceEvent>& events, const RayI
     const float mid = 0.5f * (a + b);
     while (interval < found.intervals.size() && found.intervals[interval].exit->t < mid) ++interval;
     const bool in_interval = interval < found.intervals.size() && entryT(found.intervals[interval]) <= mid;
-    if (in_interval != (winding.at(o + mid * d) > 0.5f)) return false;
+    for (int i = 0; i < kStretchSamples; ++i) {
+      const float t = a + (static_cast<float>(i) + 0.5f) / kStretchSamples * (b - a);
+      if (in_interval != (winding.at(o + t * d) > 0.5f)) return false;
+    }
   }
   return true;
 }
