@@ -26,6 +26,8 @@ PlanarLayers packAtlas(const std::vector<const PlanarLayers*>& tiles, const Tile
     throw std::invalid_argument("packAtlas: tile count does not fit the grid");
   const int layers = tiles[0]->layer_count, r = grid.tile_resolution, pitch = grid.pitch();
   const bool albedo = !tiles[0]->albedo.empty();
+  // Cap flags where any frame has them (a frame without holes has none to copy).
+  const bool caps = std::any_of(tiles.begin(), tiles.end(), [](const PlanarLayers* t) { return !t->cap.empty(); });
   PlanarLayers atlas;
   atlas.axis = tiles[0]->axis;
   atlas.resolution = grid.columns * pitch;
@@ -35,6 +37,7 @@ PlanarLayers packAtlas(const std::vector<const PlanarLayers*>& tiles, const Tile
   for (size_t t = 0; t < n; ++t) atlas.depth[t] = t % 2 == 0 ? 1.0f : 0.0f;
   atlas.normal.assign(n, glm::vec3(0.0f));
   if (albedo) atlas.albedo.assign(n, glm::vec3(kDefaultAlbedo));
+  if (caps) atlas.cap.assign(n, 0);
   for (size_t f = 0; f < tiles.size(); ++f) {
     const PlanarLayers& tile = *tiles[f];
     if (tile.resolution != r || tile.layer_count != layers) throw std::invalid_argument("packAtlas: tile size differs");
@@ -47,6 +50,7 @@ PlanarLayers packAtlas(const std::vector<const PlanarLayers*>& tiles, const Tile
           atlas.depth[to] = tile.depth[from];
           atlas.normal[to] = tile.normal[from];
           if (albedo) atlas.albedo[to] = tile.albedo[from];
+          if (!tile.cap.empty()) atlas.cap[to] = tile.cap[from];
         }
       }
   }

@@ -42,7 +42,7 @@ CubeBake bakeFrom(const RayScene& rays, const SurfaceShading& shading, const Box
   cube.resolution = resolution;
   cube.layer_count = layer_count;
   for (int face = 0; face < kCubeFaces; ++face) {
-    GridBake bake(resolution, layer_count, 0, albedo);
+    GridBake bake(resolution, layer_count, 0, albedo, shading.winding != nullptr);
     forEachTexel(
         resolution, threads,
         [&](int i, int j, CrossingCollector& collector) {
@@ -65,8 +65,14 @@ CubeBake bakeFrom(const RayScene& rays, const SurfaceShading& shading, const Box
         out.stats, rows_done);
     matchLayerSlots(bake);
     dilateEmptyPairs(bake);
+    flagSides(bake, rays, [&](int i, int j, float depth) {
+      const glm::vec2 uv((static_cast<float>(i) + 0.5f) / static_cast<float>(resolution),
+                         (static_cast<float>(j) + 0.5f) / static_cast<float>(resolution));
+      return centre + depth * cube.radius * glm::normalize(shader::cubeDirection(face, uv));
+    }, threads);
     cube.faces[face] = std::move(bake.layers);
   }
+  dropUnusedCaps(cube.faces);  // the faces are drawn as one array: all keep their flags, or none
   return out;
 }
 

@@ -31,7 +31,7 @@ glm::vec3 SurfaceShading::normal(const Crossing& c) const {
   return len > 0.0f ? mixed / len : glm::normalize(face_normal[c.prim]);
 }
 
-GridBake::GridBake(int resolution, int layer_count, int axis, bool albedo) {
+GridBake::GridBake(int resolution, int layer_count, int axis, bool albedo, bool caps) {
   layers.axis = axis;
   layers.resolution = resolution;
   layers.layer_count = layer_count;
@@ -40,6 +40,7 @@ GridBake::GridBake(int resolution, int layer_count, int axis, bool albedo) {
   for (size_t t = 0; t < n; ++t) layers.depth[t] = t % 2 == 0 ? 1.0f : 0.0f;
   layers.normal.assign(n, glm::vec3(0.0f));
   if (albedo) layers.albedo.assign(n, glm::vec3(kDefaultAlbedo));
+  if (caps) layers.cap.assign(n, 0);
   covered.assign(layers.texelCount() * (layer_count / 2), 0);
 }
 
@@ -58,6 +59,14 @@ BakeStats storeIntervals(const SurfaceShading& shading, const RayIntervals& foun
     if (!layers.albedo.empty()) {  // a grid made without colour (GridBake) takes none
       layers.albedo[at] = shading.albedo(in.entry ? *in.entry : *in.exit);
       layers.albedo[at + 1] = shading.albedo(*in.exit);
+    }
+    if (!layers.cap.empty()) {
+      // An interval that starts inside (a cube map's centre) starts on no surface either: a view ray
+      // only meets that side of it where the volume beside it is empty, which through an open
+      // mesh's hole (a cube-map ray from the centre that leaves through it and meets nothing)
+      // is a hole's, not a surface.
+      layers.cap[at] = !in.entry || in.entry->cap ? kCapFlag : 0;
+      layers.cap[at + 1] = in.exit->cap ? kCapFlag : 0;
     }
     out.covered[layers.index(i, j, 0) / 2 + k] = 1;
   }
@@ -78,6 +87,7 @@ struct TexelIntervals {
   int count = 0;
   float entry[4], exit[4];
   glm::vec3 normal[8], albedo[8];
+  uint8_t cap[8];
 };
 
 }  // namespace
@@ -86,7 +96,7 @@ void matchLayerSlots(GridBake& bake) {
   PlanarLayers& layers = bake.layers;
   const int r = layers.resolution, pairs = layers.layer_count / 2;
   if (pairs < 2) return;
-  const bool has_albedo = !layers.albedo.empty();
+  const bool has_albedo = !layers.albedo.empty(), has_caps = !layers.cap.empty();
   // Every assignment of up to `pairs` intervals to slots: interval k goes to slot permutation[k].
   std::vector<std::array<int, 4>> permutations;
   std::array<int, 4> p = {0, 1, 2, 3};
@@ -106,6 +116,7 @@ void matchLayerSlots(GridBake& bake) {
           for (int e = 0; e < 2; ++e) {
             t.normal[2 * t.count + e] = layers.normal[at + e];
             if (has_albedo) t.albedo[2 * t.count + e] = layers.albedo[at + e];
+            if (has_caps) t.cap[2 * t.count + e] = layers.cap[at + e];
           }
           ++t.count;
         }
@@ -133,6 +144,7 @@ void matchLayerSlots(GridBake& bake) {
           const size_t at = layers.index(i, j, 2 * s);
           layers.depth[at] = 1.0f, layers.depth[at + 1] = 0.0f;
           layers.normal[at] = layers.normal[at + 1] = glm::vec3(0.0f);
+          if (has_caps) layers.cap[at] = layers.cap[at + 1] = 0;
           bake.covered[layers.index(i, j, 0) / 2 + s] = 0;
         }
         for (int k = 0; k < t.count; ++k) {
@@ -142,6 +154,7 @@ void matchLayerSlots(GridBake& bake) {
           for (int e = 0; e < 2; ++e) {
             layers.normal[at + e] = t.normal[2 * k + e];
             if (has_albedo) layers.albedo[at + e] = t.albedo[2 * k + e];
+            if (has_caps) layers.cap[at + e] = t.cap[2 * k + e];
           }
           bake.covered[layers.index(i, j, 0) / 2 + s] = 1;
         }
@@ -154,7 +167,8 @@ void dilateEmptyPairs(GridBake& bake) {
   const std::vector<float> depth = layers.depth;  // read the undilated values only
   const std::vector<glm::vec3> normal = layers.normal;
   const std::vector<glm::vec3> albedo = layers.albedo;
-  const bool has_albedo = !albedo.empty();
+  const std::vector<uint8_t> cap = layers.cap;
+  const bool has_albedo = !albedo.empty(), has_caps = !cap.empty();
   // Edge neighbours first; diagonals only where no edge neighbour is covered (a corner).
   constexpr int kRings[2][4][2] = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}, {{1, 1}, {-1, 1}, {1, -1}, {-1, -1}}};
   for (int j = 0; j < r; ++j)
@@ -164,7 +178,7 @@ void dilateEmptyPairs(GridBake& bake) {
         for (const auto& ring : kRings) {
           float entry = 0.0f, exit = 0.0f;
           glm::vec3 entry_normal(0.0f), exit_normal(0.0f), entry_albedo(0.0f), exit_albedo(0.0f);
-          int found = 0;
+          int found = 0, entry_caps = 0, exit_caps = 0;
           for (const auto& d : ring) {
             const int ni = i + d[0], nj = j + d[1];
             if (ni < 0 || nj < 0 || ni >= r || nj >= r || !bake.covered[layers.index(ni, nj, 0) / 2 + k]) continue;
@@ -172,6 +186,7 @@ void dilateEmptyPairs(GridBake& bake) {
             entry += depth[at], exit += depth[at + 1];
             entry_normal += normal[at], exit_normal += normal[at + 1];
             if (has_albedo) entry_albedo += albedo[at], exit_albedo += albedo[at + 1];
+            if (has_caps) entry_caps += cap[at], exit_caps += cap[at + 1];
             ++found;
           }
           if (found == 0) continue;
@@ -187,9 +202,74 @@ void dilateEmptyPairs(GridBake& bake) {
             layers.albedo[at] = entry_albedo / count;
             layers.albedo[at + 1] = exit_albedo / count;
           }
+          // The neighbours' mean (filtering blends the flag like the depth it closes).
+          if (has_caps) {
+            layers.cap[at] = static_cast<uint8_t>((entry_caps + found / 2) / found);
+            layers.cap[at + 1] = static_cast<uint8_t>((exit_caps + found / 2) / found);
+          }
           break;
         }
       }
+}
+
+void flagSides(GridBake& bake, const RayScene& rays, const TexelPoint& point, int threads) {
+  PlanarLayers& layers = bake.layers;
+  if (layers.cap.empty()) return;
+  constexpr int kDepthSamples = 6;  // across the neighbour's interval: 3 in the entry's half, 3 in the exit's
+  const int r = layers.resolution, pairs = layers.layer_count / 2;
+  const auto covered = [&](int i, int j, int k) { return bake.covered[layers.index(i, j, 0) / 2 + k] != 0; };
+  const auto insideAt = [&](int i, int j, float depth) {
+    for (int k = 0; k < pairs; ++k)
+      if (covered(i, j, k) && layers.depth[layers.index(i, j, 2 * k)] <= depth &&
+          depth <= layers.depth[layers.index(i, j, 2 * k + 1)])
+        return true;
+    return false;
+  };
+  // The neighbours dilateEmptyPairs mirrors: edge neighbours, else diagonal ones.
+  constexpr int kRings[2][4][2] = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}, {{1, 1}, {-1, 1}, {1, -1}, {-1, -1}}};
+  std::vector<uint8_t> flags = layers.cap;  // written per texel, read from `layers` only
+  BakeStats unused;
+  forEachTexel(
+      r, threads,
+      [&](int i, int j, CrossingCollector&) {
+        for (int k = 0; k < pairs; ++k) {
+          if (covered(i, j, k)) continue;
+          const size_t at = layers.index(i, j, 2 * k);
+          bool any = false;  // a covered neighbour in the ring
+          bool cast[2] = {false, false}, surface[2] = {false, false};  // per half: entry, exit
+          for (const auto& ring : kRings) {
+            for (const auto& d : ring) {
+              const int ni = i + d[0], nj = j + d[1];
+              if (ni < 0 || nj < 0 || ni >= r || nj >= r || !covered(ni, nj, k)) continue;
+              any = true;
+              const float entry = layers.depth[layers.index(ni, nj, 2 * k)];
+              const float exit = layers.depth[layers.index(ni, nj, 2 * k + 1)];
+              for (int s = 0; s < kDepthSamples; ++s) {
+                const int half = 2 * s < kDepthSamples ? 0 : 1;
+                if (surface[half]) continue;
+                const float depth = entry + (exit - entry) * (static_cast<float>(s) + 0.5f) / kDepthSamples;
+                if (insideAt(i, j, depth)) continue;  // no side there: the volume goes on
+                const glm::vec3 from = point(ni, nj, depth);
+                cast[half] = true;
+                surface[half] = firstHit(rays, from, point(i, j, depth) - from, 1.0f) >= 0.0f;
+              }
+            }
+            if (any) break;
+          }
+          for (int half = 0; half < 2; ++half)
+            if (!any) flags[at + size_t(half)] = kCapFlag;
+            else if (cast[half]) flags[at + size_t(half)] = surface[half] ? 0 : kCapFlag;
+        }
+        return BakeStats{};
+      },
+      unused);
+  layers.cap = std::move(flags);
+}
+
+void dropUnusedCaps(std::span<PlanarLayers> grids) {
+  for (const PlanarLayers& g : grids)
+    if (std::any_of(g.cap.begin(), g.cap.end(), [](uint8_t c) { return c != 0; })) return;
+  for (PlanarLayers& g : grids) g.cap.clear();
 }
 
 void forEachTexel(int resolution, int threads, const std::function<BakeStats(int, int, CrossingCollector&)>& texel,

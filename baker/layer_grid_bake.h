@@ -7,6 +7,7 @@
 #include <functional>
 
 #include <memory>
+#include <span>
 
 #include "baker/ray_scene.h"
 #include "baker/winding_number.h"
@@ -50,8 +51,9 @@ struct GridBake {
   std::vector<uint8_t> covered;  // per (texel, pair): the ray has that interval
   BakeStats stats;
 
-  // Empty pairs start as (1, 0): inverted, so the inside test fails everywhere.
-  GridBake(int resolution, int layer_count, int axis, bool albedo);
+  // Empty pairs start as (1, 0): inverted, so the inside test fails everywhere. `caps`: the grid
+  // keeps cap flags (an open mesh's bake; PlanarLayers::cap), dropped by dropUnusedCaps if none is set.
+  GridBake(int resolution, int layer_count, int axis, bool albedo, bool caps = false);
 };
 
 // Stores the intervals of texel (i, j): depth = (t - t_offset) * depth_scale (an interval that
@@ -74,6 +76,25 @@ void matchLayerSlots(GridBake& bake);
 // Empty pairs next to a covered texel mirror the neighbours' interval about its middle, so that
 // bilinear filtering closes the interval half-way between the texel centres (planar_layers.h).
 void dilateEmptyPairs(GridBake& bake);
+
+// The model-space point of texel (i, j) of a grid at `depth` (its depth units) on the texel's ray.
+using TexelPoint = std::function<glm::vec3(int i, int j, float depth)>;
+
+// The cap flags of the sides dilateEmptyPairs closes (after it; grids with caps only). Where a
+// texel's slot is empty beside a covered neighbour, filtering closes the neighbour's interval
+// half-way between them: a side along the bake ray, which stands for a surface the rays run beside,
+// not for the interval's entry or exit (whose flags the mirror copied). Each half of the side (the
+// entry's, the exit's) is a surface where a segment from the neighbour's ray to this texel's, at
+// one of a few depths in that half, crosses a triangle, and a cap where none does (the winding
+// number's edge over a hole in a wall along the ray). The search reads these flags wherever such
+// a texel is among the four it filters (raycast.h, planarCapAt). An empty slot with no covered
+// neighbour is a cap: a cube map's search reads it across a seam, where the face the ray leaves has
+// nothing (cube_raycast.h, marchCubeSearchCaps).
+void flagSides(GridBake& bake, const RayScene& rays, const TexelPoint& point, int threads);
+
+// Clears the grids' cap flags when no layer of any of them is a cap, so that the pack holds none
+// and the runtime draws it as a closed mesh's (the grids of one representation: a cube map's faces).
+void dropUnusedCaps(std::span<PlanarLayers> grids);
 
 // Runs texel(i, j, collector) for every texel of a resolution^2 grid on `threads` threads (rows
 // handed out one at a time, so uneven rows balance themselves); `rows_done` counts finished rows.

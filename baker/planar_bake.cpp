@@ -25,7 +25,7 @@ struct BakeInput {
 // `albedo` false bakes no colour (the axis search only counts what is lost).
 GridBake bakeAxis(const BakeInput& in, int axis, int resolution, int layer_count, int threads,
                   std::atomic<int>* rows_done, bool albedo) {
-  GridBake bake(resolution, layer_count, axis, albedo);
+  GridBake bake(resolution, layer_count, axis, albedo, in.shading.winding != nullptr);
   const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
   const glm::vec3 size = in.box.size();
   const float margin = 1e-3f * size[axis];  // start just outside the box
@@ -55,6 +55,14 @@ GridBake bakeAxis(const BakeInput& in, int axis, int resolution, int layer_count
       bake.stats, rows_done);
   matchLayerSlots(bake);
   dilateEmptyPairs(bake);
+  flagSides(bake, in.rays, [&](int i, int j, float depth) {
+    glm::vec3 p;
+    p[a1] = in.box.min[a1] + (static_cast<float>(i) + 0.5f) / static_cast<float>(resolution) * size[a1];
+    p[a2] = in.box.min[a2] + (static_cast<float>(j) + 0.5f) / static_cast<float>(resolution) * size[a2];
+    p[axis] = in.box.min[axis] + depth * size[axis];
+    return p;
+  }, threads);
+  dropUnusedCaps({&bake.layers, 1});
   return bake;
 }
 

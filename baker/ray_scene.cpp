@@ -176,10 +176,10 @@ void addSurfaceShells(const std::vector<SurfaceEvent>& events, float shell, floa
     if (covered) continue;
     const Crossing& c = *events[k].crossing;
     if (events[k].side < 0) {
-      caps.push_back({t + std::min(shell, after), c.prim, c.u, c.v});
+      caps.push_back({t + std::min(shell, after), c.prim, c.u, c.v, true});
       out.intervals.push_back({&c, &caps.back()});
     } else {
-      caps.push_back({t - std::min(shell, before), c.prim, c.u, c.v});
+      caps.push_back({t - std::min(shell, before), c.prim, c.u, c.v, true});
       out.intervals.push_back({&caps.back(), &c});
     }
   }
@@ -215,7 +215,7 @@ void intervalsByWindingNumber(const std::vector<SurfaceEvent>& events, const Win
     const Crossing* nearest = stretch == n || (stretch > 0 && t - start(stretch) < end(stretch) - t)
                                   ? events[stretch - 1].crossing
                                   : events[stretch].crossing;
-    caps.push_back({t, nearest->prim, nearest->u, nearest->v});
+    caps.push_back({t, nearest->prim, nearest->u, nearest->v, true});
     return &caps.back();
   };
   const Crossing* entry = nullptr;

@@ -15,6 +15,10 @@ struct Crossing {
   float t;
   uint32_t prim;
   float u, v;  // Embree barycentrics: p = (1-u-v) p0 + u p1 + v p2
+  // On no mesh surface: an open mesh's cap over a hole, or the inner side of a surface shell
+  // (intervalsByWindingNumber), shaded like the surface `prim` names. The runtime's search passes
+  // through such a boundary (raycast.h, "Caps").
+  bool cap = false;
 };
 
 // Robust mode: watertight at shared edges, so no ray slips through.

@@ -73,9 +73,12 @@ void writeImages(const fs::path& dir, const Pack& pack) {
   // of a pack's write time, and every file is written by its own encoder.
   std::future<void> cube;
   if (pack.cube)
-    cube = std::async(std::launch::async, [&] { writeLayerImages(dir, layerImageNames("cube", pack.cube->layer_count), faces); });
+    cube = std::async(std::launch::async, [&] {
+      writeLayerImages(dir, layerImageNames("cube", pack.cube->layer_count, !pack.cube->faces[0].cap.empty()), faces);
+    });
   try {
-    if (planar.resolution > 0) writeLayerImages(dir, layerImageNames("planar", planar.layer_count), {&planar});
+    if (planar.resolution > 0)
+      writeLayerImages(dir, layerImageNames("planar", planar.layer_count, !planar.cap.empty()), {&planar});
   } catch (...) {
     if (cube.valid()) cube.wait();  // its files are in `dir`, which the caller removes
     throw;

@@ -27,7 +27,8 @@
 namespace boxcast {
 
 // 2: albedo images, mip files, cube map, animation atlases, per-representation bake report.
-inline constexpr int kPackFormatVersion = 3;
+// 4: cap flags of an open mesh's layers (<rep>_cap.png, pack_images.h).
+inline constexpr int kPackFormatVersion = 4;
 
 // Hard limits for packs from unknown sources, checked before anything is allocated.
 inline constexpr int kMaxImageSide = 8192;

@@ -96,11 +96,13 @@ const PlanarLayers& level(const PlanarLayers& grid, int mip) { return mip == 0 ?
 
 }  // namespace
 
-LayerImageNames layerImageNames(const std::string& prefix, int layer_count) {
+LayerImageNames layerImageNames(const std::string& prefix, int layer_count, bool caps) {
   LayerImageNames names;
   names.key = prefix;
   for (int f = 0; f * kChannelsPerDepthFile < layer_count; ++f)
     names.depth.push_back(prefix + (f == 0 ? "_depth.exr" : "_depth_" + std::to_string(f) + ".exr"));
+  if (caps)
+    for (int l = 0; l < layer_count; ++l) names.cap.push_back(prefix + "_cap_" + std::to_string(l) + ".png");
   for (int l = 0; l < layer_count; ++l) {
     names.normal.push_back(prefix + "_normal_" + std::to_string(l) + ".png");
     names.albedo.push_back(prefix + "_albedo_" + std::to_string(l) + ".png");
@@ -142,6 +144,18 @@ void writeLayerImages(const fs::path& dir, const LayerImageNames& names, const s
       }
       writeImage(dir / mipFileName(names.depth[f], mip), r, r * static_cast<int>(stack.size()), kChannelsPerDepthFile,
                  SampleType::Half, SampleType::Float, rgba.data());
+    }
+    if (mip == 0 && !names.cap.empty()) {
+      std::vector<uint8_t> flags(total);
+      for (int l = 0; l < layers; ++l) {
+        for (size_t s = 0; s < stack.size(); ++s) {
+          const PlanarLayers& g = *stack[s];
+          if (g.cap.size() != texels * layers) throw std::invalid_argument("writePack: cap flags missing or of the wrong size");
+          for (size_t t = 0; t < texels; ++t) flags[s * texels + t] = g.cap[t * layers + l];
+        }
+        writeImage(dir / names.cap[l], r, r * static_cast<int>(stack.size()), 1, SampleType::UInt8, SampleType::UInt8,
+                   flags.data());
+      }
     }
     std::vector<uint8_t> rgb(total * 3);
     for (int l = 0; l < layers; ++l) {
@@ -192,11 +206,27 @@ void readLayerImages(const fs::path& dir, const LayerImageNames& names, int mip,
                   named(names.key + (kind == 0 ? ".normal_files[" : ".albedo_files[") + std::to_string(l) + "]"),
                   field, r, height, 3);
     }
+  const bool caps = mip == 0 && !names.cap.empty();
+  const auto cap_field = [&](int l) { return named(names.key + ".cap_files[" + std::to_string(l) + "]"); };
+  if (caps)
+    for (int l = 0; l < layers; ++l) {
+      const fs::path png = packImagePath(dir, names.cap[l]);
+      if (fs::is_regular_file(png)) checkPngStructure(png);
+      openChecked(png, cap_field(l), field, r, height, 1);
+    }
   for (PlanarLayers* g : stack) {
     g->depth.assign(texels * layers, 1.0f);
     g->normal.assign(texels * layers, glm::vec3(0.0f));
     g->albedo.assign(texels * layers, glm::vec3(kDefaultAlbedo));
+    if (caps) g->cap.assign(texels * layers, 0);
   }
+  if (caps)
+    for (int l = 0; l < layers; ++l) {
+      const std::vector<float> flags = readImage(packImagePath(dir, names.cap[l]), cap_field(l), field, r, height, 1);
+      for (size_t s = 0; s < stack.size(); ++s)
+        for (size_t t = 0; t < texels; ++t)
+          stack[s]->cap[t * layers + l] = static_cast<uint8_t>(std::lround(std::clamp(flags[s * texels + t], 0.0f, 1.0f) * 255.0f));
+    }
   for (size_t f = 0; f < names.depth.size(); ++f) {
     const fs::path path = packImagePath(dir, mipFileName(names.depth[f], mip));
     const std::string name_field = named(names.key + (f == 0 ? ".depth_file" : ".depth_file_" + std::to_string(f)));

@@ -1,4 +1,4 @@
-// Manifest keys (format version 3). Every key listed here is written by writePack and required by
+// Manifest keys (format version 4). Every key listed here is written by writePack and required by
 // readPack unless marked optional:
 //
 //   format_version, source_mesh, source_hash, settings_hash, settings, boundary_edges (optional, 0)
@@ -11,10 +11,11 @@
 //                                           p99_depth_error (errors as a fraction of the diagonal)
 //   planar (optional object)                resolution, layer_count, axis, mip_levels, depth_file,
 //                                           depth_file_1 (layer_count > 4), normal_files[L],
-//                                           albedo_files[L], tiles (animated only)
+//                                           albedo_files[L], tiles (animated only), cap_files[L]
+//                                           (optional: an open mesh's cap flags)
 //   cube (optional object)                  resolution (per face), layer_count, centre [x,y,z],
 //                                           radius, face_order "+x -x +y -y +z -z", mip_levels,
-//                                           depth_file, normal_files, albedo_files, tiles
+//                                           depth_file, normal_files, albedo_files, tiles, cap_files
 //   <rep>.tiles                             columns, rows, tile_resolution, gutter (pack.h TileGrid)
 //   animation (optional)                    frame_count, frames_per_second, source
 #include "core/pack_manifest.h"
@@ -40,12 +41,13 @@ json tilesJson(const TileGrid& t) {
 }
 
 json gridJson(const std::string& key, const PlanarLayers& grid) {
-  const LayerImageNames names = layerImageNames(key, grid.layer_count);
+  const LayerImageNames names = layerImageNames(key, grid.layer_count, !grid.cap.empty());
   json out = {{"resolution", grid.resolution},
               {"layer_count", grid.layer_count},
               {"mip_levels", 1 + static_cast<int>(grid.mips.size())},
               {"normal_files", names.normal},
               {"albedo_files", names.albedo}};
+  if (!names.cap.empty()) out["cap_files"] = names.cap;
   for (size_t f = 0; f < names.depth.size(); ++f)
     out[f == 0 ? "depth_file" : "depth_file_" + std::to_string(f)] = names.depth[f];
   return out;
@@ -175,6 +177,7 @@ ManifestGrid readGrid(const ManifestReader& r, const std::string& key, int faces
   }
   g.names.normal = r.imageList(key + ".normal_files", g.layer_count);
   g.names.albedo = r.imageList(key + ".albedo_files", g.layer_count);
+  if (r.has(key + ".cap_files")) g.names.cap = r.imageList(key + ".cap_files", g.layer_count);
   return g;
 }
 
@@ -185,6 +188,7 @@ uint64_t decodedBytes(const ManifestGrid& g) {
     const uint64_t texels = static_cast<uint64_t>(g.resolution >> level) * (g.resolution >> level) * g.faces;
     bytes += texels * (4 * g.names.depth.size() + 6ull * g.layer_count) * sizeof(float);
   }
+  bytes += static_cast<uint64_t>(g.resolution) * g.resolution * g.faces * g.names.cap.size() * sizeof(float);
   return bytes;
 }
 

@@ -16,11 +16,14 @@
 // animations, a whole atlas of frame tiles (pack.h, TileGrid).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 namespace boxcast {
+
+inline constexpr uint8_t kCapFlag = 255;  // PlanarLayers::cap of a layer that is wholly a cap
 
 struct PlanarLayers {
   int axis = 2;          // 0 = x, 1 = y, 2 = z: the direction the bake rays travel
@@ -34,6 +37,12 @@ struct PlanarLayers {
   // albedo[(j * resolution + i) * layer_count + l], RGB in [0,1] at that layer's surface. Optional:
   // empty when the grid was made without colour (writePack then fills kDefaultAlbedo grey).
   std::vector<glm::vec3> albedo;
+  // cap[(j * resolution + i) * layer_count + l]: how much of that layer's boundary lies on no mesh
+  // surface (an open mesh's cap over a hole: baker/ray_scene.h), 0 (a surface) to kCapFlag (a cap);
+  // in between at a hole's rim, the share of the texel's footprint that is cap. The runtime's search
+  // passes through a boundary where the filtered flag is at least half (raycast.h, "Caps").
+  // Empty where no layer is a cap (every closed mesh), and on the mip levels, which no search reads.
+  std::vector<uint8_t> cap;
   // Mip levels 1, 2, ... (this object is level 0), built by buildLayerMips (layer_mips.h). Empty
   // until built; writePack builds them when missing and readPack always loads them.
   std::vector<PlanarLayers> mips;

@@ -129,6 +129,50 @@ TEST_F(PackTest, RoundTripEightLayersUsesSecondDepthFile) {
   expectSamePack(pack, readPack(root_ / "pack"));
 }
 
+// An open mesh's cap flags (PlanarLayers::cap) round trip through <rep>_cap_L.png (8 bits per
+// layer, level 0 only), named by the manifest; a grid without them writes no cap file.
+TEST_F(PackTest, CapFlagsRoundTripInTheirOwnFiles) {
+  for (int layers : {4, 8}) {
+    SCOPED_TRACE(layers);
+    Pack pack = makePack(6, layers, 0.4f);
+    writePack(root_ / "closed", pack);
+    EXPECT_FALSE(fs::exists(root_ / "closed" / "planar_cap_0.png"));
+    EXPECT_FALSE(readJson(root_ / "closed" / "manifest.json")["planar"].contains("cap_files"));
+    EXPECT_TRUE(readPack(root_ / "closed").planar.cap.empty());
+
+    for (size_t k = 0; k < pack.planar.depth.size(); ++k) pack.planar.cap.push_back(uint8_t(k * 37 % 256));
+    writePack(root_ / "open", pack);
+    EXPECT_EQ(readJson(root_ / "open" / "manifest.json")["planar"]["cap_files"].size(), size_t(layers));
+    EXPECT_FALSE(fs::exists(root_ / "open" / "planar_cap_0.mip1.png")) << "no search reads a mip";
+    const Pack read = readPack(root_ / "open");
+    EXPECT_EQ(read.planar.cap, pack.planar.cap);
+    expectSamePack(pack, read);
+    for (const PlanarLayers& mip : read.planar.mips) EXPECT_TRUE(mip.cap.empty());
+  }
+}
+
+TEST_F(PackTest, RefusesMissingOrMalformedCapFiles) {
+  Pack pack = makePack(4, 4, 0.1f);
+  pack.planar.cap.assign(pack.planar.depth.size(), kCapFlag);
+  const fs::path dir = root_ / "pack", manifest = dir / "manifest.json";
+  writePack(dir, pack);
+  const auto good = readJson(manifest);
+  fs::rename(dir / "planar_cap_2.png", root_ / "cap.png");
+  expectRefused(dir, dir / "planar_cap_2.png", "planar.cap_files[2]");
+  fs::copy_file(dir / "planar_normal_0.png", dir / "planar_cap_2.png");  // 3 channels where 1 belongs
+  expectRefused(dir, dir / "planar_cap_2.png", "channels");
+  fs::copy_file(root_ / "cap.png", dir / "planar_cap_2.png", fs::copy_options::overwrite_existing);
+  auto json = good;
+  json["planar"]["cap_files"][1] = "../planar_cap_1.png";
+  writeJson(manifest, json);
+  expectRefused(dir, manifest, "'planar.cap_files[1]'");
+  json["planar"]["cap_files"].erase(3);
+  writeJson(manifest, json);
+  expectRefused(dir, manifest, "'planar.cap_files'");
+  writeJson(manifest, good);
+  EXPECT_EQ(readPack(dir).planar.cap, pack.planar.cap);
+}
+
 TEST_F(PackTest, DepthFileIsHalfRgbaInRowOrder) {
   Pack pack = makePack(4, 4, 0.0f);
   for (int j = 0; j < 4; ++j)

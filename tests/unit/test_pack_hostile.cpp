@@ -107,7 +107,7 @@ void expectSameWithMips(const PlanarLayers& baked, const PlanarLayers& read, int
 TEST_F(PackV2, CubeWithColourAndMipsRoundTrips) {
   const Pack baked = bake(root_ / "pack", false);
   const Pack read = readPack(root_ / "pack");
-  EXPECT_EQ(read.manifest.format_version, 3);
+  EXPECT_EQ(read.manifest.format_version, kPackFormatVersion);
   expectSameWithMips(baked.planar, read.planar, 0);
   ASSERT_TRUE(baked.cube && read.cube);
   EXPECT_EQ(read.cube->centre, baked.cube->centre);
