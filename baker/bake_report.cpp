@@ -80,17 +80,33 @@ class ViewRays {
   glm::vec3 eye_, forward_, right_, up_;
 };
 
+// Cap flags of layers l0..l0+3 of a grid as RGBA texels (raycast.h, "Caps"); none without caps.
+std::vector<glm::vec4> capRgba(const PlanarLayers& g, int l0) {
+  std::vector<glm::vec4> out(g.cap.empty() ? 0 : g.texelCount(), glm::vec4(0.0f));
+  for (size_t t = 0; t < out.size(); ++t)
+    for (int c = 0; c < 4; ++c)
+      if (l0 + c < g.layer_count) out[t][c] = float(g.cap[t * g.layer_count + l0 + c]) / float(kCapFlag);
+  return out;
+}
+
 // Layers l0..l0+3 of a grid as RGBA texels, with the flags that let the CPU sampler skip filtering
-// where every texel is empty (the march's decisions are unchanged: cpu_layer_texture.h).
+// where every texel is empty (the march's decisions are unchanged: cpu_layer_texture.h), and their
+// cap flags.
 struct ReportTexture {
   std::vector<glm::vec4> texels;
   std::vector<unsigned char> empty_cells;
+  std::vector<glm::vec4> caps;
   int resolution = 0;
   ReportTexture(const PlanarLayers& g, int l0)
       : texels(rgba(g, l0)),
         empty_cells(shader::emptyFilterCells(g.resolution, g.resolution, texels.data())),
+        caps(capRgba(g, l0)),
         resolution(g.resolution) {}
   shader::LayerTexture texture() const { return {resolution, resolution, texels.data(), empty_cells.data()}; }
+  // The depth texture itself where there are no caps (the search then reads none).
+  shader::LayerTexture capTexture() const {
+    return caps.empty() ? texture() : shader::LayerTexture{resolution, resolution, caps.data()};
+  }
 };
 
 // `castBaked(eye_box, back_box, pixel_angle)` returns the hit fraction on eye -> back, or a negative
@@ -189,13 +205,15 @@ ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& laye
   std::vector<ReportTexture> sets;
   for (int l0 = 0; l0 < layers.layer_count; l0 += 4) sets.emplace_back(layers, l0);
   const shader::LayerPyramid no_pyramid;  // the default search reads none
+  const bool caps = !layers.cap.empty();
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
     float best = -1.0f;
     for (const ReportTexture& set : sets) {
       const shader::LayerTexture tex = set.texture();
-      const shader::PlanarHit hit = shader::castPlanarImpostorSearch(
-          tex, no_pyramid, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, layers.axis, shader::kDefaultSearchMethod,
-          shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps, pixel_angle, box.size());
+      const shader::PlanarHit hit = shader::castPlanarImpostorSearchCaps(
+          tex, no_pyramid, set.capTexture(), caps, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, layers.axis,
+          shader::kDefaultSearchMethod, shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps,
+          pixel_angle, box.size());
       if (hit.hit && (best < 0.0f || hit.t < best)) best = hit.t;
     }
     return best;
@@ -207,22 +225,26 @@ ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube) {
   // The shared march reads one RGBA texel (layers 0..3, then 4..7 of an 8-layer cube map): the
   // cube map's GPU layout; the nearer hit of the two marches, as the shader keeps it.
   std::vector<std::vector<ReportTexture>> sets;
-  std::vector<shader::CubeLayerTexture> textures;
+  std::vector<shader::CubeLayerTexture> textures, cap_textures;
   for (int l0 = 0; l0 < cube.layer_count; l0 += 4) {
     std::vector<ReportTexture>& faces = sets.emplace_back();
     for (int f = 0; f < kCubeFaces; ++f) faces.emplace_back(cube.faces[f], l0);
   }
   for (const std::vector<ReportTexture>& faces : sets) {
     shader::CubeLayerTexture& tex = textures.emplace_back();
+    shader::CubeLayerTexture& flags = cap_textures.emplace_back();
     for (int f = 0; f < kCubeFaces; ++f) tex.faces[f] = faces[size_t(f)].texture();
+    for (int f = 0; f < kCubeFaces; ++f) flags.faces[f] = faces[size_t(f)].capTexture();
   }
+  const bool caps = !cube.faces[0].cap.empty();
   const glm::vec3 centre_box = box.toUnit(cube.centre), box_to_radius = box.size() / cube.radius;
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
     float best = -1.0f;
-    for (const shader::CubeLayerTexture& tex : textures) {
-      const shader::CubeHit hit = shader::castCubeImpostorSearch(
-          tex, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye, back, 0.0f, shader::kDefaultSearchMethod,
-          shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps, pixel_angle, box.size());
+    for (size_t s = 0; s < textures.size(); ++s) {
+      const shader::CubeHit hit = shader::castCubeImpostorSearchCaps(
+          textures[s], cap_textures[s], caps, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye, back, 0.0f,
+          shader::kDefaultSearchMethod, shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps,
+          pixel_angle, box.size());
       if (hit.hit && (best < 0.0f || hit.t < best)) best = hit.t;
     }
     return best;

@@ -108,6 +108,27 @@ GpuImage uploadSurface(const VulkanContext& ctx, const std::vector<const PlanarL
   return image;
 }
 
+// Cap flags of layers first..first+3 of each image in `images` (raycast.h, "Caps"), one array layer
+// per image: RGBA8, channel c = layer first + c's flag (PlanarLayers::cap, 255 a cap).
+GpuImage uploadCaps(const VulkanContext& ctx, const std::vector<const PlanarLayers*>& images,
+                    VkImageViewType type, int first) {
+  const uint32_t res = uint32_t(images[0]->resolution);
+  const size_t texels = size_t(res) * res;
+  std::vector<uint32_t> flags(texels * images.size(), 0u);
+  for (size_t i = 0; i < images.size(); ++i) {
+    const PlanarLayers& l = *images[i];
+    for (size_t t = 0; t < texels; ++t) {
+      glm::vec4 c(0.0f);
+      for (int k = 0; k < 4 && first + k < l.layer_count; ++k)
+        c[k] = float(l.cap[t * size_t(l.layer_count) + size_t(first + k)]) / float(kCapFlag);
+      flags[i * texels + t] = glm::packUnorm4x8(c);
+    }
+  }
+  GpuImage image = sampledImage(ctx, res, uint32_t(images.size()), VK_FORMAT_R8G8B8A8_UNORM, type);
+  uploadImage(ctx, image, flags.data(), flags.size() * sizeof(uint32_t));
+  return image;
+}
+
 // A 1-texel image for a binding the pack's representation does not use.
 GpuImage standIn(const VulkanContext& ctx, uint32_t layers, VkImageViewType type) {
   std::vector<uint64_t> texel(layers, glm::packHalf4x16(glm::vec4(1.0f, 0.0f, 1.0f, 0.0f)));
@@ -162,14 +183,38 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
                                                         : standIn(ctx, 1, VK_IMAGE_VIEW_TYPE_2D);
   gpu.normals = uploadSurface(ctx, images, false);
   gpu.albedo = uploadSurface(ctx, images, true);
+  // Cap flags: every grid of the representation holds them, or none does (dropUnusedCaps).
+  gpu.caps = !images[0]->cap.empty();
+  for (const PlanarLayers* grid : images)
+    if (grid->cap.size() != (gpu.caps ? grid->depth.size() : 0))
+      throw InputError(name, "cap flags missing on some grids or of the wrong size");
+  const bool planar_caps = gpu.caps && !gpu.cube, cube_caps = gpu.caps && gpu.cube;
+  if (planar_caps) gpu.cap_layers = uploadCaps(ctx, images, VK_IMAGE_VIEW_TYPE_2D, 0);
+  if (planar_caps && gpu.eight_layers) gpu.cap_layers_high = uploadCaps(ctx, images, VK_IMAGE_VIEW_TYPE_2D, 4);
+  if (cube_caps) gpu.cube_caps = uploadCaps(ctx, images, VK_IMAGE_VIEW_TYPE_2D_ARRAY, 0);
+  if (cube_caps && gpu.eight_layers) gpu.cube_caps_high = uploadCaps(ctx, images, VK_IMAGE_VIEW_TYPE_2D_ARRAY, 4);
+  // A cap binding the shader does not read (no caps, or not drawn) takes an image of its type that
+  // is bound anyway: the shader reads cap flags only where the pipeline says the pack has them.
+  const auto capImage = [](const GpuImage& caps, const GpuImage& other) { return caps.view ? &caps : &other; };
 
   gpu.descriptors = allocateDescriptorSet(ctx.device(), pool, layout);
-  const uint32_t bindings[6] = {BC_BINDING_DEPTH_LAYERS, BC_BINDING_NORMALS,          BC_BINDING_CUBE_LAYERS,
-                                BC_BINDING_ALBEDO,       BC_BINDING_DEPTH_LAYERS_HIGH, BC_BINDING_CUBE_LAYERS_HIGH};
-  const GpuImage* bound[6] = {&gpu.depth_layers, &gpu.normals,           &gpu.cube_layers,
-                              &gpu.albedo,       &gpu.depth_layers_high, &gpu.cube_layers_high};
-  DescriptorWrite writes[6];
-  for (int i = 0; i < 6; ++i)
+  const uint32_t bindings[BC_PACK_BINDINGS] = {BC_BINDING_DEPTH_LAYERS,      BC_BINDING_NORMALS,
+                                               BC_BINDING_CUBE_LAYERS,       BC_BINDING_ALBEDO,
+                                               BC_BINDING_DEPTH_LAYERS_HIGH, BC_BINDING_CUBE_LAYERS_HIGH,
+                                               BC_BINDING_CAP_LAYERS,        BC_BINDING_CAP_LAYERS_HIGH,
+                                               BC_BINDING_CUBE_CAPS,         BC_BINDING_CUBE_CAPS_HIGH};
+  const GpuImage* bound[BC_PACK_BINDINGS] = {&gpu.depth_layers,
+                                             &gpu.normals,
+                                             &gpu.cube_layers,
+                                             &gpu.albedo,
+                                             &gpu.depth_layers_high,
+                                             &gpu.cube_layers_high,
+                                             capImage(gpu.cap_layers, gpu.depth_layers_high),
+                                             capImage(gpu.cap_layers_high, gpu.depth_layers_high),
+                                             capImage(gpu.cube_caps, gpu.cube_layers_high),
+                                             capImage(gpu.cube_caps_high, gpu.cube_layers_high)};
+  DescriptorWrite writes[BC_PACK_BINDINGS];
+  for (int i = 0; i < BC_PACK_BINDINGS; ++i)
     writes[i] = imageDescriptor(bindings[i], VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sampler,
                                 bound[i]->view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   writeDescriptorSet(ctx.device(), gpu.descriptors, writes);
@@ -201,14 +246,16 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
 
 uint64_t packGpuBytes(const Pack& pack, bool cube) {
   // The stand-ins uploadPack binds: 1 texel each, the cube map's stand-in 6.
-  constexpr uint64_t kDepthTexel = 8, kSurfaceTexel = 4;
+  constexpr uint64_t kDepthTexel = 8, kSurfaceTexel = 4, kCapTexel = 4;
   const PlanarLayers& planar = pack.manifest.animation ? pack.planar_atlas : pack.planar;
   if (cube) {
     if (!pack.cube) return 0;
     const uint64_t texels = uint64_t(pack.cube->resolution) * uint64_t(pack.cube->resolution) * kCubeFaces;
     const uint64_t depth_images = pack.cube->layer_count > 4 ? 2 : 1;
     const uint64_t stand_ins = (depth_images == 2 ? 2 : 3) * kDepthTexel;
-    return texels * (depth_images * kDepthTexel + 2 * kSurfaceTexel * uint64_t(pack.cube->layer_count)) + stand_ins;
+    const uint64_t caps = pack.cube->faces[0].cap.empty() ? 0 : depth_images * kCapTexel;
+    return texels * (depth_images * kDepthTexel + 2 * kSurfaceTexel * uint64_t(pack.cube->layer_count) + caps) +
+           stand_ins;
   }
   if (planar.resolution == 0) return 0;
   // Level 0, then the pyramid's levels: halved while the side stays even (cpu_layer_pyramid.h).
@@ -220,8 +267,9 @@ uint64_t packGpuBytes(const Pack& pack, bool cube) {
   const uint64_t depth_images = planar.layer_count > 4 ? 2 : 1;
   const uint64_t texels = uint64_t(planar.resolution) * uint64_t(planar.resolution);
   const uint64_t stand_ins = (6 + 1 + (depth_images == 2 ? 0 : 1)) * kDepthTexel;
+  const uint64_t caps = planar.cap.empty() ? 0 : texels * depth_images * kCapTexel;
   return depth_images * depth_texels * kDepthTexel + texels * 2 * kSurfaceTexel * uint64_t(planar.layer_count) +
-         stand_ins;
+         caps + stand_ins;
 }
 
 void destroyPack(const VulkanContext& ctx, GpuPack& pack) {
@@ -229,6 +277,10 @@ void destroyPack(const VulkanContext& ctx, GpuPack& pack) {
   destroyImage(ctx, pack.depth_layers_high);
   destroyImage(ctx, pack.cube_layers);
   destroyImage(ctx, pack.cube_layers_high);
+  destroyImage(ctx, pack.cap_layers);
+  destroyImage(ctx, pack.cap_layers_high);
+  destroyImage(ctx, pack.cube_caps);
+  destroyImage(ctx, pack.cube_caps_high);
   destroyImage(ctx, pack.normals);
   destroyImage(ctx, pack.albedo);
   pack.descriptors = VK_NULL_HANDLE;  // freed with its pool

@@ -20,6 +20,12 @@ struct GpuPack {
   GpuImage depth_layers_high;  // RGBA16F 2D: planar layers 4..7 (a stand-in below 8 layers)
   GpuImage cube_layers;   // RGBA16F array of 6 faces (a 1-texel stand-in for a planar pack)
   GpuImage cube_layers_high;  // RGBA16F array of 6 faces: cube layers 4..7 (a stand-in below 8 layers)
+  // Cap flags (bindings.h), only where the drawn representation has caps; an unused cap binding
+  // takes an image of its type that is bound anyway (the shader does not read it).
+  GpuImage cap_layers;       // RGBA8 2D: planar cap flags of layers 0..3
+  GpuImage cap_layers_high;  // RGBA8 2D: planar cap flags of layers 4..7
+  GpuImage cube_caps;        // RGBA8 array of 6 faces: cube cap flags of layers 0..3
+  GpuImage cube_caps_high;   // RGBA8 array of 6 faces: cube cap flags of layers 4..7
   GpuImage normals;       // RGBA8 array, indexed as BC_BINDING_NORMALS says
   GpuImage albedo;        // RGBA8 array, indexed like the normals
   VkDescriptorSet descriptors = VK_NULL_HANDLE;
@@ -27,6 +33,7 @@ struct GpuPack {
   bool cube = false;      // drawn as a cube map
   bool animated = false;  // frames in an atlas
   bool eight_layers = false;  // layers 4..7 in depth_layers_high (planar) or cube_layers_high
+  bool caps = false;          // the drawn representation flags caps (an open mesh's), in the cap images
   float bounding_radius = 0.0f;  // about the model origin, bounds the whole box
 };
 
@@ -38,7 +45,8 @@ void destroyPack(const VulkanContext& ctx, GpuPack& pack);
 
 // The bytes uploadPack allocates on the GPU for `pack` drawn as a cube map or as planar layers: the
 // depth images (RGBA16F; planar with its skip pyramid as mips, twice for 8 layers), the normals and
-// the albedo (RGBA8 per layer), and the 1-texel stand-ins.
+// the albedo (RGBA8 per layer), the cap flags (RGBA8 per 4 layers, where the pack has caps), and the
+// 1-texel stand-ins.
 uint64_t packGpuBytes(const Pack& pack, bool cube);
 
 // Non-indexed triangles (3 vertices each: position, corner normal), so creases stay sharp.

@@ -67,7 +67,16 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
       {BC_BINDING_DEPTH_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
       {BC_BINDING_CUBE_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {BC_BINDING_CAP_LAYERS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
+       nullptr},
+      {BC_BINDING_CAP_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+       VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {BC_BINDING_CUBE_CAPS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
+       nullptr},
+      {BC_BINDING_CUBE_CAPS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+  static_assert(std::size(pack_bindings) == BC_PACK_BINDINGS);
   pack_set_layout_ = createSetLayout(device, pack_bindings);
   const VkDescriptorSetLayout sets[] = {frame_set_layout_, pack_set_layout_};
   const VkPushConstantRange push{all, 0,
@@ -122,7 +131,7 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
                             int32_t(variant.count_fragments), int32_t(variant.cube),
                             int32_t(variant.animated), int32_t(variant.search),
                             int32_t(variant.nearest_hit && variant.front_faces),
-                            int32_t(variant.eight_layers)};
+                            int32_t(variant.eight_layers), int32_t(variant.caps)};
   const VkSpecializationMapEntry entries[] = {
       {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
@@ -132,7 +141,8 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
       {BC_SPEC_ANIMATED, 5 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_SEARCH, 6 * sizeof(int32_t), sizeof(int32_t)},
       {BC_SPEC_FRONT_FACES, 7 * sizeof(int32_t), sizeof(int32_t)},
-      {BC_SPEC_EIGHT_LAYERS, 8 * sizeof(int32_t), sizeof(int32_t)}};
+      {BC_SPEC_EIGHT_LAYERS, 8 * sizeof(int32_t), sizeof(int32_t)},
+      {BC_SPEC_CAPS, 9 * sizeof(int32_t), sizeof(int32_t)}};
   VkSpecializationInfo specialization{uint32_t(std::size(entries)), entries, sizeof(values), values};
   const bool nearest = variant.write_depth && variant.nearest_hit;
   if (nearest && !impostor_nearest_frag_)

@@ -32,9 +32,10 @@ struct ImpostorVariant {
   bool cube = false;             // per pack: cube-map representation (else planar)
   bool animated = false;         // per pack: frames in an atlas
   bool eight_layers = false;     // per pack: layers 4..7 marched too (planar or cube)
+  bool caps = false;             // per pack: searched through its caps (an open mesh's)
   auto key() const {
     return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
-                    front_faces, count_fragments, cube, animated, eight_layers);
+                    front_faces, count_fragments, cube, animated, eight_layers, caps);
   }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };

@@ -39,7 +39,7 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   const VkDescriptorPoolSize sizes[] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4},
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 6 * kMaxPacks + 1}};  // six per pack (bindings.h)
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, BC_PACK_BINDINGS * kMaxPacks + 1}};  // bindings.h
   pool_ = createDescriptorPool(device, 1 + kMaxPacks, sizes);
   frame_set_ = allocateDescriptorSet(device, pool_, pipelines_.frameSetLayout());
 
@@ -256,6 +256,7 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
     variant.cube = pack.cube;
     variant.animated = pack.animated;
     variant.eight_layers = pack.eight_layers;
+    variant.caps = pack.caps;
     variant.nearest_hit = nearest;
     variant.front_faces = front_faces;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant));

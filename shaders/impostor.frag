@@ -40,6 +40,8 @@ layout(constant_id = BC_SPEC_ANIMATED) const bool kAnimated = false;
 layout(constant_id = BC_SPEC_FRONT_FACES) const bool kFrontFaces = false;
 layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchLinearBinary;  // SearchMethod
 layout(constant_id = BC_SPEC_EIGHT_LAYERS) const bool kEightLayers = false;
+// An open mesh's pack with caps: the search passes through them (raycast.h, "Caps").
+layout(constant_id = BC_SPEC_CAPS) const bool kCaps = false;
 
 layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(set = 0, binding = BC_BINDING_OCCLUDER_DEPTH) uniform sampler2D occluder_depth;
@@ -50,6 +52,10 @@ layout(set = 1, binding = BC_BINDING_CUBE_LAYERS) uniform sampler2DArray cube_la
 layout(set = 1, binding = BC_BINDING_ALBEDO) uniform sampler2DArray layer_albedo;
 layout(set = 1, binding = BC_BINDING_DEPTH_LAYERS_HIGH) uniform sampler2D depth_layers_high;
 layout(set = 1, binding = BC_BINDING_CUBE_LAYERS_HIGH) uniform sampler2DArray cube_layers_high;
+layout(set = 1, binding = BC_BINDING_CAP_LAYERS) uniform sampler2D cap_layers;
+layout(set = 1, binding = BC_BINDING_CAP_LAYERS_HIGH) uniform sampler2D cap_layers_high;
+layout(set = 1, binding = BC_BINDING_CUBE_CAPS) uniform sampler2DArray cube_caps;
+layout(set = 1, binding = BC_BINDING_CUBE_CAPS_HIGH) uniform sampler2DArray cube_caps_high;
 layout(push_constant) uniform PackBlock { PackConstants pack; };
 
 layout(location = 0) in vec3 in_box;
@@ -154,16 +160,16 @@ void main() {
     // texel method's screen bound.
     vec3 box_world = pack.box_size.xyz * abs(in_scale);
     if (kCube) {
-      CubeHit c_hit = castCubeImpostorSearch(cube_layers, tile, pack.cube_centre.xyz,
-                                             pack.cube_scale.xyz, in_eye_box, g_back_box, t_near,
-                                             kSearch, g_linear_steps, kRefineSteps, frame.viewport.w,
-                                             box_world);
+      CubeHit c_hit = castCubeImpostorSearchCaps(cube_layers, cube_caps, kCaps, tile, pack.cube_centre.xyz,
+                                                 pack.cube_scale.xyz, in_eye_box, g_back_box, t_near,
+                                                 kSearch, g_linear_steps, kRefineSteps, frame.viewport.w,
+                                                 box_world);
       if (kEightLayers) {
         // Layers 4..7, as for planar packs below: the nearer hit of two marches over the same samples.
-        CubeHit high = castCubeImpostorSearch(cube_layers_high, tile, pack.cube_centre.xyz,
-                                              pack.cube_scale.xyz, in_eye_box, g_back_box, t_near,
-                                              kSearch, g_linear_steps, kRefineSteps, frame.viewport.w,
-                                              box_world);
+        CubeHit high = castCubeImpostorSearchCaps(cube_layers_high, cube_caps_high, kCaps, tile,
+                                                  pack.cube_centre.xyz, pack.cube_scale.xyz, in_eye_box,
+                                                  g_back_box, t_near, kSearch, g_linear_steps, kRefineSteps,
+                                                  frame.viewport.w, box_world);
         if (high.hit && (!c_hit.hit || high.t < c_hit.t)) {
           c_hit = high;
           c_hit.layer += 4;
@@ -175,15 +181,17 @@ void main() {
       texel = vec3(tile.zw + c.uv * tile.xy, float(c.face * pack.layer_info.y + c_hit.layer));
     } else {
       // depth_layers twice: its mip levels 1.. are the skip pyramid (raycast.h).
-      PlanarHit p_hit = castPlanarImpostorSearch(depth_layers, depth_layers, tile, in_eye_box, g_back_box,
-                                                 t_near, pack.layer_info.x, kSearch, g_linear_steps,
-                                                 kRefineSteps, frame.viewport.w, box_world);
+      PlanarHit p_hit = castPlanarImpostorSearchCaps(depth_layers, depth_layers, cap_layers, kCaps, tile,
+                                                     in_eye_box, g_back_box, t_near, pack.layer_info.x,
+                                                     kSearch, g_linear_steps, kRefineSteps,
+                                                     frame.viewport.w, box_world);
       if (kEightLayers) {
         // Layers 4..7 marched the same way: inside is the union of every pair, and both marches
         // sample the same points, so the nearer hit is the first inside sample of the union.
-        PlanarHit high = castPlanarImpostorSearch(depth_layers_high, depth_layers_high, tile, in_eye_box,
-                                                  g_back_box, t_near, pack.layer_info.x, kSearch,
-                                                  g_linear_steps, kRefineSteps, frame.viewport.w, box_world);
+        PlanarHit high = castPlanarImpostorSearchCaps(depth_layers_high, depth_layers_high, cap_layers_high,
+                                                      kCaps, tile, in_eye_box, g_back_box, t_near,
+                                                      pack.layer_info.x, kSearch, g_linear_steps,
+                                                      kRefineSteps, frame.viewport.w, box_world);
         if (high.hit && (!p_hit.hit || high.t < p_hit.t)) {
           p_hit = high;
           p_hit.layer += 4;

@@ -9,14 +9,20 @@
 #define BC_BINDING_COUNTERS 3        // buffer: debug counters (shaded fragments)
 #define BC_BINDING_NEAREST_HIT 4     // buffer uint64[w*h]: nearest hit per pixel (nearest_hit.h)
 #define BC_BINDING_DRAW_ORDER 5      // readonly buffer uint[]: per drawn box, its index in InstanceData[]
-// Set 1: per pack. Each pack binds all six; the representation it is not drawn with, and layers
-// 4..7 of a 4-layer pack, get a 1-texel stand-in.
+// Set 1: per pack. Each pack binds all ten; the representation it is not drawn with, layers 4..7
+// of a 4-layer pack, and the cap flags of a pack without caps get a 1-texel stand-in.
 #define BC_BINDING_DEPTH_LAYERS 0  // sampler2D, RGBA = planar layers 0..3 (an atlas if animated)
 #define BC_BINDING_NORMALS 1       // sampler2DArray: planar layer l at l; cube face f layer l at f*L+l
 #define BC_BINDING_CUBE_LAYERS 2   // sampler2DArray, 6 layers = cube faces +X -X +Y -Y +Z -Z
 #define BC_BINDING_ALBEDO 3        // sampler2DArray, indexed like the normals
 #define BC_BINDING_DEPTH_LAYERS_HIGH 4  // sampler2D, RGBA = planar layers 4..7 of an 8-layer pack
 #define BC_BINDING_CUBE_LAYERS_HIGH 5   // sampler2DArray, 6 layers: cube layers 4..7 of an 8-layer cube map
+// Cap flags (raycast.h, "Caps"), laid out like the depth layers above: channel c = layer c, 1 a cap.
+#define BC_BINDING_CAP_LAYERS 6         // sampler2D: planar layers 0..3
+#define BC_BINDING_CAP_LAYERS_HIGH 7    // sampler2D: planar layers 4..7
+#define BC_BINDING_CUBE_CAPS 8          // sampler2DArray, 6 faces: cube layers 0..3
+#define BC_BINDING_CUBE_CAPS_HIGH 9     // sampler2DArray, 6 faces: cube layers 4..7
+#define BC_PACK_BINDINGS 10             // bindings in set 1
 
 // The nearest-hit seed and resolve compute passes (runtime/nearest_hit.h), their own set 0.
 #define BC_NEAREST_BUFFER 0       // buffer uint64[w*h]
@@ -33,6 +39,7 @@
 #define BC_SPEC_ANIMATED 5         // bool: pick the frame's tile of an animation atlas
 #define BC_SPEC_SEARCH 6           // int: search method, SearchMethod (kSearch* in raycast.h)
 #define BC_SPEC_EIGHT_LAYERS 7     // bool: layers 4..7 too (BC_BINDING_DEPTH_LAYERS_HIGH or _CUBE_LAYERS_HIGH)
+#define BC_SPEC_CAPS 8             // bool: the pack flags caps (BC_BINDING_CAP_LAYERS..), searched through
 #define BC_SPEC_FRONT_FACES 16      // bool: drawn with front faces (nearest-hit pass)
 
 #endif

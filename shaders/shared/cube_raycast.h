@@ -177,10 +177,11 @@ BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centr
 // texels at unit radius: a face's R texels span 2 units there, so R texels make one diameter
 // (linear_steps up to one diameter, then that spacing).
 
-// Refinement of a bracket on the box segment a -> b, as refinePlanar.
+// Refinement of a bracket on the box segment a -> b, as refinePlanar; t_out_end is the bracket's
+// outside end.
 BC_INLINE float refineCube(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
                            vec3 a, vec3 b, float t_out, float g_out, float t_in, float g_in,
-                           int steps, bool secant) {
+                           int steps, bool secant, BC_OUT(float) t_out_end) {
   float len0 = t_in - t_out;
   float radius = len0;
   for (int k = 0; k < steps; ++k) {
@@ -196,16 +197,49 @@ BC_INLINE float refineCube(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, v
       g_out = g;
     }
   }
+  t_out_end = t_out;
   return t_in;
+}
+
+#ifdef __cplusplus
+inline vec4 fetchCubeLayers(const CubeLayerTexture& tex, int face, ivec2 c) {
+  return tex.faces[std::clamp(face, 0, 5)].fetch(c.x, c.y);
+}
+#else
+#define fetchCubeLayers(tex, face, c) texelFetch(tex, ivec3(c, face), 0)
+#endif
+
+// Whether the boundary of `layer` at cube-space point q is a cap, as planarCapAt decides it.
+BC_INLINE bool cubeCapAt(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, vec4 tile, vec3 q, int layer) {
+  CubeCoord cc = cubeFaceUv(q);
+  int size = cubeTextureWidth(cube_layers);
+  vec2 x = (vec2(tile.z, tile.w) + cc.uv * vec2(tile.x, tile.y)) * float(size) - 0.5f;
+  ivec2 c0 = ivec2(floor(x));
+  int entry = layer - layer % 2;
+  float side = 0.0f;
+  int sides = 0;
+  for (int k = 0; k < 4; ++k) {
+    ivec2 c = clamp(c0 + ivec2(k % 2, k / 2), ivec2(0), ivec2(size - 1));
+    vec4 d = fetchCubeLayers(cube_layers, cc.face, c);
+    if (d[entry] > d[entry + 1]) {
+      vec4 f = fetchCubeLayers(cap_layers, cc.face, c);
+      side += f[layer];
+      ++sides;
+    }
+  }
+  if (sides > 0) return side >= 0.5f * float(sides);
+  vec4 flags = cubeLayersAt(cap_layers, tile, q);
+  return flags[layer] >= 0.5f;
 }
 
 // marchCubeLayers with the search method chosen (linear_binary gives exactly marchCubeLayers).
 // `footprint` (world units) and box_world give the texel method its pixel bound, as in
 // marchPlanarSearch: in cube space (bounding radius 1) a texel is 2 / R at unit radius, where the
-// cells are largest, and the pixel is measured along the box axis it is largest in.
-BC_INLINE CubeHit marchCubeSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
-                                  vec3 a, vec3 b, int method, int linear_steps, int refine_steps,
-                                  float footprint, vec3 box_world) {
+// cells are largest, and the pixel is measured along the box axis it is largest in. With `caps`,
+// cap_layers flags the caps and the search passes through them, as marchPlanarSearchCaps does.
+BC_INLINE CubeHit marchCubeSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, bool caps, vec4 tile,
+                                      vec3 centre_box, vec3 box_to_radius, vec3 a, vec3 b, int method,
+                                      int linear_steps, int refine_steps, float footprint, vec3 box_world) {
   CubeHit result;
   result.hit = false;
   result.t = 1.0f;
@@ -226,39 +260,69 @@ BC_INLINE CubeHit marchCubeSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre
                      kPixelCellFraction * footprint * max(max(per_world.x, per_world.y), per_world.z));
     n = texelStepCount(vec3(length((b - a) * box_to_radius)), vec3(cell), linear_steps);
   }
-  float t_out = 0.0f;
-  float g_out = -1.0f;
-  float t_in = -1.0f;
-  float g_in = 0.0f;
+  bool secant = searchUsesSecant(method);
+  bool seek_inside = true;  // looking for where the ray enters the volume (else leaves it)
+  // The previous sample: outside while seeking the volume, inside while leaving it.
+  float t_prev = 0.0f;
+  float g_prev = -1.0f;
   for (int i = 0; i <= n; ++i) {
     float t = float(i) / float(n);
     vec3 q = (mix(a, b, t) - centre_box) * box_to_radius;
     float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
-    if (g >= 0.0f) {
-      t_in = t;
-      g_in = g;
-      break;
+    if ((g >= 0.0f) == seek_inside) {
+      float t_in = t;
+      float t_out = t;  // the bracket's outside end
+      if (seek_inside) {
+        if (t_in > 0.0f)
+          t_in = refineCube(cube_layers, tile, centre_box, box_to_radius, a, b, t_prev, g_prev, t, g,
+                            refine_steps, secant, t_out);
+      } else {
+        // Leaving (never at i = 0: the search starts outside): refined on the segment reversed.
+        float s_out = 0.0f;
+        t_in = 1.0f - refineCube(cube_layers, tile, centre_box, box_to_radius, b, a, 1.0f - t, g, 1.0f - t_prev,
+                                 g_prev, refine_steps, secant, s_out);
+        t_out = 1.0f - s_out;
+      }
+      vec3 point = mix(a, b, t_in);
+      vec3 qh = (point - centre_box) * box_to_radius;
+      vec4 layers_in = cubeLayersAt(cube_layers, tile, qh);
+      int layer = hitLayer(layers_in, length(qh));
+      // As in marchPlanarSearchCaps, the flag is read just outside the boundary.
+      // A boundary across a seam (the bracket's ends on two faces) is a side of the volume of the
+      // face the ray is inside on: filtering clamps at the seam, so the inside face cannot tell
+      // what that side is, and the flags of the face outside do (flagSides: a texel of it with no
+      // interval near is a cap). A depth cell is 1 / R of the radius.
+      vec3 q_out = (mix(a, b, t_out) - centre_box) * box_to_radius;
+      vec3 q_flag = cubeFaceUv(q_out).face == cubeFaceUv(qh).face ? qh : q_out;
+      if (!caps || !capPassable(layers_in, layer, 1.0f / (float(cubeTextureWidth(cube_layers)) * tile.x)) ||
+          !cubeCapAt(cube_layers, cap_layers, tile, q_flag, layer)) {
+        result.hit = true;
+        result.t = t_in;
+        result.point = point;
+        result.layer = layer;
+        return result;
+      }
+      seek_inside = !seek_inside;
     }
-    t_out = t;
-    g_out = g;
+    t_prev = t;
+    g_prev = g;
   }
-  if (t_in < 0.0f) return result;
-  if (t_in > 0.0f)
-    t_in = refineCube(cube_layers, tile, centre_box, box_to_radius, a, b, t_out, g_out, t_in, g_in,
-                      refine_steps, searchUsesSecant(method));
-  result.hit = true;
-  result.t = t_in;
-  result.point = mix(a, b, t_in);
-  vec3 q = (result.point - centre_box) * box_to_radius;
-  result.layer = hitLayer(cubeLayersAt(cube_layers, tile, q), length(q));
   return result;
 }
 
-// castCubeImpostor with the search method chosen.
-BC_INLINE CubeHit castCubeImpostorSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box,
-                                         vec3 box_to_radius, vec3 eye_box, vec3 back_box, float t_near,
-                                         int method, int linear_steps, int refine_steps,
-                                         float pixel_angle, vec3 box_world) {
+BC_INLINE CubeHit marchCubeSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
+                                  vec3 a, vec3 b, int method, int linear_steps, int refine_steps,
+                                  float footprint, vec3 box_world) {
+  return marchCubeSearchCaps(cube_layers, cube_layers, false, tile, centre_box, box_to_radius, a, b, method,
+                             linear_steps, refine_steps, footprint, box_world);
+}
+
+// castCubeImpostor with the search method chosen; with `caps`, passing through the caps that
+// cap_layers flags.
+BC_INLINE CubeHit castCubeImpostorSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, bool caps,
+                                             vec4 tile, vec3 centre_box, vec3 box_to_radius, vec3 eye_box,
+                                             vec3 back_box, float t_near, int method, int linear_steps,
+                                             int refine_steps, float pixel_angle, vec3 box_world) {
   vec3 d = back_box - eye_box;
   float t0 = max(boxEntryT(eye_box, d), t_near);
   CubeHit result;
@@ -267,11 +331,20 @@ BC_INLINE CubeHit castCubeImpostorSearch(LAYER_CUBE cube_layers, vec4 tile, vec3
   result.point = back_box;
   result.layer = 0;
   if (t0 >= 1.0f) return result;
-  result = marchCubeSearch(cube_layers, tile, centre_box, box_to_radius, eye_box + t0 * d, back_box,
-                           method, linear_steps, refine_steps,
-                           pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world), box_world);
+  result = marchCubeSearchCaps(cube_layers, cap_layers, caps, tile, centre_box, box_to_radius, eye_box + t0 * d,
+                               back_box, method, linear_steps, refine_steps,
+                               pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world), box_world);
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
+}
+
+BC_INLINE CubeHit castCubeImpostorSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box,
+                                         vec3 box_to_radius, vec3 eye_box, vec3 back_box, float t_near,
+                                         int method, int linear_steps, int refine_steps,
+                                         float pixel_angle, vec3 box_world) {
+  return castCubeImpostorSearchCaps(cube_layers, cube_layers, false, tile, centre_box, box_to_radius, eye_box,
+                                    back_box, t_near, method, linear_steps, refine_steps, pixel_angle,
+                                    box_world);
 }
 
 BC_END

@@ -342,14 +342,80 @@ BC_INLINE float refinePlanar(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3
   return t_in;
 }
 
+// One texel of a layer texture, unfiltered (c within the image).
+#ifdef __cplusplus
+inline vec4 fetchLayers(const LayerTexture& tex, ivec2 c) { return tex.fetch(c.x, c.y); }
+#else
+#define fetchLayers(tex, c) texelFetch(tex, c, 0)
+#endif
+
+// ---- Caps (open meshes) ------------------------------------------------------------------------
+//
+// An open mesh's volume (inside by the generalized winding number, baker/ray_scene.h) closes each
+// hole with a cap: a layer boundary that lies on no mesh surface. Through a hole the mesh shows
+// what lies behind it (the inner side of the far wall, or the background where a second hole lines
+// up), so a search with caps passes through them: where the ray enters the volume, the boundary is
+// the hit if it is a surface; if it is a cap, the ray goes on inside, and where it leaves the volume
+// the boundary is the hit if that is a surface (seen from inside, as the mesh's raster shows a far
+// wall through a hole), or the ray goes on outside if that is a cap too. The flags are a texture
+// laid out like the depth layers (channel c = layer c: 1 a cap, 0 a surface), filtered like them
+// and read only at the boundaries found. Without caps (`caps` false: every closed mesh) the
+// searches are exactly the first-inside searches above.
+
+// Whether the boundary of `layer` at layer-space point p is a cap: its filtered flag is at least
+// half. Beside a texel whose pair is empty (inverted: the mirror dilateEmptyPairs writes) the
+// boundary is a side of the interval, which filtering closes on a slant from the covered texel's
+// entry to its exit, so near the entry or the exit it runs close to the covered texel's column,
+// where the filtered flag is that of the entry or exit itself. A side stands for a surface of its
+// own (flagSides gives the empty texel the side's flags), so there the flags of the empty texels
+// among the four filtered decide.
+BC_INLINE bool planarCapAt(LAYER_TEXTURE depth_layers, LAYER_TEXTURE cap_layers, vec4 tile, vec3 p, int layer) {
+  int size = layerTextureWidth(depth_layers);  // square: the pack's images and atlases are
+  vec2 x = (vec2(tile.z, tile.w) + vec2(p.x, p.y) * vec2(tile.x, tile.y)) * float(size) - 0.5f;
+  ivec2 c0 = ivec2(floor(x));
+  int entry = layer - layer % 2;
+  float side = 0.0f;
+  int sides = 0;
+  for (int k = 0; k < 4; ++k) {
+    ivec2 c = clamp(c0 + ivec2(k % 2, k / 2), ivec2(0), ivec2(size - 1));
+    vec4 d = fetchLayers(depth_layers, c);
+    if (d[entry] > d[entry + 1]) {
+      vec4 f = fetchLayers(cap_layers, c);
+      side += f[layer];
+      ++sides;
+    }
+  }
+  if (sides > 0) return side >= 0.5f * float(sides);
+  vec4 flags = planarLayersAt(cap_layers, tile, p);
+  return flags[layer] >= 0.5f;
+}
+
+// An interval thinner than this many depth cells is never passed through, whatever its flags: it
+// stands for a surface (a surface shell is kSurfaceShellCells = 2 cells thick, baker/ray_scene.h,
+// and a cap close to a surface shows where that surface is). Filtered across a steep slope, a thin
+// interval's faces stray from the surface by more than its thickness, and a ray that met its cap
+// face first went through without meeting the surface it stands for.
+BC_CONST float kCapMinThicknessCells = 3.0f;
+
+// Whether a cap on `layer` (sampled pairs `layers` at the boundary) may be passed: its pair is at
+// least kCapMinThicknessCells deep, `cell` being a depth cell.
+BC_INLINE bool capPassable(vec4 layers, int layer, float cell) {
+  int entry = layer - layer % 2;
+  return layers[entry + 1] - layers[entry] >= kCapMinThicknessCells * cell;
+}
+
 // The linear methods on a -> b: linear_steps + 1 samples (or the adaptive count), then the
 // refinement between the last outside and the first inside sample. linear_binary gives exactly
 // what marchPlanarLayersTiled gives (the same samples and decisions).
 // `footprint` (world units) and box_world_layer (the box's world extent per layer-space axis) are
 // the texel method's pixel bound; the other methods ignore them.
-BC_INLINE PlanarHit marchPlanarSearch(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b,
-                                      int method, int linear_steps, int refine_steps, float footprint,
-                                      vec3 box_world_layer) {
+// With `caps`, a boundary found on a cap is passed through (above): the search goes on from there
+// for the point where the ray leaves the volume, refined the same way between the last inside and
+// the first outside sample, and so on. `from_inside`: a starts just past a cap, inside the volume.
+BC_INLINE PlanarHit marchPlanarSearchCaps(LAYER_TEXTURE depth_layers, LAYER_TEXTURE cap_layers, bool caps,
+                                          vec4 tile, vec3 a, vec3 b, int method, int linear_steps,
+                                          int refine_steps, float footprint, vec3 box_world_layer,
+                                          bool from_inside) {
   PlanarHit result;
   result.hit = false;
   result.t = 1.0f;
@@ -361,34 +427,55 @@ BC_INLINE PlanarHit marchPlanarSearch(LAYER_TEXTURE depth_layers, vec4 tile, vec
   if (searchIsAdaptive(method)) n = adaptiveStepCount(length(b - a) * across, across, linear_steps);
   if (searchFollowsTexels(method))
     n = texelStepCount(abs(b - a), planarResolvedCell(across, footprint, box_world_layer), linear_steps);
-  float t_out = 0.0f;
-  float g_out = -1.0f;
-  float t_in = -1.0f;
-  float g_in = 0.0f;
-  vec4 layers_in = vec4(0.0f);
+  bool secant = searchUsesSecant(method);
+  bool seek_inside = !from_inside;  // looking for where the ray enters the volume (else leaves it)
+  // The previous sample: outside while seeking the volume, inside while leaving it.
+  float t_prev = 0.0f;
+  float g_prev = -1.0f;
+  vec4 layers_prev = vec4(0.0f);
   for (int i = 0; i <= n; ++i) {
     float t = float(i) / float(n);
     vec3 p = mix(a, b, t);
     vec4 layers = planarLayersAt(depth_layers, tile, p);
     float g = insideMargin(layers, p.z);
-    if (g >= 0.0f) {
-      t_in = t;
-      g_in = g;
-      layers_in = layers;
-      break;
+    if ((g >= 0.0f) == seek_inside) {
+      float t_in = t;
+      vec4 layers_in = layers;
+      if (seek_inside) {
+        if (t_in > 0.0f)
+          t_in = refinePlanar(depth_layers, tile, a, b, t_prev, g_prev, t, g, refine_steps, secant, layers_in);
+      } else if (i > 0) {
+        // Leaving: the bracket runs inside -> outside, so it is refined on the segment reversed.
+        layers_in = layers_prev;
+        t_in = 1.0f - refinePlanar(depth_layers, tile, b, a, 1.0f - t, g, 1.0f - t_prev, g_prev, refine_steps,
+                                   secant, layers_in);
+      }
+      vec3 q = mix(a, b, t_in);
+      int layer = hitLayer(layers_in, q.z);
+      // (A segment that starts past a cap and already outside has left a volume too thin to sample.)
+      bool passed = !seek_inside && i == 0;
+      if (!passed && (!caps || !capPassable(layers_in, layer, 1.0f / across) ||
+                      !planarCapAt(depth_layers, cap_layers, tile, q, layer))) {
+        result.hit = true;
+        result.t = t_in;
+        result.point = q;
+        result.layer = layer;
+        return result;
+      }
+      seek_inside = !seek_inside;
     }
-    t_out = t;
-    g_out = g;
+    t_prev = t;
+    g_prev = g;
+    layers_prev = layers;
   }
-  if (t_in < 0.0f) return result;
-  if (t_in > 0.0f)
-    t_in = refinePlanar(depth_layers, tile, a, b, t_out, g_out, t_in, g_in, refine_steps,
-                        searchUsesSecant(method), layers_in);
-  result.hit = true;
-  result.t = t_in;
-  result.point = mix(a, b, t_in);
-  result.layer = hitLayer(layers_in, result.point.z);
   return result;
+}
+
+BC_INLINE PlanarHit marchPlanarSearch(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b,
+                                      int method, int linear_steps, int refine_steps, float footprint,
+                                      vec3 box_world_layer) {
+  return marchPlanarSearchCaps(depth_layers, depth_layers, false, tile, a, b, method, linear_steps,
+                               refine_steps, footprint, box_world_layer, false);
 }
 
 // The size of pyramid level `level` of a level-0 size res0 (levels exist while both sides stay
@@ -498,12 +585,6 @@ BC_INLINE int cellAt(float x0, float d, float t, float size, int lo, int hi) {
   if (d < 0.0f && c > lo && (float(c) * size - x0) / d <= t) c -= 1;
   return c;
 }
-
-#ifdef __cplusplus
-inline vec4 fetchLayers(const LayerTexture& tex, ivec2 c) { return tex.fetch(c.x, c.y); }
-#else
-#define fetchLayers(tex, c) texelFetch(tex, c, 0)
-#endif
 
 // Empty-space skipping over the min/max pyramid (cpu_layer_pyramid.h), after the maximum-mipmap
 // traversal of Tevs, Ihrke & Seidel ("Maximum Mipmaps for Fast, Accurate, and Scalable Dynamic
@@ -660,11 +741,14 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
 // castPlanarImpostorTiled with the search method chosen: `pyramid` is the skip pyramid of
 // depth_layers (in GLSL the same sampler again; only kSearchMinMaxSkip reads it). pixel_angle and
 // box_world give the texel method its pixel bound (pixelFootprint); 0 and any extent leave it the
-// texel bound alone.
-BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid,
-                                             vec4 tile, vec3 eye_box, vec3 back_box, float t_near,
-                                             int axis, int method, int linear_steps,
-                                             int refine_steps, float pixel_angle, vec3 box_world) {
+// texel bound alone. With `caps`, cap_layers flags depth_layers' caps and the search passes through
+// them ("Caps" above); the skip finds where the ray enters the volume, and past a cap the rest of
+// the ray is searched as the skip's own fallback searches it.
+BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid,
+                                                 LAYER_TEXTURE cap_layers, bool caps, vec4 tile,
+                                                 vec3 eye_box, vec3 back_box, float t_near, int axis,
+                                                 int method, int linear_steps, int refine_steps,
+                                                 float pixel_angle, vec3 box_world) {
   vec3 d = back_box - eye_box;
   float t0 = impostorEntryT(eye_box, back_box, t_near);
   PlanarHit result;
@@ -675,15 +759,35 @@ BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_P
   if (t0 >= 1.0f) return result;
   vec3 a = toLayerSpace(eye_box + t0 * d, axis);
   vec3 b = toLayerSpace(back_box, axis);
-  if (method == kSearchMinMaxSkip)
+  if (method == kSearchMinMaxSkip) {
     result = marchPlanarSkip(depth_layers, pyramid, tile, a, b, kSkipStepsPerLinearStep * linear_steps,
                              refine_steps);
-  else
-    result = marchPlanarSearch(depth_layers, tile, a, b, method, linear_steps, refine_steps,
-                               pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world),
-                               toLayerSpace(box_world, axis));
+    float across = float(layerTextureWidth(depth_layers)) * tile.x;
+    if (caps && result.hit &&
+        capPassable(planarLayersAt(depth_layers, tile, result.point), result.layer, 1.0f / across) &&
+        planarCapAt(depth_layers, cap_layers, tile, result.point, result.layer)) {
+      float t_cap = result.t;
+      result = marchPlanarSearchCaps(depth_layers, cap_layers, true, tile, result.point, b,
+                                     kSearchAdaptiveSecant, kSkipFallbackSteps, refine_steps, 0.0f,
+                                     vec3(1.0f), true);
+      result.t = t_cap + (1.0f - t_cap) * result.t;
+    }
+  } else {
+    result = marchPlanarSearchCaps(depth_layers, cap_layers, caps, tile, a, b, method, linear_steps,
+                                   refine_steps, pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world),
+                                   toLayerSpace(box_world, axis), false);
+  }
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
+}
+
+BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid,
+                                             vec4 tile, vec3 eye_box, vec3 back_box, float t_near,
+                                             int axis, int method, int linear_steps,
+                                             int refine_steps, float pixel_angle, vec3 box_world) {
+  return castPlanarImpostorSearchCaps(depth_layers, pyramid, depth_layers, false, tile, eye_box, back_box,
+                                      t_near, axis, method, linear_steps, refine_steps, pixel_angle,
+                                      box_world);
 }
 
 BC_END

@@ -50,17 +50,15 @@ struct Bounds {
   double iou = kIouBar, holes = kHoleBar, depth = kDepthErrorBar;
 };
 const std::map<std::string, Bounds>& shortfalls() {
-  // The open meshes: where a hole goes through both walls the raster shows the background, and the
-  // volume (inside by the generalized winding number) has a cap there; elephant-with-holes is
-  // perforated all over (1353 boundary edges). Holes and depth meet the bar; the IoU is held to what
-  // it measures, so the inside rule cannot regress.
+  // The open meshes: inside by the generalized winding number, which closes each hole with a cap
+  // that the search passes through (raycast.h, "Caps"), so that through two holes that line up the
+  // impostor shows the background, as the mesh does. mech-holes-shark (4 large holes) meets the bar;
+  // elephant-with-holes is perforated all over (106 holes of 5 to 68 texels across, 1353 boundary
+  // edges): drawn alone, the holes' rims and the sides of the volume beside them, placed to a texel,
+  // keep its worst view short. Holes and depth meet the bar.
   static const std::map<std::string, Bounds> m = {
-      {"elephant-with-holes/planar/one", {0.950}},
-      {"elephant-with-holes/planar/crowd", {0.961}},
-      {"elephant-with-holes/cube/one", {0.950}},
-      {"elephant-with-holes/cube/crowd", {0.964}},
-      {"mech-holes-shark/planar/one", {0.956}},
-      {"mech-holes-shark/cube/one", {0.957}},
+      {"elephant-with-holes/planar/one", {0.965}},
+      {"elephant-with-holes/cube/one", {0.965}},
   };
   return m;
 }
