@@ -42,7 +42,7 @@ static_assert(std::size(kSearchMethods) == size_t(shader::kSearchMethodCount));
 
 // The specialization constants of every impostor pipeline, one 32-bit slot each (booleans are
 // VkBool32), in ImpostorSpecialization::values' order.
-const VkSpecializationMapEntry ImpostorSpecialization::kEntries[9] = {
+const VkSpecializationMapEntry ImpostorSpecialization::kEntries[10] = {
     {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
@@ -51,7 +51,8 @@ const VkSpecializationMapEntry ImpostorSpecialization::kEntries[9] = {
     {BC_SPEC_ANIMATED, 5 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_SEARCH, 6 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_FRONT_FACES, 7 * sizeof(int32_t), sizeof(int32_t)},
-    {BC_SPEC_EIGHT_LAYERS, 8 * sizeof(int32_t), sizeof(int32_t)}};
+    {BC_SPEC_EIGHT_LAYERS, 8 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_CAPS, 9 * sizeof(int32_t), sizeof(int32_t)}};
 
 Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   VkDevice device = ctx.device();
@@ -83,7 +84,16 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
       {BC_BINDING_DEPTH_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
       {BC_BINDING_CUBE_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
+      {BC_BINDING_CAP_LAYERS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
+      {BC_BINDING_CAP_LAYERS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
+      {BC_BINDING_CUBE_CAPS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+       VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr},
+      {BC_BINDING_CUBE_CAPS_HIGH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
        VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr}};
+  static_assert(std::size(pack_bindings) == BC_PACK_BINDINGS);
   pack_set_layout_ = createSetLayout(device, pack_bindings);
   const VkDescriptorSetLayout sets[] = {frame_set_layout_, pack_set_layout_};
   // The pack's constants and, for the small-instance pass, its span of draw slots (impostor_common.glsl).
@@ -184,7 +194,7 @@ ImpostorSpecialization::ImpostorSpecialization(const ImpostorVariant& variant)
              int32_t(variant.occlusion_test && variant.write_depth && !variant.nearest_hit),
              int32_t(variant.count_fragments), int32_t(variant.cube), int32_t(variant.animated),
              int32_t(variant.search), int32_t(variant.nearest_hit && variant.front_faces),
-             int32_t(variant.eight_layers)} {
+             int32_t(variant.eight_layers), int32_t(variant.caps)} {
   info = {uint32_t(std::size(kEntries)), kEntries, sizeof(values), values};
 }
 

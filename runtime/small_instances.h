@@ -22,6 +22,7 @@ inline ImpostorVariant packVariant(ImpostorVariant variant, const GpuPack& pack)
   variant.cube = pack.cube;
   variant.animated = pack.animated;
   variant.eight_layers = pack.eight_layers;
+  variant.caps = pack.caps;
   return variant;
 }
 
