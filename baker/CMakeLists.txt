@@ -5,3 +5,5 @@ add_library(boxcast_baker STATIC
 target_link_libraries(boxcast_baker
   PUBLIC boxcast_core
   PRIVATE boxcast_warnings OpenMeshCore embree Threads::Threads)
+# The winding number's exact leaf sum vectorises only where sqrt need not set errno (nothing reads it).
+set_source_files_properties(winding_number.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

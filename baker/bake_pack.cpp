@@ -118,6 +118,22 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
       grown += " grown_layers=" + std::to_string(kMaxPlanarLayers);
     }
   }
+  for (const int resolution : kGrownPlanarResolutions) {
+    if (!fit || !settings.grow_planar_resolution || !settings.bake_planar || meetsAccuracyBar(planar_report)) break;
+    if (resolution <= planar.resolution) continue;
+    if (progress) progress->rows_total += resolution;
+    PlanarBakeSettings more = planar;  // the axis chosen above, and the layers grown or not
+    more.resolution = resolution;
+    more.layers = planar_tiles[0].layer_count;
+    more.axis = planar_tiles[0].axis;
+    PlanarBakeResult r = bakePlanarInBox(*first, more, box);
+    if (!takeIfBetter({"planar", r.lost_surface_fraction, r.max_depth_complexity}, checkPlanar(views, r.layers),
+                      planar_report))
+      break;
+    planar_tiles[0] = std::move(r.layers);
+    planar.resolution = resolution;
+    grown += " grown_resolution=" + std::to_string(resolution);
+  }
   if (fit && settings.bake_cube && !meetsAccuracyBar(cube_report) && cube_report.lost_surface_fraction > 0.0 &&
       cube.layers < kMaxCubeLayers) {
     if (progress) progress->rows_total += kCubeFaces * cube.resolution;
@@ -250,7 +266,7 @@ std::string BakeSettings::canonical() const {
   }
   if (deform) text += " deform=" + std::string(deformationName(*deform)) + " frames=" + std::to_string(frame_count);
   if (deform || frame_count > 1) text += " fps=" + std::to_string(frames_per_second);
-  if (fit_to_mesh) text += " fit";
+  if (fit_to_mesh) text += grow_planar_resolution ? " fit" : " fit=layers";
   return text;
 }
 

@@ -30,6 +30,9 @@ struct BakeSettings {
   // map of twice the resolution; each larger bake is kept only where it measures better. Needs
   // `report`. The command line turns it off when --layers, --cube-layers or --cube-resolution is given.
   bool fit_to_mesh = true;
+  // With fit_to_mesh: the planar resolution grows too (kGrownPlanarResolutions), unless the caller
+  // chose it (the command line's --resolution): then only the layers grow.
+  bool grow_planar_resolution = true;
   // Not part of the canonical text:
   bool report = true;             // run the reprojection check
   int threads = 0;                // per bake; 0 = every core
@@ -44,9 +47,12 @@ inline constexpr int kCubeLayers = 4;
 // the bar is still not met.
 inline constexpr int kMaxPlanarLayers = 8;
 inline constexpr int kMaxCubeLayers = 8;
-// A third step was tried and dropped: it bought homer's cube map too little for its memory and bake
-// time (docs/results/real_meshes.md).
-inline constexpr int kGrownCubeResolutions[] = {256};
+// 384 is tried only where 256 still falls short: an open mesh's rims, placed to a texel
+// (docs/results/real_meshes.md, point 6).
+inline constexpr int kGrownCubeResolutions[] = {256, 384};
+// The planar resolutions tried in turn above the one asked for, once the layers have grown, with the
+// same rule.
+inline constexpr int kGrownPlanarResolutions[] = {512};
 
 // A mesh file, or (frames_pattern set) a printf-pattern mesh sequence (mesh_sequence.h).
 struct BakeSource {

@@ -290,9 +290,10 @@ std::string shortfallWarning(const std::string& pack, const RepresentationReport
   const std::string fix = layers_short ? (cube ? "more layers: --cube-layers 8" : "more layers: --layers 8")
                           : cube       ? "more texels: --cube-resolution " + std::to_string(2 * resolution)
                                        : "more texels: --resolution " + std::to_string(2 * resolution);
-  // Through an open mesh's holes its raster shows the inside of the far wall, which no volume has.
+  // An open mesh's caps are flagged to a texel (raycast.h, "Caps"): its holes' rims want finer
+  // texels, or the holes closed.
   const std::string remedy = open_edges > 0 ? "the mesh is open (" + std::to_string(open_edges) +
-                                                  " boundary edges): closing its holes is the fix"
+                                                  " boundary edges): the likely fix is " + fix + ", or closing its holes"
                                             : "the likely fix is " + fix;
   return "WARNING: " + pack + ": " + r.representation + " falls short of the accuracy bar (" + why + "); " + remedy;
 }

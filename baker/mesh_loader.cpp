@@ -263,7 +263,7 @@ TriangleMesh loadMesh(const std::filesystem::path& path, bool strict) {
   checkGeometry(path, mesh);
   if (const size_t open = boundaryEdgeCount(mesh); open > 0)
     warn("boxcast: WARNING: " + path.string() + ": open mesh (" + std::to_string(open) +
-         " boundary edges); inside/outside may be wrong where rays pass through the holes");
+         " boundary edges); inside by the generalized winding number, its holes capped and seen through");
   computeCornerNormals(mesh);
   return mesh;
 }

@@ -24,6 +24,12 @@ WindingNumber::WindingNumber(const TriangleMesh& mesh) : mesh_(mesh) {
   }
   nodes_.reserve(size_t(2 * n / kLeafTriangles + 2));
   if (n > 0) build(0, n, 0);
+  for (std::vector<float>& c : corner_) c.resize(size_t(n));
+  for (int k = 0; k < n; ++k) {
+    const glm::uvec3 tri = mesh.triangles[size_t(order_[size_t(k)])];
+    for (int c = 0; c < 3; ++c)
+      for (int axis = 0; axis < 3; ++axis) corner_[3 * c + axis][size_t(k)] = mesh.positions[tri[c]][axis];
+  }
 }
 
 int WindingNumber::build(int first, int count, int depth) {
@@ -69,28 +75,52 @@ namespace {
 
 // atan2 by a minimax polynomial on [0, 1] after octant reduction, within 1e-5 rad: libm's atan2 was
 // a quarter of an open mesh's bake, and "w > 1/2" over a few hundred triangles' angles can spare
-// a few thousandths.
-float fastAtan2(float y, float x) {
+// a few thousandths. Branch-free (the octant by arithmetic on 0/1 factors), so that a leaf's loop
+// in exactSum vectorises.
+inline float fastAtan2(float y, float x) {
   const float ax = std::abs(x), ay = std::abs(y);
   const float big = std::max(ax, ay), small = std::min(ax, ay);
-  if (big == 0.0f) return 0.0f;
-  const float q = small / big, q2 = q * q;
+  const float q = small / std::max(big, 1e-30f), q2 = q * q;
   float a = q * (0.99997726f + q2 * (-0.33262347f + q2 * (0.19354346f + q2 * (-0.11643287f + q2 * (0.05265332f + q2 * -0.01172120f)))));
-  if (ay > ax) a = 0.5f * std::numbers::pi_v<float> - a;
-  if (x < 0.0f) a = std::numbers::pi_v<float> - a;
-  return y < 0.0f ? -a : a;
+  const float steep = static_cast<float>(ay > ax), behind = static_cast<float>(x < 0.0f);
+  a += steep * (0.5f * std::numbers::pi_v<float> - 2.0f * a);
+  a += behind * (std::numbers::pi_v<float> - 2.0f * a);
+  return std::copysign(a, y);
 }
 
 }  // namespace
 
-// The solid angle of one triangle at p over 4 pi (Van Oosterom & Strackee, IEEE TBME 1983).
-float WindingNumber::exactAt(int triangle, glm::vec3 p) const {
-  const glm::uvec3 tri = mesh_.triangles[size_t(triangle)];
-  const glm::vec3 a = mesh_.positions[tri.x] - p, b = mesh_.positions[tri.y] - p, c = mesh_.positions[tri.z] - p;
-  const float la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
-  const float numerator = glm::dot(a, glm::cross(b, c));
-  const float denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
-  return fastAtan2(numerator, denominator) / (2.0f * std::numbers::pi_v<float>);
+// The solid angle of each triangle at p over 4 pi (Van Oosterom & Strackee, IEEE TBME 1983).
+float WindingNumber::exactSum(int first, int count, glm::vec3 p) const {
+  const float* __restrict ax = corner_[0].data() + first;
+  const float* __restrict ay = corner_[1].data() + first;
+  const float* __restrict az = corner_[2].data() + first;
+  const float* __restrict bx = corner_[3].data() + first;
+  const float* __restrict by = corner_[4].data() + first;
+  const float* __restrict bz = corner_[5].data() + first;
+  const float* __restrict cx = corner_[6].data() + first;
+  const float* __restrict cy = corner_[7].data() + first;
+  const float* __restrict cz = corner_[8].data() + first;
+  // Per-triangle angles into a block, summed after: a float sum in the loop would not vectorise.
+  float angle[kLeafTriangles];
+  float sum = 0.0f;
+  for (int k0 = 0; k0 < count; k0 += kLeafTriangles) {
+    const int n = std::min(kLeafTriangles, count - k0);
+    for (int k = k0; k < k0 + n; ++k) {
+      const float a0 = ax[k] - p.x, a1 = ay[k] - p.y, a2 = az[k] - p.z;
+      const float b0 = bx[k] - p.x, b1 = by[k] - p.y, b2 = bz[k] - p.z;
+      const float c0 = cx[k] - p.x, c1 = cy[k] - p.y, c2 = cz[k] - p.z;
+      const float la = std::sqrt(a0 * a0 + a1 * a1 + a2 * a2);
+      const float lb = std::sqrt(b0 * b0 + b1 * b1 + b2 * b2);
+      const float lc = std::sqrt(c0 * c0 + c1 * c1 + c2 * c2);
+      const float numerator = a0 * (b1 * c2 - b2 * c1) + a1 * (b2 * c0 - b0 * c2) + a2 * (b0 * c1 - b1 * c0);
+      const float denominator = la * lb * lc + (a0 * b0 + a1 * b1 + a2 * b2) * lc + (b0 * c0 + b1 * c1 + b2 * c2) * la +
+                                (c0 * a0 + c1 * a1 + c2 * a2) * lb;
+      angle[k - k0] = fastAtan2(numerator, denominator);
+    }
+    for (int k = 0; k < n; ++k) sum += angle[k];
+  }
+  return sum / (2.0f * std::numbers::pi_v<float>);
 }
 
 float WindingNumber::at(glm::vec3 p) const {
@@ -107,7 +137,7 @@ float WindingNumber::at(glm::vec3 p) const {
       // The node's dipole: its vector area seen from p.
       w += glm::dot(r, node.area_normal) / (4.0f * std::numbers::pi_v<float> * distance * distance * distance);
     } else if (node.left < 0) {
-      for (int k = node.first; k < node.first + node.count; ++k) w += exactAt(order_[size_t(k)], p);
+      w += exactSum(node.first, node.count, p);
     } else {
       stack[top++] = node.left;
       stack[top++] = node.right;

@@ -35,12 +35,16 @@ class WindingNumber {
     int left = -1, right = -1;    // children (-1: a leaf)
   };
   int build(int first, int count, int depth);
-  float exactAt(int triangle, glm::vec3 p) const;
+  // The exact solid angles over 4 pi of triangles [first, first + count) of the order at p.
+  float exactSum(int first, int count, glm::vec3 p) const;
 
   const TriangleMesh& mesh_;
   std::vector<int> order_;  // triangle indices, grouped by node
   std::vector<glm::vec3> centroid_;
   std::vector<Node> nodes_;
+  // The triangles' corners in order_'s order, one array per coordinate (corner[3 * c + axis]): a
+  // leaf's triangles lie side by side, so its exact sum runs as one vectorised loop.
+  std::vector<float> corner_[9];
 };
 
 }  // namespace boxcast

@@ -43,6 +43,7 @@ struct BakeOptions {
   bool strict = false;
   int jobs = 0;
   bool sized_by_user = false;  // --layers, --cube-layers or --cube-resolution given: no growing to fit the mesh
+  bool resolution_by_user = false;  // --resolution given: the planar layers may grow, its resolution not
   bool frame_count_given = false, fps_given = false;
 };
 
@@ -85,6 +86,7 @@ BakeSettings settingsFrom(const BakeOptions& o) {
   }
   s.frames_per_second = o.fps;
   s.fit_to_mesh = !o.sized_by_user;
+  s.grow_planar_resolution = !o.resolution_by_user;
   s.strict = o.strict;
   return s;
 }
@@ -324,11 +326,13 @@ Runner addBakeCommand(CLI::App& app) {
   CLI::Option* cube_layers = cmd->add_option(
       "--cube-layers", o->cube_layers,
       "cube-map depth layers per texel (4 or 8). Default: 4, or 8 where the bake report shows 4 fall short");
-  cmd->add_option("--resolution", o->resolution, "planar texels along each side (per frame)");
+  CLI::Option* resolution = cmd->add_option(
+      "--resolution", o->resolution,
+      "planar texels along each side (per frame). Default: 256, or 512 where the bake report shows 256 falls short");
   CLI::Option* cube_resolution = cmd->add_option(
       "--cube-resolution", o->cube_resolution,
-      "cube-map texels along each face side (per frame). Default: 128, or 256 where the bake report shows 128 "
-      "falls short");
+      "cube-map texels along each face side (per frame). Default: 128, or 256 then 384 where the bake report "
+      "shows the smaller falls short");
   cmd->add_option("--axis", o->axis, "bake axis: auto, x, y or z");
   cmd->add_option("--representation", o->representation, "planar, cube or both");
   cmd->add_option("--frames", o->frames, "mesh sequence as a printf pattern, e.g. fish_%03d.obj");
@@ -339,8 +343,9 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_flag("--force", o->force, "bake even when the pack is up to date");
   cmd->add_flag("--strict", o->strict, "a texture the OBJ's materials name but that is missing is an error (else a warning)");
   cmd->add_option("--jobs", o->jobs, "meshes baked at once (default: cores)");
-  return [o, layers, cube_layers, cube_resolution, frame_count, fps] {
+  return [o, layers, cube_layers, resolution, cube_resolution, frame_count, fps] {
     o->sized_by_user = layers->count() > 0 || cube_layers->count() > 0 || cube_resolution->count() > 0;
+    o->resolution_by_user = resolution->count() > 0;
     o->frame_count_given = frame_count->count() > 0;
     o->fps_given = fps->count() > 0;
     return runBake(*o);

@@ -9,18 +9,20 @@
 //     instance a few dozen pixels across, so the search's screen bound is what spaces its samples.
 //
 // Per view: silhouette IoU, holes (mesh pixels the impostor misses away from the 1-pixel silhouette
-// band: a lost leg, ear or horn) and the median depth error over the box diagonal. The bar is the
-// issue's (IoU >= 0.97, holes <= 1 %, median depth <= 0.5 %); where a case is short of it the
-// bound sits just under what was measured, so that a regression still fails, and shortfalls() says
-// why. Halving the default's samples fails these tests (TESTING.md).
+// band: a lost leg, ear or horn) and the median depth error over the box diagonal. Every case is
+// held to the bar (IoU >= 0.97, holes <= 1 %, median depth <= 0.5 %). Halving the default's samples
+// fails these tests (TESTING.md).
 //
-// The open meshes (baker/mesh_corpus.h) are drawn too, held to what they measure (shortfalls()).
+// The open meshes (baker/mesh_corpus.h) are drawn too, held to the same bar: inside by the
+// generalized winding number, which closes each hole with a cap that the search passes through
+// (raycast.h, "Caps"), so that through two holes that line up the impostor shows the background,
+// as the mesh does. elephant-with-holes (106 holes, 1353 boundary edges) meets it only once the bake
+// has grown to 512 planar and 384 cube-map texels: its holes' rims are placed to a texel.
 //
 // The bake report must measure what the renderer draws: its worst-view IoU (the same views, the
 // same search, on the CPU) agrees with the GPU's within 0.01.
 #include <algorithm>
 #include <cstdio>
-#include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -44,30 +46,6 @@ constexpr uint32_t kImageSide = 256;
 // The bar (kIouBar, kHoleBar, kDepthErrorBar) is the bake's own, core/accuracy_bar.h: the report and
 // this test hold packs to the same one.
 
-// Where a (mesh, representation, path) falls short of the bar with the default settings, the bound
-// it is held to instead: just under what was measured here. Keys: "mesh/representation/path".
-struct Bounds {
-  double iou = kIouBar, holes = kHoleBar, depth = kDepthErrorBar;
-};
-const std::map<std::string, Bounds>& shortfalls() {
-  // The open meshes: inside by the generalized winding number, which closes each hole with a cap
-  // that the search passes through (raycast.h, "Caps"), so that through two holes that line up the
-  // impostor shows the background, as the mesh does. mech-holes-shark (4 large holes) meets the bar;
-  // elephant-with-holes is perforated all over (106 holes of 5 to 68 texels across, 1353 boundary
-  // edges): drawn alone, the holes' rims and the sides of the volume beside them, placed to a texel,
-  // keep its worst view short. Holes and depth meet the bar.
-  static const std::map<std::string, Bounds> m = {
-      {"elephant-with-holes/planar/one", {0.965}},
-      {"elephant-with-holes/cube/one", {0.965}},
-  };
-  return m;
-}
-
-Bounds boundsFor(const std::string& key) {
-  const auto it = shortfalls().find(key);
-  return it == shortfalls().end() ? Bounds{} : it->second;
-}
-
 fs::path corpusCache() { return BOXCAST_CORPUS_CACHE; }
 
 TriangleMesh corpusMesh(const std::string& name) {
@@ -86,11 +64,10 @@ void add(ViewFigures& f, const ImageComparison& c, double diagonal) {
 }
 
 void expectWithin(const ViewFigures& f, const std::string& key) {
-  const Bounds b = boundsFor(key);
   SCOPED_TRACE(key);
-  EXPECT_GE(f.iou_min, b.iou);
-  EXPECT_LE(f.holes_max, b.holes);
-  EXPECT_LE(f.depth_max, b.depth);
+  EXPECT_GE(f.iou_min, kIouBar);
+  EXPECT_LE(f.holes_max, kHoleBar);
+  EXPECT_LE(f.depth_max, kDepthErrorBar);
 }
 
 class RealMeshes : public ::testing::TestWithParam<std::tuple<std::string, Representation>> {};

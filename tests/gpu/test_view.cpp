@@ -57,6 +57,7 @@ TEST(View, EveryModeShowsWhatItSaysInBothRepresentations) {
   writeObj(makeTorus(1.0f, 0.15f, 48, 24), dir / "thin.obj");
   BakeSettings thin;
   thin.planar.resolution = 8;
+  thin.grow_planar_resolution = false;  // coarse on purpose: its holes are what the test looks for
   thin.bake_cube = false;
   bakePackFromSource({dir / "thin.obj", ""}, dir / "thin.pack", thin);
   const auto view = [&](const std::string& pack, const std::string& args, const std::string& shot) {
