@@ -18,22 +18,19 @@
 #include "baker/mesh_loader.h"
 #include "core/input_error.h"
 #include "core/median.h"
-#include "demo_scenes/shapes.h"
+#include "demo_scenes/procedural_meshes.h"
 #include "runtime/image_files.h"
 #include "runtime/renderer.h"
 #include "runtime/visibility.h"
 #include "runtime/window.h"
+#include "scene_runner/pack_meshes.h"
 #include "scene_runner/scene_instances.h"
 
 namespace boxcast {
 namespace {
 
 TriangleMesh sceneMesh(const std::string& source) {
-  if (source == "procedural:sphere") return makeSphere(1.0f, 96);
-  if (source == "procedural:cube") return makeCube(1.0f);
-  if (source == "procedural:torus") return makeTorus(1.0f, 0.4f, 96, 48);
-  if (source.rfind("procedural:", 0) == 0)
-    throw InputError(source, "unknown procedural mesh (known: sphere, cube, torus)");
+  if (std::optional<TriangleMesh> made = proceduralMesh(source)) return std::move(*made);
   return loadMesh(source);
 }
 
@@ -133,11 +130,22 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   variant.occlusion_test = o.frag_depth && o.occlusion_batches > 1;
   Renderer renderer(ctx, uint32_t(scene.width), uint32_t(scene.height), variant);
   renderer.setOcclusionBatches(o.occlusion_batches);
+  PackMeshes pack_meshes;  // packs_as_meshes: each pack's source mesh in place of its impostors
+  std::vector<float> radii;
   for (size_t i = 0; i < packs.size(); ++i) {
     const ScenePack& p = scene.packs[i];
-    renderer.addPack(packs[i], p.albedo, representationFromName("representation", p.representation), p.path);
+    if (!o.packs_as_meshes) {
+      renderer.addPack(packs[i], p.albedo, representationFromName("representation", p.representation), p.path);
+      continue;
+    }
+    const SceneMesh mesh = packSourceMesh(packs[i], p.albedo * kGroundTruthAlbedo);
+    pack_meshes.frames.emplace_back();
+    for (const TriangleMesh& m : sceneMeshFrames(mesh)) pack_meshes.frames.back().push_back(renderer.addMesh(m));
+    pack_meshes.frames_per_second.push_back(mesh.animation ? mesh.animation->frames_per_second : 1);
+    pack_meshes.albedo.push_back(mesh.albedo);
+    radii.push_back(packBoundingRadius(packs[i]));
   }
-  const std::vector<float> radii = renderer.packRadii();
+  if (!o.packs_as_meshes) radii = renderer.packRadii();
 
   FrameInput frame;
   frame.light = scene.light;
@@ -178,7 +186,12 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     cullAndSortDrawOrder(all, radii, view, view_proj, visible, scratch);
     visible.instances_version = instances.version();
     visibility_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    f.ordered = &visible;
+    if (o.packs_as_meshes) {
+      f.meshes.resize(mesh_frames.size());  // the scene's own meshes, then the instances'
+      appendPackMeshDraws(visible, pack_meshes, time_s, f.meshes);
+    } else {
+      f.ordered = &visible;
+    }
   };
   frame.camera = cameraAt(scene, 0.0);
   if (window) {

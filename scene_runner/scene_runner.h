@@ -34,6 +34,9 @@ struct SceneRunOptions {
   // time (s), e.g. the flock's predator released mid-run; < 0: never. A window triggers on a key.
   double trigger_at_s = -1.0;
   std::string trigger_action = "predator";
+  // The ground truth of the scene: every pack's instances drawn as the pack's source mesh, each
+  // with its transform and animation frame (scene_runner/pack_meshes.h), and no impostor.
+  bool packs_as_meshes = false;
 };
 
 // What a headless run measured (the figures --stats prints), for a program or bench that runs a

@@ -5,11 +5,13 @@
 
 #include "baker/bake_pack.h"
 #include "cli_common.h"
-#include "demo_scenes/asteroid.h"
+#include "demo_scenes/procedural_meshes.h"
 
 namespace boxcast::cli {
 
-TriangleMesh asteroidMesh(int kind) { return makeAsteroid(uint32_t(kind + 1), 4); }
+TriangleMesh asteroidMesh(int kind) { return *proceduralMesh(asteroidSource(kind)); }
+
+std::string asteroidSource(int kind) { return kProceduralPrefix + std::string("asteroid:") + std::to_string(kind); }
 
 std::filesystem::path asteroidPackFolder(int kind) {
   return std::filesystem::path(buildFolder()) / "demo_cache" / ("asteroid_" + std::to_string(kind));
@@ -20,7 +22,7 @@ Pack asteroidPack(int kind, const std::filesystem::path& dir) {
   BakeSettings settings;
   settings.planar.resolution = 128;
   settings.bake_cube = false;
-  const std::string source = "procedural:asteroid:" + std::to_string(kind);
+  const std::string source = asteroidSource(kind);
   const TriangleMesh mesh = asteroidMesh(kind);
   if (std::optional<Pack> cached = cachedPackFromMesh(mesh, source, dir, settings)) return std::move(*cached);
   std::printf("baking asteroid %d into %s\n", kind, dir.string().c_str());

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "core/pack.h"
 #include "core/triangle_mesh.h"
@@ -12,8 +13,10 @@ namespace boxcast::cli {
 
 inline constexpr int kAsteroidKinds = 3;
 
-// The source mesh of asteroid kind `kind` (0..kAsteroidKinds-1): 5,120 triangles.
+// The source mesh of asteroid kind `kind` (0..kAsteroidKinds-1): 5,120 triangles, and the name its
+// pack records for it ("procedural:asteroid:K", demo_scenes/procedural_meshes.h).
 TriangleMesh asteroidMesh(int kind);
+std::string asteroidSource(int kind);
 // build/demo_cache/asteroid_<kind>
 std::filesystem::path asteroidPackFolder(int kind);
 // The pack of kind `kind` in `dir`: read if it was baked from the same mesh and settings, else

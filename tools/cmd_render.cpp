@@ -1,17 +1,18 @@
 // boxcast render (SCENE.json | --pack PACK [--mesh MESH]) [--mode impostor|mesh]: a scene file, or
 // one object seen by one camera. `--mode mesh` rasterises the source mesh with the same camera
 // and shading: the ground truth, and of an animated pack the mesh of the frame shown at each
-// frame's time. Both paths run through runScene.
+// frame's time; with a scene it draws every instance as its pack's source mesh
+// (scene_runner/pack_meshes.h). Both paths run through runScene.
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <tuple>
 
-#include "baker/mesh_sequence.h"
 #include "cli_common.h"
 #include "core/input_error.h"
 #include "core/pack.h"
 #include "runtime/gpu_assets.h"
+#include "scene_runner/pack_meshes.h"
 #include "scene_flags.h"
 
 namespace boxcast::cli {
@@ -47,32 +48,6 @@ void applyMarchFlags(const RenderOptions& o, Scene& scene) {
   if (o.refine_flag->count()) scene.refine_steps = o.refine_steps;
 }
 
-// The baker's grey for meshes without colours, so both modes shade alike.
-constexpr glm::vec3 kGroundTruthAlbedo{0.75f};
-
-// The ground truth of an animated pack animates too: the mesh of the frame the impostor shows at
-// that time (the deformation of the rest mesh, or the sequence's file). A --mesh given for a
-// sequence is one still mesh; for a deformation it is the rest mesh deformed.
-std::optional<SceneMeshAnimation> meshAnimation(const Pack& pack, bool mesh_given) {
-  if (!pack.manifest.animation) return std::nullopt;
-  const Animation& a = *pack.manifest.animation;
-  SceneMeshAnimation out;
-  out.frame_count = a.frame_count;
-  out.frames_per_second = int(a.frames_per_second);
-  if (a.source.rfind("deform ", 0) == 0) {
-    out.deform = a.source.substr(7);
-  } else if (a.source.rfind("sequence ", 0) == 0) {
-    if (mesh_given) return std::nullopt;
-    for (const auto& path : sequenceFrames(a.source.substr(9), a.frame_count)) out.frames.push_back(path.string());
-    if (int(out.frames.size()) != a.frame_count)
-      throw InputError(a.source.substr(9), "the sequence has " + std::to_string(out.frames.size()) +
-                                               " frames, the pack " + std::to_string(a.frame_count));
-  } else {
-    throw InputError(pack.manifest.source_mesh, "unknown animation source '" + a.source + "'");
-  }
-  return out;
-}
-
 // One object at the origin, seen from --eye (default: off a diagonal, far enough to see it all).
 Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
   const std::optional<glm::vec3> eye =
@@ -98,7 +73,7 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
     scene.instance_sets.push_back(one);
   } else {
     SceneMesh mesh{o.mesh.empty() ? pack.manifest.source_mesh : o.mesh, glm::mat4(1.0f), kGroundTruthAlbedo};
-    mesh.animation = meshAnimation(pack, !o.mesh.empty());
+    mesh.animation = packMeshAnimation(pack, !o.mesh.empty());
     scene.meshes.push_back(mesh);
   }
   return scene;
@@ -131,6 +106,7 @@ int runRender(const RenderOptions& o) {
     if (o.width_flag->count()) scene.width = o.width;
     if (o.height_flag->count()) scene.height = o.height;
     applyMarchFlags(o, scene);
+    run.packs_as_meshes = o.mode == "mesh";
     return runScene(scene, run);
   }
   if (!o.mesh.empty() && o.mode != "mesh") throw InputError("--mesh", "only with --mode mesh (the impostor comes from --pack)");
@@ -150,9 +126,9 @@ Runner addRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "render a scene, or a pack (impostor) or its mesh (ground truth)");
   cmd->add_option("scene", o->scene, "scene file (JSON, see README)");
   cmd->add_option("--pack", o->pack, "pack folder");
+  cmd->add_option("--mode", o->mode, "impostor or mesh (a scene: every instance drawn as its pack's source mesh)");
   o->single_object_flags = {
       cmd->add_option("--mesh", o->mesh, "mesh for --mode mesh (default: the pack's source mesh)"),
-      cmd->add_option("--mode", o->mode, "impostor or mesh"),
       cmd->add_option("--representation", o->representation, "auto (the one whose bake report measures better), planar or cube"),
       cmd->add_option("--eye", o->eye, "camera position X,Y,Z"),
       cmd->add_option("--target", o->target, "camera target X,Y,Z"),

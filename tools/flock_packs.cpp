@@ -5,7 +5,7 @@
 #include "baker/bake_pack.h"
 #include "baker/deform.h"
 #include "cli_common.h"
-#include "demo_scenes/creatures.h"
+#include "demo_scenes/procedural_meshes.h"
 
 namespace boxcast::cli {
 
@@ -18,14 +18,7 @@ std::string speciesName(Species species) {
   return "?";
 }
 
-TriangleMesh speciesMesh(Species species) {
-  switch (species) {
-    case Species::kSlenderFish: return makeFish(0);
-    case Species::kDeepFish: return makeFish(1);
-    case Species::kBird: return makeBird();
-  }
-  return {};
-}
+TriangleMesh speciesMesh(Species species) { return *proceduralMesh(kProceduralPrefix + speciesName(species)); }
 
 std::filesystem::path speciesPackFolder(Species species) {
   return std::filesystem::path(buildFolder()) / "demo_cache" / speciesName(species);
@@ -39,7 +32,7 @@ Pack speciesPack(Species species, const std::filesystem::path& dir) {
   settings.deform = species == Species::kBird ? Deformation::kFlap : Deformation::kSwim;
   settings.frame_count = kCreatureFrames;
   settings.frames_per_second = kCreatureFps;
-  const std::string source = "procedural:" + speciesName(species);
+  const std::string source = kProceduralPrefix + speciesName(species);
   const TriangleMesh mesh = speciesMesh(species);
   if (std::optional<Pack> cached = cachedPackFromMesh(mesh, source, dir, settings)) return std::move(*cached);
   std::printf("baking %s into %s\n", speciesName(species).c_str(), dir.string().c_str());

@@ -177,7 +177,7 @@ TEST_F(CliErrors, FlagsTheRunWouldIgnoreAreRefused) {
       {"bake tri.obj -o out.pack --fps 12", "boxcast: --fps"},
       {"bake tri.obj -o out.pack --deform swim --fps 12.5", "--fps = 12.5"},  // CLI11 words it so
       // render SCENE: the scene gives the camera, the packs and the meshes
-      {"render scene.json --out x.png --mode mesh", "boxcast: --mode"},
+      {"render scene.json --out x.png --mode splat", "boxcast: --mode"},
       {"render scene.json --out x.png --representation cube", "boxcast: --representation"},
       {"render scene.json --out x.png --eye 1,2,3", "boxcast: --eye"},
       {"render scene.json --out x.png --target 0,0,0", "boxcast: --target"},
