@@ -242,6 +242,36 @@ SceneInstanceSet readInstanceSet(const Field& f, size_t pack_count) {
   return set;
 }
 
+// A pack's "material" (core/material.h): every key optional, defaults the Material's.
+Material readMaterial(const Field& f) {
+  f.expectObject({"ior", "absorption", "reflectivity"});
+  Material m;
+  if (f.has("ior")) {
+    const Field ior = f["ior"];
+    m.ior = float(ior.number(1.0, 10.0));
+    if (!(m.ior > 1.0f)) ior.fail("expected an index of refraction above 1 (the outside is 1)");
+  }
+  if (f.has("absorption")) {
+    const Field a = f["absorption"];
+    a.expectObject({"colour", "density"});
+    if (a.has("colour")) m.absorption_colour = a["colour"].vec<3>(0.0, 1.0);
+    if (a.has("density")) m.absorption_density = float(a["density"].number(0.0, 1e6));
+  }
+  if (f.has("reflectivity")) m.reflectivity = float(f["reflectivity"].number(0.0, 1.0));
+  return m;
+}
+
+bool isKnownEffect(const std::string& name) {
+  return std::find_if(std::begin(kKnownEffects), std::end(kKnownEffects),
+                      [&](const char* k) { return name == k; }) != std::end(kKnownEffects);
+}
+
+std::string knownEffects() {
+  std::string list;
+  for (const char* k : kKnownEffects) list += (list.empty() ? "" : ", ") + std::string(k);
+  return list;
+}
+
 SceneMesh readMesh(const Field& f) {
   f.expectObject({"source", "position", "rotation", "scale", "albedo"});
   SceneMesh mesh;
@@ -265,7 +295,7 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
     throw InputError(file, std::string("not valid JSON (") + e.what() + ")");
   }
   const Field root(doc, "", file);
-  root.expectObject({"camera", "image", "light", "meshes", "packs", "instances", "effects", "march"});
+  root.expectObject({"camera", "image", "light", "meshes", "packs", "instances", "effects", "march", "environment"});
   Scene scene;
   readCamera(root["camera"], scene);
   if (root.has("image")) {
@@ -286,7 +316,7 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
     const Field packs = root["packs"];
     for (size_t i = 0; i < packs.arraySize(); ++i) {
       const Field p = packs[i];
-      p.expectObject({"path", "index", "name", "albedo", "representation"});
+      p.expectObject({"path", "index", "name", "albedo", "representation", "material"});
       ScenePack pack;
       if (p.has("index")) {
         // A pack of a batch bake, by its name in the folder's index.json (core/pack_index.h).
@@ -309,6 +339,7 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
             pack.representation != "cube")
           p["representation"].fail("expected auto, planar or cube");
       }
+      if (p.has("material")) pack.material = readMaterial(p["material"]);
       scene.packs.push_back(pack);
     }
   }
@@ -325,10 +356,16 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
     const Field effects = root["effects"];
     for (size_t i = 0; i < effects.arraySize(); ++i) {
       const std::string name = effects[i].text();
-      if (std::find_if(std::begin(kKnownEffects), std::end(kKnownEffects),
-                       [&](const char* k) { return name == k; }) == std::end(kKnownEffects))
-        effects[i].fail("unknown effect '" + name + "'");
+      if (!isKnownEffect(name)) effects[i].fail("unknown effect '" + name + "' (known: " + knownEffects() + ")");
       scene.effects.push_back(name);
+    }
+  }
+  if (root.has("environment")) {
+    const Field environment = root["environment"];
+    environment.expectObject({"image"});
+    if (environment.has("image")) {
+      scene.environment.image = environment["image"].text();
+      if (scene.environment.image.empty()) environment["image"].fail("expected an image file (EXR, HDR or PNG)");
     }
   }
   if (root.has("march")) {
@@ -360,7 +397,32 @@ Scene loadScene(const std::filesystem::path& path) {
   for (SceneMesh& m : scene.meshes)
     if (m.source.rfind("procedural:", 0) != 0 && std::filesystem::path(m.source).is_relative())
       m.source = (folder / m.source).string();
+  if (!scene.environment.image.empty()) {
+    if (std::filesystem::path(scene.environment.image).is_relative())
+      scene.environment.image = (folder / scene.environment.image).string();
+    if (!std::filesystem::is_regular_file(scene.environment.image))
+      throw InputError(path, "field 'environment.image': no such file '" + scene.environment.image + "'");
+  }
   return scene;
+}
+
+std::vector<std::string> parseEffectList(const std::string& text, const std::string& flag) {
+  std::vector<std::string> effects;
+  size_t begin = 0;
+  while (begin <= text.size() && !text.empty()) {
+    const size_t end = std::min(text.find(',', begin), text.size());
+    const std::string name = text.substr(begin, end - begin);
+    if (!isKnownEffect(name))
+      throw InputError(flag, "unknown effect '" + name + "' (known: " + knownEffects() + ")");
+    if (hasEffect(effects, name.c_str())) throw InputError(flag, "effect '" + name + "' given twice");
+    effects.push_back(name);
+    begin = end + 1;
+  }
+  return effects;
+}
+
+bool hasEffect(const std::vector<std::string>& effects, const char* name) {
+  return std::find(effects.begin(), effects.end(), name) != effects.end();
 }
 
 Camera cameraAt(const Scene& scene, double time_s) {

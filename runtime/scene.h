@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/material.h"
 #include "demo_scenes/flock.h"
 #include "gpu_types.h"
 #include "runtime/camera.h"
@@ -31,12 +32,22 @@ struct SceneMesh {
   glm::mat4 model{1.0f};
   glm::vec3 albedo{0.8f};
   std::optional<SceneMeshAnimation> animation;  // none: the mesh stands still
+  // For the ray tracer (raytrace/ray_tracer.h): a mesh with a material is glass or a mirror when
+  // the effects say so; without one it is opaque. A pack's ground truth (`render --pack
+  // --mode raytrace`) has its pack's; a scene file's polygon meshes have none.
+  std::optional<Material> material;
 };
 
 struct ScenePack {
   std::string path;        // pack folder, resolved against the scene's folder
   glm::vec3 albedo{1.0f};  // tint multiplied with the baked albedo
   std::string representation = "auto";  // auto (the better measured, core/accuracy_bar.h), planar or cube
+  Material material;  // "material": what reflection, refraction and absorption read
+};
+
+// What reflected and refracted rays see when they leave the scene ("environment").
+struct SceneEnvironment {
+  std::string image;  // equirectangular EXR/HDR/PNG, resolved against the scene's folder; "" = procedural sky
 };
 
 struct SceneInstanceSet {
@@ -62,6 +73,7 @@ struct Scene {
   std::vector<ScenePack> packs;
   std::vector<SceneInstanceSet> instance_sets;
   std::vector<std::string> effects;  // subset of kKnownEffects
+  SceneEnvironment environment;
   int width = 640, height = 480;
   SearchMethod search = kDefaultSearch;  // "march": {"method": ...}
   int linear_steps = kDefaultLinearSteps, refine_steps = kDefaultRefineSteps;
@@ -70,6 +82,11 @@ struct Scene {
 inline const char* const kKnownEffects[] = {"self-shadowing", "shadows",    "reflection",
                                             "refraction",     "absorption", "animation"};
 inline const char* const kKnownSimulations[] = {"asteroid-ring", "flock"};
+
+// "a,b,c" (render and demo's --effects) as a list of known effects; an empty text is no effect.
+// Throws InputError naming `flag` on an unknown or repeated name.
+std::vector<std::string> parseEffectList(const std::string& text, const std::string& flag);
+bool hasEffect(const std::vector<std::string>& effects, const char* name);
 
 // The camera at time_s: the path's keys interpolated linearly (held before the first key and
 // after the last), or the fixed camera when there is no path.

@@ -123,6 +123,63 @@ TEST(SceneFile, EveryMalformedFieldIsNamed) {
                 "camera.path[1].time");
 }
 
+// A pack's material and the scene's environment (what the ray tracer reads): what the file says,
+// the defaults where it says nothing, and every bad value named by its field.
+TEST(SceneFile, MaterialAndEnvironmentParseToWhatTheySay) {
+  const Scene s = parseScene(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]},
+    "packs": [{"path": "glass", "material": {"ior": 1.33, "absorption": {"colour": [0.2, 0.5, 1], "density": 3},
+                                            "reflectivity": 0.5}},
+              {"path": "plain"}],
+    "environment": {"image": "sky.exr"}, "effects": ["refraction", "absorption"]})", "s.json");
+  ASSERT_EQ(s.packs.size(), 2u);
+  const Material& glass = s.packs[0].material;
+  EXPECT_FLOAT_EQ(glass.ior, 1.33f);
+  EXPECT_EQ(glass.absorption_colour, glm::vec3(0.2f, 0.5f, 1.0f));
+  EXPECT_FLOAT_EQ(glass.absorption_density, 3.0f);
+  EXPECT_FLOAT_EQ(glass.normalReflectance(), 0.5f);
+  const Material& plain = s.packs[1].material;
+  EXPECT_FLOAT_EQ(plain.ior, 1.5f);
+  EXPECT_FLOAT_EQ(plain.absorption_density, 0.0f);
+  EXPECT_FALSE(plain.reflectivity.has_value());
+  EXPECT_NEAR(plain.normalReflectance(), 0.04f, 1e-7f);  // ((1.5 - 1) / (1.5 + 1))^2
+  EXPECT_EQ(s.environment.image, "sky.exr");
+  EXPECT_EQ(parseScene(R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]}})", "s.json").environment.image, "")
+      << "no environment: the procedural sky";
+}
+
+TEST(SceneFile, BadMaterialEnvironmentAndEffectsAreNamed) {
+  const std::string cam = R"("camera": {"eye": [0, 0, 5], "target": [0, 0, 0]})";
+  const std::string pack = "{" + cam + R"(, "packs": [{"path": "a", "material": )";
+  expectRefused(pack + R"({"glow": 1}}]})", "field 'packs[0].material': unknown key 'glow'");
+  expectRefused(pack + R"({"ior": 1}}]})", "field 'packs[0].material.ior': expected an index of refraction above 1");
+  expectRefused(pack + R"({"ior": 0.5}}]})", "field 'packs[0].material.ior'");
+  expectRefused(pack + R"({"ior": "glass"}}]})", "field 'packs[0].material.ior'");
+  expectRefused(pack + R"({"reflectivity": 1.5}}]})", "field 'packs[0].material.reflectivity'");
+  expectRefused(pack + R"({"absorption": {"colour": [0, 2, 0]}}}]})", "field 'packs[0].material.absorption.colour[1]'");
+  expectRefused(pack + R"({"absorption": {"colour": [0, 1]}}}]})", "field 'packs[0].material.absorption.colour'");
+  expectRefused(pack + R"({"absorption": {"density": -1}}}]})", "field 'packs[0].material.absorption.density'");
+  expectRefused(pack + R"({"absorption": {"thickness": 1}}}]})", "field 'packs[0].material.absorption': unknown key");
+  expectRefused(pack + R"(3}]})", "field 'packs[0].material': expected an object");
+  expectRefused("{" + cam + R"(, "environment": {"cube": "x"}})", "field 'environment': unknown key 'cube'");
+  expectRefused("{" + cam + R"(, "environment": {"image": ""}})", "field 'environment.image'");
+  expectRefused("{" + cam + R"(, "environment": {"image": 4}})", "field 'environment.image'");
+  expectRefused("{" + cam + R"(, "effects": ["shadows", "glow"]})", "field 'effects[1]': unknown effect 'glow'");
+}
+
+TEST(SceneFile, EffectFlagListsAreCheckedByName) {
+  EXPECT_EQ(parseEffectList("shadows,refraction", "--effects"), (std::vector<std::string>{"shadows", "refraction"}));
+  EXPECT_TRUE(parseEffectList("", "--effects").empty());
+  for (const char* bad : {"glow", "shadows,", ",shadows", "shadows,shadows", "Shadows"}) {
+    SCOPED_TRACE(bad);
+    try {
+      parseEffectList(bad, "--effects");
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--effects: ", 0), 0u) << e.what();
+    }
+  }
+}
+
 TEST(SceneFile, LoadSceneResolvesPathsAgainstTheScenesFolderAndNamesAMissingFile) {
   const auto dir = std::filesystem::temp_directory_path() / ("boxcast_scene_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -130,6 +187,15 @@ TEST(SceneFile, LoadSceneResolvesPathsAgainstTheScenesFolderAndNamesAMissingFile
   const Scene s = loadScene(dir / "s.json");
   EXPECT_EQ(s.packs[0].path, (dir / "rock.pack").string());
   EXPECT_EQ(s.meshes[0].source, "procedural:sphere");  // procedural names stay as they are
+  std::ofstream(dir / "env.json") << R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]},
+                                          "environment": {"image": "no_such_sky.exr"}})";
+  try {
+    loadScene(dir / "env.json");
+    ADD_FAILURE() << "a missing environment image was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("field 'environment.image': no such file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find((dir / "no_such_sky.exr").string()), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
   EXPECT_THROW(loadScene("/nonexistent/scene.json"), InputError);
   try {
