@@ -4,5 +4,5 @@
 file(GLOB runner_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(boxcast_scene_runner STATIC ${runner_sources})
 target_link_libraries(boxcast_scene_runner
-  PUBLIC boxcast_runtime boxcast_demo_scenes
+  PUBLIC boxcast_runtime boxcast_demo_scenes boxcast_raytrace
   PRIVATE boxcast_baker boxcast_warnings nlohmann_json::nlohmann_json)

@@ -18,6 +18,7 @@
 #include "baker/mesh_loader.h"
 #include "core/input_error.h"
 #include "core/median.h"
+#include "demo_scenes/asteroid.h"
 #include "demo_scenes/shapes.h"
 #include "runtime/image_files.h"
 #include "runtime/renderer.h"
@@ -26,18 +27,21 @@
 #include "scene_runner/scene_instances.h"
 
 namespace boxcast {
-namespace {
 
 TriangleMesh sceneMesh(const std::string& source) {
   if (source == "procedural:sphere") return makeSphere(1.0f, 96);
   if (source == "procedural:cube") return makeCube(1.0f);
   if (source == "procedural:torus") return makeTorus(1.0f, 0.4f, 96, 48);
+  // The demo's asteroid packs name their source so (tools/asteroid_packs.cpp): kind K is seed K + 1.
+  if (source.rfind("procedural:asteroid:", 0) == 0) {
+    const std::string kind = source.substr(20);
+    if (kind.size() == 1 && kind[0] >= '0' && kind[0] <= '9') return makeAsteroid(uint32_t(kind[0] - '0') + 1, 4);
+  }
   if (source.rfind("procedural:", 0) == 0)
-    throw InputError(source, "unknown procedural mesh (known: sphere, cube, torus)");
+    throw InputError(source, "unknown procedural mesh (known: sphere, cube, torus, asteroid:K)");
   return loadMesh(source);
 }
 
-// The frames of a scene mesh: one, or every frame of its animation.
 std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
   if (!m.animation) return {sceneMesh(m.source)};
   const SceneMeshAnimation& a = *m.animation;
@@ -52,6 +56,14 @@ std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
   if (frames.empty()) throw InputError(m.source, "an animated mesh without frames");
   return frames;
 }
+
+void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source) {
+  for (const std::string& effect : effects)
+    if (effect != "animation")
+      throw InputError(source, "effect '" + effect + "' is drawn only by render --mode raytrace so far");
+}
+
+namespace {
 
 // This process's resident memory (Linux /proc/self/statm), in MiB; 0 where it cannot be read.
 double residentMegabytes() {
@@ -105,6 +117,7 @@ void checkSceneRunFlags(const SceneRunOptions& o) {
 
 int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs, SceneRunStats* stats) {
   checkSceneRunFlags(o);
+  checkEffectsRasterised(scene.effects, "effects");
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/pack.h"
+#include "core/triangle_mesh.h"
 #include "runtime/scene.h"
 #include "scene_runner/validation_status.h"
 
@@ -62,6 +63,16 @@ int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pac
 // The animation frame an instance of phase phase_s shows at time_s: what the impostor shader
 // computes from the frame uniforms (and what an animated SceneMesh shows, at phase 0).
 int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_per_second);
+
+// A scene mesh's source (a file, or procedural:sphere|cube|torus|asteroid:K) loaded, and the
+// frames of a scene mesh: one, or every frame of its animation. Throws InputError naming the source.
+TriangleMesh sceneMesh(const std::string& source);
+std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& mesh);
+
+// The impostor and mesh passes draw none of the optional effects yet (only `animation`, which an
+// animated pack does by itself): a scene or flag that asks for one is refused, naming `source`
+// (the flag or field that asked), rather than rendered without it.
+void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source);
 
 // The file name for frame f of `pattern` (printf-style with one %d), or the pattern itself.
 std::string framePath(const std::string& pattern, int frame);

@@ -22,7 +22,9 @@ struct DemoOptions {
   double predator_at = -1.0;
   uint32_t seed = 1;
   int width = 1024, height = 768;
+  std::string effects;
   SceneRunOptions run;
+  CLI::Option* effects_flag = nullptr;
   CLI::Option* frames_flag = nullptr;
   CLI::Option* instances_flag = nullptr;
   CLI::Option* boids_flag = nullptr;
@@ -62,6 +64,8 @@ int runDemo(const DemoOptions& o) {
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
     throw InputError("--width/--height", "expected 16..8192");
   checkSceneRunFlags(o.run);
+  // The demo's passes draw no optional effect yet: asking for one is refused, not ignored.
+  if (o.effects_flag->count()) checkEffectsRasterised(parseEffectList(o.effects, "--effects"), "--effects");
   if (o.scene == "flock") return runFlockDemo(o);
   if (o.boids_flag->count()) throw InputError("--boids", "only for the flock (the ring's count is --instances)");
   if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
@@ -111,6 +115,9 @@ Runner addDemoCommand(CLI::App& app) {
   o->predator_flag = cmd->add_option("--predator-at", o->predator_at, "flock, headless: release the predator at this time (s)");
   cmd->add_option("--seed", o->seed, "flock: random seed");
   addImageSizeFlags(cmd, o->width, o->height);
+  o->effects_flag = cmd->add_option("--effects", o->effects,
+                                    "comma-separated effects (so far only animation, which animated packs do anyway; "
+                                    "the others are drawn by render --mode raytrace)");
   o->frames_flag = addSceneRunFlags(
       cmd, o->run, "headless: image (default build/asteroid_ring.png or build/flock.png; a %04d pattern keeps every frame)");
   return [o] { return runDemo(*o); };

@@ -1,7 +1,8 @@
-// boxcast render (SCENE.json | --pack PACK [--mesh MESH]) [--mode impostor|mesh]: a scene file, or
-// one object seen by one camera. `--mode mesh` rasterises the source mesh with the same camera
-// and shading: the ground truth, and of an animated pack the mesh of the frame shown at each
-// frame's time. Both paths run through runScene.
+// boxcast render (SCENE.json | --pack PACK [--mesh MESH]) [--mode impostor|mesh|raytrace]: a scene
+// file, or one object seen by one camera. `--mode mesh` rasterises the source mesh with the same
+// camera and shading: the ground truth, and of an animated pack the mesh of the frame shown at each
+// frame's time. Both paths run through runScene. `--mode raytrace` traces the same scene's meshes
+// on the CPU (raytraceScene), with the effects: the ground truth of the effects.
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "core/pack.h"
 #include "runtime/gpu_assets.h"
 #include "scene_flags.h"
+#include "scene_runner/raytrace_scene.h"
 
 namespace boxcast::cli {
 namespace {
@@ -28,7 +30,10 @@ struct RenderOptions {
   int width = 640, height = 480;
   int linear_steps = kDefaultLinearSteps, refine_steps = kDefaultRefineSteps;
   std::string search = searchMethodName(kDefaultSearch);
+  std::string effects;
   SceneRunOptions run;
+  CLI::Option* mode_flag = nullptr;
+  CLI::Option* effects_flag = nullptr;
   CLI::Option* width_flag = nullptr;
   CLI::Option* height_flag = nullptr;
   CLI::Option* frames_flag = nullptr;
@@ -91,6 +96,7 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
   scene.width = o.width;
   scene.height = o.height;
   applyMarchFlags(o, scene);
+  if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects");
   if (o.mode == "impostor") {
     scene.packs.push_back({o.pack, glm::vec3(1.0f), o.representation});
     SceneInstanceSet one;
@@ -99,6 +105,7 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
   } else {
     SceneMesh mesh{o.mesh.empty() ? pack.manifest.source_mesh : o.mesh, glm::mat4(1.0f), kGroundTruthAlbedo};
     mesh.animation = meshAnimation(pack, !o.mesh.empty());
+    if (o.mode == "raytrace") mesh.material = Material{};  // a --pack render has no scene to give one
     scene.meshes.push_back(mesh);
   }
   return scene;
@@ -106,8 +113,10 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
 
 int runRender(const RenderOptions& o) {
   representationFromName("--representation", o.representation);  // checked before any work
-  if (o.mode != "impostor" && o.mode != "mesh")
-    throw InputError("--mode", "expected impostor or mesh, got '" + o.mode + "'");
+  if (o.mode != "impostor" && o.mode != "mesh" && o.mode != "raytrace")
+    throw InputError("--mode", "expected impostor, mesh or raytrace, got '" + o.mode + "'");
+  if (o.effects_flag->count()) parseEffectList(o.effects, "--effects");  // named before any work
+  const bool raytrace = o.mode == "raytrace";
   if (o.width < 1 || o.width > 8192 || o.height < 1 || o.height > 8192)
     throw InputError("--width/--height", "expected 1..8192");
   if (!(o.fov > 0.5f && o.fov < 179.0f)) throw InputError("--fov", "expected 0.5..179 degrees");
@@ -121,23 +130,30 @@ int runRender(const RenderOptions& o) {
       o.run.stats_json.empty())
     throw InputError("render", "nothing to do: give --out IMAGE, --depth-out, --stats or --window");
   checkSceneRunFlags(o.run);
+  if (raytrace) checkRaytraceRunFlags(o.run);
   SceneRunOptions run = o.run;
   if (run.window && !o.frames_flag->count()) run.frames = 0;  // a window runs until closed
   if (!o.scene.empty()) {
     for (const CLI::Option* flag : o.single_object_flags)
-      if (flag->count())
+      if (flag->count() && !(flag == o.mode_flag && raytrace))
         throw InputError(flag->get_name(), "not used with a scene file (the scene gives the camera, packs and meshes)");
     Scene scene = loadScene(o.scene);
     if (o.width_flag->count()) scene.width = o.width;
     if (o.height_flag->count()) scene.height = o.height;
     applyMarchFlags(o, scene);
+    if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects");
+    if (raytrace) return raytraceScene(scene, run);
+    checkEffectsRasterised(scene.effects, o.effects_flag->count() ? "--effects" : o.scene + ": field 'effects'");
     return runScene(scene, run);
   }
-  if (!o.mesh.empty() && o.mode != "mesh") throw InputError("--mesh", "only with --mode mesh (the impostor comes from --pack)");
+  if (!o.mesh.empty() && o.mode == "impostor")
+    throw InputError("--mesh", "only with --mode mesh or raytrace (the impostor comes from --pack)");
+  if (!raytrace && o.effects_flag->count()) checkEffectsRasterised(parseEffectList(o.effects, "--effects"), "--effects");
   if (!o.eye.empty()) parseVec3("--eye", o.eye);  // a bad flag is named before a bad pack
   if (!o.target.empty()) parseVec3("--target", o.target);
   Pack pack = readPack(o.pack);
   const Scene scene = singleObjectScene(o, pack);
+  if (raytrace) return raytraceScene(scene, run);
   std::vector<Pack> packs;
   if (o.mode == "impostor") packs.push_back(std::move(pack));
   return runScene(scene, run, std::move(packs));
@@ -147,17 +163,23 @@ int runRender(const RenderOptions& o) {
 
 Runner addRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "render a scene, or a pack (impostor) or its mesh (ground truth)");
+  CLI::App* cmd = app.add_subcommand("render", "render a scene, or a pack (impostor) or its mesh (ground truth: rasterised or ray-traced)");
   cmd->add_option("scene", o->scene, "scene file (JSON, see README)");
   cmd->add_option("--pack", o->pack, "pack folder");
   o->single_object_flags = {
       cmd->add_option("--mesh", o->mesh, "mesh for --mode mesh (default: the pack's source mesh)"),
-      cmd->add_option("--mode", o->mode, "impostor or mesh"),
+      o->mode_flag = cmd->add_option("--mode", o->mode,
+                                     "impostor, mesh (the rasterised mesh) or raytrace (the CPU ray tracer of the mesh; "
+                                     "also with a scene file)"),
       cmd->add_option("--representation", o->representation, "auto (the one whose bake report measures better), planar or cube"),
       cmd->add_option("--eye", o->eye, "camera position X,Y,Z"),
       cmd->add_option("--target", o->target, "camera target X,Y,Z"),
       cmd->add_option("--fov", o->fov, "vertical field of view, degrees")};
   std::tie(o->width_flag, o->height_flag) = addImageSizeFlags(cmd, o->width, o->height);
+  o->effects_flag = cmd->add_option("--effects", o->effects,
+                                    "comma-separated effects, replacing a scene's list: self-shadowing, shadows, "
+                                    "reflection, refraction, absorption, animation (all but animation: "
+                                    "--mode raytrace only, so far)");
   o->search_flag = cmd->add_option("--search", o->search, "search method: " + searchMethodNames() + " (default " +
                                            searchMethodName(kDefaultSearch) + ")");
   o->linear_flag = cmd->add_option("--linear-steps", o->linear_steps, "linear search steps (default " + std::to_string(kDefaultLinearSteps) + ")");
