@@ -32,7 +32,7 @@ struct TraceSettings {
   TracedEffects effects;
   // Surfaces a path may meet after the camera ray's; past them a ray outside sees the
   // environment and a ray inside a volume is absorbed.
-  int max_bounces = 8;
+  int max_bounces = 16;
   unsigned threads = 0;  // 0: one per hardware thread (core/thread_pool.h)
 };
 

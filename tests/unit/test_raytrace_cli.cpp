@@ -68,6 +68,28 @@ TEST_F(RaytraceCli, PackRenderTracesItsSourceMesh) {
   EXPECT_GT(covered, 40u);
 }
 
+// A scene's packs are traced as their source meshes placed by each instance's transform
+// (position, then rotation, then scale, as the impostor's box is placed): a unit cube stretched 4
+// along z shows its front face 2 in front of its centre, and 0.5 once turned 90 degrees about x.
+TEST_F(RaytraceCli, ScenePacksAreTracedWithTheirInstancesTransforms) {
+  write("cube.obj",
+        "v -0.5 -0.5 -0.5\nv 0.5 -0.5 -0.5\nv 0.5 0.5 -0.5\nv -0.5 0.5 -0.5\n"
+        "v -0.5 -0.5 0.5\nv 0.5 -0.5 0.5\nv 0.5 0.5 0.5\nv -0.5 0.5 0.5\n"
+        "f 1 4 3\nf 1 3 2\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+        "f 4 8 7\nf 4 7 3\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n");
+  ASSERT_EQ(boxcast("bake cube.obj -o cube.pack --resolution 16 --cube-resolution 8").status, 0);
+  for (const bool turned : {false, true}) {
+    SCOPED_TRACE(turned ? "turned" : "straight");
+    write("scene.json", std::string(R"({"camera": {"eye": [0.5, 0, 5], "target": [0.5, 0, 0]},
+      "image": {"width": 33, "height": 33}, "packs": [{"path": "cube.pack", "material": {"ior": 1.2}}],
+      "instances": [{"list": [{"pack": 0, "position": [0.5, 0, 0], "scale": [1, 1, 4], "rotation": )") +
+                              (turned ? "[0.70710678, 0, 0, 0.70710678]" : "[0, 0, 0, 1]") + "}]}]}");
+    const CliRun r = boxcast("render scene.json --mode raytrace --depth-out d.exr");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NEAR(readDepth(dir_ / "d.exr")[16 * 33 + 16], turned ? 4.5f : 3.0f, 1e-4f);
+  }
+}
+
 TEST_F(RaytraceCli, BadEffectsMaterialsEnvironmentsAndFlagsAreNamed) {
   write("scene.json", kSphereScene);
   write("plain.json", R"({"camera": {"eye": [0, 0, 4], "target": [0, 0, 0]}, "image": {"width": 8, "height": 8}})");
