@@ -19,6 +19,7 @@
 #include "core/input_error.h"
 #include "core/median.h"
 #include "demo_scenes/asteroid.h"
+#include "demo_scenes/creatures.h"
 #include "demo_scenes/shapes.h"
 #include "runtime/image_files.h"
 #include "runtime/renderer.h"
@@ -37,8 +38,13 @@ TriangleMesh sceneMesh(const std::string& source) {
     const std::string kind = source.substr(20);
     if (kind.size() == 1 && kind[0] >= '0' && kind[0] <= '9') return makeAsteroid(uint32_t(kind[0] - '0') + 1, 4);
   }
+  // The flock demo's species packs (tools/flock_packs.cpp), at rest.
+  if (source == "procedural:fish_slender") return makeFish(0);
+  if (source == "procedural:fish_deep") return makeFish(1);
+  if (source == "procedural:bird") return makeBird();
   if (source.rfind("procedural:", 0) == 0)
-    throw InputError(source, "unknown procedural mesh (known: sphere, cube, torus, asteroid:K)");
+    throw InputError(source, "unknown procedural mesh (known: sphere, cube, torus, asteroid:K, fish_slender, "
+                             "fish_deep, bird)");
   return loadMesh(source);
 }
 

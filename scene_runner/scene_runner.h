@@ -64,8 +64,9 @@ int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pac
 // computes from the frame uniforms (and what an animated SceneMesh shows, at phase 0).
 int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_per_second);
 
-// A scene mesh's source (a file, or procedural:sphere|cube|torus|asteroid:K) loaded, and the
-// frames of a scene mesh: one, or every frame of its animation. Throws InputError naming the source.
+// A scene mesh's source loaded: a file, or procedural:sphere|cube|torus, or the generator of a demo
+// pack (asteroid:K, fish_slender, fish_deep, bird). And the frames of a scene mesh: one, or every
+// frame of its animation. Both throw InputError naming the source.
 TriangleMesh sceneMesh(const std::string& source);
 std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& mesh);
 

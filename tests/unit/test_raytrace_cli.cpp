@@ -11,6 +11,8 @@
 
 #include "cli_fixture.h"
 #include "core/image_codec.h"
+#include "core/input_error.h"
+#include "scene_runner/scene_runner.h"
 
 namespace {
 
@@ -87,6 +89,25 @@ TEST_F(RaytraceCli, ScenePacksAreTracedWithTheirInstancesTransforms) {
     const CliRun r = boxcast("render scene.json --mode raytrace --depth-out d.exr");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NEAR(readDepth(dir_ / "d.exr")[16 * 33 + 16], turned ? 4.5f : 3.0f, 1e-4f);
+  }
+}
+
+// The demo's packs name procedural sources (tools/asteroid_packs.cpp, flock_packs.cpp): the tracer
+// builds their meshes again, so scenes of the demo's packs can be traced.
+TEST(RaytraceSources, DemoPacksProceduralSourcesAreMeshes) {
+  for (const char* source : {"procedural:asteroid:0", "procedural:asteroid:2", "procedural:fish_slender",
+                             "procedural:fish_deep", "procedural:bird", "procedural:torus"}) {
+    SCOPED_TRACE(source);
+    EXPECT_GT(boxcast::sceneMesh(source).triangles.size(), 100u);
+  }
+  for (const char* unknown : {"procedural:asteroid:x", "procedural:asteroid:", "procedural:whale"}) {
+    SCOPED_TRACE(unknown);
+    try {
+      boxcast::sceneMesh(unknown);
+      ADD_FAILURE() << "accepted";
+    } catch (const boxcast::InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(unknown, 0), 0u) << e.what();
+    }
   }
 }
 
