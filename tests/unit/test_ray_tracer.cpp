@@ -2,16 +2,20 @@
 // sphere's depth and silhouette, a shadow known to fall, and reflection, refraction (entry and
 // exit bends, total internal reflection) and absorption on slabs and spheres, where the path is
 // known in closed form. A probe environment records the directions of the rays that leave.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <numbers>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include "core/image_codec.h"
 #include "demo_scenes/shapes.h"
 #include "raytrace/optics.h"
 #include "raytrace/ray_tracer.h"
@@ -343,6 +347,35 @@ TEST(Environment, EquirectangularTexelCentresReadTheirTexel) {
     }
   EXPECT_NEAR(env.radiance({0, 0, -1}).x, 3.5f, 1e-5f) << "-z: between the two middle columns";
   EXPECT_NEAR(env.radiance({0, 0, 1}).x, 3.5f, 1e-4f) << "+z: across the seam, halfway from 7 back to 0";
+}
+
+// An environment file is read as it was written: a float EXR's RGB, and a one-channel PNG as grey.
+TEST(Environment, ImageFilesReadAsWritten) {
+  const auto dir = std::filesystem::temp_directory_path() / ("boxcast_env_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const int w = 8, h = 4;
+  std::vector<float> rgb;
+  std::vector<uint8_t> grey;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      rgb.insert(rgb.end(), {float(x), float(y), 2.5f});
+      grey.push_back(uint8_t(30 * x + y));
+    }
+  imageCodec().write(dir / "sky.exr", dir / "sky.exr", {w, h, 3, SampleType::Float, {}}, SampleType::Float, rgb.data());
+  imageCodec().write(dir / "sky.png", dir / "sky.png", {w, h, 1, SampleType::UInt8, {}}, SampleType::UInt8, grey.data());
+  const EquirectangularEnvironment exr(dir / "sky.exr"), png(dir / "sky.png");
+  const float pi = std::numbers::pi_v<float>;
+  const float theta = 2.5f / h * pi;  // texel row 2's centre
+  const float phi = (5.5f / w - 0.5f) * 2.0f * pi;  // column 5's
+  const glm::vec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+  const glm::vec3 e = exr.radiance(d);
+  EXPECT_NEAR(e.x, 5.0f, 1e-4f);
+  EXPECT_NEAR(e.y, 2.0f, 1e-4f);
+  EXPECT_NEAR(e.z, 2.5f, 1e-4f);
+  const glm::vec3 g = png.radiance(d);
+  EXPECT_NEAR(g.x, (30 * 5 + 2) / 255.0f, 1e-4f);
+  EXPECT_EQ(g.x, g.z);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
