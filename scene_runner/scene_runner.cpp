@@ -27,14 +27,12 @@
 #include "scene_runner/scene_instances.h"
 
 namespace boxcast {
-namespace {
 
 TriangleMesh sceneMesh(const std::string& source) {
   if (std::optional<TriangleMesh> made = proceduralMesh(source)) return std::move(*made);
   return loadMesh(source);
 }
 
-// The frames of a scene mesh: one, or every frame of its animation.
 std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
   if (!m.animation) return {sceneMesh(m.source)};
   const SceneMeshAnimation& a = *m.animation;
@@ -49,6 +47,14 @@ std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
   if (frames.empty()) throw InputError(m.source, "an animated mesh without frames");
   return frames;
 }
+
+void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source) {
+  for (const std::string& effect : effects)
+    if (effect != "animation")
+      throw InputError(source, "effect '" + effect + "' is drawn only by render --mode raytrace so far");
+}
+
+namespace {
 
 // This process's resident memory (Linux /proc/self/statm), in MiB; 0 where it cannot be read.
 double residentMegabytes() {
@@ -102,6 +108,7 @@ void checkSceneRunFlags(const SceneRunOptions& o) {
 
 int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs, SceneRunStats* stats) {
   checkSceneRunFlags(o);
+  checkEffectsRasterised(scene.effects, "effects");
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");
