@@ -39,6 +39,7 @@ boxcast_shader(mesh_instanced.vert mesh_instanced_vert)  # the polygon peer of `
 boxcast_shader(mesh_instanced_count.frag mesh_instanced_count_frag)
 boxcast_shader(fill_ceiling.vert fill_ceiling_vert)  # the trivial-shader ceiling of `bench fill`
 boxcast_shader(fill_ceiling.frag fill_ceiling_frag)
+boxcast_shader(minimal_march.frag minimal_march_frag)  # the march-only reference of `bench fill`
 
 add_custom_target(boxcast_shaders DEPENDS ${generated_headers})
 add_library(boxcast_shader_headers INTERFACE)

@@ -4,7 +4,9 @@
 // full-screen triangle whose fragment shader writes a constant (runtime/fill_ceiling.h), once and
 // stacked --ceiling-layers deep. All variants of one resolution are drawn in turns, frame after
 // frame, so that load on a shared machine falls on all of them alike; each reports the median of
-// its frames (GPU timestamps: clear + pass, as for the ceiling).
+// its frames (GPU timestamps: clear + pass, as for the ceiling). Beside each budget runs the
+// march-only reference (runtime/minimal_march.h): the same object's linear + binary search with
+// nothing else, so that each row can say how far above its march's own cost the shader runs.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +19,7 @@
 #include "bench_output.h"
 #include "core/input_error.h"
 #include "runtime/fill_ceiling.h"
+#include "runtime/minimal_march.h"
 #include "runtime/renderer.h"
 #include "runtime/visibility.h"
 
@@ -68,6 +71,13 @@ struct FillVariant {
   SearchMethod method = SearchMethod::linear_binary;
   Budget budget;
   std::unique_ptr<Renderer> renderer, counting;
+  std::vector<double> ms;
+};
+
+// The march-only reference at one budget.
+struct MinimalVariant {
+  Budget budget;
+  std::unique_ptr<MinimalMarch> march;
   std::vector<double> ms;
 };
 
@@ -124,6 +134,9 @@ int runFill(FillOptions o) {
                      Cell(double(radius), 3).text() + "), fov 45, depth output"},
       {"frame_ms", "GPU timestamps: clear + impostor pass (ceiling: clear + full-screen triangles)"},
       {"mpix_per_s", "covered pixels / frame_ms; shaded_mpix_per_s: fragments that ran the shader / frame_ms"},
+      {"minimal march", "the reference: linear + binary at each budget over the same planar depth texture, "
+                        "nothing else (no shading, normal or albedo fetch, depth output); x_minimal = frame_ms / "
+                        "its frame_ms at the same budget"},
       {"ceiling", "one-constant fragment shader on one full-screen triangle, colour only (stacking several "
                   "would measure nothing: llvmpipe drops what an opaque full-tile triangle covers)"},
   };
@@ -132,10 +145,10 @@ int runFill(FillOptions o) {
   settings.insert(settings.begin(), Setting{"bench", "boxcast bench fill"});
 
   Table table({"resolution", "method", "frames", "linear_steps", "refine_steps", "frame_ms", "covered_px", "shaded_fragments",
-               "mpix_per_s", "shaded_mpix_per_s", "share_of_ceiling"});
+               "mpix_per_s", "shaded_mpix_per_s", "share_of_ceiling", "x_minimal"});
   double total_work = 0;
   for (const auto& [w, h] : resolutions)
-    total_work += double(w) * h * (methods.size() * budgets.size() + 1) * (o.frames + o.warmup + 1);
+    total_work += double(w) * h * (methods.size() * budgets.size() + budgets.size() + 1) * (o.frames + o.warmup + 1);
   Progress progress("fill", total_work);
 
   for (const auto& [width, height] : resolutions) {
@@ -158,8 +171,14 @@ int runFill(FillOptions o) {
         variants.push_back(std::move(v));
       }
     FillCeiling ceiling(ctx, width, height);
+    std::vector<MinimalVariant> minimal;
+    for (const Budget& b : budgets)
+      minimal.push_back({b, std::make_unique<MinimalMarch>(ctx, width, height, variants.front().renderer->pack(0),
+                                                           b.linear, b.refine),
+                         {}});
     // This resolution's share of the progress, as total_work counted it; the last step takes the rest.
-    const double resolution_work = double(width) * height * double(variants.size() + 1) * (o.frames + o.warmup + 1);
+    const double resolution_work =
+        double(width) * height * double(variants.size() + minimal.size() + 1) * (o.frames + o.warmup + 1);
     double resolution_done = 0;
     std::vector<double> ceiling_ms;
     auto timed_start = std::chrono::steady_clock::now();
@@ -170,12 +189,17 @@ int runFill(FillOptions o) {
         v.renderer->render(frame);
         if (f >= 0) v.ms.push_back(v.renderer->lastPassTimes().total_ms);
       }
+      for (MinimalVariant& m : minimal) {
+        const double ms = m.march->render(camera);
+        if (f >= 0) m.ms.push_back(ms);
+      }
       const double ms = ceiling.render();
       if (f < 0) continue;
       ceiling_ms.push_back(ms);
       ++timed_rounds;
       const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - timed_start).count();
-      const double work = double(width) * height * double(variants.size() + 1) * (f == 0 ? o.warmup + 1 : 1);
+      const double work =
+          double(width) * height * double(variants.size() + minimal.size() + 1) * (f == 0 ? o.warmup + 1 : 1);
       resolution_done += work;
       progress.step(resolution + ": round " + std::to_string(f + 1) + "/" + std::to_string(o.frames) +
                         " of all variants",
@@ -185,7 +209,19 @@ int runFill(FillOptions o) {
     const double pixels = double(width) * height;
     const double ceiling_mpix = pixels / median(ceiling_ms) / 1000.0;
     table.addRow({resolution, "trivial shader", timed_rounds, Cell(NAN), Cell(NAN), Cell(median(ceiling_ms), 4),
-                  uint64_t(pixels), uint64_t(pixels), Cell(ceiling_mpix, 4), Cell(ceiling_mpix, 4), Cell(1.0)});
+                  uint64_t(pixels), uint64_t(pixels), Cell(ceiling_mpix, 4), Cell(ceiling_mpix, 4), Cell(1.0), Cell(NAN)});
+    const auto minimalMs = [&](const Budget& b) {
+      for (const MinimalVariant& m : minimal)
+        if (m.budget.linear == b.linear && m.budget.refine == b.refine) return median(m.ms);
+      return double(NAN);
+    };
+    for (MinimalVariant& m : minimal) {
+      const uint64_t covered = m.march->coveredPixels();
+      const double ms = median(m.ms);
+      table.addRow({resolution, "minimal march", int(m.ms.size()), m.budget.linear, m.budget.refine, Cell(ms, 4), covered,
+                    Cell(NAN), Cell(double(covered) / ms / 1000.0, 4), Cell(NAN),
+                    Cell(double(covered) / ms / 1000.0 / ceiling_mpix, 3), Cell(1.0)});
+    }
     for (FillVariant& v : variants) {
       v.counting->render(frame);
       const uint64_t shaded = v.counting->lastShadedFragments();
@@ -194,7 +230,7 @@ int runFill(FillOptions o) {
       const double ms = median(v.ms);
       table.addRow({resolution, searchMethodName(v.method), int(v.ms.size()), v.budget.linear, v.budget.refine, Cell(ms, 4), covered,
                     shaded, Cell(double(covered) / ms / 1000.0, 4), Cell(double(shaded) / ms / 1000.0, 4),
-                    Cell(double(shaded) / ms / 1000.0 / ceiling_mpix, 3)});
+                    Cell(double(shaded) / ms / 1000.0 / ceiling_mpix, 3), Cell(ms / minimalMs(v.budget), 3)});
     }
     progress.step(resolution + ": fragment counts", resolution_work - resolution_done);
   }
@@ -218,6 +254,10 @@ int runFill(FillOptions o) {
         panel.series.back().color = int(mi % 7) + 1;
         panel.series.back().dash = int(ri) + 1;
       }
+      panel.series.push_back(tableSeries(table, "minimal march (reference), " + r, "linear_steps", "mpix_per_s",
+                                         {{"resolution", r}, {"method", "minimal march"}}));
+      panel.series.back().color = 7;
+      panel.series.back().dash = int(ri) + 1;
       // The ceiling as a flat line across the budgets.
       const PlotSeries c = tableSeries(table, "", "frame_ms", "mpix_per_s", {{"resolution", r}, {"method", "trivial shader"}});
       if (!c.y.empty())

@@ -265,11 +265,20 @@ BC_INLINE CubeHit marchCubeSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_lay
   // The previous sample: outside while seeking the volume, inside while leaving it.
   float t_prev = 0.0f;
   float g_prev = -1.0f;
+  // Without caps the loop only finds the bracket, refined once after it (as marchPlanarSearchCaps).
+  bool found = false;
+  float t_found = 0.0f, g_found = 0.0f;
   for (int i = 0; i <= n; ++i) {
     float t = float(i) / float(n);
     vec3 q = (mix(a, b, t) - centre_box) * box_to_radius;
     float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
     if ((g >= 0.0f) == seek_inside) {
+      if (!caps) {
+        found = true;
+        t_found = t;
+        g_found = g;
+        break;
+      }
       float t_in = t;
       float t_out = t;  // the bracket's outside end
       if (seek_inside) {
@@ -306,6 +315,19 @@ BC_INLINE CubeHit marchCubeSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_lay
     }
     t_prev = t;
     g_prev = g;
+  }
+  if (found) {
+    float t_in = t_found;
+    float t_out = t_found;
+    if (t_in > 0.0f)
+      t_in = refineCube(cube_layers, tile, centre_box, box_to_radius, a, b, t_prev, g_prev, t_found, g_found,
+                        refine_steps, secant, t_out);
+    vec3 point = mix(a, b, t_in);
+    vec3 qh = (point - centre_box) * box_to_radius;
+    result.hit = true;
+    result.t = t_in;
+    result.point = point;
+    result.layer = hitLayer(cubeLayersAt(cube_layers, tile, qh), length(qh));
   }
   return result;
 }

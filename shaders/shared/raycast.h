@@ -501,12 +501,26 @@ BC_INLINE PlanarHit marchPlanarSearchCaps(LAYER_TEXTURE depth_layers, LAYER_TEXT
   float t_prev = 0.0f;
   float g_prev = -1.0f;
   vec4 layers_prev = vec4(0.0f);
+  // Without caps the first sample inside ends the linear search: the loop only finds the bracket,
+  // and the refinement runs once after it. A GPU runs pixels in SIMD lanes that find their brackets
+  // at different steps; refined inside the loop, a group of lanes ran the refinement once for every
+  // step at which one of them stopped (docs/results/fill_reference.md measures it).
+  bool found = false;
+  float t_found = 0.0f, g_found = 0.0f;
+  vec4 layers_found = vec4(0.0f);
   for (int i = 0; i <= n; ++i) {
     float t = float(i) / float(n);
     vec3 p = mix(a, b, t);
     vec4 layers = planarLayersAt(depth_layers, tile, p);
     float g = insideMargin(layers, p.z);
     if ((g >= 0.0f) == seek_inside) {
+      if (!caps && seek_inside) {
+        found = true;
+        t_found = t;
+        g_found = g;
+        layers_found = layers;
+        break;
+      }
       float t_in = t;
       vec4 layers_in = layers;
       if (seek_inside) {
@@ -539,6 +553,16 @@ BC_INLINE PlanarHit marchPlanarSearchCaps(LAYER_TEXTURE depth_layers, LAYER_TEXT
     // Only while seeking the volume: the samples skipped are outside, which is what it seeks past.
     if (seek_inside) i = skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t_prev, g_prev);
 #endif
+  }
+  if (found) {
+    float t_in = t_found;
+    vec4 layers_in = layers_found;
+    if (t_in > 0.0f)
+      t_in = refinePlanar(depth_layers, tile, a, b, t_prev, g_prev, t_found, g_found, refine_steps, secant, layers_in);
+    result.hit = true;
+    result.t = t_in;
+    result.point = mix(a, b, t_in);
+    result.layer = hitLayer(layers_in, result.point.z);
   }
   return result;
 }

@@ -148,7 +148,8 @@ TEST_F(BenchCli, FillQuickMeasuresEverySearchMethodBelowTheCeiling) {
 
   const Csv csv = readCsv(dir_ / "fill.csv");
   EXPECT_TRUE(hasComment(csv, "# device: llvmpipe"));
-  ASSERT_EQ(csv.rows.size(), 1u + std::size(kSearchMethods) * 2u);
+  // The ceiling, then per budget the march-only reference and every method.
+  ASSERT_EQ(csv.rows.size(), 1u + (std::size(kSearchMethods) + 1u) * 2u);
   double ceiling = NAN;
   std::set<std::string> methods;
   for (const Row& row : csv.rows) {
@@ -162,9 +163,16 @@ TEST_F(BenchCli, FillQuickMeasuresEverySearchMethodBelowTheCeiling) {
     methods.insert(row.at("method"));
     // One object fills the 160x120 screen, and each of its pixels runs the shader once.
     EXPECT_GE(number(row, "covered_px"), 0.95 * 160 * 120) << row.at("method");
+    if (row.at("method") == "minimal march") {
+      EXPECT_EQ(number(row, "x_minimal"), 1.0);
+      continue;
+    }
+    // linear+binary takes the reference's very samples, and does more with them (shading, depth).
+    if (row.at("method") == "linear+binary") EXPECT_GT(number(row, "x_minimal"), 1.0);
     EXPECT_NEAR(number(row, "shaded_fragments"), 160.0 * 120.0, 160.0 * 120.0 * 0.02) << row.at("method");
   }
   for (SearchMethod m : kSearchMethods) EXPECT_EQ(methods.count(searchMethodName(m)), 1u) << searchMethodName(m);
+  EXPECT_EQ(methods.count("minimal march"), 1u);
   ASSERT_TRUE(std::isfinite(ceiling));
   for (const Row& row : csv.rows) {
     if (row.at("method") == "trivial shader") continue;
