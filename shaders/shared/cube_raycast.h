@@ -232,6 +232,60 @@ BC_INLINE bool cubeCapAt(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, vec4 til
   return flags[layer] >= 0.5f;
 }
 
+// The search of a cube map without caps, as marchPlanarSearchClosed: the loop finds the bracket,
+// refined once after it.
+BC_INLINE CubeHit marchCubeSearchClosed(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
+                                        vec3 a, vec3 b, int method, int linear_steps, int refine_steps,
+                                        float footprint, vec3 box_world) {
+  CubeHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = b;
+  result.layer = 0;
+  if (method == kSearchMinMaxSkip) {
+    method = kSearchAdaptiveSecant;
+    linear_steps = kSkipFallbackSteps;
+  }
+  int n = linear_steps;
+  if (searchIsAdaptive(method)) {
+    float across = float(cubeTextureWidth(cube_layers)) * tile.x;  // texels per diameter
+    n = adaptiveStepCount(0.5f * length((b - a) * box_to_radius) * across, across, linear_steps);
+  }
+  if (searchFollowsTexels(method)) {
+    vec3 per_world = box_to_radius / box_world;  // cube units per world unit, per box axis
+    float cell = max(2.0f / (float(cubeTextureWidth(cube_layers)) * tile.x),
+                     kPixelCellFraction * footprint * max(max(per_world.x, per_world.y), per_world.z));
+    n = texelStepCount(vec3(length((b - a) * box_to_radius)), vec3(cell), linear_steps);
+  }
+  float t_out = 0.0f;
+  float g_out = -1.0f;
+  float t_in = -1.0f;
+  float g_in = 0.0f;
+  for (int i = 0; i <= n; ++i) {
+    float t = float(i) / float(n);
+    vec3 q = (mix(a, b, t) - centre_box) * box_to_radius;
+    float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
+    if (g >= 0.0f) {
+      t_in = t;
+      g_in = g;
+      break;
+    }
+    t_out = t;
+    g_out = g;
+  }
+  if (t_in < 0.0f) return result;
+  float t_out_end = t_out;  // unused: the closed search needs no flag at the bracket's outside end
+  if (t_in > 0.0f)
+    t_in = refineCube(cube_layers, tile, centre_box, box_to_radius, a, b, t_out, g_out, t_in, g_in,
+                      refine_steps, searchUsesSecant(method), t_out_end);
+  result.hit = true;
+  result.t = t_in;
+  result.point = mix(a, b, t_in);
+  vec3 q = (result.point - centre_box) * box_to_radius;
+  result.layer = hitLayer(cubeLayersAt(cube_layers, tile, q), length(q));
+  return result;
+}
+
 // marchCubeLayers with the search method chosen (linear_binary gives exactly marchCubeLayers).
 // `footprint` (world units) and box_world give the texel method its pixel bound, as in
 // marchPlanarSearch: in cube space (bounding radius 1) a texel is 2 / R at unit radius, where the
@@ -240,6 +294,9 @@ BC_INLINE bool cubeCapAt(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, vec4 til
 BC_INLINE CubeHit marchCubeSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, bool caps, vec4 tile,
                                       vec3 centre_box, vec3 box_to_radius, vec3 a, vec3 b, int method,
                                       int linear_steps, int refine_steps, float footprint, vec3 box_world) {
+  if (!caps)
+    return marchCubeSearchClosed(cube_layers, tile, centre_box, box_to_radius, a, b, method, linear_steps,
+                                 refine_steps, footprint, box_world);
   CubeHit result;
   result.hit = false;
   result.t = 1.0f;
@@ -265,20 +322,11 @@ BC_INLINE CubeHit marchCubeSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_lay
   // The previous sample: outside while seeking the volume, inside while leaving it.
   float t_prev = 0.0f;
   float g_prev = -1.0f;
-  // Without caps the loop only finds the bracket, refined once after it (as marchPlanarSearchCaps).
-  bool found = false;
-  float t_found = 0.0f, g_found = 0.0f;
   for (int i = 0; i <= n; ++i) {
     float t = float(i) / float(n);
     vec3 q = (mix(a, b, t) - centre_box) * box_to_radius;
     float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
     if ((g >= 0.0f) == seek_inside) {
-      if (!caps) {
-        found = true;
-        t_found = t;
-        g_found = g;
-        break;
-      }
       float t_in = t;
       float t_out = t;  // the bracket's outside end
       if (seek_inside) {
@@ -315,19 +363,6 @@ BC_INLINE CubeHit marchCubeSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_lay
     }
     t_prev = t;
     g_prev = g;
-  }
-  if (found) {
-    float t_in = t_found;
-    float t_out = t_found;
-    if (t_in > 0.0f)
-      t_in = refineCube(cube_layers, tile, centre_box, box_to_radius, a, b, t_prev, g_prev, t_found, g_found,
-                        refine_steps, secant, t_out);
-    vec3 point = mix(a, b, t_in);
-    vec3 qh = (point - centre_box) * box_to_radius;
-    result.hit = true;
-    result.t = t_in;
-    result.point = point;
-    result.layer = hitLayer(cubeLayersAt(cube_layers, tile, qh), length(qh));
   }
   return result;
 }

@@ -472,6 +472,58 @@ BC_INLINE bool capPassable(vec4 layers, int layer, float cell) {
   return layers[entry + 1] - layers[entry] >= kCapMinThicknessCells * cell;
 }
 
+// The search of a pack without caps (every closed mesh): the first sample inside ends the linear
+// search, and the refinement runs once after the loop. A GPU runs pixels in SIMD lanes that find
+// their brackets at different steps; refined inside the loop (as the search through caps must, to
+// go on past a cap), a group of lanes runs the refinement once for every step at which one of them
+// stopped (docs/results/fill_reference.md measured 1.3-1.6x on one object, more on the ring).
+BC_INLINE PlanarHit marchPlanarSearchClosed(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b, int method,
+                                            int linear_steps, int refine_steps, float footprint,
+                                            vec3 box_world_layer) {
+  PlanarHit result;
+  result.hit = false;
+  result.t = 1.0f;
+  result.point = b;
+  result.layer = 0;
+  int n = linear_steps;
+  // Texels across the box (one tile of an atlas); depth counts at the same density.
+  float across = float(layerTextureWidth(depth_layers)) * tile.x;
+  if (searchIsAdaptive(method)) n = adaptiveStepCount(length(b - a) * across, across, linear_steps);
+  if (searchFollowsTexels(method))
+    n = texelStepCount(abs(b - a), planarResolvedCell(across, footprint, box_world_layer), linear_steps);
+  float t_out = 0.0f;
+  float g_out = -1.0f;
+  float t_in = -1.0f;
+  float g_in = 0.0f;
+  vec4 layers_in = vec4(0.0f);
+  for (int i = 0; i <= n; ++i) {
+    float t = float(i) / float(n);
+    vec3 p = mix(a, b, t);
+    vec4 layers = planarLayersAt(depth_layers, tile, p);
+    float g = insideMargin(layers, p.z);
+    if (g >= 0.0f) {
+      t_in = t;
+      g_in = g;
+      layers_in = layers;
+      break;
+    }
+    t_out = t;
+    g_out = g;
+#ifdef __cplusplus
+    i = skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t_out, g_out);
+#endif
+  }
+  if (t_in < 0.0f) return result;
+  if (t_in > 0.0f)
+    t_in = refinePlanar(depth_layers, tile, a, b, t_out, g_out, t_in, g_in, refine_steps, searchUsesSecant(method),
+                        layers_in);
+  result.hit = true;
+  result.t = t_in;
+  result.point = mix(a, b, t_in);
+  result.layer = hitLayer(layers_in, result.point.z);
+  return result;
+}
+
 // The linear methods on a -> b: linear_steps + 1 samples (or the adaptive count), then the
 // refinement between the last outside and the first inside sample. linear_binary gives exactly
 // what marchPlanarLayersTiled gives (the same samples and decisions).
@@ -484,6 +536,9 @@ BC_INLINE PlanarHit marchPlanarSearchCaps(LAYER_TEXTURE depth_layers, LAYER_TEXT
                                           vec4 tile, vec3 a, vec3 b, int method, int linear_steps,
                                           int refine_steps, float footprint, vec3 box_world_layer,
                                           bool from_inside) {
+  if (!caps && !from_inside)
+    return marchPlanarSearchClosed(depth_layers, tile, a, b, method, linear_steps, refine_steps, footprint,
+                                   box_world_layer);
   PlanarHit result;
   result.hit = false;
   result.t = 1.0f;
@@ -501,26 +556,12 @@ BC_INLINE PlanarHit marchPlanarSearchCaps(LAYER_TEXTURE depth_layers, LAYER_TEXT
   float t_prev = 0.0f;
   float g_prev = -1.0f;
   vec4 layers_prev = vec4(0.0f);
-  // Without caps the first sample inside ends the linear search: the loop only finds the bracket,
-  // and the refinement runs once after it. A GPU runs pixels in SIMD lanes that find their brackets
-  // at different steps; refined inside the loop, a group of lanes ran the refinement once for every
-  // step at which one of them stopped (docs/results/fill_reference.md measures it).
-  bool found = false;
-  float t_found = 0.0f, g_found = 0.0f;
-  vec4 layers_found = vec4(0.0f);
   for (int i = 0; i <= n; ++i) {
     float t = float(i) / float(n);
     vec3 p = mix(a, b, t);
     vec4 layers = planarLayersAt(depth_layers, tile, p);
     float g = insideMargin(layers, p.z);
     if ((g >= 0.0f) == seek_inside) {
-      if (!caps && seek_inside) {
-        found = true;
-        t_found = t;
-        g_found = g;
-        layers_found = layers;
-        break;
-      }
       float t_in = t;
       vec4 layers_in = layers;
       if (seek_inside) {
@@ -553,16 +594,6 @@ BC_INLINE PlanarHit marchPlanarSearchCaps(LAYER_TEXTURE depth_layers, LAYER_TEXT
     // Only while seeking the volume: the samples skipped are outside, which is what it seeks past.
     if (seek_inside) i = skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t_prev, g_prev);
 #endif
-  }
-  if (found) {
-    float t_in = t_found;
-    vec4 layers_in = layers_found;
-    if (t_in > 0.0f)
-      t_in = refinePlanar(depth_layers, tile, a, b, t_prev, g_prev, t_found, g_found, refine_steps, secant, layers_in);
-    result.hit = true;
-    result.t = t_in;
-    result.point = mix(a, b, t_in);
-    result.layer = hitLayer(layers_in, result.point.z);
   }
   return result;
 }
