@@ -6,15 +6,11 @@
 
 #include "core/image_codec.h"
 #include "core/input_error.h"
+#include "sky.h"
 
 namespace boxcast {
 
-glm::vec3 ProceduralSky::radiance(glm::vec3 d) const {
-  const glm::vec3 horizon{0.75f, 0.8f, 0.85f}, zenith{0.2f, 0.4f, 0.8f}, ground{0.3f, 0.27f, 0.24f};
-  const float up = glm::normalize(d).y;
-  if (up >= 0.0f) return glm::mix(horizon, zenith, std::sqrt(up));
-  return glm::mix(horizon, ground, std::sqrt(-up));
-}
+glm::vec3 ProceduralSky::radiance(glm::vec3 d) const { return shader::proceduralSkyRadiance(d); }
 
 EquirectangularEnvironment::EquirectangularEnvironment(const std::filesystem::path& image) {
   if (!std::filesystem::is_regular_file(image))
