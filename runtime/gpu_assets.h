@@ -35,6 +35,9 @@ struct GpuPack {
   bool eight_layers = false;  // layers 4..7 in depth_layers_high (planar) or cube_layers_high
   bool caps = false;          // the drawn representation flags caps (an open mesh's), in the cap images
   float bounding_radius = 0.0f;  // about the model origin, bounds the whole box
+  // The scene material's Beer-Lambert coefficient per world unit and channel (core/material.h:
+  // density * (1 - absorption colour)); read only where the scene asks for absorption.
+  glm::vec3 absorption_coefficient{0.0f};
 };
 
 // Throws InputError naming `name` if the pack has nothing the runtime can draw as asked.

@@ -1,5 +1,6 @@
 #include "runtime/pipelines.h"
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
@@ -42,7 +43,7 @@ static_assert(std::size(kSearchMethods) == size_t(shader::kSearchMethodCount));
 
 // The specialization constants of every impostor pipeline, one 32-bit slot each (booleans are
 // VkBool32), in ImpostorSpecialization::values' order.
-const VkSpecializationMapEntry ImpostorSpecialization::kEntries[10] = {
+const VkSpecializationMapEntry ImpostorSpecialization::kEntries[16] = {
     {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
@@ -52,7 +53,13 @@ const VkSpecializationMapEntry ImpostorSpecialization::kEntries[10] = {
     {BC_SPEC_SEARCH, 6 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_FRONT_FACES, 7 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_EIGHT_LAYERS, 8 * sizeof(int32_t), sizeof(int32_t)},
-    {BC_SPEC_CAPS, 9 * sizeof(int32_t), sizeof(int32_t)}};
+    {BC_SPEC_CAPS, 9 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_SELF_SHADOWING, 10 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_SHADOW_OFFSET, 11 * sizeof(int32_t), sizeof(float)},
+    {BC_SPEC_ABSORPTION, 12 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_ABSORPTION_R, 13 * sizeof(int32_t), sizeof(float)},
+    {BC_SPEC_ABSORPTION_G, 14 * sizeof(int32_t), sizeof(float)},
+    {BC_SPEC_ABSORPTION_B, 15 * sizeof(int32_t), sizeof(float)}};
 
 Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   VkDevice device = ctx.device();
@@ -189,12 +196,23 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
   return pipeline;
 }
 
+std::vector<ImpostorVariant> Pipelines::builtVariants() const {
+  std::vector<ImpostorVariant> built;
+  for (const auto* map : {&impostors_, &small_impostors_})
+    for (const auto& [variant, pipeline] : *map) built.push_back(variant);
+  return built;
+}
+
 ImpostorSpecialization::ImpostorSpecialization(const ImpostorVariant& variant)
     : values{variant.linear_steps, variant.refine_steps,
              int32_t(variant.occlusion_test && variant.write_depth && !variant.nearest_hit),
              int32_t(variant.count_fragments), int32_t(variant.cube), int32_t(variant.animated),
              int32_t(variant.search), int32_t(variant.nearest_hit && variant.front_faces),
-             int32_t(variant.eight_layers), int32_t(variant.caps)} {
+             int32_t(variant.eight_layers), int32_t(variant.caps), int32_t(variant.self_shadowing),
+             std::bit_cast<int32_t>(variant.shadow_offset_cells), int32_t(variant.absorption),
+             std::bit_cast<int32_t>(variant.absorption_coefficient.x),
+             std::bit_cast<int32_t>(variant.absorption_coefficient.y),
+             std::bit_cast<int32_t>(variant.absorption_coefficient.z)} {
   info = {uint32_t(std::size(kEntries)), kEntries, sizeof(values), values};
 }
 

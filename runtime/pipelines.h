@@ -5,6 +5,7 @@
 
 #include <map>
 #include <tuple>
+#include <vector>
 
 #include <vulkan/vulkan.h>
 
@@ -18,6 +19,10 @@ namespace boxcast {
 
 inline constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
 inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+// Where the self-shadowing search starts off the hit, in depth cells of the bake: the smallest
+// offset that leaves no acne on the test shapes, with margin (docs/results/effects.md).
+inline constexpr float kDefaultShadowOffsetCells = 2.0f;
 
 struct ImpostorVariant {
   SearchMethod search = kDefaultSearch;
@@ -36,9 +41,19 @@ struct ImpostorVariant {
   bool animated = false;         // per pack: frames in an atlas
   bool eight_layers = false;     // per pack: layers 4..7 marched too (planar or cube)
   bool caps = false;             // per pack: searched through its caps (an open mesh's)
+  // Effects (shaders/impostor_effects.glsl), from the scene's list; all off builds exactly the
+  // pipelines of a scene without effects.
+  bool self_shadowing = false;
+  float shadow_offset_cells = kDefaultShadowOffsetCells;  // the shadow search's start off the hit
+  bool absorption = false;
+  // Per pack, with absorption: Beer-Lambert coefficient per world unit and channel, the material's
+  // density * (1 - absorption colour) (packVariant sets it; 0 without absorption).
+  glm::vec3 absorption_coefficient{0.0f};
   auto key() const {
     return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
-                    front_faces, count_fragments, cube, animated, eight_layers, caps);
+                    front_faces, count_fragments, cube, animated, eight_layers, caps, self_shadowing,
+                    shadow_offset_cells, absorption, absorption_coefficient.x, absorption_coefficient.y,
+                    absorption_coefficient.z);
   }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };
@@ -54,8 +69,10 @@ struct ImpostorSpecialization {
   explicit ImpostorSpecialization(const ImpostorVariant& variant);
   ImpostorSpecialization(const ImpostorSpecialization&) = delete;
   ImpostorSpecialization& operator=(const ImpostorSpecialization&) = delete;
-  static const VkSpecializationMapEntry kEntries[10];
-  int32_t values[10];
+  static const VkSpecializationMapEntry kEntries[16];
+  // One 32-bit slot per constant: int32 or VkBool32, or a float's bits (the shadow offset and the
+  // absorption coefficients).
+  int32_t values[16];
   VkSpecializationInfo info;
 };
 
@@ -74,6 +91,9 @@ class Pipelines {
   // The small-instance pass of a variant (shaders/impostor_small.comp), built on first use; needs
   // 64-bit atomics. Front faces and the occlusion test do not apply to it.
   VkPipeline impostorSmall(const ImpostorVariant& variant);
+  // Every impostor variant built so far, box pass and small-instance pass (tests: a scene that asks
+  // for no effect builds the pipelines it built before effects existed).
+  std::vector<ImpostorVariant> builtVariants() const;
   // The nearest-hit pass's depth update (shaders/nearest_depth.frag); null without 64-bit atomics.
   VkPipeline nearestDepth() const { return nearest_depth_; }
 

@@ -137,6 +137,10 @@ uint32_t Renderer::addPack(const Pack& pack, glm::vec3 tint, Representation repr
   return static_cast<uint32_t>(packs_.size() - 1);
 }
 
+void Renderer::setPackMaterial(uint32_t index, const Material& material) {
+  packs_.at(index).absorption_coefficient = material.absorption_density * (glm::vec3(1.0f) - material.absorption_colour);
+}
+
 uint32_t Renderer::addMesh(const TriangleMesh& mesh) {
   meshes_.push_back(uploadMesh(ctx_, mesh));
   return static_cast<uint32_t>(meshes_.size() - 1);

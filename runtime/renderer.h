@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/material.h"
 #include "runtime/camera.h"
 #include "runtime/gpu_assets.h"
 #include "runtime/gpu_frame.h"
@@ -63,6 +64,8 @@ class Renderer {
   uint32_t addPack(const Pack& pack, glm::vec3 tint = glm::vec3(1.0f),
                    Representation representation = Representation::automatic,
                    const std::string& name = "pack");
+  // The scene material of pack `index` (what the absorption effect reads).
+  void setPackMaterial(uint32_t index, const Material& material);
   uint32_t addMesh(const TriangleMesh& mesh);
   const GpuPack& pack(uint32_t index) const { return packs_[index]; }
   std::vector<float> packRadii() const;
@@ -92,6 +95,8 @@ class Renderer {
   int impostorBatches() const;
   // The variant in use (nearest_hit off where the device lacks 64-bit atomics).
   const ImpostorVariant& variant() const { return variant_; }
+  // The impostor variants whose pipelines this renderer has built (Pipelines::builtVariants).
+  std::vector<ImpostorVariant> builtImpostorVariants() const { return pipelines_.builtVariants(); }
   // Whether the last frame's impostors went through the nearest-hit buffer (with an automatic
   // batch count, frames of under 64 instances use gl_FragDepth).
   bool nearestHitLastFrame() const { return nearest_this_frame_; }

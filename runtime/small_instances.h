@@ -23,6 +23,9 @@ inline ImpostorVariant packVariant(ImpostorVariant variant, const GpuPack& pack)
   variant.animated = pack.animated;
   variant.eight_layers = pack.eight_layers;
   variant.caps = pack.caps;
+  // The pack's material, only where the scene asks for absorption (else every pack shares the
+  // coefficient 0 and today's pipelines).
+  variant.absorption_coefficient = variant.absorption ? pack.absorption_coefficient : glm::vec3(0.0f);
   return variant;
 }
 

@@ -48,10 +48,18 @@ std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
   return frames;
 }
 
-void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source) {
-  for (const std::string& effect : effects)
-    if (effect != "animation")
+bool impostorDrawsEffect(const std::string& effect) {
+  return effect == "animation" || effect == "self-shadowing" || effect == "absorption";
+}
+
+void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source, bool mesh_mode) {
+  for (const std::string& effect : effects) {
+    if (effect == "animation") continue;
+    if (!impostorDrawsEffect(effect))
       throw InputError(source, "effect '" + effect + "' is drawn only by render --mode raytrace so far");
+    if (mesh_mode)
+      throw InputError(source, "effect '" + effect + "' is drawn by --mode impostor and raytrace, not by --mode mesh");
+  }
 }
 
 namespace {
@@ -108,7 +116,11 @@ void checkSceneRunFlags(const SceneRunOptions& o) {
 
 int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> packs, SceneRunStats* stats) {
   checkSceneRunFlags(o);
-  checkEffectsRasterised(scene.effects, "effects");
+  checkEffectsRasterised(scene.effects, "effects", o.packs_as_meshes);
+  const bool absorption = hasEffect(scene.effects, "absorption");
+  // The impostor's absorption looks through the volume at the procedural sky (impostor_effects.glsl).
+  if (absorption && !o.packs_as_meshes && !scene.environment.image.empty())
+    throw InputError("environment.image", "absorption in --mode impostor sees only the procedural sky so far");
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");
@@ -135,6 +147,8 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   variant.write_depth = o.write_depth;
   variant.nearest_hit = !o.frag_depth;
   variant.occlusion_test = o.frag_depth && o.occlusion_batches > 1;
+  variant.self_shadowing = hasEffect(scene.effects, "self-shadowing");
+  variant.absorption = absorption;
   Renderer renderer(ctx, uint32_t(scene.width), uint32_t(scene.height), variant);
   renderer.setOcclusionBatches(o.occlusion_batches);
   PackMeshes pack_meshes;  // packs_as_meshes: each pack's source mesh in place of its impostors
@@ -142,7 +156,9 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   for (size_t i = 0; i < packs.size(); ++i) {
     const ScenePack& p = scene.packs[i];
     if (!o.packs_as_meshes) {
-      renderer.addPack(packs[i], p.albedo, representationFromName("representation", p.representation), p.path);
+      const uint32_t index =
+          renderer.addPack(packs[i], p.albedo, representationFromName("representation", p.representation), p.path);
+      renderer.setPackMaterial(index, p.material);
       continue;
     }
     const SceneMesh mesh = packSourceMesh(packs[i], p.albedo * kGroundTruthAlbedo);

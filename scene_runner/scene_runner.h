@@ -73,10 +73,13 @@ int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_p
 TriangleMesh sceneMesh(const std::string& source);
 std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& mesh);
 
-// The impostor and mesh passes draw none of the optional effects yet (only `animation`, which an
-// animated pack does by itself): a scene or flag that asks for one is refused, naming `source`
-// (the flag or field that asked), rather than rendered without it.
-void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source);
+// The effects the impostor pass draws (shaders/impostor_effects.glsl): `self-shadowing` and
+// `absorption`, and `animation`, which an animated pack does by itself.
+bool impostorDrawsEffect(const std::string& effect);
+// A scene or flag that asks for an effect the rasterising pass does not draw is refused, naming
+// `source` (the flag or field that asked), rather than rendered without it. The mesh pass
+// (mesh_mode) draws none but `animation`.
+void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source, bool mesh_mode);
 
 // The file name for frame f of `pattern` (printf-style with one %d), or the pattern itself.
 std::string framePath(const std::string& pattern, int frame);

@@ -9,6 +9,7 @@
 #include "gpu_types.h"
 #include "raycast.h"
 #include "shading.h"
+#include "sky.h"
 #include "transform.h"
 
 layout(constant_id = BC_SPEC_LINEAR_STEPS) const int kLinearSteps = 10;
@@ -22,6 +23,13 @@ layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchLinearBinary;  /
 layout(constant_id = BC_SPEC_EIGHT_LAYERS) const bool kEightLayers = false;
 // An open mesh's pack with caps: the search passes through them (raycast.h, "Caps").
 layout(constant_id = BC_SPEC_CAPS) const bool kCaps = false;
+// Effects (impostor_effects.glsl): off unless the scene asks, so a scene without them runs the code above only.
+layout(constant_id = BC_SPEC_SELF_SHADOWING) const bool kSelfShadowing = false;
+layout(constant_id = BC_SPEC_SHADOW_OFFSET) const float kShadowOffsetCells = 2.0;
+layout(constant_id = BC_SPEC_ABSORPTION) const bool kAbsorption = false;
+layout(constant_id = BC_SPEC_ABSORPTION_R) const float kAbsorptionR = 0.0;
+layout(constant_id = BC_SPEC_ABSORPTION_G) const float kAbsorptionG = 0.0;
+layout(constant_id = BC_SPEC_ABSORPTION_B) const float kAbsorptionB = 0.0;
 
 layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(std430, set = 0, binding = BC_BINDING_COUNTERS) buffer CounterBlock { uint shaded_fragments; };
@@ -100,34 +108,40 @@ struct ImpostorHit {
   bool hit;
   float t;     // fraction of the segment
   vec3 texel;  // uv and array layer of the hit's normal and albedo
+  vec4 tile;   // the animation frame's tile (vec4(1, 1, 0, 0) for a still pack), for the effects' searches
 };
 
-// The march through the pack's layers (planar or cube map, 4 or 8 layers, still or animated) of an
-// instance of `scale` at animation `phase`.
-ImpostorHit castImpostor(ImpostorRay r, vec3 scale, float phase) {
-  ImpostorHit h;
-  h.hit = false;
-  h.t = 1.0;
-  h.texel = vec3(0.0);
-  if (kCountFragments) atomicAdd(shaded_fragments, 1u);
+// The tile of the animation atlas an instance at `phase` shows now (the whole texture when still).
+vec4 animationTile(float phase) {
   vec4 tile = vec4(1.0, 1.0, 0.0, 0.0);
   if (kAnimated) {
     int seconds = wholeSecondsModulo(int(frame.time.z), int(frame.time.x), max(pack.layer_info.z, 1));
     int f = animationFrame(seconds, frame.time.y, phase, pack.layer_info.z, int(pack.cube_centre.w));
     tile = animationTileTransform(f, int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
   }
-  // The box's world extent (per box axis) and the pixel's world size per unit distance: the
-  // texel method's screen bound.
-  vec3 box_world = pack.box_size.xyz * abs(scale);
+  return tile;
+}
+
+// The search through the pack's layers (planar or cube map, 4 or 8 layers) along the box segment
+// a_box -> b_box from t_near on, in the animation tile `tile`: the view ray's, and the effects'
+// searches toward the light. box_world is the box's world extent per box axis; pixel_angle the texel
+// method's screen bound (0: the texel bound alone).
+ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps, float pixel_angle, vec3 box_world,
+                         vec4 tile) {
+  ImpostorHit h;
+  h.hit = false;
+  h.t = 1.0;
+  h.texel = vec3(0.0);
+  h.tile = tile;
   if (kCube) {
-    CubeHit c_hit = castCubeImpostorSearchCaps(cube_layers, cube_caps, kCaps, tile, pack.cube_centre.xyz, pack.cube_scale.xyz, r.eye_box,
-                                           r.back_box, r.t_near, kSearch, r.linear_steps, kRefineSteps,
-                                           frame.viewport.w, box_world);
+    CubeHit c_hit = castCubeImpostorSearchCaps(cube_layers, cube_caps, kCaps, tile, pack.cube_centre.xyz, pack.cube_scale.xyz, a_box,
+                                           b_box, t_near, kSearch, linear_steps, kRefineSteps,
+                                           pixel_angle, box_world);
     if (kEightLayers) {
       // Layers 4..7, as for planar packs below: the nearer hit of two marches over the same samples.
       CubeHit high = castCubeImpostorSearchCaps(cube_layers_high, cube_caps_high, kCaps, tile, pack.cube_centre.xyz, pack.cube_scale.xyz,
-                                            r.eye_box, r.back_box, r.t_near, kSearch, r.linear_steps, kRefineSteps,
-                                            frame.viewport.w, box_world);
+                                            a_box, b_box, t_near, kSearch, linear_steps, kRefineSteps,
+                                            pixel_angle, box_world);
       if (high.hit && (!c_hit.hit || high.t < c_hit.t)) {
         c_hit = high;
         c_hit.layer += 4;
@@ -139,15 +153,15 @@ ImpostorHit castImpostor(ImpostorRay r, vec3 scale, float phase) {
     h.texel = vec3(tile.zw + c.uv * tile.xy, float(c.face * pack.layer_info.y + c_hit.layer));
   } else {
     // depth_layers twice: its mip levels 1.. are the skip pyramid (raycast.h).
-    PlanarHit p_hit = castPlanarImpostorSearchCaps(depth_layers, depth_layers, cap_layers, kCaps, tile, r.eye_box, r.back_box, r.t_near,
-                                               pack.layer_info.x, kSearch, r.linear_steps, kRefineSteps,
-                                               frame.viewport.w, box_world);
+    PlanarHit p_hit = castPlanarImpostorSearchCaps(depth_layers, depth_layers, cap_layers, kCaps, tile, a_box, b_box, t_near,
+                                               pack.layer_info.x, kSearch, linear_steps, kRefineSteps,
+                                               pixel_angle, box_world);
     if (kEightLayers) {
       // Layers 4..7 marched the same way: inside is the union of every pair, and both marches
       // sample the same points, so the nearer hit is the first inside sample of the union.
-      PlanarHit high = castPlanarImpostorSearchCaps(depth_layers_high, depth_layers_high, cap_layers_high, kCaps, tile, r.eye_box, r.back_box,
-                                                r.t_near, pack.layer_info.x, kSearch, r.linear_steps, kRefineSteps,
-                                                frame.viewport.w, box_world);
+      PlanarHit high = castPlanarImpostorSearchCaps(depth_layers_high, depth_layers_high, cap_layers_high, kCaps, tile, a_box, b_box,
+                                                t_near, pack.layer_info.x, kSearch, linear_steps, kRefineSteps,
+                                                pixel_angle, box_world);
       if (high.hit && (!p_hit.hit || high.t < p_hit.t)) {
         p_hit = high;
         p_hit.layer += 4;
@@ -160,12 +174,59 @@ ImpostorHit castImpostor(ImpostorRay r, vec3 scale, float phase) {
   return h;
 }
 
-// Blinn-Phong with the baked normal and albedo at the hit.
+// The march of the view ray through the pack's layers of an instance of `scale` at animation `phase`.
+ImpostorHit castImpostor(ImpostorRay r, vec3 scale, float phase) {
+  if (kCountFragments) atomicAdd(shaded_fragments, 1u);
+  vec4 tile = animationTile(phase);
+  // The box's world extent (per box axis) and the pixel's world size per unit distance: the
+  // texel method's screen bound.
+  vec3 box_world = pack.box_size.xyz * abs(scale);
+  return searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile);
+}
+
+// How far box point p lies inside the volume (>= 0 inside, continuous): the representation's own
+// inside test (insideMargin over the layers sampled at p), over the union of layers 0..3 and 4..7.
+float volumeMarginAt(vec3 p_box, vec4 tile) {
+  if (kCube) {
+    vec3 q = (p_box - pack.cube_centre.xyz) * pack.cube_scale.xyz;
+    float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
+    if (kEightLayers) g = max(g, insideMargin(cubeLayersAt(cube_layers_high, tile, q), length(q)));
+    return g;
+  }
+  vec3 s = toLayerSpace(p_box, pack.layer_info.x);
+  float g = insideMargin(planarLayersAt(depth_layers, tile, s), s.z);
+  if (kEightLayers) g = max(g, insideMargin(planarLayersAt(depth_layers_high, tile, s), s.z));
+  return g;
+}
+
+// How many of the representation's depth cells the box segment a -> b crosses: planar, texels of
+// one tile in the layer-space axis it crosses most (depth counted at the same density); cube map,
+// its length in cube space over a texel at unit radius (2 / R), where the cells are largest.
+float volumeCellsAlong(vec3 a_box, vec3 b_box, vec4 tile) {
+  if (kCube) {
+    float across = float(cubeTextureWidth(cube_layers)) * tile.x;
+    return 0.5 * length((b_box - a_box) * pack.cube_scale.xyz) * across;
+  }
+  float across = float(layerTextureWidth(depth_layers)) * tile.x;
+  vec3 span = abs(b_box - a_box);
+  return max(max(span.x, span.y), span.z) * across;
+}
+
+#include "impostor_effects.glsl"
+
+// Blinn-Phong with the baked normal and albedo at the hit; with self-shadowing, the light's part
+// dropped where the search toward the light meets the volume. With absorption the volume is
+// transparent instead (as the ray tracer takes a pack with a material): the sky behind it,
+// attenuated over the view ray's path inside.
 vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale) {
   vec3 world_hit = mix(frame.eye_world.xyz, r.back_world, h.t);
+  vec3 box_world = pack.box_size.xyz * abs(scale);
+  if (kAbsorption) return absorbedSky(r, h, box_world);
   vec3 n_model = textureLod(layer_normals, h.texel, 0.0).xyz * 2.0 - 1.0;
   vec3 albedo = textureLod(layer_albedo, h.texel, 0.0).rgb * pack.albedo.rgb;
   vec3 n_world = normalToWorld(n_model, rotation, scale);
   vec3 to_eye = normalize(frame.eye_world.xyz - world_hit);
-  return shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo, frame.light_color.rgb, frame.light_color.w);
+  vec3 light_color = frame.light_color.rgb;
+  if (kSelfShadowing && selfShadowed(r, h, n_world, to_eye, rotation, scale, box_world)) light_color = vec3(0.0);
+  return shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo, light_color, frame.light_color.w);
 }

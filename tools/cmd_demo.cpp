@@ -64,9 +64,16 @@ int runDemo(const DemoOptions& o) {
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
     throw InputError("--width/--height", "expected 16..8192");
   checkSceneRunFlags(o.run);
-  // The demo's passes draw no optional effect yet: asking for one is refused, not ignored.
-  if (o.effects_flag->count()) checkEffectsRasterised(parseEffectList(o.effects, "--effects"), "--effects");
-  if (o.scene == "flock") return runFlockDemo(o);
+  // An effect the demo's passes do not draw is refused, not ignored.
+  const std::vector<std::string> effects =
+      o.effects_flag->count() ? parseEffectList(o.effects, "--effects") : std::vector<std::string>{};
+  checkEffectsRasterised(effects, "--effects", false);
+  if (o.scene == "flock") {
+    // The flock's scene is made elsewhere (flock_scene.h) and takes no effects yet.
+    for (const std::string& effect : effects)
+      if (effect != "animation") throw InputError("--effects", "the flock demo draws no '" + effect + "' yet");
+    return runFlockDemo(o);
+  }
   if (o.boids_flag->count()) throw InputError("--boids", "only for the flock (the ring's count is --instances)");
   if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
   if (o.instances < 1 || o.instances > 2000000) throw InputError("--instances", "expected 1..2000000");
@@ -79,6 +86,7 @@ int runDemo(const DemoOptions& o) {
   scene.camera.near_plane = 0.1f;
   scene.light.direction_to_light = glm::normalize(glm::vec3(1.0f, 0.3f, 0.4f));
   scene.background = {0.01f, 0.01f, 0.03f, 1.0f};  // space
+  scene.effects = effects;
   SceneMesh planet{"procedural:sphere", glm::mat4(1.0f), {0.25f, 0.4f, 0.7f}};
   planet.model[0][0] = planet.model[1][1] = planet.model[2][2] = 10.0f;  // AsteroidRingSettings' planet
   scene.meshes.push_back(planet);
@@ -116,8 +124,8 @@ Runner addDemoCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "flock: random seed");
   addImageSizeFlags(cmd, o->width, o->height);
   o->effects_flag = cmd->add_option("--effects", o->effects,
-                                    "comma-separated effects (so far only animation, which animated packs do anyway; "
-                                    "the others are drawn by render --mode raytrace)");
+                                    "comma-separated effects: self-shadowing, absorption (the ring), animation (which "
+                                    "animated packs do anyway); the others are drawn by render --mode raytrace");
   o->frames_flag = addSceneRunFlags(
       cmd, o->run, "headless: image (default build/asteroid_ring.png or build/flock.png; a %04d pattern keeps every frame)");
   return [o] { return runDemo(*o); };

@@ -118,13 +118,15 @@ int runRender(const RenderOptions& o) {
     applyMarchFlags(o, scene);
     if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects");
     if (raytrace) return raytraceScene(scene, run);
-    checkEffectsRasterised(scene.effects, o.effects_flag->count() ? "--effects" : o.scene + ": field 'effects'");
+    checkEffectsRasterised(scene.effects, o.effects_flag->count() ? "--effects" : o.scene + ": field 'effects'",
+                           o.mode == "mesh");
     run.packs_as_meshes = o.mode == "mesh";
     return runScene(scene, run);
   }
   if (!o.mesh.empty() && o.mode == "impostor")
     throw InputError("--mesh", "only with --mode mesh or raytrace (the impostor comes from --pack)");
-  if (!raytrace && o.effects_flag->count()) checkEffectsRasterised(parseEffectList(o.effects, "--effects"), "--effects");
+  if (!raytrace && o.effects_flag->count())
+    checkEffectsRasterised(parseEffectList(o.effects, "--effects"), "--effects", o.mode == "mesh");
   if (!o.eye.empty()) parseVec3("--eye", o.eye);  // a bad flag is named before a bad pack
   if (!o.target.empty()) parseVec3("--target", o.target);
   Pack pack = readPack(o.pack);

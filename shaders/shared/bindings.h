@@ -41,5 +41,12 @@
 #define BC_SPEC_EIGHT_LAYERS 7     // bool: layers 4..7 too (BC_BINDING_DEPTH_LAYERS_HIGH or _CUBE_LAYERS_HIGH)
 #define BC_SPEC_CAPS 8             // bool: the pack flags caps (BC_BINDING_CAP_LAYERS..), searched through
 #define BC_SPEC_FRONT_FACES 16      // bool: drawn with front faces (nearest-hit pass)
+// Effects (impostor_effects.glsl), each off unless the scene asks for it.
+#define BC_SPEC_SELF_SHADOWING 9    // bool: a search toward the light from the hit (ambient only if it meets the volume)
+#define BC_SPEC_SHADOW_OFFSET 10    // float: where that search starts off the hit, in depth cells
+#define BC_SPEC_ABSORPTION 11       // bool: the volume is transparent and absorbs (Beer-Lambert) what lies behind
+#define BC_SPEC_ABSORPTION_R 12     // float: the pack's absorption coefficient per world unit, red
+#define BC_SPEC_ABSORPTION_G 13     // float: likewise green
+#define BC_SPEC_ABSORPTION_B 14     // float: likewise blue
 
 #endif

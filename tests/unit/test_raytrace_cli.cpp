@@ -138,12 +138,14 @@ TEST_F(RaytraceCli, BadEffectsMaterialsEnvironmentsAndFlagsAreNamed) {
       {"render scene.json --mode raytrace --frag-depth --out x.png", "boxcast: --frag-depth"},
       {"render scene.json --mode raytrace --count-fragments --out x.png", "boxcast: --count-fragments"},
       {"render --pack p --mode rays --out x.png", "boxcast: --mode: expected impostor, mesh or raytrace"},
-      // the rasterising passes draw no optional effect yet: asked for, one is refused, not ignored
+      // an effect the rasterising pass does not draw is refused when asked for, not ignored
       {"render scene.json --out x.png", "scene.json: field 'effects': effect 'shadows' is drawn only by render --mode raytrace"},
       {"render plain.json --out x.png --effects reflection", "boxcast: --effects: effect 'reflection' is drawn only by"},
       {"render --pack p --out x.png --effects refraction", "boxcast: --effects: effect 'refraction' is drawn only by"},
       {"render --pack p --mode mesh --out x.png --effects absorption,animation", "boxcast: --effects: effect 'absorption'"},
-      {"demo --effects self-shadowing", "boxcast: --effects: effect 'self-shadowing' is drawn only by"},
+      {"render --pack p --mode mesh --out x.png --effects self-shadowing", "effect 'self-shadowing' is drawn by --mode impostor and raytrace, not by --mode mesh"},
+      {"demo --effects reflection", "boxcast: --effects: effect 'reflection' is drawn only by"},
+      {"demo flock --effects self-shadowing", "boxcast: --effects: the flock demo draws no 'self-shadowing'"},
       {"demo flock --effects shadows", "boxcast: --effects: effect 'shadows'"},
       {"demo --effects glow", "boxcast: --effects: unknown effect 'glow'"},
   };
