@@ -1,4 +1,4 @@
-// `boxcast bench instances|fill|accuracy|boids`: each bench registers its flags on the `bench`
+// `boxcast bench instances|fill|accuracy|boids|effects`: each bench registers its flags on the `bench`
 // subcommand and returns what runs it (tools/cmd_bench.cpp picks the one named).
 #pragma once
 
@@ -10,5 +10,6 @@ Runner addBenchInstances(CLI::App& bench);  // tools/bench_instances.cpp
 Runner addBenchFill(CLI::App& bench);       // tools/bench_fill.cpp
 Runner addBenchAccuracy(CLI::App& bench);   // tools/bench_accuracy.cpp
 Runner addBenchBoids(CLI::App& bench);      // tools/bench_boids.cpp
+Runner addBenchEffects(CLI::App& bench);    // tools/bench_effects.cpp
 
 }  // namespace boxcast::cli

@@ -1,4 +1,4 @@
-// boxcast bench instances|fill|accuracy|boids: the measurements users quote (README, "Results").
+// boxcast bench instances|fill|accuracy|boids|effects: the measurements users quote (README, "Results").
 #include <map>
 
 #include "bench_commands.h"
@@ -6,13 +6,14 @@
 namespace boxcast::cli {
 
 Runner addBenchCommand(CLI::App& app) {
-  CLI::App* bench = app.add_subcommand("bench", "measure fill rate, instance cost, accuracy and the flock");
+  CLI::App* bench = app.add_subcommand("bench", "measure fill rate, instance cost, accuracy, the flock and the effects");
   bench->require_subcommand(1);
   auto runners = std::make_shared<std::map<std::string, Runner>>();
   (*runners)["instances"] = addBenchInstances(*bench);
   (*runners)["fill"] = addBenchFill(*bench);
   (*runners)["accuracy"] = addBenchAccuracy(*bench);
   (*runners)["boids"] = addBenchBoids(*bench);
+  (*runners)["effects"] = addBenchEffects(*bench);
   return [bench, runners]() {
     for (CLI::App* sub : bench->get_subcommands()) return runners->at(sub->get_name())();
     return 2;
