@@ -1,4 +1,4 @@
-// `boxcast bench instances|fill|boids --quick` end to end, as a user runs
+// `boxcast bench instances|fill|boids|effects --quick` end to end, as a user runs
 // them: the real binary under validation (a validation error makes a bench exit 1), its header,
 // progress, CSV and PNG, and numbers that mean something: every drawn row has a positive, finite
 // time and fill rate and covers pixels; the polygon peer covers what the impostors cover; the
@@ -205,6 +205,25 @@ TEST_F(BenchCli, BoidsQuickStepsGridAndBruteForceAndRendersTheFlock) {
   EXPECT_EQ(frames, 1u);
 }
 
+// The effects' bench: every effect set on both scenes, side by side, each frame timed.
+TEST_F(BenchCli, EffectsQuickTimesEveryEffectSetOnBothScenes) {
+  const CliRun r = boxcast("bench effects --quick --csv effects.csv --plot effects.png");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("boxcast bench effects"), std::string::npos);
+  EXPECT_NE(r.out.find("device: llvmpipe"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("[effects 100%"), std::string::npos) << "progress reaches the end: " << r.err;
+  EXPECT_TRUE(isPng(dir_ / "effects.png"));
+  const Csv csv = readCsv(dir_ / "effects.csv");
+  EXPECT_TRUE(hasComment(csv, "# device: llvmpipe"));
+  std::set<std::string> cases;
+  for (const Row& row : csv.rows) {
+    cases.insert(row.at("scene") + "/" + row.at("effects"));
+    EXPECT_GT(number(row, "frame_ms"), 0.0);
+    EXPECT_GT(number(row, "drawn"), 0.0);
+  }
+  EXPECT_EQ(cases.size(), 8u);  // object and ring; none, self-shadowing, absorption, all
+}
+
 TEST_F(BenchCli, BadFlagsAreOneLineAndExitTwoBeforeAnyWork) {
   struct Case {
     const char* args;
@@ -224,6 +243,9 @@ TEST_F(BenchCli, BadFlagsAreOneLineAndExitTwoBeforeAnyWork) {
       {"bench boids --threads 0", "--threads"},
       {"bench boids --render 0", "--render"},
       {"bench boids --csv no_such_folder/x.csv", "no_such_folder"},
+      {"bench effects --instances 0", "--instances"},
+      {"bench effects --frames 0", "--frames"},
+      {"bench effects --plot no_such_folder/x.png", "no_such_folder"},
   };
   for (const Case& c : cases) {
     const CliRun r = boxcast(c.args);
