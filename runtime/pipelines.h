@@ -1,5 +1,5 @@
 // Descriptor layouts, the pipeline layout and the graphics pipelines. Impostor variants (step
-// counts now; search method and effects later) are specialization constants, and a pipeline is
+// counts, search method, representation, effects) are specialization constants, and a pipeline is
 // built only for a variant a scene asks for.
 #pragma once
 
