@@ -11,6 +11,7 @@
 
 #include "baker/bake_pack.h"
 #include "baker/mesh_loader.h"
+#include "core/image_codec.h"
 #include "core/mesh_writer.h"
 #include "demo_scenes/shapes.h"
 #include "raycast.h"
@@ -34,6 +35,20 @@ VisibleSet oneInstanceAtOrigin() {
   one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
   one.pack_offsets = {0, 1};
   return one;
+}
+
+RenderFiles readRenderFiles(const std::filesystem::path& png, const std::filesystem::path& exr) {
+  RenderFiles r;
+  auto color = openImage(png, "cannot read the frame");
+  r.color.width = uint32_t(color->format().width);
+  r.color.height = uint32_t(color->format().height);
+  std::vector<float> rgba(size_t(r.color.width) * r.color.height * 4);
+  readImagePixels(*color, png, 4, rgba.data(), "cannot read the frame");
+  for (float v : rgba) r.color.rgba.push_back(uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)));
+  auto depth = openImage(exr, "cannot read the depth");
+  r.depth.resize(size_t(r.color.width) * r.color.height);
+  readImagePixels(*depth, exr, 1, r.depth.data(), "cannot read the depth");
+  return r;
 }
 
 std::filesystem::path scratchFolder(const std::string& name) {

@@ -43,6 +43,13 @@ VisibleSet oneInstanceAtOrigin();
 // A fresh folder under the system temp dir, removed by the caller if it wants.
 std::filesystem::path scratchFolder(const std::string& name);
 
+// What `render --out X.png --depth-out X.exr` wrote, read back: the colour, and the view depth.
+struct RenderFiles {
+  ColorImage color;
+  std::vector<float> depth;
+};
+RenderFiles readRenderFiles(const std::filesystem::path& png, const std::filesystem::path& exr);
+
 // A view rendered and read back: its camera, colour and view depth.
 struct RenderedView {
   Camera camera;

@@ -12,7 +12,6 @@
 
 #include "baker/mesh_corpus.h"
 #include "baker/mesh_loader.h"
-#include "core/image_codec.h"
 #include "raytrace/ray_tracer.h"
 #include "render_compare.h"
 #include "runtime/image_metrics.h"
@@ -100,25 +99,6 @@ int run(const std::string& args, const fs::path& dir) {
   return WEXITSTATUS(std::system(cmd.c_str()));
 }
 
-struct FileRender {
-  ColorImage color;
-  std::vector<float> depth;
-};
-
-FileRender readRender(const fs::path& png, const fs::path& exr) {
-  FileRender r;
-  auto c = openImage(png, "test");
-  r.color.width = uint32_t(c->format().width);
-  r.color.height = uint32_t(c->format().height);
-  std::vector<float> rgba(size_t(r.color.width) * r.color.height * 4);
-  readImagePixels(*c, png, 4, rgba.data(), "test");
-  for (float v : rgba) r.color.rgba.push_back(uint8_t(std::lround(v * 255.0f)));
-  auto d = openImage(exr, "test");
-  r.depth.resize(size_t(r.color.width) * r.color.height);
-  readImagePixels(*d, exr, 1, r.depth.data(), "test");
-  return r;
-}
-
 // The same through the command line: a pack's two ground truths, one rasterised and one traced.
 TEST(RaytraceVsMeshCli, PackRendersOfBothModesAgree) {
   const fs::path dir = scratchFolder("raytrace_cli");
@@ -127,8 +107,8 @@ TEST(RaytraceVsMeshCli, PackRendersOfBothModesAgree) {
   const std::string view = " --pack camel.pack --width 320 --height 240";  // the default eye
   ASSERT_EQ(run("render" + view + " --mode mesh --out mesh.png --depth-out mesh.exr", dir), 0);
   ASSERT_EQ(run("render" + view + " --mode raytrace --out rays.png --depth-out rays.exr", dir), 0);
-  const FileRender mesh = readRender(dir / "mesh.png", dir / "mesh.exr");
-  const FileRender rays = readRender(dir / "rays.png", dir / "rays.exr");
+  const RenderFiles mesh = readRenderFiles(dir / "mesh.png", dir / "mesh.exr");
+  const RenderFiles rays = readRenderFiles(dir / "rays.png", dir / "rays.exr");
   const ImageComparison c = compareImages(rays.color, rays.depth, mesh.color, mesh.depth);
   const ColourAgreement colour = colourAgreement(rays.color, rays.depth, mesh.color, mesh.depth);
   std::printf("camel through the command line: IoU %.5f, median depth %.2e, colour mean |diff| %.3f levels\n", c.iou,

@@ -15,7 +15,6 @@
 #include "baker/deform.h"
 #include "baker/mesh_corpus.h"
 #include "core/accuracy_bar.h"
-#include "core/image_codec.h"
 #include "demo_scenes/procedural_meshes.h"
 #include "render_compare.h"
 #include "runtime/image_metrics.h"
@@ -25,32 +24,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Frame {
-  ColorImage color;
-  std::vector<float> depth;
-};
-
-Frame readFrame(const fs::path& png, const fs::path& exr) {
-  Frame f;
-  auto color = openImage(png, "cannot read the frame");
-  f.color.width = uint32_t(color->format().width);
-  f.color.height = uint32_t(color->format().height);
-  std::vector<float> rgba(size_t(f.color.width) * f.color.height * 4);
-  readImagePixels(*color, png, 4, rgba.data(), "cannot read the frame");
-  for (float v : rgba) f.color.rgba.push_back(uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)));
-  auto depth = openImage(exr, "cannot read the depth");
-  f.depth.resize(size_t(f.color.width) * f.color.height);
-  readImagePixels(*depth, exr, 1, f.depth.data(), "cannot read the depth");
-  return f;
-}
-
 // Renders the scene in `dir` in `mode`, `frames` frames at 30 fps, and reads back the last.
-Frame render(const fs::path& dir, const std::string& mode, int frames) {
+RenderFiles render(const fs::path& dir, const std::string& mode, int frames) {
   const std::string cmd = "cd '" + dir.string() + "' && BOXCAST_VALIDATION=1 '" + BOXCAST_EXE +
                           "' render scene.json --mode " + mode + " --frames " + std::to_string(frames) + " --out " +
                           mode + ".png --depth-out " + mode + ".exr > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  return readFrame(dir / (mode + ".png"), dir / (mode + ".exr"));
+  return readRenderFiles(dir / (mode + ".png"), dir / (mode + ".exr"));
 }
 
 TEST(SceneGroundTruth, TheImpostorFrameMatchesTheSceneDrawnAsMeshes) {
@@ -95,8 +75,8 @@ TEST(SceneGroundTruth, TheImpostorFrameMatchesTheSceneDrawnAsMeshes) {
   })";
 
   // Frame 3 at 30 fps: the fish show frames 0 to 7 by their phases.
-  const Frame impostor = render(dir, "impostor", 3);
-  const Frame mesh = render(dir, "mesh", 3);
+  const RenderFiles impostor = render(dir, "impostor", 3);
+  const RenderFiles mesh = render(dir, "mesh", 3);
   const ImageComparison c = compareImages(impostor.color, impostor.depth, mesh.color, mesh.depth);
   // The nearest instance box's world diagonal: the asteroid's at its scale is the smallest.
   const double diagonal = 2.0 * std::sqrt(3.0) * 1.0;
