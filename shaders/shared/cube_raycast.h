@@ -232,6 +232,23 @@ BC_INLINE bool cubeCapAt(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, vec4 til
   return flags[layer] >= 0.5f;
 }
 
+// The linear search's step count on a -> b for `method`, as planarSearchSteps.
+BC_INLINE int cubeSearchSteps(LAYER_CUBE cube_layers, vec4 tile, vec3 box_to_radius, vec3 a, vec3 b, int method,
+                              int linear_steps, float footprint, vec3 box_world) {
+  int n = linear_steps;
+  if (searchIsAdaptive(method)) {
+    float across = float(cubeTextureWidth(cube_layers)) * tile.x;  // texels per diameter
+    n = adaptiveStepCount(0.5f * length((b - a) * box_to_radius) * across, across, linear_steps);
+  }
+  if (searchFollowsTexels(method)) {
+    vec3 per_world = box_to_radius / box_world;  // cube units per world unit, per box axis
+    float cell = max(2.0f / (float(cubeTextureWidth(cube_layers)) * tile.x),
+                     kPixelCellFraction * footprint * max(max(per_world.x, per_world.y), per_world.z));
+    n = texelStepCount(vec3(length((b - a) * box_to_radius)), vec3(cell), linear_steps);
+  }
+  return n;
+}
+
 // The search of a cube map without caps, as marchPlanarSearchClosed: the loop finds the bracket,
 // refined once after it.
 BC_INLINE CubeHit marchCubeSearchClosed(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
@@ -246,17 +263,7 @@ BC_INLINE CubeHit marchCubeSearchClosed(LAYER_CUBE cube_layers, vec4 tile, vec3 
     method = kSearchAdaptiveSecant;
     linear_steps = kSkipFallbackSteps;
   }
-  int n = linear_steps;
-  if (searchIsAdaptive(method)) {
-    float across = float(cubeTextureWidth(cube_layers)) * tile.x;  // texels per diameter
-    n = adaptiveStepCount(0.5f * length((b - a) * box_to_radius) * across, across, linear_steps);
-  }
-  if (searchFollowsTexels(method)) {
-    vec3 per_world = box_to_radius / box_world;  // cube units per world unit, per box axis
-    float cell = max(2.0f / (float(cubeTextureWidth(cube_layers)) * tile.x),
-                     kPixelCellFraction * footprint * max(max(per_world.x, per_world.y), per_world.z));
-    n = texelStepCount(vec3(length((b - a) * box_to_radius)), vec3(cell), linear_steps);
-  }
+  int n = cubeSearchSteps(cube_layers, tile, box_to_radius, a, b, method, linear_steps, footprint, box_world);
   float t_out = 0.0f;
   float g_out = -1.0f;
   float t_in = -1.0f;
@@ -306,17 +313,7 @@ BC_INLINE CubeHit marchCubeSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_lay
     method = kSearchAdaptiveSecant;
     linear_steps = kSkipFallbackSteps;
   }
-  int n = linear_steps;
-  if (searchIsAdaptive(method)) {
-    float across = float(cubeTextureWidth(cube_layers)) * tile.x;  // texels per diameter
-    n = adaptiveStepCount(0.5f * length((b - a) * box_to_radius) * across, across, linear_steps);
-  }
-  if (searchFollowsTexels(method)) {
-    vec3 per_world = box_to_radius / box_world;  // cube units per world unit, per box axis
-    float cell = max(2.0f / (float(cubeTextureWidth(cube_layers)) * tile.x),
-                     kPixelCellFraction * footprint * max(max(per_world.x, per_world.y), per_world.z));
-    n = texelStepCount(vec3(length((b - a) * box_to_radius)), vec3(cell), linear_steps);
-  }
+  int n = cubeSearchSteps(cube_layers, tile, box_to_radius, a, b, method, linear_steps, footprint, box_world);
   bool secant = searchUsesSecant(method);
   bool seek_inside = true;  // looking for where the ray enters the volume (else leaves it)
   // The previous sample: outside while seeking the volume, inside while leaving it.

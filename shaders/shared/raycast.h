@@ -472,6 +472,19 @@ BC_INLINE bool capPassable(vec4 layers, int layer, float cell) {
   return layers[entry + 1] - layers[entry] >= kCapMinThicknessCells * cell;
 }
 
+// The linear search's step count on a -> b for `method`: the fixed count, the adaptive count, or
+// the texel method's count (footprint and box_world_layer its pixel bound).
+BC_INLINE int planarSearchSteps(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b, int method, int linear_steps,
+                                float footprint, vec3 box_world_layer) {
+  int n = linear_steps;
+  // Texels across the box (one tile of an atlas); depth counts at the same density.
+  float across = float(layerTextureWidth(depth_layers)) * tile.x;
+  if (searchIsAdaptive(method)) n = adaptiveStepCount(length(b - a) * across, across, linear_steps);
+  if (searchFollowsTexels(method))
+    n = texelStepCount(abs(b - a), planarResolvedCell(across, footprint, box_world_layer), linear_steps);
+  return n;
+}
+
 // The search of a pack without caps (every closed mesh): the first sample inside ends the linear
 // search, and the refinement runs once after the loop. A GPU runs pixels in SIMD lanes that find
 // their brackets at different steps; refined inside the loop (as the search through caps must, to
@@ -485,12 +498,7 @@ BC_INLINE PlanarHit marchPlanarSearchClosed(LAYER_TEXTURE depth_layers, vec4 til
   result.t = 1.0f;
   result.point = b;
   result.layer = 0;
-  int n = linear_steps;
-  // Texels across the box (one tile of an atlas); depth counts at the same density.
-  float across = float(layerTextureWidth(depth_layers)) * tile.x;
-  if (searchIsAdaptive(method)) n = adaptiveStepCount(length(b - a) * across, across, linear_steps);
-  if (searchFollowsTexels(method))
-    n = texelStepCount(abs(b - a), planarResolvedCell(across, footprint, box_world_layer), linear_steps);
+  int n = planarSearchSteps(depth_layers, tile, a, b, method, linear_steps, footprint, box_world_layer);
   float t_out = 0.0f;
   float g_out = -1.0f;
   float t_in = -1.0f;
@@ -544,12 +552,9 @@ BC_INLINE PlanarHit marchPlanarSearchCaps(LAYER_TEXTURE depth_layers, LAYER_TEXT
   result.t = 1.0f;
   result.point = b;
   result.layer = 0;
-  int n = linear_steps;
-  // Texels across the box (one tile of an atlas); depth counts at the same density.
+  int n = planarSearchSteps(depth_layers, tile, a, b, method, linear_steps, footprint, box_world_layer);
+  // Texels across the box (one tile of an atlas): a depth cell for capPassable.
   float across = float(layerTextureWidth(depth_layers)) * tile.x;
-  if (searchIsAdaptive(method)) n = adaptiveStepCount(length(b - a) * across, across, linear_steps);
-  if (searchFollowsTexels(method))
-    n = texelStepCount(abs(b - a), planarResolvedCell(across, footprint, box_world_layer), linear_steps);
   bool secant = searchUsesSecant(method);
   bool seek_inside = !from_inside;  // looking for where the ray enters the volume (else leaves it)
   // The previous sample: outside while seeking the volume, inside while leaving it.
