@@ -4,3 +4,5 @@ add_library(boxcast_demo_scenes STATIC ${demo_sources})
 target_link_libraries(boxcast_demo_scenes
   PUBLIC boxcast_core boxcast_shader_headers
   PRIVATE boxcast_warnings Threads::Threads)
+# The boids' square roots as the one instruction: nothing here reads errno.
+set_source_files_properties(flock.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

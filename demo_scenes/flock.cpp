@@ -258,13 +258,14 @@ void Flock::step() {
   sorted.size = n;
   const std::span<const uint32_t> order = grid_.sorted();
   const std::span<const uint32_t> cells = grid_.cells();
-  next_position_.resize(n), next_velocity_.resize(n), next_species_.resize(n), next_scale_.resize(n);
+  // Positions and velocities in the new order go to the snapshot only: the integration reads them
+  // there and writes every slot of position_ and velocity_ anew.
+  next_species_.resize(n), next_scale_.resize(n);
   next_bank_.resize(n), next_clock_.resize(n), next_ids_.resize(n), slot_cell_.resize(n);
   auto gather = [&](unsigned w) {
     for (uint32_t k = sliceBegin(n, workers, w), end = sliceBegin(n, workers, w + 1); k < end; ++k) {
       const uint32_t from = order[k];
       const glm::vec3 p = position_[from], v = velocity_[from];
-      next_position_[k] = p, next_velocity_[k] = v;
       next_species_[k] = species_[from], next_scale_[k] = scale_[from], next_bank_[k] = bank_[from];
       next_clock_[k] = clock_[from], next_ids_[k] = ids_[from], slot_cell_[k] = cells[from];
       sorted.x[k] = p.x, sorted.y[k] = p.y, sorted.z[k] = p.z, sorted.species[k] = float(species_[from]);
@@ -272,7 +273,7 @@ void Flock::step() {
     }
   };
   if (workers > 1) pool_->forEachWorker(workers, gather); else gather(0);
-  position_.swap(next_position_), velocity_.swap(next_velocity_), species_.swap(next_species_);
+  species_.swap(next_species_);
   scale_.swap(next_scale_), bank_.swap(next_bank_), clock_.swap(next_clock_), ids_.swap(next_ids_);
   sorted.pad();  // brute force reads the whole snapshot as the candidates of every boid
 
@@ -284,7 +285,10 @@ void Flock::step() {
       predator_target_ = uint32_t(random.next() % n);
       random_state_ = random.state;
     }
-    const glm::vec3 to_target = position_[predator_target_] - predator_position_;
+    // position_ is not yet in this step's order: the snapshot is.
+    const glm::vec3 to_target =
+        glm::vec3(sorted.x[predator_target_], sorted.y[predator_target_], sorted.z[predator_target_]) -
+        predator_position_;
     const float distance = glm::length(to_target);
     const glm::vec3 desired = distance > 1e-6f ? to_target / distance * s.predator_speed : predator_velocity_;
     glm::vec3 steer = desired - predator_velocity_;
@@ -314,7 +318,8 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
   uint32_t around_cell = UINT32_MAX;
   const float r2 = square(s.neighbour_radius), sep2 = square(s.separation_radius);
   const float dt = float(s.time_step);
-  const float cruise = 0.5f * (s.min_speed + s.max_speed);
+  const float per_cruise = 1.0f / (0.5f * (s.min_speed + s.max_speed));
+  const float per_wall_margin = 1.0f / s.wall_margin;
   uint64_t contacts = 0;
   for (uint32_t k = begin; k < end; ++k) {
     const glm::vec3 p(S.x[k], S.y[k], S.z[k]), v(S.vx[k], S.vy[k], S.vz[k]);
@@ -347,19 +352,24 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
     if (coincident > 1.0f) separation += fallbackDirection(id) * ((coincident - 1.0f) / (0.01f * sep2));
     glm::vec3 rules = s.separation_weight * separation;
     const float others = count - 1.0f;
+    // Squared lengths compared, and one reciprocal multiplied: a square root or a division is
+    // the slowest thing a boid does, and most boids need few of them.
     if (others > 0.0f) {
-      const glm::vec3 mean_velocity = (glm::vec3(ax, ay, az) - v) / others;
-      rules += s.alignment_weight * (mean_velocity - v) + s.cohesion_weight * (glm::vec3(ox, oy, oz) / others);
+      const float per_other = 1.0f / others;
+      const glm::vec3 mean_velocity = (glm::vec3(ax, ay, az) - v) * per_other;
+      rules += s.alignment_weight * (mean_velocity - v) + s.cohesion_weight * (glm::vec3(ox, oy, oz) * per_other);
     }
-    const float rules_length = glm::length(rules);
-    if (rules_length > s.max_acceleration) rules *= s.max_acceleration / rules_length;
+    const float rules_length2 = glm::dot(rules, rules);
+    if (rules_length2 > square(s.max_acceleration)) rules *= s.max_acceleration / std::sqrt(rules_length2);
 
     // Avoidance: soft walls, obstacles, the predator; each grows quadratically across its margin.
     glm::vec3 avoid(0.0f);
+    // Without branches: a boid near a wall or not is a coin toss per boid, which mispredicts.
     for (int a = 0; a < 3; ++a) {
       const float below = p[a] - s.domain_min[a], above = s.domain_max[a] - p[a];
-      if (below < s.wall_margin) avoid[a] += s.wall_weight * square(1.0f - std::max(below, 0.0f) / s.wall_margin);
-      if (above < s.wall_margin) avoid[a] -= s.wall_weight * square(1.0f - std::max(above, 0.0f) / s.wall_margin);
+      const float push_in = std::max(1.0f - std::max(below, 0.0f) * per_wall_margin, 0.0f);
+      const float push_out = std::max(1.0f - std::max(above, 0.0f) * per_wall_margin, 0.0f);
+      avoid[a] += s.wall_weight * (square(push_in) - square(push_out));
     }
     for (const SphereObstacle& o : s.obstacles) {
       const glm::vec3 off = p - o.centre;
@@ -378,11 +388,13 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
     }
     // Head-on to what it avoids, a boid held above its minimum speed would brake forever and
     // never turn: avoidance that opposes the heading gets a sideways part, the boid's own side.
-    const float avoid_length = glm::length(avoid), v_length = glm::length(v);
-    if (avoid_length > 0.0f && v_length > 1e-6f && glm::dot(avoid, v) < -0.9f * avoid_length * v_length) {
-      const glm::vec3 side = glm::cross(v / v_length, fallbackDirection(id));
-      const float side_length = glm::length(side);
-      if (side_length > 1e-3f) avoid += side * (0.7f * avoid_length / side_length);
+    if (glm::dot(avoid, avoid) > 0.0f) {
+      const float avoid_length = glm::length(avoid), v_length = glm::length(v);
+      if (v_length > 1e-6f && glm::dot(avoid, v) < -0.9f * avoid_length * v_length) {
+        const glm::vec3 side = glm::cross(v / v_length, fallbackDirection(id));
+        const float side_length = glm::length(side);
+        if (side_length > 1e-3f) avoid += side * (0.7f * avoid_length / side_length);
+      }
     }
     const glm::vec3 acceleration = rules + avoid;
 
@@ -408,8 +420,8 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
     }
     for (const SphereObstacle& o : s.obstacles) {
       const glm::vec3 off = position - o.centre;
+      if (glm::dot(off, off) >= square(o.radius)) continue;
       const float distance = glm::length(off);
-      if (distance >= o.radius) continue;
       const glm::vec3 out = distance > 1e-6f ? off / distance : fallbackDirection(id);
       position = o.centre + out * o.radius;
       velocity -= std::min(glm::dot(velocity, out), 0.0f) * out;
@@ -418,16 +430,18 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
     position_[k] = position;
     velocity_[k] = velocity;
 
-    // Bank into the turn: roll by the lateral acceleration, smoothed.
-    const glm::vec3 forward = velocity / std::max(glm::length(velocity), 1e-20f);
-    const glm::vec3 side = glm::cross(forward, glm::vec3(0, 1, 0));
-    const float side_length = glm::length(side);
-    const float lateral = side_length > 1e-4f ? glm::dot(acceleration, side / side_length) : 0.0f;
+    // Bank into the turn: roll by the lateral acceleration, smoothed. The side is forward x up,
+    // (-v.z, 0, v.x) / |v|, so the acceleration along it is (a.z v.x - a.x v.z) over the
+    // horizontal speed; straight up or down (a horizontal speed under 1e-4 of the speed) none.
+    const float horizontal2 = velocity.x * velocity.x + velocity.z * velocity.z;
+    const float lateral = horizontal2 > 1e-8f * glm::dot(velocity, velocity)
+                              ? (acceleration.z * velocity.x - acceleration.x * velocity.z) / std::sqrt(horizontal2)
+                              : 0.0f;
     // x / sqrt(1 + x^2): smooth, odd and saturating like atan, without a call into libm per boid.
-    const float x = lateral / kBankReference;
+    const float x = lateral * (1.0f / kBankReference);
     const float target_bank = kMaxBank * x / std::sqrt(1.0f + x * x);
     bank_[k] += (target_bank - bank_[k]) * std::min(1.0f, kBankRate * dt);
-    clock_[k] += double(dt) * double(speed / cruise);
+    clock_[k] += double(dt) * double(speed * per_cruise);
   }
   worker_contacts_[worker] += contacts;
 }

@@ -130,7 +130,6 @@ class Flock final : public Simulation {
   std::vector<uint32_t> ids_;         // the boid in each slot
   std::vector<uint32_t> slot_cell_;   // the grid cell of each slot
   // The next order's arrays, swapped in each step (kept to allocate nothing once warm).
-  std::vector<glm::vec3> next_position_, next_velocity_;
   std::vector<uint8_t> next_species_;
   std::vector<float> next_scale_, next_bank_;
   std::vector<double> next_clock_;

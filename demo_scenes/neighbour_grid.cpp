@@ -28,21 +28,6 @@ void NeighbourGrid::configure(const glm::vec3& lo, const glm::vec3& hi, float ce
   start_.assign(cells + 1, 0);
 }
 
-glm::ivec3 NeighbourGrid::cellCoords(const glm::vec3& p) const {
-  glm::ivec3 c;
-  for (int a = 0; a < 3; ++a) {
-    const float f = (p[a] - lo_[a]) * inverse_cell_;
-    // NaN and anything outside go to the nearest border cell.
-    c[a] = f >= 0.0f ? std::min(int(std::min(f, 1e9f)), dims_[a] - 1) : 0;
-  }
-  return c;
-}
-
-uint32_t NeighbourGrid::cellOf(const glm::vec3& p) const {
-  const glm::ivec3 c = cellCoords(p);
-  return cellIndex(c.x, c.y, c.z);
-}
-
 void NeighbourGrid::build(std::span<const glm::vec3> positions, ThreadPool* pool, unsigned workers) {
   const uint32_t n = uint32_t(positions.size());
   const size_t cells = start_.size() - 1;

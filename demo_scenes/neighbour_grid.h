@@ -5,6 +5,7 @@
 // grid in cell order is the same on every run and thread count.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -26,8 +27,20 @@ class NeighbourGrid {
   // same order for any number of them).
   void build(std::span<const glm::vec3> positions, ThreadPool* pool = nullptr, unsigned workers = 1);
 
-  uint32_t cellOf(const glm::vec3& p) const;
-  glm::ivec3 cellCoords(const glm::vec3& p) const;
+  // Inline: the flock looks up a cell per boid, twice a step.
+  glm::ivec3 cellCoords(const glm::vec3& p) const {
+    glm::ivec3 c;
+    for (int a = 0; a < 3; ++a) {
+      const float f = (p[a] - lo_[a]) * inverse_cell_;
+      // NaN and anything outside go to the nearest border cell.
+      c[a] = f >= 0.0f ? std::min(int(std::min(f, 1e9f)), dims_[a] - 1) : 0;
+    }
+    return c;
+  }
+  uint32_t cellOf(const glm::vec3& p) const {
+    const glm::ivec3 c = cellCoords(p);
+    return cellIndex(c.x, c.y, c.z);
+  }
   uint32_t cellIndex(int x, int y, int z) const { return uint32_t(x + dims_.x * (y + dims_.y * z)); }
   const glm::ivec3& dims() const { return dims_; }
   float cellSize() const { return cell_size_; }
