@@ -14,6 +14,7 @@
 #include "core/thread_pool.h"
 #include "raytrace/ray_tracer.h"
 #include "runtime/image_files.h"
+#include "scene_runner/pack_meshes.h"
 #include "scene_runner/scene_instances.h"
 
 namespace boxcast {
@@ -27,14 +28,6 @@ TracedEffects tracedEffects(const std::vector<std::string>& effects) {
   e.refraction = hasEffect(effects, "refraction");
   e.absorption = hasEffect(effects, "absorption");
   return e;
-}
-
-// An instance's model matrix: world = position + rotation (scale * model), as the impostor
-// shader places its box (shaders/shared/transform.h).
-glm::mat4 instanceModel(const shader::InstanceData& instance) {
-  const glm::vec4 q = instance.rotation;
-  return glm::translate(glm::mat4(1.0f), glm::vec3(instance.position_phase)) *
-         glm::mat4_cast(glm::quat(q.w, q.x, q.y, q.z)) * glm::scale(glm::mat4(1.0f), glm::vec3(instance.scale_pack));
 }
 
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
@@ -71,13 +64,27 @@ void addSceneObjects(const Scene& scene, const std::vector<Pack>& packs, TracedS
     traced.addObject({mesh, m.model, m.albedo, m.material});
   }
   if (!scene.instance_sets.empty()) {
-    std::vector<uint32_t> pack_mesh(packs.size());
-    for (size_t i = 0; i < packs.size(); ++i)
-      pack_mesh[i] = traced.addMesh(sceneMesh(packs[i].manifest.source_mesh));
+    // An animated pack's instances show the frame their phase picks at time 0, as the impostor
+    // shader and --mode mesh pick it (appendPackMeshDraws); each frame's mesh is added once, when
+    // an instance first shows it.
+    std::vector<std::vector<TriangleMesh>> pack_frames(packs.size());
+    std::vector<std::vector<int64_t>> frame_mesh(packs.size());
+    std::vector<int> pack_fps(packs.size(), 1);
+    for (size_t i = 0; i < packs.size(); ++i) {
+      const SceneMesh source = packSourceMesh(packs[i], glm::vec3(1.0f));
+      pack_frames[i] = sceneMeshFrames(source);
+      frame_mesh[i].assign(pack_frames[i].size(), -1);
+      if (source.animation) pack_fps[i] = source.animation->frames_per_second;
+    }
     SceneInstances instances(scene, packs);
     for (const shader::InstanceData& instance : instances.at(0.0)) {
       const size_t pack = size_t(instance.scale_pack.w);
-      traced.addObject({pack_mesh[pack], instanceModel(instance), scene.packs[pack].albedo, scene.packs[pack].material});
+      const int frames = int(pack_frames[pack].size());
+      const size_t frame =
+          frames > 1 ? size_t(animationFrameAt(0.0, instance.position_phase.w, frames, pack_fps[pack])) : 0;
+      if (frame_mesh[pack][frame] < 0) frame_mesh[pack][frame] = traced.addMesh(TriangleMesh(pack_frames[pack][frame]));
+      traced.addObject({uint32_t(frame_mesh[pack][frame]), instanceModel(instance), scene.packs[pack].albedo,
+                        scene.packs[pack].material});
     }
   }
   traced.commit();
