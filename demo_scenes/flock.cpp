@@ -441,7 +441,7 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
     const float x = lateral * (1.0f / kBankReference);
     const float target_bank = kMaxBank * x / std::sqrt(1.0f + x * x);
     bank_[k] += (target_bank - bank_[k]) * std::min(1.0f, kBankRate * dt);
-    clock_[k] += double(dt) * double(speed * per_cruise);
+    if (s.animate) clock_[k] += double(dt) * double(speed * per_cruise);
   }
   worker_contacts_[worker] += contacts;
 }
@@ -471,7 +471,7 @@ void Flock::updateInstances() {
   auto fill = [&](unsigned w) {
     for (uint32_t i = sliceBegin(n, workers, w), end = sliceBegin(n, workers, w + 1); i < end; ++i) {
       // The shader shows frame floor((time + phase) * fps): phase = clock - time plays the clock.
-      double phase = clock_[i] - shown_time_s_;
+      double phase = clock_[i] - (s.animate ? shown_time_s_ : 0.0);
       if (period > 0) phase -= std::floor(phase / period) * period;
       shader::InstanceData& out = instances_[i];
       out.position_phase = glm::vec4(position_[i], float(phase));

@@ -61,6 +61,9 @@ struct FlockSettings {
   // Instance phases are wrapped modulo this (the packs' animation loop, frame_count / fps
   // seconds) so they stay small; 0: not wrapped.
   double animation_period_s = 0.0;
+  // Whether the animation clocks run (false: the scene holds its animations still, and each boid
+  // shows the frame of the clock it started with, at a shown time of 0).
+  bool animate = true;
   // Seconds simulated before time 0 (in fixed steps, when the flock is made), so that a scene
   // opens on a school that has formed rather than on the random start.
   double settle_s = 0.0;

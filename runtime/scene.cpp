@@ -353,6 +353,7 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
       scene.instance_sets.push_back(readInstanceSet(sets[i], scene.packs.size()));
   }
   if (root.has("effects")) {
+    scene.effects_listed = true;
     const Field effects = root["effects"];
     for (size_t i = 0; i < effects.arraySize(); ++i) {
       const std::string name = effects[i].text();
@@ -420,6 +421,8 @@ std::vector<std::string> parseEffectList(const std::string& text, const std::str
   }
   return effects;
 }
+
+bool animationPlays(const Scene& scene) { return !scene.effects_listed || hasEffect(scene.effects, "animation"); }
 
 bool hasEffect(const std::vector<std::string>& effects, const char* name) {
   return std::find(effects.begin(), effects.end(), name) != effects.end();

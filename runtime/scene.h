@@ -73,6 +73,9 @@ struct Scene {
   std::vector<ScenePack> packs;
   std::vector<SceneInstanceSet> instance_sets;
   std::vector<std::string> effects;  // subset of kKnownEffects
+  // Whether the effects were listed (the scene's field, or --effects): a list without `animation`
+  // holds animated packs still (animationPlays).
+  bool effects_listed = false;
   SceneEnvironment environment;
   int width = 640, height = 480;
   SearchMethod search = kDefaultSearch;  // "march": {"method": ...}
@@ -87,6 +90,10 @@ inline const char* const kKnownSimulations[] = {"asteroid-ring", "flock"};
 // Throws InputError naming `flag` on an unknown or repeated name.
 std::vector<std::string> parseEffectList(const std::string& text, const std::string& flag);
 bool hasEffect(const std::vector<std::string>& effects, const char* name);
+// Whether animated packs play: unless the scene lists its effects without `animation`. Held
+// still, each instance shows the frame its phase picks at time 0, and a simulation's own
+// animation clocks (the flock's) stand.
+bool animationPlays(const Scene& scene);
 
 // The camera at time_s: the path's keys interpolated linearly (held before the first key and
 // after the last), or the fixed camera when there is no path.

@@ -7,7 +7,8 @@
 
 namespace boxcast {
 
-std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const std::vector<Pack>& packs) {
+std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const std::vector<Pack>& packs,
+                                           bool animation_plays) {
   if (set.simulation.empty()) return nullptr;
   if (set.simulation == "asteroid-ring") {
     AsteroidRingSettings settings;
@@ -31,6 +32,7 @@ std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const st
     period = loop;
   }
   settings.animation_period_s = shared ? period : 0.0;
+  settings.animate = animation_plays;
   return std::make_unique<Flock>(settings);
 }
 
@@ -40,7 +42,7 @@ SceneInstances::SceneInstances(const Scene& scene, const std::vector<Pack>& pack
       fixed_.insert(fixed_.end(), set.instances.begin(), set.instances.end());
       continue;
     }
-    simulations_.emplace_back(makeSimulation(set, packs), set.packs);
+    simulations_.emplace_back(makeSimulation(set, packs, animationPlays(scene)), set.packs);
   }
 }
 

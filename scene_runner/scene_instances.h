@@ -14,8 +14,10 @@
 namespace boxcast {
 
 // The simulation an instance set names ("asteroid-ring", "flock"), or null for a listed set.
-// packs: the scene's packs (a flock wraps its phases to their animation loop).
-std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const std::vector<Pack>& packs);
+// packs: the scene's packs (a flock wraps its phases to their animation loop); animation_plays:
+// animationPlays(scene) (a flock's animation clocks run only then).
+std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const std::vector<Pack>& packs,
+                                           bool animation_plays);
 
 class SceneInstances {
  public:

@@ -185,13 +185,16 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   size_t instances_total = 0;
   std::vector<double> visibility_ms, simulation_ms;  // CPU: cull + sort, simulations, per frame
   bool triggered = false;
+  // The time animations are shown at: the scene's, or 0 when they are held still.
+  const bool playing = animationPlays(scene);
   auto simulate = [&](double time_s, FrameInput& f) {
-    f.time_s = time_s;
+    const double shown_s = playing ? time_s : 0.0;
+    f.time_s = shown_s;
     if (!window) f.camera = cameraAt(scene, time_s);  // a window's camera belongs to the user
     // The animated meshes show the frame the impostors' rule picks at this time (phase 0).
     for (size_t i = 0; i < mesh_frames.size(); ++i)
       if (const auto& a = scene.meshes[i].animation)
-        f.meshes[i].mesh = mesh_frames[i][size_t(animationFrameAt(time_s, 0.0f, int(mesh_frames[i].size()),
+        f.meshes[i].mesh = mesh_frames[i][size_t(animationFrameAt(shown_s, 0.0f, int(mesh_frames[i].size()),
                                                                   a->frames_per_second))];
     if (window ? window->keyTapped('F') : (!triggered && o.trigger_at_s >= 0.0 && time_s >= o.trigger_at_s)) {
       triggered = true;
@@ -211,7 +214,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     visibility_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     if (o.packs_as_meshes) {
       f.meshes.resize(mesh_frames.size());  // the scene's own meshes, then the instances'
-      appendPackMeshDraws(visible, pack_meshes, time_s, f.meshes);
+      appendPackMeshDraws(visible, pack_meshes, shown_s, f.meshes);
     } else {
       f.ordered = &visible;
     }
@@ -234,8 +237,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   const auto started = std::chrono::steady_clock::now();
   auto last_progress = started;
   for (int f = 0; f < o.frames; ++f) {
-    simulate(f / o.frames_per_second, frame);
-    frame.time_s = f / o.frames_per_second;
+    simulate(f / o.frames_per_second, frame);  // sets the frame's time too
     renderer.render(frame);
     const PassTimes& t = renderer.lastPassTimes();
     frame_ms.push_back(t.total_ms);

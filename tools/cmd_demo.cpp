@@ -44,7 +44,8 @@ int runFlockDemo(const DemoOptions& o) {
   if (o.predator_flag->count() && o.run.window)
     throw InputError("--predator-at", "headless only (in the window, F releases the predator)");
   std::vector<Pack> packs;
-  const Scene scene = flockScene({o.boids, o.width, o.height, o.seed, false}, packs);
+  Scene scene = flockScene({o.boids, o.width, o.height, o.seed, false}, packs);
+  if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects"), scene.effects_listed = true;
   SceneRunOptions run = o.run;
   if (!run.window && run.out.empty()) run.out = (std::filesystem::path(buildFolder()) / "flock.png").string();
   defaultFrames(o, run);
@@ -87,6 +88,7 @@ int runDemo(const DemoOptions& o) {
   scene.light.direction_to_light = glm::normalize(glm::vec3(1.0f, 0.3f, 0.4f));
   scene.background = {0.01f, 0.01f, 0.03f, 1.0f};  // space
   scene.effects = effects;
+  scene.effects_listed = o.effects_flag->count() > 0;
   SceneMesh planet{"procedural:sphere", glm::mat4(1.0f), {0.25f, 0.4f, 0.7f}};
   planet.model[0][0] = planet.model[1][1] = planet.model[2][2] = 10.0f;  // AsteroidRingSettings' planet
   scene.meshes.push_back(planet);

@@ -225,6 +225,26 @@ TEST_F(AnimatedGroundTruth, RenderModeMeshDrawsTheFrameShown) {
               iou(mesh[2], mesh[6]), iou(mesh[2], impostor[2]), iou(mesh[6], impostor[6]));
 }
 
+// An effect list without `animation` holds an animated pack still: every frame shows the frame
+// of time 0; with it, the pack plays as without a list.
+TEST_F(AnimatedGroundTruth, AnEffectListWithoutAnimationHoldsThePackStill) {
+  writeObj(makeFish(0), dir_ / "fish.obj");
+  ASSERT_EQ(boxcast("bake fish.obj -o fish.pack --representation planar --resolution 64 --deform swim "
+                    "--frame-count 8 --fps 8").status, 0);
+  const std::string view = " --eye 0.4,1.6,0.9 --target 0,0,0 --width 128 --height 128 --frames 7";
+  ASSERT_EQ(boxcast("render --pack fish.pack --effects self-shadowing --out still_%04d.png" + view).status, 0);
+  ASSERT_EQ(boxcast("render --pack fish.pack --effects self-shadowing,animation --out play_%04d.png" + view).status,
+            0);
+  // Frames f / 30 s at 8 fps: 0 shows animation frame 0, 6 shows frame 1. (Files compared as
+  // booleans: gtest would print a PNG's bytes.)
+  const auto same = [&](const std::string& a, const std::string& b) { return slurp(dir_ / a) == slurp(dir_ / b); };
+  EXPECT_TRUE(same(framePath("still_%04d.png", 0), framePath("still_%04d.png", 6)))
+      << "held still, frame 6 is frame 0 pixel for pixel";
+  EXPECT_LT(iou(coverage(dir_ / framePath("play_%04d.png", 0)), coverage(dir_ / framePath("play_%04d.png", 6))), 0.97)
+      << "with animation listed, the fish swims";
+  EXPECT_TRUE(same(framePath("still_%04d.png", 0), framePath("play_%04d.png", 0))) << "at time 0 both show one frame";
+}
+
 class FlockRuns : public CliFixture {
  protected:
   nlohmann::json stats(const std::string& file) { return nlohmann::json::parse(slurp(dir_ / file)); }

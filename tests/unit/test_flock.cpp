@@ -373,6 +373,30 @@ TEST(FlockInstances, PhaseAdvancesWithSpeed) {
   EXPECT_NEAR(2.0 + (fast1 - fast0), 3.0, 1e-4);
 }
 
+// A scene that holds its animations still (animationPlays false) shows time 0: each boid keeps
+// the phase of the clock it started with while it flies on.
+TEST(FlockInstances, HeldStillEachBoidKeepsItsPhase) {
+  FlockSettings s;
+  s.count = 200;
+  s.threads = 1;
+  s.animate = false;
+  Flock flock(s);
+  flock.advanceTo(0.0);
+  std::vector<float> phase0(s.count);
+  std::vector<glm::vec3> position0(s.count);
+  for (uint32_t id = 0; id < s.count; ++id) {
+    phase0[id] = flock.instances()[flock.slotOf(id)].position_phase.w;
+    position0[id] = flock.positionOf(id);
+  }
+  flock.advanceTo(2.0);
+  size_t moved = 0;
+  for (uint32_t id = 0; id < s.count; ++id) {
+    ASSERT_EQ(flock.instances()[flock.slotOf(id)].position_phase.w, phase0[id]) << id;
+    moved += glm::length(flock.positionOf(id) - position0[id]) > 0.5f;
+  }
+  EXPECT_EQ(moved, size_t(s.count)) << "the boids still fly";
+}
+
 TEST(FlockInstances, PhasesWrapIntoTheAnimationPeriod) {
   FlockSettings s;
   s.count = 500;
