@@ -69,12 +69,7 @@ int runDemo(const DemoOptions& o) {
   const std::vector<std::string> effects =
       o.effects_flag->count() ? parseEffectList(o.effects, "--effects") : std::vector<std::string>{};
   checkEffectsRasterised(effects, "--effects", false);
-  if (o.scene == "flock") {
-    // The flock's scene is made elsewhere (flock_scene.h) and takes no effects yet.
-    for (const std::string& effect : effects)
-      if (effect != "animation") throw InputError("--effects", "the flock demo draws no '" + effect + "' yet");
-    return runFlockDemo(o);
-  }
+  if (o.scene == "flock") return runFlockDemo(o);  // its scene is made in flock_scene.h
   if (o.boids_flag->count()) throw InputError("--boids", "only for the flock (the ring's count is --instances)");
   if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
   if (o.instances < 1 || o.instances > 2000000) throw InputError("--instances", "expected 1..2000000");
@@ -126,8 +121,8 @@ Runner addDemoCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "flock: random seed");
   addImageSizeFlags(cmd, o->width, o->height);
   o->effects_flag = cmd->add_option("--effects", o->effects,
-                                    "comma-separated effects: self-shadowing, absorption (the ring), animation (which "
-                                    "animated packs do anyway); the others are drawn by render --mode raytrace");
+                                    "comma-separated effects: self-shadowing, absorption, animation (playback; on "
+                                    "when --effects is not given); the others are drawn by render --mode raytrace");
   o->frames_flag = addSceneRunFlags(
       cmd, o->run, "headless: image (default build/asteroid_ring.png or build/flock.png; a %04d pattern keeps every frame)");
   return [o] { return runDemo(*o); };

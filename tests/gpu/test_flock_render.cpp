@@ -260,6 +260,13 @@ TEST_F(FlockRuns, DemoAndSceneFileRunTheFlockAndReleaseThePredator) {
   EXPECT_EQ(stats("chase.json")["instances_total"], 500 + 100 + 1) << "the predator is drawn";
   EXPECT_TRUE(std::filesystem::exists(dir_ / "chase.png"));
 
+  // The demo's effects: self-shadowing darkens the school, and draws the same fish.
+  ASSERT_EQ(boxcast("demo flock --boids 500 --frames 1 --width 256 --height 192 --out plain.png").status, 0);
+  ASSERT_EQ(boxcast("demo flock --boids 500 --frames 1 --width 256 --height 192 --effects self-shadowing,animation "
+                    "--out shadowed.png").status, 0);
+  EXPECT_EQ(coverage(dir_ / "plain.png"), coverage(dir_ / "shadowed.png"));
+  EXPECT_NE(slurp(dir_ / "plain.png"), slurp(dir_ / "shadowed.png")) << "self-shadowing shows";
+
   writeObj(makeFish(0), dir_ / "fish.obj");
   ASSERT_EQ(boxcast("bake fish.obj -o fish.pack --representation planar --resolution 64 --deform swim "
                     "--frame-count 8 --fps 8").status, 0);

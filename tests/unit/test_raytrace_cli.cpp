@@ -145,7 +145,6 @@ TEST_F(RaytraceCli, BadEffectsMaterialsEnvironmentsAndFlagsAreNamed) {
       {"render --pack p --mode mesh --out x.png --effects absorption,animation", "boxcast: --effects: effect 'absorption'"},
       {"render --pack p --mode mesh --out x.png --effects self-shadowing", "effect 'self-shadowing' is drawn by --mode impostor and raytrace, not by --mode mesh"},
       {"demo --effects reflection", "boxcast: --effects: effect 'reflection' is drawn only by"},
-      {"demo flock --effects self-shadowing", "boxcast: --effects: the flock demo draws no 'self-shadowing'"},
       {"demo flock --effects shadows", "boxcast: --effects: effect 'shadows'"},
       {"demo --effects glow", "boxcast: --effects: unknown effect 'glow'"},
   };
