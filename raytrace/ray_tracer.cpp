@@ -6,6 +6,7 @@
 
 #include "core/thread_pool.h"
 #include "raytrace/optics.h"
+#include "light_disc.h"
 #include "shading.h"
 
 namespace boxcast {
@@ -60,19 +61,26 @@ class PathTracer {
     return reflected + (1.0f - reflectance) * lit(hit, d, n, front, offset);
   }
 
-  // Blinn-Phong as the mesh shader computes it, the light's part dropped where a shadow ray
-  // meets a caster.
+  // Blinn-Phong as the mesh shader computes it, the light's part scaled by the share of the
+  // light's samples (light_disc.h; one for a hard light) whose shadow ray meets no caster. A
+  // sample below the surface's horizon is not cast, as the impostor's search does not.
   glm::vec3 lit(const SurfaceHit& hit, glm::vec3 d, glm::vec3 n, glm::vec3 front, float offset) const {
     const glm::vec3 to_light = glm::normalize(s_.light.direction_to_light);
     glm::vec3 light_color = s_.light.color;
-    if ((e_.shadows || e_.self_shadowing) && glm::dot(n, to_light) > 0.0f) {
+    if (e_.shadows || e_.self_shadowing) {
       const ShadowCasters casters = e_.shadows && e_.self_shadowing ? ShadowCasters::all
                                     : e_.shadows                    ? ShadowCasters::other_objects
                                                                     : ShadowCasters::same_object;
-      // Leave from the side the light is on, so the ray does not start behind its own face.
-      const glm::vec3 side = glm::dot(front, to_light) >= 0.0f ? front : -front;
-      if (scene_.occluded(hit.point + offset * side, to_light, 0.0f, kInfinity, casters, hit.object))
-        light_color = glm::vec3(0.0f);
+      const int samples = std::max(s_.light.shadow_samples, 1);
+      int blocked = 0;
+      for (int k = 0; k < samples; ++k) {
+        const glm::vec3 l = shader::lightDiscSample(to_light, s_.light.angular_radius, k, samples);
+        if (glm::dot(n, l) <= 0.0f) continue;
+        // Leave from the side the light is on, so the ray does not start behind its own face.
+        const glm::vec3 side = glm::dot(front, l) >= 0.0f ? front : -front;
+        blocked += scene_.occluded(hit.point + offset * side, l, 0.0f, kInfinity, casters, hit.object);
+      }
+      light_color *= 1.0f - float(blocked) / float(samples);
     }
     return shader::shadeBlinnPhong(n, -d, to_light, hit.albedo, light_color, s_.light.ambient);
   }

@@ -25,6 +25,11 @@ struct Light {
   glm::vec3 direction_to_light = glm::normalize(glm::vec3(0.4f, 0.8f, 0.6f));
   glm::vec3 color{0.9f};
   float ambient = 0.15f;
+  // Soft shadows: the light is a disc this wide about its direction (radians, the scene gives
+  // degrees), sampled at shadow_samples directions (shaders/shared/light_disc.h). One sample
+  // and no radius: a point at infinity, hard shadows.
+  float angular_radius = 0.0f;
+  int shadow_samples = 1;
 };
 
 // time_s: the scene's global time (animation), split into exact whole seconds and a fraction.

@@ -45,6 +45,10 @@ struct ImpostorVariant {
   // pipelines of a scene without effects.
   bool self_shadowing = false;
   float shadow_offset_cells = kDefaultShadowOffsetCells;  // the shadow search's start off the hit
+  // With self_shadowing, a soft light (Light::shadow_samples, angular_radius): the directions
+  // searched and their spread; 1 and 0 (hard) otherwise.
+  int shadow_samples = 1;
+  float light_radius = 0.0f;
   bool absorption = false;
   // Per pack, with absorption: Beer-Lambert coefficient per world unit and channel, the material's
   // density * (1 - absorption colour) (packVariant sets it; 0 without absorption).
@@ -52,7 +56,8 @@ struct ImpostorVariant {
   auto key() const {
     return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
                     front_faces, count_fragments, cube, animated, eight_layers, caps, self_shadowing,
-                    shadow_offset_cells, absorption, absorption_coefficient.x, absorption_coefficient.y,
+                    shadow_offset_cells, shadow_samples, light_radius, absorption, absorption_coefficient.x,
+                    absorption_coefficient.y,
                     absorption_coefficient.z);
   }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
@@ -69,10 +74,10 @@ struct ImpostorSpecialization {
   explicit ImpostorSpecialization(const ImpostorVariant& variant);
   ImpostorSpecialization(const ImpostorSpecialization&) = delete;
   ImpostorSpecialization& operator=(const ImpostorSpecialization&) = delete;
-  static const VkSpecializationMapEntry kEntries[16];
+  static const VkSpecializationMapEntry kEntries[18];
   // One 32-bit slot per constant: int32 or VkBool32, or a float's bits (the shadow offset and the
   // absorption coefficients).
-  int32_t values[16];
+  int32_t values[18];
   VkSpecializationInfo info;
 };
 

@@ -307,10 +307,18 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
   }
   if (root.has("light")) {
     const Field light = root["light"];
-    light.expectObject({"direction", "color", "ambient"});
+    light.expectObject({"direction", "color", "ambient", "angular_radius", "samples"});
     if (light.has("direction")) scene.light.direction_to_light = unitDirection(light["direction"]);
     if (light.has("color")) scene.light.color = light["color"].vec<3>(0.0, 100.0);
     if (light.has("ambient")) scene.light.ambient = float(light["ambient"].number(0.0, 1.0));
+    // A soft light needs both: samples without a size, or a size with one sample, would be a
+    // setting nothing reads.
+    if (light.has("angular_radius"))
+      scene.light.angular_radius = float(glm::radians(light["angular_radius"].number(0.0, 30.0)));
+    if (light.has("samples")) scene.light.shadow_samples = int(light["samples"].whole(1, 64));
+    if ((scene.light.shadow_samples > 1) != (scene.light.angular_radius > 0.0f))
+      light[light.has("samples") ? "samples" : "angular_radius"].fail(
+          "a soft light takes both angular_radius (degrees, > 0) and samples (> 1)");
   }
   if (root.has("packs")) {
     const Field packs = root["packs"];

@@ -148,6 +148,10 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   variant.nearest_hit = !o.frag_depth;
   variant.occlusion_test = o.frag_depth && o.occlusion_batches > 1;
   variant.self_shadowing = hasEffect(scene.effects, "self-shadowing");
+  if (variant.self_shadowing) {
+    variant.shadow_samples = scene.light.shadow_samples;
+    variant.light_radius = scene.light.angular_radius;
+  }
   variant.absorption = absorption;
   Renderer renderer(ctx, uint32_t(scene.width), uint32_t(scene.height), variant);
   renderer.setOcclusionBatches(o.occlusion_batches);

@@ -7,6 +7,7 @@
 #include "bindings.h"
 #include "cube_raycast.h"
 #include "gpu_types.h"
+#include "light_disc.h"
 #include "raycast.h"
 #include "shading.h"
 #include "sky.h"
@@ -26,6 +27,8 @@ layout(constant_id = BC_SPEC_CAPS) const bool kCaps = false;
 // Effects (impostor_effects.glsl): off unless the scene asks, so a scene without them runs the code above only.
 layout(constant_id = BC_SPEC_SELF_SHADOWING) const bool kSelfShadowing = false;
 layout(constant_id = BC_SPEC_SHADOW_OFFSET) const float kShadowOffsetCells = 2.0;
+layout(constant_id = BC_SPEC_SHADOW_SAMPLES) const int kShadowSamples = 1;
+layout(constant_id = BC_SPEC_LIGHT_RADIUS) const float kLightRadius = 0.0;
 layout(constant_id = BC_SPEC_ABSORPTION) const bool kAbsorption = false;
 layout(constant_id = BC_SPEC_ABSORPTION_R) const float kAbsorptionR = 0.0;
 layout(constant_id = BC_SPEC_ABSORPTION_G) const float kAbsorptionG = 0.0;
@@ -215,7 +218,7 @@ float volumeCellsAlong(vec3 a_box, vec3 b_box, vec4 tile) {
 #include "impostor_effects.glsl"
 
 // Blinn-Phong with the baked normal and albedo at the hit; with self-shadowing, the light's part
-// dropped where the search toward the light meets the volume. With absorption the volume is
+// scaled by the share of the light's directions whose search meets no volume. With absorption the volume is
 // transparent instead (as the ray tracer takes a pack with a material): the sky behind it,
 // attenuated over the view ray's path inside.
 vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale) {
@@ -227,6 +230,6 @@ vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale) {
   vec3 n_world = normalToWorld(n_model, rotation, scale);
   vec3 to_eye = normalize(frame.eye_world.xyz - world_hit);
   vec3 light_color = frame.light_color.rgb;
-  if (kSelfShadowing && selfShadowed(r, h, n_world, to_eye, rotation, scale, box_world)) light_color = vec3(0.0);
+  if (kSelfShadowing) light_color *= selfShadowVisibility(r, h, n_world, to_eye, rotation, scale, box_world);
   return shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo, light_color, frame.light_color.w);
 }

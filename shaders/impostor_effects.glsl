@@ -8,7 +8,8 @@
 //
 // Policarpo & Oliveira ("Relief Mapping of Non-Height-Field Surface Details", I3D 2006): from the
 // hit, a second search through the same volume toward the (directional) light, to where that ray
-// leaves the box; if it finds the volume, the hit is in shadow and keeps the ambient term only. As
+// leaves the box; if it finds the volume, the hit is in shadow and keeps the ambient term only. A
+// soft light searches toward each of its samples (selfShadowVisibility). As
 // the ray tracer does, a surface turned away from the light is not searched: it gets no direct light
 // anyway. The search starts kShadowOffsetCells depth cells along the light from the hit: the hit is
 // itself a sample found inside (the search returns one), and the filtered layers put the surface
@@ -18,8 +19,7 @@
 const float kShadowGrazingCosine = 0.2;
 
 bool selfShadowed(ImpostorRay r, ImpostorHit h, vec3 n_world, vec3 to_eye, vec4 rotation, vec3 scale,
-                  vec3 box_world) {
-  vec3 to_light = frame.light_dir.xyz;
+                  vec3 box_world, vec3 to_light) {
   vec3 n = normalize(n_world);
   if (dot(n, to_eye) < 0.0) n = -n;  // two-sided, as shadeBlinnPhong turns it
   if (dot(n, to_light) <= 0.0) return false;
@@ -35,6 +35,19 @@ bool selfShadowed(ImpostorRay r, ImpostorHit h, vec3 n_world, vec3 to_eye, vec4 
   vec3 start_box = mix(hit_box, exit_box, offset_cells / cells);
   // No pixel bound (pixel angle 0): the shadow caster's detail is the bake's, not the screen's.
   return searchVolume(start_box, exit_box, 0.0, kLinearSteps, 0.0, box_world, h.tile).hit;
+}
+
+// The share of the light that reaches the hit: 0 or 1 for a hard light; for a soft one
+// (kShadowSamples directions over its disc, light_disc.h) the share of directions whose search
+// meets no volume, as the ray tracer averages its shadow rays over the same directions.
+float selfShadowVisibility(ImpostorRay r, ImpostorHit h, vec3 n_world, vec3 to_eye, vec4 rotation, vec3 scale,
+                           vec3 box_world) {
+  int blocked = 0;
+  for (int k = 0; k < kShadowSamples; ++k) {
+    vec3 l = lightDiscSample(frame.light_dir.xyz, kLightRadius, k, kShadowSamples);
+    blocked += selfShadowed(r, h, n_world, to_eye, rotation, scale, box_world, l) ? 1 : 0;
+  }
+  return 1.0 - float(blocked) / float(kShadowSamples);
 }
 
 // ---- absorption ------------------------------------------------------------------------------

@@ -44,6 +44,8 @@
 // Effects (impostor_effects.glsl), each off unless the scene asks for it.
 #define BC_SPEC_SELF_SHADOWING 9    // bool: a search toward the light from the hit (ambient only if it meets the volume)
 #define BC_SPEC_SHADOW_OFFSET 10    // float: where that search starts off the hit, in depth cells
+#define BC_SPEC_SHADOW_SAMPLES 30   // int: directions over the light's disc it searches (1: hard)
+#define BC_SPEC_LIGHT_RADIUS 31     // float: the light's angular radius (radians) they spread over
 #define BC_SPEC_ABSORPTION 11       // bool: the volume is transparent and absorbs (Beer-Lambert) what lies behind
 #define BC_SPEC_ABSORPTION_R 12     // float: the pack's absorption coefficient per world unit, red
 #define BC_SPEC_ABSORPTION_G 13     // float: likewise green

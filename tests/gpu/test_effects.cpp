@@ -173,6 +173,82 @@ TEST_P(SelfShadowing, TorusShadowMaskMatchesTheRayTracer) {
   fs::remove_all(dir);
 }
 
+// The light's part each pixel loses to its shadow, summed over three channels (8-bit levels), where
+// both images cover it; -1 elsewhere.
+std::vector<int> shadowLoss(const Images& lit, const Images& shadowed) {
+  std::vector<int> loss(lit.depth.size(), -1);
+  for (size_t p = 0; p < loss.size(); ++p) {
+    if (!std::isfinite(lit.depth[p]) || !std::isfinite(shadowed.depth[p])) continue;
+    loss[p] = 0;
+    for (int c = 0; c < 3; ++c) loss[p] += int(lit.color.rgba[4 * p + c]) - int(shadowed.color.rgba[4 * p + c]);
+  }
+  return loss;
+}
+
+// Mean |a - b| over the pixels both cover where either loses more than kShadowLevels (the shadows:
+// elsewhere both lose nothing), and how many of a's lie in a penumbra (lose a part of the light,
+// neither none nor nearly all of what the darkest pixel loses).
+struct LossAgreement {
+  double mean_abs = 0.0;
+  size_t penumbra = 0;
+};
+LossAgreement lossAgreement(const std::vector<int>& a, const std::vector<int>& b) {
+  const int darkest = *std::max_element(a.begin(), a.end());
+  double sum = 0.0;
+  size_t both = 0, penumbra = 0;
+  for (size_t p = 0; p < a.size(); ++p) {
+    if (a[p] < 0 || b[p] < 0 || std::max(a[p], b[p]) <= kShadowLevels) continue;
+    ++both;
+    sum += std::abs(a[p] - b[p]);
+    penumbra += a[p] > kShadowLevels && a[p] < darkest - 3 * kShadowLevels;
+  }
+  return {both ? sum / double(both) : 0.0, penumbra};
+}
+
+// A soft light (a disc of 6 degrees, 16 samples): the torus's penumbra against the ray tracer's
+// over the same directions (light_disc.h), from two views. A hard shadow in its place is held to
+// differ by more, so the test sees the penumbra and not only the umbra.
+TEST_P(SelfShadowing, SoftTorusShadowFollowsTheRayTracersPenumbra) {
+  const Representation representation = GetParam();
+  const fs::path dir = scratchFolder("effects_soft");
+  const TriangleMesh torus = makeTorus(1.0f, 0.4f, 96, 48);
+  const Pack pack = bakePackFromMesh(torus, "torus", dir / "pack", bakeSettings(representation));
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  Light soft = sideLight();
+  soft.angular_radius = glm::radians(6.0f);
+  soft.shadow_samples = 16;
+  ImpostorVariant soft_variant = selfShadowing();
+  soft_variant.shadow_samples = soft.shadow_samples;
+  soft_variant.light_radius = soft.angular_radius;
+  double worst_soft = 0.0;
+  for (const glm::vec3 view : {glm::vec3(0.3f, 1.0f, 0.5f), glm::vec3(0.2f, 0.5f, -1.0f)}) {
+    const Camera camera = cameraFor(pack.manifest.box, view);
+    const std::vector<int> truth =
+        shadowLoss(trace(torus, camera, soft, {}), trace(torus, camera, soft, {.self_shadowing = true}));
+    const Images lit = renderImpostor(ctx, pack, representation, {}, camera, soft);
+    const std::vector<int> impostor = shadowLoss(lit, renderImpostor(ctx, pack, representation, soft_variant, camera, soft));
+    const std::vector<int> hard = shadowLoss(lit, renderImpostor(ctx, pack, representation, selfShadowing(), camera, soft));
+    const LossAgreement with_soft = lossAgreement(truth, impostor), with_hard = lossAgreement(truth, hard);
+    const LossAgreement own = lossAgreement(impostor, truth);
+    std::printf("soft torus %s view (%.1f, %.1f, %.1f): loss error %.2f levels (hard shadow instead: %.2f); "
+                "penumbra px ray tracer %zu, impostor %zu\n",
+                representation == Representation::cube ? "cube" : "planar", view.x, view.y, view.z,
+                with_soft.mean_abs, with_hard.mean_abs, with_soft.penumbra, own.penumbra);
+    ASSERT_GT(with_soft.penumbra, 300u) << "the soft light must cast a penumbra";
+    // Seen: the impostor's penumbra 0.98-1.14 of the tracer's, its loss 2.0-5.7 levels off the
+    // tracer's in the shadows where a hard shadow is 7.5-58 off.
+    EXPECT_GT(double(own.penumbra), 0.9 * double(with_soft.penumbra));
+    EXPECT_LT(double(own.penumbra), 1.2 * double(with_soft.penumbra));
+    EXPECT_LT(with_soft.mean_abs, with_hard.mean_abs) << "a hard shadow must not pass for the soft one";
+    worst_soft = std::max(worst_soft, with_soft.mean_abs);
+  }
+  EXPECT_LE(worst_soft, 6.5);
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
 // An animated pack (the torus wobbling, four frames in an atlas): at time 0 the impostor shows frame
 // 0, and the search toward the light reads that frame's tile as the view's search does.
 TEST_P(SelfShadowing, AnimatedTorusShadowsItsFrame) {

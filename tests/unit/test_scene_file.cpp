@@ -147,6 +147,23 @@ TEST(SceneFile, MaterialAndEnvironmentParseToWhatTheySay) {
       << "no environment: the procedural sky";
 }
 
+// A soft light: its disc and samples as the file says (degrees in, radians kept); hard by default;
+// a setting nothing would read (samples without a size, a size with one sample) is refused.
+TEST(SceneFile, ASoftLightTakesBothItsSizeAndItsSamples) {
+  const std::string cam = R"("camera": {"eye": [0, 0, 5], "target": [0, 0, 0]})";
+  const Scene soft = parseScene("{" + cam + R"(, "light": {"angular_radius": 6, "samples": 16}})", "s.json");
+  EXPECT_NEAR(soft.light.angular_radius, 6.0f * 3.14159265f / 180.0f, 1e-6f);
+  EXPECT_EQ(soft.light.shadow_samples, 16);
+  const Scene hard = parseScene("{" + cam + "}", "s.json");
+  EXPECT_EQ(hard.light.angular_radius, 0.0f);
+  EXPECT_EQ(hard.light.shadow_samples, 1);
+  expectRefused("{" + cam + R"(, "light": {"samples": 16}})", "field 'light.samples': a soft light takes both");
+  expectRefused("{" + cam + R"(, "light": {"angular_radius": 3}})", "field 'light.angular_radius': a soft light takes both");
+  expectRefused("{" + cam + R"(, "light": {"angular_radius": 3, "samples": 0}})", "light.samples");
+  expectRefused("{" + cam + R"(, "light": {"angular_radius": 3, "samples": 2.5}})", "light.samples");
+  expectRefused("{" + cam + R"(, "light": {"angular_radius": 45, "samples": 8}})", "light.angular_radius");
+}
+
 TEST(SceneFile, BadMaterialEnvironmentAndEffectsAreNamed) {
   const std::string cam = R"("camera": {"eye": [0, 0, 5], "target": [0, 0, 0]})";
   const std::string pack = "{" + cam + R"(, "packs": [{"path": "a", "material": )";
