@@ -1,10 +1,12 @@
 // What a ray that leaves the scene sees: the scene's environment (README "Scene files"), a
-// procedural sky by default or an equirectangular image (EXR, HDR, PNG, read with OpenImageIO
-// through core/image_codec.h). Camera rays that miss see the scene's background instead, as
+// procedural sky by default, an equirectangular image or six cube faces (EXR, HDR, PNG, read with
+// OpenImageIO through core/image_codec.h). Camera rays that miss see the scene's background instead, as
 // `render --mode mesh` does; reflected and refracted rays see this.
 #pragma once
 
+#include <array>
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -38,5 +40,25 @@ class EquirectangularEnvironment : public Environment {
   int width_ = 0, height_ = 0;
   std::vector<glm::vec3> rgb_;  // rgb_[y * width_ + x], row 0 at the top
 };
+
+// Six square faces of one size, +x, -x, +y, -y, +z, -z, each seen from the centre as a Vulkan (and
+// OpenGL) cube map lays it out: on face +x, u runs along -z and v (down the image) along -y, and so
+// on. Bilinear within a face, clamped at its edges.
+class CubeFacesEnvironment : public Environment {
+ public:
+  // Throws InputError naming the face's file when one is missing, unreadable, not square or not
+  // the size of the first.
+  explicit CubeFacesEnvironment(const std::array<std::filesystem::path, 6>& faces);
+  CubeFacesEnvironment(int size, std::array<std::vector<glm::vec3>, 6> faces);
+  glm::vec3 radiance(glm::vec3 d) const override;
+
+ private:
+  int size_ = 0;
+  std::array<std::vector<glm::vec3>, 6> faces_;  // faces_[f][y * size_ + x], row 0 at the top
+};
+
+struct SceneEnvironment;
+// The scene's environment: the procedural sky, its image or its six faces.
+std::unique_ptr<Environment> makeEnvironment(const SceneEnvironment& environment);
 
 }  // namespace boxcast

@@ -371,10 +371,19 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
   }
   if (root.has("environment")) {
     const Field environment = root["environment"];
-    environment.expectObject({"image"});
+    environment.expectObject({"image", "faces"});
     if (environment.has("image")) {
       scene.environment.image = environment["image"].text();
       if (scene.environment.image.empty()) environment["image"].fail("expected an image file (EXR, HDR or PNG)");
+    }
+    if (environment.has("faces")) {
+      const Field faces = environment["faces"];
+      if (environment.has("image")) faces.fail("an environment is one image or six faces, not both");
+      if (faces.arraySize() != 6) faces.fail("expected six images: +x, -x, +y, -y, +z, -z");
+      for (size_t i = 0; i < 6; ++i) {
+        scene.environment.faces.push_back(faces[i].text());
+        if (scene.environment.faces.back().empty()) faces[i].fail("expected an image file (EXR, HDR or PNG)");
+      }
     }
   }
   if (root.has("march")) {
@@ -406,12 +415,14 @@ Scene loadScene(const std::filesystem::path& path) {
   for (SceneMesh& m : scene.meshes)
     if (m.source.rfind("procedural:", 0) != 0 && std::filesystem::path(m.source).is_relative())
       m.source = (folder / m.source).string();
-  if (!scene.environment.image.empty()) {
-    if (std::filesystem::path(scene.environment.image).is_relative())
-      scene.environment.image = (folder / scene.environment.image).string();
-    if (!std::filesystem::is_regular_file(scene.environment.image))
-      throw InputError(path, "field 'environment.image': no such file '" + scene.environment.image + "'");
-  }
+  const auto resolve = [&](std::string& file, const std::string& field) {
+    if (std::filesystem::path(file).is_relative()) file = (folder / file).string();
+    if (!std::filesystem::is_regular_file(file))
+      throw InputError(path, "field '" + field + "': no such file '" + file + "'");
+  };
+  if (!scene.environment.image.empty()) resolve(scene.environment.image, "environment.image");
+  for (size_t i = 0; i < scene.environment.faces.size(); ++i)
+    resolve(scene.environment.faces[i], "environment.faces[" + std::to_string(i) + "]");
   return scene;
 }
 

@@ -47,7 +47,10 @@ struct ScenePack {
 
 // What reflected and refracted rays see when they leave the scene ("environment").
 struct SceneEnvironment {
-  std::string image;  // equirectangular EXR/HDR/PNG, resolved against the scene's folder; "" = procedural sky
+  std::string image;  // equirectangular EXR/HDR/PNG, resolved against the scene's folder
+  // Or six square faces of a cube map, in the order +x, -x, +y, -y, +z, -z (Vulkan's layers).
+  std::vector<std::string> faces;
+  bool procedural() const { return image.empty() && faces.empty(); }  // the procedural sky
 };
 
 struct SceneInstanceSet {

@@ -95,12 +95,7 @@ int raytraceScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack
   const auto start = std::chrono::steady_clock::now();
   if (packs.empty() && !scene.instance_sets.empty())
     for (const ScenePack& p : scene.packs) packs.push_back(readPack(p.path));
-  std::unique_ptr<Environment> environment;
-  if (scene.environment.image.empty()) {
-    environment = std::make_unique<ProceduralSky>();
-  } else {
-    environment = std::make_unique<EquirectangularEnvironment>(scene.environment.image);
-  }
+  const std::unique_ptr<Environment> environment = makeEnvironment(scene.environment);
   TracedScene traced;
   addSceneObjects(scene, packs, traced);
   const double build_ms = millisecondsSince(start);

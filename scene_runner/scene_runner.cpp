@@ -119,8 +119,9 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   checkEffectsRasterised(scene.effects, "effects", o.packs_as_meshes);
   const bool absorption = hasEffect(scene.effects, "absorption");
   // The impostor's absorption looks through the volume at the procedural sky (impostor_effects.glsl).
-  if (absorption && !o.packs_as_meshes && !scene.environment.image.empty())
-    throw InputError("environment.image", "absorption in --mode impostor sees only the procedural sky so far");
+  if (absorption && !o.packs_as_meshes && !scene.environment.procedural())
+    throw InputError(scene.environment.image.empty() ? "environment.faces" : "environment.image",
+                     "absorption in --mode impostor sees only the procedural sky so far");
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");

@@ -5,20 +5,26 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <numbers>
+#include <random>
+#include <string>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include "core/image_codec.h"
+#include "core/input_error.h"
 #include "demo_scenes/shapes.h"
 #include "raytrace/optics.h"
+#include "raytrace/environment.h"
 #include "raytrace/ray_tracer.h"
+#include "runtime/scene.h"
 
 namespace boxcast {
 namespace {
@@ -375,6 +381,74 @@ TEST(Environment, ImageFilesReadAsWritten) {
   const glm::vec3 g = png.radiance(d);
   EXPECT_NEAR(g.x, (30 * 5 + 2) / 255.0f, 1e-4f);
   EXPECT_EQ(g.x, g.z);
+  std::filesystem::remove_all(dir);
+}
+
+// The direction through face f's point (u, v) in [0, 1]^2: the inverse of the face selection
+// CubeFacesEnvironment makes (the Vulkan specification's table).
+glm::vec3 cubeFaceDirection(int f, float u, float v) {
+  const float sc = 2.0f * u - 1.0f, tc = 2.0f * v - 1.0f;
+  const glm::vec3 d[6] = {{1, -tc, -sc}, {-1, -tc, sc}, {sc, 1, tc}, {sc, -1, -tc}, {sc, -tc, 1}, {-sc, -tc, -1}};
+  return glm::normalize(d[f]);
+}
+
+// Six faces painted with a smooth function of the direction: every texel centre reads its own
+// texel, any direction reads the function to within bilinear filtering's error, faces meet at
+// their seams, and the files of a scene's "faces" read the same.
+TEST(Environment, CubeFacesReadTheDirectionTheyWerePaintedWith) {
+  const int n = 16;
+  const auto paint = [](glm::vec3 d) { return 0.5f + 0.5f * glm::normalize(d); };
+  std::array<std::vector<glm::vec3>, 6> faces;
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) faces[size_t(f)].push_back(paint(cubeFaceDirection(f, (x + 0.5f) / n, (y + 0.5f) / n)));
+  const CubeFacesEnvironment env(n, faces);
+  for (int f = 0; f < 6; ++f)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const glm::vec3 want = faces[size_t(f)][size_t(y * n + x)];
+        const glm::vec3 got = env.radiance(cubeFaceDirection(f, (x + 0.5f) / n, (y + 0.5f) / n));
+        ASSERT_LT(glm::length(got - want), 1e-5f) << "face " << f << " texel " << x << "," << y;
+      }
+  std::mt19937 rng(3);
+  std::normal_distribution<float> normal;
+  float worst = 0.0f;
+  for (int i = 0; i < 2000; ++i) {
+    const glm::vec3 d = glm::normalize(glm::vec3(normal(rng), normal(rng), normal(rng)));
+    worst = std::max(worst, glm::length(env.radiance(d) - paint(d)));
+  }
+  // Bilinear between texel centres a sixteenth of a face apart, and clamped within the outer half
+  // texel: seen 0.016.
+  std::printf("cube faces: worst bilinear error %.4f\n", worst);
+  EXPECT_LT(worst, 0.02f);
+
+  const auto dir = std::filesystem::temp_directory_path() / ("boxcast_faces_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  SceneEnvironment scene;
+  for (int f = 0; f < 6; ++f) {
+    std::vector<float> rgb;
+    for (const glm::vec3& c : faces[size_t(f)]) rgb.insert(rgb.end(), {c.x, c.y, c.z});
+    const auto file = dir / ("face" + std::to_string(f) + ".exr");
+    imageCodec().write(file, file, {n, n, 3, SampleType::Float, {}}, SampleType::Float, rgb.data());
+    scene.faces.push_back(file.string());
+  }
+  const std::unique_ptr<Environment> read = makeEnvironment(scene);
+  for (const glm::vec3 d : {glm::vec3(1, 0.2f, 0.1f), glm::vec3(-0.3f, -1, 0.5f), glm::vec3(0.1f, 0.4f, -1)})
+    EXPECT_LT(glm::length(read->radiance(d) - env.radiance(d)), 1e-6f);
+  // A face of another size, and one not square, are refused naming the file.
+  std::vector<float> small(size_t(8 * 8 * 3), 0.5f), wide(size_t(16 * 8 * 3), 0.5f);
+  imageCodec().write(dir / "small.exr", dir / "small.exr", {8, 8, 3, SampleType::Float, {}}, SampleType::Float, small.data());
+  imageCodec().write(dir / "wide.exr", dir / "wide.exr", {16, 8, 3, SampleType::Float, {}}, SampleType::Float, wide.data());
+  for (const char* bad : {"small.exr", "wide.exr"}) {
+    SceneEnvironment broken = scene;
+    broken.faces[3] = (dir / bad).string();
+    try {
+      makeEnvironment(broken);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -180,6 +180,10 @@ TEST(SceneFile, BadMaterialEnvironmentAndEffectsAreNamed) {
   expectRefused("{" + cam + R"(, "environment": {"cube": "x"}})", "field 'environment': unknown key 'cube'");
   expectRefused("{" + cam + R"(, "environment": {"image": ""}})", "field 'environment.image'");
   expectRefused("{" + cam + R"(, "environment": {"image": 4}})", "field 'environment.image'");
+  expectRefused("{" + cam + R"(, "environment": {"faces": ["a", "b"]}})", "field 'environment.faces': expected six images");
+  expectRefused("{" + cam + R"(, "environment": {"faces": ["a", "b", "c", "d", "", "f"]}})", "field 'environment.faces[4]'");
+  expectRefused("{" + cam + R"(, "environment": {"image": "e", "faces": ["a", "b", "c", "d", "e", "f"]}})",
+                "field 'environment.faces': an environment is one image or six faces, not both");
   expectRefused("{" + cam + R"(, "effects": ["shadows", "glow"]})", "field 'effects[1]': unknown effect 'glow'");
 }
 
@@ -213,6 +217,23 @@ TEST(SceneFile, LoadSceneResolvesPathsAgainstTheScenesFolderAndNamesAMissingFile
     EXPECT_NE(std::string(e.what()).find("field 'environment.image': no such file"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find((dir / "no_such_sky.exr").string()), std::string::npos) << e.what();
   }
+  // Six faces resolve against the folder too, and a missing one is named by its index.
+  for (const char* face : {"px.exr", "nx.exr", "py.exr", "ny.exr", "pz.exr"}) std::ofstream(dir / face) << "x";
+  std::ofstream(dir / "faces.json") << R"({"camera": {"eye": [0, 0, 5], "target": [0, 0, 0]},
+      "environment": {"faces": ["px.exr", "nx.exr", "py.exr", "ny.exr", "pz.exr", "nz.exr"]}})";
+  try {
+    loadScene(dir / "faces.json");
+    ADD_FAILURE() << "a missing cube face was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("field 'environment.faces[5]': no such file '" + (dir / "nz.exr").string()),
+              std::string::npos)
+        << e.what();
+  }
+  std::ofstream(dir / "nz.exr") << "x";
+  const Scene faces = loadScene(dir / "faces.json");
+  ASSERT_EQ(faces.environment.faces.size(), 6u);
+  EXPECT_EQ(faces.environment.faces[0], (dir / "px.exr").string());
+  EXPECT_FALSE(faces.environment.procedural());
   std::filesystem::remove_all(dir);
   EXPECT_THROW(loadScene("/nonexistent/scene.json"), InputError);
   try {
