@@ -1,5 +1,6 @@
 // The meshes that scene files and the demos name "procedural:NAME": sphere, cube, torus,
-// asteroid:K (the ring's kinds), fish_slender, fish_deep and bird (the flock's species). A pack
+// asteroid:K (the ring's kinds), crystal:K (demo crystals), fish_slender, fish_deep and bird (the
+// flock's species). A pack
 // baked from one records that name as its source mesh, so the mesh can be made again wherever the
 // pack's ground truth is drawn (`render SCENE --mode mesh`).
 #pragma once

@@ -7,7 +7,7 @@ file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 # statuses, the demo's pack cache) come along.
 add_executable(boxcast_unit_tests ${unit_sources} ${PROJECT_SOURCE_DIR}/tools/bench_output.cpp
   ${PROJECT_SOURCE_DIR}/tools/cli_common.cpp ${PROJECT_SOURCE_DIR}/tools/asteroid_packs.cpp
-  ${PROJECT_SOURCE_DIR}/tools/flock_packs.cpp)
+  ${PROJECT_SOURCE_DIR}/tools/flock_packs.cpp ${PROJECT_SOURCE_DIR}/tools/demo_cache.cpp)
 target_link_libraries(boxcast_unit_tests PRIVATE
   boxcast_baker boxcast_runtime boxcast_raytrace boxcast_demo_scenes boxcast_scene_runner boxcast_shader_headers boxcast_warnings
   CLI11::CLI11 OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)

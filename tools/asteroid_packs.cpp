@@ -5,6 +5,7 @@
 
 #include "baker/bake_pack.h"
 #include "cli_common.h"
+#include "demo_cache.h"
 #include "demo_scenes/procedural_meshes.h"
 
 namespace boxcast::cli {
@@ -22,11 +23,7 @@ Pack asteroidPack(int kind, const std::filesystem::path& dir) {
   BakeSettings settings;
   settings.planar.resolution = 128;
   settings.bake_cube = false;
-  const std::string source = asteroidSource(kind);
-  const TriangleMesh mesh = asteroidMesh(kind);
-  if (std::optional<Pack> cached = cachedPackFromMesh(mesh, source, dir, settings)) return std::move(*cached);
-  std::printf("baking asteroid %d into %s\n", kind, dir.string().c_str());
-  return bakePackFromMesh(mesh, source, dir, settings);
+  return cachedDemoPack(asteroidMesh(kind), asteroidSource(kind), dir, settings);
 }
 
 }  // namespace boxcast::cli

@@ -9,6 +9,7 @@
 #include "asteroid_packs.h"
 #include "cli_common.h"
 #include "core/input_error.h"
+#include "crystal_scene.h"
 #include "flock_scene.h"
 #include "scene_flags.h"
 
@@ -36,6 +37,25 @@ void defaultFrames(const DemoOptions& o, SceneRunOptions& run) {
   if (run.window && !o.frames_flag->count()) run.frames = 0;  // until closed
 }
 
+// Glass, ice and amethyst: the effects of light through a volume, together. --effects replaces
+// the scene's own list (reflection, refraction, absorption).
+int runCrystalDemo(const DemoOptions& o) {
+  if (o.instances_flag->count()) throw InputError("--instances", "not for the crystals (a cluster of 21)");
+  if (o.boids_flag->count()) throw InputError("--boids", "only for the flock");
+  if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
+  std::vector<Pack> packs;
+  Scene scene = crystalScene(o.width, o.height, packs);
+  if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects");
+  SceneRunOptions run = o.run;
+  if (!run.window && run.out.empty()) run.out = (std::filesystem::path(buildFolder()) / "crystals.png").string();
+  defaultFrames(o, run);
+  std::printf("crystals: %zu of glass, ice and amethyst, %dx%d\n", scene.instance_sets[0].instances.size(), o.width,
+              o.height);
+  const int status = runScene(scene, run, std::move(packs));
+  if (!run.window) std::printf("image: %s\n", framePath(run.out, run.frames - 1).c_str());
+  return status;
+}
+
 int runFlockDemo(const DemoOptions& o) {
   if (o.instances_flag->count()) throw InputError("--instances", "not for the flock (its count is --boids)");
   if (o.boids < 1 || o.boids > 4000000) throw InputError("--boids", "expected 1..4000000");
@@ -60,8 +80,8 @@ int runFlockDemo(const DemoOptions& o) {
 }
 
 int runDemo(const DemoOptions& o) {
-  if (o.scene != "asteroid-ring" && o.scene != "flock")
-    throw InputError("demo", "unknown scene '" + o.scene + "' (available: asteroid-ring, flock)");
+  if (o.scene != "asteroid-ring" && o.scene != "flock" && o.scene != "crystals")
+    throw InputError("demo", "unknown scene '" + o.scene + "' (available: asteroid-ring, flock, crystals)");
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
     throw InputError("--width/--height", "expected 16..8192");
   checkSceneRunFlags(o.run);
@@ -70,6 +90,7 @@ int runDemo(const DemoOptions& o) {
       o.effects_flag->count() ? parseEffectList(o.effects, "--effects") : std::vector<std::string>{};
   checkEffectsRasterised(effects, "--effects", false);
   if (o.scene == "flock") return runFlockDemo(o);  // its scene is made in flock_scene.h
+  if (o.scene == "crystals") return runCrystalDemo(o);  // crystal_scene.h
   if (o.boids_flag->count()) throw InputError("--boids", "only for the flock (the ring's count is --instances)");
   if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
   if (o.instances < 1 || o.instances > 2000000) throw InputError("--instances", "expected 1..2000000");
@@ -114,7 +135,7 @@ int runDemo(const DemoOptions& o) {
 Runner addDemoCommand(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand("demo", "run a demo scene (default asteroid-ring)");
-  cmd->add_option("scene", o->scene, "asteroid-ring or flock");
+  cmd->add_option("scene", o->scene, "asteroid-ring, flock or crystals");
   o->instances_flag = cmd->add_option("--instances", o->instances, "asteroid-ring: number of asteroids");
   o->boids_flag = cmd->add_option("--boids", o->boids, "flock: number of fish (default 10000)");
   o->predator_flag = cmd->add_option("--predator-at", o->predator_at, "flock, headless: release the predator at this time (s)");

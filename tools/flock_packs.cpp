@@ -5,6 +5,7 @@
 #include "baker/bake_pack.h"
 #include "baker/deform.h"
 #include "cli_common.h"
+#include "demo_cache.h"
 #include "demo_scenes/procedural_meshes.h"
 
 namespace boxcast::cli {
@@ -32,11 +33,7 @@ Pack speciesPack(Species species, const std::filesystem::path& dir) {
   settings.deform = species == Species::kBird ? Deformation::kFlap : Deformation::kSwim;
   settings.frame_count = kCreatureFrames;
   settings.frames_per_second = kCreatureFps;
-  const std::string source = kProceduralPrefix + speciesName(species);
-  const TriangleMesh mesh = speciesMesh(species);
-  if (std::optional<Pack> cached = cachedPackFromMesh(mesh, source, dir, settings)) return std::move(*cached);
-  std::printf("baking %s into %s\n", speciesName(species).c_str(), dir.string().c_str());
-  return bakePackFromMesh(mesh, source, dir, settings);
+  return cachedDemoPack(speciesMesh(species), kProceduralPrefix + speciesName(species), dir, settings);
 }
 
 }  // namespace boxcast::cli
