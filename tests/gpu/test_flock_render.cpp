@@ -5,6 +5,7 @@
 // corpus' armadillo, swimming) is held to the real-mesh accuracy bar frame by frame.
 #include <algorithm>
 #include <filesystem>
+#include <string>
 
 #include <OpenImageIO/imageio.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -199,14 +200,20 @@ double iou(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
   return either ? double(both) / double(either) : 1.0;
 }
 
-class AnimatedGroundTruth : public CliFixture {};
+class AnimatedGroundTruth : public CliFixture {
+ protected:
+  // fish.pack: the slender fish baked with 8 swim frames at 8 fps.
+  void bakeSwimmingFish(int resolution) {
+    writeObj(makeFish(0), dir_ / "fish.obj");
+    ASSERT_EQ(boxcast("bake fish.obj -o fish.pack --representation planar --resolution " + std::to_string(resolution) +
+                      " --deform swim --frame-count 8 --fps 8").status, 0);
+  }
+};
 
 // The report's own check: frames 2 and 6 of the mesh render were identical while the impostor's
 // moved. Now each frame of `render --mode mesh` is the frame the impostor shows then.
 TEST_F(AnimatedGroundTruth, RenderModeMeshDrawsTheFrameShown) {
-  writeObj(makeFish(0), dir_ / "fish.obj");
-  ASSERT_EQ(boxcast("bake fish.obj -o fish.pack --representation planar --resolution 128 --deform swim "
-                    "--frame-count 8 --fps 8").status, 0);
+  bakeSwimmingFish(128);
   const std::string view = " --eye 0.4,1.6,0.9 --target 0,0,0 --width 256 --height 256 --frames 8";
   ASSERT_EQ(boxcast("render --pack fish.pack --mode mesh --out mesh_%04d.png" + view).status, 0);
   ASSERT_EQ(boxcast("render --pack fish.pack --out impostor_%04d.png" + view).status, 0);
@@ -228,9 +235,7 @@ TEST_F(AnimatedGroundTruth, RenderModeMeshDrawsTheFrameShown) {
 // An effect list without `animation` holds an animated pack still: every frame shows the frame
 // of time 0; with it, the pack plays as without a list.
 TEST_F(AnimatedGroundTruth, AnEffectListWithoutAnimationHoldsThePackStill) {
-  writeObj(makeFish(0), dir_ / "fish.obj");
-  ASSERT_EQ(boxcast("bake fish.obj -o fish.pack --representation planar --resolution 64 --deform swim "
-                    "--frame-count 8 --fps 8").status, 0);
+  bakeSwimmingFish(64);
   const std::string view = " --eye 0.4,1.6,0.9 --target 0,0,0 --width 128 --height 128 --frames 7";
   ASSERT_EQ(boxcast("render --pack fish.pack --effects self-shadowing --out still_%04d.png" + view).status, 0);
   ASSERT_EQ(boxcast("render --pack fish.pack --effects self-shadowing,animation --out play_%04d.png" + view).status,
