@@ -38,6 +38,10 @@ struct GpuPack {
   // The scene material's Beer-Lambert coefficient per world unit and channel (core/material.h:
   // density * (1 - absorption colour)); read only where the scene asks for absorption.
   glm::vec3 absorption_coefficient{0.0f};
+  // The scene material's reflectance at normal incidence (Material::normalReflectance) and index
+  // of refraction; read only where the scene asks for reflection or refraction.
+  float normal_reflectance = 0.04f;
+  float ior = 1.5f;
 };
 
 // Throws InputError naming `name` if the pack has nothing the runtime can draw as asked.

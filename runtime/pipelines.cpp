@@ -43,7 +43,7 @@ static_assert(std::size(kSearchMethods) == size_t(shader::kSearchMethodCount));
 
 // The specialization constants of every impostor pipeline, one 32-bit slot each (booleans are
 // VkBool32), in ImpostorSpecialization::values' order.
-const VkSpecializationMapEntry ImpostorSpecialization::kEntries[16] = {
+const VkSpecializationMapEntry ImpostorSpecialization::kEntries[20] = {
     {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
@@ -59,7 +59,11 @@ const VkSpecializationMapEntry ImpostorSpecialization::kEntries[16] = {
     {BC_SPEC_ABSORPTION, 12 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_ABSORPTION_R, 13 * sizeof(int32_t), sizeof(float)},
     {BC_SPEC_ABSORPTION_G, 14 * sizeof(int32_t), sizeof(float)},
-    {BC_SPEC_ABSORPTION_B, 15 * sizeof(int32_t), sizeof(float)}};
+    {BC_SPEC_ABSORPTION_B, 15 * sizeof(int32_t), sizeof(float)},
+    {BC_SPEC_REFLECTION, 16 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_NORMAL_REFLECTANCE, 17 * sizeof(int32_t), sizeof(float)},
+    {BC_SPEC_REFRACTION, 18 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_IOR, 19 * sizeof(int32_t), sizeof(float)}};
 
 Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   VkDevice device = ctx.device();
@@ -212,7 +216,9 @@ ImpostorSpecialization::ImpostorSpecialization(const ImpostorVariant& variant)
              std::bit_cast<int32_t>(variant.shadow_offset_cells), int32_t(variant.absorption),
              std::bit_cast<int32_t>(variant.absorption_coefficient.x),
              std::bit_cast<int32_t>(variant.absorption_coefficient.y),
-             std::bit_cast<int32_t>(variant.absorption_coefficient.z)} {
+             std::bit_cast<int32_t>(variant.absorption_coefficient.z), int32_t(variant.reflection),
+             std::bit_cast<int32_t>(variant.normal_reflectance), int32_t(variant.refraction),
+             std::bit_cast<int32_t>(variant.ior)} {
   info = {uint32_t(std::size(kEntries)), kEntries, sizeof(values), values};
 }
 

@@ -24,6 +24,11 @@ inline constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 // offset that leaves no acne on the test shapes, with margin (docs/results/effects.md).
 inline constexpr float kDefaultShadowOffsetCells = 2.0f;
 
+// What a variant without reflection or refraction carries for the material's F0 and index of
+// refraction (the shader's defaults): a pack's material makes no variant of its own unless asked.
+inline constexpr float kUnsetNormalReflectance = 0.04f;
+inline constexpr float kUnsetIor = 1.5f;
+
 struct ImpostorVariant {
   SearchMethod search = kDefaultSearch;
   int linear_steps = kDefaultLinearSteps;  // search_method.h: texel+secant 10 + 4
@@ -49,11 +54,17 @@ struct ImpostorVariant {
   // Per pack, with absorption: Beer-Lambert coefficient per world unit and channel, the material's
   // density * (1 - absorption colour) (packVariant sets it; 0 without absorption).
   glm::vec3 absorption_coefficient{0.0f};
+  bool reflection = false;
+  // Per pack, with reflection: the material's reflectance at normal incidence (Schlick's F0;
+  // packVariant sets it, the shader's default without reflection).
+  float normal_reflectance = kUnsetNormalReflectance;
+  bool refraction = false;
+  float ior = kUnsetIor;  // per pack, with refraction: the material's index of refraction
   auto key() const {
     return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
                     front_faces, count_fragments, cube, animated, eight_layers, caps, self_shadowing,
                     shadow_offset_cells, absorption, absorption_coefficient.x, absorption_coefficient.y,
-                    absorption_coefficient.z);
+                    absorption_coefficient.z, reflection, normal_reflectance, refraction, ior);
   }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };
@@ -69,10 +80,10 @@ struct ImpostorSpecialization {
   explicit ImpostorSpecialization(const ImpostorVariant& variant);
   ImpostorSpecialization(const ImpostorSpecialization&) = delete;
   ImpostorSpecialization& operator=(const ImpostorSpecialization&) = delete;
-  static const VkSpecializationMapEntry kEntries[16];
+  static const VkSpecializationMapEntry kEntries[20];
   // One 32-bit slot per constant: int32 or VkBool32, or a float's bits (the shadow offset and the
-  // absorption coefficients).
-  int32_t values[16];
+  // absorption coefficients, F0, the index of refraction).
+  int32_t values[20];
   VkSpecializationInfo info;
 };
 

@@ -138,7 +138,10 @@ uint32_t Renderer::addPack(const Pack& pack, glm::vec3 tint, Representation repr
 }
 
 void Renderer::setPackMaterial(uint32_t index, const Material& material) {
-  packs_.at(index).absorption_coefficient = material.absorption_density * (glm::vec3(1.0f) - material.absorption_colour);
+  GpuPack& pack = packs_.at(index);
+  pack.absorption_coefficient = material.absorption_density * (glm::vec3(1.0f) - material.absorption_colour);
+  pack.normal_reflectance = material.normalReflectance();
+  pack.ior = material.ior;
 }
 
 uint32_t Renderer::addMesh(const TriangleMesh& mesh) {

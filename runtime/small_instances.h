@@ -26,6 +26,8 @@ inline ImpostorVariant packVariant(ImpostorVariant variant, const GpuPack& pack)
   // The pack's material, only where the scene asks for absorption (else every pack shares the
   // coefficient 0 and today's pipelines).
   variant.absorption_coefficient = variant.absorption ? pack.absorption_coefficient : glm::vec3(0.0f);
+  variant.normal_reflectance = variant.reflection ? pack.normal_reflectance : kUnsetNormalReflectance;
+  variant.ior = variant.refraction ? pack.ior : kUnsetIor;
   return variant;
 }
 

@@ -49,7 +49,8 @@ std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
 }
 
 bool impostorDrawsEffect(const std::string& effect) {
-  return effect == "animation" || effect == "self-shadowing" || effect == "absorption";
+  return effect == "animation" || effect == "self-shadowing" || effect == "absorption" || effect == "reflection" ||
+         effect == "refraction";
 }
 
 void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source, bool mesh_mode) {
@@ -118,9 +119,12 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   checkSceneRunFlags(o);
   checkEffectsRasterised(scene.effects, "effects", o.packs_as_meshes);
   const bool absorption = hasEffect(scene.effects, "absorption");
-  // The impostor's absorption looks through the volume at the procedural sky (impostor_effects.glsl).
-  if (absorption && !o.packs_as_meshes && !scene.environment.image.empty())
-    throw InputError("environment.image", "absorption in --mode impostor sees only the procedural sky so far");
+  const bool reflection = hasEffect(scene.effects, "reflection"), refraction = hasEffect(scene.effects, "refraction");
+  // The impostor's absorption, reflection and refraction look up the procedural sky
+  // (impostor_effects.glsl, impostor_optics.glsl): the environment image is not on the GPU yet.
+  if ((absorption || reflection || refraction) && !o.packs_as_meshes && !scene.environment.image.empty())
+    throw InputError("environment.image", std::string(absorption ? "absorption" : reflection ? "reflection" : "refraction") +
+                                              " in --mode impostor sees only the procedural sky so far");
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");
@@ -149,6 +153,8 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   variant.occlusion_test = o.frag_depth && o.occlusion_batches > 1;
   variant.self_shadowing = hasEffect(scene.effects, "self-shadowing");
   variant.absorption = absorption;
+  variant.reflection = reflection;
+  variant.refraction = refraction;
   Renderer renderer(ctx, uint32_t(scene.width), uint32_t(scene.height), variant);
   renderer.setOcclusionBatches(o.occlusion_batches);
   PackMeshes pack_meshes;  // packs_as_meshes: each pack's source mesh in place of its impostors

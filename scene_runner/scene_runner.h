@@ -73,8 +73,9 @@ int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_p
 TriangleMesh sceneMesh(const std::string& source);
 std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& mesh);
 
-// The effects the impostor pass draws (shaders/impostor_effects.glsl): `self-shadowing` and
-// `absorption`, and `animation`, which an animated pack does by itself.
+// The effects the impostor pass draws (shaders/impostor_effects.glsl, impostor_optics.glsl):
+// `self-shadowing`, `absorption`, `reflection` and `refraction`, and `animation`, which an animated
+// pack does by itself. (`shadows` is drawn only by the ray tracer so far.)
 bool impostorDrawsEffect(const std::string& effect);
 // A scene or flag that asks for an effect the rasterising pass does not draw is refused, naming
 // `source` (the flag or field that asked), rather than rendered without it. The mesh pass

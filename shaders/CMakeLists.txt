@@ -20,7 +20,7 @@ function(boxcast_shader src symbol)
             -I${CMAKE_CURRENT_SOURCE_DIR}/shared --vn ${symbol}_spv
             -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${shared_headers} ${CMAKE_CURRENT_SOURCE_DIR}/impostor_common.glsl
-            ${CMAKE_CURRENT_SOURCE_DIR}/impostor_effects.glsl
+            ${CMAKE_CURRENT_SOURCE_DIR}/impostor_effects.glsl ${CMAKE_CURRENT_SOURCE_DIR}/impostor_optics.glsl
     COMMENT "glslang ${src} -> ${symbol}"
     VERBATIM)
   set(generated_headers ${generated_headers} ${out} PARENT_SCOPE)

@@ -30,6 +30,10 @@ layout(constant_id = BC_SPEC_ABSORPTION) const bool kAbsorption = false;
 layout(constant_id = BC_SPEC_ABSORPTION_R) const float kAbsorptionR = 0.0;
 layout(constant_id = BC_SPEC_ABSORPTION_G) const float kAbsorptionG = 0.0;
 layout(constant_id = BC_SPEC_ABSORPTION_B) const float kAbsorptionB = 0.0;
+layout(constant_id = BC_SPEC_REFLECTION) const bool kReflection = false;
+layout(constant_id = BC_SPEC_NORMAL_REFLECTANCE) const float kNormalReflectance = 0.04;
+layout(constant_id = BC_SPEC_REFRACTION) const bool kRefraction = false;
+layout(constant_id = BC_SPEC_IOR) const float kIor = 1.5;
 
 layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(std430, set = 0, binding = BC_BINDING_COUNTERS) buffer CounterBlock { uint shaded_fragments; };
@@ -212,21 +216,52 @@ float volumeCellsAlong(vec3 a_box, vec3 b_box, vec4 tile) {
   return max(max(span.x, span.y), span.z) * across;
 }
 
+// The normal and albedo texel of the surface nearest to box point p (a point the search or an
+// effect's search found inside): the nearer face of the layer pair holding it, as the searches'
+// hits pick theirs (hitLayer), over the union of layers 0..3 and 4..7.
+vec3 volumeSurfaceTexel(vec3 p_box, vec4 tile) {
+  if (kCube) {
+    vec3 q = (p_box - pack.cube_centre.xyz) * pack.cube_scale.xyz;
+    vec4 low = cubeLayersAt(cube_layers, tile, q);
+    int layer = hitLayer(low, length(q));
+    if (kEightLayers) {
+      vec4 high = cubeLayersAt(cube_layers_high, tile, q);
+      if (insideMargin(high, length(q)) > insideMargin(low, length(q))) layer = 4 + hitLayer(high, length(q));
+    }
+    CubeCoord c = cubeFaceUv(q);
+    return vec3(tile.zw + c.uv * tile.xy, float(c.face * pack.layer_info.y + layer));
+  }
+  vec3 s = toLayerSpace(p_box, pack.layer_info.x);
+  vec4 low = planarLayersAt(depth_layers, tile, s);
+  int layer = hitLayer(low, s.z);
+  if (kEightLayers) {
+    vec4 high = planarLayersAt(depth_layers_high, tile, s);
+    if (insideMargin(high, s.z) > insideMargin(low, s.z)) layer = 4 + hitLayer(high, s.z);
+  }
+  return vec3(tile.zw + s.xy * tile.xy, float(layer));
+}
+
 #include "impostor_effects.glsl"
+#include "impostor_optics.glsl"
 
 // Blinn-Phong with the baked normal and albedo at the hit; with self-shadowing, the light's part
 // dropped where the search toward the light meets the volume. With absorption the volume is
 // transparent instead (as the ray tracer takes a pack with a material): the sky behind it,
-// attenuated over the view ray's path inside.
+// attenuated over the view ray's path inside; with refraction (or reflection) too, the path bends
+// and splits (impostor_optics.glsl). With reflection alone the pack stays opaque and mirrors the
+// environment by Fresnel.
 vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale) {
   vec3 world_hit = mix(frame.eye_world.xyz, r.back_world, h.t);
   vec3 box_world = pack.box_size.xyz * abs(scale);
-  if (kAbsorption) return absorbedSky(r, h, box_world);
+  if (kAbsorption && !kRefraction && !kReflection) return absorbedSky(r, h, box_world);
   vec3 n_model = textureLod(layer_normals, h.texel, 0.0).xyz * 2.0 - 1.0;
-  vec3 albedo = textureLod(layer_albedo, h.texel, 0.0).rgb * pack.albedo.rgb;
   vec3 n_world = normalToWorld(n_model, rotation, scale);
+  if (kRefraction || kAbsorption) return transmittedLight(r, h, n_world, rotation, scale, box_world);
+  vec3 albedo = textureLod(layer_albedo, h.texel, 0.0).rgb * pack.albedo.rgb;
   vec3 to_eye = normalize(frame.eye_world.xyz - world_hit);
   vec3 light_color = frame.light_color.rgb;
   if (kSelfShadowing && selfShadowed(r, h, n_world, to_eye, rotation, scale, box_world)) light_color = vec3(0.0);
-  return shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo, light_color, frame.light_color.w);
+  vec3 lit = shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo, light_color, frame.light_color.w);
+  if (kReflection) return reflectEnvironment(lit, n_world, to_eye);
+  return lit;
 }

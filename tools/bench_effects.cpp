@@ -4,8 +4,10 @@
 // row is the median GPU frame time of --frames frames after runScene's warm-up frame (the first
 // draw of a pipeline compiles it), and the impostor pass's part of it.
 //
-// `all` is self-shadowing with absorption. With absorption a pack is transparent (as the ray
-// tracer takes it) and is not lit, so its shadow search never runs: `all` costs what absorption does.
+// `all` is every effect the impostor pass draws: self-shadowing, reflection, refraction and
+// absorption. With refraction or absorption a pack is transparent (as the ray tracer takes it) and
+// is not lit, so its shadow search never runs: `all` costs what glass that reflects, refracts and
+// absorbs does.
 #include <cstdio>
 #include <memory>
 
@@ -38,14 +40,18 @@ const EffectSet kEffectSets[] = {
     {"none", {}},
     {"self-shadowing", {"self-shadowing"}},
     {"absorption", {"absorption"}},
-    {"all", {"self-shadowing", "absorption"}},
+    {"reflection", {"reflection"}},
+    {"refraction", {"refraction"}},
+    {"all", {"self-shadowing", "reflection", "refraction", "absorption"}},
 };
 
 const glm::vec3 kRockColours[kAsteroidKinds] = {{0.8f, 0.72f, 0.64f}, {0.85f, 0.82f, 0.78f}, {0.72f, 0.64f, 0.56f}};
 
-// An ice-like material: absorption has something to absorb.
+// An ice-like material: absorption has something to absorb, refraction ice's index, reflection
+// the dielectric's Fresnel.
 Material benchMaterial() {
   Material m;
+  m.ior = 1.31f;
   m.absorption_colour = {0.55f, 0.8f, 0.95f};
   m.absorption_density = 0.6f;
   return m;
@@ -118,11 +124,11 @@ int runEffects(EffectsOptions o) {
       {"resolution", std::to_string(o.width) + "x" + std::to_string(o.height)},
       {"object", "one asteroid (128^2 planar pack, kind 0) filling most of the view, lit from the side"},
       {"ring", "demo asteroid-ring: " + std::to_string(o.ring_instances) + " asteroids and the polygon planet"},
-      {"material", "absorption colour (0.55, 0.8, 0.95), density 0.6 per world unit"},
+      {"material", "ior 1.31, absorption colour (0.55, 0.8, 0.95), density 0.6 per world unit, reflectance at normal incidence from the ior"},
       {"frames", std::to_string(o.frames) + " timed after one warm-up, median (GPU timestamps)"},
       {"march", std::string(searchMethodName(kDefaultSearch)) + " " + std::to_string(kDefaultLinearSteps) + "+" +
                     std::to_string(kDefaultRefineSteps)},
-      {"all", "self-shadowing + absorption: an absorbing pack is transparent and unlit, so no shadow search runs"},
+      {"all", "self-shadowing + reflection + refraction + absorption: a transparent pack is unlit, so no shadow search runs"},
   };
   printBenchHeader(stdout, "effects", device, settings);
   settings.insert(settings.begin(), Setting{"device", device});
@@ -155,7 +161,7 @@ int runEffects(EffectsOptions o) {
   if (!o.plot.empty()) {
     std::vector<PlotPanel> panels;
     for (const char* which : {"object", "ring"}) {
-      PlotPanel panel{std::string("ms per frame: ") + which, "effect set (0 none, 1 self-shadowing, 2 absorption, 3 all)",
+      PlotPanel panel{std::string("ms per frame: ") + which, "effect set (0 none, 1 self-shadowing, 2 absorption, 3 reflection, 4 refraction, 5 all)",
                       "ms per frame", false, false, {}, "top left"};
       PlotSeries series{"frame", {}, {}, 1, 1};
       for (size_t r = 0; r < table.rows().size(); ++r) {

@@ -124,8 +124,9 @@ Runner addDemoCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "flock: random seed");
   addImageSizeFlags(cmd, o->width, o->height);
   o->effects_flag = cmd->add_option("--effects", o->effects,
-                                    "comma-separated effects: self-shadowing, absorption (the ring), animation (which "
-                                    "animated packs do anyway); the others are drawn by render --mode raytrace");
+                                    "comma-separated effects: self-shadowing, reflection, refraction, absorption (the "
+                                    "ring), animation (which animated packs do anyway); shadows is drawn by render "
+                                    "--mode raytrace");
   o->frames_flag = addSceneRunFlags(
       cmd, o->run, "headless: image (default build/asteroid_ring.png or build/flock.png; a %04d pattern keeps every frame)");
   return [o] { return runDemo(*o); };

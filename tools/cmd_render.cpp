@@ -156,7 +156,7 @@ Runner addRenderCommand(CLI::App& app) {
   std::tie(o->width_flag, o->height_flag) = addImageSizeFlags(cmd, o->width, o->height);
   o->effects_flag = cmd->add_option("--effects", o->effects,
                                     "comma-separated effects, replacing a scene's list: self-shadowing, shadows, "
-                                    "reflection, refraction, absorption, animation (all but animation: "
+                                    "reflection, refraction, absorption, animation (shadows: "
                                     "--mode raytrace only, so far)");
   o->search_flag = cmd->add_option("--search", o->search, "search method: " + searchMethodNames() + " (default " +
                                            searchMethodName(kDefaultSearch) + ")");

@@ -48,5 +48,9 @@
 #define BC_SPEC_ABSORPTION_R 12     // float: the pack's absorption coefficient per world unit, red
 #define BC_SPEC_ABSORPTION_G 13     // float: likewise green
 #define BC_SPEC_ABSORPTION_B 14     // float: likewise blue
+#define BC_SPEC_REFLECTION 17       // bool: the environment mirrored by Schlick's Fresnel (impostor_optics.glsl)
+#define BC_SPEC_NORMAL_REFLECTANCE 18  // float: the pack's reflectance at normal incidence (Schlick's F0)
+#define BC_SPEC_REFRACTION 19       // bool: the view ray bends into the volume and out (Snell, total internal reflection)
+#define BC_SPEC_IOR 20              // float: the pack's index of refraction
 
 #endif

@@ -230,7 +230,7 @@ TEST_F(BenchCli, EffectsQuickTimesEveryEffectSetOnBothScenes) {
     EXPECT_GT(number(row, "frame_ms"), 0.0);
     EXPECT_GT(number(row, "drawn"), 0.0);
   }
-  EXPECT_EQ(cases.size(), 8u);  // object and ring; none, self-shadowing, absorption, all
+  EXPECT_EQ(cases.size(), 12u);  // object and ring; none, self-shadowing, absorption, reflection, refraction, all
 }
 
 TEST_F(BenchCli, BadFlagsAreOneLineAndExitTwoBeforeAnyWork) {

@@ -1,7 +1,8 @@
 // The impostor effects (shaders/impostor_effects.glsl) against the ray tracer of the mesh itself
 // (raytrace/ray_tracer.h): self-shadowing's shadow mask and its absence of acne, absorption's colour
 // through the volume against the tracer and the analytic chord of a sphere; and that a scene which
-// asks for no effect builds the pipelines it built before effects existed.
+// asks for no effect builds the pipelines it built before effects existed (reflection and
+// refraction: test_optics.cpp).
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -16,6 +17,7 @@
 #include "baker/mesh_loader.h"
 #include "demo_scenes/shapes.h"
 #include "raytrace/ray_tracer.h"
+#include "effects_compare.h"
 #include "render_compare.h"
 #include "runtime/vk_context.h"
 #include "sky.h"
@@ -25,45 +27,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr uint32_t kSide = 256;
 // A pixel counts as shadowed when the light's part it loses is more than this many 8-bit levels
 // over its three channels: below it a surface is turned so far from the light that it loses little
 // either way, and the two renderers' normals (baked and filtered, or interpolated) tell it apart.
 constexpr int kShadowLevels = 24;
 
-struct Images {
-  ColorImage color;
-  std::vector<float> depth;
-};
-
-// One instance of `pack` at the origin seen by `camera` under `light`; small_radius_px past the
-// instance's size sends it through the small-instance pass instead of the box pass.
-Images renderImpostor(VulkanContext& ctx, const Pack& pack, Representation representation,
-                      const ImpostorVariant& variant, const Camera& camera, const Light& light,
-                      const Material& material = {}, float small_radius_px = 0.0f) {
-  Renderer renderer(ctx, kSide, kSide, variant);
-  renderer.setSmallInstanceRadius(small_radius_px);
-  renderer.setPackMaterial(renderer.addPack(pack, glm::vec3(1.0f), representation), material);
-  const VisibleSet one = oneInstanceAtOrigin();
-  FrameInput frame;
-  frame.camera = camera;
-  frame.light = light;
-  frame.impostors = &one;
-  renderer.render(frame);
-  return {renderer.readColor(), renderer.readViewDepth()};
-}
-
-Images trace(const TriangleMesh& mesh, const Camera& camera, const Light& light, const TracedEffects& effects,
-             const Material& material = {}) {
-  TracedScene scene;
-  scene.addObject({scene.addMesh(mesh), glm::mat4(1.0f), glm::vec3(1.0f), material});
-  scene.commit();
-  TraceSettings settings;
-  settings.light = light;
-  settings.effects = effects;
-  const TracedImage image = traceImage(scene, ProceduralSky{}, settings, camera, kSide, kSide);
-  return {{kSide, kSide, image.rgba}, image.view_depth};
-}
 
 // Pixels that both images cover and that the shadowed one shows darker by more than kShadowLevels.
 std::vector<bool> shadowMask(const Images& lit, const Images& shadowed) {
@@ -107,15 +75,6 @@ double nearMatched(const std::vector<bool>& a, const std::vector<bool>& b) {
   return n ? double(matched) / double(n) : 1.0;
 }
 
-BakeSettings bakeSettings(Representation representation) {
-  BakeSettings settings;
-  settings.planar.resolution = 256;
-  settings.cube_resolution = 256;
-  settings.bake_planar = representation != Representation::cube;
-  settings.bake_cube = representation == Representation::cube;
-  settings.report = false;
-  return settings;
-}
 
 ImpostorVariant selfShadowing(float offset_cells = kDefaultShadowOffsetCells) {
   ImpostorVariant v;
@@ -131,9 +90,6 @@ Light sideLight() {
   return light;
 }
 
-std::string representationName(const ::testing::TestParamInfo<Representation>& p) {
-  return p.param == Representation::cube ? "cube" : "planar";
-}
 
 class SelfShadowing : public ::testing::TestWithParam<Representation> {};
 
@@ -202,22 +158,6 @@ TEST_P(SelfShadowing, AnimatedTorusShadowsItsFrame) {
   fs::remove_all(dir);
 }
 
-// Pixels of `image` with no background within `margin` pixels: away from the silhouette, where a
-// hit on a grazing ray stands a little off the mesh's surface in either renderer.
-std::vector<bool> interior(const Images& image, int margin) {
-  std::vector<bool> inner(image.depth.size(), false);
-  for (int y = 0; y < int(kSide); ++y)
-    for (int x = 0; x < int(kSide); ++x) {
-      bool all = true;
-      for (int dy = -margin; dy <= margin && all; ++dy)
-        for (int dx = -margin; dx <= margin && all; ++dx) {
-          const int u = x + dx, v = y + dy;
-          all = u >= 0 && v >= 0 && u < int(kSide) && v < int(kSide) && std::isfinite(image.depth[size_t(v) * kSide + u]);
-        }
-      inner[size_t(y) * kSide + x] = all;
-    }
-  return inner;
-}
 
 // A sphere casts no shadow on itself: a shadowed pixel of the impostor where the ray tracer has
 // none is acne (the shadow search finding the surface it starts from). Counted away from the
@@ -310,17 +250,6 @@ Material tintedGlass() {
   return m;
 }
 
-// Colour over the pixels both cover: the mean |difference| per channel, 8-bit levels.
-double meanColourError(const Images& a, const Images& b) {
-  double sum = 0.0;
-  size_t n = 0;
-  for (size_t p = 0; p < a.depth.size(); ++p) {
-    if (!std::isfinite(a.depth[p]) || !std::isfinite(b.depth[p])) continue;
-    for (int c = 0; c < 3; ++c) sum += std::abs(int(a.color.rgba[4 * p + c]) - int(b.color.rgba[4 * p + c]));
-    n += 3;
-  }
-  return n ? sum / double(n) : 0.0;
-}
 
 class Absorption : public ::testing::TestWithParam<Representation> {};
 
@@ -400,12 +329,21 @@ INSTANTIATE_TEST_SUITE_P(Representations, Absorption, ::testing::Values(Represen
 
 // ---- only what a scene asks for
 
+// A material whose every field differs from the shader's defaults, so that a field reaching a
+// variant it should not shows.
+Material variantsMaterial() {
+  Material m = tintedGlass();
+  m.ior = 1.3f;
+  m.reflectivity = 0.5f;
+  return m;
+}
+
 // The pipelines a frame of one planar and one cube pack builds, for a variant.
 std::set<ImpostorVariant> builtVariants(VulkanContext& ctx, const Pack& planar, const Pack& cube,
                                         const ImpostorVariant& variant) {
   Renderer renderer(ctx, 64, 64, variant);
   renderer.addPack(planar, glm::vec3(1.0f), Representation::planar);
-  renderer.setPackMaterial(renderer.addPack(cube, glm::vec3(1.0f), Representation::cube), tintedGlass());
+  renderer.setPackMaterial(renderer.addPack(cube, glm::vec3(1.0f), Representation::cube), variantsMaterial());
   VisibleSet two;
   two.instances = {{glm::vec4(-1.5f, 0, 0, 0), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)},
                    {glm::vec4(1.5f, 0, 0, 0), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 1)}};
@@ -435,12 +373,19 @@ TEST(EffectVariants, EachEffectAddsOnlyItsOwnConstants) {
   for (const ImpostorVariant& v : none) {
     EXPECT_FALSE(v.self_shadowing || v.absorption);
     EXPECT_EQ(v.absorption_coefficient, glm::vec3(0.0f)) << "a pack's material makes no variant without absorption";
+    EXPECT_FALSE(v.reflection || v.refraction);
+    EXPECT_EQ(v.normal_reflectance, kUnsetNormalReflectance) << "nor without reflection";
+    EXPECT_EQ(v.ior, kUnsetIor) << "nor without refraction";
   }
   ImpostorVariant shadowing;
   shadowing.self_shadowing = true;
   ImpostorVariant absorbing;
   absorbing.absorption = true;
-  for (const ImpostorVariant& asked : {shadowing, absorbing}) {
+  ImpostorVariant reflecting;
+  reflecting.reflection = true;
+  ImpostorVariant refracting;
+  refracting.refraction = true;
+  for (const ImpostorVariant& asked : {shadowing, absorbing, reflecting, refracting}) {
     const std::set<ImpostorVariant> with = builtVariants(ctx, planar, cube, asked);
     ASSERT_EQ(with.size(), none.size());
     auto a = none.begin();
@@ -448,9 +393,20 @@ TEST(EffectVariants, EachEffectAddsOnlyItsOwnConstants) {
       ImpostorVariant back = *b;  // the effect's own fields put back: today's variant
       EXPECT_EQ(back.self_shadowing, asked.self_shadowing);
       EXPECT_EQ(back.absorption, asked.absorption);
+      EXPECT_EQ(back.reflection, asked.reflection);
+      EXPECT_EQ(back.refraction, asked.refraction);
+      // The cube pack's material reaches its variant where its effect is asked, and only there.
+      if (back.cube) {
+        EXPECT_EQ(back.normal_reflectance, asked.reflection ? 0.5f : kUnsetNormalReflectance);
+        EXPECT_EQ(back.ior, asked.refraction ? 1.3f : kUnsetIor);
+      }
       back.self_shadowing = false;
       back.absorption = false;
       back.absorption_coefficient = glm::vec3(0.0f);
+      back.reflection = false;
+      back.refraction = false;
+      back.normal_reflectance = kUnsetNormalReflectance;
+      back.ior = kUnsetIor;
       EXPECT_FALSE(back < *a || *a < back) << "only the asked effect's constants differ";
     }
   }

@@ -140,11 +140,14 @@ TEST_F(RaytraceCli, BadEffectsMaterialsEnvironmentsAndFlagsAreNamed) {
       {"render --pack p --mode rays --out x.png", "boxcast: --mode: expected impostor, mesh or raytrace"},
       // an effect the rasterising pass does not draw is refused when asked for, not ignored
       {"render scene.json --out x.png", "scene.json: field 'effects': effect 'shadows' is drawn only by render --mode raytrace"},
-      {"render plain.json --out x.png --effects reflection", "boxcast: --effects: effect 'reflection' is drawn only by"},
-      {"render --pack p --out x.png --effects refraction", "boxcast: --effects: effect 'refraction' is drawn only by"},
+      {"render plain.json --out x.png --effects shadows", "boxcast: --effects: effect 'shadows' is drawn only by"},
+      {"render --pack p --mode mesh --out x.png --effects reflection", "effect 'reflection' is drawn by --mode impostor and raytrace, not by --mode mesh"},
+      // the impostor's reflection and refraction see the procedural sky only, so far
+      {"render junk_env.json --out x.png --effects reflection", "environment.image: reflection in --mode impostor sees only the procedural sky"},
+      {"render junk_env.json --out x.png --effects refraction,absorption", "environment.image: absorption in --mode impostor sees only the procedural sky"},
       {"render --pack p --mode mesh --out x.png --effects absorption,animation", "boxcast: --effects: effect 'absorption'"},
       {"render --pack p --mode mesh --out x.png --effects self-shadowing", "effect 'self-shadowing' is drawn by --mode impostor and raytrace, not by --mode mesh"},
-      {"demo --effects reflection", "boxcast: --effects: effect 'reflection' is drawn only by"},
+      {"demo --effects shadows", "boxcast: --effects: effect 'shadows' is drawn only by"},
       {"demo flock --effects self-shadowing", "boxcast: --effects: the flock demo draws no 'self-shadowing'"},
       {"demo flock --effects shadows", "boxcast: --effects: effect 'shadows'"},
       {"demo --effects glow", "boxcast: --effects: unknown effect 'glow'"},

@@ -1,0 +1,98 @@
+// What the impostor effects' tests share (tests/gpu/test_effects.cpp, test_optics.cpp): one
+// instance of a pack rendered by the impostor pass, the same scene traced by the CPU ray tracer of
+// the mesh, and the measures that compare the two images.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "baker/bake_pack.h"
+#include "raytrace/ray_tracer.h"
+#include "render_compare.h"
+#include "runtime/vk_context.h"
+
+namespace boxcast::test {
+
+constexpr uint32_t kSide = 256;
+
+struct Images {
+  ColorImage color;
+  std::vector<float> depth;
+};
+
+// One instance of `pack` at the origin seen by `camera` under `light`; small_radius_px past the
+// instance's size sends it through the small-instance pass instead of the box pass.
+inline Images renderImpostor(VulkanContext& ctx, const Pack& pack, Representation representation,
+                      const ImpostorVariant& variant, const Camera& camera, const Light& light,
+                      const Material& material = {}, float small_radius_px = 0.0f) {
+  Renderer renderer(ctx, kSide, kSide, variant);
+  renderer.setSmallInstanceRadius(small_radius_px);
+  renderer.setPackMaterial(renderer.addPack(pack, glm::vec3(1.0f), representation), material);
+  const VisibleSet one = oneInstanceAtOrigin();
+  FrameInput frame;
+  frame.camera = camera;
+  frame.light = light;
+  frame.impostors = &one;
+  renderer.render(frame);
+  return {renderer.readColor(), renderer.readViewDepth()};
+}
+
+inline Images trace(const TriangleMesh& mesh, const Camera& camera, const Light& light, const TracedEffects& effects,
+             const Material& material = {}) {
+  TracedScene scene;
+  scene.addObject({scene.addMesh(mesh), glm::mat4(1.0f), glm::vec3(1.0f), material});
+  scene.commit();
+  TraceSettings settings;
+  settings.light = light;
+  settings.effects = effects;
+  const TracedImage image = traceImage(scene, ProceduralSky{}, settings, camera, kSide, kSide);
+  return {{kSide, kSide, image.rgba}, image.view_depth};
+}
+
+inline BakeSettings bakeSettings(Representation representation) {
+  BakeSettings settings;
+  settings.planar.resolution = 256;
+  settings.cube_resolution = 256;
+  settings.bake_planar = representation != Representation::cube;
+  settings.bake_cube = representation == Representation::cube;
+  settings.report = false;
+  return settings;
+}
+
+inline std::string representationName(const ::testing::TestParamInfo<Representation>& p) {
+  return p.param == Representation::cube ? "cube" : "planar";
+}
+
+// Pixels of `image` with no background within `margin` pixels: away from the silhouette, where a
+// hit on a grazing ray stands a little off the mesh's surface in either renderer.
+inline std::vector<bool> interior(const Images& image, int margin) {
+  std::vector<bool> inner(image.depth.size(), false);
+  for (int y = 0; y < int(kSide); ++y)
+    for (int x = 0; x < int(kSide); ++x) {
+      bool all = true;
+      for (int dy = -margin; dy <= margin && all; ++dy)
+        for (int dx = -margin; dx <= margin && all; ++dx) {
+          const int u = x + dx, v = y + dy;
+          all = u >= 0 && v >= 0 && u < int(kSide) && v < int(kSide) && std::isfinite(image.depth[size_t(v) * kSide + u]);
+        }
+      inner[size_t(y) * kSide + x] = all;
+    }
+  return inner;
+}
+
+// Colour over the pixels both cover: the mean |difference| per channel, 8-bit levels.
+inline double meanColourError(const Images& a, const Images& b) {
+  double sum = 0.0;
+  size_t n = 0;
+  for (size_t p = 0; p < a.depth.size(); ++p) {
+    if (!std::isfinite(a.depth[p]) || !std::isfinite(b.depth[p])) continue;
+    for (int c = 0; c < 3; ++c) sum += std::abs(int(a.color.rgba[4 * p + c]) - int(b.color.rgba[4 * p + c]));
+    n += 3;
+  }
+  return n ? sum / double(n) : 0.0;
+}
+
+}  // namespace boxcast::test

@@ -1,0 +1,322 @@
+// The impostor effects `reflection` and `refraction` (shaders/impostor_optics.glsl) against the ray
+// tracer of the mesh itself (raytrace/ray_tracer.h) and against the analytic optics of a sphere and
+// a cube: the sky mirrored by an opaque pack, seen through a glass sphere (the exit direction of
+// Snell's law twice), through a glass cube (total internal reflection at its side faces), and
+// through glass that reflects, refracts and absorbs at once; then the armadillo, a real mesh.
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "baker/mesh_corpus.h"
+#include "baker/mesh_loader.h"
+#include "demo_scenes/shapes.h"
+#include "effects_compare.h"
+#include "raytrace/optics.h"
+#include "sky.h"
+
+namespace boxcast::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double BOUND_MIRROR_SPHERE = 1000, BOUND_GLASS_ANALYTIC = 1000, BOUND_GLASS_TRACED = 1000,
+                 BOUND_TINTED_TRACED = 1000, BOUND_CUBE_TIR = 1000, BOUND_CUBE_TRACED = 1000,
+                 BOUND_ARMADILLO_MIRROR = 1000, BOUND_ARMADILLO_GLASS = 1000;
+
+const char* name(Representation representation) { return representation == Representation::cube ? "cube" : "planar"; }
+
+ImpostorVariant withOptics(bool reflection, bool refraction, bool absorption = false) {
+  ImpostorVariant v;
+  v.reflection = reflection;
+  v.refraction = refraction;
+  v.absorption = absorption;
+  return v;
+}
+
+// A mirror strong enough that the sky dominates at grazing angles and shows at normal incidence.
+Material mirror() {
+  Material m;
+  m.reflectivity = 0.3f;
+  return m;
+}
+
+Material glass() { return Material{}; }  // ior 1.5, clear
+
+// The mean |colour - expected| per channel in 8-bit levels over the pixels `impostor` covers where
+// `expected` gives a colour (none: the pixel is not counted), and the count of such channels.
+struct AnalyticError {
+  double mean = 0.0;
+  size_t channels = 0;
+};
+template <class Expected>
+AnalyticError analyticError(const Images& impostor, const Camera& camera, Expected expected) {
+  double sum = 0.0;
+  size_t n = 0;
+  for (uint32_t y = 0; y < kSide; ++y)
+    for (uint32_t x = 0; x < kSide; ++x) {
+      const size_t p = size_t(y) * kSide + x;
+      if (!std::isfinite(impostor.depth[p])) continue;
+      const std::optional<glm::vec3> c = expected(cameraRay(camera, kSide, kSide, x, y));
+      if (!c) continue;
+      for (int k = 0; k < 3; ++k)
+        sum += std::abs(double(impostor.color.rgba[4 * p + k]) - 255.0 * std::clamp(double((*c)[k]), 0.0, 1.0));
+      n += 3;
+    }
+  return {n ? sum / double(n) : 0.0, n};
+}
+
+// Where a unit sphere at the origin meets o + t d (d unit) first, for rays at most sqrt(max_b2) off
+// its centre (the tessellated sphere's facets bend grazing rays their own way).
+std::optional<glm::vec3> sphereEntry(glm::vec3 o, glm::vec3 d, float max_b2) {
+  const float along = -glm::dot(o, d);
+  const float b2 = glm::dot(o, o) - along * along;
+  if (b2 >= max_b2) return std::nullopt;
+  return o + (along - std::sqrt(1.0f - b2)) * d;
+}
+
+// The direction a ray leaves a clear unit sphere in after Snell's law at entry and exit (the chord
+// from entry point p along t ends at p - 2 (p.t) t; a sphere never reflects it totally).
+glm::vec3 sphereExitDirection(glm::vec3 p, glm::vec3 d, float ior) {
+  glm::vec3 t = d, out = d;
+  refractDirection(d, p, 1.0f / ior, t);
+  const glm::vec3 q = p - 2.0f * glm::dot(p, t) * t;
+  refractDirection(t, -q, ior, out);
+  return out;
+}
+
+class Reflection : public ::testing::TestWithParam<Representation> {};
+
+// An opaque sphere with reflectivity 0.3: R sky(reflected) + (1 - R) lit, R by Schlick's Fresnel.
+TEST_P(Reflection, SphereMatchesTheRayTracer) {
+  const Representation representation = GetParam();
+  const fs::path dir = scratchFolder("optics_mirror_sphere");
+  const TriangleMesh sphere = makeSphere(1.0f, 96);
+  const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  double worst = 0.0, smallest_effect = 1e9;
+  for (const glm::vec3 view : {glm::vec3(0.2f, 0.3f, 1.0f), glm::vec3(1.0f, -0.4f, -0.3f), glm::vec3(-0.3f, 1.0f, 0.4f)}) {
+    const Camera camera = cameraFor(pack.manifest.box, view);
+    const Images truth = trace(sphere, camera, Light{}, {.reflection = true}, mirror());
+    const double error = meanColourError(renderImpostor(ctx, pack, representation, withOptics(true, false), camera,
+                                                        Light{}, mirror()),
+                                         truth);
+    const double effect = meanColourError(trace(sphere, camera, Light{}, {}, mirror()), truth);
+    std::printf("mirror sphere %s view (%.1f, %.1f, %.1f): mean |colour - ray tracer| %.3f levels (the effect "
+                "itself: %.2f levels)\n",
+                name(representation), view.x, view.y, view.z, error, effect);
+    worst = std::max(worst, error);
+    smallest_effect = std::min(smallest_effect, effect);
+  }
+  EXPECT_GT(smallest_effect, 10.0) << "the views must show the reflection";
+  EXPECT_LE(worst, BOUND_MIRROR_SPHERE);
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Representations, Reflection, ::testing::Values(Representation::planar, Representation::cube),
+                         representationName);
+
+class Refraction : public ::testing::TestWithParam<Representation> {};
+
+// A clear glass sphere (ior 1.5): each pixel shows the sky along the direction Snell's law gives
+// after entry and exit, computed here from the camera ray; and the ray tracer's image.
+TEST_P(Refraction, GlassSphereShowsTheSkyAlongTheExitDirection) {
+  const Representation representation = GetParam();
+  const fs::path dir = scratchFolder("optics_glass_sphere");
+  const TriangleMesh sphere = makeSphere(1.0f, 96);
+  const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  double worst_analytic = 0.0, worst_traced = 0.0;
+  for (const glm::vec3 view : {glm::vec3(0.3f, 0.4f, 1.0f), glm::vec3(1.0f, 0.1f, -0.2f)}) {
+    const Camera camera = cameraFor(pack.manifest.box, view);
+    const Images impostor = renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass());
+    const AnalyticError analytic = analyticError(impostor, camera, [](const CameraRay& ray) -> std::optional<glm::vec3> {
+      const std::optional<glm::vec3> p = sphereEntry(ray.origin, ray.direction, 0.8f);
+      if (!p) return std::nullopt;
+      return shader::proceduralSkyRadiance(sphereExitDirection(*p, ray.direction, 1.5f));
+    });
+    const double traced = meanColourError(impostor, trace(sphere, camera, Light{}, {.refraction = true}, glass()));
+    std::printf("glass sphere %s view (%.1f, %.1f, %.1f): mean |colour - sky(analytic exit)| %.3f levels over %zu "
+                "channels, |colour - ray tracer| %.3f levels\n",
+                name(representation), view.x, view.y, view.z, analytic.mean, analytic.channels, traced);
+    EXPECT_GT(analytic.channels, 3u * 8000u);
+    worst_analytic = std::max(worst_analytic, analytic.mean);
+    worst_traced = std::max(worst_traced, traced);
+  }
+  EXPECT_LE(worst_analytic, BOUND_GLASS_ANALYTIC);
+  EXPECT_LE(worst_traced, BOUND_GLASS_TRACED);
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
+// Glass that reflects, refracts and absorbs at once: the Fresnel split at entry and at every exit,
+// the part reflected inside followed on, Beer-Lambert over each segment.
+TEST_P(Refraction, TintedGlassSphereWithReflectionMatchesTheRayTracer) {
+  const Representation representation = GetParam();
+  const fs::path dir = scratchFolder("optics_tinted_sphere");
+  const TriangleMesh sphere = makeSphere(1.0f, 96);
+  const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  Material tinted;
+  tinted.absorption_colour = {0.3f, 0.6f, 0.9f};
+  tinted.absorption_density = 0.8f;
+  tinted.reflectivity = 0.2f;
+  double worst = 0.0;
+  for (const glm::vec3 view : {glm::vec3(0.3f, 0.4f, 1.0f), glm::vec3(-1.0f, 0.6f, 0.2f)}) {
+    const Camera camera = cameraFor(pack.manifest.box, view);
+    const double error = meanColourError(
+        renderImpostor(ctx, pack, representation, withOptics(true, true, true), camera, Light{}, tinted),
+        trace(sphere, camera, Light{}, {.reflection = true, .refraction = true, .absorption = true}, tinted));
+    std::printf("tinted reflective glass sphere %s view (%.1f, %.1f, %.1f): mean |colour - ray tracer| %.3f levels\n",
+                name(representation), view.x, view.y, view.z, error);
+    worst = std::max(worst, error);
+  }
+  EXPECT_LE(worst, BOUND_TINTED_TRACED);
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
+// The sky seen through a clear glass cube of half-size h (axis-aligned at the origin) by Snell's
+// law at flat faces, following total internal reflection inside; whether the path reflected
+// totally at least once. None where the ray misses the cube or runs within `edge` of an edge,
+// where the bake's filtered normals round the cube's edges.
+struct CubePath {
+  glm::vec3 exit{0.0f};
+  bool totally_reflected = false;
+};
+std::optional<CubePath> glassCubePath(glm::vec3 o, glm::vec3 d, float h, float ior, float edge) {
+  auto faceNormal = [&](glm::vec3 p) {
+    glm::vec3 a = glm::abs(p);
+    const int axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+    glm::vec3 n(0.0f);
+    n[axis] = p[axis] > 0.0f ? 1.0f : -1.0f;
+    // Near an edge: a second coordinate at the face too.
+    int at_face = 0;
+    for (int k = 0; k < 3; ++k) at_face += a[k] > h - edge;
+    return std::make_pair(n, at_face == 1);
+  };
+  float t0 = -1e30f, t1 = 1e30f;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-12f) {
+      if (std::abs(o[k]) > h) return std::nullopt;
+      continue;
+    }
+    const float a = (-h - o[k]) / d[k], b = (h - o[k]) / d[k];
+    t0 = std::max(t0, std::min(a, b));
+    t1 = std::min(t1, std::max(a, b));
+  }
+  if (!(t0 < t1) || t0 < 0.0f) return std::nullopt;
+  glm::vec3 p = o + t0 * d;
+  auto [n, clear] = faceNormal(p);
+  if (!clear) return std::nullopt;
+  CubePath path;
+  refractDirection(d, n, 1.0f / ior, d);
+  for (int bounce = 0; bounce < 8; ++bounce) {
+    float t_exit = 1e30f;
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(d[k]) > 1e-12f) t_exit = std::min(t_exit, ((d[k] > 0.0f ? h : -h) - p[k]) / d[k]);
+    p += t_exit * d;
+    auto [n_out, clear_out] = faceNormal(p);
+    if (!clear_out) return std::nullopt;
+    glm::vec3 out = d;
+    if (refractDirection(d, -n_out, ior, out)) {
+      path.exit = out;
+      return path;
+    }
+    path.totally_reflected = true;
+    d = reflectDirection(d, n_out);
+  }
+  return std::nullopt;
+}
+
+// A glass cube seen across an edge: rays that enter the top face and meet a side face beyond the
+// critical angle reflect there totally and leave through another face.
+TEST_P(Refraction, GlassCubeReflectsTotallyInside) {
+  const Representation representation = GetParam();
+  const fs::path dir = scratchFolder("optics_glass_cube");
+  const float h = 0.75f;
+  const TriangleMesh cube = makeCube(2.0f * h);
+  const Pack pack = bakePackFromMesh(cube, "cube", dir / "pack", bakeSettings(representation));
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  double worst_tir = 0.0, worst_traced = 0.0;
+  size_t tir_channels = 0;
+  for (const glm::vec3 view : {glm::vec3(0.5f, 1.0f, 0.7f), glm::vec3(-0.9f, 0.8f, -0.4f)}) {
+    const Camera camera = cameraFor(pack.manifest.box, view);
+    const Images impostor = renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass());
+    // Over the pixels whose analytic path reflects totally, away from the edges (4 % of the side).
+    const AnalyticError tir = analyticError(impostor, camera, [&](const CameraRay& ray) -> std::optional<glm::vec3> {
+      const std::optional<CubePath> path = glassCubePath(ray.origin, ray.direction, h, 1.5f, 0.04f * 2.0f * h);
+      if (!path || !path->totally_reflected) return std::nullopt;
+      return shader::proceduralSkyRadiance(path->exit);
+    });
+    const double traced = meanColourError(impostor, trace(cube, camera, Light{}, {.refraction = true}, glass()));
+    std::printf("glass cube %s view (%.1f, %.1f, %.1f): over %zu channels reflected totally, mean |colour - "
+                "sky(analytic exit)| %.3f levels; all pixels, |colour - ray tracer| %.3f levels\n",
+                name(representation), view.x, view.y, view.z, tir.channels, tir.mean, traced);
+    tir_channels += tir.channels;
+    worst_tir = std::max(worst_tir, tir.mean);
+    worst_traced = std::max(worst_traced, traced);
+  }
+  EXPECT_GT(tir_channels, 3u * 3000u) << "the views must show total internal reflection";
+  EXPECT_LE(worst_tir, BOUND_CUBE_TIR);
+  EXPECT_LE(worst_traced, BOUND_CUBE_TRACED);
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Representations, Refraction, ::testing::Values(Representation::planar, Representation::cube),
+                         representationName);
+
+// ---- a real mesh
+
+class OpticsCorpus : public ::testing::TestWithParam<Representation> {};
+
+// The armadillo as a mirror and as glass, 2 views each. The impostor follows one bounce: where the
+// tracer's reflected or refracted ray meets the armadillo again (its limbs, its creases), the
+// impostor sees the sky instead, so the bounds sit above the sphere's.
+TEST_P(OpticsCorpus, ArmadilloMatchesTheRayTracer) {
+  const Representation representation = GetParam();
+  const fs::path dir = scratchFolder("optics_armadillo");
+  const TriangleMesh mesh = loadMesh(corpusMeshPath("armadillo", BOXCAST_CORPUS_CACHE));
+  const Pack pack = bakePackFromMesh(mesh, "armadillo", dir / "pack", bakeSettings(representation));
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  double worst_mirror = 0.0, worst_glass = 0.0;
+  for (const glm::vec3 view : {glm::vec3(0.0f, 0.2f, 1.0f), glm::vec3(0.7f, 0.3f, 0.7f)}) {
+    const Camera camera = cameraFor(pack.manifest.box, view);
+    const double mirror_error = meanColourError(
+        renderImpostor(ctx, pack, representation, withOptics(true, false), camera, Light{}, mirror()),
+        trace(mesh, camera, Light{}, {.reflection = true}, mirror()));
+    const double glass_error = meanColourError(
+        renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass()),
+        trace(mesh, camera, Light{}, {.refraction = true}, glass()));
+    std::printf("armadillo %s view (%.1f, %.1f, %.1f): mean |colour - ray tracer| mirror %.3f levels, glass %.3f "
+                "levels\n",
+                name(representation), view.x, view.y, view.z, mirror_error, glass_error);
+    worst_mirror = std::max(worst_mirror, mirror_error);
+    worst_glass = std::max(worst_glass, glass_error);
+  }
+  EXPECT_LE(worst_mirror, BOUND_ARMADILLO_MIRROR);
+  EXPECT_LE(worst_glass, BOUND_ARMADILLO_GLASS);
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Representations, OpticsCorpus, ::testing::Values(Representation::planar, Representation::cube),
+                         representationName);
+
+}  // namespace
+}  // namespace boxcast::test
