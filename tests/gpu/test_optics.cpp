@@ -23,9 +23,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double BOUND_MIRROR_SPHERE = 1000, BOUND_GLASS_ANALYTIC = 1000, BOUND_GLASS_TRACED = 1000,
-                 BOUND_TINTED_TRACED = 1000, BOUND_CUBE_TIR = 1000, BOUND_CUBE_TRACED = 1000,
-                 BOUND_ARMADILLO_MIRROR = 1000, BOUND_ARMADILLO_GLASS = 1000;
+// A bound on a mean colour error (8-bit levels) for each representation: the planar bake places a
+// surface steep to its axis less well than the cube map does, and its normals there are coarser.
+struct Bound {
+  double planar, cube;
+  double operator()(Representation r) const { return r == Representation::cube ? cube : planar; }
+};
 
 const char* name(Representation representation) { return representation == Representation::cube ? "cube" : "planar"; }
 
@@ -114,7 +117,9 @@ TEST_P(Reflection, SphereMatchesTheRayTracer) {
     smallest_effect = std::min(smallest_effect, effect);
   }
   EXPECT_GT(smallest_effect, 10.0) << "the views must show the reflection";
-  EXPECT_LE(worst, BOUND_MIRROR_SPHERE);
+  // Seen: planar 0.50-0.61, cube 0.25-0.30 levels.
+  constexpr Bound kMirrorSphere{0.8, 0.4};
+  EXPECT_LE(worst, kMirrorSphere(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
 }
@@ -151,8 +156,12 @@ TEST_P(Refraction, GlassSphereShowsTheSkyAlongTheExitDirection) {
     worst_analytic = std::max(worst_analytic, analytic.mean);
     worst_traced = std::max(worst_traced, traced);
   }
-  EXPECT_LE(worst_analytic, BOUND_GLASS_ANALYTIC);
-  EXPECT_LE(worst_traced, BOUND_GLASS_TRACED);
+  // Seen: against the analytic exit planar 0.39-0.69, cube 0.36-0.39 levels (the tessellated
+  // sphere's facets, which the tracer sees too, bend a little differently); against the tracer
+  // planar 1.06-2.37, cube 0.70-0.88.
+  constexpr Bound kGlassAnalytic{0.9, 0.5}, kGlassTraced{3.0, 1.2};
+  EXPECT_LE(worst_analytic, kGlassAnalytic(representation));
+  EXPECT_LE(worst_traced, kGlassTraced(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
 }
@@ -181,7 +190,9 @@ TEST_P(Refraction, TintedGlassSphereWithReflectionMatchesTheRayTracer) {
                 name(representation), view.x, view.y, view.z, error);
     worst = std::max(worst, error);
   }
-  EXPECT_LE(worst, BOUND_TINTED_TRACED);
+  // Seen: planar 0.80-1.32, cube 0.37 levels.
+  constexpr Bound kTintedTraced{1.7, 0.5};
+  EXPECT_LE(worst, kTintedTraced(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
 }
@@ -270,8 +281,12 @@ TEST_P(Refraction, GlassCubeReflectsTotallyInside) {
     worst_traced = std::max(worst_traced, traced);
   }
   EXPECT_GT(tir_channels, 3u * 3000u) << "the views must show total internal reflection";
-  EXPECT_LE(worst_tir, BOUND_CUBE_TIR);
-  EXPECT_LE(worst_traced, BOUND_CUBE_TRACED);
+  // Seen: over the totally reflected pixels planar 2.8-7.6, cube 0.7-6.6 levels; against the
+  // tracer, every pixel, planar 3.0-6.4, cube 1.0-5.0. A path that meets a face near an edge, where
+  // the bake's normals round it, leaves through another face: few pixels, large errors.
+  constexpr Bound kCubeTir{9.0, 8.0}, kCubeTraced{8.0, 6.0};
+  EXPECT_LE(worst_tir, kCubeTir(representation));
+  EXPECT_LE(worst_traced, kCubeTraced(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
 }
@@ -300,17 +315,23 @@ TEST_P(OpticsCorpus, ArmadilloMatchesTheRayTracer) {
     const double mirror_error = meanColourError(
         renderImpostor(ctx, pack, representation, withOptics(true, false), camera, Light{}, mirror()),
         trace(mesh, camera, Light{}, {.reflection = true}, mirror()));
+    const Images traced_glass = trace(mesh, camera, Light{}, {.refraction = true}, glass());
     const double glass_error = meanColourError(
-        renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass()),
-        trace(mesh, camera, Light{}, {.refraction = true}, glass()));
-    std::printf("armadillo %s view (%.1f, %.1f, %.1f): mean |colour - ray tracer| mirror %.3f levels, glass %.3f "
-                "levels\n",
-                name(representation), view.x, view.y, view.z, mirror_error, glass_error);
+        renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass()), traced_glass);
+    const Images traced_plain = trace(mesh, camera, Light{}, {}, mirror());
+    const double mirror_effect = meanColourError(traced_plain, trace(mesh, camera, Light{}, {.reflection = true}, mirror()));
+    const double glass_effect = meanColourError(traced_plain, traced_glass);
+    std::printf("armadillo %s view (%.1f, %.1f, %.1f): mean |colour - ray tracer| mirror %.3f levels (the effect "
+                "itself %.2f), glass %.3f levels (the effect itself %.2f)\n",
+                name(representation), view.x, view.y, view.z, mirror_error, mirror_effect, glass_error, glass_effect);
     worst_mirror = std::max(worst_mirror, mirror_error);
     worst_glass = std::max(worst_glass, glass_error);
   }
-  EXPECT_LE(worst_mirror, BOUND_ARMADILLO_MIRROR);
-  EXPECT_LE(worst_glass, BOUND_ARMADILLO_GLASS);
+  // Seen: mirror planar 3.2-5.2, cube 3.2-3.7 levels; glass planar 26-31, cube 23-25 levels
+  // (against the size of the effect itself, printed above).
+  constexpr Bound kArmadilloMirror{6.5, 4.5}, kArmadilloGlass{35.0, 28.0};
+  EXPECT_LE(worst_mirror, kArmadilloMirror(representation));
+  EXPECT_LE(worst_glass, kArmadilloGlass(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
 }
