@@ -33,6 +33,9 @@ vec3 reflectEnvironment(vec3 lit, vec3 n_world, vec3 to_eye) {
 // Segments of a path inside the volume that are followed (each ends at an exit, where it leaves or
 // is reflected back in); what is still inside after them is lost, as past the tracer's bounce limit.
 const int kInsideSegments = 6;
+// A path whose share of the pixel falls below this is not followed (the tracer's kNegligibleWeight:
+// less than a tenth of an 8-bit level), so partial reflection inside does not run every segment.
+const float kNegligibleWeight = 1e-4;
 // Bisections of the bracket [last inside sample, first outside sample] around an exit.
 const int kExitRefineSteps = 10;
 
@@ -68,11 +71,15 @@ vec3 exitNormal(vec3 x_box, vec4 tile, vec4 rotation, vec3 scale) {
   return abs(dot(baked, gradient)) >= kNormalAgreement ? baked : gradient;
 }
 
-// Where the box segment a -> b first leaves the volume, a inside: the first sample outside (samples
-// a depth cell apart at the default step setting, as insideFraction spaces them), then bisection
-// down to the last inside point of the bracket. Returns b when the segment stays inside to the box.
-vec3 volumeExit(vec3 a_box, vec3 b_box, vec4 tile) {
+// Where the box segment a -> b first leaves the volume, a inside: the first sample outside, then
+// bisection down to the last inside point of the bracket. Returns b when the segment stays inside
+// to the box. Samples are a depth cell apart at the default step setting (as insideFraction spaces
+// them), or the view search's resolved part of a pixel (kPixelCellFraction of `footprint`, world;
+// 0: no pixel bound) where that is coarser: an instance a few pixels wide would otherwise march its
+// whole bake resolution at every bounce.
+vec3 volumeExit(vec3 a_box, vec3 b_box, vec4 tile, vec3 box_world, float footprint) {
   float cells = volumeCellsAlong(a_box, b_box, tile);
+  if (footprint > 0.0) cells = min(cells, length((b_box - a_box) * box_world) / (kPixelCellFraction * footprint));
   int n = clamp(int(ceil(cells * float(kLinearSteps) / kTexelStepUnit)), 1, kTexelMaxSamples);
   float dt = 1.0 / float(n);
   for (int i = 1; i <= n; ++i) {
@@ -108,9 +115,11 @@ vec3 transmittedLight(ImpostorRay r, ImpostorHit h, vec3 n_world, vec4 rotation,
   vec3 coefficient = vec3(kAbsorptionR, kAbsorptionG, kAbsorptionB);
   vec3 weight = vec3(1.0 - reflectance);
   vec3 p_box = mix(r.eye_box, r.back_box, h.t);  // a sample the search found inside
+  float footprint = frame.viewport.w * length(mix(frame.eye_world.xyz, r.back_world, h.t) - frame.eye_world.xyz);
   for (int segment = 0; segment < kInsideSegments; ++segment) {
+    if (max(weight.r, max(weight.g, weight.b)) < kNegligibleWeight) break;
     vec3 d_box = directionToBox(d, rotation, scale);
-    vec3 x_box = volumeExit(p_box, p_box + boxExitT(p_box, d_box) * d_box, h.tile);
+    vec3 x_box = volumeExit(p_box, p_box + boxExitT(p_box, d_box) * d_box, h.tile, box_world, footprint);
     if (kAbsorption) weight *= exp(-coefficient * length((x_box - p_box) * box_world));
     // The exit face seen from inside: its normal against d.
     vec3 n_in = exitNormal(x_box, h.tile, rotation, scale);
