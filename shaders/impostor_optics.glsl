@@ -82,18 +82,23 @@ vec3 volumeExit(vec3 a_box, vec3 b_box, vec4 tile, vec3 box_world, float footpri
   if (footprint > 0.0) cells = min(cells, length((b_box - a_box) * box_world) / (kPixelCellFraction * footprint));
   int n = clamp(int(ceil(cells * float(kLinearSteps) / kTexelStepUnit)), 1, kTexelMaxSamples);
   float dt = 1.0 / float(n);
+  float t_out = 2.0;
   for (int i = 1; i <= n; ++i) {
-    float t_out = float(i) * dt;
-    if (volumeMarginAt(mix(a_box, b_box, t_out), tile) >= 0.0) continue;
-    float t_in = t_out - dt;
-    for (int k = 0; k < kExitRefineSteps; ++k) {
-      float t_mid = 0.5 * (t_in + t_out);
-      if (volumeMarginAt(mix(a_box, b_box, t_mid), tile) >= 0.0) t_in = t_mid;
-      else t_out = t_mid;
+    if (volumeMarginAt(mix(a_box, b_box, float(i) * dt), tile) < 0.0) {
+      t_out = float(i) * dt;
+      break;
     }
-    return mix(a_box, b_box, t_in);
   }
-  return b_box;
+  if (t_out > 1.0) return b_box;
+  // After the loop, not inside it: lanes that find their exit at different samples then bisect
+  // together instead of one after another.
+  float t_in = t_out - dt;
+  for (int k = 0; k < kExitRefineSteps; ++k) {
+    float t_mid = 0.5 * (t_in + t_out);
+    if (volumeMarginAt(mix(a_box, b_box, t_mid), tile) >= 0.0) t_in = t_mid;
+    else t_out = t_mid;
+  }
+  return mix(a_box, b_box, t_in);
 }
 
 // The colour a transparent pack shows at the view ray's entry hit (the tracer's surface() for an
