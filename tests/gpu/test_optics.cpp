@@ -4,6 +4,7 @@
 // Snell's law twice), through a glass cube (total internal reflection at its side faces), and
 // through glass that reflects, refracts and absorbs at once; then the armadillo, a real mesh.
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "baker/deform.h"
 #include "baker/mesh_corpus.h"
 #include "baker/mesh_loader.h"
 #include "demo_scenes/shapes.h"
@@ -142,18 +144,22 @@ TEST_P(Refraction, GlassSphereShowsTheSkyAlongTheExitDirection) {
   double worst_analytic = 0.0, worst_traced = 0.0;
   for (const glm::vec3 view : {glm::vec3(0.3f, 0.4f, 1.0f), glm::vec3(1.0f, 0.1f, -0.2f)}) {
     const Camera camera = cameraFor(pack.manifest.box, view);
-    const Images impostor = renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass());
-    const AnalyticError analytic = analyticError(impostor, camera, [](const CameraRay& ray) -> std::optional<glm::vec3> {
+    auto exitSky = [](const CameraRay& ray) -> std::optional<glm::vec3> {
       const std::optional<glm::vec3> p = sphereEntry(ray.origin, ray.direction, 0.8f);
       if (!p) return std::nullopt;
       return shader::proceduralSkyRadiance(sphereExitDirection(*p, ray.direction, 1.5f));
-    });
+    };
+    const Images impostor = renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass());
+    const AnalyticError analytic = analyticError(impostor, camera, exitSky);
+    // The small-instance pass forced on the same view: the same shader code.
+    const AnalyticError small = analyticError(
+        renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass(), 1e6f), camera, exitSky);
     const double traced = meanColourError(impostor, trace(sphere, camera, Light{}, {.refraction = true}, glass()));
     std::printf("glass sphere %s view (%.1f, %.1f, %.1f): mean |colour - sky(analytic exit)| %.3f levels over %zu "
-                "channels, |colour - ray tracer| %.3f levels\n",
-                name(representation), view.x, view.y, view.z, analytic.mean, analytic.channels, traced);
+                "channels (small-instance pass %.3f), |colour - ray tracer| %.3f levels\n",
+                name(representation), view.x, view.y, view.z, analytic.mean, analytic.channels, small.mean, traced);
     EXPECT_GT(analytic.channels, 3u * 8000u);
-    worst_analytic = std::max(worst_analytic, analytic.mean);
+    worst_analytic = std::max({worst_analytic, analytic.mean, small.mean});
     worst_traced = std::max(worst_traced, traced);
   }
   // Seen: against the analytic exit planar 0.39-0.69, cube 0.36-0.39 levels (the tessellated
@@ -287,6 +293,37 @@ TEST_P(Refraction, GlassCubeReflectsTotallyInside) {
   constexpr Bound kCubeTir{9.0, 8.0}, kCubeTraced{8.0, 6.0};
   EXPECT_LE(worst_tir, kCubeTir(representation));
   EXPECT_LE(worst_traced, kCubeTraced(representation));
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
+// An animated pack (the torus wobbling, four frames in an atlas) as glass: at time 0 the exit search
+// and the exit normals read frame 0's tile, as the view's search does.
+TEST_P(Refraction, AnimatedGlassTorusRefractsItsFrame) {
+  const Representation representation = GetParam();
+  const fs::path dir = scratchFolder("optics_animated");
+  const TriangleMesh torus = makeTorus(1.0f, 0.4f, 96, 48);
+  BakeSettings settings = bakeSettings(representation);
+  settings.deform = Deformation::kWobble;
+  settings.frame_count = 4;
+  const Pack pack = bakePackFromMesh(torus, "torus", dir / "pack", settings);
+  const TriangleMesh frame0 = deformFrame(torus, Deformation::kWobble, 0, 4);
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  const Camera camera = cameraFor(pack.manifest.box, glm::vec3(0.3f, 1.0f, 0.5f));
+  const Images traced = trace(frame0, camera, Light{}, {.refraction = true}, glass());
+  const double error = meanColourError(
+      renderImpostor(ctx, pack, representation, withOptics(false, true), camera, Light{}, glass()), traced);
+  const double other_frame = meanColourError(
+      traced, trace(deformFrame(torus, Deformation::kWobble, 1, 4), camera, Light{}, {.refraction = true}, glass()));
+  std::printf("animated glass torus %s, frame 0: mean |colour - ray tracer| %.3f levels (frame 1 against frame 0: "
+              "%.2f)\n",
+              name(representation), error, other_frame);
+  // Seen: planar 3.09, cube 2.94 levels; frame 1 differs from frame 0 by 11.3.
+  constexpr Bound kAnimatedTorus{3.6, 3.5};
+  EXPECT_GT(other_frame, 2.0 * kAnimatedTorus(representation)) << "the frames must differ by more than the bound";
+  EXPECT_LE(error, kAnimatedTorus(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
 }
