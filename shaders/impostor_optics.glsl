@@ -31,8 +31,10 @@ vec3 reflectEnvironment(vec3 lit, vec3 n_world, vec3 to_eye) {
 // ---- refraction (and a transparent pack's reflection and absorption) --------------------------
 
 // Segments of a path inside the volume that are followed (each ends at an exit, where it leaves or
-// is reflected back in); what is still inside after them is lost, as past the tracer's bounce limit.
-const int kInsideSegments = 6;
+// is reflected back in); what is still inside after them is lost, as past the tracer's bounce limit
+// (TraceSettings::max_bounces, the same count). Fewer left a rough glass mesh's rays trapped by
+// total internal reflection black where the tracer lets them out.
+const int kInsideSegments = 16;
 // A path whose share of the pixel falls below this is not followed (the tracer's kNegligibleWeight:
 // less than a tenth of an 8-bit level), so partial reflection inside does not run every segment.
 const float kNegligibleWeight = 1e-4;
