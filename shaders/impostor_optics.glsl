@@ -141,9 +141,13 @@ vec3 transmittedLight(ImpostorRay r, ImpostorHit h, vec3 n_world, vec4 rotation,
     t = normalize(t);
     float r_exit = kReflection ? schlickReflectance(-dot(t, n_in), kNormalReflectance) : 0.0;
     color += weight * (1.0 - r_exit) * environmentRadiance(t);
-    if (!kReflection) break;
+    if (!kReflection) return color;  // all of it left
     weight *= r_exit;
     d = reflect(d, n_in);
   }
-  return color;
+  // A path still inside after every segment leaves along its last direction. The tracer absorbs
+  // such a path, but it hardly ever has one; the impostor's filtered normals trap paths that the
+  // mesh lets out (reflecting totally back and forth at one exit), and shown black they were the
+  // largest part of its error on a rough glass mesh (docs/results/effects.md).
+  return color + weight * environmentRadiance(d);
 }

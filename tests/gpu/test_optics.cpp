@@ -164,8 +164,8 @@ TEST_P(Refraction, GlassSphereShowsTheSkyAlongTheExitDirection) {
   }
   // Seen: against the analytic exit planar 0.39-0.69, cube 0.36-0.39 levels (the tessellated
   // sphere's facets, which the tracer sees too, bend a little differently); against the tracer
-  // planar 0.96-2.33, cube 0.63-0.72.
-  constexpr Bound kGlassAnalytic{0.9, 0.5}, kGlassTraced{2.8, 0.9};
+  // planar 0.65-1.30, cube 0.44-0.55.
+  constexpr Bound kGlassAnalytic{0.9, 0.5}, kGlassTraced{1.6, 0.7};
   EXPECT_LE(worst_analytic, kGlassAnalytic(representation));
   EXPECT_LE(worst_traced, kGlassTraced(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
@@ -196,8 +196,8 @@ TEST_P(Refraction, TintedGlassSphereWithReflectionMatchesTheRayTracer) {
                 name(representation), view.x, view.y, view.z, error);
     worst = std::max(worst, error);
   }
-  // Seen: planar 0.78-1.29, cube 0.36 levels.
-  constexpr Bound kTintedTraced{1.6, 0.45};
+  // Seen: planar 0.75-1.22, cube 0.35 levels.
+  constexpr Bound kTintedTraced{1.5, 0.45};
   EXPECT_LE(worst, kTintedTraced(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
@@ -287,10 +287,10 @@ TEST_P(Refraction, GlassCubeReflectsTotallyInside) {
     worst_traced = std::max(worst_traced, traced);
   }
   EXPECT_GT(tir_channels, 3u * 3000u) << "the views must show total internal reflection";
-  // Seen: over the totally reflected pixels planar 2.8-7.6, cube 0.7-4.6 levels; against the
-  // tracer, every pixel, planar 3.0-6.4, cube 1.0-3.7. A path that meets a face near an edge, where
+  // Seen: over the totally reflected pixels planar 2.2-6.8, cube 0.7-3.3 levels; against the
+  // tracer, every pixel, planar 1.9-5.3, cube 0.8-2.5. A path that meets a face near an edge, where
   // the bake's normals round it, leaves through another face: few pixels, large errors.
-  constexpr Bound kCubeTir{9.0, 5.5}, kCubeTraced{7.5, 4.5};
+  constexpr Bound kCubeTir{8.0, 4.0}, kCubeTraced{6.5, 3.0};
   EXPECT_LE(worst_tir, kCubeTir(representation));
   EXPECT_LE(worst_traced, kCubeTraced(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
@@ -320,8 +320,8 @@ TEST_P(Refraction, AnimatedGlassTorusRefractsItsFrame) {
   std::printf("animated glass torus %s, frame 0: mean |colour - ray tracer| %.3f levels (frame 1 against frame 0: "
               "%.2f)\n",
               name(representation), error, other_frame);
-  // Seen: planar 2.49, cube 2.40 levels; frame 1 differs from frame 0 by 11.3.
-  constexpr Bound kAnimatedTorus{3.0, 2.9};
+  // Seen: planar 2.29, cube 2.19 levels; frame 1 differs from frame 0 by 11.3.
+  constexpr Bound kAnimatedTorus{2.8, 2.7};
   EXPECT_GT(other_frame, 2.0 * kAnimatedTorus(representation)) << "the frames must differ by more than the bound";
   EXPECT_LE(error, kAnimatedTorus(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
@@ -364,9 +364,9 @@ TEST_P(OpticsCorpus, ArmadilloMatchesTheRayTracer) {
     worst_mirror = std::max(worst_mirror, mirror_error);
     worst_glass = std::max(worst_glass, glass_error);
   }
-  // Seen: mirror planar 3.2-5.2, cube 3.2-3.7 levels; glass planar 24.8-28.5, cube 20.7-21.8 levels
+  // Seen: mirror planar 3.2-5.2, cube 3.2-3.7 levels; glass planar 18.0-20.9, cube 17.2-18.6 levels
   // (against the size of the effect itself, printed above).
-  constexpr Bound kArmadilloMirror{6.5, 4.5}, kArmadilloGlass{33.0, 25.0};
+  constexpr Bound kArmadilloMirror{6.5, 4.5}, kArmadilloGlass{24.0, 21.5};
   EXPECT_LE(worst_mirror, kArmadilloMirror(representation));
   EXPECT_LE(worst_glass, kArmadilloGlass(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
