@@ -49,6 +49,8 @@ int runCrystalDemo(const DemoOptions& o) {
   SceneRunOptions run = o.run;
   if (!run.window && run.out.empty()) run.out = (std::filesystem::path(buildFolder()) / "crystals.png").string();
   defaultFrames(o, run);
+  // Nothing moves, and a frame of bent light takes seconds on lavapipe: two frames headless.
+  if (!run.window && !o.frames_flag->count()) run.frames = 2;
   std::printf("crystals: %zu of glass, ice and amethyst, %dx%d\n", scene.instance_sets[0].instances.size(), o.width,
               o.height);
   const int status = runScene(scene, run, std::move(packs));
@@ -142,10 +144,11 @@ Runner addDemoCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "flock: random seed");
   addImageSizeFlags(cmd, o->width, o->height);
   o->effects_flag = cmd->add_option("--effects", o->effects,
-                                    "comma-separated effects: self-shadowing, absorption, animation (playback; on "
-                                    "when --effects is not given); the others are drawn by render --mode raytrace");
+                                    "comma-separated effects: self-shadowing, reflection, refraction, absorption, "
+                                    "animation (playback; on when --effects is not given); shadows is drawn by render "
+                                    "--mode raytrace");
   o->frames_flag = addSceneRunFlags(
-      cmd, o->run, "headless: image (default build/asteroid_ring.png or build/flock.png; a %04d pattern keeps every frame)");
+      cmd, o->run, "headless: image (default build/asteroid_ring.png, flock.png or crystals.png; a %04d pattern keeps every frame)");
   return [o] { return runDemo(*o); };
 }
 
