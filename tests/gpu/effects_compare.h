@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "baker/bake_pack.h"
+#include "baker/deform.h"
 #include "raytrace/ray_tracer.h"
 #include "render_compare.h"
 #include "runtime/vk_context.h"
@@ -50,6 +52,13 @@ inline Images trace(const TriangleMesh& mesh, const Camera& camera, const Light&
   settings.effects = effects;
   const TracedImage image = traceImage(scene, ProceduralSky{}, settings, camera, kSide, kSide);
   return {{kSide, kSide, image.rgba}, image.view_depth};
+}
+
+// The options of every effects test's context: validation on (each test counts its errors).
+inline ContextOptions validationOn() {
+  ContextOptions options;
+  options.validation = true;
+  return options;
 }
 
 inline BakeSettings bakeSettings(Representation representation) {
@@ -93,6 +102,15 @@ inline double meanColourError(const Images& a, const Images& b) {
     n += 3;
   }
   return n ? sum / double(n) : 0.0;
+}
+
+// The torus of `torus` wobbling through four frames in an atlas, baked for `representation`
+// into dir / "pack" (the animated cases of both effects tests).
+inline Pack bakeWobblingTorus(const TriangleMesh& torus, Representation representation, const std::filesystem::path& dir) {
+  BakeSettings settings = bakeSettings(representation);
+  settings.deform = Deformation::kWobble;
+  settings.frame_count = 4;
+  return bakePackFromMesh(torus, "torus", dir / "pack", settings);
 }
 
 }  // namespace boxcast::test

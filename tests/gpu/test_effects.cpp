@@ -100,9 +100,7 @@ TEST_P(SelfShadowing, TorusShadowMaskMatchesTheRayTracer) {
   const fs::path dir = scratchFolder("effects_torus");
   const TriangleMesh torus = makeTorus(1.0f, 0.4f, 96, 48);
   const Pack pack = bakePackFromMesh(torus, "torus", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   const Light light = sideLight();
   double worst_box = 1.0, worst_small = 1.0;
   for (const glm::vec3 view : {glm::vec3(0.3f, 1.0f, 0.5f), glm::vec3(-0.6f, 0.8f, 0.4f), glm::vec3(0.2f, 0.5f, -1.0f)}) {
@@ -169,9 +167,7 @@ TEST_P(SelfShadowing, SoftTorusShadowFollowsTheRayTracersPenumbra) {
   const fs::path dir = scratchFolder("effects_soft");
   const TriangleMesh torus = makeTorus(1.0f, 0.4f, 96, 48);
   const Pack pack = bakePackFromMesh(torus, "torus", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   Light soft = sideLight();
   soft.angular_radius = glm::radians(6.0f);
   soft.shadow_samples = 16;
@@ -211,14 +207,9 @@ TEST_P(SelfShadowing, AnimatedTorusShadowsItsFrame) {
   const Representation representation = GetParam();
   const fs::path dir = scratchFolder("effects_animated");
   const TriangleMesh torus = makeTorus(1.0f, 0.4f, 96, 48);
-  BakeSettings settings = bakeSettings(representation);
-  settings.deform = Deformation::kWobble;
-  settings.frame_count = 4;
-  const Pack pack = bakePackFromMesh(torus, "torus", dir / "pack", settings);
+  const Pack pack = bakeWobblingTorus(torus, representation, dir);
   const TriangleMesh frame0 = deformFrame(torus, Deformation::kWobble, 0, 4);
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   const Light light = sideLight();
   const Camera camera = cameraFor(pack.manifest.box, glm::vec3(0.2f, 0.5f, -1.0f));
   const std::vector<bool> truth =
@@ -243,9 +234,7 @@ TEST_P(SelfShadowing, SphereHasNoAcne) {
   const fs::path dir = scratchFolder("effects_sphere");
   const TriangleMesh sphere = makeSphere(1.0f, 96);
   const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   size_t acne = 0, rim = 0, inner_pixels = 0;
   for (const glm::vec3 to_light : {glm::vec3(1.0f, 0.3f, 0.2f), glm::vec3(-0.3f, 1.0f, 0.6f), glm::vec3(0.5f, -0.4f, 1.0f)}) {
     Light light;
@@ -282,9 +271,7 @@ TEST(SelfShadowingCorpus, ArmadilloShadowMaskMatchesTheRayTracer) {
   const fs::path dir = scratchFolder("effects_armadillo");
   const TriangleMesh mesh = loadMesh(corpusMeshPath("armadillo", BOXCAST_CORPUS_CACHE));
   const Pack pack = bakePackFromMesh(mesh, "armadillo", dir / "pack", bakeSettings(Representation::planar));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   Light light;
   light.direction_to_light = glm::normalize(glm::vec3(1.0f, 0.6f, -0.3f));
   double worst = 1.0, worst_found = 1.0, worst_right = 1.0;
@@ -336,9 +323,7 @@ TEST_P(Absorption, SphereColourFollowsTheChord) {
   const fs::path dir = scratchFolder("effects_absorb_sphere");
   const TriangleMesh sphere = makeSphere(1.0f, 96);
   const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   const Material glass = tintedGlass();
   ImpostorVariant variant;
   variant.absorption = true;
@@ -380,9 +365,7 @@ TEST_P(Absorption, TorusSumsEveryInterval) {
   const fs::path dir = scratchFolder("effects_absorb_torus");
   const TriangleMesh torus = makeTorus(1.0f, 0.4f, 96, 48);
   const Pack pack = bakePackFromMesh(torus, "torus", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   const Material glass = tintedGlass();
   ImpostorVariant variant;
   variant.absorption = true;
@@ -441,9 +424,7 @@ TEST(EffectVariants, EachEffectAddsOnlyItsOwnConstants) {
   small = bakeSettings(Representation::cube);
   small.cube_resolution = 32;
   const Pack cube = bakePackFromMesh(torus, "torus", dir / "cube", small);
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   const std::set<ImpostorVariant> none = builtVariants(ctx, planar, cube, {});
   ASSERT_GE(none.size(), 2u);  // at least one per pack
   for (const ImpostorVariant& v : none) {

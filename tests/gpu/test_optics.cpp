@@ -101,9 +101,7 @@ TEST_P(Reflection, SphereMatchesTheRayTracer) {
   const fs::path dir = scratchFolder("optics_mirror_sphere");
   const TriangleMesh sphere = makeSphere(1.0f, 96);
   const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   double worst = 0.0, smallest_effect = 1e9;
   for (const glm::vec3 view : {glm::vec3(0.2f, 0.3f, 1.0f), glm::vec3(1.0f, -0.4f, -0.3f), glm::vec3(-0.3f, 1.0f, 0.4f)}) {
     const Camera camera = cameraFor(pack.manifest.box, view);
@@ -138,9 +136,7 @@ TEST_P(Refraction, GlassSphereShowsTheSkyAlongTheExitDirection) {
   const fs::path dir = scratchFolder("optics_glass_sphere");
   const TriangleMesh sphere = makeSphere(1.0f, 96);
   const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   double worst_analytic = 0.0, worst_traced = 0.0;
   for (const glm::vec3 view : {glm::vec3(0.3f, 0.4f, 1.0f), glm::vec3(1.0f, 0.1f, -0.2f)}) {
     const Camera camera = cameraFor(pack.manifest.box, view);
@@ -179,9 +175,7 @@ TEST_P(Refraction, TintedGlassSphereWithReflectionMatchesTheRayTracer) {
   const fs::path dir = scratchFolder("optics_tinted_sphere");
   const TriangleMesh sphere = makeSphere(1.0f, 96);
   const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   Material tinted;
   tinted.absorption_colour = {0.3f, 0.6f, 0.9f};
   tinted.absorption_density = 0.8f;
@@ -264,9 +258,7 @@ TEST_P(Refraction, GlassCubeReflectsTotallyInside) {
   const float h = 0.75f;
   const TriangleMesh cube = makeCube(2.0f * h);
   const Pack pack = bakePackFromMesh(cube, "cube", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   double worst_tir = 0.0, worst_traced = 0.0;
   size_t tir_channels = 0;
   for (const glm::vec3 view : {glm::vec3(0.5f, 1.0f, 0.7f), glm::vec3(-0.9f, 0.8f, -0.4f)}) {
@@ -303,14 +295,9 @@ TEST_P(Refraction, AnimatedGlassTorusRefractsItsFrame) {
   const Representation representation = GetParam();
   const fs::path dir = scratchFolder("optics_animated");
   const TriangleMesh torus = makeTorus(1.0f, 0.4f, 96, 48);
-  BakeSettings settings = bakeSettings(representation);
-  settings.deform = Deformation::kWobble;
-  settings.frame_count = 4;
-  const Pack pack = bakePackFromMesh(torus, "torus", dir / "pack", settings);
+  const Pack pack = bakeWobblingTorus(torus, representation, dir);
   const TriangleMesh frame0 = deformFrame(torus, Deformation::kWobble, 0, 4);
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   const Camera camera = cameraFor(pack.manifest.box, glm::vec3(0.3f, 1.0f, 0.5f));
   const Images traced = trace(frame0, camera, Light{}, {.refraction = true}, glass());
   const double error = meanColourError(
@@ -343,9 +330,7 @@ TEST_P(OpticsCorpus, ArmadilloMatchesTheRayTracer) {
   const fs::path dir = scratchFolder("optics_armadillo");
   const TriangleMesh mesh = loadMesh(corpusMeshPath("armadillo", BOXCAST_CORPUS_CACHE));
   const Pack pack = bakePackFromMesh(mesh, "armadillo", dir / "pack", bakeSettings(representation));
-  ContextOptions options;
-  options.validation = true;
-  VulkanContext ctx(options);
+  VulkanContext ctx(validationOn());
   double worst_mirror = 0.0, worst_glass = 0.0;
   for (const glm::vec3 view : {glm::vec3(0.0f, 0.2f, 1.0f), glm::vec3(0.7f, 0.3f, 0.7f)}) {
     const Camera camera = cameraFor(pack.manifest.box, view);
