@@ -32,7 +32,8 @@ TEST_F(CrystalDemo, RunsWithItsEffectsAndTheyShow) {
   const double mean = difference / (3.0 * double(covered));
   std::printf("crystals: %zu px covered; refraction and reflection change them by %.1f levels on average\n", covered,
               mean);
-  EXPECT_GT(mean, 5.0) << "bent and reflected light must show";
+  // Seen 41.9 levels at 320x240.
+  EXPECT_GT(mean, 30.0) << "bent and reflected light must show";
   const CliRun bad = boxcast("demo crystals --instances 5");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--instances"), std::string::npos) << bad.err;
