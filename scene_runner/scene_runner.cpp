@@ -120,12 +120,13 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   checkEffectsRasterised(scene.effects, "effects", o.packs_as_meshes);
   const bool absorption = hasEffect(scene.effects, "absorption");
   const bool reflection = hasEffect(scene.effects, "reflection"), refraction = hasEffect(scene.effects, "refraction");
-  // The impostor's absorption, reflection and refraction look up the procedural sky
-  // (impostor_effects.glsl, impostor_optics.glsl): an environment image or faces are not on the GPU yet.
-  if ((absorption || reflection || refraction) && !o.packs_as_meshes && !scene.environment.procedural())
+  // What the rasterising modes see beyond the scene is the procedural sky: the impostor effects
+  // look it up (impostor_effects.glsl, impostor_optics.glsl), the meshes reflect nothing. An
+  // environment image or faces would be read by nothing here: refused, not dropped.
+  if (!scene.environment.procedural())
     throw InputError(scene.environment.image.empty() ? "environment.faces" : "environment.image",
-                     std::string(absorption ? "absorption" : reflection ? "reflection" : "refraction") +
-                         " in --mode impostor sees only the procedural sky so far");
+                     std::string(o.packs_as_meshes ? "--mode mesh" : "--mode impostor") +
+                         " sees only the procedural sky so far (--mode raytrace reads the environment)");
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");

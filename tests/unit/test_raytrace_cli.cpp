@@ -143,8 +143,11 @@ TEST_F(RaytraceCli, BadEffectsMaterialsEnvironmentsAndFlagsAreNamed) {
       {"render plain.json --out x.png --effects shadows", "boxcast: --effects: effect 'shadows' is drawn only by"},
       {"render --pack p --mode mesh --out x.png --effects reflection", "effect 'reflection' is drawn by --mode impostor and raytrace, not by --mode mesh"},
       // the impostor's reflection and refraction see the procedural sky only, so far
-      {"render junk_env.json --out x.png --effects reflection", "environment.image: reflection in --mode impostor sees only the procedural sky"},
-      {"render junk_env.json --out x.png --effects refraction,absorption", "environment.image: absorption in --mode impostor sees only the procedural sky"},
+      {"render junk_env.json --out x.png --effects reflection", "environment.image: --mode impostor sees only the procedural sky"},
+      {"render junk_env.json --out x.png --effects refraction,absorption", "environment.image: --mode impostor sees only the procedural sky"},
+      // an environment nothing in the rasterising modes reads is refused, not dropped
+      {"render junk_env.json --out x.png", "environment.image: --mode impostor sees only the procedural sky"},
+      {"render junk_env.json --mode mesh --out x.png", "environment.image: --mode mesh sees only the procedural sky"},
       {"render --pack p --mode mesh --out x.png --effects absorption,animation", "boxcast: --effects: effect 'absorption'"},
       {"render --pack p --mode mesh --out x.png --effects self-shadowing", "effect 'self-shadowing' is drawn by --mode impostor and raytrace, not by --mode mesh"},
       {"demo --effects shadows", "boxcast: --effects: effect 'shadows' is drawn only by"},
