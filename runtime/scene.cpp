@@ -361,13 +361,14 @@ Scene parseScene(const std::string& json_text, const std::filesystem::path& file
       scene.instance_sets.push_back(readInstanceSet(sets[i], scene.packs.size()));
   }
   if (root.has("effects")) {
-    scene.effects_listed = true;
     const Field effects = root["effects"];
+    std::vector<std::string> listed;
     for (size_t i = 0; i < effects.arraySize(); ++i) {
       const std::string name = effects[i].text();
       if (!isKnownEffect(name)) effects[i].fail("unknown effect '" + name + "' (known: " + knownEffects() + ")");
-      scene.effects.push_back(name);
+      listed.push_back(name);
     }
+    listEffects(scene, std::move(listed));
   }
   if (root.has("environment")) {
     const Field environment = root["environment"];
@@ -439,6 +440,11 @@ std::vector<std::string> parseEffectList(const std::string& text, const std::str
     begin = end + 1;
   }
   return effects;
+}
+
+void listEffects(Scene& scene, std::vector<std::string> effects) {
+  scene.effects = std::move(effects);
+  scene.effects_listed = true;
 }
 
 bool animationPlays(const Scene& scene) { return !scene.effects_listed || hasEffect(scene.effects, "animation"); }

@@ -93,6 +93,9 @@ inline const char* const kKnownSimulations[] = {"asteroid-ring", "flock"};
 // Throws InputError naming `flag` on an unknown or repeated name.
 std::vector<std::string> parseEffectList(const std::string& text, const std::string& flag);
 bool hasEffect(const std::vector<std::string>& effects, const char* name);
+// The scene's effects as listed (by its field or --effects), replacing any list it had: the list
+// and effects_listed together, so playback follows the list (animationPlays).
+void listEffects(Scene& scene, std::vector<std::string> effects);
 // Whether animated packs play: unless the scene lists its effects without `animation`. Held
 // still, each instance shows the frame its phase picks at time 0, and a simulation's own
 // animation clocks (the flock's) stand.

@@ -45,7 +45,7 @@ int runCrystalDemo(const DemoOptions& o) {
   if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
   std::vector<Pack> packs;
   Scene scene = crystalScene(o.width, o.height, packs);
-  if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects");
+  if (o.effects_flag->count()) listEffects(scene, parseEffectList(o.effects, "--effects"));
   SceneRunOptions run = o.run;
   if (!run.window && run.out.empty()) run.out = (std::filesystem::path(buildFolder()) / "crystals.png").string();
   defaultFrames(o, run);
@@ -67,7 +67,7 @@ int runFlockDemo(const DemoOptions& o) {
     throw InputError("--predator-at", "headless only (in the window, F releases the predator)");
   std::vector<Pack> packs;
   Scene scene = flockScene({o.boids, o.width, o.height, o.seed, false}, packs);
-  if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects"), scene.effects_listed = true;
+  if (o.effects_flag->count()) listEffects(scene, parseEffectList(o.effects, "--effects"));
   SceneRunOptions run = o.run;
   if (!run.window && run.out.empty()) run.out = (std::filesystem::path(buildFolder()) / "flock.png").string();
   defaultFrames(o, run);
@@ -105,8 +105,7 @@ int runDemo(const DemoOptions& o) {
   scene.camera.near_plane = 0.1f;
   scene.light.direction_to_light = glm::normalize(glm::vec3(1.0f, 0.3f, 0.4f));
   scene.background = {0.01f, 0.01f, 0.03f, 1.0f};  // space
-  scene.effects = effects;
-  scene.effects_listed = o.effects_flag->count() > 0;
+  if (o.effects_flag->count()) listEffects(scene, effects);
   SceneMesh planet{"procedural:sphere", glm::mat4(1.0f), {0.25f, 0.4f, 0.7f}};
   planet.model[0][0] = planet.model[1][1] = planet.model[2][2] = 10.0f;  // AsteroidRingSettings' planet
   scene.meshes.push_back(planet);

@@ -71,7 +71,7 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
   scene.width = o.width;
   scene.height = o.height;
   applyMarchFlags(o, scene);
-  if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects"), scene.effects_listed = true;
+  if (o.effects_flag->count()) listEffects(scene, parseEffectList(o.effects, "--effects"));
   if (o.mode == "impostor") {
     scene.packs.push_back({o.pack, glm::vec3(1.0f), o.representation});
     SceneInstanceSet one;
@@ -116,7 +116,7 @@ int runRender(const RenderOptions& o) {
     if (o.width_flag->count()) scene.width = o.width;
     if (o.height_flag->count()) scene.height = o.height;
     applyMarchFlags(o, scene);
-    if (o.effects_flag->count()) scene.effects = parseEffectList(o.effects, "--effects"), scene.effects_listed = true;
+    if (o.effects_flag->count()) listEffects(scene, parseEffectList(o.effects, "--effects"));
     if (raytrace) return raytraceScene(scene, run);
     checkEffectsRasterised(scene.effects, o.effects_flag->count() ? "--effects" : o.scene + ": field 'effects'",
                            o.mode == "mesh");

@@ -48,8 +48,7 @@ Scene crystalScene(int width, int height, std::vector<Pack>& packs) {
   scene.camera.near_plane = 0.05f;
   scene.light.direction_to_light = glm::normalize(glm::vec3(0.5f, 1.0f, 0.3f));
   scene.background = {0.75f, 0.8f, 0.85f, 1.0f};  // the procedural sky's horizon
-  scene.effects = {"reflection", "refraction", "absorption"};
-  scene.effects_listed = true;
+  listEffects(scene, {"reflection", "refraction", "absorption"});
   BakeSettings settings;
   settings.planar.resolution = 256;  // facets a few hundred pixels across want crisp edges
   settings.bake_cube = false;
