@@ -53,6 +53,12 @@ glm::mat4 instanceModel(const shader::InstanceData& instance) {
          glm::scale(glm::mat4(1.0f), glm::vec3(instance.scale_pack));
 }
 
+size_t instanceFrameAt(const shader::InstanceData& instance, double time_s, size_t frame_count,
+                       int frames_per_second) {
+  if (frame_count <= 1) return 0;
+  return size_t(animationFrameAt(time_s, instance.position_phase.w, int(frame_count), frames_per_second));
+}
+
 void appendPackMeshDraws(const DrawOrder& visible, const PackMeshes& meshes, double time_s,
                          std::vector<MeshDraw>& draws) {
   const size_t packs = std::min(meshes.frames.size(), visible.pack_offsets.empty() ? 0 : visible.pack_offsets.size() - 1);
@@ -60,10 +66,8 @@ void appendPackMeshDraws(const DrawOrder& visible, const PackMeshes& meshes, dou
     const std::vector<uint32_t>& frames = meshes.frames[p];
     for (uint32_t k = visible.pack_offsets[p]; k < visible.pack_offsets[p + 1]; ++k) {
       const shader::InstanceData& instance = visible.instances[visible.order[k]];
-      const int frame = frames.size() > 1 ? animationFrameAt(time_s, instance.position_phase.w, int(frames.size()),
-                                                             meshes.frames_per_second[p])
-                                          : 0;
-      draws.push_back({frames[size_t(frame)], instanceModel(instance), meshes.albedo[p]});
+      const size_t frame = instanceFrameAt(instance, time_s, frames.size(), meshes.frames_per_second[p]);
+      draws.push_back({frames[frame], instanceModel(instance), meshes.albedo[p]});
     }
   }
 }

@@ -5,6 +5,7 @@
 // pixel for pixel.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -35,6 +36,11 @@ float packBoundingRadius(const Pack& pack);
 
 // Model to world for an instance: translate, rotate by its quaternion, scale (as the box pass).
 glm::mat4 instanceModel(const shader::InstanceData& instance);
+
+// The frame (0..frame_count-1) an instance of a pack shows at time_s: the impostor shader's rule
+// (animationFrameAt) with the instance's phase; 0 for a still pack (one frame).
+size_t instanceFrameAt(const shader::InstanceData& instance, double time_s, size_t frame_count,
+                       int frames_per_second);
 
 // The packs' meshes on the renderer: frames[p] holds pack p's mesh per animation frame (one for a
 // still pack), each drawn with albedo[p].

@@ -79,9 +79,7 @@ void addSceneObjects(const Scene& scene, const std::vector<Pack>& packs, TracedS
     SceneInstances instances(scene, packs);
     for (const shader::InstanceData& instance : instances.at(0.0)) {
       const size_t pack = size_t(instance.scale_pack.w);
-      const int frames = int(pack_frames[pack].size());
-      const size_t frame =
-          frames > 1 ? size_t(animationFrameAt(0.0, instance.position_phase.w, frames, pack_fps[pack])) : 0;
+      const size_t frame = instanceFrameAt(instance, 0.0, pack_frames[pack].size(), pack_fps[pack]);
       if (frame_mesh[pack][frame] < 0) frame_mesh[pack][frame] = traced.addMesh(TriangleMesh(pack_frames[pack][frame]));
       traced.addObject({uint32_t(frame_mesh[pack][frame]), instanceModel(instance), scene.packs[pack].albedo,
                         scene.packs[pack].material});
