@@ -289,6 +289,7 @@ void destroyPack(const VulkanContext& ctx, GpuPack& pack) {
 GpuMesh uploadMesh(const VulkanContext& ctx, const TriangleMesh& mesh) {
   GpuMesh gpu;
   gpu.vertex_count = static_cast<uint32_t>(mesh.triangles.size() * 3);
+  gpu.bounds = mesh.bounds();
   std::vector<glm::vec3> interleaved;
   interleaved.reserve(gpu.vertex_count * 2);
   for (size_t t = 0; t < mesh.triangles.size(); ++t)

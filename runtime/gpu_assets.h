@@ -60,6 +60,7 @@ uint64_t packGpuBytes(const Pack& pack, bool cube);
 struct GpuMesh {
   GpuBuffer vertices;
   uint32_t vertex_count = 0;
+  Box bounds;  // model space (the shadow map's fit)
 };
 
 GpuMesh uploadMesh(const VulkanContext& ctx, const TriangleMesh& mesh);

@@ -8,7 +8,9 @@ namespace boxcast::shader {
 static_assert(sizeof(InstanceData) == 48);
 static_assert(offsetof(InstanceData, rotation) == 16);
 static_assert(offsetof(InstanceData, scale_pack) == 32);
-static_assert(sizeof(FrameUniforms) == 272);
+static_assert(sizeof(FrameUniforms) == 352);
+static_assert(offsetof(FrameUniforms, light_view_proj) == 272);
+static_assert(offsetof(FrameUniforms, shadow_map) == 336);
 static_assert(offsetof(FrameUniforms, time) == 256);
 static_assert(offsetof(FrameUniforms, proj) == 64);
 static_assert(offsetof(FrameUniforms, view_proj) == 128);

@@ -20,6 +20,7 @@ struct GraphicsPipelineDesc {
   bool depth_test = true, depth_write = true;
   VkCompareOp depth_compare = VK_COMPARE_OP_GREATER;  // reversed-Z; ALWAYS to overwrite
   bool color_write = true;
+  VkFormat color_format = VK_FORMAT_R8G8B8A8_UNORM;  // kColorFormat; the shadow map's ids are R32_UINT
   const VkSpecializationInfo* frag_specialization = nullptr;  // the impostor variants
 };
 

@@ -22,6 +22,9 @@
 #include "impostor_vert_spv.h"
 #include "mesh_frag_spv.h"
 #include "mesh_vert_spv.h"
+#include "impostor_shadow_frag_spv.h"
+#include "mesh_shadow_frag_spv.h"
+#include "mesh_shadowed_frag_spv.h"
 #include "impostor_small_comp_spv.h"
 #include "nearest_depth_frag_spv.h"
 
@@ -43,7 +46,7 @@ static_assert(std::size(kSearchMethods) == size_t(shader::kSearchMethodCount));
 
 // The specialization constants of every impostor pipeline, one 32-bit slot each (booleans are
 // VkBool32), in ImpostorSpecialization::values' order.
-const VkSpecializationMapEntry ImpostorSpecialization::kEntries[22] = {
+const VkSpecializationMapEntry ImpostorSpecialization::kEntries[23] = {
     {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
@@ -65,7 +68,8 @@ const VkSpecializationMapEntry ImpostorSpecialization::kEntries[22] = {
     {BC_SPEC_REFRACTION, 18 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_IOR, 19 * sizeof(int32_t), sizeof(float)},
     {BC_SPEC_SHADOW_SAMPLES, 20 * sizeof(int32_t), sizeof(int32_t)},
-    {BC_SPEC_LIGHT_RADIUS, 21 * sizeof(int32_t), sizeof(float)}};
+    {BC_SPEC_LIGHT_RADIUS, 21 * sizeof(int32_t), sizeof(float)},
+    {BC_SPEC_SHADOWS, 22 * sizeof(int32_t), sizeof(int32_t)}};
 
 Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   VkDevice device = ctx.device();
@@ -83,6 +87,10 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
       {BC_BINDING_NEAREST_HIT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT | compute,
        nullptr},
       {BC_BINDING_DRAW_ORDER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | compute,
+       nullptr},
+      {BC_BINDING_SHADOW_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT | compute,
+       nullptr},
+      {BC_BINDING_SHADOW_OBJECTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT | compute,
        nullptr}};
   frame_set_layout_ = createSetLayout(device, frame_bindings);
   const VkDescriptorSetLayoutBinding pack_bindings[] = {
@@ -124,21 +132,22 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   }
   mesh_vert_ = createShaderModule(device, mesh_vert_spv);
   mesh_frag_ = createShaderModule(device, mesh_frag_spv);
+  impostor_shadow_frag_ = createShaderModule(device, impostor_shadow_frag_spv);
+  mesh_shadow_frag_ = createShaderModule(device, mesh_shadow_frag_spv);
 
   // Mesh vertices: position and corner normal, interleaved.
-  VkVertexInputBindingDescription binding{0, 2 * sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX};
-  VkVertexInputAttributeDescription attributes[] = {
+  static const VkVertexInputBindingDescription binding{0, 2 * sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX};
+  static const VkVertexInputAttributeDescription attributes[] = {
       {0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
       {1, 0, VK_FORMAT_R32G32B32_SFLOAT, sizeof(glm::vec3)}};
-  VkPipelineVertexInputStateCreateInfo mesh_input{
-      VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  mesh_input.vertexBindingDescriptionCount = 1;
-  mesh_input.pVertexBindingDescriptions = &binding;
-  mesh_input.vertexAttributeDescriptionCount = 2;
-  mesh_input.pVertexAttributeDescriptions = attributes;
+  mesh_input_ = {VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  mesh_input_.vertexBindingDescriptionCount = 1;
+  mesh_input_.pVertexBindingDescriptions = &binding;
+  mesh_input_.vertexAttributeDescriptionCount = 2;
+  mesh_input_.pVertexAttributeDescriptions = attributes;
   // No culling: meshes need not be closed, and shading is two-sided.
   mesh_ = createGraphicsPipeline(device, layout_,
-                                 {mesh_vert_, mesh_frag_, &mesh_input, VK_CULL_MODE_NONE});
+                                 {mesh_vert_, mesh_frag_, &mesh_input_, VK_CULL_MODE_NONE});
 
   if (ctx.int64Atomics()) {
     // One full-screen triangle writing every pixel's depth (ALWAYS, so it may also move a pixel's
@@ -152,6 +161,57 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
     desc.color_write = false;
     nearest_depth_ = createGraphicsPipeline(device, layout_, desc);
   }
+}
+
+VkPipeline Pipelines::mesh(bool shadows) {
+  if (!shadows) return mesh_;
+  if (!mesh_shadowed_) {
+    mesh_shadowed_frag_ = createShaderModule(ctx_.device(), mesh_shadowed_frag_spv);
+    mesh_shadowed_ = createGraphicsPipeline(ctx_.device(), layout_,
+                                            {mesh_vert_, mesh_shadowed_frag_, &mesh_input_, VK_CULL_MODE_NONE});
+  }
+  return mesh_shadowed_;
+}
+
+// The shadow map's targets: depth (1 nearest the light, GREATER as the view's reversed-Z) and ids.
+static GraphicsPipelineDesc shadowCasterDesc(VkShaderModule vert, VkShaderModule frag) {
+  GraphicsPipelineDesc desc;
+  desc.vert = vert;
+  desc.frag = frag;
+  desc.color_format = VK_FORMAT_R32_UINT;
+  return desc;
+}
+
+VkPipeline Pipelines::meshShadowCaster() {
+  if (!mesh_shadow_caster_) {
+    GraphicsPipelineDesc desc = shadowCasterDesc(mesh_vert_, mesh_shadow_frag_);
+    desc.vertex_input = &mesh_input_;
+    mesh_shadow_caster_ = createGraphicsPipeline(ctx_.device(), layout_, desc);
+  }
+  return mesh_shadow_caster_;
+}
+
+VkPipeline Pipelines::shadowCaster(const ImpostorVariant& variant) {
+  // What the caster's search reads: the search, its steps and the pack's representation.
+  ImpostorVariant key;
+  key.search = variant.search;
+  key.linear_steps = variant.linear_steps;
+  key.refine_steps = variant.refine_steps;
+  key.cube = variant.cube;
+  key.animated = variant.animated;
+  key.eight_layers = variant.eight_layers;
+  key.caps = variant.caps;
+  key.nearest_hit = false;
+  auto found = shadow_casters_.find(key);
+  if (found != shadow_casters_.end()) return found->second;
+  const ImpostorSpecialization spec(key);
+  // Front faces culled, as in the view pass: the rasteriser hands over the box's far side.
+  GraphicsPipelineDesc desc = shadowCasterDesc(impostor_vert_, impostor_shadow_frag_);
+  desc.cull = VK_CULL_MODE_FRONT_BIT;
+  desc.frag_specialization = &spec.info;
+  VkPipeline pipeline = createGraphicsPipeline(ctx_.device(), layout_, desc);
+  shadow_casters_.emplace(key, pipeline);
+  return pipeline;
 }
 
 VkPipeline Pipelines::impostorSmall(const ImpostorVariant& variant) {
@@ -220,7 +280,8 @@ ImpostorSpecialization::ImpostorSpecialization(const ImpostorVariant& variant)
              std::bit_cast<int32_t>(variant.absorption_coefficient.y),
              std::bit_cast<int32_t>(variant.absorption_coefficient.z), int32_t(variant.reflection),
              std::bit_cast<int32_t>(variant.normal_reflectance), int32_t(variant.refraction),
-             std::bit_cast<int32_t>(variant.ior), variant.shadow_samples, std::bit_cast<int32_t>(variant.light_radius)} {
+             std::bit_cast<int32_t>(variant.ior), variant.shadow_samples, std::bit_cast<int32_t>(variant.light_radius),
+             int32_t(variant.shadows)} {
   info = {uint32_t(std::size(kEntries)), kEntries, sizeof(values), values};
 }
 
@@ -228,10 +289,13 @@ Pipelines::~Pipelines() {
   VkDevice device = ctx_.device();
   for (auto& [variant, pipeline] : impostors_) vkDestroyPipeline(device, pipeline, nullptr);
   for (auto& [variant, pipeline] : small_impostors_) vkDestroyPipeline(device, pipeline, nullptr);
-  vkDestroyPipeline(device, mesh_, nullptr);
+  for (auto& [variant, pipeline] : shadow_casters_) vkDestroyPipeline(device, pipeline, nullptr);
+  for (VkPipeline p : {mesh_, mesh_shadowed_, mesh_shadow_caster_})
+    if (p) vkDestroyPipeline(device, p, nullptr);
   if (nearest_depth_) vkDestroyPipeline(device, nearest_depth_, nullptr);
   for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_, impostor_nearest_frag_, impostor_small_comp_,
-                           mesh_vert_, mesh_frag_, full_screen_vert_, nearest_depth_frag_})
+                           mesh_vert_, mesh_frag_, full_screen_vert_, nearest_depth_frag_, impostor_shadow_frag_,
+                           mesh_shadow_frag_, mesh_shadowed_frag_})
     if (m) vkDestroyShaderModule(device, m, nullptr);
   vkDestroyPipelineLayout(device, layout_, nullptr);
   vkDestroyDescriptorSetLayout(device, frame_set_layout_, nullptr);

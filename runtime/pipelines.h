@@ -64,11 +64,14 @@ struct ImpostorVariant {
   float normal_reflectance = kUnsetNormalReflectance;
   bool refraction = false;
   float ior = kUnsetIor;  // per pack, with refraction: the material's index of refraction
+  // Other objects' shadows from the shadow map (runtime/shadow_pass.h), on impostors and meshes.
+  bool shadows = false;
   auto key() const {
     return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
                     front_faces, count_fragments, cube, animated, eight_layers, caps, self_shadowing,
                     shadow_offset_cells, shadow_samples, light_radius, absorption, absorption_coefficient.x,
-                    absorption_coefficient.y, absorption_coefficient.z, reflection, normal_reflectance, refraction, ior);
+                    absorption_coefficient.y, absorption_coefficient.z, reflection, normal_reflectance, refraction, ior,
+                    shadows);
   }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };
@@ -84,10 +87,10 @@ struct ImpostorSpecialization {
   explicit ImpostorSpecialization(const ImpostorVariant& variant);
   ImpostorSpecialization(const ImpostorSpecialization&) = delete;
   ImpostorSpecialization& operator=(const ImpostorSpecialization&) = delete;
-  static const VkSpecializationMapEntry kEntries[22];
+  static const VkSpecializationMapEntry kEntries[23];
   // One 32-bit slot per constant: int32 or VkBool32, or a float's bits (the shadow offset, the
   // light's radius, the absorption coefficients, F0, the index of refraction).
-  int32_t values[22];
+  int32_t values[23];
   VkSpecializationInfo info;
 };
 
@@ -101,7 +104,8 @@ class Pipelines {
   VkDescriptorSetLayout frameSetLayout() const { return frame_set_layout_; }
   VkDescriptorSetLayout packSetLayout() const { return pack_set_layout_; }
   VkPipelineLayout layout() const { return layout_; }
-  VkPipeline mesh() const { return mesh_; }
+  // Polygon meshes; with `shadows`, receiving the other objects' shadows (built on first use).
+  VkPipeline mesh(bool shadows = false);
   VkPipeline impostor(const ImpostorVariant& variant);  // built on first use
   // The small-instance pass of a variant (shaders/impostor_small.comp), built on first use; needs
   // 64-bit atomics. Front faces and the occlusion test do not apply to it.
@@ -109,6 +113,10 @@ class Pipelines {
   // Every impostor variant built so far, box pass and small-instance pass (tests: a scene that asks
   // for no effect builds the pipelines it built before effects existed).
   std::vector<ImpostorVariant> builtVariants() const;
+  // The shadow map's casters (runtime/shadow_pass.h): an impostor variant's (its search and
+  // representation; the effects do not apply) and the meshes', built on first use.
+  VkPipeline shadowCaster(const ImpostorVariant& variant);
+  VkPipeline meshShadowCaster();
   // The nearest-hit pass's depth update (shaders/nearest_depth.frag); null without 64-bit atomics.
   VkPipeline nearestDepth() const { return nearest_depth_; }
 
@@ -122,9 +130,13 @@ class Pipelines {
   VkShaderModule impostor_nearest_frag_ = VK_NULL_HANDLE;  // only where 64-bit atomics exist
   VkShaderModule impostor_small_comp_ = VK_NULL_HANDLE;    // likewise
   VkShaderModule mesh_vert_ = VK_NULL_HANDLE, mesh_frag_ = VK_NULL_HANDLE;
+  VkShaderModule impostor_shadow_frag_ = VK_NULL_HANDLE, mesh_shadow_frag_ = VK_NULL_HANDLE;
+  VkShaderModule mesh_shadowed_frag_ = VK_NULL_HANDLE;  // made with its pipeline
+  VkPipeline mesh_shadowed_ = VK_NULL_HANDLE, mesh_shadow_caster_ = VK_NULL_HANDLE;
+  VkPipelineVertexInputStateCreateInfo mesh_input_{};  // what mesh_input_ points to is static
   VkShaderModule full_screen_vert_ = VK_NULL_HANDLE, nearest_depth_frag_ = VK_NULL_HANDLE;
   VkPipeline mesh_ = VK_NULL_HANDLE, nearest_depth_ = VK_NULL_HANDLE;
-  std::map<ImpostorVariant, VkPipeline> impostors_, small_impostors_;
+  std::map<ImpostorVariant, VkPipeline> impostors_, small_impostors_, shadow_casters_;
 };
 
 }  // namespace boxcast

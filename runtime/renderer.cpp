@@ -15,7 +15,7 @@ namespace boxcast {
 namespace {
 
 constexpr uint32_t kMaxPacks = 256;
-constexpr uint32_t kTimestampCount = 3;  // frame start, after meshes, after impostors
+constexpr uint32_t kTimestampCount = 4;  // frame start, after the shadow map, after meshes, after impostors
 // Front-to-back batches the nearest-hit pass picks by itself (setOcclusionBatches may ask for
 // others): 16 for up to 24k instances (bench_overdraw's dense and sparse blocks, the 10k ring),
 // then one per 1536 instances up to 64, which the 100k and 250k rings measured best (1024x768, in
@@ -30,6 +30,11 @@ constexpr size_t kNearestHitMinInstances = 64;
 constexpr uint32_t kBoxIndexCount = 36;
 constexpr uint16_t kBoxCornerIndices[kBoxIndexCount] = {4, 6, 2, 4, 2, 0, 1, 3, 7, 1, 7, 5, 1, 5, 4, 1, 4, 0,
                                                         2, 6, 7, 2, 7, 3, 2, 3, 1, 2, 1, 0, 4, 5, 7, 4, 7, 6};
+
+// A mesh draw's constants: its number d + 1 goes in albedo.w, its id in the shadow map (gpu_types.h).
+shader::MeshConstants meshConstants(const MeshDraw& draw, size_t d) {
+  return {draw.model, glm::vec4(draw.albedo, float(d + 1))};
+}
 
 }  // namespace
 
@@ -48,11 +53,12 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   box_indices_ = createBuffer(ctx, sizeof(kBoxCornerIndices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   std::memcpy(box_indices_.mapped, kBoxCornerIndices, sizeof(kBoxCornerIndices));
 
+  // Two frame sets (the view's, and the light's for the shadow map) and one per pack: bindings.h.
   const VkDescriptorPoolSize sizes[] = {
-      {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 4},
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, BC_PACK_BINDINGS * kMaxPacks + 1}};  // bindings.h
-  pool_ = createDescriptorPool(device, 1 + kMaxPacks, sizes);
+      {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2},
+      {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * 4},
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, BC_PACK_BINDINGS * kMaxPacks + 2 * 3}};
+  pool_ = createDescriptorPool(device, 2 + kMaxPacks, sizes);
   frame_set_ = allocateDescriptorSet(device, pool_, pipelines_.frameSetLayout());
 
   // Bilinear, clamped: the march samples between texel centres; borders are empty by padding.
@@ -66,6 +72,8 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &sampler_));
   sampler.magFilter = sampler.minFilter = VK_FILTER_NEAREST;  // depth is fetched, never filtered
   VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &nearest_));
+  shadow_ = std::make_unique<ShadowPass>(ctx, variant_.shadows ? kShadowMapSize : 0, pool_,
+                                         pipelines_.frameSetLayout());
   ensureCapacity(1024, 1024);
   frame_ = createFrameCommands(ctx, kTimestampCount);
 }
@@ -126,6 +134,7 @@ Renderer::~Renderer() {
   destroyBuffer(ctx_, frame_uniforms_);
   destroyBuffer(ctx_, counters_);
   destroyBuffer(ctx_, box_indices_);
+  shadow_.reset();
   destroyTargets();
 }
 
@@ -184,8 +193,13 @@ void Renderer::writeFrameDescriptors() {
                       nearest_, occluder_depth_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
       bufferDescriptor(BC_BINDING_COUNTERS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, counters_.buffer),
       bufferDescriptor(BC_BINDING_NEAREST_HIT, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, nearest_hit),
-      bufferDescriptor(BC_BINDING_DRAW_ORDER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, draw_order_.buffer)};
+      bufferDescriptor(BC_BINDING_DRAW_ORDER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, draw_order_.buffer),
+      imageDescriptor(BC_BINDING_SHADOW_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nearest_,
+                      shadow_->depth().view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+      imageDescriptor(BC_BINDING_SHADOW_OBJECTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nearest_,
+                      shadow_->objects().view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)};
   writeDescriptorSet(ctx_.device(), frame_set_, writes);
+  shadow_->writeLightSet(instances_.buffer, counters_.buffer, nearest_);
 }
 
 void Renderer::copyDepthToOccluder(VkCommandBuffer cmd) {
@@ -362,14 +376,35 @@ void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_vers
                 split_.smallCount() * sizeof(uint32_t));
 }
 
+void Renderer::planShadows(const ImpostorList& list, const FrameInput& frame, shader::FrameUniforms& uniforms) {
+  std::vector<WorldSphere> receivers, mesh_casters;
+  const size_t pack_count = std::min(list.pack_offsets.size() - 1, packs_.size());
+  for (size_t p = 0; p < pack_count && list.pack_offsets.size() > 1; ++p)
+    for (uint32_t i = list.pack_offsets[p]; i < list.pack_offsets[p + 1]; ++i) {
+      const shader::InstanceData& inst = list.instances[list.indexAt(i)];
+      const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
+      receivers.push_back({glm::vec3(inst.position_phase), packs_[p].bounding_radius * std::max({s.x, s.y, s.z})});
+    }
+  for (const MeshDraw& draw : frame.meshes) {
+    const Box& b = meshes_.at(draw.mesh).bounds;
+    const float scale = std::max({glm::length(glm::vec3(draw.model[0])), glm::length(glm::vec3(draw.model[1])),
+                                  glm::length(glm::vec3(draw.model[2]))});
+    const WorldSphere sphere{glm::vec3(draw.model * glm::vec4(b.centre(), 1.0f)), 0.5f * b.diagonal() * scale};
+    receivers.push_back(sphere);
+    mesh_casters.push_back(sphere);
+  }
+  const bool grown = shadow_->plan({list.instances, list.instance_count}, packRadii(), receivers, mesh_casters, uniforms);
+  if (grown) writeFrameDescriptors();
+}
+
 void Renderer::render(const FrameInput& frame,
                       const std::function<void(VkCommandBuffer, const GpuImage&)>& after,
                       std::span<const VkSemaphore> wait, std::span<const VkSemaphore> signal) {
   near_plane_ = frame.camera.near_plane;
-  const shader::FrameUniforms uniforms =
-      makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
-  std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));
+  shader::FrameUniforms uniforms = makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
   ImpostorList list = impostorList(frame);
+  if (shadow_->enabled()) planShadows(list, frame, uniforms);
+  std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));
   // With a handful of instances there is little to reject early and nothing for batches to share
   // out, and gl_FragDepth alone was measured faster there (one screen-filling object: ~1.3x).
   nearest_this_frame_ = nearest_hit_ && list.draw_count > 0 &&
@@ -386,7 +421,8 @@ void Renderer::render(const FrameInput& frame,
       list.pack_offsets = split_.box_offsets;
     }
   }
-  if (list.draw_count > 0 || split_.smallCount() > 0) {
+  // The shadow map's casters are drawn from the instances too, seen or not.
+  if (list.draw_count > 0 || split_.smallCount() > 0 || (shadow_->enabled() && list.instance_count > 0)) {
     // The nearest-hit pass draws the boxes the near plane cuts once more, from behind the rest.
     if (nearest_this_frame_)
       planNearestHit(list, frame.camera);
@@ -397,8 +433,15 @@ void Renderer::render(const FrameInput& frame,
 
   VkCommandBuffer cmd = beginFrame(frame_);
   if (variant_.count_fragments) resetCounters(cmd, counters_);
-  prepareTargets(cmd, color_, &depth_);
   writeTimestamp(frame_, 0);
+  if (shadow_->enabled()) {
+    std::vector<ShadowPass::MeshCaster> casters;
+    for (size_t d = 0; d < frame.meshes.size(); ++d)
+      casters.push_back({&meshes_.at(frame.meshes[d].mesh), meshConstants(frame.meshes[d], d)});
+    shadow_->record(cmd, pipelines_, packs_, variant_, casters, box_indices_.buffer, kBoxIndexCount);
+  }
+  writeTimestamp(frame_, 1);
+  prepareTargets(cmd, color_, &depth_);
 
   auto beginPass = [&](bool clear) {
     beginTargetRendering(cmd, color_, &depth_, clear, frame.clear_color);
@@ -410,10 +453,11 @@ void Renderer::render(const FrameInput& frame,
   // Pass 1: polygon meshes.
   beginPass(true);
   if (!frame.meshes.empty()) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.mesh());
-    for (const MeshDraw& draw : frame.meshes) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.mesh(variant_.shadows));
+    for (size_t d = 0; d < frame.meshes.size(); ++d) {
+      const MeshDraw& draw = frame.meshes[d];
       const GpuMesh& mesh = meshes_.at(draw.mesh);
-      shader::MeshConstants constants{draw.model, glm::vec4(draw.albedo, 1.0f)};
+      const shader::MeshConstants constants = meshConstants(draw, d);
       vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(constants), &constants);
       VkDeviceSize offset = 0;
       vkCmdBindVertexBuffers(cmd, 0, 1, &mesh.vertices.buffer, &offset);
@@ -421,7 +465,7 @@ void Renderer::render(const FrameInput& frame,
     }
   }
   vkCmdEndRendering(cmd);
-  writeTimestamp(frame_, 1);
+  writeTimestamp(frame_, 2);
 
   // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch), between
   // the nearest-hit seed and resolve where that is on.
@@ -433,14 +477,15 @@ void Renderer::render(const FrameInput& frame,
     recordSmallInstances(cmd, pipelines_, variant_, frame_set_, packs_, split_,
                          list.draw_count + uint32_t(near_instances_.size()));
   if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
-  writeTimestamp(frame_, 2);
+  writeTimestamp(frame_, 3);
 
   if (!nearest) finishTargets(cmd, color_, depth_);
   if (after) after(cmd, color_);
   const FrameTimestamps ticks = submitFrameAndWait(ctx_, frame_, wait, signal);
-  times_.mesh_ms = ticks.ms(0, 1);
-  times_.impostor_ms = ticks.ms(1, 2);
-  times_.total_ms = ticks.ms(0, 2);
+  times_.shadow_ms = shadow_->enabled() ? ticks.ms(0, 1) : 0.0;
+  times_.mesh_ms = ticks.ms(1, 2);
+  times_.impostor_ms = ticks.ms(2, 3);
+  times_.total_ms = ticks.ms(0, 3);
   shaded_fragments_ =
       variant_.count_fragments ? *static_cast<const uint32_t*>(counters_.mapped) : 0;
 }

@@ -17,6 +17,7 @@
 #include "runtime/gpu_frame.h"
 #include "runtime/nearest_hit.h"
 #include "runtime/pipelines.h"
+#include "runtime/shadow_pass.h"
 #include "runtime/small_instances.h"
 #include "runtime/visibility.h"
 #include "runtime/vk_context.h"
@@ -43,6 +44,7 @@ struct FrameInput {
 };
 
 struct PassTimes {
+  double shadow_ms = 0.0;  // the shadow map (the `shadows` effect; 0 without it)
   double mesh_ms = 0.0;
   double impostor_ms = 0.0;
   double total_ms = 0.0;
@@ -89,6 +91,8 @@ class Renderer {
   // Instances up to this radius in pixels go to the small-instance pass (runtime/small_instances.h)
   // where the nearest-hit pass runs; 0 draws every instance as a box.
   void setSmallInstanceRadius(float pixels) { small_instance_radius_px_ = std::max(pixels, 0.0f); }
+  // How many impostors the last frame drew into the shadow map (the `shadows` effect).
+  size_t lastShadowCasters() const { return shadow_->casterCount(); }
   // How many instances the last frame's small-instance pass ray-cast.
   size_t lastSmallInstances() const { return split_.smallCount(); }
   // Batches the impostor pass runs in (what the setting above resolves to).
@@ -124,6 +128,9 @@ class Renderer {
     uint32_t indexAt(uint32_t i) const { return order ? order[i] : i; }
   };
   static ImpostorList impostorList(const FrameInput& frame);
+  // The `shadows` effect, per frame: the map's view fitted to what the camera sees (`list`, before
+  // the small-instance split) and the meshes, its casters culled; the map's part of `uniforms`.
+  void planShadows(const ImpostorList& list, const FrameInput& frame, shader::FrameUniforms& uniforms);
   // Uploads the instances (unless unchanged) and the draw order, with the near-plane boxes' extra
   // entries behind it.
   void uploadImpostors(const ImpostorList& list, uint64_t instances_version);
@@ -140,6 +147,7 @@ class Renderer {
   GpuImage color_, depth_;
   GpuImage occluder_depth_;  // the depth buffer as it stood before the current batch
   std::unique_ptr<NearestHitPass> nearest_hit_;  // variant_.nearest_hit only
+  std::unique_ptr<ShadowPass> shadow_;           // the map with variant_.shadows, else its stand-ins
   GpuBuffer counters_;                           // debug counters written by the impostor shader
   VkSampler nearest_ = VK_NULL_HANDLE;
   int occlusion_batches_ = 0;

@@ -49,13 +49,14 @@ std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
 }
 
 bool impostorDrawsEffect(const std::string& effect) {
-  return effect == "animation" || effect == "self-shadowing" || effect == "absorption" || effect == "reflection" ||
-         effect == "refraction";
+  return effect == "animation" || effect == "self-shadowing" || effect == "shadows" || effect == "absorption" ||
+         effect == "reflection" || effect == "refraction";
 }
 
 void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source, bool mesh_mode) {
   for (const std::string& effect : effects) {
-    if (effect == "animation") continue;
+    // The shadow map serves meshes as it serves impostors: --mode mesh draws it too.
+    if (effect == "animation" || effect == "shadows") continue;
     if (!impostorDrawsEffect(effect))
       throw InputError(source, "effect '" + effect + "' is drawn only by render --mode raytrace so far");
     if (mesh_mode)
@@ -158,6 +159,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     variant.shadow_samples = scene.light.shadow_samples;
     variant.light_radius = scene.light.angular_radius;
   }
+  variant.shadows = hasEffect(scene.effects, "shadows");
   variant.absorption = absorption;
   variant.reflection = reflection;
   variant.refraction = refraction;
@@ -239,7 +241,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
 
   simulate(0.0, frame);
   renderer.render(frame);  // warm-up: the first draw of a pipeline compiles it
-  std::vector<double> frame_ms, mesh_ms, impostor_ms;
+  std::vector<double> frame_ms, mesh_ms, impostor_ms, shadow_ms;
   frame_ms.reserve(size_t(o.frames)), mesh_ms.reserve(size_t(o.frames)), impostor_ms.reserve(size_t(o.frames));
   visibility_ms.reserve(size_t(o.frames) + 1);
   // Memory over a long run: resident size once the first tenth of the frames has warmed every
@@ -255,6 +257,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     frame_ms.push_back(t.total_ms);
     mesh_ms.push_back(t.mesh_ms);
     impostor_ms.push_back(t.impostor_ms);
+    shadow_ms.push_back(t.shadow_ms);
     const bool every_frame = o.out.find('%') != std::string::npos;
     if (!o.out.empty() && (every_frame || f + 1 == o.frames))
       writeColorImage(framePath(o.out, f), renderer.readColor());
@@ -271,7 +274,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     writeDepthImage(o.depth_out, renderer.width(), renderer.height(), renderer.readViewDepth());
 
   if (stats) {
-    *stats = {ctx.deviceName(), o.frames, median(frame_ms), median(impostor_ms), median(mesh_ms),
+    *stats = {ctx.deviceName(), o.frames, median(frame_ms), median(impostor_ms), median(mesh_ms), median(shadow_ms),
               median(simulation_ms), median(visibility_ms), instances_total, visible.order.size()};
   }
   if (o.stats || !o.stats_json.empty()) {
@@ -282,6 +285,10 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     s["frames"] = o.frames;
     s["frame_ms_median"] = median(frame_ms);
     s["passes"] = {{"mesh_ms", median(mesh_ms)}, {"impostor_ms", median(impostor_ms)}};
+    if (variant.shadows) {
+      s["passes"]["shadow_ms"] = median(shadow_ms);
+      s["shadow_casters"] = renderer.lastShadowCasters();
+    }
     s["instances_total"] = instances_total;
     s["instances_drawn"] = visible.order.size();
     s["small_instances"] = renderer.lastSmallInstances();  // ray-cast by the small-instance pass

@@ -47,6 +47,7 @@ struct SceneRunStats {
   int frames = 0;
   double frame_ms_median = 0.0;     // GPU timestamps
   double impostor_ms_median = 0.0, mesh_ms_median = 0.0;
+  double shadow_ms_median = 0.0;    // the shadow map's pass (`shadows`; 0 without it)
   double cpu_simulation_ms = 0.0;   // the simulations' advance, per frame (median)
   double cpu_visibility_ms = 0.0;   // cull and sort, per frame (median)
   size_t instances_total = 0, instances_drawn = 0;
@@ -74,12 +75,12 @@ TriangleMesh sceneMesh(const std::string& source);
 std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& mesh);
 
 // The effects the impostor pass draws (shaders/impostor_effects.glsl, impostor_optics.glsl):
-// `self-shadowing`, `absorption`, `reflection` and `refraction`, and `animation`, which an animated
-// pack does by itself. (`shadows` is drawn only by the ray tracer so far.)
+// `self-shadowing`, `absorption`, `reflection` and `refraction`, `shadows` (the shadow map,
+// runtime/shadow_pass.h), and `animation`, which an animated pack does by itself.
 bool impostorDrawsEffect(const std::string& effect);
 // A scene or flag that asks for an effect the rasterising pass does not draw is refused, naming
 // `source` (the flag or field that asked), rather than rendered without it. The mesh pass
-// (mesh_mode) draws none but `animation`.
+// (mesh_mode) draws `animation` and `shadows` only.
 void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source, bool mesh_mode);
 
 // The file name for frame f of `pattern` (printf-style with one %d), or the pattern itself.

@@ -21,6 +21,7 @@ function(boxcast_shader src symbol)
             -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/${src}
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${shared_headers} ${CMAKE_CURRENT_SOURCE_DIR}/impostor_common.glsl
             ${CMAKE_CURRENT_SOURCE_DIR}/impostor_effects.glsl ${CMAKE_CURRENT_SOURCE_DIR}/impostor_optics.glsl
+            ${CMAKE_CURRENT_SOURCE_DIR}/shadow_map.glsl
     COMMENT "glslang ${src} -> ${symbol}"
     VERBATIM)
   set(generated_headers ${generated_headers} ${out} PARENT_SCOPE)
@@ -36,6 +37,9 @@ boxcast_shader(nearest_resolve.comp nearest_resolve_comp)
 boxcast_shader(nearest_depth.frag nearest_depth_frag)  # the depth update between batches
 boxcast_shader(mesh.vert mesh_vert)
 boxcast_shader(mesh.frag mesh_frag)
+boxcast_shader(mesh.frag mesh_shadowed_frag BC_MESH_SHADOWS=1)  # meshes receiving the shadow map
+boxcast_shader(impostor_shadow.frag impostor_shadow_frag)  # casters of the `shadows` effect's map
+boxcast_shader(mesh_shadow.frag mesh_shadow_frag)
 boxcast_shader(mesh_instanced.vert mesh_instanced_vert)  # the polygon peer of `bench instances`
 boxcast_shader(mesh_instanced_count.frag mesh_instanced_count_frag)
 boxcast_shader(fill_ceiling.vert fill_ceiling_vert)  # the trivial-shader ceiling of `bench fill`

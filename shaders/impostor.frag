@@ -34,6 +34,7 @@ layout(location = 2) flat in vec3 in_eye_box;
 layout(location = 3) flat in vec4 in_rotation;
 layout(location = 4) flat in vec3 in_scale;
 layout(location = 5) flat in float in_phase;
+layout(location = 6) flat in uint in_object;
 
 layout(location = 0) out vec4 out_color;
 
@@ -81,7 +82,7 @@ void main() {
 #if BC_WRITE_DEPTH == 1
   gl_FragDepth = depthAt(ray, hit.t);
 #endif
-  vec3 color = shadeImpostor(ray, hit, in_rotation, in_scale);
+  vec3 color = shadeImpostor(ray, hit, in_rotation, in_scale, in_object);
 #if BC_WRITE_DEPTH == 2
   // Depth bits above colour: the largest value is the nearest hit, and its colour comes with it
   // (a NaN depth never wins). Opaque alpha keeps the colour word non-zero, which marks the pixel

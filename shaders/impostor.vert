@@ -23,9 +23,11 @@ layout(location = 2) flat out vec3 out_eye_box;   // the eye in this instance's 
 layout(location = 3) flat out vec4 out_rotation;  // instance rotation (for normals)
 layout(location = 4) flat out vec3 out_scale;     // instance scale (for normals)
 layout(location = 5) flat out float out_phase;     // animation phase (s)
+layout(location = 6) flat out uint out_object;     // the shadow map's id of the instance (gpu_types.h)
 
 void main() {
-  InstanceData inst = instances[draw_order[gl_InstanceIndex]];
+  uint index = draw_order[gl_InstanceIndex];
+  InstanceData inst = instances[index];
   // An indexed draw of the box's 12 triangles (runtime/renderer.cpp, kBoxCornerIndices): the
   // vertex is corner c, at (c & 1, (c >> 1) & 1, (c >> 2) & 1).
   int c = gl_VertexIndex;
@@ -39,5 +41,6 @@ void main() {
   out_rotation = inst.rotation;
   out_scale = inst.scale_pack.xyz;
   out_phase = inst.position_phase.w;
+  out_object = index + 1u;
   gl_Position = frame.view_proj * vec4(world, 1.0);
 }

@@ -37,6 +37,7 @@ layout(constant_id = BC_SPEC_REFLECTION) const bool kReflection = false;
 layout(constant_id = BC_SPEC_NORMAL_REFLECTANCE) const float kNormalReflectance = 0.04;
 layout(constant_id = BC_SPEC_REFRACTION) const bool kRefraction = false;
 layout(constant_id = BC_SPEC_IOR) const float kIor = 1.5;
+layout(constant_id = BC_SPEC_SHADOWS) const bool kShadows = false;
 
 layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(std430, set = 0, binding = BC_BINDING_COUNTERS) buffer CounterBlock { uint shaded_fragments; };
@@ -246,14 +247,16 @@ vec3 volumeSurfaceTexel(vec3 p_box, vec4 tile) {
 
 #include "impostor_effects.glsl"
 #include "impostor_optics.glsl"
+#include "shadow_map.glsl"
 
 // Blinn-Phong with the baked normal and albedo at the hit; with self-shadowing, the light's part
 // scaled by the share of the light's directions whose search meets no volume. With absorption the volume is
 // transparent instead (as the ray tracer takes a pack with a material): the sky behind it,
 // attenuated over the view ray's path inside; with refraction (or reflection) too, the path bends
 // and splits (impostor_optics.glsl). With reflection alone the pack stays opaque and mirrors the
-// environment by Fresnel.
-vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale) {
+// environment by Fresnel. With shadows, the light's part is scaled too by the share of it that the
+// other objects let through (shadow_map.glsl; `object` is the instance's id there).
+vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale, uint object) {
   vec3 world_hit = mix(frame.eye_world.xyz, r.back_world, h.t);
   vec3 box_world = pack.box_size.xyz * abs(scale);
   if (kAbsorption && !kRefraction && !kReflection) return absorbedSky(r, h, box_world);
@@ -264,6 +267,7 @@ vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale) {
   vec3 to_eye = normalize(frame.eye_world.xyz - world_hit);
   vec3 light_color = frame.light_color.rgb;
   if (kSelfShadowing) light_color *= selfShadowVisibility(r, h, n_world, to_eye, rotation, scale, box_world);
+  if (kShadows) light_color *= shadowMapVisibility(world_hit, n_world, object);
   vec3 lit = shadeBlinnPhong(n_world, to_eye, frame.light_dir.xyz, albedo, light_color, frame.light_color.w);
   if (kReflection) return reflectEnvironment(lit, n_world, to_eye);
   return lit;

@@ -25,7 +25,8 @@ const uint kGroupsPerRow = 32768u;
 void main() {
   uint slot = (gl_WorkGroupID.y * kGroupsPerRow + gl_WorkGroupID.x) * 64u + gl_LocalInvocationIndex;
   if (slot >= span.y) return;
-  InstanceData inst = instances[draw_order[span.x + slot]];
+  uint index = draw_order[span.x + slot];
+  InstanceData inst = instances[index];
   vec3 position = inst.position_phase.xyz, scale = inst.scale_pack.xyz;
   // The screen rectangle: the box's eight corners projected (the renderer sends here only boxes
   // wholly in front of the near plane, so every w is positive). Every invocation projects them:
@@ -60,7 +61,7 @@ void main() {
       if (!liveBeforeNearest(ray, uintBitsToFloat(uint(nearest[pixel] >> 32)))) continue;
       ImpostorHit hit = castImpostor(ray, scale, inst.position_phase.w);
       if (!hit.hit) continue;
-      vec3 color = shadeImpostor(ray, hit, inst.rotation, scale);
+      vec3 color = shadeImpostor(ray, hit, inst.rotation, scale, index + 1u);
       atomicMax(nearest[pixel], nearestHitWord(depthAt(ray, hit.t), packUnorm4x8(vec4(color, 1.0))));
     }
   }

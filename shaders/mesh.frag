@@ -6,6 +6,14 @@
 
 layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(push_constant) uniform MeshBlock { MeshConstants mesh; };
+// With shadows (the `shadows` effect) a SPIR-V of its own, as it declares the shadow map's
+// bindings: the mesh passes without them (runtime/instanced_meshes.h) keep a layout that lacks them.
+#ifndef BC_MESH_SHADOWS
+#define BC_MESH_SHADOWS 0
+#endif
+#if BC_MESH_SHADOWS
+#include "shadow_map.glsl"
+#endif
 
 layout(location = 0) in vec3 in_world;
 layout(location = 1) in vec3 in_normal;
@@ -13,7 +21,13 @@ layout(location = 0) out vec4 out_color;
 
 void main() {
   vec3 to_eye = normalize(frame.eye_world.xyz - in_world);
-  vec3 color = shadeBlinnPhong(in_normal, to_eye, frame.light_dir.xyz, mesh.albedo.rgb,
-                               frame.light_color.rgb, frame.light_color.w);
+  vec3 light_color = frame.light_color.rgb;
+  // The other objects' shadows (shadow_map.glsl); a mesh's shadow on itself is not drawn, as in
+  // the ray tracer.
+#if BC_MESH_SHADOWS
+  light_color *= shadowMapVisibility(in_world, in_normal, meshObjectId(mesh.albedo.w));
+#endif
+  vec3 color = shadeBlinnPhong(in_normal, to_eye, frame.light_dir.xyz, mesh.albedo.rgb, light_color,
+                               frame.light_color.w);
   out_color = vec4(color, 1.0);
 }

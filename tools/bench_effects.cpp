@@ -4,8 +4,9 @@
 // row is the median GPU frame time of --frames frames after runScene's warm-up frame (the first
 // draw of a pipeline compiles it), and the impostor pass's part of it.
 //
-// `all` is every effect the impostor pass draws: self-shadowing, reflection, refraction and
-// absorption. With refraction or absorption a pack is transparent (as the ray tracer takes it) and
+// `all` is every effect the impostor pass draws: self-shadowing, shadows, reflection, refraction
+// and absorption. `shadows` adds the shadow map's pass (runtime/shadow_pass.h), timed apart; the
+// one asteroid has nothing to shadow but itself, so there it is the map's cost alone. With refraction or absorption a pack is transparent (as the ray tracer takes it) and
 // is not lit, so its shadow search never runs: `all` costs what glass that reflects, refracts and
 // absorbs does.
 #include <cstdio>
@@ -39,10 +40,11 @@ struct EffectSet {
 const EffectSet kEffectSets[] = {
     {"none", {}},
     {"self-shadowing", {"self-shadowing"}},
+    {"shadows", {"shadows"}},
     {"absorption", {"absorption"}},
     {"reflection", {"reflection"}},
     {"refraction", {"refraction"}},
-    {"all", {"self-shadowing", "reflection", "refraction", "absorption"}},
+    {"all", {"self-shadowing", "shadows", "reflection", "refraction", "absorption"}},
 };
 
 const glm::vec3 kRockColours[kAsteroidKinds] = {{0.8f, 0.72f, 0.64f}, {0.85f, 0.82f, 0.78f}, {0.72f, 0.64f, 0.56f}};
@@ -128,14 +130,15 @@ int runEffects(EffectsOptions o) {
       {"frames", std::to_string(o.frames) + " timed after one warm-up, median (GPU timestamps)"},
       {"march", std::string(searchMethodName(kDefaultSearch)) + " " + std::to_string(kDefaultLinearSteps) + "+" +
                     std::to_string(kDefaultRefineSteps)},
-      {"all", "self-shadowing + reflection + refraction + absorption: a transparent pack is unlit, so no shadow search runs"},
+      {"all", "self-shadowing + shadows + reflection + refraction + absorption: a transparent pack is unlit, so no "
+              "shadow search runs (the shadow map is still drawn)"},
   };
   printBenchHeader(stdout, "effects", device, settings);
   settings.insert(settings.begin(), Setting{"device", device});
   settings.insert(settings.begin(), Setting{"bench", "boxcast bench effects"});
 
   Progress progress("effects", 2.0 * double(std::size(kEffectSets)));
-  Table table({"scene", "effects", "frame_ms", "impostor_ms", "vs_none", "drawn"});
+  Table table({"scene", "effects", "frame_ms", "impostor_ms", "shadow_map_ms", "vs_none", "drawn"});
   int status = 0;
   for (const char* which : {"object", "ring"}) {
     const Scene base = std::string(which) == "object" ? objectScene(o, packs[0]) : ringScene(o);
@@ -152,7 +155,8 @@ int runEffects(EffectsOptions o) {
       status = std::max(status, runScene(scene, run, std::move(scene_packs), &stats));
       if (set.effects.empty()) none_ms = stats.frame_ms_median;
       table.addRow({which, set.name, Cell(stats.frame_ms_median, 4), Cell(stats.impostor_ms_median, 4),
-                    Cell(stats.frame_ms_median / none_ms, 3), uint64_t(stats.instances_drawn)});
+                    Cell(stats.shadow_ms_median, 4), Cell(stats.frame_ms_median / none_ms, 3),
+                    uint64_t(stats.instances_drawn)});
       progress.step(std::string(which) + ", " + set.name + ": " + Cell(stats.frame_ms_median, 4).text() + " ms/frame", 1.0);
     }
   }
@@ -161,7 +165,7 @@ int runEffects(EffectsOptions o) {
   if (!o.plot.empty()) {
     std::vector<PlotPanel> panels;
     for (const char* which : {"object", "ring"}) {
-      PlotPanel panel{std::string("ms per frame: ") + which, "effect set (0 none, 1 self-shadowing, 2 absorption, 3 reflection, 4 refraction, 5 all)",
+      PlotPanel panel{std::string("ms per frame: ") + which, "effect set (0 none, 1 self-shadowing, 2 shadows, 3 absorption, 4 reflection, 5 refraction, 6 all)",
                       "ms per frame", false, false, {}, "top left"};
       PlotSeries series{"frame", {}, {}, 1, 1};
       for (size_t r = 0; r < table.rows().size(); ++r) {

@@ -143,9 +143,8 @@ Runner addDemoCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "flock: random seed");
   addImageSizeFlags(cmd, o->width, o->height);
   o->effects_flag = cmd->add_option("--effects", o->effects,
-                                    "comma-separated effects: self-shadowing, reflection, refraction, absorption, "
-                                    "animation (playback; on when --effects is not given); shadows is drawn by render "
-                                    "--mode raytrace");
+                                    "comma-separated effects: self-shadowing, shadows, reflection, refraction, "
+                                    "absorption, animation (playback; on when --effects is not given)");
   o->frames_flag = addSceneRunFlags(
       cmd, o->run, "headless: image (default build/asteroid_ring.png, flock.png or crystals.png; a %04d pattern keeps every frame)");
   return [o] { return runDemo(*o); };

@@ -156,8 +156,8 @@ Runner addRenderCommand(CLI::App& app) {
   std::tie(o->width_flag, o->height_flag) = addImageSizeFlags(cmd, o->width, o->height);
   o->effects_flag = cmd->add_option("--effects", o->effects,
                                     "comma-separated effects, replacing a scene's list: self-shadowing, shadows, "
-                                    "reflection, refraction, absorption, animation (shadows: "
-                                    "--mode raytrace only, so far)");
+                                    "reflection, refraction, absorption, animation (--mode mesh draws shadows and "
+                                    "animation only)");
   o->search_flag = cmd->add_option("--search", o->search, "search method: " + searchMethodNames() + " (default " +
                                            searchMethodName(kDefaultSearch) + ")");
   o->linear_flag = cmd->add_option("--linear-steps", o->linear_steps, "linear search steps (default " + std::to_string(kDefaultLinearSteps) + ")");

@@ -14,7 +14,7 @@ struct InstanceData {
   vec4 scale_pack;      // xyz non-uniform scale; w pack index (small integer, exact in float)
 };
 
-// Per frame, std140: 272 bytes.
+// Per frame, std140: 352 bytes.
 struct FrameUniforms {
   mat4 view;         // world to view (right-handed, camera looks down -z)
   mat4 proj;         // view to clip: reversed-Z, infinite far plane (depth = near / view depth)
@@ -26,6 +26,11 @@ struct FrameUniforms {
                      // world units per pixel at unit distance, 2 tan(fov_y / 2) / height
   vec4 time;         // whole seconds = z * 2^24 + x (each a whole number below 2^24, exact in a
                      // float; animation.h, wholeSecondsModulo), y the fraction [0,1)
+  // The `shadows` effect (shaders/shadow_map.glsl): world to the shadow map's clip space, an
+  // orthographic view along the light (xy to [-1,1], z to [0,1] with 1 nearest the light).
+  mat4 light_view_proj;
+  vec4 shadow_map;   // x map size (texels), y depth bias (map depth units), z normal offset
+                     // (world units), w the caster pass's search step scale (unused elsewhere)
 };
 
 // Per pack, push constant: 112 bytes.
@@ -42,8 +47,12 @@ struct PackConstants {
 // Per draw of a polygon mesh, push constant: 80 bytes.
 struct MeshConstants {
   mat4 model;   // model to world
-  vec4 albedo;  // rgb base colour
+  vec4 albedo;  // rgb base colour; w the draw's number (1, 2, ...: meshObjectId)
 };
+
+// The shadow map's object ids (shaders/shadow_map.glsl): an impostor is its index in the frame's
+// InstanceData[] plus 1, a mesh draw its number with the top bit set; 0 is no object.
+BC_INLINE uint meshObjectId(float draw_number) { return 0x80000000u | uint(draw_number); }
 
 BC_END
 

@@ -3,6 +3,7 @@
 // the mesh, and the measures that compare the two images.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -20,10 +21,8 @@ namespace boxcast::test {
 
 constexpr uint32_t kSide = 256;
 
-struct Images {
-  ColorImage color;
-  std::vector<float> depth;
-};
+// A colour image and its view depth (what `render --out --depth-out` writes, read back alike).
+using Images = RenderFiles;
 
 // One instance of `pack` at the origin seen by `camera` under `light`; small_radius_px past the
 // instance's size sends it through the small-instance pass instead of the box pass.
@@ -102,6 +101,56 @@ inline double meanColourError(const Images& a, const Images& b) {
     n += 3;
   }
   return n ? sum / double(n) : 0.0;
+}
+
+// A pixel counts as shadowed when the light's part it loses is more than this many 8-bit levels
+// over its three channels: below it a surface is turned so far from the light that it loses little
+// either way, and the two renderers' normals (baked and filtered, or interpolated) tell it apart.
+inline constexpr int kShadowLevels = 24;
+
+
+// Pixels that both images cover and that the shadowed one shows darker by more than kShadowLevels.
+inline std::vector<bool> shadowMask(const Images& lit, const Images& shadowed) {
+  std::vector<bool> mask(lit.depth.size(), false);
+  for (size_t p = 0; p < mask.size(); ++p) {
+    if (!std::isfinite(lit.depth[p]) || !std::isfinite(shadowed.depth[p])) continue;
+    int lost = 0;
+    for (int c = 0; c < 3; ++c) lost += int(lit.color.rgba[4 * p + c]) - int(shadowed.color.rgba[4 * p + c]);
+    mask[p] = lost > kShadowLevels;
+  }
+  return mask;
+}
+
+inline size_t countOf(const std::vector<bool>& mask) { return size_t(std::count(mask.begin(), mask.end(), true)); }
+
+inline double maskIou(const std::vector<bool>& a, const std::vector<bool>& b) {
+  size_t both = 0, either = 0;
+  for (size_t p = 0; p < a.size(); ++p) {
+    both += a[p] && b[p];
+    either += a[p] || b[p];
+  }
+  return either ? double(both) / double(either) : 1.0;
+}
+
+// The share of a's shadowed pixels that have one of b's within `radius` pixels (a square about
+// it) in images `width` wide: on a real mesh the shadows are thin and a shadow edge one pixel off
+// costs the strict IoU a lot.
+inline double nearMatched(const std::vector<bool>& a, const std::vector<bool>& b, int width, int radius = 1) {
+  const int height = int(a.size()) / width;
+  size_t n = 0, matched = 0;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      if (!a[size_t(y) * width + x]) continue;
+      ++n;
+      bool near = false;
+      for (int dy = -radius; dy <= radius && !near; ++dy)
+        for (int dx = -radius; dx <= radius && !near; ++dx) {
+          const int u = x + dx, v = y + dy;
+          near = u >= 0 && v >= 0 && u < width && v < height && b[size_t(v) * width + u];
+        }
+      matched += near;
+    }
+  return n ? double(matched) / double(n) : 1.0;
 }
 
 // The torus of `torus` wobbling through four frames in an atlas, baked for `representation`

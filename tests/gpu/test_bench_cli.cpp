@@ -229,8 +229,15 @@ TEST_F(BenchCli, EffectsQuickTimesEveryEffectSetOnBothScenes) {
     cases.insert(row.at("scene") + "/" + row.at("effects"));
     EXPECT_GT(number(row, "frame_ms"), 0.0);
     EXPECT_GT(number(row, "drawn"), 0.0);
+    // The shadow map's pass is timed where the set draws one, and is 0 elsewhere.
+    const std::string effects = row.at("effects");
+    if (effects == "shadows" || effects == "all")
+      EXPECT_GT(number(row, "shadow_map_ms"), 0.0) << effects;
+    else
+      EXPECT_EQ(number(row, "shadow_map_ms"), 0.0) << effects;
   }
-  EXPECT_EQ(cases.size(), 12u);  // object and ring; none, self-shadowing, absorption, reflection, refraction, all
+  // object and ring; none, self-shadowing, shadows, absorption, reflection, refraction, all
+  EXPECT_EQ(cases.size(), 14u);
 }
 
 TEST_F(BenchCli, BadFlagsAreOneLineAndExitTwoBeforeAnyWork) {

@@ -27,55 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A pixel counts as shadowed when the light's part it loses is more than this many 8-bit levels
-// over its three channels: below it a surface is turned so far from the light that it loses little
-// either way, and the two renderers' normals (baked and filtered, or interpolated) tell it apart.
-constexpr int kShadowLevels = 24;
-
-
-// Pixels that both images cover and that the shadowed one shows darker by more than kShadowLevels.
-std::vector<bool> shadowMask(const Images& lit, const Images& shadowed) {
-  std::vector<bool> mask(lit.depth.size(), false);
-  for (size_t p = 0; p < mask.size(); ++p) {
-    if (!std::isfinite(lit.depth[p]) || !std::isfinite(shadowed.depth[p])) continue;
-    int lost = 0;
-    for (int c = 0; c < 3; ++c) lost += int(lit.color.rgba[4 * p + c]) - int(shadowed.color.rgba[4 * p + c]);
-    mask[p] = lost > kShadowLevels;
-  }
-  return mask;
-}
-
-size_t countOf(const std::vector<bool>& mask) { return size_t(std::count(mask.begin(), mask.end(), true)); }
-
-double maskIou(const std::vector<bool>& a, const std::vector<bool>& b) {
-  size_t both = 0, either = 0;
-  for (size_t p = 0; p < a.size(); ++p) {
-    both += a[p] && b[p];
-    either += a[p] || b[p];
-  }
-  return either ? double(both) / double(either) : 1.0;
-}
-
-// The share of a's shadowed pixels that have one of b's within one pixel (8-neighbourhood): on a
-// real mesh the shadows are thin and a shadow edge one pixel off costs the strict IoU a lot.
-double nearMatched(const std::vector<bool>& a, const std::vector<bool>& b) {
-  size_t n = 0, matched = 0;
-  for (int y = 0; y < int(kSide); ++y)
-    for (int x = 0; x < int(kSide); ++x) {
-      if (!a[size_t(y) * kSide + x]) continue;
-      ++n;
-      bool near = false;
-      for (int dy = -1; dy <= 1 && !near; ++dy)
-        for (int dx = -1; dx <= 1 && !near; ++dx) {
-          const int u = x + dx, v = y + dy;
-          near = u >= 0 && v >= 0 && u < int(kSide) && v < int(kSide) && b[size_t(v) * kSide + u];
-        }
-      matched += near;
-    }
-  return n ? double(matched) / double(n) : 1.0;
-}
-
-
 ImpostorVariant selfShadowing(float offset_cells = kDefaultShadowOffsetCells) {
   ImpostorVariant v;
   v.self_shadowing = true;
@@ -284,7 +235,7 @@ TEST(SelfShadowingCorpus, ArmadilloShadowMaskMatchesTheRayTracer) {
         shadowMask(renderImpostor(ctx, pack, Representation::planar, {}, camera, light),
                    renderImpostor(ctx, pack, Representation::planar, selfShadowing(), camera, light));
     const double iou = maskIou(impostor, truth);
-    const double found = nearMatched(truth, impostor), right = nearMatched(impostor, truth);
+    const double found = nearMatched(truth, impostor, kSide), right = nearMatched(impostor, truth, kSide);
     std::printf("armadillo view (%.1f, %.1f, %.1f): shadowed px ray tracer %zu, impostor %zu, IoU %.4f; within a "
                 "pixel: %.4f of the tracer's found, %.4f of the impostor's right\n",
                 view.x, view.y, view.z, countOf(truth), countOf(impostor), iou, found, right);

@@ -138,9 +138,6 @@ TEST_F(RaytraceCli, BadEffectsMaterialsEnvironmentsAndFlagsAreNamed) {
       {"render scene.json --mode raytrace --frag-depth --out x.png", "boxcast: --frag-depth"},
       {"render scene.json --mode raytrace --count-fragments --out x.png", "boxcast: --count-fragments"},
       {"render --pack p --mode rays --out x.png", "boxcast: --mode: expected impostor, mesh or raytrace"},
-      // an effect the rasterising pass does not draw is refused when asked for, not ignored
-      {"render scene.json --out x.png", "scene.json: field 'effects': effect 'shadows' is drawn only by render --mode raytrace"},
-      {"render plain.json --out x.png --effects shadows", "boxcast: --effects: effect 'shadows' is drawn only by"},
       {"render --pack p --mode mesh --out x.png --effects reflection", "effect 'reflection' is drawn by --mode impostor and raytrace, not by --mode mesh"},
       // the impostor's reflection and refraction see the procedural sky only, so far
       {"render junk_env.json --out x.png --effects reflection", "environment.image: --mode impostor sees only the procedural sky"},
@@ -150,8 +147,6 @@ TEST_F(RaytraceCli, BadEffectsMaterialsEnvironmentsAndFlagsAreNamed) {
       {"render junk_env.json --mode mesh --out x.png", "environment.image: --mode mesh sees only the procedural sky"},
       {"render --pack p --mode mesh --out x.png --effects absorption,animation", "boxcast: --effects: effect 'absorption'"},
       {"render --pack p --mode mesh --out x.png --effects self-shadowing", "effect 'self-shadowing' is drawn by --mode impostor and raytrace, not by --mode mesh"},
-      {"demo --effects shadows", "boxcast: --effects: effect 'shadows' is drawn only by"},
-      {"demo flock --effects shadows", "boxcast: --effects: effect 'shadows'"},
       {"demo --effects glow", "boxcast: --effects: unknown effect 'glow'"},
   };
   for (const auto& c : cases) {
