@@ -205,9 +205,10 @@ VkPipeline Pipelines::shadowCaster(const ImpostorVariant& variant) {
   auto found = shadow_casters_.find(key);
   if (found != shadow_casters_.end()) return found->second;
   const ImpostorSpecialization spec(key);
-  // Front faces culled, as in the view pass: the rasteriser hands over the box's far side.
+  // Back faces culled: the rasteriser hands over where the light's ray enters the box, whose depth
+  // bounds the surface's (impostor_shadow.frag) and so may reject it early.
   GraphicsPipelineDesc desc = shadowCasterDesc(impostor_vert_, impostor_shadow_frag_);
-  desc.cull = VK_CULL_MODE_FRONT_BIT;
+  desc.cull = VK_CULL_MODE_BACK_BIT;
   desc.frag_specialization = &spec.info;
   VkPipeline pipeline = createGraphicsPipeline(ctx_.device(), layout_, desc);
   shadow_casters_.emplace(key, pipeline);

@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "bindings.h"
+#include "raycast.h"
 #include "runtime/gpu_frame.h"
 #include "runtime/small_instances.h"
 #include "runtime/vk_descriptors.h"
@@ -133,6 +134,11 @@ bool ShadowPass::plan(std::span<const shader::InstanceData> instances, std::span
   shader::FrameUniforms light = uniforms;
   light.view = view.view;
   light.view_proj = view.view_proj;
+  // The casters' search: a map texel is its pixel, whatever the distance (impostor_shadow.frag),
+  // and its resolved cell a whole texel, not the view's quarter pixel (kPixelCellFraction): the
+  // filter spans three texels anyway, and the demo ring's map pass took half the time for the same
+  // shadows (docs/results/effects.md).
+  light.viewport = glm::vec4(float(map_size_), float(map_size_), 0.0f, view.texel_world / shader::kPixelCellFraction);
   std::memcpy(uniforms_.mapped, &light, sizeof(light));
   const VkDeviceSize needed = std::max<size_t>(order_.order.size(), 1) * sizeof(uint32_t);
   bool grown = false;

@@ -17,19 +17,33 @@ layout(location = 6) flat in uint in_object;
 
 layout(location = 0) out uint out_object;
 
+// The rasteriser's depth is the box's entry, nearest the light, and the surface lies at or past it
+// (1 is nearest the light): the written depth is never larger, which lets the depth test reject a
+// fragment before it marches where the map already holds something nearer the light (the casters
+// come nearest the light first).
+layout(depth_less) out float gl_FragDepth;
+
 void main() {
   vec3 to_light = frame.light_dir.xyz;
   // The light's direction in box coordinates: box to world is rotation * scale * box size, so a
   // step of l_box in the box is a step of to_light in the world.
   vec3 l_box = rotateByQuat(conjugateQuat(in_rotation), to_light) / in_scale / pack.box_size.xyz;
-  float t_entry = boxExitT(in_box, l_box);
-  vec3 entry_box = in_box + t_entry * l_box;
-  vec3 entry_world = in_world + t_entry * to_light;
+  // Front faces are drawn (back faces culled): in_box is where the ray from the light enters the
+  // box, and it leaves on the far side.
+  float t_exit = boxExitT(in_box, -l_box);
+  vec3 exit_box = in_box - t_exit * l_box;
+  vec3 exit_world = in_world - t_exit * to_light;
   vec3 box_world = pack.box_size.xyz * abs(in_scale);
-  // No pixel bound (pixel angle 0): the caster's detail is the bake's, as for self-shadowing.
-  ImpostorHit hit = searchVolume(entry_box, in_box, 0.0, kLinearSteps, 0.0, box_world, animationTile(in_phase));
+  // The texel search's pixel bound, for a map texel: the search measures a pixel's footprint as
+  // pixel angle times the distance from its eye, so the segment starts at an eye one world unit
+  // before the entry, and the light's frame carries the map's texel size as its pixel angle
+  // (runtime/shadow_pass.cpp). The search begins at the box entry all the same.
+  vec3 eye_box = in_box + l_box;
+  vec3 eye_world = in_world + to_light;
+  ImpostorHit hit = searchVolume(eye_box, exit_box, 0.0, kLinearSteps, frame.viewport.w, box_world,
+                                 animationTile(in_phase));
   if (!hit.hit) discard;
-  vec4 clip = frame.view_proj * vec4(mix(entry_world, in_world, hit.t), 1.0);
+  vec4 clip = frame.view_proj * vec4(mix(eye_world, exit_world, hit.t), 1.0);
   gl_FragDepth = clip.z;
   out_object = in_object;
 }

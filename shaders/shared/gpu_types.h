@@ -29,8 +29,8 @@ struct FrameUniforms {
   // The `shadows` effect (shaders/shadow_map.glsl): world to the shadow map's clip space, an
   // orthographic view along the light (xy to [-1,1], z to [0,1] with 1 nearest the light).
   mat4 light_view_proj;
-  vec4 shadow_map;   // x map size (texels), y depth bias (map depth units), z normal offset
-                     // (world units), w the caster pass's search step scale (unused elsewhere)
+  vec4 shadow_map;   // x map size (texels; 0: no map), y depth bias (map depth units), z normal
+                     // offset (world units), w unused
 };
 
 // Per pack, push constant: 112 bytes.

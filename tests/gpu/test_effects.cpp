@@ -381,7 +381,7 @@ TEST(EffectVariants, EachEffectAddsOnlyItsOwnConstants) {
   for (const ImpostorVariant& v : none) {
     EXPECT_FALSE(v.self_shadowing || v.absorption);
     EXPECT_EQ(v.absorption_coefficient, glm::vec3(0.0f)) << "a pack's material makes no variant without absorption";
-    EXPECT_FALSE(v.reflection || v.refraction);
+    EXPECT_FALSE(v.reflection || v.refraction || v.shadows);
     EXPECT_EQ(v.normal_reflectance, kUnsetNormalReflectance) << "nor without reflection";
     EXPECT_EQ(v.ior, kUnsetIor) << "nor without refraction";
   }
@@ -393,7 +393,9 @@ TEST(EffectVariants, EachEffectAddsOnlyItsOwnConstants) {
   reflecting.reflection = true;
   ImpostorVariant refracting;
   refracting.refraction = true;
-  for (const ImpostorVariant& asked : {shadowing, absorbing, reflecting, refracting}) {
+  ImpostorVariant mapped;
+  mapped.shadows = true;
+  for (const ImpostorVariant& asked : {shadowing, absorbing, reflecting, refracting, mapped}) {
     const std::set<ImpostorVariant> with = builtVariants(ctx, planar, cube, asked);
     ASSERT_EQ(with.size(), none.size());
     auto a = none.begin();
@@ -403,6 +405,7 @@ TEST(EffectVariants, EachEffectAddsOnlyItsOwnConstants) {
       EXPECT_EQ(back.absorption, asked.absorption);
       EXPECT_EQ(back.reflection, asked.reflection);
       EXPECT_EQ(back.refraction, asked.refraction);
+      EXPECT_EQ(back.shadows, asked.shadows);
       // The cube pack's material reaches its variant where its effect is asked, and only there.
       if (back.cube) {
         EXPECT_EQ(back.normal_reflectance, asked.reflection ? 0.5f : kUnsetNormalReflectance);
@@ -413,6 +416,7 @@ TEST(EffectVariants, EachEffectAddsOnlyItsOwnConstants) {
       back.absorption_coefficient = glm::vec3(0.0f);
       back.reflection = false;
       back.refraction = false;
+      back.shadows = false;
       back.normal_reflectance = kUnsetNormalReflectance;
       back.ior = kUnsetIor;
       EXPECT_FALSE(back < *a || *a < back) << "only the asked effect's constants differ";
