@@ -271,6 +271,12 @@ void Renderer::planNearestHit(const ImpostorList& list, const Camera& camera) {
                           : std::clamp(list.draw_count / kInstancesPerBatch, kNearestHitBatches, kNearestHitMaxBatches));
 }
 
+ImpostorVariant Renderer::frameVariant() const {
+  ImpostorVariant v = variant_;
+  v.shadows = shadow_->mapped();
+  return v;
+}
+
 int Renderer::impostorBatches() const {
   const bool nearest = nearest_this_frame_;
   if (!nearest && !(variant_.occlusion_test && variant_.write_depth)) return 1;
@@ -286,7 +292,7 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
   const size_t pack_count = std::min(list.pack_offsets.size() - 1, packs_.size());
   auto draw = [&](size_t p, bool front_faces, uint32_t first, uint32_t count) {
     const GpuPack& pack = packs_[p];
-    ImpostorVariant variant = packVariant(variant_, pack);
+    ImpostorVariant variant = packVariant(frameVariant(), pack);
     variant.nearest_hit = nearest;
     variant.front_faces = front_faces;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.impostor(variant));
@@ -453,7 +459,7 @@ void Renderer::render(const FrameInput& frame,
   // Pass 1: polygon meshes.
   beginPass(true);
   if (!frame.meshes.empty()) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.mesh(variant_.shadows));
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.mesh(shadow_->mapped()));
     for (size_t d = 0; d < frame.meshes.size(); ++d) {
       const MeshDraw& draw = frame.meshes[d];
       const GpuMesh& mesh = meshes_.at(draw.mesh);
@@ -474,7 +480,7 @@ void Renderer::render(const FrameInput& frame,
   if (nearest) nearest_hit_->recordSeed(cmd, !frame.meshes.empty());
   if (impostors) recordImpostors(cmd, list, beginPass);
   if (nearest)
-    recordSmallInstances(cmd, pipelines_, variant_, frame_set_, packs_, split_,
+    recordSmallInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, split_,
                          list.draw_count + uint32_t(near_instances_.size()));
   if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
   writeTimestamp(frame_, 3);

@@ -117,6 +117,9 @@ class Renderer {
   void ensureCapacity(size_t instance_count, size_t draw_count);
   void writeFrameDescriptors();
   void copyDepthToOccluder(VkCommandBuffer cmd);
+  // The variant this frame draws with: the shadow lookups only where the frame has a map (a frame
+  // with nothing to shadow draws the variant without them).
+  ImpostorVariant frameVariant() const;
   // What the impostor pass draws this frame, from either form of FrameInput: box i of the draws
   // is instances[order[i]] (order null: instances[i]).
   struct ImpostorList {

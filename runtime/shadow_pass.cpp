@@ -26,19 +26,22 @@ glm::vec3 upAcross(const glm::vec3& to_light) {
 }  // namespace
 
 ShadowView fitShadowView(const glm::vec3& to_light, std::span<const WorldSphere> receivers,
-                         std::span<const WorldSphere> casters, uint32_t map_size) {
+                         std::span<const WorldSphere> casters, uint32_t map_size, const glm::vec3& eye,
+                         float pixel_angle) {
   ShadowView v;
   if (receivers.empty() || map_size == 0) return v;
   const glm::vec3 l = glm::normalize(to_light);
   v.view = glm::lookAt(glm::vec3(0.0f), -l, upAcross(l));  // view z = distance toward the light
   glm::vec2 lo(INFINITY), hi(-INFINITY);
   float far = INFINITY, near = -INFINITY;  // along the light: smallest and largest view z
+  float nearest_receiver = INFINITY;       // from the eye
   for (const WorldSphere& s : receivers) {
     const glm::vec3 c = glm::vec3(v.view * glm::vec4(s.centre, 1.0f));
     lo = glm::min(lo, glm::vec2(c) - s.radius);
     hi = glm::max(hi, glm::vec2(c) + s.radius);
     far = std::min(far, c.z - s.radius);
     near = std::max(near, c.z + s.radius);
+    nearest_receiver = std::min(nearest_receiver, glm::length(s.centre - eye) - s.radius);
   }
   for (const WorldSphere& s : casters) {
     const glm::vec3 c = glm::vec3(v.view * glm::vec4(s.centre, 1.0f));
@@ -49,19 +52,33 @@ ShadowView fitShadowView(const glm::vec3& to_light, std::span<const WorldSphere>
   // A square, so texels are square and one bias serves both axes; a margin of two texels keeps the
   // filter's taps on the map at the receivers' edge.
   const glm::vec2 centre = 0.5f * (lo + hi);
-  const float half = 0.5f * std::max(hi.x - lo.x, hi.y - lo.y) * (1.0f + 4.0f / float(map_size));
+  float half = 0.5f * std::max(hi.x - lo.x, hi.y - lo.y) * (1.0f + 4.0f / float(map_size));
   const float depth_range = std::max(near - far, 1e-6f * std::max(half, 1e-6f));
   if (!(half > 0.0f) || !std::isfinite(half) || !std::isfinite(depth_range)) return v;
+  // The texel: the map's finest, or the screen's need where that is coarser (an eye inside a
+  // receiver's sphere sets no bound).
+  float texel = 2.0f * half / float(map_size);
+  if (pixel_angle > 0.0f && nearest_receiver > 0.0f && std::isfinite(nearest_receiver))
+    texel = std::max(texel, pixel_angle * nearest_receiver / kShadowTexelsPerPixel);
+  v.used = std::clamp(uint32_t(std::ceil(2.0f * half / texel)), 1u, map_size);
+  half = 0.5f * texel * float(v.used);
+  // x, y: the square to [-1, 1]; z = (view z - far) / range, 1 nearest the light.
   glm::mat4 proj(0.0f);
   proj[0][0] = 1.0f / half;
   proj[1][1] = -1.0f / half;  // y flipped, as Camera::projection flips it
   proj[3][0] = -centre.x / half;
   proj[3][1] = centre.y / half;
-  proj[2][2] = 1.0f / depth_range;  // z = (view z - far) / range: 1 nearest the light
+  proj[2][2] = 1.0f / depth_range;
   proj[3][2] = -far / depth_range;
   proj[3][3] = 1.0f;
-  v.view_proj = proj * v.view;
-  v.texel_world = 2.0f * half / float(map_size);
+  v.cull_proj = proj * v.view;
+  // Then [-1, 1] to the map's first `used` texels: -1 + (x + 1) * used / size.
+  const float part = float(v.used) / float(map_size);
+  glm::mat4 corner(1.0f);
+  corner[0][0] = corner[1][1] = part;
+  corner[3][0] = corner[3][1] = part - 1.0f;
+  v.view_proj = corner * v.cull_proj;
+  v.texel_world = texel;
   v.depth_range = depth_range;
   v.empty = false;
   return v;
@@ -124,13 +141,16 @@ bool ShadowPass::plan(std::span<const shader::InstanceData> instances, std::span
     const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
     casters.push_back({glm::vec3(inst.position_phase), pack_radius[p] * std::max({s.x, s.y, s.z})});
   }
-  const ShadowView view = fitShadowView(glm::vec3(uniforms.light_dir), receivers, casters, map_size_);
+  // A receiver takes shadows from other objects only: one object alone has none to take.
+  const ShadowView view = casters.size() < 2 ? ShadowView{}
+                                             : fitShadowView(glm::vec3(uniforms.light_dir), receivers, casters, map_size_,
+                                                             glm::vec3(uniforms.eye_world), uniforms.viewport.w);
   setShadowUniforms(view, map_size_, uniforms);
   empty_ = view.empty;
   order_.order.clear();
   order_.pack_offsets.assign(pack_radius.size() + 1, 0);
   if (!empty_ && !instances.empty())
-    cullAndSortDrawOrder(instances, pack_radius, view.view, view.view_proj, order_, scratch_);
+    cullAndSortDrawOrder(instances, pack_radius, view.view, view.cull_proj, order_, scratch_);
   shader::FrameUniforms light = uniforms;
   light.view = view.view;
   light.view_proj = view.view_proj;

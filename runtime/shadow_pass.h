@@ -41,20 +41,31 @@ struct WorldSphere {
   float radius = 0.0f;
 };
 
+// The map's texels need be no finer than this many per pixel footprint at the nearest receiver: a
+// map finer than that costs its fill and shows nothing more. With 2 the ring's asteroids shadowed
+// each other visibly coarser (the ring test's IoU 0.86 -> 0.79); 4 keeps what 2048 texels gave.
+inline constexpr float kShadowTexelsPerPixel = 4.0f;
+
 // The light's orthographic view: world to view (z toward the light) and to the map's clip space
-// (x, y in [-1, 1], y flipped as the camera's projection flips it, so windings keep their sense;
-// z in [0, 1], 1 nearest the light). `empty`: no receiver, nothing to map.
+// (y flipped as the camera's projection flips it, so windings keep their sense; z in [0, 1], 1
+// nearest the light). The receivers' square covers the map's first `used` texels on each axis (its
+// top left corner): [-1, -1 + 2 used / size] in x and y; cull_proj maps the same square to [-1, 1]
+// (the casters' frustum). `empty`: no receiver, nothing to map.
 struct ShadowView {
-  glm::mat4 view{1.0f}, view_proj{1.0f};
+  glm::mat4 view{1.0f}, view_proj{1.0f}, cull_proj{1.0f};
   float texel_world = 0.0f;   // world units per texel across the light
   float depth_range = 0.0f;   // world units along the light that z's [0, 1] spans
+  uint32_t used = 0;          // texels of the map's side the receivers' square takes
   bool empty = true;
 };
 
 // Fits the view to `receivers` across the light (a square) and, along it, from the receivers'
-// farthest point to the nearest point of any of `casters`.
+// farthest point to the nearest point of any of `casters`. Its texels are as fine as the map's
+// size allows, but no finer than kShadowTexelsPerPixel per pixel footprint at the receiver nearest
+// `eye` (pixel_angle: Camera's pixelAngle; 0 leaves the map's size the only bound).
 ShadowView fitShadowView(const glm::vec3& to_light, std::span<const WorldSphere> receivers,
-                         std::span<const WorldSphere> casters, uint32_t map_size);
+                         std::span<const WorldSphere> casters, uint32_t map_size, const glm::vec3& eye = glm::vec3(0.0f),
+                         float pixel_angle = 0.0f);
 
 // What shadow_map.glsl reads of the frame uniforms: the map's transform, size and bias.
 void setShadowUniforms(const ShadowView& view, uint32_t map_size, shader::FrameUniforms& uniforms);
@@ -70,6 +81,8 @@ class ShadowPass {
   ShadowPass& operator=(const ShadowPass&) = delete;
 
   bool enabled() const { return map_size_ > 0; }
+  // Whether the last plan drew a map (one object alone, or nothing in view, takes no shadow).
+  bool mapped() const { return enabled() && !empty_; }
   // The map's images, or the stand-ins without the effect.
   const GpuImage& depth() const { return enabled() ? depth_ : stand_in_depth_; }
   const GpuImage& objects() const { return enabled() ? objects_ : stand_in_objects_; }

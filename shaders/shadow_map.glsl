@@ -10,7 +10,7 @@
 //
 // Filtering (percentage-closer filtering, Reeves et al. 1987): the 4x4 texels about the point, each
 // compared and weighted as a 3x3 box filter slid bilinearly, so the shadow's edge is a ramp about
-// a texel and a half wide and moves smoothly with the point.
+// a texel and a half wide and moves smoothly with the point. Four gathers fetch them.
 //
 // Needs `frame` (FrameUniforms) declared before it.
 layout(set = 0, binding = BC_BINDING_SHADOW_DEPTH) uniform sampler2D shadow_depth;
@@ -37,14 +37,18 @@ float shadowMapVisibility(vec3 world, vec3 normal, uint object) {
   // Weights of texel columns (and rows) base-1 .. base+2.
   vec4 wx = vec4(1.0 - f.x, 1.0, 1.0, f.x), wy = vec4(1.0 - f.y, 1.0, 1.0, f.y);
   float blocked = 0.0;
-  ivec2 top = textureSize(shadow_depth, 0) - 1;
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i) {
-      ivec2 t = ivec2(base) + ivec2(i - 1, j - 1);
-      if (any(lessThan(t, ivec2(0))) || any(greaterThan(t, top))) continue;
-      float z = texelFetch(shadow_depth, t, 0).r;
-      uint o = texelFetch(shadow_objects, t, 0).r;
-      if (z > depth && o != object) blocked += wx[i] * wy[j];
+  // The 4x4 texels as four gathers of 2x2 (a gather's components are, from its top left texel,
+  // (0,1) (1,1) (1,0) (0,0)); the sampler clamps at the map's edge, where the receivers' square
+  // keeps a margin of empty texels.
+  for (int j = 0; j < 4; j += 2)
+    for (int i = 0; i < 4; i += 2) {
+      vec2 at = (base + vec2(i, j)) / size;  // the shared corner of texels base-1+(i,j) .. base+(i,j)
+      vec4 z = textureGather(shadow_depth, at, 0);
+      uvec4 o = textureGather(shadow_objects, at, 0);
+      vec4 w = vec4(wx[i] * wy[j + 1], wx[i + 1] * wy[j + 1], wx[i + 1] * wy[j], wx[i] * wy[j]);
+      bvec4 occludes = bvec4(z.x > depth && o.x != object, z.y > depth && o.y != object,
+                             z.z > depth && o.z != object, z.w > depth && o.w != object);
+      blocked += dot(w, vec4(occludes));
     }
   return 1.0 - blocked / 9.0;
 }

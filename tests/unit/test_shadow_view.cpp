@@ -13,8 +13,9 @@
 namespace boxcast {
 namespace {
 
+// A world point in the receivers' square: x, y in [-1, 1] across it, z the map's depth.
 glm::vec3 mapPoint(const ShadowView& v, const glm::vec3& p) {
-  const glm::vec4 c = v.view_proj * glm::vec4(p, 1.0f);
+  const glm::vec4 c = v.cull_proj * glm::vec4(p, 1.0f);
   return glm::vec3(c) / c.w;
 }
 
@@ -46,10 +47,33 @@ TEST(ShadowView, ReceiversFitTheMapAndDepthRunsFromTheNearestCasterToTheFarthest
   const float near_s = glm::dot(caster, to_light) + 2.0f, far_s = glm::dot(glm::vec3(-25, 1, -3), to_light) - 0.5f;
   EXPECT_NEAR(mapPoint(v, 0.5f * (near_s + far_s) * to_light + 3.0f * across[0]).z, 0.5f, 1e-4f);
   EXPECT_NEAR(v.depth_range, near_s - far_s, 1e-3f);
-  // Texels: the map's width in the world (x's clip range 2 over its gradient) over its size.
-  EXPECT_NEAR(v.texel_world * 1024.0f, 2.0f / glm::length(glm::vec3(glm::row(v.view_proj, 0))), 1e-3f);
+  // Texels: the square's width in the world (x's clip range 2 over its gradient) over the map's
+  // size, which it fills without a pixel bound.
+  EXPECT_EQ(v.used, 1024u);
+  EXPECT_NEAR(v.texel_world * 1024.0f, 2.0f / glm::length(glm::vec3(glm::row(v.cull_proj, 0))), 1e-3f);
   // The caster off the square does not stretch the depth range.
   EXPECT_LT(v.depth_range, 100.0f);
+}
+
+TEST(ShadowView, TexelsAreNoFinerThanTheScreenNeedsAndTheSquareTakesTheMapsCorner) {
+  const glm::vec3 to_light(0.0f, 1.0f, 0.0f);
+  const std::vector<WorldSphere> receivers = {{{0, 0, 0}, 1.0f}};
+  // A receiver 99 units from the eye (its sphere's nearest point), 0.001 units a pixel per unit:
+  // a pixel there is 0.099 wide, so a texel of 0.0495 and 2 / 0.0495 = 41 texels (the square's
+  // margin of 4 texels in 2048 makes its side 2.0039 and rounds up).
+  const ShadowView v = fitShadowView(to_light, receivers, {}, 2048, glm::vec3(0, 0, 100), 0.001f);
+  EXPECT_NEAR(v.texel_world, 0.0495f, 1e-6f);
+  EXPECT_EQ(v.used, 41u);
+  // The square takes the map's first 41 texels: [-1, 1] across it is [-1, -1 + 2 * 41 / 2048].
+  for (const glm::vec3 corner : {glm::vec3(-1, -1, 0.5f), glm::vec3(1, 1, 0.5f)}) {
+    const glm::vec4 world = glm::inverse(v.cull_proj) * glm::vec4(corner, 1.0f);
+    const glm::vec4 map = v.view_proj * world;
+    EXPECT_NEAR(map.x, corner.x < 0 ? -1.0f : -1.0f + 82.0f / 2048.0f, 1e-5f);
+    EXPECT_NEAR(map.y, corner.y < 0 ? -1.0f : -1.0f + 82.0f / 2048.0f, 1e-5f);
+    EXPECT_NEAR(map.z, 0.5f, 1e-6f);
+  }
+  // Near by, the map's size is the bound: the square fills it.
+  EXPECT_EQ(fitShadowView(to_light, receivers, {}, 2048, glm::vec3(0, 0, 1.5f), 0.001f).used, 2048u);
 }
 
 TEST(ShadowView, WindingsKeepTheirSenseAsTheCamerasProjectionKeepsThem) {
