@@ -46,7 +46,7 @@ static_assert(std::size(kSearchMethods) == size_t(shader::kSearchMethodCount));
 
 // The specialization constants of every impostor pipeline, one 32-bit slot each (booleans are
 // VkBool32), in ImpostorSpecialization::values' order.
-const VkSpecializationMapEntry ImpostorSpecialization::kEntries[23] = {
+const VkSpecializationMapEntry ImpostorSpecialization::kEntries[24] = {
     {BC_SPEC_LINEAR_STEPS, 0 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_REFINE_STEPS, 1 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_OCCLUSION_TEST, 2 * sizeof(int32_t), sizeof(int32_t)},
@@ -69,7 +69,8 @@ const VkSpecializationMapEntry ImpostorSpecialization::kEntries[23] = {
     {BC_SPEC_IOR, 19 * sizeof(int32_t), sizeof(float)},
     {BC_SPEC_SHADOW_SAMPLES, 20 * sizeof(int32_t), sizeof(int32_t)},
     {BC_SPEC_LIGHT_RADIUS, 21 * sizeof(int32_t), sizeof(float)},
-    {BC_SPEC_SHADOWS, 22 * sizeof(int32_t), sizeof(int32_t)}};
+    {BC_SPEC_SHADOWS, 22 * sizeof(int32_t), sizeof(int32_t)},
+    {BC_SPEC_ENVIRONMENT_MAP, 23 * sizeof(int32_t), sizeof(int32_t)}};
 
 Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   VkDevice device = ctx.device();
@@ -91,6 +92,8 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
       {BC_BINDING_SHADOW_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT | compute,
        nullptr},
       {BC_BINDING_SHADOW_OBJECTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT | compute,
+       nullptr},
+      {BC_BINDING_ENVIRONMENT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT | compute,
        nullptr}};
   frame_set_layout_ = createSetLayout(device, frame_bindings);
   const VkDescriptorSetLayoutBinding pack_bindings[] = {
@@ -282,7 +285,7 @@ ImpostorSpecialization::ImpostorSpecialization(const ImpostorVariant& variant)
              std::bit_cast<int32_t>(variant.absorption_coefficient.z), int32_t(variant.reflection),
              std::bit_cast<int32_t>(variant.normal_reflectance), int32_t(variant.refraction),
              std::bit_cast<int32_t>(variant.ior), variant.shadow_samples, std::bit_cast<int32_t>(variant.light_radius),
-             int32_t(variant.shadows)} {
+             int32_t(variant.shadows), int32_t(variant.environment_map)} {
   info = {uint32_t(std::size(kEntries)), kEntries, sizeof(values), values};
 }
 

@@ -66,12 +66,15 @@ struct ImpostorVariant {
   float ior = kUnsetIor;  // per pack, with refraction: the material's index of refraction
   // Other objects' shadows from the shadow map (runtime/shadow_pass.h), on impostors and meshes.
   bool shadows = false;
+  // What rays leaving the scene see is the scene's environment image (runtime/environment_map.h),
+  // not the procedural sky: read by reflection, refraction and absorption.
+  bool environment_map = false;
   auto key() const {
     return std::tie(search, linear_steps, refine_steps, write_depth, nearest_hit, occlusion_test,
                     front_faces, count_fragments, cube, animated, eight_layers, caps, self_shadowing,
                     shadow_offset_cells, shadow_samples, light_radius, absorption, absorption_coefficient.x,
                     absorption_coefficient.y, absorption_coefficient.z, reflection, normal_reflectance, refraction, ior,
-                    shadows);
+                    shadows, environment_map);
   }
   bool operator<(const ImpostorVariant& o) const { return key() < o.key(); }
 };
@@ -87,10 +90,10 @@ struct ImpostorSpecialization {
   explicit ImpostorSpecialization(const ImpostorVariant& variant);
   ImpostorSpecialization(const ImpostorSpecialization&) = delete;
   ImpostorSpecialization& operator=(const ImpostorSpecialization&) = delete;
-  static const VkSpecializationMapEntry kEntries[23];
+  static const VkSpecializationMapEntry kEntries[24];
   // One 32-bit slot per constant: int32 or VkBool32, or a float's bits (the shadow offset, the
   // light's radius, the absorption coefficients, F0, the index of refraction).
-  int32_t values[23];
+  int32_t values[24];
   VkSpecializationInfo info;
 };
 

@@ -31,6 +31,15 @@ constexpr uint32_t kBoxIndexCount = 36;
 constexpr uint16_t kBoxCornerIndices[kBoxIndexCount] = {4, 6, 2, 4, 2, 0, 1, 3, 7, 1, 7, 5, 1, 5, 4, 1, 4, 0,
                                                         2, 6, 7, 2, 7, 3, 2, 3, 1, 2, 1, 0, 4, 5, 7, 4, 7, 6};
 
+// A cube map of `cube`'s texels (RGBA32F, 6 layers), ready for the shaders to sample.
+GpuImage createEnvironmentImage(const VulkanContext& ctx, const EnvironmentCube& cube) {
+  GpuImage image = createImage(ctx, cube.size, cube.size, 6, VK_FORMAT_R32G32B32A32_SFLOAT,
+                               VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT,
+                               VK_IMAGE_VIEW_TYPE_CUBE);
+  uploadImage(ctx, image, cube.texels.data(), cube.texels.size() * sizeof(glm::vec4));
+  return image;
+}
+
 // A mesh draw's constants: its number d + 1 goes in albedo.w, its id in the shadow map (gpu_types.h).
 shader::MeshConstants meshConstants(const MeshDraw& draw, size_t d) {
   return {draw.model, glm::vec4(draw.albedo, float(d + 1))};
@@ -57,7 +66,7 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   const VkDescriptorPoolSize sizes[] = {
       {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 2},
       {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2 * 4},
-      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, BC_PACK_BINDINGS * kMaxPacks + 2 * 3}};
+      {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, BC_PACK_BINDINGS * kMaxPacks + 2 * 4}};
   pool_ = createDescriptorPool(device, 2 + kMaxPacks, sizes);
   frame_set_ = allocateDescriptorSet(device, pool_, pipelines_.frameSetLayout());
 
@@ -72,6 +81,7 @@ Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, Impostor
   VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &sampler_));
   sampler.magFilter = sampler.minFilter = VK_FILTER_NEAREST;  // depth is fetched, never filtered
   VK_CHECK(vkCreateSampler(device, &sampler, nullptr, &nearest_));
+  environment_ = createEnvironmentImage(ctx, {1, std::vector<glm::vec4>(6, glm::vec4(0.0f))});
   shadow_ = std::make_unique<ShadowPass>(ctx, variant_.shadows ? kShadowMapSize : 0, pool_,
                                          pipelines_.frameSetLayout());
   ensureCapacity(1024, 1024);
@@ -135,6 +145,7 @@ Renderer::~Renderer() {
   destroyBuffer(ctx_, counters_);
   destroyBuffer(ctx_, box_indices_);
   shadow_.reset();
+  destroyImage(ctx_, environment_);
   destroyTargets();
 }
 
@@ -151,6 +162,14 @@ void Renderer::setPackMaterial(uint32_t index, const Material& material) {
   pack.absorption_coefficient = material.absorption_density * (glm::vec3(1.0f) - material.absorption_colour);
   pack.normal_reflectance = material.normalReflectance();
   pack.ior = material.ior;
+}
+
+void Renderer::setEnvironment(const EnvironmentCube& cube) {
+  vkDeviceWaitIdle(ctx_.device());  // the last frame may still sample the old one
+  destroyImage(ctx_, environment_);
+  environment_ = createEnvironmentImage(ctx_, cube);
+  variant_.environment_map = true;
+  writeFrameDescriptors();
 }
 
 uint32_t Renderer::addMesh(const TriangleMesh& mesh) {
@@ -197,9 +216,11 @@ void Renderer::writeFrameDescriptors() {
       imageDescriptor(BC_BINDING_SHADOW_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nearest_,
                       shadow_->depth().view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
       imageDescriptor(BC_BINDING_SHADOW_OBJECTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nearest_,
-                      shadow_->objects().view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)};
+                      shadow_->objects().view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+      imageDescriptor(BC_BINDING_ENVIRONMENT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sampler_, environment_.view,
+                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)};
   writeDescriptorSet(ctx_.device(), frame_set_, writes);
-  shadow_->writeLightSet(instances_.buffer, counters_.buffer, nearest_);
+  shadow_->writeLightSet(instances_.buffer, counters_.buffer, nearest_, sampler_, environment_.view);
 }
 
 void Renderer::copyDepthToOccluder(VkCommandBuffer cmd) {

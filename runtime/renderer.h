@@ -13,6 +13,7 @@
 
 #include "core/material.h"
 #include "runtime/camera.h"
+#include "runtime/environment_map.h"
 #include "runtime/gpu_assets.h"
 #include "runtime/gpu_frame.h"
 #include "runtime/nearest_hit.h"
@@ -68,6 +69,9 @@ class Renderer {
                    const std::string& name = "pack");
   // The scene material of pack `index` (what the absorption effect reads).
   void setPackMaterial(uint32_t index, const Material& material);
+  // The scene's environment image as a cube map (runtime/environment_map.h): what reflection,
+  // refraction and absorption see past the volume from now on, in place of the procedural sky.
+  void setEnvironment(const EnvironmentCube& cube);
   uint32_t addMesh(const TriangleMesh& mesh);
   const GpuPack& pack(uint32_t index) const { return packs_[index]; }
   std::vector<float> packRadii() const;
@@ -153,6 +157,7 @@ class Renderer {
   std::unique_ptr<ShadowPass> shadow_;           // the map with variant_.shadows, else its stand-ins
   GpuBuffer counters_;                           // debug counters written by the impostor shader
   VkSampler nearest_ = VK_NULL_HANDLE;
+  GpuImage environment_;  // a cube map: the scene's (setEnvironment), else a 1-texel stand-in
   int occlusion_batches_ = 0;
   InstanceSplit split_;  // this frame's instances for the small-instance pass (and the boxes)
   float small_instance_radius_px_ = kSmallInstanceRadiusPixels;

@@ -174,7 +174,8 @@ bool ShadowPass::plan(std::span<const shader::InstanceData> instances, std::span
   return grown;
 }
 
-void ShadowPass::writeLightSet(VkBuffer instances, VkBuffer counters, VkSampler nearest) {
+void ShadowPass::writeLightSet(VkBuffer instances, VkBuffer counters, VkSampler nearest, VkSampler linear,
+                               VkImageView environment) {
   if (!enabled()) return;
   // The map is the target here: the shaders' lookups of it get the stand-ins' place, unread.
   const DescriptorWrite writes[] = {
@@ -189,7 +190,9 @@ void ShadowPass::writeLightSet(VkBuffer instances, VkBuffer counters, VkSampler 
       imageDescriptor(BC_BINDING_SHADOW_DEPTH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nearest,
                       stand_in_depth_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
       imageDescriptor(BC_BINDING_SHADOW_OBJECTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, nearest,
-                      stand_in_objects_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)};
+                      stand_in_objects_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL),
+      imageDescriptor(BC_BINDING_ENVIRONMENT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, linear, environment,
+                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL)};
   writeDescriptorSet(ctx_.device(), set_, writes);
 }
 

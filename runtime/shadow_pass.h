@@ -94,9 +94,10 @@ class ShadowPass {
   bool plan(std::span<const shader::InstanceData> instances, std::span<const float> pack_radius,
             std::span<const WorldSphere> receivers, std::span<const WorldSphere> mesh_casters,
             shader::FrameUniforms& uniforms);
-  // The light's set: the frame's instances and debug counters, the occluder image the impostor
-  // shaders declare, and the light's own uniforms and draw order.
-  void writeLightSet(VkBuffer instances, VkBuffer counters, VkSampler nearest);
+  // The light's set: the frame's instances and debug counters, the environment and the occluder
+  // image the impostor shaders declare, and the light's own uniforms and draw order.
+  void writeLightSet(VkBuffer instances, VkBuffer counters, VkSampler nearest, VkSampler linear,
+                     VkImageView environment);
 
   struct MeshCaster {
     const GpuMesh* mesh;

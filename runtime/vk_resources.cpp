@@ -59,6 +59,7 @@ GpuImage createImage(const VulkanContext& ctx, uint32_t width, uint32_t height, 
   info.tiling = VK_IMAGE_TILING_OPTIMAL;
   info.usage = usage;
   info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  if (view_type == VK_IMAGE_VIEW_TYPE_CUBE) info.flags = VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
   VK_CHECK(vkCreateImage(ctx.device(), &info, nullptr, &img.image));
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(ctx.device(), img.image, &req);

@@ -19,6 +19,7 @@
 #include "core/input_error.h"
 #include "core/median.h"
 #include "demo_scenes/procedural_meshes.h"
+#include "raytrace/environment.h"
 #include "runtime/image_files.h"
 #include "runtime/renderer.h"
 #include "runtime/visibility.h"
@@ -121,13 +122,14 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   checkEffectsRasterised(scene.effects, "effects", o.packs_as_meshes);
   const bool absorption = hasEffect(scene.effects, "absorption");
   const bool reflection = hasEffect(scene.effects, "reflection"), refraction = hasEffect(scene.effects, "refraction");
-  // What the rasterising modes see beyond the scene is the procedural sky: the impostor effects
-  // look it up (impostor_effects.glsl, impostor_optics.glsl), the meshes reflect nothing. An
-  // environment image or faces would be read by nothing here: refused, not dropped.
-  if (!scene.environment.procedural())
+  // What the impostor effects see beyond the volume is the scene's environment (the procedural sky
+  // by default); meshes reflect nothing. An environment image or faces that nothing would read (in
+  // --mode mesh, or without reflection, refraction or absorption) is refused, not dropped.
+  const bool environment_read = !o.packs_as_meshes && (absorption || reflection || refraction);
+  if (!scene.environment.procedural() && !environment_read)
     throw InputError(scene.environment.image.empty() ? "environment.faces" : "environment.image",
-                     std::string(o.packs_as_meshes ? "--mode mesh" : "--mode impostor") +
-                         " sees only the procedural sky so far (--mode raytrace reads the environment)");
+                     o.packs_as_meshes ? "--mode mesh reflects nothing (the impostors' effects and --mode raytrace read it)"
+                                       : "nothing reads it without reflection, refraction or absorption");
   if (o.occlusion_batches < 0 || o.occlusion_batches > 64)
     throw InputError("--occlusion-batches", "expected 0..64 (0 = default)");
   if (o.frames < 0 || (!o.window && o.frames < 1)) throw InputError("--frames", "expected a count >= 1");
@@ -142,6 +144,12 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   std::vector<std::vector<TriangleMesh>> meshes;  // per scene mesh, its frames
   for (const SceneMesh& m : scene.meshes) meshes.push_back(sceneMeshFrames(m));
   SceneInstances instances(scene, packs);
+  // The environment read (its file's errors name it) and resampled before any Vulkan work.
+  std::optional<EnvironmentCube> environment_cube;
+  if (!scene.environment.procedural()) {
+    const std::unique_ptr<Environment> environment = makeEnvironment(scene.environment);
+    environment_cube = environmentCube([&](glm::vec3 d) { return environment->radiance(d); });
+  }
 
   VulkanContext ctx(o.window ? Window::contextOptions() : ContextOptions{});
   std::unique_ptr<Window> window;
@@ -165,6 +173,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   variant.refraction = refraction;
   Renderer renderer(ctx, uint32_t(scene.width), uint32_t(scene.height), variant);
   renderer.setOcclusionBatches(o.occlusion_batches);
+  if (environment_cube) renderer.setEnvironment(*environment_cube);
   PackMeshes pack_meshes;  // packs_as_meshes: each pack's source mesh in place of its impostors
   std::vector<float> radii;
   for (size_t i = 0; i < packs.size(); ++i) {

@@ -38,9 +38,11 @@ layout(constant_id = BC_SPEC_NORMAL_REFLECTANCE) const float kNormalReflectance 
 layout(constant_id = BC_SPEC_REFRACTION) const bool kRefraction = false;
 layout(constant_id = BC_SPEC_IOR) const float kIor = 1.5;
 layout(constant_id = BC_SPEC_SHADOWS) const bool kShadows = false;
+layout(constant_id = BC_SPEC_ENVIRONMENT_MAP) const bool kEnvironmentMap = false;
 
 layout(std140, set = 0, binding = BC_BINDING_FRAME) uniform FrameBlock { FrameUniforms frame; };
 layout(std430, set = 0, binding = BC_BINDING_COUNTERS) buffer CounterBlock { uint shaded_fragments; };
+layout(set = 0, binding = BC_BINDING_ENVIRONMENT) uniform samplerCube environment_map;
 layout(set = 1, binding = BC_BINDING_DEPTH_LAYERS) uniform sampler2D depth_layers;
 layout(set = 1, binding = BC_BINDING_NORMALS) uniform sampler2DArray layer_normals;
 layout(set = 1, binding = BC_BINDING_CUBE_LAYERS) uniform sampler2DArray cube_layers;
@@ -243,6 +245,13 @@ vec3 volumeSurfaceTexel(vec3 p_box, vec4 tile) {
     if (insideMargin(high, s.z) > insideMargin(low, s.z)) layer = 4 + hitLayer(high, s.z);
   }
   return vec3(tile.zw + s.xy * tile.xy, float(layer));
+}
+
+// What a ray leaving the scene sees (the ray tracer's Environment): the scene's environment image
+// or faces, resampled into a cube map (runtime/environment_map.h), or the procedural sky.
+vec3 environmentRadiance(vec3 d_world) {
+  if (kEnvironmentMap) return textureLod(environment_map, d_world, 0.0).rgb;
+  return proceduralSkyRadiance(d_world);
 }
 
 #include "impostor_effects.glsl"

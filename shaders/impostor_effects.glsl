@@ -56,8 +56,9 @@ float selfShadowVisibility(ImpostorRay r, ImpostorHit h, vec3 n_world, vec3 to_e
 // pack with a material transparent under `absorption`: the ray goes on straight through (no
 // refraction without that effect), every stretch inside absorbs, and what is left sees what lies
 // behind, the environment where the ray leaves the scene. So the distance is the sum of the ray's
-// inside intervals from the first hit to where it leaves the box, and the light behind is the sky.
-// (This pass is opaque: what lies behind the pack is the sky, not other objects or meshes.)
+// inside intervals from the first hit to where it leaves the box, and the light behind is the
+// environment (environmentRadiance).
+// (This pass is opaque: what lies behind the pack is the environment, not other objects or meshes.)
 
 // The part of the box segment a -> b (a fraction of it) that lies inside the volume: samples a
 // depth cell apart at the default step setting (linear_steps per kTexelStepUnit cells, as the
@@ -82,7 +83,7 @@ float insideFraction(vec3 a_box, vec3 b_box, vec4 tile) {
   return inside;
 }
 
-// What the pixel shows through the volume: the sky along the view ray, times what survives the
+// What the pixel shows through the volume: the environment along the view ray, times what survives the
 // path inside, exp(-coefficient * distance) per channel (raytrace/optics.h, beerLambert: the
 // coefficient is the pack's density * (1 - absorption colour), per world unit).
 vec3 absorbedSky(ImpostorRay r, ImpostorHit h, vec3 box_world) {
@@ -92,5 +93,5 @@ vec3 absorbedSky(ImpostorRay r, ImpostorHit h, vec3 box_world) {
   vec3 exit_box = r.eye_box + max(boxExitT(r.eye_box, d_box), h.t) * d_box;
   float distance = insideFraction(hit_box, exit_box, h.tile) * length((exit_box - hit_box) * box_world);
   vec3 coefficient = vec3(kAbsorptionR, kAbsorptionG, kAbsorptionB);
-  return proceduralSkyRadiance(r.back_world - frame.eye_world.xyz) * exp(-coefficient * distance);
+  return environmentRadiance(r.back_world - frame.eye_world.xyz) * exp(-coefficient * distance);
 }

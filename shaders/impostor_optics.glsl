@@ -12,10 +12,6 @@ float schlickReflectance(float cos_theta, float f0) {
   return f0 + (1.0 - f0) * (m * m) * (m * m) * m;
 }
 
-// What a ray leaving the scene sees (the ray tracer's Environment): the procedural sky. A scene's
-// environment image is refused for these effects until it is uploaded (scene_runner.cpp).
-vec3 environmentRadiance(vec3 d_world) { return proceduralSkyRadiance(d_world); }
-
 // ---- reflection ------------------------------------------------------------------------------
 //
 // An opaque pack with a material: the environment along the view ray reflected about the

@@ -12,6 +12,7 @@
 // The `shadows` effect's map (shaders/shadow_map.glsl); 1-texel stand-ins without it.
 #define BC_BINDING_SHADOW_DEPTH 6    // sampler2D: depth from the light, 1 nearest it (0 = nothing)
 #define BC_BINDING_SHADOW_OBJECTS 7  // usampler2D: the object nearest the light per texel (0 = none)
+#define BC_BINDING_ENVIRONMENT 8     // samplerCube: the scene's environment image (a 1-texel stand-in without one)
 // Set 1: per pack. Each pack binds all ten; the representation it is not drawn with, layers 4..7
 // of a 4-layer pack, and the cap flags of a pack without caps get a 1-texel stand-in.
 #define BC_BINDING_DEPTH_LAYERS 0  // sampler2D, RGBA = planar layers 0..3 (an atlas if animated)
@@ -57,6 +58,7 @@
 #define BC_SPEC_NORMAL_REFLECTANCE 18  // float: the pack's reflectance at normal incidence (Schlick's F0)
 #define BC_SPEC_REFRACTION 19       // bool: the view ray bends into the volume and out (Snell, total internal reflection)
 #define BC_SPEC_IOR 20              // float: the pack's index of refraction
+#define BC_SPEC_ENVIRONMENT_MAP 33  // bool: what rays leaving the scene see is BC_BINDING_ENVIRONMENT (else the procedural sky)
 #define BC_SPEC_SHADOWS 32          // bool: other objects' shadows, looked up in the shadow map (meshes: mesh_shadowed_frag)
 
 #endif

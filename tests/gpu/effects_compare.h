@@ -13,7 +13,9 @@
 
 #include "baker/bake_pack.h"
 #include "baker/deform.h"
+#include "raytrace/environment.h"
 #include "raytrace/ray_tracer.h"
+#include "runtime/environment_map.h"
 #include "render_compare.h"
 #include "runtime/vk_context.h"
 
@@ -25,11 +27,14 @@ constexpr uint32_t kSide = 256;
 using Images = RenderFiles;
 
 // One instance of `pack` at the origin seen by `camera` under `light`; small_radius_px past the
-// instance's size sends it through the small-instance pass instead of the box pass.
+// instance's size sends it through the small-instance pass instead of the box pass; `environment`
+// in place of the procedural sky.
 inline Images renderImpostor(VulkanContext& ctx, const Pack& pack, Representation representation,
                       const ImpostorVariant& variant, const Camera& camera, const Light& light,
-                      const Material& material = {}, float small_radius_px = 0.0f) {
+                      const Material& material = {}, float small_radius_px = 0.0f,
+                      const EnvironmentCube* environment = nullptr) {
   Renderer renderer(ctx, kSide, kSide, variant);
+  if (environment) renderer.setEnvironment(*environment);
   renderer.setSmallInstanceRadius(small_radius_px);
   renderer.setPackMaterial(renderer.addPack(pack, glm::vec3(1.0f), representation), material);
   const VisibleSet one = oneInstanceAtOrigin();
@@ -42,14 +47,14 @@ inline Images renderImpostor(VulkanContext& ctx, const Pack& pack, Representatio
 }
 
 inline Images trace(const TriangleMesh& mesh, const Camera& camera, const Light& light, const TracedEffects& effects,
-             const Material& material = {}) {
+             const Material& material = {}, const Environment& environment = ProceduralSky{}) {
   TracedScene scene;
   scene.addObject({scene.addMesh(mesh), glm::mat4(1.0f), glm::vec3(1.0f), material});
   scene.commit();
   TraceSettings settings;
   settings.light = light;
   settings.effects = effects;
-  const TracedImage image = traceImage(scene, ProceduralSky{}, settings, camera, kSide, kSide);
+  const TracedImage image = traceImage(scene, environment, settings, camera, kSide, kSide);
   return {{kSide, kSide, image.rgba}, image.view_depth};
 }
 

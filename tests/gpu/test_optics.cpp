@@ -6,6 +6,8 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "demo_scenes/shapes.h"
 #include "effects_compare.h"
 #include "raytrace/optics.h"
+#include "runtime/image_files.h"
 #include "sky.h"
 
 namespace boxcast::test {
@@ -121,6 +124,107 @@ TEST_P(Reflection, SphereMatchesTheRayTracer) {
   constexpr Bound kMirrorSphere{0.8, 0.4};
   EXPECT_LE(worst, kMirrorSphere(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
+// An equirectangular environment with detail in both directions: eight coloured sectors of
+// longitude with soft edges, brighter toward the zenith, a dark ground with a bright band.
+EquirectangularEnvironment patternedEnvironment() {
+  const int w = 512, h = 256;
+  std::vector<glm::vec3> rgb(size_t(w) * h);
+  const glm::vec3 sectors[8] = {{0.9f, 0.2f, 0.1f}, {0.9f, 0.8f, 0.1f}, {0.2f, 0.8f, 0.2f}, {0.1f, 0.7f, 0.8f},
+                                {0.1f, 0.2f, 0.9f}, {0.7f, 0.2f, 0.8f}, {0.9f, 0.9f, 0.9f}, {0.3f, 0.3f, 0.3f}};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float u = (float(x) + 0.5f) * 8.0f / float(w), v = (float(y) + 0.5f) / float(h);
+      const int k = int(u) % 8;
+      const float f = glm::smoothstep(0.8f, 1.0f, u - std::floor(u));  // soft edge into the next sector
+      const glm::vec3 c = glm::mix(sectors[k], sectors[(k + 1) % 8], f);
+      rgb[size_t(y) * w + x] = v < 0.5f ? c * (1.5f - v) : glm::vec3(0.15f) + glm::vec3(0.6f) * std::exp(-std::pow((v - 0.7f) * 20.0f, 2.0f));
+    }
+  return EquirectangularEnvironment(w, h, std::move(rgb));
+}
+
+// The mirror sphere and a tinted glass sphere under an environment image: the impostor samples its
+// cube-map resampling (runtime/environment_map.h), the tracer the image itself.
+TEST_P(Reflection, SphereAndGlassSeeTheEnvironmentImageAsTheRayTracer) {
+  const Representation representation = GetParam();
+  const fs::path dir = scratchFolder("optics_environment");
+  const TriangleMesh sphere = makeSphere(1.0f, 96);
+  const Pack pack = bakePackFromMesh(sphere, "sphere", dir / "pack", bakeSettings(representation));
+  const EquirectangularEnvironment environment = patternedEnvironment();
+  const EnvironmentCube cube = environmentCube([&](glm::vec3 d) { return environment.radiance(d); });
+  VulkanContext ctx(validationOn());
+  Material glass;
+  glass.absorption_colour = {0.3f, 0.6f, 0.9f};
+  glass.absorption_density = 0.8f;
+  double worst_mirror = 0.0, worst_glass = 0.0, smallest_change = 1e9;
+  for (const glm::vec3 view : {glm::vec3(0.2f, 0.3f, 1.0f), glm::vec3(1.0f, -0.4f, -0.3f)}) {
+    const Camera camera = cameraFor(pack.manifest.box, view);
+    const Images mirror_truth = trace(sphere, camera, Light{}, {.reflection = true}, mirror(), environment);
+    const Images mirror_sky = trace(sphere, camera, Light{}, {.reflection = true}, mirror());
+    const double mirror_error = meanColourError(
+        renderImpostor(ctx, pack, representation, withOptics(true, false), camera, Light{}, mirror(), 0.0f, &cube),
+        mirror_truth);
+    ImpostorVariant refracting = withOptics(false, true);
+    refracting.absorption = true;
+    const Images glass_truth = trace(sphere, camera, Light{}, {.refraction = true, .absorption = true}, glass, environment);
+    const double glass_error =
+        meanColourError(renderImpostor(ctx, pack, representation, refracting, camera, Light{}, glass, 0.0f, &cube), glass_truth);
+    const double change = meanColourError(mirror_sky, mirror_truth);
+    std::printf("environment image, %s view (%.1f, %.1f, %.1f): mirror %.3f, glass %.3f levels off the ray tracer "
+                "(the image against the sky: %.2f levels)\n",
+                name(representation), view.x, view.y, view.z, mirror_error, glass_error, change);
+    worst_mirror = std::max(worst_mirror, mirror_error);
+    worst_glass = std::max(worst_glass, glass_error);
+    smallest_change = std::min(smallest_change, change);
+  }
+  EXPECT_GT(smallest_change, 20.0) << "the image must show in the views";
+  // Seen: mirror planar 0.77-1.05, cube 0.51-0.54; glass planar 1.43-1.67, cube 0.69-0.87 levels
+  // (the sky in place of the image: 27.5).
+  constexpr Bound kMirror{1.3, 0.7}, kGlass{2.0, 1.1};
+  EXPECT_LE(worst_mirror, kMirror(representation));
+  EXPECT_LE(worst_glass, kGlass(representation));
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
+// Through the command line: a scene's environment image (a PNG, equirectangular) is read by
+// `render SCENE` as by `--mode raytrace`, and a mirror sphere shows it alike.
+TEST(EnvironmentImage, TheImpostorModeReadsTheScenesImageAsTheRayTracerDoes) {
+  const fs::path dir = scratchFolder("optics_environment_cli");
+  const std::string sphere = "procedural:sphere";
+  bakePackFromMesh(makeSphere(1.0f, 96), sphere, dir / "sphere", bakeSettings(Representation::planar));
+  const EquirectangularEnvironment pattern = patternedEnvironment();
+  ColorImage png{512, 256, std::vector<uint8_t>(size_t(512) * 256 * 4, 255)};
+  for (uint32_t y = 0; y < 256; ++y)
+    for (uint32_t x = 0; x < 512; ++x) {
+      // The pattern's own radiance at this pixel's direction, within 8 bits.
+      const float lon = ((float(x) + 0.5f) / 512.0f - 0.5f) * 6.2831853f, lat = (float(y) + 0.5f) / 256.0f * 3.1415927f;
+      const glm::vec3 d(std::sin(lat) * std::sin(lon), std::cos(lat), -std::sin(lat) * std::cos(lon));
+      const glm::vec3 c = glm::clamp(pattern.radiance(d), 0.0f, 1.0f);
+      for (int k = 0; k < 3; ++k) png.rgba[(size_t(y) * 512 + x) * 4 + k] = uint8_t(std::lround(c[k] * 255.0f));
+    }
+  writeColorImage(dir / "sky.png", png);
+  for (const char* name : {"image", "sky"})
+    std::ofstream(dir / (std::string(name) + ".json"))
+        << R"({"camera": {"eye": [0.6, 0.8, 3.2], "target": [0, 0, 0]}, "image": {"width": 256, "height": 256},
+              "packs": [{"path": "sphere", "material": {"reflectivity": 0.7}}],
+              "instances": [{"list": [{"position": [0, 0, 0]}]}], "effects": ["reflection"])"
+        << (std::string(name) == "image" ? R"(, "environment": {"image": "sky.png"}})" : "}");
+  auto render = [&](const std::string& scene, const std::string& mode) {
+    const std::string cmd = "cd '" + dir.string() + "' && BOXCAST_VALIDATION=1 '" + BOXCAST_EXE + "' render " + scene +
+                            ".json --mode " + mode + " --out " + scene + "_" + mode + ".png --depth-out " + scene + "_" +
+                            mode + ".exr > /dev/null";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return readRenderFiles(dir / (scene + "_" + mode + ".png"), dir / (scene + "_" + mode + ".exr"));
+  };
+  const Images impostor = render("image", "impostor"), traced = render("image", "raytrace");
+  const double error = meanColourError(impostor, traced), change = meanColourError(render("sky", "impostor"), impostor);
+  std::printf("environment image through render: impostor %.3f levels off the ray tracer (the sky in its place: %.2f)\n",
+              error, change);
+  EXPECT_GT(change, 20.0);
+  EXPECT_LE(error, 1.6);  // seen 1.25 (the cube map resamples the image; the sky in its place: 57.9)
   fs::remove_all(dir);
 }
 

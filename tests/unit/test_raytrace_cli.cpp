@@ -139,12 +139,12 @@ TEST_F(RaytraceCli, BadEffectsMaterialsEnvironmentsAndFlagsAreNamed) {
       {"render scene.json --mode raytrace --count-fragments --out x.png", "boxcast: --count-fragments"},
       {"render --pack p --mode rays --out x.png", "boxcast: --mode: expected impostor, mesh or raytrace"},
       {"render --pack p --mode mesh --out x.png --effects reflection", "effect 'reflection' is drawn by --mode impostor and raytrace, not by --mode mesh"},
-      // the impostor's reflection and refraction see the procedural sky only, so far
-      {"render junk_env.json --out x.png --effects reflection", "environment.image: --mode impostor sees only the procedural sky"},
-      {"render junk_env.json --out x.png --effects refraction,absorption", "environment.image: --mode impostor sees only the procedural sky"},
-      // an environment nothing in the rasterising modes reads is refused, not dropped
-      {"render junk_env.json --out x.png", "environment.image: --mode impostor sees only the procedural sky"},
-      {"render junk_env.json --mode mesh --out x.png", "environment.image: --mode mesh sees only the procedural sky"},
+      // the impostor's effects read the environment: a bad file is named as the tracer names it
+      {"render junk_env.json --out x.png --effects reflection", "junk.exr: cannot read the environment image"},
+      {"render junk_env.json --out x.png --effects refraction,absorption", "junk.exr: cannot read the environment image"},
+      // an environment nothing reads is refused, not dropped
+      {"render junk_env.json --out x.png", "environment.image: nothing reads it without reflection, refraction or absorption"},
+      {"render junk_env.json --mode mesh --out x.png --effects shadows", "environment.image: --mode mesh reflects nothing"},
       {"render --pack p --mode mesh --out x.png --effects absorption,animation", "boxcast: --effects: effect 'absorption'"},
       {"render --pack p --mode mesh --out x.png --effects self-shadowing", "effect 'self-shadowing' is drawn by --mode impostor and raytrace, not by --mode mesh"},
       {"demo --effects glow", "boxcast: --effects: unknown effect 'glow'"},
