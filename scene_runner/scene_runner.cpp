@@ -49,20 +49,12 @@ std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
   return frames;
 }
 
-bool impostorDrawsEffect(const std::string& effect) {
-  return effect == "animation" || effect == "self-shadowing" || effect == "shadows" || effect == "absorption" ||
-         effect == "reflection" || effect == "refraction";
-}
-
 void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source, bool mesh_mode) {
-  for (const std::string& effect : effects) {
-    // The shadow map serves meshes as it serves impostors: --mode mesh draws it too.
-    if (effect == "animation" || effect == "shadows") continue;
-    if (!impostorDrawsEffect(effect))
-      throw InputError(source, "effect '" + effect + "' is drawn only by render --mode raytrace so far");
-    if (mesh_mode)
+  if (!mesh_mode) return;  // the impostor pass draws every effect
+  for (const std::string& effect : effects)
+    // The shadow map serves meshes as it serves impostors.
+    if (effect != "animation" && effect != "shadows")
       throw InputError(source, "effect '" + effect + "' is drawn by --mode impostor and raytrace, not by --mode mesh");
-  }
 }
 
 namespace {

@@ -74,13 +74,10 @@ int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_p
 TriangleMesh sceneMesh(const std::string& source);
 std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& mesh);
 
-// The effects the impostor pass draws (shaders/impostor_effects.glsl, impostor_optics.glsl):
-// `self-shadowing`, `absorption`, `reflection` and `refraction`, `shadows` (the shadow map,
-// runtime/shadow_pass.h), and `animation`, which an animated pack does by itself.
-bool impostorDrawsEffect(const std::string& effect);
-// A scene or flag that asks for an effect the rasterising pass does not draw is refused, naming
-// `source` (the flag or field that asked), rather than rendered without it. The mesh pass
-// (mesh_mode) draws `animation` and `shadows` only.
+// The impostor pass draws every effect (shaders/impostor_effects.glsl, impostor_optics.glsl, the
+// shadow map of runtime/shadow_pass.h). The mesh pass (mesh_mode) draws `animation` and `shadows`
+// only: a scene or flag that asks it for another is refused, naming `source` (the flag or field
+// that asked), rather than rendered without it.
 void checkEffectsRasterised(const std::vector<std::string>& effects, const std::string& source, bool mesh_mode);
 
 // The file name for frame f of `pattern` (printf-style with one %d), or the pattern itself.

@@ -87,10 +87,9 @@ int runDemo(const DemoOptions& o) {
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
     throw InputError("--width/--height", "expected 16..8192");
   checkSceneRunFlags(o.run);
-  // An effect the demo's passes do not draw is refused, not ignored.
+  // A bad effect list is named before any work (the impostor pass draws every effect).
   const std::vector<std::string> effects =
       o.effects_flag->count() ? parseEffectList(o.effects, "--effects") : std::vector<std::string>{};
-  checkEffectsRasterised(effects, "--effects", false);
   if (o.scene == "flock") return runFlockDemo(o);  // its scene is made in flock_scene.h
   if (o.scene == "crystals") return runCrystalDemo(o);  // crystal_scene.h
   if (o.boids_flag->count()) throw InputError("--boids", "only for the flock (the ring's count is --instances)");
