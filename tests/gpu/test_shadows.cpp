@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "baker/bake_pack.h"
+#include "baker/deform.h"
 #include "baker/mesh_corpus.h"
 #include "demo_scenes/procedural_meshes.h"
 #include "effects_compare.h"
@@ -188,6 +189,56 @@ TEST_P(GroundShadows, CorpusCastersMatchTheRayTracer) {
   EXPECT_GE(contact, 0.988);
   // --mode mesh, the scene drawn as meshes through the same map: the map's own error.
   EXPECT_GE(mesh_iou, 0.945);  // seen 0.954-0.956
+  fs::remove_all(dir);
+}
+
+
+// Animated casters: four wobbling tori (4 frames at 4 fps) held still at time 0, each at the frame
+// its phase picks (0 to 3), over a ground plane. The impostors cast from their own frame's tile
+// (impostor_shadow.frag, animationTile); the tracer traces each torus's frame.
+TEST_P(GroundShadows, AnimatedCastersShadowInTheFramesTheirPhasesPick) {
+  const bool cube = GetParam() == Representation::cube;
+  const fs::path dir = scratchFolder(cube ? "shadows_animated_cube" : "shadows_animated_planar");
+  BakeSettings settings = bakeSettings(GetParam());
+  settings.deform = Deformation::kWobble;
+  settings.frame_count = 4;
+  settings.frames_per_second = 4;
+  const std::string torus = std::string(kProceduralPrefix) + "torus";
+  bakePackFromMesh(*proceduralMesh(torus), torus, dir / "torus", settings);
+  auto scene = [&](const char* name, bool phased) {
+    std::string list;
+    for (int i = 0; i < 4; ++i)
+      list += std::string(i ? ", " : "") + R"({"position": [)" + std::to_string(-3.3 + 2.2 * i) +
+              R"(, 0, 0], "rotation": [0.3827, 0, 0, 0.9239], "phase": )" + std::to_string(phased ? 0.25 * i : 0.0) + "}";
+    std::ofstream(dir / (std::string(name) + ".json"))
+        << "{" << cameraJson({0.0f, 5.5f, 4.5f}, {0.0f, -0.5f, 0.0f}) << R"(, "image": {"width": 384, "height": 256},
+          "light": {"direction": [0.5, 1, 0.3]},
+          "meshes": [{"source": "procedural:cube", "position": [0, -1.25, 0], "scale": [10, 0.1, 6]}],
+          "packs": [{"path": "torus", "representation": ")" << (cube ? "cube" : "planar") << R"("}],
+          "instances": [{"list": [)" << list << R"(]}], "effects": ["shadows"]})";
+  };
+  scene("phased", true);
+  scene("frame0", false);
+  const std::string no_effect = "--effects animation";  // the list without shadows (and playing: time 0)
+  const std::vector<bool> truth =
+      shadowMask(renderScene(dir, "phased", "raytrace", no_effect), renderScene(dir, "phased", "raytrace", ""));
+  const std::vector<bool> frame0 =
+      shadowMask(renderScene(dir, "frame0", "raytrace", no_effect), renderScene(dir, "frame0", "raytrace", ""));
+  const Images impostor_lit = renderScene(dir, "phased", "impostor", no_effect);
+  const std::vector<bool> impostor = shadowMask(impostor_lit, renderScene(dir, "phased", "impostor", ""));
+  std::vector<bool> ground(truth.size());
+  for (size_t p = 0; p < ground.size(); ++p) ground[p] = std::isfinite(impostor_lit.depth[p]);
+  const ShadowAgreement a = agreement(truth, impostor, ground, std::vector<bool>(truth.size(), false), 384);
+  print(cube ? "wobbling tori, cube" : "wobbling tori, planar", a);
+  const double frames_differ = maskIou(truth, frame0);
+  std::printf("the tracer's shadows with every torus at frame 0: IoU %.4f against the phased ones\n", frames_differ);
+  // Seen: IoU 0.966 (planar and cube), within 2 px 1.0 found and 0.995 right; every torus's
+  // shadow at frame 0 would be 0.938 off the tracer's own.
+  EXPECT_GT(a.truth, 6000u);
+  EXPECT_GE(a.iou, 0.955);
+  EXPECT_GE(a.found, 0.995);
+  EXPECT_GE(a.right, 0.99);
+  EXPECT_LE(frames_differ, 0.95) << "the frames must differ in their shadows";
   fs::remove_all(dir);
 }
 

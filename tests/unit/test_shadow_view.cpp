@@ -59,17 +59,20 @@ TEST(ShadowView, TexelsAreNoFinerThanTheScreenNeedsAndTheSquareTakesTheMapsCorne
   const glm::vec3 to_light(0.0f, 1.0f, 0.0f);
   const std::vector<WorldSphere> receivers = {{{0, 0, 0}, 1.0f}};
   // A receiver 99 units from the eye (its sphere's nearest point), 0.001 units a pixel per unit:
-  // a pixel there is 0.099 wide, so a texel of 0.0495 and 2 / 0.0495 = 41 texels (the square's
-  // margin of 4 texels in 2048 makes its side 2.0039 and rounds up).
+  // a pixel there is 0.099 wide, so a texel of 0.099 / kShadowTexelsPerPixel, and the square's
+  // side (2, with a margin of 4 texels in 2048) over it, rounded up: 81 texels with 4 per pixel.
   const ShadowView v = fitShadowView(to_light, receivers, {}, 2048, glm::vec3(0, 0, 100), 0.001f);
-  EXPECT_NEAR(v.texel_world, 0.0495f, 1e-6f);
-  EXPECT_EQ(v.used, 41u);
-  // The square takes the map's first 41 texels: [-1, 1] across it is [-1, -1 + 2 * 41 / 2048].
+  const float texel = 0.099f / kShadowTexelsPerPixel;
+  const uint32_t used = uint32_t(std::ceil(2.0f * (1.0f + 4.0f / 2048.0f) / texel));
+  EXPECT_NEAR(v.texel_world, texel, 1e-6f);
+  EXPECT_EQ(v.used, used);
+  EXPECT_LT(used, 2048u / 8) << "the screen's bound saves most of the map here";
+  // The square takes the map's first `used` texels: [-1, 1] across it is [-1, -1 + 2 used / 2048].
   for (const glm::vec3 corner : {glm::vec3(-1, -1, 0.5f), glm::vec3(1, 1, 0.5f)}) {
     const glm::vec4 world = glm::inverse(v.cull_proj) * glm::vec4(corner, 1.0f);
     const glm::vec4 map = v.view_proj * world;
-    EXPECT_NEAR(map.x, corner.x < 0 ? -1.0f : -1.0f + 82.0f / 2048.0f, 1e-5f);
-    EXPECT_NEAR(map.y, corner.y < 0 ? -1.0f : -1.0f + 82.0f / 2048.0f, 1e-5f);
+    EXPECT_NEAR(map.x, corner.x < 0 ? -1.0f : -1.0f + 2.0f * float(used) / 2048.0f, 1e-5f);
+    EXPECT_NEAR(map.y, corner.y < 0 ? -1.0f : -1.0f + 2.0f * float(used) / 2048.0f, 1e-5f);
     EXPECT_NEAR(map.z, 0.5f, 1e-6f);
   }
   // Near by, the map's size is the bound: the square fills it.
