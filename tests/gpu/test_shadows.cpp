@@ -135,13 +135,25 @@ TEST_P(GroundShadows, CorpusCastersMatchTheRayTracer) {
                             R"("}, {"path": "camel", "representation": ")" + representation + R"("}],
     "instances": [{"list": [{"pack": 0, "position": [0, 0, 0], "scale": [0.01, 0.01, 0.01]},
                             {"pack": 1, "position": [0.95, 0.042, -0.45], "scale": [1.2, 1.2, 1.2]}]}])";
-  const std::string light = R"("light": {"direction": [-0.6, 0.7, 0.35]})";
   const std::string image = R"("image": {"width": 320, "height": 256})";
-  double iou = 1.0, found = 1.0, right = 1.0, acne = 0.0, contact = 1.0, mesh_iou = 1.0;
+  double found = 1.0, right = 1.0, acne = 0.0;
   size_t truth = 0, contact_pixels = 0;
   int view = 0;
-  for (const auto& [eye, target] : {std::pair{glm::vec3(0.9f, 1.6f, 3.2f), glm::vec3(0.5f, -0.2f, -0.2f)},
-                                    std::pair{glm::vec3(3.0f, 1.8f, 1.6f), glm::vec3(0.6f, -0.3f, -0.3f)}}) {
+  struct View {
+    glm::vec3 eye, target;
+    const char* light;
+    double iou, contact, mesh_iou;  // the bounds (the shadows straight down are small: more edge)
+  };
+  // Two views under a light from the side and above, and one under a light straight down, along
+  // the boxes' axes (the casters' rays parallel to four of their faces, the ground's normal the
+  // light itself).
+  const char* const side_light = R"("light": {"direction": [-0.6, 0.7, 0.35]})";
+  for (const View& v : {View{{0.9f, 1.6f, 3.2f}, {0.5f, -0.2f, -0.2f}, side_light, 0.93, 0.988, 0.945},
+                        View{{3.0f, 1.8f, 1.6f}, {0.6f, -0.3f, -0.3f}, side_light, 0.93, 0.988, 0.945},
+                        View{{0.9f, 1.6f, 3.2f}, {0.5f, -0.2f, -0.2f}, R"("light": {"direction": [0, 1, 0]})", 0.90, 0.975,
+                             0.92}}) {
+    const glm::vec3 eye = v.eye, target = v.target;
+    const std::string light = v.light;
     const std::string name = "view" + std::to_string(view++);
     std::ofstream(dir / (name + ".json")) << "{" << cameraJson(eye, target) << ", " << image << ", " << light
                                           << R"(, "meshes": [)" << ground << "], " << packs << "}";
@@ -165,30 +177,28 @@ TEST_P(GroundShadows, CorpusCastersMatchTheRayTracer) {
     const ShadowAgreement m = agreement(shadowMask(traced_lit, traced), shadowMask(mesh_lit, mesh), receivers,
                                         borderOf(on_ground, traced, 3), int(traced.color.width));
     print(("--mode mesh " + name).c_str(), m);
-    mesh_iou = std::min(mesh_iou, m.iou);
-    iou = std::min(iou, a.iou);
+    EXPECT_GE(a.iou, v.iou) << name;
+    EXPECT_GE(a.contact, v.contact) << name;
+    EXPECT_GE(m.iou, v.mesh_iou) << name;
     found = std::min(found, a.found);
     right = std::min(right, a.right);
     acne = std::max(acne, a.acne);
-    contact = std::min(contact, a.contact);
     truth += a.truth;
     contact_pixels += a.contact_pixels;
   }
-  // Seen (planar and cube): 10283 shadowed pixels over the two views, 1553 of them at the feet;
+  // Seen (planar and cube), the light from the side (views 0 and 1; bounds per view above):
   // IoU 0.942-0.951 (the filter's ramp and the bake's silhouettes: the impostor's shadows are 4-5 %
-  // larger); within 2 px 0.9998-1.0 of the tracer's found and 0.9990-1.0 of the impostor's right;
-  // acne at most 8e-5 of the lit pixels (0.26 where a surface may shadow itself through the map);
-  // contact 0.992-0.998 (0.985 with a depth bias of 12 texels, where the shadow starts 3 px off
-  // the feet).
-  EXPECT_GT(truth, 9000u) << "the shadows cover a good part of the frame";
-  EXPECT_GT(contact_pixels, 1300u) << "the casters' feet are in view";
-  EXPECT_GE(iou, 0.93);
+  // larger), contact 0.992-0.998 (0.985 with a depth bias of 12 texels, where the shadow starts 3 px
+  // off the feet), --mode mesh through the same map 0.954-0.956. Straight down (view 2): IoU
+  // 0.921-0.935, contact 0.985-0.999, --mode mesh 0.937. Over all three views: 12068 shadowed
+  // pixels, 2227 of them at the feet; within 2 px 0.9998-1.0 of the tracer's found and 0.9990-1.0
+  // of the impostor's right; acne at most 8e-5 of the lit pixels (0.26 where a surface may shadow
+  // itself through the map).
+  EXPECT_GT(truth, 10000u) << "the shadows cover a good part of the frame";
+  EXPECT_GT(contact_pixels, 1900u) << "the casters' feet are in view";
   EXPECT_GE(found, 0.998);
   EXPECT_GE(right, 0.997);
   EXPECT_LE(acne, 3e-4);
-  EXPECT_GE(contact, 0.988);
-  // --mode mesh, the scene drawn as meshes through the same map: the map's own error.
-  EXPECT_GE(mesh_iou, 0.945);  // seen 0.954-0.956
   fs::remove_all(dir);
 }
 
