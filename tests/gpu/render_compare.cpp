@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <unistd.h>
 
 #include <glm/gtc/packing.hpp>
@@ -35,6 +36,17 @@ VisibleSet oneInstanceAtOrigin() {
   one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
   one.pack_offsets = {0, 1};
   return one;
+}
+
+RenderFiles renderSceneFile(const std::filesystem::path& dir, const std::string& scene, const std::string& mode,
+                            const std::string& flags) {
+  static int run = 0;
+  const std::string out = scene + "_" + mode + "_" + std::to_string(run++);
+  const std::string cmd = "cd '" + dir.string() + "' && BOXCAST_VALIDATION=1 '" + BOXCAST_EXE + "' render " + scene +
+                          ".json --mode " + mode + " " + flags + " --out " + out + ".png --depth-out " + out +
+                          ".exr > /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  return readRenderFiles(dir / (out + ".png"), dir / (out + ".exr"));
 }
 
 RenderFiles readRenderFiles(const std::filesystem::path& png, const std::filesystem::path& exr) {

@@ -49,6 +49,10 @@ struct RenderFiles {
   std::vector<float> depth;
 };
 RenderFiles readRenderFiles(const std::filesystem::path& png, const std::filesystem::path& exr);
+// `boxcast render dir/SCENE.json --mode MODE FLAGS` as a user runs it (validation on: an error
+// fails the run, and the test), its frame read back. Each call writes files of its own in dir.
+RenderFiles renderSceneFile(const std::filesystem::path& dir, const std::string& scene, const std::string& mode,
+                            const std::string& flags = "");
 
 // A view rendered and read back: its camera, colour and view depth.
 struct RenderedView {

@@ -212,15 +212,9 @@ TEST(EnvironmentImage, TheImpostorModeReadsTheScenesImageAsTheRayTracerDoes) {
               "packs": [{"path": "sphere", "material": {"reflectivity": 0.7}}],
               "instances": [{"list": [{"position": [0, 0, 0]}]}], "effects": ["reflection"])"
         << (std::string(name) == "image" ? R"(, "environment": {"image": "sky.png"}})" : "}");
-  auto render = [&](const std::string& scene, const std::string& mode) {
-    const std::string cmd = "cd '" + dir.string() + "' && BOXCAST_VALIDATION=1 '" + BOXCAST_EXE + "' render " + scene +
-                            ".json --mode " + mode + " --out " + scene + "_" + mode + ".png --depth-out " + scene + "_" +
-                            mode + ".exr > /dev/null";
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    return readRenderFiles(dir / (scene + "_" + mode + ".png"), dir / (scene + "_" + mode + ".exr"));
-  };
-  const Images impostor = render("image", "impostor"), traced = render("image", "raytrace");
-  const double error = meanColourError(impostor, traced), change = meanColourError(render("sky", "impostor"), impostor);
+  const Images impostor = renderSceneFile(dir, "image", "impostor"), traced = renderSceneFile(dir, "image", "raytrace");
+  const double error = meanColourError(impostor, traced),
+               change = meanColourError(renderSceneFile(dir, "sky", "impostor"), impostor);
   std::printf("environment image through render: impostor %.3f levels off the ray tracer (the sky in its place: %.2f)\n",
               error, change);
   EXPECT_GT(change, 20.0);

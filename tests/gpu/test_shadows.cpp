@@ -27,17 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// `render dir/scene.json` in `mode` with `flags`, read back (validation on: an error fails the run).
-Images renderScene(const fs::path& dir, const std::string& scene, const std::string& mode, const std::string& flags) {
-  static int run = 0;
-  const std::string out = scene + "_" + mode + "_" + std::to_string(run++);
-  const std::string cmd = "cd '" + dir.string() + "' && BOXCAST_VALIDATION=1 '" + BOXCAST_EXE + "' render " + scene +
-                          ".json --mode " + mode + " " + flags + " --out " + out + ".png --depth-out " + out +
-                          ".exr > /dev/null";
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  return readRenderFiles(dir / (out + ".png"), dir / (out + ".exr"));
-}
-
 // Pixels where `scene` shows the surface of `part` (the same scene with only some of its objects):
 // the same depth to a thousandth.
 std::vector<bool> surfaceOf(const Images& scene, const Images& part) {
@@ -159,13 +148,13 @@ TEST_P(GroundShadows, CorpusCastersMatchTheRayTracer) {
                                           << R"(, "meshes": [)" << ground << "], " << packs << "}";
     std::ofstream(dir / (name + "_ground.json")) << "{" << cameraJson(eye, target) << ", " << image << ", " << light
                                                  << R"(, "meshes": [)" << ground << "]}";
-    const Images traced_lit = renderScene(dir, name, "raytrace", "");
-    const Images traced = renderScene(dir, name, "raytrace", "--effects shadows");
-    const Images impostor_lit = renderScene(dir, name, "impostor", "");
-    const Images impostor = renderScene(dir, name, "impostor", "--effects shadows");
-    const Images mesh_lit = renderScene(dir, name, "mesh", "");
-    const Images mesh = renderScene(dir, name, "mesh", "--effects shadows");
-    const Images ground_only = renderScene(dir, name + "_ground", "raytrace", "");
+    const Images traced_lit = renderSceneFile(dir, name, "raytrace", "");
+    const Images traced = renderSceneFile(dir, name, "raytrace", "--effects shadows");
+    const Images impostor_lit = renderSceneFile(dir, name, "impostor", "");
+    const Images impostor = renderSceneFile(dir, name, "impostor", "--effects shadows");
+    const Images mesh_lit = renderSceneFile(dir, name, "mesh", "");
+    const Images mesh = renderSceneFile(dir, name, "mesh", "--effects shadows");
+    const Images ground_only = renderSceneFile(dir, name + "_ground", "raytrace", "");
     // Every surface receives (the camel takes the armadillo's shadow); the contact is the ground's
     // pixels next to a caster.
     std::vector<bool> receivers(traced.depth.size());
@@ -231,11 +220,11 @@ TEST_P(GroundShadows, AnimatedCastersShadowInTheFramesTheirPhasesPick) {
   scene("frame0", false);
   const std::string no_effect = "--effects animation";  // the list without shadows (and playing: time 0)
   const std::vector<bool> truth =
-      shadowMask(renderScene(dir, "phased", "raytrace", no_effect), renderScene(dir, "phased", "raytrace", ""));
+      shadowMask(renderSceneFile(dir, "phased", "raytrace", no_effect), renderSceneFile(dir, "phased", "raytrace", ""));
   const std::vector<bool> frame0 =
-      shadowMask(renderScene(dir, "frame0", "raytrace", no_effect), renderScene(dir, "frame0", "raytrace", ""));
-  const Images impostor_lit = renderScene(dir, "phased", "impostor", no_effect);
-  const std::vector<bool> impostor = shadowMask(impostor_lit, renderScene(dir, "phased", "impostor", ""));
+      shadowMask(renderSceneFile(dir, "frame0", "raytrace", no_effect), renderSceneFile(dir, "frame0", "raytrace", ""));
+  const Images impostor_lit = renderSceneFile(dir, "phased", "impostor", no_effect);
+  const std::vector<bool> impostor = shadowMask(impostor_lit, renderSceneFile(dir, "phased", "impostor", ""));
   std::vector<bool> ground(truth.size());
   for (size_t p = 0; p < ground.size(); ++p) ground[p] = std::isfinite(impostor_lit.depth[p]);
   const ShadowAgreement a = agreement(truth, impostor, ground, std::vector<bool>(truth.size(), false), 384);
@@ -291,11 +280,11 @@ TEST(RingShadows, ThePlanetAndTheRingShadowEachOtherAsTheRayTracerSees) {
                                                           << planet << ", " << ring << "}";
     std::ofstream(dir / (std::string(v.name) + "_planet.json")) << "{" << camera << ", " << image << ", " << light
                                                                  << ", " << planet << "}";
-    const Images traced_lit = renderScene(dir, v.name, "raytrace", "");
-    const Images traced = renderScene(dir, v.name, "raytrace", "--effects shadows");
-    const Images impostor_lit = renderScene(dir, v.name, "impostor", "");
-    const Images impostor = renderScene(dir, v.name, "impostor", "--effects shadows");
-    const std::vector<bool> on_planet = surfaceOf(traced, renderScene(dir, std::string(v.name) + "_planet", "raytrace", ""));
+    const Images traced_lit = renderSceneFile(dir, v.name, "raytrace", "");
+    const Images traced = renderSceneFile(dir, v.name, "raytrace", "--effects shadows");
+    const Images impostor_lit = renderSceneFile(dir, v.name, "impostor", "");
+    const Images impostor = renderSceneFile(dir, v.name, "impostor", "--effects shadows");
+    const std::vector<bool> on_planet = surfaceOf(traced, renderSceneFile(dir, std::string(v.name) + "_planet", "raytrace", ""));
     std::vector<bool> receivers(on_planet.size());
     for (size_t p = 0; p < receivers.size(); ++p)
       receivers[p] = v.on_planet ? on_planet[p] : std::isfinite(traced.depth[p]) && !on_planet[p];
@@ -303,7 +292,7 @@ TEST(RingShadows, ThePlanetAndTheRingShadowEachOtherAsTheRayTracerSees) {
                                         std::vector<bool>(receivers.size(), false), int(traced.color.width));
     print(v.name, a);
     const ShadowAgreement m = agreement(shadowMask(traced_lit, traced),
-                                        shadowMask(renderScene(dir, v.name, "mesh", ""), renderScene(dir, v.name, "mesh", "--effects shadows")),
+                                        shadowMask(renderSceneFile(dir, v.name, "mesh", ""), renderSceneFile(dir, v.name, "mesh", "--effects shadows")),
                                         receivers, std::vector<bool>(receivers.size(), false), int(traced.color.width));
     print((std::string("--mode mesh ") + v.name).c_str(), m);
     EXPECT_GT(a.truth, 2500u) << v.name;
