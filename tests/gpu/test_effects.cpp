@@ -426,5 +426,32 @@ TEST(EffectVariants, EachEffectAddsOnlyItsOwnConstants) {
   fs::remove_all(dir);
 }
 
+// What cannot show costs nothing and changes nothing: one object alone with `shadows` (no other
+// object to shadow it, so no map is drawn) renders the no-effect frame byte for byte, with the
+// no-effect pipelines.
+TEST(EffectVariants, ShadowsWithNothingToCastThemRenderTheNoEffectFrame) {
+  const fs::path dir = scratchFolder("effects_unshadowed");
+  const Pack pack = bakePackFromMesh(makeTorus(1.0f, 0.4f, 32, 16), "torus", dir / "pack", bakeSettings(Representation::planar));
+  VulkanContext ctx(validationOn());
+  ImpostorVariant shadows;
+  shadows.shadows = true;
+  const Camera camera = cameraFor(pack.manifest.box, glm::vec3(0.4f, 0.6f, 1.0f));
+  const Images none = renderImpostor(ctx, pack, Representation::planar, {}, camera, sideLight());
+  const Images with = renderImpostor(ctx, pack, Representation::planar, shadows, camera, sideLight());
+  EXPECT_EQ(none.color.rgba, with.color.rgba);
+  EXPECT_EQ(none.depth, with.depth);
+  Renderer renderer(ctx, 64, 64, shadows);
+  renderer.addPack(pack);
+  const VisibleSet one = oneInstanceAtOrigin();
+  FrameInput frame;
+  frame.camera = camera;
+  frame.impostors = &one;
+  renderer.render(frame);
+  for (const ImpostorVariant& v : renderer.builtImpostorVariants()) EXPECT_FALSE(v.shadows);
+  EXPECT_EQ(renderer.lastShadowCasters(), 0u);
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace boxcast::test

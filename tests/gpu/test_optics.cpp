@@ -429,7 +429,7 @@ TEST_P(OpticsCorpus, ArmadilloMatchesTheRayTracer) {
   const TriangleMesh mesh = loadMesh(corpusMeshPath("armadillo", BOXCAST_CORPUS_CACHE));
   const Pack pack = bakePackFromMesh(mesh, "armadillo", dir / "pack", bakeSettings(representation));
   VulkanContext ctx(validationOn());
-  double worst_mirror = 0.0, worst_glass = 0.0;
+  double worst_mirror = 0.0, worst_glass = 0.0, worst_absorbed = 0.0;
   for (const glm::vec3 view : {glm::vec3(0.0f, 0.2f, 1.0f), glm::vec3(0.7f, 0.3f, 0.7f)}) {
     const Camera camera = cameraFor(pack.manifest.box, view);
     const double mirror_error = meanColourError(
@@ -441,17 +441,32 @@ TEST_P(OpticsCorpus, ArmadilloMatchesTheRayTracer) {
     const Images traced_plain = trace(mesh, camera, Light{}, {}, mirror());
     const double mirror_effect = meanColourError(traced_plain, trace(mesh, camera, Light{}, {.reflection = true}, mirror()));
     const double glass_effect = meanColourError(traced_plain, traced_glass);
+    // Absorption alone: the view ray straight through, Beer-Lambert over the armadillo's inside
+    // intervals (its limbs one behind another), the sky behind.
+    Material tinted;
+    tinted.absorption_colour = {0.3f, 0.6f, 0.9f};
+    tinted.absorption_density = 0.01f;  // per unit: the armadillo is ~130 units across
+    const Images traced_absorbed = trace(mesh, camera, Light{}, {.absorption = true}, tinted);
+    const double absorbed_error = meanColourError(
+        renderImpostor(ctx, pack, representation, withOptics(false, false, true), camera, Light{}, tinted), traced_absorbed);
+    const double absorbed_effect = meanColourError(traced_plain, traced_absorbed);
     std::printf("armadillo %s view (%.1f, %.1f, %.1f): mean |colour - ray tracer| mirror %.3f levels (the effect "
-                "itself %.2f), glass %.3f levels (the effect itself %.2f)\n",
-                name(representation), view.x, view.y, view.z, mirror_error, mirror_effect, glass_error, glass_effect);
+                "itself %.2f), glass %.3f levels (the effect itself %.2f), absorbing %.3f levels (the effect itself "
+                "%.2f)\n",
+                name(representation), view.x, view.y, view.z, mirror_error, mirror_effect, glass_error, glass_effect,
+                absorbed_error, absorbed_effect);
     worst_mirror = std::max(worst_mirror, mirror_error);
     worst_glass = std::max(worst_glass, glass_error);
+    worst_absorbed = std::max(worst_absorbed, absorbed_error);
   }
   // Seen: mirror planar 3.2-5.2, cube 3.2-3.7 levels; glass planar 18.0-20.9, cube 17.2-18.6 levels
   // (against the size of the effect itself, printed above).
   constexpr Bound kArmadilloMirror{6.5, 4.5}, kArmadilloGlass{24.0, 21.5};
   EXPECT_LE(worst_mirror, kArmadilloMirror(representation));
   EXPECT_LE(worst_glass, kArmadilloGlass(representation));
+  // Absorbing: seen planar 0.35-0.39, cube 0.15-0.17 levels (the effect itself 43-47).
+  constexpr Bound kArmadilloAbsorbing{0.6, 0.3};
+  EXPECT_LE(worst_absorbed, kArmadilloAbsorbing(representation));
   EXPECT_EQ(ctx.validationErrors(), 0u);
   fs::remove_all(dir);
 }
