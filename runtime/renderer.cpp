@@ -274,8 +274,7 @@ void Renderer::planNearestHit(const ImpostorList& list, const Camera& camera) {
     for (uint32_t i = list.pack_offsets[p]; i < list.pack_offsets[p + 1]; ++i) {
       const uint32_t index = list.indexAt(i);
       const shader::InstanceData& inst = list.instances[index];
-      const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
-      const float r = radius * std::max({s.x, s.y, s.z});
+      const float r = instanceBoundingRadius(inst, radius);
       const float view_depth = -(view * glm::vec4(glm::vec3(inst.position_phase), 1.0f)).z;
       // A little margin: front faces within rounding of the near plane may be clipped too. The
       // bounding sphere screens; the box's corners decide (a box drawn twice costs twice).
@@ -409,8 +408,7 @@ void Renderer::planShadows(const ImpostorList& list, const FrameInput& frame, sh
   for (size_t p = 0; p < pack_count && list.pack_offsets.size() > 1; ++p)
     for (uint32_t i = list.pack_offsets[p]; i < list.pack_offsets[p + 1]; ++i) {
       const shader::InstanceData& inst = list.instances[list.indexAt(i)];
-      const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
-      receivers.push_back({glm::vec3(inst.position_phase), packs_[p].bounding_radius * std::max({s.x, s.y, s.z})});
+      receivers.push_back({glm::vec3(inst.position_phase), instanceBoundingRadius(inst, packs_[p].bounding_radius)});
     }
   for (const MeshDraw& draw : frame.meshes) {
     const Box& b = meshes_.at(draw.mesh).bounds;

@@ -138,8 +138,7 @@ bool ShadowPass::plan(std::span<const shader::InstanceData> instances, std::span
   for (const shader::InstanceData& inst : instances) {
     const size_t p = size_t(inst.scale_pack.w);
     if (p >= pack_radius.size()) continue;  // the view's cull refuses the frame
-    const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
-    casters.push_back({glm::vec3(inst.position_phase), pack_radius[p] * std::max({s.x, s.y, s.z})});
+    casters.push_back({glm::vec3(inst.position_phase), instanceBoundingRadius(inst, pack_radius[p])});
   }
   // A receiver takes shadows from other objects only: one object alone has none to take.
   const ShadowView view = casters.size() < 2 ? ShadowView{}

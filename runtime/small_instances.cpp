@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/visibility.h"
 #include "runtime/vk_resources.h"
 
 namespace boxcast {
@@ -35,8 +36,7 @@ void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* 
     for (uint32_t i = pack_offsets[p]; i < pack_offsets[p + 1]; ++i) {
       const uint32_t index = order ? order[i] : i;
       const shader::InstanceData& inst = instances[index];
-      const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
-      const float r = pack_radius[p] * std::max({s.x, s.y, s.z});
+      const float r = instanceBoundingRadius(inst, pack_radius[p]);
       const float depth = -(glm::dot(view_z, glm::vec3(inst.position_phase)) + view[3][2]);
       const bool small = depth - r > near_margin && r * pixels_per_unit <= max_radius_px * depth;
       (small ? out.small_order : out.box_order).push_back(index);

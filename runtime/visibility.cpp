@@ -267,7 +267,7 @@ void cullSlice(Job& job, unsigned t) {
     }
     const uint32_t pack = static_cast<uint32_t>(pack_value);
     const glm::vec3 centre(instance.position_phase);
-    const float radius = pack_radius[pack] * std::max({scale.x, scale.y, scale.z});
+    const float radius = instanceBoundingRadius(instance, pack_radius[pack]);  // scale > 0 checked above
     if (!frustum.intersectsSphere(centre, radius)) continue;
     const float depth = glm::dot(depth_row, glm::vec4(centre, 1.0f));
     near = std::min(near, depth);

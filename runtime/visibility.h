@@ -2,6 +2,7 @@
 // impostor pass fills near pixels first and later fragments can be rejected before they march.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -24,6 +25,14 @@ struct Frustum {
   static Frustum fromViewProjection(const glm::mat4& view_proj);
   bool intersectsSphere(const glm::vec3& centre, float radius) const;
 };
+
+// The radius of the sphere about an instance's position that bounds its box: its pack's radius
+// (about the model origin) times its largest scale. The cull, the small-instance split, the
+// near-plane check and the shadow map's fit all bound an instance so.
+inline float instanceBoundingRadius(const InstanceData& inst, float pack_radius) {
+  const glm::vec3 s = glm::abs(glm::vec3(inst.scale_pack));
+  return pack_radius * std::max({s.x, s.y, s.z});
+}
 
 // The instances that survive culling, grouped by pack (one instanced draw per pack) and, inside a
 // group, sorted near to far by view depth.
