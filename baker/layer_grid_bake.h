@@ -89,7 +89,7 @@ using TexelPoint = std::function<glm::vec3(int i, int j, float depth)>;
 // number's edge over a hole in a wall along the ray). The search reads these flags wherever such
 // a texel is among the four it filters (raycast.h, planarCapAt). An empty slot with no covered
 // neighbour is a cap: a cube map's search reads it across a seam, where the face the ray leaves has
-// nothing (cube_raycast.h, marchCubeSearchCaps).
+// nothing (cube_raycast.h, cubeCapAcross).
 void flagSides(GridBake& bake, const RayScene& rays, const TexelPoint& point, int threads);
 
 // Clears the grids' cap flags when no layer of any of them is a cap, so that the pack holds none

@@ -9,8 +9,8 @@
 // centre is inside the mesh (the first pair starts at 0) or outside it (a torus's hole: the first
 // crossing is an entry), because the pairs describe the intervals, not a parity.
 //
-// The march is the linear-then-binary search of relief mapping (Policarpo & Oliveira), as in
-// marchPlanarLayers, along the box segment a -> b.
+// The searches are planar layers' own (volume_search.h), along box segments a -> b, with the
+// cube map's sample (cubeSampleAt), step count (cubeSearchSteps) and cap rule (cubeCapAcross).
 //
 // Faces: 0..5 = +X, -X, +Y, -Y, +Z, -Z with the OpenGL cube-map (s, t) convention. A direction
 // exactly on a seam or a corner (equal largest components) goes to the first of those axes in the
@@ -110,97 +110,6 @@ struct CubeHit {
   int layer;   // layer whose normal/albedo shades the hit (sample it at cubeFaceUv of the point)
 };
 
-// Marches the box-coordinate segment a -> b: linear_steps + 1 samples, then refine_steps
-// bisections between the last outside and the first inside sample. As in marchPlanarLayers, the
-// hit returned is always a sample found inside.
-BC_INLINE CubeHit marchCubeLayers(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius, vec3 a,
-                                  vec3 b, int linear_steps, int refine_steps) {
-  CubeHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = b;
-  result.layer = 0;
-  float t_out = 0.0f;
-  float t_in = -1.0f;
-  for (int i = 0; i <= linear_steps; ++i) {
-    float t = float(i) / float(linear_steps);
-    if (insideCube(cube_layers, tile, (mix(a, b, t) - centre_box) * box_to_radius)) {
-      t_in = t;
-      break;
-    }
-    t_out = t;
-  }
-  if (t_in < 0.0f) return result;
-  if (t_in > 0.0f) {
-    for (int k = 0; k < refine_steps; ++k) {
-      float t_mid = 0.5f * (t_out + t_in);
-      if (insideCube(cube_layers, tile, (mix(a, b, t_mid) - centre_box) * box_to_radius)) {
-        t_in = t_mid;
-      } else {
-        t_out = t_mid;
-      }
-    }
-  }
-  result.hit = true;
-  result.t = t_in;
-  result.point = mix(a, b, t_in);
-  vec3 q = (result.point - centre_box) * box_to_radius;
-  result.layer = hitLayer(cubeLayersAt(cube_layers, tile, q), length(q));
-  return result;
-}
-
-// The whole cube impostor ray-cast of one fragment, like castPlanarImpostor: eye and back-face
-// point in box coordinates (t = 0 at the eye, 1 on the back face), march from the box entry (or
-// t_near) to the back face; result.t on the eye -> back-face parameter.
-BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
-                                   vec3 eye_box, vec3 back_box, float t_near, int linear_steps, int refine_steps) {
-  vec3 d = back_box - eye_box;
-  float t0 = max(boxEntryT(eye_box, d), t_near);
-  CubeHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = back_box;
-  result.layer = 0;
-  if (t0 >= 1.0f) return result;
-  result = marchCubeLayers(cube_layers, tile, centre_box, box_to_radius, eye_box + t0 * d, back_box, linear_steps,
-                           refine_steps);
-  result.t = t0 + (1.0f - t0) * result.t;
-  return result;
-}
-
-// ---- Search methods (issue 6; the method ids are in raycast.h) --------------------------------
-//
-// As for planar layers, with the margin taken at r = |q| against the pairs along q's direction.
-// kSearchMinMaxSkip has no pyramid on a cube map (a ray's path over the faces is not a straight
-// walk over one grid): it runs kSearchAdaptiveSecant with kSkipFallbackSteps steps
-// instead, which is what the skip itself falls back to. The adaptive count measures the ray in
-// texels at unit radius: a face's R texels span 2 units there, so R texels make one diameter
-// (linear_steps up to one diameter, then that spacing).
-
-// Refinement of a bracket on the box segment a -> b, as refinePlanar; t_out_end is the bracket's
-// outside end.
-BC_INLINE float refineCube(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
-                           vec3 a, vec3 b, float t_out, float g_out, float t_in, float g_in,
-                           int steps, bool secant, BC_OUT(float) t_out_end) {
-  float len0 = t_in - t_out;
-  float radius = len0;
-  for (int k = 0; k < steps; ++k) {
-    float t_mid = bracketStep(t_out, g_out, t_in, g_in, secant, radius, len0);
-    radius *= 0.5f;
-    vec3 q = (mix(a, b, t_mid) - centre_box) * box_to_radius;
-    float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
-    if (g >= 0.0f) {
-      t_in = t_mid;
-      g_in = g;
-    } else {
-      t_out = t_mid;
-      g_out = g;
-    }
-  }
-  t_out_end = t_out;
-  return t_in;
-}
-
 #ifdef __cplusplus
 inline vec4 fetchCubeLayers(const CubeLayerTexture& tex, int face, ivec2 c) {
   return tex.faces[std::clamp(face, 0, 5)].fetch(c.x, c.y);
@@ -249,127 +158,69 @@ BC_INLINE int cubeSearchSteps(LAYER_CUBE cube_layers, vec4 tile, vec3 box_to_rad
   return n;
 }
 
-// The search of a cube map without caps, as marchPlanarSearchClosed: the loop finds the bracket,
-// refined once after it.
-BC_INLINE CubeHit marchCubeSearchClosed(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
-                                        vec3 a, vec3 b, int method, int linear_steps, int refine_steps,
-                                        float footprint, vec3 box_world) {
-  CubeHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = b;
-  result.layer = 0;
-  if (method == kSearchMinMaxSkip) {
-    method = kSearchAdaptiveSecant;
-    linear_steps = kSkipFallbackSteps;
-  }
-  int n = cubeSearchSteps(cube_layers, tile, box_to_radius, a, b, method, linear_steps, footprint, box_world);
-  float t_out = 0.0f;
-  float g_out = -1.0f;
-  float t_in = -1.0f;
-  float g_in = 0.0f;
-  for (int i = 0; i <= n; ++i) {
-    float t = float(i) / float(n);
-    vec3 q = (mix(a, b, t) - centre_box) * box_to_radius;
-    float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
-    if (g >= 0.0f) {
-      t_in = t;
-      g_in = g;
-      break;
-    }
-    t_out = t;
-    g_out = g;
-  }
-  if (t_in < 0.0f) return result;
-  float t_out_end = t_out;  // unused: the closed search needs no flag at the bracket's outside end
-  if (t_in > 0.0f)
-    t_in = refineCube(cube_layers, tile, centre_box, box_to_radius, a, b, t_out, g_out, t_in, g_in,
-                      refine_steps, searchUsesSecant(method), t_out_end);
-  result.hit = true;
-  result.t = t_in;
-  result.point = mix(a, b, t_in);
-  vec3 q = (result.point - centre_box) * box_to_radius;
-  result.layer = hitLayer(cubeLayersAt(cube_layers, tile, q), length(q));
+// ---- The cube-map searches: volume_search.h over cube maps ------------------------------------
+//
+// As for planar layers, with the sample taken at r = |q| against the pairs along q's direction.
+// kSearchMinMaxSkip has no pyramid on a cube map (a ray's path over the faces is not a straight
+// walk over one grid): it runs what the skip itself falls back to. The adaptive count measures the
+// ray in texels at unit radius: a face's R texels span 2 units there, so R texels make one diameter
+// (linear_steps up to one diameter, then that spacing).
+
+// The layer pairs along the direction of box point p from the cube centre, with p's radius.
+BC_INLINE LayerSample cubeSampleAt(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius, vec3 p) {
+  vec3 q = (p - centre_box) * box_to_radius;
+  LayerSample s;
+  s.layers = cubeLayersAt(cube_layers, tile, q);
+  s.depth = length(q);
+  return s;
+}
+
+// Whether the boundary of `layer` that the bracket p_out (outside) -> p_in (inside) brackets (box
+// points) is a cap. The flag is read just outside the boundary, as planarCapAt reads it. A boundary
+// across a seam (the bracket's ends on two faces) is a side of the volume of the face the ray is
+// inside on: filtering clamps at the seam, so the inside face cannot tell what that side is, and
+// the flags of the face outside do (flagSides: a texel of it with no interval near is a cap).
+BC_INLINE bool cubeCapAcross(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, vec4 tile, vec3 centre_box,
+                             vec3 box_to_radius, vec3 p_in, vec3 p_out, int layer) {
+  vec3 q_in = (p_in - centre_box) * box_to_radius;
+  vec3 q_out = (p_out - centre_box) * box_to_radius;
+  vec3 q_flag = cubeFaceUv(q_out).face == cubeFaceUv(q_in).face ? q_in : q_out;
+  return cubeCapAt(cube_layers, cap_layers, tile, q_flag, layer);
+}
+
+// marchCubeLayers, refineCubeBracket, marchCubeSearchClosed and marchCubeSearchCaps, on box
+// segments. `footprint` (world units) and box_world give the texel method its pixel bound: in cube
+// space (bounding radius 1) a texel is 2 / R at unit radius, where the cells are largest, and the
+// pixel is measured along the box axis it is largest in (cubeSearchSteps). A depth cell is 1 / R
+// of the radius.
+#define VS_HIT CubeHit
+#define VS_NAME(pre, post) pre##Cube##post
+#define VS_TEXTURE LAYER_CUBE
+#define VS_PARAMS LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius
+#define VS_ARGS cube_layers, tile, centre_box, box_to_radius
+#define VS_SAMPLE(p) cubeSampleAt(cube_layers, tile, centre_box, box_to_radius, p)
+#define VS_STEPS(a, b, method, linear_steps, footprint, box_world) \
+  cubeSearchSteps(cube_layers, tile, box_to_radius, a, b, method, linear_steps, footprint, box_world)
+#define VS_DEPTH_CELL (1.0f / (float(cubeTextureWidth(cube_layers)) * tile.x))
+#define VS_CAP_AT(p_in, p_out, layer) \
+  cubeCapAcross(cube_layers, cap_layers, tile, centre_box, box_to_radius, p_in, p_out, layer)
+#include "volume_search.h"
+
+// The whole cube impostor ray-cast of one fragment, like castPlanarImpostor: eye and back-face
+// point in box coordinates (t = 0 at the eye, 1 on the back face), march from the box entry (or
+// t_near) to the back face; result.t on the eye -> back-face parameter.
+BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
+                                   vec3 eye_box, vec3 back_box, float t_near, int linear_steps, int refine_steps) {
+  vec3 d = back_box - eye_box;
+  float t0 = max(boxEntryT(eye_box, d), t_near);
+  CubeHit result = noCubeHit(back_box);
+  if (t0 >= 1.0f) return result;
+  result = marchCubeLayers(cube_layers, tile, centre_box, box_to_radius, eye_box + t0 * d, back_box, linear_steps,
+                           refine_steps);
+  result.t = t0 + (1.0f - t0) * result.t;
   return result;
 }
 
-// marchCubeLayers with the search method chosen (linear_binary gives exactly marchCubeLayers).
-// `footprint` (world units) and box_world give the texel method its pixel bound, as in
-// marchPlanarSearch: in cube space (bounding radius 1) a texel is 2 / R at unit radius, where the
-// cells are largest, and the pixel is measured along the box axis it is largest in. With `caps`,
-// cap_layers flags the caps and the search passes through them, as marchPlanarSearchCaps does.
-BC_INLINE CubeHit marchCubeSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, bool caps, vec4 tile,
-                                      vec3 centre_box, vec3 box_to_radius, vec3 a, vec3 b, int method,
-                                      int linear_steps, int refine_steps, float footprint, vec3 box_world) {
-  if (!caps)
-    return marchCubeSearchClosed(cube_layers, tile, centre_box, box_to_radius, a, b, method, linear_steps,
-                                 refine_steps, footprint, box_world);
-  CubeHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = b;
-  result.layer = 0;
-  if (method == kSearchMinMaxSkip) {
-    method = kSearchAdaptiveSecant;
-    linear_steps = kSkipFallbackSteps;
-  }
-  int n = cubeSearchSteps(cube_layers, tile, box_to_radius, a, b, method, linear_steps, footprint, box_world);
-  bool secant = searchUsesSecant(method);
-  bool seek_inside = true;  // looking for where the ray enters the volume (else leaves it)
-  // The previous sample: outside while seeking the volume, inside while leaving it.
-  float t_prev = 0.0f;
-  float g_prev = -1.0f;
-  for (int i = 0; i <= n; ++i) {
-    float t = float(i) / float(n);
-    vec3 q = (mix(a, b, t) - centre_box) * box_to_radius;
-    float g = insideMargin(cubeLayersAt(cube_layers, tile, q), length(q));
-    if ((g >= 0.0f) == seek_inside) {
-      float t_in = t;
-      float t_out = t;  // the bracket's outside end
-      if (seek_inside) {
-        if (t_in > 0.0f)
-          t_in = refineCube(cube_layers, tile, centre_box, box_to_radius, a, b, t_prev, g_prev, t, g,
-                            refine_steps, secant, t_out);
-      } else {
-        // Leaving (never at i = 0: the search starts outside): refined on the segment reversed.
-        float s_out = 0.0f;
-        t_in = 1.0f - refineCube(cube_layers, tile, centre_box, box_to_radius, b, a, 1.0f - t, g, 1.0f - t_prev,
-                                 g_prev, refine_steps, secant, s_out);
-        t_out = 1.0f - s_out;
-      }
-      vec3 point = mix(a, b, t_in);
-      vec3 qh = (point - centre_box) * box_to_radius;
-      vec4 layers_in = cubeLayersAt(cube_layers, tile, qh);
-      int layer = hitLayer(layers_in, length(qh));
-      // As in marchPlanarSearchCaps, the flag is read just outside the boundary.
-      // A boundary across a seam (the bracket's ends on two faces) is a side of the volume of the
-      // face the ray is inside on: filtering clamps at the seam, so the inside face cannot tell
-      // what that side is, and the flags of the face outside do (flagSides: a texel of it with no
-      // interval near is a cap). A depth cell is 1 / R of the radius.
-      vec3 q_out = (mix(a, b, t_out) - centre_box) * box_to_radius;
-      vec3 q_flag = cubeFaceUv(q_out).face == cubeFaceUv(qh).face ? qh : q_out;
-      if (!caps || !capPassable(layers_in, layer, 1.0f / (float(cubeTextureWidth(cube_layers)) * tile.x)) ||
-          !cubeCapAt(cube_layers, cap_layers, tile, q_flag, layer)) {
-        result.hit = true;
-        result.t = t_in;
-        result.point = point;
-        result.layer = layer;
-        return result;
-      }
-      seek_inside = !seek_inside;
-    }
-    t_prev = t;
-    g_prev = g;
-  }
-  return result;
-}
-
-BC_INLINE CubeHit marchCubeSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box, vec3 box_to_radius,
-                                  vec3 a, vec3 b, int method, int linear_steps, int refine_steps,
-                                  float footprint, vec3 box_world) {
-  return marchCubeSearchCaps(cube_layers, cube_layers, false, tile, centre_box, box_to_radius, a, b, method,
-                             linear_steps, refine_steps, footprint, box_world);
-}
 
 // castCubeImpostor with the search method chosen; with `caps`, passing through the caps that
 // cap_layers flags.
@@ -379,15 +230,11 @@ BC_INLINE CubeHit castCubeImpostorSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE 
                                              int refine_steps, float pixel_angle, vec3 box_world) {
   vec3 d = back_box - eye_box;
   float t0 = max(boxEntryT(eye_box, d), t_near);
-  CubeHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = back_box;
-  result.layer = 0;
+  CubeHit result = noCubeHit(back_box);
   if (t0 >= 1.0f) return result;
-  result = marchCubeSearchCaps(cube_layers, cap_layers, caps, tile, centre_box, box_to_radius, eye_box + t0 * d,
+  result = marchCubeSearchCaps(cube_layers, tile, centre_box, box_to_radius, cap_layers, caps, eye_box + t0 * d,
                                back_box, method, linear_steps, refine_steps,
-                               pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world), box_world);
+                               pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world), box_world, false);
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
 }

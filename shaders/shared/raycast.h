@@ -95,59 +95,19 @@ struct PlanarHit {
   int layer;    // layer whose normal shades the hit
 };
 
-// Marches the layer-space segment a -> b (entry to exit): linear_steps + 1 samples from a to b,
-// then refine_steps bisections between the last outside and the first inside sample. The hit
-// returned is always a sample found inside, so depth written is never in empty space.
-// `tile` maps the layer uv into an animation atlas (atlas_uv = tile.zw + uv * tile.xy, see
-// animation.h); vec4(1, 1, 0, 0) for a still pack. result.point keeps the in-tile uv.
-BC_INLINE PlanarHit marchPlanarLayersTiled(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b,
-                                           int linear_steps, int refine_steps) {
-  PlanarHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = b;
-  result.layer = 0;
-  vec2 scale = vec2(tile.x, tile.y);
-  vec2 offset = vec2(tile.z, tile.w);
-  float t_out = 0.0f;
-  float t_in = -1.0f;
-  vec4 layers_in = vec4(0.0f);
-  for (int i = 0; i <= linear_steps; ++i) {
-    float t = float(i) / float(linear_steps);
-    vec3 p = mix(a, b, t);
-    vec4 layers = sampleLayers(depth_layers, offset + vec2(p.x, p.y) * scale);
-    if (insideLayerPairs(layers, p.z)) {
-      t_in = t;
-      layers_in = layers;
-      break;
-    }
-    t_out = t;
-  }
-  if (t_in < 0.0f) return result;
-  if (t_in > 0.0f) {
-    for (int k = 0; k < refine_steps; ++k) {
-      float t_mid = 0.5f * (t_out + t_in);
-      vec3 p = mix(a, b, t_mid);
-      vec4 layers = sampleLayers(depth_layers, offset + vec2(p.x, p.y) * scale);
-      if (insideLayerPairs(layers, p.z)) {
-        t_in = t_mid;
-        layers_in = layers;
-      } else {
-        t_out = t_mid;
-      }
-    }
-  }
-  result.hit = true;
-  result.t = t_in;
-  result.point = mix(a, b, t_in);
-  result.layer = hitLayer(layers_in, result.point.z);
-  return result;
-}
+// What a search reads at one point of a volume: the layer pairs along the point's ray of the bake
+// (a planar texel's column, a cube map's direction) and the point's depth along them, in the
+// layers' units. It is inside where insideLayerPairs(layers, depth) holds.
+struct LayerSample {
+  vec4 layers;
+  float depth;
+};
 
-BC_INLINE PlanarHit marchPlanarLayers(LAYER_TEXTURE depth_layers, vec3 a, vec3 b, int linear_steps,
-                                      int refine_steps) {
-  return marchPlanarLayersTiled(depth_layers, vec4(1.0f, 1.0f, 0.0f, 0.0f), a, b, linear_steps,
-                                refine_steps);
+BC_INLINE LayerSample noLayerSample() {
+  LayerSample s;
+  s.layers = vec4(0.0f);
+  s.depth = 0.0f;
+  return s;
 }
 
 // Where marching starts on the eye -> back-face segment (t in [0,1]): the box entry, or the near
@@ -156,41 +116,11 @@ BC_INLINE float impostorEntryT(vec3 eye_box, vec3 back_box, float t_near) {
   return max(boxEntryT(eye_box, back_box - eye_box), t_near);
 }
 
-// The whole impostor ray-cast of one fragment, in box coordinates: the ray runs from the eye to
-// the back-face point the rasteriser gave us (t = 0 at the eye, t = 1 on the back face). Marching
-// starts where the ray enters the box, or at t_near (the near plane) if that is later, so a
-// camera inside a box or a near plane cutting through one still sees what lies in front of it.
-// On a hit, result.t is returned on the eye -> back-face parameter.
-BC_INLINE PlanarHit castPlanarImpostorTiled(LAYER_TEXTURE depth_layers, vec4 tile, vec3 eye_box,
-                                            vec3 back_box, float t_near, int axis,
-                                            int linear_steps, int refine_steps) {
-  vec3 d = back_box - eye_box;
-  float t0 = impostorEntryT(eye_box, back_box, t_near);
-  PlanarHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = vec3(0.0f);
-  result.layer = 0;
-  if (t0 >= 1.0f) return result;
-  vec3 a = toLayerSpace(eye_box + t0 * d, axis);
-  vec3 b = toLayerSpace(back_box, axis);
-  result = marchPlanarLayersTiled(depth_layers, tile, a, b, linear_steps, refine_steps);
-  result.t = t0 + (1.0f - t0) * result.t;
-  return result;
-}
-
-BC_INLINE PlanarHit castPlanarImpostor(LAYER_TEXTURE depth_layers, vec3 eye_box, vec3 back_box,
-                                       float t_near, int axis, int linear_steps,
-                                       int refine_steps) {
-  return castPlanarImpostorTiled(depth_layers, vec4(1.0f, 1.0f, 0.0f, 0.0f), eye_box, back_box,
-                                 t_near, axis, linear_steps, refine_steps);
-}
-
 // ---- Search methods (issue 6) -----------------------------------------------------------------
 //
 // The values of SearchMethod (runtime/pipelines.h), passed as the specialization constant
 // BC_SPEC_SEARCH; a pipeline holds exactly one.
-BC_CONST int kSearchLinearBinary = 0;    // N linear samples, M bisections (marchPlanarLayersTiled)
+BC_CONST int kSearchLinearBinary = 0;    // N linear samples, M bisections (marchPlanarLayers)
 BC_CONST int kSearchLinearSecant = 1;    // N linear samples, M false-position (secant) steps
 BC_CONST int kSearchAdaptiveBinary = 2;  // N from the ray's length in texels, M bisections
 BC_CONST int kSearchAdaptiveSecant = 3;  // N from the ray's length in texels, M secant steps
@@ -314,32 +244,6 @@ BC_INLINE float bracketStep(float t_out, float g_out, float t_in, float g_in, bo
   float sigma = half_t >= t_f ? 1.0f : -1.0f;
   float t_t = delta <= abs(half_t - t_f) ? t_f + sigma * delta : half_t;
   return abs(t_t - half_t) <= r ? t_t : half_t - sigma * r;
-}
-
-// Shrinks the bracket [t_out, t_in] on a -> b by `steps` bisections or, with `secant`, ITP steps.
-// Returns the last inside t; layers_in is the sample there (the hit is always a sample found
-// inside, as in marchPlanarLayersTiled).
-BC_INLINE float refinePlanar(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b, float t_out,
-                             float g_out, float t_in, float g_in, int steps, bool secant,
-                             BC_INOUT(vec4) layers_in) {
-  float len0 = t_in - t_out;
-  float radius = len0;
-  for (int k = 0; k < steps; ++k) {
-    float t_mid = bracketStep(t_out, g_out, t_in, g_in, secant, radius, len0);
-    radius *= 0.5f;
-    vec3 p = mix(a, b, t_mid);
-    vec4 layers = planarLayersAt(depth_layers, tile, p);
-    float g = insideMargin(layers, p.z);
-    if (g >= 0.0f) {
-      t_in = t_mid;
-      g_in = g;
-      layers_in = layers;
-    } else {
-      t_out = t_mid;
-      g_out = g;
-    }
-  }
-  return t_in;
 }
 
 #ifdef __cplusplus
@@ -485,392 +389,64 @@ BC_INLINE int planarSearchSteps(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, v
   return n;
 }
 
-// The search of a pack without caps (every closed mesh): the first sample inside ends the linear
-// search, and the refinement runs once after the loop. A GPU runs pixels in SIMD lanes that find
-// their brackets at different steps; refined inside the loop (as the search through caps must, to
-// go on past a cap), a group of lanes runs the refinement once for every step at which one of them
-// stopped (docs/results/fill_reference.md measured 1.3-1.6x on one object, more on the ring).
-BC_INLINE PlanarHit marchPlanarSearchClosed(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b, int method,
-                                            int linear_steps, int refine_steps, float footprint,
-                                            vec3 box_world_layer) {
-  PlanarHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = b;
-  result.layer = 0;
-  int n = planarSearchSteps(depth_layers, tile, a, b, method, linear_steps, footprint, box_world_layer);
-  float t_out = 0.0f;
-  float g_out = -1.0f;
-  float t_in = -1.0f;
-  float g_in = 0.0f;
-  vec4 layers_in = vec4(0.0f);
-  for (int i = 0; i <= n; ++i) {
-    float t = float(i) / float(n);
-    vec3 p = mix(a, b, t);
-    vec4 layers = planarLayersAt(depth_layers, tile, p);
-    float g = insideMargin(layers, p.z);
-    if (g >= 0.0f) {
-      t_in = t;
-      g_in = g;
-      layers_in = layers;
-      break;
-    }
-    t_out = t;
-    g_out = g;
+// ---- The planar searches: volume_search.h over planar layers ----------------------------------
+
+// The planar layers at layer-space point p, through the animation tile transform, with p's depth.
+BC_INLINE LayerSample planarSampleAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3 p) {
+  LayerSample s;
+  s.layers = planarLayersAt(depth_layers, tile, p);
+  s.depth = p.z;
+  return s;
+}
+
+// marchPlanarLayers, refinePlanarBracket, marchPlanarSearchClosed and marchPlanarSearchCaps, on
+// layer-space segments. `tile` maps the layer uv into an animation atlas (atlas_uv = tile.zw + uv *
+// tile.xy, see animation.h; vec4(1, 1, 0, 0) for a still pack); a hit's point keeps the in-tile uv.
+#define VS_HIT PlanarHit
+#define VS_NAME(pre, post) pre##Planar##post
+#define VS_TEXTURE LAYER_TEXTURE
+#define VS_PARAMS LAYER_TEXTURE depth_layers, vec4 tile
+#define VS_ARGS depth_layers, tile
+#define VS_SAMPLE(p) planarSampleAt(depth_layers, tile, p)
+#define VS_STEPS(a, b, method, linear_steps, footprint, box_world) \
+  planarSearchSteps(depth_layers, tile, a, b, method, linear_steps, footprint, box_world)
+// Texels across the box (one tile of an atlas); depth counts at the same density.
+#define VS_DEPTH_CELL (1.0f / (float(layerTextureWidth(depth_layers)) * tile.x))
+#define VS_CAP_AT(p_in, p_out, layer) planarCapAt(depth_layers, cap_layers, tile, p_in, layer)
 #ifdef __cplusplus
-    i = skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t_out, g_out);
+#define VS_SKIP_OUTSIDE(a, b, i, n, t, g) skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t, g)
 #endif
-  }
-  if (t_in < 0.0f) return result;
-  if (t_in > 0.0f)
-    t_in = refinePlanar(depth_layers, tile, a, b, t_out, g_out, t_in, g_in, refine_steps, searchUsesSecant(method),
-                        layers_in);
-  result.hit = true;
-  result.t = t_in;
-  result.point = mix(a, b, t_in);
-  result.layer = hitLayer(layers_in, result.point.z);
+#include "volume_search.h"
+
+#include "planar_skip.h"
+
+// The whole impostor ray-cast of one fragment, in box coordinates: the ray runs from the eye to
+// the back-face point the rasteriser gave us (t = 0 at the eye, t = 1 on the back face). Marching
+// starts where the ray enters the box, or at t_near (the near plane) if that is later, so a
+// camera inside a box or a near plane cutting through one still sees what lies in front of it.
+// On a hit, result.t is returned on the eye -> back-face parameter.
+BC_INLINE PlanarHit castPlanarImpostorTiled(LAYER_TEXTURE depth_layers, vec4 tile, vec3 eye_box,
+                                            vec3 back_box, float t_near, int axis,
+                                            int linear_steps, int refine_steps) {
+  vec3 d = back_box - eye_box;
+  float t0 = impostorEntryT(eye_box, back_box, t_near);
+  PlanarHit result = noPlanarHit(vec3(0.0f));
+  if (t0 >= 1.0f) return result;
+  vec3 a = toLayerSpace(eye_box + t0 * d, axis);
+  vec3 b = toLayerSpace(back_box, axis);
+  result = marchPlanarLayers(depth_layers, tile, a, b, linear_steps, refine_steps);
+  result.t = t0 + (1.0f - t0) * result.t;
   return result;
 }
 
-// The linear methods on a -> b: linear_steps + 1 samples (or the adaptive count), then the
-// refinement between the last outside and the first inside sample. linear_binary gives exactly
-// what marchPlanarLayersTiled gives (the same samples and decisions).
-// `footprint` (world units) and box_world_layer (the box's world extent per layer-space axis) are
-// the texel method's pixel bound; the other methods ignore them.
-// With `caps`, a boundary found on a cap is passed through (above): the search goes on from there
-// for the point where the ray leaves the volume, refined the same way between the last inside and
-// the first outside sample, and so on. `from_inside`: a starts just past a cap, inside the volume.
-BC_INLINE PlanarHit marchPlanarSearchCaps(LAYER_TEXTURE depth_layers, LAYER_TEXTURE cap_layers, bool caps,
-                                          vec4 tile, vec3 a, vec3 b, int method, int linear_steps,
-                                          int refine_steps, float footprint, vec3 box_world_layer,
-                                          bool from_inside) {
-  if (!caps && !from_inside)
-    return marchPlanarSearchClosed(depth_layers, tile, a, b, method, linear_steps, refine_steps, footprint,
-                                   box_world_layer);
-  PlanarHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = b;
-  result.layer = 0;
-  int n = planarSearchSteps(depth_layers, tile, a, b, method, linear_steps, footprint, box_world_layer);
-  // Texels across the box (one tile of an atlas): a depth cell for capPassable.
-  float across = float(layerTextureWidth(depth_layers)) * tile.x;
-  bool secant = searchUsesSecant(method);
-  bool seek_inside = !from_inside;  // looking for where the ray enters the volume (else leaves it)
-  // The previous sample: outside while seeking the volume, inside while leaving it.
-  float t_prev = 0.0f;
-  float g_prev = -1.0f;
-  vec4 layers_prev = vec4(0.0f);
-  for (int i = 0; i <= n; ++i) {
-    float t = float(i) / float(n);
-    vec3 p = mix(a, b, t);
-    vec4 layers = planarLayersAt(depth_layers, tile, p);
-    float g = insideMargin(layers, p.z);
-    if ((g >= 0.0f) == seek_inside) {
-      float t_in = t;
-      vec4 layers_in = layers;
-      if (seek_inside) {
-        if (t_in > 0.0f)
-          t_in = refinePlanar(depth_layers, tile, a, b, t_prev, g_prev, t, g, refine_steps, secant, layers_in);
-      } else if (i > 0) {
-        // Leaving: the bracket runs inside -> outside, so it is refined on the segment reversed.
-        layers_in = layers_prev;
-        t_in = 1.0f - refinePlanar(depth_layers, tile, b, a, 1.0f - t, g, 1.0f - t_prev, g_prev, refine_steps,
-                                   secant, layers_in);
-      }
-      vec3 q = mix(a, b, t_in);
-      int layer = hitLayer(layers_in, q.z);
-      // (A segment that starts past a cap and already outside has left a volume too thin to sample.)
-      bool passed = !seek_inside && i == 0;
-      if (!passed && (!caps || !capPassable(layers_in, layer, 1.0f / across) ||
-                      !planarCapAt(depth_layers, cap_layers, tile, q, layer))) {
-        result.hit = true;
-        result.t = t_in;
-        result.point = q;
-        result.layer = layer;
-        return result;
-      }
-      seek_inside = !seek_inside;
-    }
-    t_prev = t;
-    g_prev = g;
-    layers_prev = layers;
-#ifdef __cplusplus
-    // Only while seeking the volume: the samples skipped are outside, which is what it seeks past.
-    if (seek_inside) i = skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t_prev, g_prev);
-#endif
-  }
-  return result;
+BC_INLINE PlanarHit castPlanarImpostor(LAYER_TEXTURE depth_layers, vec3 eye_box, vec3 back_box,
+                                       float t_near, int axis, int linear_steps,
+                                       int refine_steps) {
+  return castPlanarImpostorTiled(depth_layers, vec4(1.0f, 1.0f, 0.0f, 0.0f), eye_box, back_box,
+                                 t_near, axis, linear_steps, refine_steps);
 }
 
-BC_INLINE PlanarHit marchPlanarSearch(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, vec3 b,
-                                      int method, int linear_steps, int refine_steps, float footprint,
-                                      vec3 box_world_layer) {
-  return marchPlanarSearchCaps(depth_layers, depth_layers, false, tile, a, b, method, linear_steps,
-                               refine_steps, footprint, box_world_layer, false);
-}
-
-// The size of pyramid level `level` of a level-0 size res0 (levels exist while both sides stay
-// even, so this is exact). Not textureSize(tex, level): on lavapipe a level that differs between
-// the lanes of a SIMD group (it does: each ray walks its own levels) gave some lanes another
-// lane's size, which sent the walk into cells off the ray.
-BC_INLINE ivec2 levelSize(ivec2 res0, int level) { return ivec2(res0.x >> level, res0.y >> level); }
-
-// The part of [t0, t1] where the depth za + t dz lies in [lo, hi] (widened by kSkipSlack), as
-// (start, end); start > end when there is none (an empty pair, lo > hi, has none).
-BC_INLINE vec2 depthSpan(float za, float dz, float lo, float hi, float t0, float t1) {
-  if (!(lo <= hi)) return vec2(2.0f, -1.0f);
-  lo -= kSkipSlack;
-  hi += kSkipSlack;
-  if (abs(dz) < 1e-12f) {
-    float z = za + t0 * dz;
-    return (z >= lo && z <= hi) ? vec2(t0, t1) : vec2(2.0f, -1.0f);
-  }
-  float ta = (lo - za) / dz;
-  float tb = (hi - za) / dz;
-  return vec2(max(t0, min(ta, tb)), min(t1, max(ta, tb)));
-}
-
-// The roots in [0, s_end] of the quadratic c.x + c.y s + c.z s^2, smaller first; a missing root is
-// 2 s_end + 1 (past the end). Stable form (no cancellation between -b and the square root).
-BC_INLINE vec2 quadraticRoots(vec3 c, float s_end) {
-  float none = 2.0f * s_end + 1.0f;
-  float r0 = none;
-  float r1 = none;
-  if (abs(c.z) <= 1e-7f * (abs(c.y) + abs(c.x))) {
-    if (abs(c.y) > 1e-30f) r0 = -c.x / c.y;
-  } else {
-    float disc = c.y * c.y - 4.0f * c.z * c.x;
-    if (disc >= 0.0f) {
-      float q = -0.5f * (c.y + (c.y >= 0.0f ? sqrt(disc) : -sqrt(disc)));
-      r0 = q / c.z;
-      r1 = abs(q) > 1e-30f ? c.x / q : none;
-    }
-  }
-  if (!(r0 >= 0.0f && r0 <= s_end)) r0 = none;
-  if (!(r1 >= 0.0f && r1 <= s_end)) r1 = none;
-  return vec2(min(r0, r1), max(r0, r1));
-}
-
-BC_INLINE float evalQuadratic(vec3 c, float s) { return c.x + s * (c.y + s * c.z); }
-
-// Along a ray inside one bilinear cell, a bilinearly filtered value is a quadratic in the ray
-// parameter. With f = (fx, fy) the cell-local sample position at s = 0 and q its rate per unit s:
-// v(s) = v00 (1-fx)(1-fy) + v10 fx (1-fy) + v01 (1-fx) fy + v11 fx fy.
-BC_INLINE vec3 bilinearAlongRay(float v00, float v10, float v01, float v11, vec2 f, vec2 q) {
-  float b = v10 - v00;
-  float c = v01 - v00;
-  float d = v00 - v10 - v01 + v11;
-  return vec3(v00 + b * f.x + c * f.y + d * f.x * f.y, b * q.x + c * q.y + d * (f.x * q.y + f.y * q.x),
-              d * q.x * q.y);
-}
-
-// The exact first point of [0, s_end] (local parameter s = t - t0 of the layer-space ray a -> b)
-// inside pair `k` of one bilinear cell, whose four texels are t00..t11: entry e(s) <= z(s) <=
-// exit x(s), with e and x the bilinear quadratics and z linear. Inside is bounded by roots of
-// z - e and x - z, so the first inside point is the earliest of s = 0 and those roots at which
-// both hold (within 1e-6: a root sits on its boundary). Returns s, or a value > s_end; `layer`
-// is 2k (entered through the entry surface, or inside from the start) or 2k+1 (the exit surface).
-BC_INLINE float firstInsideInCell(vec4 t00, vec4 t10, vec4 t01, vec4 t11, int k, vec2 f, vec2 q, float z0,
-                                  float dz, float s_end, BC_OUT(int) layer) {
-  int e = 2 * k;
-  vec2 p00 = k == 0 ? vec2(t00.x, t00.y) : vec2(t00.z, t00.w);
-  vec2 p10 = k == 0 ? vec2(t10.x, t10.y) : vec2(t10.z, t10.w);
-  vec2 p01 = k == 0 ? vec2(t01.x, t01.y) : vec2(t01.z, t01.w);
-  vec2 p11 = k == 0 ? vec2(t11.x, t11.y) : vec2(t11.z, t11.w);
-  vec3 ce = bilinearAlongRay(p00.x, p10.x, p01.x, p11.x, f, q);
-  vec3 cx = bilinearAlongRay(p00.y, p10.y, p01.y, p11.y, f, q);
-  vec3 f1 = vec3(z0, dz, 0.0f) - ce;  // >= 0: past the entry
-  vec3 f2 = cx - vec3(z0, dz, 0.0f);  // >= 0: before the exit
-  float best = 2.0f * s_end + 1.0f;
-  layer = e;
-  const float tol = 1e-6f;
-  if (evalQuadratic(f1, 0.0f) >= 0.0f && evalQuadratic(f2, 0.0f) >= 0.0f) return 0.0f;
-  vec2 r1 = quadraticRoots(f1, s_end);
-  vec2 r2 = quadraticRoots(f2, s_end);
-  for (int i = 0; i < 4; ++i) {
-    float r = i == 0 ? r1.x : (i == 1 ? r1.y : (i == 2 ? r2.x : r2.y));
-    if (r > s_end || r >= best) continue;
-    if (evalQuadratic(f1, r) >= -tol && evalQuadratic(f2, r) >= -tol) {
-      best = r;
-      layer = i < 2 ? e : e + 1;
-    }
-  }
-  return best;
-}
-
-// Where x0 + t d leaves the cell [c size, (c+1) size) of a row of cells lo..hi, or 2 (never, for
-// t <= 1) when it moves away from that boundary or the cell is the row's first or last, which
-// reach past the image (the sampler clamps there).
-BC_INLINE float cellExitT(float x0, float d, int c, int lo, int hi, float size) {
-  if (d > 0.0f && c < hi) return (float(c + 1) * size - x0) / d;
-  if (d < 0.0f && c > lo) return (float(c) * size - x0) / d;
-  return 2.0f;
-}
-
-// The cell of a row lo..hi that x0 + t d is in just after t: by position, then moved past the
-// boundary if the ray has reached it by t in the exit-time arithmetic of cellExitT, so rounding at
-// a boundary never hands the walk back a cell it has just left.
-BC_INLINE int cellAt(float x0, float d, float t, float size, int lo, int hi) {
-  int c = clamp(int(floor((x0 + t * d) / size)), lo, hi);
-  if (d > 0.0f && c < hi && (float(c + 1) * size - x0) / d <= t) c += 1;
-  if (d < 0.0f && c > lo && (float(c) * size - x0) / d <= t) c -= 1;
-  return c;
-}
-
-// Empty-space skipping over the min/max pyramid (cpu_layer_pyramid.h), after the maximum-mipmap
-// traversal of Tevs, Ihrke & Seidel ("Maximum Mipmaps for Fast, Accurate, and Scalable Dynamic
-// Height Field Rendering", I3D 2008), generalised to layer pairs with a lower and an upper bound,
-// and ending in an exact intersection with the bilinear reconstruction instead of a search.
-//
-// The ray a -> b is walked cell by cell in bilinear-cell units (x = atlas uv * R - 0.5) from a
-// coarse level down. Per cell: the ray's t range inside the cell [t, t_exit], and the part of it
-// whose depth lies in either pair's bound (depthSpan). None: the cell holds no inside point
-// (exactly, see cpu_layer_pyramid.h), so the walk steps into the neighbour it exits into and goes
-// up a level. Some: t moves to where that part starts and the walk goes down a level. In a level-1
-// cell (2 x 2 bilinear cells) the candidate part is crossed bilinear cell by bilinear cell, and in
-// each the first inside point is solved for exactly (firstInsideInCell): a ray never steps over
-// an interval, however thin, and its hit is on the reconstructed surface to float precision.
-//
-// `steps` caps the walk (one pyramid fetch or one bilinear cell a step); a ray that runs out, or a
-// pyramid without level 1 (an odd resolution), marches the rest of the ray with adaptive secant,
-// kSkipFallbackSteps steps (adaptive) and `refine_steps` ITP steps. A camera inside the solid
-// gets t = 0.
-BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid, vec4 tile,
-                                    vec3 a, vec3 b, int steps, int refine_steps) {
-  PlanarHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = b;
-  result.layer = 0;
-  int top = pyramidLevels(pyramid) - 1;
-  float t = 0.0f;
-  if (top >= 1) {
-    ivec2 res0 = pyramidSize(pyramid, 0);
-    vec2 xa = (vec2(tile.z, tile.w) + vec2(a.x, a.y) * vec2(tile.x, tile.y)) * vec2(res0) - 0.5f;
-    vec2 dx = (vec2(b.x, b.y) - vec2(a.x, a.y)) * vec2(tile.x, tile.y) * vec2(res0);
-    float za = a.z;
-    float dz = b.z - a.z;
-    // Start where cells are about as large as the ray's travel across the image.
-    float travel = max(abs(dx.x), abs(dx.y));
-    // (ceil(log2(travel)) in exact integer arithmetic.)
-    int level = 1;
-    while (level < top && float(1 << level) < travel) ++level;
-    ivec2 n = levelSize(res0, level);
-    float size = float(1 << level);
-    ivec2 cell = clamp(ivec2(floor(xa / size)), ivec2(0), n - ivec2(1));
-    // One loop, each pass a walk step and/or one bilinear cell: on a SIMD machine every lane runs
-    // each pass's code, so a nested cell loop would cost the worst lane's count twice over.
-    bool fine = false;             // crossing the bilinear cells of a level-1 cell
-    float tc = 0.0f;               // ... from here
-    float t_stop = 0.0f;           // ... to here (end of its candidate part)
-    ivec2 bc = ivec2(0);           // ... now in this bilinear cell
-    ivec2 lo = ivec2(0);           // ... of these (lo..hi per axis)
-    ivec2 hi = ivec2(0);
-    float cell_exit = 1.0f;        // where the ray leaves the level-1 cell, and through which axis
-    int cell_exit_axis = -1;
-    ivec2 last = res0 - ivec2(1);
-    int used = 0;
-    while (used < steps) {
-      ++used;
-      float t_exit = cell_exit;
-      int exit_axis = cell_exit_axis;
-      bool leave = false;
-      if (!fine) {
-        // Where the ray leaves the cell. The first and last cells of a row reach past the image
-        // (the sampler clamps there), so they have no exit on that side.
-        float tx = cellExitT(xa.x, dx.x, cell.x, 0, n.x - 1, size);
-        float ty = cellExitT(xa.y, dx.y, cell.y, 0, n.y - 1, size);
-        exit_axis = min(tx, ty) < 1.0f ? (tx <= ty ? 0 : 1) : -1;
-        t_exit = max(min(min(tx, ty), 1.0f), t);
-        vec4 bound = fetchPyramid(pyramid, cell, level);
-        vec2 s0 = depthSpan(za, dz, bound.x, bound.y, t, t_exit);
-        vec2 s1 = depthSpan(za, dz, bound.z, bound.w, t, t_exit);
-        bool empty0 = s0.x > s0.y;
-        bool empty1 = s1.x > s1.y;
-        leave = empty0 && empty1;
-        if (!leave) {
-          float t_start = max(t, min(empty0 ? 2.0f : s0.x, empty1 ? 2.0f : s1.x));
-          if (level > 1) {
-            // Down a level, at the start of the candidate part, into the child the ray is in.
-            t = t_start;
-            --level;
-            size *= 0.5f;
-            n = levelSize(res0, level);
-            cell = ivec2(cellAt(xa.x, dx.x, t, size, 2 * cell.x, 2 * cell.x + 1),
-                         cellAt(xa.y, dx.y, t, size, 2 * cell.y, 2 * cell.y + 1));
-            continue;
-          }
-          // Level 1: cross its bilinear cells from t_start to the candidate part's end. The first
-          // bilinear cell of the image reaches back to x = -0.5 (cell -1: texel 0 clamped).
-          fine = true;
-          t_stop = max(empty0 ? -1.0f : s0.y, empty1 ? -1.0f : s1.y);
-          lo = ivec2(cell.x == 0 ? -1 : 2 * cell.x, cell.y == 0 ? -1 : 2 * cell.y);
-          hi = 2 * cell + ivec2(1);
-          tc = t_start;
-          bc = ivec2(cellAt(xa.x, dx.x, tc, 1.0f, lo.x, hi.x), cellAt(xa.y, dx.y, tc, 1.0f, lo.y, hi.y));
-          cell_exit = t_exit;
-          cell_exit_axis = exit_axis;
-        }
-      }
-      if (fine) {
-        float bx = cellExitT(xa.x, dx.x, bc.x, lo.x, hi.x, 1.0f);
-        float by = cellExitT(xa.y, dx.y, bc.y, lo.y, hi.y, 1.0f);
-        int axis = min(bx, by) < t_stop ? (bx <= by ? 0 : 1) : -1;
-        float te = max(min(min(bx, by), t_stop), tc);
-        vec4 t00 = fetchLayers(depth_layers, clamp(bc, ivec2(0), last));
-        vec4 t10 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 0), ivec2(0), last));
-        vec4 t01 = fetchLayers(depth_layers, clamp(bc + ivec2(0, 1), ivec2(0), last));
-        vec4 t11 = fetchLayers(depth_layers, clamp(bc + ivec2(1, 1), ivec2(0), last));
-        vec2 f = xa + tc * dx - vec2(bc);
-        float s_end = te - tc;
-        float z0 = za + tc * dz;
-        int layer0;
-        int layer1;
-        float h0 = firstInsideInCell(t00, t10, t01, t11, 0, f, dx, z0, dz, s_end, layer0);
-        float h1 = firstInsideInCell(t00, t10, t01, t11, 1, f, dx, z0, dz, s_end, layer1);
-        if (min(h0, h1) <= s_end) {
-          result.hit = true;
-          result.t = tc + min(h0, h1);
-          result.point = mix(a, b, result.t);
-          result.layer = h0 <= h1 ? layer0 : layer1;
-          return result;
-        }
-        if (axis >= 0) {
-          tc = te;
-          if (axis == 0) bc.x += dx.x > 0.0f ? 1 : -1;
-          else bc.y += dx.y > 0.0f ? 1 : -1;
-          continue;
-        }
-        // Nothing in this level-1 cell.
-        fine = false;
-        leave = true;
-      }
-      if (leave) {
-        // Nothing in this cell: into the neighbour the ray exits into, and up a level.
-        if (exit_axis < 0) return result;  // the ray ends in this cell
-        t = t_exit;
-        if (exit_axis == 0) cell.x += dx.x > 0.0f ? 1 : -1;
-        else cell.y += dx.y > 0.0f ? 1 : -1;
-        if (level < top) {
-          ++level;
-          size *= 2.0f;
-          n = levelSize(res0, level);
-          cell = ivec2(cell.x >> 1, cell.y >> 1);
-        }
-      }
-    }
-    if (fine) t = tc;  // out of steps among the bilinear cells: march on from there
-  }
-  // Out of traversal steps (or no pyramid): march the rest of the ray.
-  vec3 rest = mix(a, b, t);
-  PlanarHit tail = marchPlanarSearch(depth_layers, tile, rest, b, kSearchAdaptiveSecant,
-                                     kSkipFallbackSteps, refine_steps, 0.0f, vec3(1.0f));
-  tail.t = t + (1.0f - t) * tail.t;
-  return tail;
-}
-
-// castPlanarImpostorTiled with the search method chosen: `pyramid` is the skip pyramid of
+// castPlanarImpostorTiled with the search method chosen (volume_search.h, or the skip): `pyramid` is the skip pyramid of
 // depth_layers (in GLSL the same sampler again; only kSearchMinMaxSkip reads it). pixel_angle and
 // box_world give the texel method its pixel bound (pixelFootprint); 0 and any extent leave it the
 // texel bound alone. With `caps`, cap_layers flags depth_layers' caps and the search passes through
@@ -883,11 +459,7 @@ BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAY
                                                  float pixel_angle, vec3 box_world) {
   vec3 d = back_box - eye_box;
   float t0 = impostorEntryT(eye_box, back_box, t_near);
-  PlanarHit result;
-  result.hit = false;
-  result.t = 1.0f;
-  result.point = vec3(0.0f);
-  result.layer = 0;
+  PlanarHit result = noPlanarHit(vec3(0.0f));
   if (t0 >= 1.0f) return result;
   vec3 a = toLayerSpace(eye_box + t0 * d, axis);
   vec3 b = toLayerSpace(back_box, axis);
@@ -899,13 +471,13 @@ BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAY
         capPassable(planarLayersAt(depth_layers, tile, result.point), result.layer, 1.0f / across) &&
         planarCapAt(depth_layers, cap_layers, tile, result.point, result.layer)) {
       float t_cap = result.t;
-      result = marchPlanarSearchCaps(depth_layers, cap_layers, true, tile, result.point, b,
+      result = marchPlanarSearchCaps(depth_layers, tile, cap_layers, true, result.point, b,
                                      kSearchAdaptiveSecant, kSkipFallbackSteps, refine_steps, 0.0f,
                                      vec3(1.0f), true);
       result.t = t_cap + (1.0f - t_cap) * result.t;
     }
   } else {
-    result = marchPlanarSearchCaps(depth_layers, cap_layers, caps, tile, a, b, method, linear_steps,
+    result = marchPlanarSearchCaps(depth_layers, tile, cap_layers, caps, a, b, method, linear_steps,
                                    refine_steps, pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world),
                                    toLayerSpace(box_world, axis), false);
   }
@@ -924,6 +496,5 @@ BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_P
 
 BC_END
 
-
-
 #endif
+
