@@ -8,6 +8,8 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
+// Instances here are at most a few pixels across: no leap over empty space (raycast.h).
+#define BC_NO_LEAP 1
 #include "impostor_common.glsl"
 #include "nearest_word.h"
 

@@ -1,28 +1,8 @@
 // Empty-space skipping over a planar pack's min/max pyramid (kSearchMinMaxSkip): part of
 // raycast.h, which includes it after the planar searches (the skip's fallback is one of them).
+// The pyramid's level sizes and a cell's depth span are in planar_leap.h.
 #ifndef BOXCAST_PLANAR_SKIP_H
 #define BOXCAST_PLANAR_SKIP_H
-
-// The size of pyramid level `level` of a level-0 size res0 (levels exist while both sides stay
-// even, so this is exact). Not textureSize(tex, level): on lavapipe a level that differs between
-// the lanes of a SIMD group (it does: each ray walks its own levels) gave some lanes another
-// lane's size, which sent the walk into cells off the ray.
-BC_INLINE ivec2 levelSize(ivec2 res0, int level) { return ivec2(res0.x >> level, res0.y >> level); }
-
-// The part of [t0, t1] where the depth za + t dz lies in [lo, hi] (widened by kSkipSlack), as
-// (start, end); start > end when there is none (an empty pair, lo > hi, has none).
-BC_INLINE vec2 depthSpan(float za, float dz, float lo, float hi, float t0, float t1) {
-  if (!(lo <= hi)) return vec2(2.0f, -1.0f);
-  lo -= kSkipSlack;
-  hi += kSkipSlack;
-  if (abs(dz) < 1e-12f) {
-    float z = za + t0 * dz;
-    return (z >= lo && z <= hi) ? vec2(t0, t1) : vec2(2.0f, -1.0f);
-  }
-  float ta = (lo - za) / dz;
-  float tb = (hi - za) / dz;
-  return vec2(max(t0, min(ta, tb)), min(t1, max(ta, tb)));
-}
 
 // The roots in [0, s_end] of the quadratic c.x + c.y s + c.z s^2, smaller first; a missing root is
 // 2 s_end + 1 (past the end). Stable form (no cancellation between -b and the square root).

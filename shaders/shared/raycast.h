@@ -389,6 +389,8 @@ BC_INLINE int planarSearchSteps(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, v
   return n;
 }
 
+#include "planar_leap.h"
+
 // ---- The planar searches: volume_search.h over planar layers ----------------------------------
 
 // The planar layers at layer-space point p, through the animation tile transform, with p's depth.
@@ -413,8 +415,14 @@ BC_INLINE LayerSample planarSampleAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3
 // Texels across the box (one tile of an atlas); depth counts at the same density.
 #define VS_DEPTH_CELL (1.0f / (float(layerTextureWidth(depth_layers)) * tile.x))
 #define VS_CAP_AT(p_in, p_out, layer) planarCapAt(depth_layers, cap_layers, tile, p_in, layer)
+// Samples sure to be outside are skipped: on the CPU by the texture's own bounds, on the GPU by a
+// leap over the bound pyramid before the search (planar_leap.h; depth_layers is its own pyramid).
+// A shader that defines BC_NO_LEAP goes without: the small-instance pass, whose rays are a few
+// pixels long, where the leap's code alone (never run) cost its frame 13 %.
 #ifdef __cplusplus
 #define VS_SKIP_OUTSIDE(a, b, i, n, t, g) skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t, g)
+#elif !defined(BC_NO_LEAP)
+#define VS_FIRST_SAMPLE(a, b, n, t, g) leapPlanarSamples(depth_layers, depth_layers, tile, a, b, n, t, g)
 #endif
 #include "volume_search.h"
 

@@ -24,8 +24,11 @@
 //                                whether the boundary of `layer` that the bracket p_out (outside)
 //                                -> p_in (inside) brackets is a cap; it reads `cap_layers`
 //   VS_SKIP_OUTSIDE(a, b, i, n, t, g)
-//                                optional, C++ only: skip the samples after sample i of n that are
-//                                sure to be outside (returns the last one skipped, with its t, g)
+//                                optional: skip the samples after sample i of n that are sure to
+//                                be outside (returns the last one skipped, with its t, g)
+//   VS_FIRST_SAMPLE(a, b, n, t, g)
+//                                optional: the first sample that is not sure to be outside (0 if
+//                                none is sure; else t, g are set at the one before it)
 
 // No hit: what a search returns when the segment a -> b holds no inside point (point = b).
 BC_INLINE VS_HIT VS_NAME(no, Hit)(vec3 b) {
@@ -123,7 +126,11 @@ BC_INLINE VS_HIT VS_NAME(march, SearchClosed)(VS_PARAMS, vec3 a, vec3 b, int met
   float t_in = -1.0f;
   float g_in = 0.0f;
   LayerSample sample_in = noLayerSample();
-  for (int i = 0; i <= n; ++i) {
+  int first = 0;
+#ifdef VS_FIRST_SAMPLE
+  first = VS_FIRST_SAMPLE(a, b, n, t_out, g_out);
+#endif
+  for (int i = first; i <= n; ++i) {
     float t = float(i) / float(n);
     LayerSample s = VS_SAMPLE(mix(a, b, t));
     float g = insideMargin(s.layers, s.depth);
@@ -175,7 +182,11 @@ BC_INLINE VS_HIT VS_NAME(march, SearchCaps)(VS_PARAMS, VS_TEXTURE cap_layers, bo
   float t_prev = 0.0f;
   float g_prev = -1.0f;
   LayerSample sample_prev = noLayerSample();
-  for (int i = 0; i <= n; ++i) {
+  int first = 0;
+#ifdef VS_FIRST_SAMPLE
+  if (seek_inside) first = VS_FIRST_SAMPLE(a, b, n, t_prev, g_prev);
+#endif
+  for (int i = first; i <= n; ++i) {
     float t = float(i) / float(n);
     LayerSample s = VS_SAMPLE(mix(a, b, t));
     float g = insideMargin(s.layers, s.depth);
@@ -230,4 +241,7 @@ BC_INLINE VS_HIT VS_NAME(march, SearchCaps)(VS_PARAMS, VS_TEXTURE cap_layers, bo
 #undef VS_CAP_AT
 #ifdef VS_SKIP_OUTSIDE
 #undef VS_SKIP_OUTSIDE
+#endif
+#ifdef VS_FIRST_SAMPLE
+#undef VS_FIRST_SAMPLE
 #endif

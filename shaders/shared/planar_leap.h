@@ -1,0 +1,108 @@
+// The linear searches' leap over empty space on a planar pack (GPU): part of raycast.h, which
+// includes it before the planar searches (volume_search.h calls it as VS_SKIP_OUTSIDE).
+//
+// Before the linear search, the bound pyramid (cpu_layer_pyramid.h: mip levels 1.. of the depth
+// image) says how many of its first samples are sure to be outside: while the ray is in pyramid
+// cells whose bounds leave its depth outside both pairs, no filtered sample can be inside. The
+// search then starts after the last such sample, which it fetches for the bracket's outside end.
+// So it takes the same samples to the same bracket and the same hit, bit for bit, with fewer
+// fetches: the same decisions as the CPU's skip (skipEmptyPlanarSamples), which reads bounds of
+// its own. Unlike the min/max skip (planar_skip.h), which walks the pyramid's levels cell by cell
+// to an exact hit, the leap walks one level before the search and leaves the search's loop as it
+// is, so the lanes of a SIMD group stay in step.
+#ifndef BOXCAST_PLANAR_LEAP_H
+#define BOXCAST_PLANAR_LEAP_H
+
+// The size of pyramid level `level` of a level-0 size res0 (levels exist while both sides stay
+// even, so this is exact). Not textureSize(tex, level): on lavapipe a level that differs between
+// the lanes of a SIMD group (it does: each ray walks its own levels) gave some lanes another
+// lane's size, which sent the walk into cells off the ray.
+BC_INLINE ivec2 levelSize(ivec2 res0, int level) { return ivec2(res0.x >> level, res0.y >> level); }
+
+// The part of [t0, t1] where the depth za + t dz lies in [lo, hi] (widened by kSkipSlack), as
+// (start, end); start > end when there is none (an empty pair, lo > hi, has none).
+BC_INLINE vec2 depthSpan(float za, float dz, float lo, float hi, float t0, float t1) {
+  if (!(lo <= hi)) return vec2(2.0f, -1.0f);
+  lo -= kSkipSlack;
+  hi += kSkipSlack;
+  if (abs(dz) < 1e-12f) {
+    float z = za + t0 * dz;
+    return (z >= lo && z <= hi) ? vec2(t0, t1) : vec2(2.0f, -1.0f);
+  }
+  float ta = (lo - za) / dz;
+  float tb = (hi - za) / dz;
+  return vec2(max(t0, min(ta, tb)), min(t1, max(ta, tb)));
+}
+
+// A leap's pyramid cell spans about this many samples: 2^kLeapLevelsAboveSample samples' travel
+// across the image, rounded up to a level. Finer cells leap less far; coarser ones hold more of
+// the surface, whose bounds stop the leap.
+BC_CONST int kLeapLevelsAboveSample = 2;
+// A leap crosses at most this many cells.
+BC_CONST int kLeapCells = 8;
+// Margin (bilinear cells) kept from a cell's sides: the sampler's own arithmetic may place a
+// sample this close to a side in the neighbouring cell.
+BC_CONST float kLeapCellMargin = 1e-2f;
+
+// Where x0 + t d comes within kLeapCellMargin of a side of the cell [c size, (c+1) size) it moves
+// towards, for t in [0, 1]; 2 when it does not (moving away, or the row's first or last cell,
+// which reach past the image where the sampler clamps).
+BC_INLINE float leapCellExitT(float x0, float d, int c, int last, float size) {
+  if (d > 0.0f && c < last) return (float(c + 1) * size - kLeapCellMargin - x0) / d;
+  if (d < 0.0f && c > 0) return (float(c) * size + kLeapCellMargin - x0) / d;
+  return 2.0f;
+}
+
+// Samples 0..j of n on the layer-space segment a -> b that are sure to be outside, by the pyramid:
+// from a, cell by cell along the ray (at most kLeapCells), while each cell's bounds leave the ray's
+// depth outside both pairs. Returns j + 1, the first sample the search must take (0 when none is
+// sure), with t_out and g_out set to what the search computes at sample j (one fetch). `pyramid`
+// is depth_layers' (in GLSL the same sampler).
+BC_INLINE int leapPlanarSamples(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid, vec4 tile, vec3 a, vec3 b,
+                                int n, BC_INOUT(float) t_out, BC_INOUT(float) g_out) {
+  int top = pyramidLevels(pyramid) - 1;
+  if (top < 1) return 0;
+  ivec2 res0 = pyramidSize(pyramid, 0);
+  vec2 xa = (vec2(tile.z, tile.w) + vec2(a.x, a.y) * vec2(tile.x, tile.y)) * vec2(res0) - 0.5f;
+  vec2 dx = (vec2(b.x, b.y) - vec2(a.x, a.y)) * vec2(tile.x, tile.y) * vec2(res0);
+  // The level whose cells are about 2^kLeapLevelsAboveSample samples long.
+  float per_sample = max(abs(dx.x), abs(dx.y)) / float(n);
+  int level = 1;
+  while (level < top && float(1 << level) < per_sample * float(1 << kLeapLevelsAboveSample)) ++level;
+  ivec2 cells = levelSize(res0, level);
+  float size = float(1 << level);
+  ivec2 cell = clamp(ivec2(floor(xa / size)), ivec2(0), cells - ivec2(1));
+  float t_from = 0.0f;  // where this cell's sure part starts (its side, with the margin)
+  int j = -1;           // the last sample sure to be outside so far
+  for (int k = 0; k < kLeapCells; ++k) {
+    // A sample between the last cell's sure part and this one's (within the margin of their
+    // side) is not sure: the leap ends before it.
+    if (float(j + 1) / float(n) < t_from) break;
+    float tx = leapCellExitT(xa.x, dx.x, cell.x, cells.x - 1, size);
+    float ty = leapCellExitT(xa.y, dx.y, cell.y, cells.y - 1, size);
+    float t_exit = min(min(tx, ty), 1.0f);
+    vec4 bound = fetchPyramid(pyramid, cell, level);
+    vec2 s0 = depthSpan(a.z, b.z - a.z, bound.x, bound.y, t_from, t_exit);
+    vec2 s1 = depthSpan(a.z, b.z - a.z, bound.z, bound.w, t_from, t_exit);
+    float t_limit = t_exit;
+    if (s0.x <= s0.y) t_limit = min(t_limit, s0.x);
+    if (s1.x <= s1.y) t_limit = min(t_limit, s1.x);
+    // Samples strictly before t_limit are sure to be outside.
+    j = max(j, min(int(ceil(t_limit * float(n))) - 1, n));
+    if (t_limit < t_exit || t_exit >= 1.0f) break;
+    // Into the neighbour the ray exits into; its sure part starts past the side's margin.
+    bool by_x = tx <= ty;
+    float d = by_x ? dx.x : dx.y;
+    float side = by_x ? float(d > 0.0f ? cell.x + 1 : cell.x) * size : float(d > 0.0f ? cell.y + 1 : cell.y) * size;
+    t_from = (side + (d > 0.0f ? kLeapCellMargin : -kLeapCellMargin) - (by_x ? xa.x : xa.y)) / d;
+    if (by_x) cell.x += d > 0.0f ? 1 : -1;
+    else cell.y += d > 0.0f ? 1 : -1;
+  }
+  if (j < 1) return 0;
+  t_out = float(j) / float(n);
+  vec3 p = mix(a, b, t_out);
+  g_out = insideMargin(planarLayersAt(depth_layers, tile, p), p.z);
+  return j + 1;
+}
+
+#endif
