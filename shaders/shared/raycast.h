@@ -428,6 +428,16 @@ BC_INLINE LayerSample planarSampleAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3
 
 #include "planar_skip.h"
 
+// The layer-space segment a -> b a cast marches: from where the ray eye -> back enters the box
+// (or from t_near, when that is later; impostorEntryT) to the back-face point. Returns its start
+// on the eye -> back-face parameter; 1 or more leaves nothing to march.
+BC_INLINE float planarSegment(vec3 eye_box, vec3 back_box, float t_near, int axis, BC_OUT(vec3) a, BC_OUT(vec3) b) {
+  float t0 = impostorEntryT(eye_box, back_box, t_near);
+  a = toLayerSpace(eye_box + t0 * (back_box - eye_box), axis);
+  b = toLayerSpace(back_box, axis);
+  return t0;
+}
+
 // The whole impostor ray-cast of one fragment, in box coordinates: the ray runs from the eye to
 // the back-face point the rasteriser gave us (t = 0 at the eye, t = 1 on the back face). Marching
 // starts where the ray enters the box, or at t_near (the near plane) if that is later, so a
@@ -436,13 +446,11 @@ BC_INLINE LayerSample planarSampleAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3
 BC_INLINE PlanarHit castPlanarImpostorTiled(LAYER_TEXTURE depth_layers, vec4 tile, vec3 eye_box,
                                             vec3 back_box, float t_near, int axis,
                                             int linear_steps, int refine_steps) {
-  vec3 d = back_box - eye_box;
-  float t0 = impostorEntryT(eye_box, back_box, t_near);
-  PlanarHit result = noPlanarHit(vec3(0.0f));
-  if (t0 >= 1.0f) return result;
-  vec3 a = toLayerSpace(eye_box + t0 * d, axis);
-  vec3 b = toLayerSpace(back_box, axis);
-  result = marchPlanarLayers(depth_layers, tile, a, b, linear_steps, refine_steps);
+  vec3 a;
+  vec3 b;
+  float t0 = planarSegment(eye_box, back_box, t_near, axis, a, b);
+  if (t0 >= 1.0f) return noPlanarHit(vec3(0.0f));
+  PlanarHit result = marchPlanarLayers(depth_layers, tile, a, b, linear_steps, refine_steps);
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
 }
@@ -465,12 +473,11 @@ BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAY
                                                  vec3 eye_box, vec3 back_box, float t_near, int axis,
                                                  int method, int linear_steps, int refine_steps,
                                                  float pixel_angle, vec3 box_world) {
-  vec3 d = back_box - eye_box;
-  float t0 = impostorEntryT(eye_box, back_box, t_near);
-  PlanarHit result = noPlanarHit(vec3(0.0f));
-  if (t0 >= 1.0f) return result;
-  vec3 a = toLayerSpace(eye_box + t0 * d, axis);
-  vec3 b = toLayerSpace(back_box, axis);
+  vec3 a;
+  vec3 b;
+  float t0 = planarSegment(eye_box, back_box, t_near, axis, a, b);
+  if (t0 >= 1.0f) return noPlanarHit(vec3(0.0f));
+  PlanarHit result;
   if (method == kSearchMinMaxSkip) {
     result = marchPlanarSkip(depth_layers, pyramid, tile, a, b, kSkipStepsPerLinearStep * linear_steps,
                              refine_steps);
@@ -486,7 +493,7 @@ BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAY
     }
   } else {
     result = marchPlanarSearchCaps(depth_layers, tile, cap_layers, caps, a, b, method, linear_steps,
-                                   refine_steps, pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world),
+                                   refine_steps, pixelFootprint(pixel_angle, eye_box, eye_box + t0 * (back_box - eye_box), box_world),
                                    toLayerSpace(box_world, axis), false);
   }
   result.t = t0 + (1.0f - t0) * result.t;
