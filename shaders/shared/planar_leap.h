@@ -1,5 +1,5 @@
 // The linear searches' leap over empty space on a planar pack (GPU): part of raycast.h, which
-// includes it before the planar searches (volume_search.h calls it as VS_SKIP_OUTSIDE).
+// includes it before the planar searches (volume_search.h calls it as VS_FIRST_SAMPLE).
 //
 // Before the linear search, the bound pyramid (cpu_layer_pyramid.h: mip levels 1.. of the depth
 // image) says how many of its first samples are sure to be outside: while the ray is in pyramid
