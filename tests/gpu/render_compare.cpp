@@ -127,10 +127,11 @@ Pack bakeReferenceTorus(const std::filesystem::path& dir, Representation represe
   return bakePackFromMesh(makeTorus(1.0f, 0.4f, 64, 32), "torus", dir / "pack", settings);
 }
 
-std::vector<glm::vec4> halfTexels(const PlanarLayers& layers) {
+std::vector<glm::vec4> halfTexels(const PlanarLayers& layers, int first) {
   std::vector<glm::vec4> texels(layers.texelCount());
   for (size_t t = 0; t < texels.size(); ++t)
-    texels[t] = glm::unpackHalf4x16(glm::packHalf4x16(glm::make_vec4(&layers.depth[t * size_t(layers.layer_count)])));
+    texels[t] = glm::unpackHalf4x16(
+        glm::packHalf4x16(glm::make_vec4(&layers.depth[t * size_t(layers.layer_count) + size_t(first)])));
   return texels;
 }
 

@@ -93,8 +93,9 @@ BakedShape bakeShapeFromObj(int index, Representation representation, const std:
 // map alone at 96.
 Pack bakeReferenceTorus(const std::filesystem::path& dir, Representation representation);
 
-// The GPU samples half floats: the very same texel values for the CPU.
-std::vector<glm::vec4> halfTexels(const PlanarLayers& layers);
+// The GPU samples half floats: the very same texel values for the CPU. Layers first..first+3 (an
+// 8-layer pack's second texture from 4).
+std::vector<glm::vec4> halfTexels(const PlanarLayers& layers, int first = 0);
 
 // A cube-map pack as castCubeImpostor* takes it: the faces' texels as the GPU samples them (half
 // floats), the shader's view of them, and the cube map's centre and scale in box coordinates.

@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
 #include "baker/mesh_corpus.h"
 #include "baker/mesh_loader.h"
 #include "baker/planar_bake.h"
 #include "raycast.h"
+#include "render_compare.h"
 #include "demo_scenes/split_mix.h"
 
 namespace boxcast {
@@ -29,16 +29,6 @@ struct Random : SplitMix64 {
   float unit() { return float(uniform(0.0, 1.0)); }
   glm::vec3 inUnitBox() { return {unit(), unit(), unit()}; }
 };
-
-// Layers first..first+3 of a bake as the GPU holds them (half floats).
-std::vector<glm::vec4> halfTexels(const PlanarLayers& layers, int first) {
-  std::vector<glm::vec4> texels(layers.texelCount());
-  for (size_t t = 0; t < texels.size(); ++t) {
-    const float* d = &layers.depth[t * size_t(layers.layer_count) + size_t(first)];
-    texels[t] = glm::unpackHalf4x16(glm::packHalf4x16(glm::vec4(d[0], d[1], d[2], d[3])));
-  }
-  return texels;
-}
 
 // 2 x 2 copies of a texture, as an animation atlas of four frames without gutters: filtering at
 // a tile's edge reads its neighbour, which the atlas's own pyramid bounds too.
@@ -111,7 +101,7 @@ TEST(PlanarLeap, PassesOverOnlySamplesTheSearchFindsOutsideOnRealMeshes) {
     settings.layers = std::string(k.mesh) == "camel" ? 8 : 4;
     const PlanarBakeResult bake = bakePlanar(mesh, settings);
     for (int first = 0; first < bake.layers.layer_count; first += 4) {
-      const std::vector<glm::vec4> texels = halfTexels(bake.layers, first);
+      const std::vector<glm::vec4> texels = test::halfTexels(bake.layers, first);
       const std::vector<glm::vec4> atlas = atlasOf(texels, k.resolution);
       const shader::LayerTexture still{k.resolution, k.resolution, texels.data()};
       const shader::LayerTexture tiles{2 * k.resolution, 2 * k.resolution, atlas.data()};
