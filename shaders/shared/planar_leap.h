@@ -44,12 +44,27 @@ BC_CONST int kLeapCells = 8;
 // sample this close to a side in the neighbouring cell.
 BC_CONST float kLeapCellMargin = 1e-2f;
 
-// Where x0 + t d comes within kLeapCellMargin of a side of the cell [c size, (c+1) size) it moves
-// towards, for t in [0, 1]; 2 when it does not (moving away, or the row's first or last cell,
-// which reach past the image where the sampler clamps).
-BC_INLINE float leapCellExitT(float x0, float d, int c, int last, float size) {
-  if (d > 0.0f && c < last) return (float(c + 1) * size - kLeapCellMargin - x0) / d;
-  if (d < 0.0f && c > 0) return (float(c) * size + kLeapCellMargin - x0) / d;
+// The layer-space ray a -> b in bilinear-cell units of a res0-texel image, through the animation
+// tile: x(t) = xa + t dx, where x = atlas uv * res0 - 0.5 (cell c holds x in [c, c + 1)).
+BC_INLINE void cellRay(vec4 tile, vec3 a, vec3 b, ivec2 res0, BC_OUT(vec2) xa, BC_OUT(vec2) dx) {
+  xa = (vec2(tile.z, tile.w) + vec2(a.x, a.y) * vec2(tile.x, tile.y)) * vec2(res0) - 0.5f;
+  dx = (vec2(b.x, b.y) - vec2(a.x, a.y)) * vec2(tile.x, tile.y) * vec2(res0);
+}
+
+// The first pyramid level from 1 whose cells are at least `extent` bilinear cells across, or `top`
+// (ceil(log2(extent)) in exact integer arithmetic).
+BC_INLINE int pyramidLevelSpanning(float extent, int top) {
+  int level = 1;
+  while (level < top && float(1 << level) < extent) ++level;
+  return level;
+}
+
+// Where x0 + t d comes within `margin` of the side of the cell [c size, (c+1) size) it moves
+// towards, of a row of cells lo..hi; 2 (never, for t <= 1) when it moves away from that side or
+// the cell is the row's first or last, which reach past the image (the sampler clamps there).
+BC_INLINE float cellExitT(float x0, float d, int c, int lo, int hi, float size, float margin) {
+  if (d > 0.0f && c < hi) return (float(c + 1) * size - margin - x0) / d;
+  if (d < 0.0f && c > lo) return (float(c) * size + margin - x0) / d;
   return 2.0f;
 }
 
@@ -63,12 +78,12 @@ BC_INLINE int leapPlanarSamples(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyrami
   int top = pyramidLevels(pyramid) - 1;
   if (top < 1) return 0;
   ivec2 res0 = pyramidSize(pyramid, 0);
-  vec2 xa = (vec2(tile.z, tile.w) + vec2(a.x, a.y) * vec2(tile.x, tile.y)) * vec2(res0) - 0.5f;
-  vec2 dx = (vec2(b.x, b.y) - vec2(a.x, a.y)) * vec2(tile.x, tile.y) * vec2(res0);
+  vec2 xa;
+  vec2 dx;
+  cellRay(tile, a, b, res0, xa, dx);
   // The level whose cells are about 2^kLeapLevelsAboveSample samples long.
   float per_sample = max(abs(dx.x), abs(dx.y)) / float(n);
-  int level = 1;
-  while (level < top && float(1 << level) < per_sample * float(1 << kLeapLevelsAboveSample)) ++level;
+  int level = pyramidLevelSpanning(per_sample * float(1 << kLeapLevelsAboveSample), top);
   ivec2 cells = levelSize(res0, level);
   float size = float(1 << level);
   ivec2 cell = clamp(ivec2(floor(xa / size)), ivec2(0), cells - ivec2(1));
@@ -78,8 +93,8 @@ BC_INLINE int leapPlanarSamples(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyrami
     // A sample between the last cell's sure part and this one's (within the margin of their
     // side) is not sure: the leap ends before it.
     if (float(j + 1) / float(n) < t_from) break;
-    float tx = leapCellExitT(xa.x, dx.x, cell.x, cells.x - 1, size);
-    float ty = leapCellExitT(xa.y, dx.y, cell.y, cells.y - 1, size);
+    float tx = cellExitT(xa.x, dx.x, cell.x, 0, cells.x - 1, size, kLeapCellMargin);
+    float ty = cellExitT(xa.y, dx.y, cell.y, 0, cells.y - 1, size, kLeapCellMargin);
     float t_exit = min(min(tx, ty), 1.0f);
     vec4 bound = fetchPyramid(pyramid, cell, level);
     vec2 s0 = depthSpan(a.z, b.z - a.z, bound.x, bound.y, t_from, t_exit);
@@ -100,8 +115,8 @@ BC_INLINE int leapPlanarSamples(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyrami
   }
   if (j < 1) return 0;
   t_out = float(j) / float(n);
-  vec3 p = mix(a, b, t_out);
-  g_out = insideMargin(planarLayersAt(depth_layers, tile, p), p.z);
+  LayerSample s = planarSampleAt(depth_layers, tile, mix(a, b, t_out));
+  g_out = insideMargin(s.layers, s.depth);
   return j + 1;
 }
 

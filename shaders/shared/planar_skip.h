@@ -1,6 +1,6 @@
 // Empty-space skipping over a planar pack's min/max pyramid (kSearchMinMaxSkip): part of
 // raycast.h, which includes it after the planar searches (the skip's fallback is one of them).
-// The pyramid's level sizes and a cell's depth span are in planar_leap.h.
+// The pyramid's levels, cells and a cell's depth span are in planar_leap.h.
 #ifndef BOXCAST_PLANAR_SKIP_H
 #define BOXCAST_PLANAR_SKIP_H
 
@@ -72,15 +72,6 @@ BC_INLINE float firstInsideInCell(vec4 t00, vec4 t10, vec4 t01, vec4 t11, int k,
   return best;
 }
 
-// Where x0 + t d leaves the cell [c size, (c+1) size) of a row of cells lo..hi, or 2 (never, for
-// t <= 1) when it moves away from that boundary or the cell is the row's first or last, which
-// reach past the image (the sampler clamps there).
-BC_INLINE float cellExitT(float x0, float d, int c, int lo, int hi, float size) {
-  if (d > 0.0f && c < hi) return (float(c + 1) * size - x0) / d;
-  if (d < 0.0f && c > lo) return (float(c) * size - x0) / d;
-  return 2.0f;
-}
-
 // The cell of a row lo..hi that x0 + t d is in just after t: by position, then moved past the
 // boundary if the ray has reached it by t in the exit-time arithmetic of cellExitT, so rounding at
 // a boundary never hands the walk back a cell it has just left.
@@ -116,15 +107,14 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
   float t = 0.0f;
   if (top >= 1) {
     ivec2 res0 = pyramidSize(pyramid, 0);
-    vec2 xa = (vec2(tile.z, tile.w) + vec2(a.x, a.y) * vec2(tile.x, tile.y)) * vec2(res0) - 0.5f;
-    vec2 dx = (vec2(b.x, b.y) - vec2(a.x, a.y)) * vec2(tile.x, tile.y) * vec2(res0);
+    vec2 xa;
+    vec2 dx;
+    cellRay(tile, a, b, res0, xa, dx);
     float za = a.z;
     float dz = b.z - a.z;
     // Start where cells are about as large as the ray's travel across the image.
     float travel = max(abs(dx.x), abs(dx.y));
-    // (ceil(log2(travel)) in exact integer arithmetic.)
-    int level = 1;
-    while (level < top && float(1 << level) < travel) ++level;
+    int level = pyramidLevelSpanning(travel, top);
     ivec2 n = levelSize(res0, level);
     float size = float(1 << level);
     ivec2 cell = clamp(ivec2(floor(xa / size)), ivec2(0), n - ivec2(1));
@@ -148,8 +138,8 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
       if (!fine) {
         // Where the ray leaves the cell. The first and last cells of a row reach past the image
         // (the sampler clamps there), so they have no exit on that side.
-        float tx = cellExitT(xa.x, dx.x, cell.x, 0, n.x - 1, size);
-        float ty = cellExitT(xa.y, dx.y, cell.y, 0, n.y - 1, size);
+        float tx = cellExitT(xa.x, dx.x, cell.x, 0, n.x - 1, size, 0.0f);
+        float ty = cellExitT(xa.y, dx.y, cell.y, 0, n.y - 1, size, 0.0f);
         exit_axis = min(tx, ty) < 1.0f ? (tx <= ty ? 0 : 1) : -1;
         t_exit = max(min(min(tx, ty), 1.0f), t);
         vec4 bound = fetchPyramid(pyramid, cell, level);
@@ -183,8 +173,8 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
         }
       }
       if (fine) {
-        float bx = cellExitT(xa.x, dx.x, bc.x, lo.x, hi.x, 1.0f);
-        float by = cellExitT(xa.y, dx.y, bc.y, lo.y, hi.y, 1.0f);
+        float bx = cellExitT(xa.x, dx.x, bc.x, lo.x, hi.x, 1.0f, 0.0f);
+        float by = cellExitT(xa.y, dx.y, bc.y, lo.y, hi.y, 1.0f, 0.0f);
         int axis = min(bx, by) < t_stop ? (bx <= by ? 0 : 1) : -1;
         float te = max(min(min(bx, by), t_stop), tc);
         vec4 t00 = fetchLayers(depth_layers, clamp(bc, ivec2(0), last));

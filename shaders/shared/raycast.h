@@ -389,10 +389,6 @@ BC_INLINE int planarSearchSteps(LAYER_TEXTURE depth_layers, vec4 tile, vec3 a, v
   return n;
 }
 
-#include "planar_leap.h"
-
-// ---- The planar searches: volume_search.h over planar layers ----------------------------------
-
 // The planar layers at layer-space point p, through the animation tile transform, with p's depth.
 BC_INLINE LayerSample planarSampleAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3 p) {
   LayerSample s;
@@ -400,6 +396,10 @@ BC_INLINE LayerSample planarSampleAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3
   s.depth = p.z;
   return s;
 }
+
+#include "planar_leap.h"
+
+// ---- The planar searches: volume_search.h over planar layers ----------------------------------
 
 // marchPlanarLayers, refinePlanarBracket, marchPlanarSearchClosed and marchPlanarSearchCaps, on
 // layer-space segments. `tile` maps the layer uv into an animation atlas (atlas_uv = tile.zw + uv *
