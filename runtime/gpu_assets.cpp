@@ -236,6 +236,15 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
     c.cube_centre.w = a.frames_per_second;
     c.tiles = glm::vec4(float(grid.columns), float(grid.tile_resolution), float(grid.gutter), 0.0f);
   }
+  // The tiled pass's proxy (runtime/tiled_instances.h): an animated pack's frames are tiles of an
+  // atlas, which the box's own sphere bounds.
+  gpu.volume = gpu.animated ? boxVolumeSphere(box)
+               : gpu.cube   ? cubeVolumeSphere(*pack.cube)
+                            : planarVolumeSphere(planar, box);
+  c.box_min.w = gpu.volume.centre.x;
+  c.box_size.w = gpu.volume.centre.y;
+  c.cube_scale.w = gpu.volume.centre.z;
+  c.tiles.w = gpu.volume.radius;
   for (int corner = 0; corner < 8; ++corner) {
     const glm::vec3 p((corner & 1) ? box.max.x : box.min.x, (corner & 2) ? box.max.y : box.min.y,
                       (corner & 4) ? box.max.z : box.min.z);

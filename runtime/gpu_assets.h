@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "core/volume_sphere.h"
 #include "core/pack.h"
 #include "core/triangle_mesh.h"
 #include "gpu_types.h"
@@ -35,6 +36,9 @@ struct GpuPack {
   bool eight_layers = false;  // layers 4..7 in depth_layers_high (planar) or cube_layers_high
   bool caps = false;          // the drawn representation flags caps (an open mesh's), in the cap images
   float bounding_radius = 0.0f;  // about the model origin, bounds the whole box
+  // Around what the drawn representation holds (core/volume_sphere.h; the box's own for an
+  // animated pack), model units; also in the constants (PackConstants).
+  VolumeSphere volume;
   // The scene material's Beer-Lambert coefficient per world unit and channel (core/material.h:
   // density * (1 - absorption colour)); read only where the scene asks for absorption.
   glm::vec3 absorption_coefficient{0.0f};

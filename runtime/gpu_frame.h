@@ -16,7 +16,7 @@
 
 namespace boxcast {
 
-inline constexpr uint32_t kMaxFrameTimestamps = 4;
+inline constexpr uint32_t kMaxFrameTimestamps = 6;
 
 struct FrameCommands {
   VkCommandBuffer cmd = VK_NULL_HANDLE;

@@ -8,11 +8,13 @@
 // SPIR-V compiled at build time (shaders/CMakeLists.txt).
 #include "nearest_resolve_comp_spv.h"
 #include "nearest_seed_comp_spv.h"
+#include "nearest_tiles_comp_spv.h"
 
 namespace boxcast {
 namespace {
 
-constexpr uint32_t kGroup = 8;  // local_size of both compute shaders
+constexpr uint32_t kGroup = 8;  // local_size of the compute shaders
+constexpr uint32_t kTile = 8;   // nearest_tiles.comp's tiles
 
 template <size_t N>
 VkPipeline createComputePipeline(VkDevice device, VkPipelineLayout layout,
@@ -57,7 +59,8 @@ NearestHitPass::NearestHitPass(const VulkanContext& ctx, const GpuImage& color,
     : ctx_(ctx), color_(color), depth_(depth) {
   VkDevice device = ctx.device();
   const VkDeviceSize pixels = VkDeviceSize(color.width) * color.height;
-  nearest_ = createBuffer(ctx, pixels * sizeof(uint64_t),
+  const VkDeviceSize tiles = VkDeviceSize((color.width + kTile - 1) / kTile) * ((color.height + kTile - 1) / kTile);
+  nearest_ = createBuffer(ctx, (pixels + tiles) * sizeof(uint64_t),
                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   depth_out_ = createBuffer(ctx, pixels * sizeof(float),
                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
@@ -86,25 +89,36 @@ NearestHitPass::NearestHitPass(const VulkanContext& ctx, const GpuImage& color,
 
   seed_ = createComputePipeline(device, bindings_.layout, nearest_seed_comp_spv);
   resolve_ = createComputePipeline(device, bindings_.layout, nearest_resolve_comp_spv);
+  tile_depth_ = createComputePipeline(device, bindings_.layout, nearest_tiles_comp_spv);
 }
 
 NearestHitPass::~NearestHitPass() {
   VkDevice device = ctx_.device();
   vkDestroyPipeline(device, seed_, nullptr);
   vkDestroyPipeline(device, resolve_, nullptr);
+  vkDestroyPipeline(device, tile_depth_, nullptr);
   destroyPassBindings(device, bindings_);
   vkDestroySampler(device, sampler_, nullptr);
   destroyBuffer(ctx_, nearest_);
   destroyBuffer(ctx_, depth_out_);
 }
 
-void NearestHitPass::dispatch(VkCommandBuffer cmd, VkPipeline pipeline) const {
+void NearestHitPass::dispatch(VkCommandBuffer cmd, VkPipeline pipeline, uint32_t cell) const {
   const uint32_t size[2] = {color_.width, color_.height};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, bindings_.layout, 0, 1,
                           &bindings_.set, 0, nullptr);
   vkCmdPushConstants(cmd, bindings_.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(size), size);
-  vkCmdDispatch(cmd, (size[0] + kGroup - 1) / kGroup, (size[1] + kGroup - 1) / kGroup, 1);
+  const uint32_t span = kGroup * cell;
+  vkCmdDispatch(cmd, (size[0] + span - 1) / span, (size[1] + span - 1) / span, 1);
+}
+
+void NearestHitPass::recordTileDepth(VkCommandBuffer cmd) const {
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);
+  dispatch(cmd, tile_depth_, kTile);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);
 }
 
 void NearestHitPass::recordSeed(VkCommandBuffer cmd, bool meshes) const {
@@ -115,8 +129,7 @@ void NearestHitPass::recordSeed(VkCommandBuffer cmd, bool meshes) const {
     memoryBarrier(cmd, users, kStorage, VK_PIPELINE_STAGE_2_CLEAR_BIT,
                   VK_ACCESS_2_TRANSFER_WRITE_BIT);
     vkCmdFillBuffer(cmd, nearest_.buffer, 0, VK_WHOLE_SIZE, 0);  // depth 0: infinitely far
-    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, kStorage);
+    memoryBarrier(cmd, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, users, kStorage);
     return;
   }
   memoryBarrier(cmd, users, kStorage, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);

@@ -10,7 +10,9 @@
 // Per frame: seed (the meshes' depth, or zero = infinitely far) -> impostor pass in front-to-back
 // batches, each after the first opened by a depth update (a full-screen triangle that writes the
 // words' depths into the depth target: shaders/nearest_depth.frag, Pipelines::nearestDepth, drawn
-// by the Renderer) -> resolve (a compute pass writes impostor colours into
+// by the Renderer) -> the tiled pass and the small-instance pass, compute passes that raise the
+// words themselves (runtime/tiled_instances.h, runtime/small_instances.h; the latter after each
+// tile's farthest hit is taken, recordTileDepth) -> resolve (a compute pass writes impostor colours into
 // the colour target and every depth into a buffer that is copied into the depth target).
 // Afterwards both targets hold what gl_FragDepth would give. The impostors' front faces are early
 // depth tested against the depth target (their depth bounds the hit's), so after each update a
@@ -40,23 +42,27 @@ class NearestHitPass {
   // Before the impostor pass. Expects the depth target in DEPTH_ATTACHMENT_OPTIMAL after the mesh
   // pass and leaves it there; `meshes` false skips reading it (nothing was drawn).
   void recordSeed(VkCommandBuffer cmd, bool meshes) const;
+  // Each 8 x 8 tile's farthest hit so far, after the buffer's words (shaders/nearest_tiles.comp):
+  // between the box and tiled passes, whose hits it reads, and the small-instance pass.
+  void recordTileDepth(VkCommandBuffer cmd) const;
   // After the impostor pass. Expects colour in COLOR_ATTACHMENT_OPTIMAL and depth in
   // DEPTH_ATTACHMENT_OPTIMAL; leaves both in TRANSFER_SRC_OPTIMAL.
   void recordResolve(VkCommandBuffer cmd) const;
 
  private:
-  void dispatch(VkCommandBuffer cmd, VkPipeline pipeline) const;
+  // One invocation per `cell` x `cell` pixels.
+  void dispatch(VkCommandBuffer cmd, VkPipeline pipeline, uint32_t cell = 1) const;
   // The resolved depth buffer into the depth target, which is left in TRANSFER_DST_OPTIMAL.
   void copyDepthOut(VkCommandBuffer cmd) const;
 
   const VulkanContext& ctx_;
   const GpuImage& color_;
   const GpuImage& depth_;
-  GpuBuffer nearest_;    // uint64 per pixel
+  GpuBuffer nearest_;    // uint64 per pixel, then per 8 x 8 tile (recordTileDepth)
   GpuBuffer depth_out_;  // float per pixel, copied into the depth target
   VkSampler sampler_ = VK_NULL_HANDLE;
   PassBindings bindings_;  // the BC_NEAREST_* set, shared by the two compute pipelines
-  VkPipeline seed_ = VK_NULL_HANDLE, resolve_ = VK_NULL_HANDLE;
+  VkPipeline seed_ = VK_NULL_HANDLE, resolve_ = VK_NULL_HANDLE, tile_depth_ = VK_NULL_HANDLE;
 };
 
 }  // namespace boxcast

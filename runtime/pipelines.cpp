@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iterator>
+#include <string>
 
 #include <glm/glm.hpp>
 
@@ -26,6 +27,7 @@
 #include "mesh_shadow_frag_spv.h"
 #include "mesh_shadowed_frag_spv.h"
 #include "impostor_small_comp_spv.h"
+#include "impostor_tiles_comp_spv.h"
 #include "nearest_depth_frag_spv.h"
 
 namespace boxcast {
@@ -132,6 +134,7 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   if (ctx.int64Atomics()) {
     impostor_nearest_frag_ = createShaderModule(device, impostor_nearest_frag_spv);
     impostor_small_comp_ = createShaderModule(device, impostor_small_comp_spv);
+    impostor_tiles_comp_ = createShaderModule(device, impostor_tiles_comp_spv);
   }
   mesh_vert_ = createShaderModule(device, mesh_vert_spv);
   mesh_frag_ = createShaderModule(device, mesh_frag_spv);
@@ -219,23 +222,32 @@ VkPipeline Pipelines::shadowCaster(const ImpostorVariant& variant) {
 }
 
 VkPipeline Pipelines::impostorSmall(const ImpostorVariant& variant) {
+  return impostorCompute(variant, impostor_small_comp_, small_impostors_, "small-instance");
+}
+
+VkPipeline Pipelines::impostorTiles(const ImpostorVariant& variant) {
+  return impostorCompute(variant, impostor_tiles_comp_, tiled_impostors_, "tiled");
+}
+
+VkPipeline Pipelines::impostorCompute(const ImpostorVariant& variant, VkShaderModule module,
+                                      std::map<ImpostorVariant, VkPipeline>& built, const char* pass) {
   ImpostorVariant key = variant;
   key.front_faces = false;  // the pass finds each pixel's whole segment itself
   key.occlusion_test = false;
-  auto found = small_impostors_.find(key);
-  if (found != small_impostors_.end()) return found->second;
-  if (!impostor_small_comp_) throw VulkanError("the small-instance pass needs 64-bit buffer atomics");
+  auto found = built.find(key);
+  if (found != built.end()) return found->second;
+  if (!module) throw VulkanError(std::string("the ") + pass + " pass needs 64-bit buffer atomics");
   const ImpostorSpecialization spec(key);
   VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
   info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  info.stage.module = impostor_small_comp_;
+  info.stage.module = module;
   info.stage.pName = "main";
   info.stage.pSpecializationInfo = &spec.info;
   info.layout = layout_;
   VkPipeline pipeline;
   VK_CHECK(vkCreateComputePipelines(ctx_.device(), VK_NULL_HANDLE, 1, &info, nullptr, &pipeline));
-  small_impostors_.emplace(key, pipeline);
+  built.emplace(key, pipeline);
   return pipeline;
 }
 
@@ -268,7 +280,7 @@ VkPipeline Pipelines::impostor(const ImpostorVariant& variant) {
 
 std::vector<ImpostorVariant> Pipelines::builtVariants() const {
   std::vector<ImpostorVariant> built;
-  for (const auto* map : {&impostors_, &small_impostors_})
+  for (const auto* map : {&impostors_, &small_impostors_, &tiled_impostors_})
     for (const auto& [variant, pipeline] : *map) built.push_back(variant);
   return built;
 }
@@ -292,12 +304,13 @@ ImpostorSpecialization::ImpostorSpecialization(const ImpostorVariant& variant)
 Pipelines::~Pipelines() {
   VkDevice device = ctx_.device();
   for (auto& [variant, pipeline] : impostors_) vkDestroyPipeline(device, pipeline, nullptr);
-  for (auto& [variant, pipeline] : small_impostors_) vkDestroyPipeline(device, pipeline, nullptr);
+  for (auto* map : {&small_impostors_, &tiled_impostors_})
+    for (auto& [variant, pipeline] : *map) vkDestroyPipeline(device, pipeline, nullptr);
   for (auto& [variant, pipeline] : shadow_casters_) vkDestroyPipeline(device, pipeline, nullptr);
   for (VkPipeline p : {mesh_, mesh_shadowed_, mesh_shadow_caster_})
     if (p) vkDestroyPipeline(device, p, nullptr);
   if (nearest_depth_) vkDestroyPipeline(device, nearest_depth_, nullptr);
-  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_, impostor_nearest_frag_, impostor_small_comp_,
+  for (VkShaderModule m : {impostor_vert_, impostor_frag_, impostor_nodepth_frag_, impostor_nearest_frag_, impostor_small_comp_, impostor_tiles_comp_,
                            mesh_vert_, mesh_frag_, full_screen_vert_, nearest_depth_frag_, impostor_shadow_frag_,
                            mesh_shadow_frag_, mesh_shadowed_frag_})
     if (m) vkDestroyShaderModule(device, m, nullptr);

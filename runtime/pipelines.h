@@ -113,7 +113,9 @@ class Pipelines {
   // The small-instance pass of a variant (shaders/impostor_small.comp), built on first use; needs
   // 64-bit atomics. Front faces and the occlusion test do not apply to it.
   VkPipeline impostorSmall(const ImpostorVariant& variant);
-  // Every impostor variant built so far, box pass and small-instance pass (tests: a scene that asks
+  // The tiled pass of a variant (shaders/impostor_tiles.comp), likewise.
+  VkPipeline impostorTiles(const ImpostorVariant& variant);
+  // Every impostor variant built so far, box pass and compute passes (tests: a scene that asks
   // for no effect builds the pipelines it built before effects existed).
   std::vector<ImpostorVariant> builtVariants() const;
   // The shadow map's casters (runtime/shadow_pass.h): an impostor variant's (its search and
@@ -132,6 +134,7 @@ class Pipelines {
   VkShaderModule impostor_nodepth_frag_ = VK_NULL_HANDLE;
   VkShaderModule impostor_nearest_frag_ = VK_NULL_HANDLE;  // only where 64-bit atomics exist
   VkShaderModule impostor_small_comp_ = VK_NULL_HANDLE;    // likewise
+  VkShaderModule impostor_tiles_comp_ = VK_NULL_HANDLE;    // likewise
   VkShaderModule mesh_vert_ = VK_NULL_HANDLE, mesh_frag_ = VK_NULL_HANDLE;
   VkShaderModule impostor_shadow_frag_ = VK_NULL_HANDLE, mesh_shadow_frag_ = VK_NULL_HANDLE;
   VkShaderModule mesh_shadowed_frag_ = VK_NULL_HANDLE;  // made with its pipeline
@@ -139,7 +142,10 @@ class Pipelines {
   VkPipelineVertexInputStateCreateInfo mesh_input_{};  // what mesh_input_ points to is static
   VkShaderModule full_screen_vert_ = VK_NULL_HANDLE, nearest_depth_frag_ = VK_NULL_HANDLE;
   VkPipeline mesh_ = VK_NULL_HANDLE, nearest_depth_ = VK_NULL_HANDLE;
-  std::map<ImpostorVariant, VkPipeline> impostors_, small_impostors_, shadow_casters_;
+  std::map<ImpostorVariant, VkPipeline> impostors_, small_impostors_, tiled_impostors_, shadow_casters_;
+  // A compute pass's pipeline of `variant` from `module`, kept in `built`.
+  VkPipeline impostorCompute(const ImpostorVariant& variant, VkShaderModule module,
+                             std::map<ImpostorVariant, VkPipeline>& built, const char* pass);
 };
 
 }  // namespace boxcast

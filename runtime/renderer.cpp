@@ -8,6 +8,7 @@
 #include "core/input_error.h"
 #include "runtime/vk_check.h"
 #include "runtime/small_instances.h"
+#include "runtime/tiled_instances.h"
 #include "runtime/vk_descriptors.h"
 #include "transform.h"
 
@@ -15,7 +16,9 @@ namespace boxcast {
 namespace {
 
 constexpr uint32_t kMaxPacks = 256;
-constexpr uint32_t kTimestampCount = 4;  // frame start, after the shadow map, after meshes, after impostors
+// Frame start, after the shadow map, after meshes, after the impostors' boxes, after the tiled
+// pass, after the small-instance pass and the nearest-hit resolve.
+constexpr uint32_t kTimestampCount = 6;
 // Front-to-back batches the nearest-hit pass picks by itself (setOcclusionBatches may ask for
 // others): 16 for up to 24k instances (bench_overdraw's dense and sparse blocks, the 10k ring),
 // then one per 1536 instances up to 64, which the 100k and 250k rings measured best (1024x768, in
@@ -380,7 +383,8 @@ Renderer::ImpostorList Renderer::impostorList(const FrameInput& frame) {
 }
 
 void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_version) {
-  ensureCapacity(list.instance_count, list.draw_count + near_instances_.size() + split_.smallCount());
+  ensureCapacity(list.instance_count,
+                 list.draw_count + near_instances_.size() + split_.smallCount() + tile_bins_.word_count);
   const bool unchanged = instances_version != 0 && list.instances == uploaded_instances_ &&
                          list.instance_count == uploaded_count_ && instances_version == uploaded_version_;
   // memcpy from a null pointer is undefined even for 0 bytes, and a frame of meshes only has no
@@ -397,9 +401,11 @@ void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_vers
     for (uint32_t i = 0; i < list.draw_count; ++i) order[i] = i;
   if (!near_instances_.empty())
     std::memcpy(order + list.draw_count, near_instances_.data(), near_instances_.size() * sizeof(uint32_t));
+  uint32_t* small = order + list.draw_count + near_instances_.size();
   if (split_.smallCount() > 0)
-    std::memcpy(order + list.draw_count + near_instances_.size(), split_.small_order.data(),
-                split_.smallCount() * sizeof(uint32_t));
+    std::memcpy(small, split_.small_order.data(), split_.smallCount() * sizeof(uint32_t));
+  if (!tile_bins_.packs.empty())
+    std::memcpy(small + split_.smallCount(), tile_bins_.words.data(), tile_bins_.word_count * sizeof(uint32_t));
 }
 
 void Renderer::planShadows(const ImpostorList& list, const FrameInput& frame, shader::FrameUniforms& uniforms) {
@@ -435,19 +441,26 @@ void Renderer::render(const FrameInput& frame,
   nearest_this_frame_ = nearest_hit_ && list.draw_count > 0 &&
                         (occlusion_batches_ > 0 || list.draw_count >= kNearestHitMinInstances);
   split_.small_order.clear();
-  if (nearest_this_frame_ && small_instance_radius_px_ > 0.0f) {
-    // Instances a few pixels across go to the small-instance pass; the boxes are the rest.
+  split_.tiled_order.clear();
+  tile_bins_.packs.clear();
+  if (nearest_this_frame_ && (small_instance_radius_px_ > 0.0f || tiled_pass_)) {
+    // Instances a few pixels across go to the small-instance pass, the rest the near plane leaves
+    // whole to the tiled pass; the boxes are what remains.
     const std::vector<float> radii = packRadii();
     splitSmallInstances(list.instances, list.order, list.pack_offsets, radii, frame.camera, height_,
-                        small_instance_radius_px_, split_);
-    if (split_.smallCount() > 0) {
+                        small_instance_radius_px_, tiled_pass_, split_);
+    if (split_.smallCount() > 0 || split_.tiledCount() > 0) {
+      if (split_.tiledCount() > 0)
+        binTiledInstances(list.instances, split_.tiled_order, split_.tiled_offsets, packs_, frame.camera, width_,
+                          height_, tile_bins_);
       list.order = split_.box_order.data();
       list.draw_count = uint32_t(split_.box_order.size());
       list.pack_offsets = split_.box_offsets;
     }
   }
   // The shadow map's casters are drawn from the instances too, seen or not.
-  if (list.draw_count > 0 || split_.smallCount() > 0 || (shadow_->enabled() && list.instance_count > 0)) {
+  const bool computed = split_.smallCount() > 0 || split_.tiledCount() > 0;
+  if (list.draw_count > 0 || computed || (shadow_->enabled() && list.instance_count > 0)) {
     // The nearest-hit pass draws the boxes the near plane cuts once more, from behind the rest.
     if (nearest_this_frame_)
       planNearestHit(list, frame.camera);
@@ -494,23 +507,35 @@ void Renderer::render(const FrameInput& frame,
 
   // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch), between
   // the nearest-hit seed and resolve where that is on.
-  const bool impostors = list.draw_count > 0 || split_.smallCount() > 0;
+  // Then the tiled pass and the small-instance pass, which test against the boxes' hits.
+  const bool impostors = list.draw_count > 0 || computed;
   const bool nearest = impostors && nearest_this_frame_;
   if (nearest) nearest_hit_->recordSeed(cmd, !frame.meshes.empty());
   if (impostors) recordImpostors(cmd, list, beginPass);
-  if (nearest)
-    recordSmallInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, split_,
-                         list.draw_count + uint32_t(near_instances_.size()));
-  if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
   writeTimestamp(frame_, 3);
+  // The order buffer holds the boxes' order, the near plane's boxes, the small instances, the bins.
+  const uint32_t small_base = list.draw_count + uint32_t(near_instances_.size());
+  if (nearest)
+    recordTiledInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, tile_bins_,
+                         small_base + uint32_t(split_.smallCount()));
+  writeTimestamp(frame_, 4);
+  if (nearest && split_.smallCount() > 0) {
+    nearest_hit_->recordTileDepth(cmd);
+    recordSmallInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, split_, small_base);
+  }
+  if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
+  writeTimestamp(frame_, 5);
 
   if (!nearest) finishTargets(cmd, color_, depth_);
   if (after) after(cmd, color_);
   const FrameTimestamps ticks = submitFrameAndWait(ctx_, frame_, wait, signal);
   times_.shadow_ms = shadow_->enabled() ? ticks.ms(0, 1) : 0.0;
   times_.mesh_ms = ticks.ms(1, 2);
-  times_.impostor_ms = ticks.ms(2, 3);
-  times_.total_ms = ticks.ms(0, 3);
+  times_.impostor_ms = ticks.ms(2, 5);
+  times_.box_ms = ticks.ms(2, 3);
+  times_.tiled_ms = ticks.ms(3, 4);
+  times_.small_ms = ticks.ms(4, 5);
+  times_.total_ms = ticks.ms(0, 5);
   shaded_fragments_ =
       variant_.count_fragments ? *static_cast<const uint32_t*>(counters_.mapped) : 0;
 }

@@ -1,5 +1,7 @@
-// Draws a frame into an offscreen target: polygon meshes first, then one instanced box draw per
-// pack (the impostor pass), each pass bracketed by GPU timestamps. Headless readback of colour and
+// Draws a frame into an offscreen target: polygon meshes first, then the impostors, each pass
+// bracketed by GPU timestamps. With the nearest-hit pass (crowds) the impostors go three ways: the
+// boxes the near plane cuts as instanced boxes, instances a few pixels across to the small-instance
+// pass, the rest to the tiled pass; a few instances alone are all boxes. Headless readback of colour and
 // view depth serves tests, benchmarks and `render --out`; a window blits the same target.
 #pragma once
 
@@ -20,6 +22,7 @@
 #include "runtime/pipelines.h"
 #include "runtime/shadow_pass.h"
 #include "runtime/small_instances.h"
+#include "runtime/tiled_instances.h"
 #include "runtime/visibility.h"
 #include "runtime/vk_context.h"
 
@@ -47,7 +50,10 @@ struct FrameInput {
 struct PassTimes {
   double shadow_ms = 0.0;  // the shadow map (the `shadows` effect; 0 without it)
   double mesh_ms = 0.0;
-  double impostor_ms = 0.0;
+  double impostor_ms = 0.0;  // box_ms + tiled_ms + small_ms
+  double box_ms = 0.0;       // the nearest-hit seed and the boxes' batches
+  double tiled_ms = 0.0;     // the tiled pass
+  double small_ms = 0.0;     // the small-instance pass and the nearest-hit resolve
   double total_ms = 0.0;
 };
 
@@ -93,12 +99,18 @@ class Renderer {
   // 16, fewer for under 512 instances, up to 64 past 24k, gl_FragDepth for under 64; else 1).
   void setOcclusionBatches(int batches) { occlusion_batches_ = batches < 0 ? 0 : batches; }
   // Instances up to this radius in pixels go to the small-instance pass (runtime/small_instances.h)
-  // where the nearest-hit pass runs; 0 draws every instance as a box.
+  // where the nearest-hit pass runs; 0 sends none there.
   void setSmallInstanceRadius(float pixels) { small_instance_radius_px_ = std::max(pixels, 0.0f); }
+  // Whether the rest of the instances the near plane leaves whole go to the tiled pass
+  // (runtime/tiled_instances.h, the default) or are drawn as boxes.
+  void setTiledPass(bool on) { tiled_pass_ = on; }
   // How many impostors the last frame drew into the shadow map (the `shadows` effect).
   size_t lastShadowCasters() const { return shadow_->casterCount(); }
   // How many instances the last frame's small-instance pass ray-cast.
   size_t lastSmallInstances() const { return split_.smallCount(); }
+  // How many instances the last frame's tiled pass ray-cast, and in how many tile entries.
+  size_t lastTiledInstances() const { return split_.tiledCount(); }
+  size_t lastTileEntries() const { return tile_bins_.packs.empty() ? 0 : tile_bins_.entries; }
   // Batches the impostor pass runs in (what the setting above resolves to).
   int impostorBatches() const;
   // The variant in use (nearest_hit off where the device lacks 64-bit atomics).
@@ -159,8 +171,10 @@ class Renderer {
   VkSampler nearest_ = VK_NULL_HANDLE;
   GpuImage environment_;  // a cube map: the scene's (setEnvironment), else a 1-texel stand-in
   int occlusion_batches_ = 0;
-  InstanceSplit split_;  // this frame's instances for the small-instance pass (and the boxes)
+  InstanceSplit split_;  // this frame's instances: boxes, small-instance pass, tiled pass
   float small_instance_radius_px_ = kSmallInstanceRadiusPixels;
+  bool tiled_pass_ = true;
+  TileBins tile_bins_;  // this frame's tiled instances, binned
   std::vector<uint32_t> near_instances_;  // boxes the near plane cuts, per pack (instance indices)
   std::vector<uint32_t> near_offsets_;
   int auto_batches_ = 1;

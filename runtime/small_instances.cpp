@@ -19,11 +19,14 @@ constexpr size_t kInstancesPerBatch = 16384, kMaxBatches = 16;
 
 void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* order,
                          std::span<const uint32_t> pack_offsets, std::span<const float> pack_radius,
-                         const Camera& camera, uint32_t height_px, float max_radius_px, InstanceSplit& out) {
+                         const Camera& camera, uint32_t height_px, float max_radius_px, bool tiles,
+                         InstanceSplit& out) {
   out.box_order.clear();
   out.small_order.clear();
+  out.tiled_order.clear();
   out.box_offsets.assign(1, 0);
   out.small_offsets.assign(1, 0);
+  out.tiled_offsets.assign(1, 0);
   const glm::mat4 view = camera.view();
   const glm::vec3 view_z(view[0][2], view[1][2], view[2][2]);  // view z of world point p: dot(view_z, p) + view[3][2]
   // Pixels per world unit at unit view depth.
@@ -38,11 +41,15 @@ void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* 
       const shader::InstanceData& inst = instances[index];
       const float r = instanceBoundingRadius(inst, pack_radius[p]);
       const float depth = -(glm::dot(view_z, glm::vec3(inst.position_phase)) + view[3][2]);
-      const bool small = depth - r > near_margin && r * pixels_per_unit <= max_radius_px * depth;
-      (small ? out.small_order : out.box_order).push_back(index);
+      const bool whole = depth - r > near_margin;
+      if (whole && r * pixels_per_unit <= max_radius_px * depth)
+        out.small_order.push_back(index);
+      else
+        (whole && tiles ? out.tiled_order : out.box_order).push_back(index);
     }
     out.box_offsets.push_back(uint32_t(out.box_order.size()));
     out.small_offsets.push_back(uint32_t(out.small_order.size()));
+    out.tiled_offsets.push_back(uint32_t(out.tiled_order.size()));
   }
 }
 
@@ -50,10 +57,10 @@ void recordSmallInstances(VkCommandBuffer cmd, Pipelines& pipelines, const Impos
                           VkDescriptorSet frame_set, std::span<const GpuPack> packs, const InstanceSplit& split,
                           uint32_t draw_slot_base) {
   if (split.smallCount() == 0) return;
-  // The box pass's hits (fragment storage writes) are read and raised by this pass.
+  // The box pass's and the tiled pass's hits (storage writes) are read and raised by this pass.
   constexpr VkAccessFlags2 kStorage = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
-  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);
+  memoryBarrier(cmd, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 0, 1, &frame_set, 0, nullptr);
   const size_t pack_count = std::min(split.small_offsets.size() - 1, packs.size());
   // In front-to-back batches with a barrier between them, as the box pass: a batch's hits are all

@@ -32,26 +32,30 @@ inline ImpostorVariant packVariant(ImpostorVariant variant, const GpuPack& pack)
 }
 
 // An instance whose bounding sphere spans at most this radius in pixels (measured at its centre's
-// view depth) goes to the small-instance pass. Past it, crowds overlap so much that the box pass's
-// early depth test, which rejects hidden pixels before they run a shader, wins
-// (docs/results/small_instances.md).
+// view depth) goes to the small-instance pass. Past it the tiled pass wins (runtime/tiled_instances.h):
+// its vectors are blocks of pixels, and an instance this small leaves most of a block idle; below it
+// the tiled pass measured 1.4x slower on 4-pixel asteroids (docs/results/small_instances.md).
 inline constexpr float kSmallInstanceRadiusPixels = 5.0f;
 
-// A draw order split in two, each part grouped by pack like the whole (part p is
+// A draw order split in three, each part grouped by pack like the whole (pack p's part is
 // order[offsets[p], offsets[p + 1]), near to far as it was).
 struct InstanceSplit {
   std::vector<uint32_t> box_order, box_offsets;      // drawn as boxes
   std::vector<uint32_t> small_order, small_offsets;  // ray-cast by the small-instance pass
+  std::vector<uint32_t> tiled_order, tiled_offsets;  // ray-cast by the tiled pass (runtime/tiled_instances.h)
   size_t smallCount() const { return small_order.size(); }
+  size_t tiledCount() const { return tiled_order.size(); }
 };
 
 // Splits the draw order (slot i is instances[order[i]], order null: instances[i]; pack p's slots
-// are [pack_offsets[p], pack_offsets[p + 1])) by screen size. Small means: wholly in front of the
-// near plane (with a margin), and at most max_radius_px across its bounding sphere's radius
-// (pack_radius[p] times the largest scale). height_px: the image height.
+// are [pack_offsets[p], pack_offsets[p + 1])) by screen size. An instance wholly in front of the
+// near plane (with a margin) is small when its bounding sphere's radius (pack_radius[p] times the
+// largest scale) spans at most max_radius_px, and tiled otherwise if `tiles` (else a box). The
+// near plane's boxes stay boxes. height_px: the image height.
 void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* order,
                          std::span<const uint32_t> pack_offsets, std::span<const float> pack_radius,
-                         const Camera& camera, uint32_t height_px, float max_radius_px, InstanceSplit& out);
+                         const Camera& camera, uint32_t height_px, float max_radius_px, bool tiles,
+                         InstanceSplit& out);
 
 // Records the small-instance pass between the box pass and the nearest-hit resolve: one dispatch
 // per pack over its slots of the draw order, which start at draw_slot_base in the uploaded order

@@ -242,7 +242,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
 
   simulate(0.0, frame);
   renderer.render(frame);  // warm-up: the first draw of a pipeline compiles it
-  std::vector<double> frame_ms, mesh_ms, impostor_ms, shadow_ms;
+  std::vector<double> frame_ms, mesh_ms, impostor_ms, box_ms, tiled_ms, small_ms, shadow_ms;
   frame_ms.reserve(size_t(o.frames)), mesh_ms.reserve(size_t(o.frames)), impostor_ms.reserve(size_t(o.frames));
   visibility_ms.reserve(size_t(o.frames) + 1);
   // Memory over a long run: resident size once the first tenth of the frames has warmed every
@@ -258,6 +258,9 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     frame_ms.push_back(t.total_ms);
     mesh_ms.push_back(t.mesh_ms);
     impostor_ms.push_back(t.impostor_ms);
+    box_ms.push_back(t.box_ms);
+    tiled_ms.push_back(t.tiled_ms);
+    small_ms.push_back(t.small_ms);
     shadow_ms.push_back(t.shadow_ms);
     const bool every_frame = o.out.find('%') != std::string::npos;
     if (!o.out.empty() && (every_frame || f + 1 == o.frames))
@@ -285,7 +288,13 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     s["height"] = scene.height;
     s["frames"] = o.frames;
     s["frame_ms_median"] = median(frame_ms);
-    s["passes"] = {{"mesh_ms", median(mesh_ms)}, {"impostor_ms", median(impostor_ms)}};
+    // impostor_ms is the boxes' pass (impostor_box_ms), the tiled pass (impostor_tiled_ms) and the
+    // small-instance pass with the nearest-hit resolve (impostor_small_ms), each a median of its own.
+    s["passes"] = {{"mesh_ms", median(mesh_ms)},
+                   {"impostor_ms", median(impostor_ms)},
+                   {"impostor_box_ms", median(box_ms)},
+                   {"impostor_tiled_ms", median(tiled_ms)},
+                   {"impostor_small_ms", median(small_ms)}};
     if (variant.shadows) {
       s["passes"]["shadow_ms"] = median(shadow_ms);
       s["shadow_casters"] = renderer.lastShadowCasters();
@@ -293,6 +302,8 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     s["instances_total"] = instances_total;
     s["instances_drawn"] = visible.order.size();
     s["small_instances"] = renderer.lastSmallInstances();  // ray-cast by the small-instance pass
+    s["tiled_instances"] = renderer.lastTiledInstances();  // ray-cast by the tiled pass
+    s["tile_entries"] = renderer.lastTileEntries();
     s["cpu_visibility_ms"] = median(visibility_ms);
     s["cpu_simulation_ms"] = median(simulation_ms);
     s["covered_pixels"] = coveredPixels(renderer.readViewDepth());

@@ -32,8 +32,10 @@ boxcast_shader(impostor.frag impostor_frag BC_WRITE_DEPTH=1)
 boxcast_shader(impostor.frag impostor_nodepth_frag BC_WRITE_DEPTH=0)
 boxcast_shader(impostor.frag impostor_nearest_frag BC_WRITE_DEPTH=2)
 boxcast_shader(impostor_small.comp impostor_small_comp)  # small instances, into the nearest-hit buffer
+boxcast_shader(impostor_tiles.comp impostor_tiles_comp)  # the rest, in screen tiles, likewise
 boxcast_shader(nearest_seed.comp nearest_seed_comp)
 boxcast_shader(nearest_resolve.comp nearest_resolve_comp)
+boxcast_shader(nearest_tiles.comp nearest_tiles_comp)  # each tile's farthest hit, for the small-instance pass
 boxcast_shader(nearest_depth.frag nearest_depth_frag)  # the depth update between batches
 boxcast_shader(mesh.vert mesh_vert)
 boxcast_shader(mesh.frag mesh_frag)

@@ -114,6 +114,24 @@ bool liveBeforeNearest(inout ImpostorRay r, float nearest_depth) {
   return live;
 }
 
+// Where the ray eye_box + s d_box (box coordinates) enters the pack's volume sphere
+// (core/volume_sphere.h) within [s_in, s_out]: false when it misses the sphere there, so that
+// nothing on it can be hit. The compute passes test it before they march.
+bool volumeSphereEntry(vec3 eye_box, vec3 d_box, float s_in, float s_out, out float s_enter) {
+  vec4 sphere = packVolumeSphere(pack);
+  vec3 o = pack.box_min.xyz + eye_box * pack.box_size.xyz - sphere.xyz;  // model units
+  vec3 d = d_box * pack.box_size.xyz;
+  // From the ray's closest approach to the centre, not from b^2 - ac: far from the eye (a tiny
+  // instance) that difference of two large numbers loses every digit ("Precision Improvements for
+  // Ray/Sphere Intersection", Ray Tracing Gems, ch. 7).
+  float a = dot(d, d), s_mid = -dot(o, d) / a;
+  vec3 closest = o + s_mid * d;
+  float h = sphere.w * sphere.w - dot(closest, closest);
+  float half_chord = sqrt(max(h, 0.0) / a);
+  s_enter = max(s_in, s_mid - half_chord);
+  return h >= 0.0 && s_enter <= min(s_out, s_mid + half_chord);
+}
+
 struct ImpostorHit {
   bool hit;
   float t;     // fraction of the segment

@@ -4,7 +4,9 @@
 // thread and its 12 tiny triangles in setup, for a handful of pixels; a compute pass runs on every
 // core. One invocation per instance walks the instance's screen rectangle (the projection of its
 // box); each pixel finds its ray's way through the box by slab test and then marches, shades and
-// writes the nearest-hit buffer exactly as impostor.frag does.
+// writes the nearest-hit buffer exactly as impostor.frag does. An instance behind the hits already
+// in every 8 x 8 tile it covers (shaders/nearest_tiles.comp) is skipped whole, and a pixel whose
+// hit is nearer than its box without a ray.
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
 #extension GL_EXT_shader_atomic_int64 : require
@@ -34,6 +36,7 @@ void main() {
   // wholly in front of the near plane, so every w is positive). Every invocation projects them:
   // sharing the work would take a barrier, which costs more on lavapipe than the eight products.
   vec2 lo = vec2(3.0e38), hi = vec2(-3.0e38);
+  float box_nearest = 0.0;  // reversed-Z depth of the box's nearest corner
   for (int c = 0; c < 8; ++c) {
     vec3 q = vec3(float(c & 1), float((c >> 1) & 1), float((c >> 2) & 1));
     vec3 world = position + rotateByQuat(inst.rotation, scale * (pack.box_min.xyz + q * pack.box_size.xyz));
@@ -41,30 +44,60 @@ void main() {
     vec2 pixel = (clip.xy / clip.w * 0.5 + 0.5) * frame.viewport.xy;
     lo = min(lo, pixel);
     hi = max(hi, pixel);
+    box_nearest = max(box_nearest, clip.z / clip.w);
   }
   // Pixels whose centre the rectangle may hold (a centre on its edge counts, as it may be the box's).
   ivec2 first = max(ivec2(ceil(lo - 0.5)), ivec2(0));
   ivec2 last = min(ivec2(floor(hi - 0.5)), ivec2(frame.viewport.xy) - 1);
+  // Hidden when every tile it covers already holds nearer hits at each of its pixels
+  // (shaders/nearest_tiles.comp: after the box and tiled passes, each tile's farthest hit).
+  uint pixels = uint(frame.viewport.x) * uint(frame.viewport.y);
+  uint tiles_x = (uint(frame.viewport.x) + 7u) / 8u;
+  bool hidden = true;
+  for (int ty = first.y / 8; ty <= last.y / 8 && hidden; ++ty)
+    for (int tx = first.x / 8; tx <= last.x / 8 && hidden; ++tx)
+      hidden = uintBitsToFloat(uint(nearest[pixels + uint(ty) * tiles_x + uint(tx)] >> 32)) > box_nearest;
+  if (hidden) return;
 
   vec3 eye = frame.eye_world.xyz;
   vec3 eye_box = worldToBox(eye, position, inst.rotation, scale, pack.box_min.xyz, pack.box_size.xyz);
   // The view's axes in world space (the view is a rotation and a translation).
   mat3 view_to_world = transpose(mat3(frame.view));
-  for (int y = first.y; y <= last.y; ++y) {
-    for (int x = first.x; x <= last.x; ++x) {
-      // The pixel centre's ray (the projection is symmetric: clip x = proj[0][0] x_view, y likewise).
-      vec2 ndc = (vec2(x, y) + 0.5) / frame.viewport.xy * 2.0 - 1.0;
-      vec3 dir = view_to_world * vec3(ndc.x / frame.proj[0][0], ndc.y / frame.proj[1][1], -1.0);
-      vec3 d_box = worldToBox(eye + dir, position, inst.rotation, scale, pack.box_min.xyz, pack.box_size.xyz) - eye_box;
-      float s_in = boxEntryT(eye_box, d_box), s_out = boxExitT(eye_box, d_box);
-      if (!(s_in < s_out)) continue;
-      ImpostorRay ray = impostorRay(eye_box, eye_box + s_out * d_box, eye + s_out * dir);
-      uint pixel = uint(y) * uint(frame.viewport.x) + uint(x);
-      if (!liveBeforeNearest(ray, uintBitsToFloat(uint(nearest[pixel] >> 32)))) continue;
-      ImpostorHit hit = castImpostor(ray, scale, inst.position_phase.w);
-      if (!hit.hit) continue;
-      vec3 color = shadeImpostor(ray, hit, inst.rotation, scale, index + 1u);
-      atomicMax(nearest[pixel], nearestHitWord(depthAt(ray, hit.t), packUnorm4x8(vec4(color, 1.0))));
+  // Two loops, as lavapipe runs a branch's code for the whole vector of invocations whichever take
+  // it (impostor_tiles.comp): the inner one walks the rectangle to the next pixel worth a march (its
+  // ray crosses the box in front of the pixel's nearest hit), cheaply; the outer one marches and
+  // shades it. Each vector marches as often as its busiest invocation has such pixels.
+  int x = first.x, y = first.y;
+  for (;;) {
+    bool candidate = false;
+    uint pixel = 0u;
+    ImpostorRay ray;
+    for (; y <= last.y && !candidate;) {
+      pixel = uint(y) * uint(frame.viewport.x) + uint(x);
+      float nearest_depth = uintBitsToFloat(uint(nearest[pixel] >> 32));
+      // A pixel whose hit is nearer than any of the box needs no ray.
+      if (nearest_depth <= box_nearest) {
+        // The pixel centre's ray (the projection is symmetric: clip x = proj[0][0] x_view, y likewise).
+        vec2 ndc = (vec2(x, y) + 0.5) / frame.viewport.xy * 2.0 - 1.0;
+        vec3 dir = view_to_world * vec3(ndc.x / frame.proj[0][0], ndc.y / frame.proj[1][1], -1.0);
+        vec3 d_box = directionToBox(dir, inst.rotation, scale, pack.box_size.xyz);
+        float s_in = boxEntryT(eye_box, d_box), s_out = boxExitT(eye_box, d_box);
+        float s_enter;
+        // Through the box and the volume's sphere (core/volume_sphere.h), in front of the hit in hand.
+        if (s_in < s_out && volumeSphereEntry(eye_box, d_box, s_in, s_out, s_enter)) {
+          ray = impostorRay(eye_box, eye_box + s_out * d_box, eye + s_out * dir);
+          candidate = liveBeforeNearest(ray, nearest_depth) && nearest_depth <= depthAt(ray, s_enter / s_out);
+        }
+      }
+      if (++x > last.x) {
+        x = first.x;
+        ++y;
+      }
     }
+    if (!candidate) break;
+    ImpostorHit hit = castImpostor(ray, scale, inst.position_phase.w);
+    if (!hit.hit) continue;
+    vec3 color = shadeImpostor(ray, hit, inst.rotation, scale, index + 1u);
+    atomicMax(nearest[pixel], nearestHitWord(depthAt(ray, hit.t), packUnorm4x8(vec4(color, 1.0))));
   }
 }

@@ -34,15 +34,22 @@ struct FrameUniforms {
 };
 
 // Per pack, push constant: 112 bytes.
+// The w of box_min, box_size and cube_scale are the centre (model units) of the sphere around what
+// the representation holds (core/volume_sphere.h), tiles.w its radius (packVolumeSphere).
 struct PackConstants {
-  vec4 box_min;      // xyz box minimum (model units)
-  vec4 box_size;     // xyz box extent (model units)
+  vec4 box_min;      // xyz box minimum (model units); w the volume sphere's centre x
+  vec4 box_size;     // xyz box extent (model units); w its centre y
   vec4 albedo;       // rgb tint multiplied with the baked albedo; a unused
   ivec4 layer_info;  // x planar bake axis (0..2), y layers per texel, z frame count (1 = still)
   vec4 cube_centre;  // xyz cube centre in box coordinates; w frames per second (whole number)
-  vec4 cube_scale;   // xyz box size / bounding radius (box coordinates to cube space)
-  vec4 tiles;        // animation atlas: x columns, y tile resolution (texels), z gutter (texels)
+  vec4 cube_scale;   // xyz box size / bounding radius (box coordinates to cube space); w its centre z
+  vec4 tiles;        // animation atlas: x columns, y tile resolution (texels), z gutter (texels); w its radius
 };
+
+// The volume sphere of a pack's constants: xyz centre, w radius (model units).
+BC_INLINE vec4 packVolumeSphere(PackConstants c) {
+  return vec4(c.box_min.w, c.box_size.w, c.cube_scale.w, c.tiles.w);
+}
 
 // Per draw of a polygon mesh, push constant: 80 bytes.
 struct MeshConstants {

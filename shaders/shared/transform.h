@@ -22,6 +22,13 @@ BC_INLINE vec3 worldToBox(vec3 p, vec3 position, vec4 rotation, vec3 scale, vec3
   return (model - box_min) / box_size;
 }
 
+// A world direction in the box coordinates of an instance (worldToBox's linear part). Taken as
+// worldToBox(eye + d) - worldToBox(eye) it loses the digits eye + d rounds off: a pixel's ray
+// from an eye thousands of units away would point a pixel astray.
+BC_INLINE vec3 directionToBox(vec3 d, vec4 rotation, vec3 scale, vec3 box_size) {
+  return rotateByQuat(conjugateQuat(rotation), d) / scale / box_size;
+}
+
 // Model-space normal to world space under rotation and non-uniform scale (inverse transpose).
 BC_INLINE vec3 normalToWorld(vec3 n, vec4 rotation, vec3 scale) {
   return normalize(rotateByQuat(rotation, n / scale));

@@ -25,6 +25,7 @@ struct Frame {
   std::vector<float> depth;
   uint64_t marched = 0;
   size_t small = 0;  // instances the small-instance pass ray-cast
+  size_t tiled = 0;  // instances the tiled pass ray-cast
 };
 
 // An nx x ny x nz grid of asteroids, centred on the z axis, spaced closer than their size, each
@@ -73,10 +74,11 @@ class NearestHit : public ::testing::Test {
   static void TearDownTestSuite() { delete pack_; }
 
   // batches < 0: the reference (gl_FragDepth, one batch: every fragment marches). small_radius_px:
-  // the small-instance pass's bound (runtime/small_instances.h; 0 draws every instance as a box).
+  // the small-instance pass's bound (runtime/small_instances.h; 0: none). tiles: the rest the near
+  // plane leaves whole to the tiled pass (runtime/tiled_instances.h), else drawn as boxes.
   Frame render(VulkanContext& ctx, const Camera& camera, int batches,
                float small_radius_px = kSmallInstanceRadiusPixels,
-               const std::vector<shader::InstanceData>& instances = asteroidBlock()) {
+               const std::vector<shader::InstanceData>& instances = asteroidBlock(), bool tiles = false) {
     // Linear + binary 10 + 8, which the tolerance below is derived from: the sample count of the
     // texel search follows the segment's length, which the two paths compute a rounding apart, so
     // its hits may sit a whole refined bracket apart. The corpus test (test_real_meshes.cpp) holds
@@ -92,6 +94,7 @@ class NearestHit : public ::testing::Test {
     renderer.addPack(*pack_, glm::vec3(1.0f, 0.8f, 0.6f));
     renderer.setOcclusionBatches(std::max(batches, 0));
     renderer.setSmallInstanceRadius(small_radius_px);
+    renderer.setTiledPass(tiles);
     const uint32_t sphere = renderer.addMesh(makeSphere(1.0f, 48));
     FrameInput frame;
     frame.camera = camera;
@@ -107,7 +110,7 @@ class NearestHit : public ::testing::Test {
     renderer.render(frame);
     EXPECT_EQ(renderer.nearestHitLastFrame(), batches >= 0);
     return {renderer.readColor(), renderer.readViewDepth(), renderer.lastShadedFragments(),
-            renderer.lastSmallInstances()};
+            renderer.lastSmallInstances(), renderer.lastTiledInstances()};
   }
 
   struct Differences {
@@ -147,11 +150,11 @@ class NearestHit : public ::testing::Test {
     EXPECT_EQ(d.color, 0u) << what;
   }
 
-  // The small-instance pass finds each pixel's ray from the pixel centre where the box pass takes
-  // the rasteriser's interpolation: the rays differ by a rounding, and the hits of a few pixels with
+  // The compute passes find each pixel's ray from the pixel centre where the box pass takes the
+  // rasteriser's interpolation: the rays differ by a rounding, and the hits of a pixel or two with
   // them (a silhouette texel either side, a normal a texel over). Pixels whose depth differs beyond
   // expectSame's tolerance or whose colour differs by more than 8 levels must stay under
-  // max_fraction of the covered pixels.
+  // max_fraction of the covered pixels (measured: none, or one, of 20,000-30,000).
   static void expectClose(const Frame& got, const Frame& want, const std::string& what, double max_fraction) {
     const Differences d = differences(got, want, depthTolerance(), 8, 3);
     std::printf("%s: %zu covered, depth differs at %zu, colour at %zu\n", what.c_str(), d.covered, d.depth, d.color);
@@ -211,8 +214,26 @@ TEST_F(NearestHit, TheSmallInstancePassGivesTheFrameOfTheBoxes) {
   const Frame small = render(ctx, far_away, 0, 8.0f, field);
   EXPECT_GT(small.small, field.size() * 7 / 10) << "nearly every asteroid is a few pixels across";
   expectClose(boxes, reference, "far away, boxes", 0.001);
-  expectClose(small, reference, "far away, small instances", 0.002);
-  expectClose(small, boxes, "far away, small instances against boxes", 0.002);
+  expectClose(small, reference, "far away, small instances", 0.0002);
+  expectClose(small, boxes, "far away, small instances against boxes", 0.0002);
+  // Through a telescope: the same sizes on screen, the eye nine thousand radii from the volume
+  // spheres the pass tests rays against, which a careless quadratic gets wrong. What is covered is
+  // what counts here (a pixel centre's hit may be one asteroid or its neighbour).
+  Camera farther = far_away;
+  farther.eye = {150.0f, 300.0f, 9000.0f};
+  farther.fov_y_degrees = 0.85f;
+  farther.near_plane = 4.0f;
+  const Frame speck_reference = render(ctx, farther, -1, 0.0f, field);
+  const Frame specks = render(ctx, farther, 0, 8.0f, field);
+  EXPECT_EQ(specks.small, field.size()) << "every asteroid is a speck";
+  size_t covered = 0, either = 0;
+  for (size_t i = 0; i < specks.depth.size(); ++i) {
+    covered += std::isfinite(speck_reference.depth[i]);
+    either += std::isfinite(speck_reference.depth[i]) != std::isfinite(specks.depth[i]);
+  }
+  std::printf("farther, specks: %zu covered, %zu covered by one only\n", covered, either);
+  EXPECT_GT(covered, 800u);
+  EXPECT_LE(double(either), 0.0005 * double(covered));
 
   // The block, close: the nearer part as boxes, the rest small; and with every instance small that
   // the near plane leaves whole, from an eye among them (the boxes it cuts stay boxes).
@@ -221,13 +242,62 @@ TEST_F(NearestHit, TheSmallInstancePassGivesTheFrameOfTheBoxes) {
   const Frame mixed = render(ctx, outside, 0, 35.0f);
   EXPECT_GT(mixed.small, 20u);
   EXPECT_LT(mixed.small, 100u);
-  expectClose(mixed, block_reference, "block, mixed", 0.002);
+  expectClose(mixed, block_reference, "block, mixed", 0.0002);
   const Camera inside = blockFromInside();
   const Frame inside_reference = render(ctx, inside, -1, 0.0f);
   const Frame inside_small = render(ctx, inside, 4, 1000.0f);
   EXPECT_GT(inside_small.small, 20u);
   EXPECT_LT(inside_small.small, 108u) << "the boxes the near plane cuts";
-  expectClose(inside_small, inside_reference, "inside, all small that the near plane leaves whole", 0.002);
+  expectClose(inside_small, inside_reference, "inside, all small that the near plane leaves whole", 0.0002);
+  EXPECT_EQ(ctx.validationErrors(), 0u);
+}
+
+// The tiled pass (a compute pass that bins instances into screen tiles and ray-casts each tile's
+// pixels through its list, near to far) gives the frame of drawing them as boxes and of the
+// reference: the block from outside, every instance tiled or with the small-instance pass beside
+// it; an eye among the boxes (the ones the near plane cuts stay boxes, drawn first); the far field,
+// with the small instances around the tiled ones. Hidden instances skip their march.
+TEST_F(NearestHit, TheTiledPassGivesTheFrameOfTheBoxes) {
+  ContextOptions options;
+  options.validation = true;
+  VulkanContext ctx(options);
+  const std::vector<shader::InstanceData> block = asteroidBlock();
+  const Camera outside = blockFromOutside();
+  const Frame reference = render(ctx, outside, -1, 0.0f);
+  const Frame boxes = render(ctx, outside, 0, 0.0f);
+  const Frame tiled = render(ctx, outside, 0, 0.0f, block, true);
+  EXPECT_EQ(boxes.tiled, 0u);
+  EXPECT_GT(tiled.tiled, block.size() * 9 / 10) << "the block lies wholly in front of the near plane";
+  EXPECT_EQ(tiled.small, 0u);
+  expectClose(tiled, reference, "outside, all tiled", 0.0002);
+  expectClose(tiled, boxes, "outside, all tiled against boxes", 0.0002);
+  EXPECT_LT(tiled.marched * 3, reference.marched) << "hidden instances should skip the march";
+  const Frame both = render(ctx, outside, 0, 35.0f, block, true);
+  EXPECT_GT(both.small, 20u);
+  EXPECT_GT(both.tiled, 20u);
+  expectClose(both, reference, "outside, tiled and small", 0.0002);
+
+  const Camera inside = blockFromInside();
+  const Frame inside_reference = render(ctx, inside, -1, 0.0f);
+  const Frame inside_tiled = render(ctx, inside, 0, 0.0f, block, true);
+  EXPECT_GT(inside_tiled.tiled, 20u);
+  EXPECT_LT(inside_tiled.tiled, 108u) << "the boxes the near plane cuts";
+  expectClose(inside_tiled, inside_reference, "inside, tiled but what the near plane cuts", 0.0002);
+
+  const std::vector<shader::InstanceData> field = asteroidGrid(40, 30, 2);
+  Camera far_away;
+  far_away.eye = {1.0f, 2.0f, 60.0f};
+  far_away.target = {0.0f, 0.0f, -1.0f};
+  far_away.near_plane = 0.05f;
+  const Frame field_reference = render(ctx, far_away, -1, 0.0f, field);
+  const Frame field_tiled = render(ctx, far_away, 0, 0.0f, field, true);
+  EXPECT_EQ(field_tiled.tiled, field.size());
+  expectClose(field_tiled, field_reference, "far away, all tiled", 0.0002);
+  const Frame field_both = render(ctx, far_away, 0, 7.0f, field, true);
+  std::printf("far away, tiled and small: %zu small, %zu tiled\n", field_both.small, field_both.tiled);
+  EXPECT_GT(field_both.small, 100u);
+  EXPECT_GT(field_both.tiled, 100u);
+  expectClose(field_both, field_reference, "far away, tiled and small", 0.0002);
   EXPECT_EQ(ctx.validationErrors(), 0u);
 }
 

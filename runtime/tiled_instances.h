@@ -1,0 +1,60 @@
+// The tiled pass: instances wholly in front of the near plane, and larger than the small-instance
+// pass takes (runtime/small_instances.h), are ray-cast by a compute pass in screen tiles
+// (shaders/impostor_tiles.comp) straight into the nearest-hit buffer, instead of being drawn as
+// boxes. lavapipe shades a box's vertices and sets up its triangles on one thread, and runs a
+// fragment's whole march code for every 4 x 4 block a box touches; here the CPU bins instances into
+// tiles and each pixel walks its tile's list near to far, marching only the boxes it crosses in
+// front of the hit in hand, and shading only the nearest hit.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
+
+#include "gpu_types.h"
+#include "runtime/camera.h"
+#include "runtime/gpu_assets.h"
+#include "runtime/pipelines.h"
+
+namespace boxcast {
+
+inline constexpr uint32_t kTilePixels = 8;  // impostor_tiles.comp's workgroup: a tile's pixels
+
+// Instances binned into tiles, uploaded as they are. Per pack, per tile that any of its instances
+// may cover: three words, the tile (x | y << 16) and the word range of its entries. Per entry four
+// words: the instance, the nearest its box can be (reversed-Z depth bits; a list runs from the
+// nearest, so nothing after an entry is nearer), and the pixels its box's projection may cover
+// (x0 | x1 << 16, y0 | y1 << 16, inclusive).
+// What binning takes of an instance: its pixels and how near it can be.
+struct TileFootprint {
+  glm::ivec2 first, last;  // pixel centres the box's projection may cover, inclusive (last < first: none)
+  float nearest;           // reversed-Z depth of the box's nearest corner
+};
+
+struct TileBins {
+  std::vector<uint32_t> words;  // the first word_count are this frame's
+  size_t word_count = 0;
+  std::vector<uint32_t> packs;  // per pack that has tiles: the pack, its first tile's word, its tile count
+  size_t entries = 0;           // tile entries in all (statistics)
+  // Kept from frame to frame so that binning allocates nothing once warm.
+  std::vector<uint32_t> cursor, keys, slots, key_scratch, slot_scratch;
+  std::vector<TileFootprint> footprints;
+};
+
+// Bins the instances order[offsets[p], offsets[p + 1]) of each pack p, near to far, into tiles of
+// kTilePixels square: each into every tile its box's projection touches. Every instance must lie
+// wholly in front of the near plane (its bounding sphere: splitSmallInstances sees to it).
+void binTiledInstances(const shader::InstanceData* instances, std::span<const uint32_t> order,
+                       std::span<const uint32_t> offsets, std::span<const GpuPack> packs, const Camera& camera,
+                       uint32_t width_px, uint32_t height_px, TileBins& out);
+
+// Records the tiled pass after the box pass: one dispatch per pack, a workgroup per tile, reading
+// the bins from word `word_base` of the uploaded draw-order buffer. frame_set: descriptor set 0.
+void recordTiledInstances(VkCommandBuffer cmd, Pipelines& pipelines, const ImpostorVariant& variant,
+                          VkDescriptorSet frame_set, std::span<const GpuPack> packs, const TileBins& bins,
+                          uint32_t word_base);
+
+}  // namespace boxcast
