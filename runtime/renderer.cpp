@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <cstring>
 
 #include "bindings.h"
@@ -431,6 +432,7 @@ void Renderer::planShadows(const ImpostorList& list, const FrameInput& frame, sh
 void Renderer::render(const FrameInput& frame,
                       const std::function<void(VkCommandBuffer, const GpuImage&)>& after,
                       std::span<const VkSemaphore> wait, std::span<const VkSemaphore> signal) {
+  const auto started = std::chrono::steady_clock::now();
   near_plane_ = frame.camera.near_plane;
   shader::FrameUniforms uniforms = makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
   ImpostorList list = impostorList(frame);
@@ -469,6 +471,8 @@ void Renderer::render(const FrameInput& frame,
     uploadImpostors(list, frame.ordered ? frame.ordered->instances_version : 0);
   }
 
+  // The CPU's part before the GPU starts: the split, the bins, the uploads (and the shadow plan).
+  times_.cpu_prepare_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   VkCommandBuffer cmd = beginFrame(frame_);
   if (variant_.count_fragments) resetCounters(cmd, counters_);
   writeTimestamp(frame_, 0);

@@ -55,6 +55,7 @@ struct PassTimes {
   double tiled_ms = 0.0;     // the tiled pass
   double small_ms = 0.0;     // the small-instance pass and the nearest-hit resolve
   double total_ms = 0.0;
+  double cpu_prepare_ms = 0.0;  // CPU, before the GPU's part: splitting, binning, uploading
 };
 
 struct ColorImage {

@@ -242,7 +242,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
 
   simulate(0.0, frame);
   renderer.render(frame);  // warm-up: the first draw of a pipeline compiles it
-  std::vector<double> frame_ms, mesh_ms, impostor_ms, box_ms, tiled_ms, small_ms, shadow_ms;
+  std::vector<double> frame_ms, mesh_ms, impostor_ms, box_ms, tiled_ms, small_ms, shadow_ms, prepare_ms;
   frame_ms.reserve(size_t(o.frames)), mesh_ms.reserve(size_t(o.frames)), impostor_ms.reserve(size_t(o.frames));
   visibility_ms.reserve(size_t(o.frames) + 1);
   // Memory over a long run: resident size once the first tenth of the frames has warmed every
@@ -260,6 +260,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     impostor_ms.push_back(t.impostor_ms);
     box_ms.push_back(t.box_ms);
     tiled_ms.push_back(t.tiled_ms);
+    prepare_ms.push_back(t.cpu_prepare_ms);
     small_ms.push_back(t.small_ms);
     shadow_ms.push_back(t.shadow_ms);
     const bool every_frame = o.out.find('%') != std::string::npos;
@@ -305,6 +306,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     s["tiled_instances"] = renderer.lastTiledInstances();  // ray-cast by the tiled pass
     s["tile_entries"] = renderer.lastTileEntries();
     s["cpu_visibility_ms"] = median(visibility_ms);
+    s["cpu_prepare_ms"] = median(prepare_ms);  // the renderer's CPU part: split, tile bins, uploads
     s["cpu_simulation_ms"] = median(simulation_ms);
     s["covered_pixels"] = coveredPixels(renderer.readViewDepth());
     if (o.count_fragments) s["shaded_fragments"] = renderer.lastShadedFragments();

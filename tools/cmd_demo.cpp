@@ -18,7 +18,8 @@ namespace {
 
 struct DemoOptions {
   std::string scene = "asteroid-ring";
-  int instances = 10000;
+  // The paper's scene: its frame costs under half a second here (README, "Results").
+  int instances = 250000;
   int boids = 10000;
   double predator_at = -1.0;
   uint32_t seed = 1;
@@ -136,7 +137,7 @@ Runner addDemoCommand(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand("demo", "run a demo scene (default asteroid-ring)");
   cmd->add_option("scene", o->scene, "asteroid-ring, flock or crystals");
-  o->instances_flag = cmd->add_option("--instances", o->instances, "asteroid-ring: number of asteroids");
+  o->instances_flag = cmd->add_option("--instances", o->instances, "asteroid-ring: number of asteroids (default 250000)");
   o->boids_flag = cmd->add_option("--boids", o->boids, "flock: number of fish (default 10000)");
   o->predator_flag = cmd->add_option("--predator-at", o->predator_at, "flock, headless: release the predator at this time (s)");
   cmd->add_option("--seed", o->seed, "flock: random seed");
