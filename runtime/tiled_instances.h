@@ -1,10 +1,10 @@
 // The tiled pass: instances wholly in front of the near plane, and larger than the small-instance
 // pass takes (runtime/small_instances.h), are ray-cast by a compute pass in screen tiles
 // (shaders/impostor_tiles.comp) straight into the nearest-hit buffer, instead of being drawn as
-// boxes. lavapipe shades a box's vertices and sets up its triangles on one thread, and runs a
-// fragment's whole march code for every 4 x 4 block a box touches; here the CPU bins instances into
-// tiles and each pixel walks its tile's list near to far, marching only the boxes it crosses in
-// front of the hit in hand, and shading only the nearest hit.
+// boxes. lavapipe shades a box's vertices and sets up its triangles on one thread, and runs the
+// fragment shader's whole code for every block of pixels a box touches; here the CPU bins instances
+// into tiles and each pixel walks its tile's list near to far, marching only the instances it
+// crosses in front of the hit in hand, and shading only the nearest hit.
 #pragma once
 
 #include <cstdint>
@@ -23,17 +23,17 @@ namespace boxcast {
 
 inline constexpr uint32_t kTilePixels = 8;  // impostor_tiles.comp's workgroup: a tile's pixels
 
-// Instances binned into tiles, uploaded as they are. Per pack, per tile that any of its instances
-// may cover: three words, the tile (x | y << 16) and the word range of its entries. Per entry four
-// words: the instance, the nearest its box can be (reversed-Z depth bits; a list runs from the
-// nearest, so nothing after an entry is nearer), and the pixels its box's projection may cover
-// (x0 | x1 << 16, y0 | y1 << 16, inclusive).
-// What binning takes of an instance: its pixels and how near it can be.
+// What binning takes of an instance: its pixels and how near a hit on it can be.
 struct TileFootprint {
-  glm::ivec2 first, last;  // pixel centres the box's projection may cover, inclusive (last < first: none)
-  float nearest;           // reversed-Z depth of the box's nearest corner
+  glm::ivec2 first, last;  // pixel centres it may cover, inclusive (last < first: none)
+  float nearest;           // reversed-Z depth: its box's nearest corner, or its volume sphere's front
 };
 
+// Instances binned into tiles, uploaded as they are. Per pack, per tile that any of its instances
+// may cover: three words, the tile (x | y << 16) and the word range of its entries. Per entry four
+// words: the instance, the nearest a hit on it can be (reversed-Z depth bits; a list runs from the
+// nearest, so nothing after an entry is nearer), and the pixels it may cover (x0 | x1 << 16,
+// y0 | y1 << 16, inclusive).
 struct TileBins {
   std::vector<uint32_t> words;  // the first word_count are this frame's
   size_t word_count = 0;
@@ -44,8 +44,9 @@ struct TileBins {
   std::vector<TileFootprint> footprints;
 };
 
-// Bins the instances order[offsets[p], offsets[p + 1]) of each pack p, near to far, into tiles of
-// kTilePixels square: each into every tile its box's projection touches. Every instance must lie
+// Bins the instances order[offsets[p], offsets[p + 1]) of each pack p into tiles of kTilePixels
+// square: each into every tile its footprint touches (its box's projection, within its volume
+// sphere's: core/volume_sphere.h), each tile's list sorted near to far. Every instance must lie
 // wholly in front of the near plane (its bounding sphere: splitSmallInstances sees to it).
 void binTiledInstances(const shader::InstanceData* instances, std::span<const uint32_t> order,
                        std::span<const uint32_t> offsets, std::span<const GpuPack> packs, const Camera& camera,
