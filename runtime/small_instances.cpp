@@ -9,8 +9,6 @@
 namespace boxcast {
 namespace {
 
-// Workgroups per row of a dispatch (impostor_small.comp, kGroupsPerRow): the rest go in rows.
-constexpr uint32_t kGroupsPerRow = 32768;
 constexpr uint32_t kInstancesPerGroup = 64;  // impostor_small.comp: one invocation per instance
 // Batches: one per kInstancesPerBatch small instances, at most kMaxBatches.
 constexpr size_t kInstancesPerBatch = 16384, kMaxBatches = 16;
@@ -53,6 +51,19 @@ void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* 
   }
 }
 
+void dispatchImpostorPass(VkCommandBuffer cmd, Pipelines& pipelines, VkPipeline pipeline, const GpuPack& pack,
+                          glm::uvec4 span, uint32_t groups) {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 1, 1, &pack.descriptors, 0, nullptr);
+  struct {
+    shader::PackConstants pack;
+    glm::uvec4 span;
+  } push{pack.constants, span};
+  static_assert(sizeof(push) == kPackPushBytes);
+  vkCmdPushConstants(cmd, pipelines.layout(), kPushStages, 0, sizeof(push), &push);
+  vkCmdDispatch(cmd, std::min(groups, kComputeGroupsPerRow), (groups + kComputeGroupsPerRow - 1) / kComputeGroupsPerRow, 1);
+}
+
 void recordSmallInstances(VkCommandBuffer cmd, Pipelines& pipelines, const ImpostorVariant& variant,
                           VkDescriptorSet frame_set, std::span<const GpuPack> packs, const InstanceSplit& split,
                           uint32_t draw_slot_base) {
@@ -76,20 +87,10 @@ void recordSmallInstances(VkCommandBuffer cmd, Pipelines& pipelines, const Impos
       const uint32_t first = uint32_t(begin + (end - begin) * b / batches);
       const uint32_t count = uint32_t(begin + (end - begin) * (b + 1) / batches) - first;
       if (count == 0) continue;
-      const GpuPack& pack = packs[p];
-      ImpostorVariant v = packVariant(variant, pack);
+      ImpostorVariant v = packVariant(variant, packs[p]);
       v.nearest_hit = true;
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.impostorSmall(v));
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 1, 1, &pack.descriptors, 0,
-                              nullptr);
-      struct {
-        shader::PackConstants pack;
-        glm::uvec4 span;
-      } push{pack.constants, glm::uvec4(draw_slot_base + first, count, 0, 0)};
-      static_assert(sizeof(push) == kPackPushBytes);
-      vkCmdPushConstants(cmd, pipelines.layout(), kPushStages, 0, sizeof(push), &push);
-      const uint32_t groups = (count + kInstancesPerGroup - 1) / kInstancesPerGroup;
-      vkCmdDispatch(cmd, std::min(groups, kGroupsPerRow), (groups + kGroupsPerRow - 1) / kGroupsPerRow, 1);
+      dispatchImpostorPass(cmd, pipelines, pipelines.impostorSmall(v), packs[p], glm::uvec4(draw_slot_base + first, count, 0, 0),
+                           (count + kInstancesPerGroup - 1) / kInstancesPerGroup);
     }
   }
   // The resolve reads what this pass wrote.

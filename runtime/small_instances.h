@@ -57,6 +57,13 @@ void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* 
                          const Camera& camera, uint32_t height_px, float max_radius_px, bool tiles,
                          InstanceSplit& out);
 
+// One dispatch of an impostor compute pass over `pack`: `pipeline` (a variant of the pack's), its
+// descriptors as set 1, its constants and `span` pushed (impostor_common.glsl, PackBlock), and
+// `groups` workgroups in rows of kComputeGroupsPerRow (a dispatch's x is limited).
+inline constexpr uint32_t kComputeGroupsPerRow = 32768;  // impostor_small.comp, impostor_tiles.comp
+void dispatchImpostorPass(VkCommandBuffer cmd, Pipelines& pipelines, VkPipeline pipeline, const GpuPack& pack,
+                          glm::uvec4 span, uint32_t groups);
+
 // Records the small-instance pass between the box pass and the nearest-hit resolve: one dispatch
 // per pack over its slots of the draw order, which start at draw_slot_base in the uploaded order
 // buffer. frame_set: descriptor set 0 (frame, instances, draw order, nearest-hit buffer).

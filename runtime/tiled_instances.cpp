@@ -22,9 +22,6 @@ glm::vec2 tangentSlopes(float x, float z, float r) {
   return {(x * z - r * root) / den, (x * z + r * root) / den};
 }
 
-// Workgroups per row of a dispatch (impostor_tiles.comp, kGroupsPerRow): the rest go in rows.
-constexpr uint32_t kGroupsPerRow = 32768;
-
 // Words per tile entry (impostor_tiles.comp): the instance, the nearest a hit on it can be, and
 // the pixel rectangle it may cover (x0 | x1 << 16, y0 | y1 << 16).
 constexpr uint32_t kEntryWords = 4;
@@ -209,19 +206,10 @@ void recordTiledInstances(VkCommandBuffer cmd, Pipelines& pipelines, const Impos
       memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, kStorage);
     first_dispatch = false;
-    const GpuPack& pack = packs[p];
-    ImpostorVariant v = packVariant(variant, pack);
+    ImpostorVariant v = packVariant(variant, packs[p]);
     v.nearest_hit = true;
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.impostorTiles(v));
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines.layout(), 1, 1, &pack.descriptors, 0,
-                            nullptr);
-    struct {
-      shader::PackConstants pack;
-      glm::uvec4 span;
-    } push{pack.constants, glm::uvec4(bins.packs[g + 1], tiles, word_base, 0)};
-    static_assert(sizeof(push) == kPackPushBytes);
-    vkCmdPushConstants(cmd, pipelines.layout(), kPushStages, 0, sizeof(push), &push);
-    vkCmdDispatch(cmd, std::min(tiles, kGroupsPerRow), (tiles + kGroupsPerRow - 1) / kGroupsPerRow, 1);
+    dispatchImpostorPass(cmd, pipelines, pipelines.impostorTiles(v), packs[p], glm::uvec4(bins.packs[g + 1], tiles, word_base, 0),
+                         tiles);
   }
   // The small-instance pass and the resolve read what this pass wrote.
   memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,

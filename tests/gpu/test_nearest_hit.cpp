@@ -55,6 +55,14 @@ Camera blockFromOutside() {
   c.near_plane = 0.05f;
   return c;
 }
+// asteroidGrid(40, 30, 2) seen from afar: each asteroid a few pixels across.
+Camera fieldFromAfar() {
+  Camera c;
+  c.eye = {1.0f, 2.0f, 60.0f};
+  c.target = {0.0f, 0.0f, -1.0f};
+  c.near_plane = 0.05f;
+  return c;
+}
 Camera blockFromInside() {
   Camera c;
   c.eye = {0.75f, 0.75f, 0.4f};
@@ -204,10 +212,7 @@ TEST_F(NearestHit, TheSmallInstancePassGivesTheFrameOfTheBoxes) {
   VulkanContext ctx(options);
   // A field of 40 x 30 x 2 asteroids seen from afar: each a few pixels across.
   const std::vector<shader::InstanceData> field = asteroidGrid(40, 30, 2);
-  Camera far_away;
-  far_away.eye = {1.0f, 2.0f, 60.0f};
-  far_away.target = {0.0f, 0.0f, -1.0f};
-  far_away.near_plane = 0.05f;
+  const Camera far_away = fieldFromAfar();
   const Frame reference = render(ctx, far_away, -1, 0.0f, field);
   const Frame boxes = render(ctx, far_away, 0, 0.0f, field);
   EXPECT_EQ(boxes.small, 0u);
@@ -285,10 +290,7 @@ TEST_F(NearestHit, TheTiledPassGivesTheFrameOfTheBoxes) {
   expectClose(inside_tiled, inside_reference, "inside, tiled but what the near plane cuts", 0.0002);
 
   const std::vector<shader::InstanceData> field = asteroidGrid(40, 30, 2);
-  Camera far_away;
-  far_away.eye = {1.0f, 2.0f, 60.0f};
-  far_away.target = {0.0f, 0.0f, -1.0f};
-  far_away.near_plane = 0.05f;
+  const Camera far_away = fieldFromAfar();
   const Frame field_reference = render(ctx, far_away, -1, 0.0f, field);
   const Frame field_tiled = render(ctx, far_away, 0, 0.0f, field, true);
   EXPECT_EQ(field_tiled.tiled, field.size());
