@@ -1,6 +1,6 @@
-// Overdraw: a block of heavily overlapping impostors, drawn with exact depth output (the
-// nearest-hit buffer, or gl_FragDepth in one batch or in occlusion batches) and without depth
-// output (early-z on the box faces), alternating in one run so the ratio is fair on a shared
+// Overdraw: a block of heavily overlapping impostors, drawn with exact depth output (the tiled
+// pass, the nearest-hit buffer's boxes in batches, or gl_FragDepth in one batch or in occlusion
+// batches) and without depth output (early-z on the box faces), alternating in one run so the ratio is fair on a shared
 // machine. Prints frame medians, the ratio to the
 // no-depth baseline, and the fragments that marched per covered pixel (counting variant).
 #include <unistd.h>
@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include "baker/bake_pack.h"
 #include "core/median.h"
@@ -25,6 +26,7 @@ struct Variant {
   bool write_depth;
   bool nearest_hit;
   int batches;
+  bool tiles = false;  // the tiled pass (the renderer's default for crowds); else boxes in batches
 
   ImpostorVariant impostor() const {
     ImpostorVariant iv;
@@ -73,7 +75,8 @@ int main(int argc, char** argv) {
   ContextOptions options;
   VulkanContext ctx(options);
   const Variant variants[] = {
-      {"no depth output (baseline)", false, false, 1}, {"nearest-hit, auto batches", true, true, 0},
+      {"no depth output (baseline)", false, false, 1}, {"tiled pass (the default)", true, true, 0, true},
+      {"nearest-hit, auto batches", true, true, 0},
       {"nearest-hit, 1 batch", true, true, 1},         {"nearest-hit, 4 batches", true, true, 4},
       {"nearest-hit, 8 batches", true, true, 8},       {"nearest-hit, 16 batches", true, true, 16},
       {"nearest-hit, 32 batches", true, true, 32},     {"nearest-hit, 64 batches", true, true, 64},
@@ -84,6 +87,7 @@ int main(int argc, char** argv) {
     renderers.push_back(std::make_unique<Renderer>(ctx, width, height, v.impostor()));
     renderers.back()->addPack(pack);
     renderers.back()->setOcclusionBatches(v.batches);
+    renderers.back()->setTiledPass(v.tiles);
   }
   VisibleSet visible;
   VisibilityScratch scratch;
@@ -116,11 +120,12 @@ int main(int argc, char** argv) {
     Renderer counting(ctx, width, height, iv);
     counting.addPack(pack);
     counting.setOcclusionBatches(variants[v].batches);
+    counting.setTiledPass(variants[v].tiles);
     counting.render(frame);
     const std::vector<float> depth = counting.readViewDepth();
     size_t covered = 0;
     for (float d : depth) covered += std::isfinite(d);
-    if (v == 8) reference = depth;
+    if (std::string(variants[v].name) == "gl_FragDepth, 1 batch") reference = depth;
     std::printf("  %-28s %8.1f ms  x%.2f of baseline  %.2f shaded fragments per covered pixel\n",
                 variants[v].name, median(ms[v]), median(ms[v]) / base,
                 double(counting.lastShadedFragments()) / double(std::max<size_t>(covered, 1)));
