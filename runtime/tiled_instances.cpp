@@ -7,7 +7,6 @@
 #include <utility>
 
 #include "runtime/small_instances.h"
-#include "runtime/visibility.h"
 #include "runtime/vk_resources.h"
 #include "transform.h"
 
