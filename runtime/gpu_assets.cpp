@@ -24,23 +24,32 @@ GpuImage sampledImage(const VulkanContext& ctx, uint32_t side, uint32_t layers, 
                      VK_IMAGE_ASPECT_COLOR_BIT, type, levels);
 }
 
+// The depth layers' texel format. Their values are half floats (halfQuantised: what the pack
+// stores and the CPU's searches sample), held as 32-bit floats because lavapipe filters those
+// faster: the search's every sample is a bilinear fetch of this image (docs/results/tiled_pass.md
+// measures the frames), for twice the memory.
+constexpr VkFormat kDepthFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+
+// Depth d rounded to half floats, as the pack holds it.
+glm::vec4 halfQuantised(glm::vec4 d) { return glm::unpackHalf4x16(glm::packHalf4x16(d)); }
+
 // Depth layers first..first+3 of each image in `images` (those past its count as empty, inverted
-// pairs (1, 0)), as half floats, one array layer per image.
+// pairs (1, 0)), half-quantised, one array layer per image.
 GpuImage uploadDepth(const VulkanContext& ctx, const std::vector<const PlanarLayers*>& images,
                      VkImageViewType type, int first = 0) {
   const uint32_t res = uint32_t(images[0]->resolution);
   const size_t texels = size_t(res) * res;
-  std::vector<uint64_t> half(texels * images.size());
+  std::vector<glm::vec4> depth(texels * images.size());
   for (size_t i = 0; i < images.size(); ++i) {
     const PlanarLayers& l = *images[i];
     for (size_t t = 0; t < texels; ++t) {
       glm::vec4 d(1.0f, 0.0f, 1.0f, 0.0f);
       for (int c = 0; c < 4 && first + c < l.layer_count; ++c) d[c] = l.depth[t * size_t(l.layer_count) + size_t(first + c)];
-      half[i * texels + t] = glm::packHalf4x16(d);
+      depth[i * texels + t] = halfQuantised(d);
     }
   }
-  GpuImage image = sampledImage(ctx, res, uint32_t(images.size()), VK_FORMAT_R16G16B16A16_SFLOAT, type);
-  uploadImage(ctx, image, half.data(), half.size() * sizeof(uint64_t));
+  GpuImage image = sampledImage(ctx, res, uint32_t(images.size()), kDepthFormat, type);
+  uploadImage(ctx, image, depth.data(), depth.size() * sizeof(glm::vec4));
   return image;
 }
 
@@ -51,35 +60,32 @@ GpuImage uploadDepth(const VulkanContext& ctx, const std::vector<const PlanarLay
 GpuImage uploadDepthWithPyramid(const VulkanContext& ctx, const PlanarLayers& layers, int first) {
   const uint32_t res = uint32_t(layers.resolution);
   const size_t texels = size_t(res) * res;
-  std::vector<uint64_t> half(texels);
-  std::vector<glm::vec4> sampled(texels);  // exactly what the GPU samples: half-quantised
+  std::vector<glm::vec4> all(texels);  // level 0: exactly what the CPU's searches sample
   for (size_t t = 0; t < texels; ++t) {
     glm::vec4 d(1.0f, 0.0f, 1.0f, 0.0f);
     for (int c = 0; c < 4 && first + c < layers.layer_count; ++c)
       d[c] = layers.depth[t * size_t(layers.layer_count) + size_t(first + c)];
-    half[t] = glm::packHalf4x16(d);
-    sampled[t] = glm::unpackHalf4x16(half[t]);
+    all[t] = halfQuantised(d);
   }
-  const shader::LayerPyramid pyramid = shader::buildLayerPyramid(int(res), int(res), sampled.data());
+  // The pyramid's bounds are half floats already (rounded outwards, cpu_layer_pyramid.h).
+  const shader::LayerPyramid pyramid = shader::buildLayerPyramid(int(res), int(res), all.data());
   const uint32_t levels = uint32_t(shader::pyramidLevels(pyramid));
   std::vector<VkBufferImageCopy> regions;
-  std::vector<uint64_t> all = half;
   for (uint32_t level = 0; level < levels; ++level) {
     const glm::ivec2 size = pyramid.sizes[level];
     VkBufferImageCopy region{};
     region.bufferOffset = 0;
     if (level > 0) {
-      region.bufferOffset = all.size() * sizeof(uint64_t);
-      for (const glm::vec4& b : pyramid.levels[level]) all.push_back(glm::packHalf4x16(b));
+      region.bufferOffset = all.size() * sizeof(glm::vec4);
+      all.insert(all.end(), pyramid.levels[level].begin(), pyramid.levels[level].end());
     }
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, 0, 1};
     region.imageExtent = {uint32_t(size.x), uint32_t(size.y), 1};
     regions.push_back(region);
   }
 
-  GpuImage img =
-      sampledImage(ctx, res, 1, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_VIEW_TYPE_2D, levels);
-  uploadImage(ctx, img, all.data(), all.size() * sizeof(uint64_t), regions);
+  GpuImage img = sampledImage(ctx, res, 1, kDepthFormat, VK_IMAGE_VIEW_TYPE_2D, levels);
+  uploadImage(ctx, img, all.data(), all.size() * sizeof(glm::vec4), regions);
   return img;
 }
 

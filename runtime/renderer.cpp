@@ -384,8 +384,8 @@ Renderer::ImpostorList Renderer::impostorList(const FrameInput& frame) {
 }
 
 void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_version) {
-  ensureCapacity(list.instance_count,
-                 list.draw_count + near_instances_.size() + split_.smallCount() + tile_bins_.word_count);
+  const uint32_t bins_base = tileBinsBase(uint32_t(list.draw_count + near_instances_.size() + split_.smallCount()));
+  ensureCapacity(list.instance_count, bins_base + tile_bins_.word_count);
   const bool unchanged = instances_version != 0 && list.instances == uploaded_instances_ &&
                          list.instance_count == uploaded_count_ && instances_version == uploaded_version_;
   // memcpy from a null pointer is undefined even for 0 bytes, and a frame of meshes only has no
@@ -406,7 +406,7 @@ void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_vers
   if (split_.smallCount() > 0)
     std::memcpy(small, split_.small_order.data(), split_.smallCount() * sizeof(uint32_t));
   if (!tile_bins_.packs.empty())
-    std::memcpy(small + split_.smallCount(), tile_bins_.words.data(), tile_bins_.word_count * sizeof(uint32_t));
+    std::memcpy(order + bins_base, tile_bins_.words.data(), tile_bins_.word_count * sizeof(uint32_t));
 }
 
 void Renderer::planShadows(const ImpostorList& list, const FrameInput& frame, shader::FrameUniforms& uniforms) {
@@ -521,7 +521,7 @@ void Renderer::render(const FrameInput& frame,
   const uint32_t small_base = list.draw_count + uint32_t(near_instances_.size());
   if (nearest)
     recordTiledInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, tile_bins_,
-                         small_base + uint32_t(split_.smallCount()));
+                         tileBinsBase(small_base + uint32_t(split_.smallCount())));
   writeTimestamp(frame_, 4);
   if (nearest && split_.smallCount() > 0) {
     nearest_hit_->recordTileDepth(cmd);

@@ -21,15 +21,35 @@ glm::vec2 tangentSlopes(float x, float z, float r) {
   return {(x * z - r * root) / den, (x * z + r * root) / den};
 }
 
-// Words per tile entry (impostor_tiles.comp): the instance, the nearest a hit on it can be, and
-// the pixel rectangle it may cover (x0 | x1 << 16, y0 | y1 << 16).
+// Words per tile entry (impostor_tiles.comp): the instance's ray record, the nearest a hit on it
+// can be, and the pixel rectangle it may cover (x0 | x1 << 16, y0 | y1 << 16).
 constexpr uint32_t kEntryWords = 4;
+// Words per ray record, four vec4 (writeRayRecord): the eye in box coordinates and the instance,
+// then the three rows of the view-to-box map. Records start on a vec4, for the shader's vector loads.
+constexpr uint32_t kRayRecordWords = 16;
+
+// The instance's ray record (kRayRecordWords, impostor_tiles.comp): the eye in box coordinates and
+// the linear map from a view-space direction to box coordinates, whose rows are the box's edges
+// (view space, `axes`, orthogonal: a rotation of a scaled box) over their squared lengths. So a
+// pixel's ray is in the box's frame after nine products, where the instance's quaternion and scale
+// took two rotations and four divisions per pixel and entry.
+void writeRayRecord(const glm::vec3& origin, const glm::vec3 (&axes)[3], uint32_t instance, uint32_t* record) {
+  float values[kRayRecordWords] = {};
+  for (int a = 0; a < 3; ++a) {
+    const glm::vec3 row = axes[a] / glm::dot(axes[a], axes[a]);
+    values[a] = -glm::dot(row, origin);
+    for (int c = 0; c < 3; ++c) values[4 * (a + 1) + c] = row[c];
+  }
+  std::memcpy(record, values, sizeof(values));
+  record[3] = instance;
+}
 
 // The pixels of an instance: its box's eight corners projected (every one in front of the eye, as
 // splitSmallInstances keeps only spheres wholly in front of the near plane), within its volume
 // sphere's projection.
 TileFootprint tileFootprint(const shader::InstanceData& inst, const GpuPack& pack, const glm::mat4& view,
-                            const glm::vec2& focal, const glm::vec2& size, float near_plane) {
+                            const glm::vec2& focal, const glm::vec2& size, float near_plane, uint32_t instance,
+                            uint32_t* ray_record) {
   const glm::vec3 scale(inst.scale_pack), box_min(pack.constants.box_min), box_size(pack.constants.box_size);
   const glm::mat3 view_rotation(view);
   const glm::vec3 origin =
@@ -40,6 +60,7 @@ TileFootprint tileFootprint(const shader::InstanceData& inst, const GpuPack& pac
     e[a] = scale[a] * box_size[a];
     axes[a] = view_rotation * shader::rotateByQuat(inst.rotation, e);
   }
+  writeRayRecord(origin, axes, instance, ray_record);
   glm::vec2 lo(INFINITY), hi(-INFINITY);
   float nearest_depth = INFINITY;  // view depth is linear, so a box's nearest point is a corner
   for (int c = 0; c < 8; ++c) {
@@ -121,11 +142,16 @@ void binTiledInstances(const shader::InstanceData* instances, std::span<const ui
     footprints.resize(end - begin);
     out.keys.resize(end - begin);
     out.slots.resize(end - begin);
+    // The pack's ray records first, one per instance, then its tiles' records and entries.
+    const uint32_t first_ray_record = uint32_t((out.word_count + 3) & ~size_t(3));
+    const size_t records_end = first_ray_record + size_t(kRayRecordWords) * (end - begin);
+    if (out.words.size() < records_end) out.words.resize(records_end);
     for (uint32_t i = begin; i < end; ++i) {
       // The draw order is by depth, so the instances are read at random: fetch ahead.
       if (i + 16 < end) __builtin_prefetch(&instances[order[i + 16]]);
       TileFootprint& f = footprints[i - begin];
-      f = tileFootprint(instances[order[i]], packs[p], view, focal, size, camera.near_plane);
+      uint32_t* ray_record = out.words.data() + first_ray_record + size_t(kRayRecordWords) * (i - begin);
+      f = tileFootprint(instances[order[i]], packs[p], view, focal, size, camera.near_plane, order[i], ray_record);
       // Near to far by the box's nearest corner: reversed-Z depths are >= 0, so their bits order as
       // they do, and the complement sorts the nearest first.
       uint32_t bits;
@@ -140,7 +166,7 @@ void binTiledInstances(const shader::InstanceData* instances, std::span<const ui
     radixSortPairs(out.keys, out.slots, out.key_scratch, out.slot_scratch);
     // Each tile's record, then its entries' words, in one array: the counts become cursors. The
     // array only grows, so a frame like the last writes it without clearing it first.
-    const uint32_t first_record = uint32_t(out.word_count);
+    const uint32_t first_record = uint32_t(records_end);
     uint32_t tiles = 0;
     size_t entries = 0;
     for (uint32_t count : cursor) {
@@ -171,7 +197,7 @@ void binTiledInstances(const shader::InstanceData* instances, std::span<const ui
       for (int y = f.first.y / int(kTilePixels); y <= f.last.y / int(kTilePixels) && f.first.x <= f.last.x; ++y)
         for (int x = f.first.x / int(kTilePixels); x <= f.last.x / int(kTilePixels); ++x) {
           uint32_t* entry = words + cursor[y * tiles_x + x];
-          entry[0] = order[slot];
+          entry[0] = first_ray_record + kRayRecordWords * (slot - begin);
           entry[1] = nearest;
           entry[2] = rect_x;
           entry[3] = rect_y;

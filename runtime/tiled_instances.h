@@ -29,9 +29,12 @@ struct TileFootprint {
   float nearest;           // reversed-Z depth: its box's nearest corner, or its volume sphere's front
 };
 
-// Instances binned into tiles, uploaded as they are. Per pack, per tile that any of its instances
-// may cover: three words, the tile (x | y << 16) and the word range of its entries. Per entry four
-// words: the instance, the nearest a hit on it can be (reversed-Z depth bits; a list runs from the
+// Instances binned into tiles, uploaded as they are. Per pack, from a vec4 on: per instance its ray
+// record, four vec4 (the eye in box coordinates, w the instance; the rows of the map from a
+// view-space direction to box coordinates), computed once here instead of at every pixel that
+// tests the instance; per tile that any of its instances may cover three words, the tile
+// (x | y << 16) and the word range of its entries. Per entry four words: its instance's ray
+// record (word), the nearest a hit on it can be (reversed-Z depth bits; a list runs from the
 // nearest, so nothing after an entry is nearer), and the pixels it may cover (x0 | x1 << 16,
 // y0 | y1 << 16, inclusive).
 struct TileBins {
@@ -43,6 +46,10 @@ struct TileBins {
   std::vector<uint32_t> cursor, keys, slots, key_scratch, slot_scratch;
   std::vector<TileFootprint> footprints;
 };
+
+// Where the bins go in the uploaded draw-order buffer after `words_before` words: on a vec4, as
+// their ray records are read as vectors.
+inline uint32_t tileBinsBase(uint32_t words_before) { return (words_before + 3u) & ~3u; }
 
 // Bins the instances order[offsets[p], offsets[p + 1]) of each pack p into tiles of kTilePixels
 // square: each into every tile its footprint touches (its box's projection, within its volume

@@ -61,6 +61,9 @@ void main() {
     back_world = frame.eye_world.xyz + t_exit * (in_world - frame.eye_world.xyz);
   }
   ImpostorRay ray = impostorRay(in_eye_box, back_box, back_world);
+  // Marched within the volume's sphere only, as the compute passes march their rays
+  // (impostorRayInSphere), so that every pass samples a ray alike; a ray that misses it leaves here.
+  if (!confineToVolumeSphere(ray, volumeSphereSpan(ray.eye_box, ray.back_box - ray.eye_box))) discard;
   // On lavapipe this test saves marches but hardly any time: a fragment costs about as much
   // whether it marches or leaves here (bench_overdraw: 2.6 instead of 29 marches per pixel, the
   // same frame time). What saves time is the early depth test, which rejects a fragment before

@@ -60,26 +60,34 @@ layout(push_constant) uniform PackBlock {
 };
 
 // The eye -> back-face segment a pixel's march runs along, in box and world coordinates, with the
-// near plane as a fraction of it (t_near) and the linear step count (fewer where the nearest-hit
-// pass cuts the segment).
+// near plane as a fraction of it (t_near), the part of it outside which nothing can be hit
+// (volume_span, fractions: the volume sphere's chord where the compute passes know it, else
+// wholeSpan(); the search skips the samples outside it, shared/volume_search.h) and the linear
+// step count (fewer where the nearest-hit pass cuts the segment).
 struct ImpostorRay {
   vec3 eye_box;
   vec3 back_box;
   vec3 back_world;
   float t_near;
+  vec2 volume_span;
   int linear_steps;
 };
 
-ImpostorRay impostorRay(vec3 eye_box, vec3 back_box, vec3 back_world) {
+// back_depth: the back-face point's view depth, where the caller has it.
+ImpostorRay impostorRayTo(vec3 eye_box, vec3 back_box, vec3 back_world, float back_depth) {
   ImpostorRay r;
   r.eye_box = eye_box;
   r.back_box = back_box;
   r.back_world = back_world;
   // View depth is linear in t along the segment.
-  float back_depth = -(frame.view * vec4(back_world, 1.0)).z;
   r.t_near = frame.viewport.z / max(back_depth, 1e-30);
+  r.volume_span = wholeSpan();
   r.linear_steps = kLinearSteps;
   return r;
+}
+
+ImpostorRay impostorRay(vec3 eye_box, vec3 back_box, vec3 back_world) {
+  return impostorRayTo(eye_box, back_box, back_world, -(frame.view * vec4(back_world, 1.0)).z);
 }
 
 // Reversed-Z depth of a point at fraction t of the segment.
@@ -95,9 +103,11 @@ float depthAt(ImpostorRay r, float t) {
 // whole segment would have put it (view depth is linear in t, so the nearest hit is at t_near /
 // depth). Adaptive counts depend on the segment's length and the skip walks its own way: those
 // march the whole segment. A stale nearest_depth only lets more through, never hides a hit.
-bool liveBeforeNearest(inout ImpostorRay r, float nearest_depth) {
-  float entry_t = impostorEntryT(r.eye_box, r.back_box, r.t_near);
-  bool live = entry_t < 1.0 && nearest_depth <= depthAt(r, entry_t);
+// entry_t: where marching starts (impostorEntryT), where the caller has it. The nearest a hit can
+// be is there, or where the volume's span starts if later.
+bool liveBeforeNearestFrom(inout ImpostorRay r, float entry_t, float nearest_depth) {
+  float nearest_t = max(entry_t, r.volume_span.x);
+  bool live = nearest_t < min(1.0, r.volume_span.y) && nearest_depth <= depthAt(r, nearest_t);
   bool fixed_count = kSearch == kSearchLinearBinary || kSearch == kSearchLinearSecant;
   float t_limit = nearest_depth > 0.0 ? r.t_near / nearest_depth : 2.0;
   if (fixed_count && live && t_limit < 1.0) {
@@ -108,28 +118,51 @@ bool liveBeforeNearest(inout ImpostorRay r, float nearest_depth) {
       r.back_box = mix(r.eye_box, r.back_box, t_cut);
       r.back_world = mix(frame.eye_world.xyz, r.back_world, t_cut);
       r.t_near /= t_cut;
+      r.volume_span /= t_cut;
       r.linear_steps = k;
     }
   }
   return live;
 }
 
-// Where the ray eye_box + s d_box (box coordinates) enters the pack's volume sphere
-// (core/volume_sphere.h) within [s_in, s_out]: false when it misses the sphere there, so that
-// nothing on it can be hit. The compute passes test it before they march.
-bool volumeSphereEntry(vec3 eye_box, vec3 d_box, float s_in, float s_out, out float s_enter) {
-  vec4 sphere = packVolumeSphere(pack);
-  vec3 o = pack.box_min.xyz + eye_box * pack.box_size.xyz - sphere.xyz;  // model units
-  vec3 d = d_box * pack.box_size.xyz;
-  // From the ray's closest approach to the centre, not from b^2 - ac: far from the eye (a tiny
-  // instance) that difference of two large numbers loses every digit ("Precision Improvements for
-  // Ray/Sphere Intersection", Ray Tracing Gems, ch. 7).
-  float a = dot(d, d), s_mid = -dot(o, d) / a;
-  vec3 closest = o + s_mid * d;
-  float h = sphere.w * sphere.w - dot(closest, closest);
-  float half_chord = sqrt(max(h, 0.0) / a);
-  s_enter = max(s_in, s_mid - half_chord);
-  return h >= 0.0 && s_enter <= min(s_out, s_mid + half_chord);
+bool liveBeforeNearest(inout ImpostorRay r, float nearest_depth) {
+  return liveBeforeNearestFrom(r, impostorEntryT(r.eye_box, r.back_box, r.t_near), nearest_depth);
+}
+
+// Where the ray eye_box + s d_box (box coordinates) enters and leaves the pack's volume sphere
+// (core/volume_sphere.h), as (s_enter, s_exit); s_enter > s_exit when it misses the sphere, so
+// that nothing on it can be hit.
+vec2 volumeSphereSpan(vec3 eye_box, vec3 d_box) {
+  return sphereSpan(eye_box, d_box, pack.box_min.xyz, pack.box_size.xyz, packVolumeSphere(pack));
+}
+
+// Confines the march to the volume's sphere (confineToSphere), whose chord on the segment is
+// `span` (fractions: volumeSphereSpan along back_box - eye_box). False when it misses the sphere.
+bool confineToVolumeSphere(inout ImpostorRay r, vec2 span) {
+  float end;
+  if (!confineToSphere(kSearch, span, end)) return false;
+  if (end < 1.0) {
+    r.back_box = mix(r.eye_box, r.back_box, end);
+    r.back_world = mix(frame.eye_world.xyz, r.back_world, end);
+    r.t_near /= end;
+  }
+  r.volume_span = span;
+  return true;
+}
+
+// The compute passes' ray, confined alike: eye_box + s d_box in box coordinates, eye + s dir in the
+// world (dir a pixel's view ray, so that s is its view depth), to s_out where it leaves the box,
+// crossing the volume's sphere between s = sphere.x and sphere.y (within the box, which the
+// caller has seen to). confineToSphere's rule written out in s: on lavapipe the tiled pass ran
+// markedly slower with the general form, for the same images (its code, not its samples;
+// docs/results/tiled_pass.md). s_end: where the segment ends.
+ImpostorRay impostorRayInSphere(vec3 eye_box, vec3 d_box, vec3 eye, vec3 dir, float s_out, vec2 sphere,
+                                out float s_end) {
+  bool cut = searchFollowsTexels(kSearch);
+  s_end = cut ? min(s_out, sphere.y) : s_out;
+  ImpostorRay r = impostorRayTo(eye_box, eye_box + s_end * d_box, eye + s_end * dir, s_end);
+  r.volume_span = cut ? vec2(sphere.x / s_end, 2.0) : sphere / s_out;
+  return r;
 }
 
 struct ImpostorHit {
@@ -153,9 +186,10 @@ vec4 animationTile(float phase) {
 // The search through the pack's layers (planar or cube map, 4 or 8 layers) along the box segment
 // a_box -> b_box from t_near on, in the animation tile `tile`: the view ray's, and the effects'
 // searches toward the light. box_world is the box's world extent per box axis; pixel_angle the texel
-// method's screen bound (0: the texel bound alone).
+// method's screen bound (0: the texel bound alone); volume_span the part of the segment the volume
+// may hold (ImpostorRay).
 ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps, float pixel_angle, vec3 box_world,
-                         vec4 tile) {
+                         vec4 tile, vec2 volume_span) {
   ImpostorHit h;
   h.hit = false;
   h.t = 1.0;
@@ -164,12 +198,12 @@ ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps,
   if (kCube) {
     CubeHit c_hit = castCubeImpostorSearchCaps(cube_layers, cube_caps, kCaps, tile, pack.cube_centre.xyz, pack.cube_scale.xyz, a_box,
                                            b_box, t_near, kSearch, linear_steps, kRefineSteps,
-                                           pixel_angle, box_world);
+                                           pixel_angle, box_world, volume_span);
     if (kEightLayers) {
       // Layers 4..7, as for planar packs below: the nearer hit of two marches over the same samples.
       CubeHit high = castCubeImpostorSearchCaps(cube_layers_high, cube_caps_high, kCaps, tile, pack.cube_centre.xyz, pack.cube_scale.xyz,
                                             a_box, b_box, t_near, kSearch, linear_steps, kRefineSteps,
-                                            pixel_angle, box_world);
+                                            pixel_angle, box_world, volume_span);
       if (high.hit && (!c_hit.hit || high.t < c_hit.t)) {
         c_hit = high;
         c_hit.layer += 4;
@@ -183,13 +217,13 @@ ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps,
     // depth_layers twice: its mip levels 1.. are the skip pyramid (raycast.h).
     PlanarHit p_hit = castPlanarImpostorSearchCaps(depth_layers, depth_layers, cap_layers, kCaps, tile, a_box, b_box, t_near,
                                                pack.layer_info.x, kSearch, linear_steps, kRefineSteps,
-                                               pixel_angle, box_world);
+                                               pixel_angle, box_world, volume_span);
     if (kEightLayers) {
       // Layers 4..7 marched the same way: inside is the union of every pair, and both marches
       // sample the same points, so the nearer hit is the first inside sample of the union.
       PlanarHit high = castPlanarImpostorSearchCaps(depth_layers_high, depth_layers_high, cap_layers_high, kCaps, tile, a_box, b_box,
                                                 t_near, pack.layer_info.x, kSearch, linear_steps, kRefineSteps,
-                                                pixel_angle, box_world);
+                                                pixel_angle, box_world, volume_span);
       if (high.hit && (!p_hit.hit || high.t < p_hit.t)) {
         p_hit = high;
         p_hit.layer += 4;
@@ -209,7 +243,7 @@ ImpostorHit castImpostor(ImpostorRay r, vec3 scale, float phase) {
   // The box's world extent (per box axis) and the pixel's world size per unit distance: the
   // texel method's screen bound.
   vec3 box_world = pack.box_size.xyz * abs(scale);
-  return searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile);
+  return searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile, r.volume_span);
 }
 
 // How far box point p lies inside the volume (>= 0 inside, continuous): the representation's own

@@ -34,7 +34,7 @@ bool selfShadowed(ImpostorRay r, ImpostorHit h, vec3 n_world, vec3 to_eye, vec4 
   if (cells <= offset_cells) return false;  // the box ends within the offset
   vec3 start_box = mix(hit_box, exit_box, offset_cells / cells);
   // No pixel bound (pixel angle 0): the shadow caster's detail is the bake's, not the screen's.
-  return searchVolume(start_box, exit_box, 0.0, kLinearSteps, 0.0, box_world, h.tile).hit;
+  return searchVolume(start_box, exit_box, 0.0, kLinearSteps, 0.0, box_world, h.tile, wholeSpan()).hit;
 }
 
 // The share of the light that reaches the hit: 0 or 1 for a hard light; for a soft one

@@ -41,7 +41,7 @@ void main() {
   vec3 eye_box = in_box + l_box;
   vec3 eye_world = in_world + to_light;
   ImpostorHit hit = searchVolume(eye_box, exit_box, 0.0, kLinearSteps, frame.viewport.w, box_world,
-                                 animationTile(in_phase));
+                                 animationTile(in_phase), wholeSpan());
   if (!hit.hit) discard;
   vec4 clip = frame.view_proj * vec4(mix(eye_world, exit_world, hit.t), 1.0);
   gl_FragDepth = clip.z;

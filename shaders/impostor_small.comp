@@ -82,11 +82,13 @@ void main() {
         vec3 dir = view_to_world * vec3(ndc.x / frame.proj[0][0], ndc.y / frame.proj[1][1], -1.0);
         vec3 d_box = directionToBox(dir, inst.rotation, scale, pack.box_size.xyz);
         float s_in = boxEntryT(eye_box, d_box), s_out = boxExitT(eye_box, d_box);
-        float s_enter;
-        // Through the box and the volume's sphere (core/volume_sphere.h), in front of the hit in hand.
-        if (s_in < s_out && volumeSphereEntry(eye_box, d_box, s_in, s_out, s_enter)) {
-          ray = impostorRay(eye_box, eye_box + s_out * d_box, eye + s_out * dir);
-          candidate = liveBeforeNearest(ray, nearest_depth) && nearest_depth <= depthAt(ray, s_enter / s_out);
+        vec2 sphere = volumeSphereSpan(eye_box, d_box);
+        // Through the box and the volume's sphere (core/volume_sphere.h), in front of the hit in
+        // hand; the march stays within the sphere.
+        if (s_in < s_out && sphere.x <= sphere.y && max(s_in, sphere.x) <= min(s_out, sphere.y)) {
+          float s_end;
+          ray = impostorRayInSphere(eye_box, d_box, eye, dir, s_out, sphere, s_end);
+          candidate = liveBeforeNearestFrom(ray, max(s_in / s_end, ray.t_near), nearest_depth);
         }
       }
       if (++x > last.x) {

@@ -18,11 +18,16 @@
 layout(local_size_x = 64) in;
 
 layout(std430, set = 0, binding = BC_BINDING_INSTANCES) readonly buffer InstanceBlock { InstanceData instances[]; };
-// From span.z on, the pack's bins: per tile (span.x.. for span.y tiles) three words, its tile
-// (x | y << 16) and its entries' range; per entry four words: the instance, the nearest its box
-// can be (reversed-Z depth bits; a list runs from the nearest), and the pixels its box may cover
+// From span.z on, the bins (runtime/tiled_instances.h): per instance a ray record of four vec4,
+// the eye in box coordinates (w: the instance) and the rows of the map from a view-space direction
+// to box coordinates; per tile (span.x.. for span.y tiles) three words, its tile (x | y << 16) and
+// its entries' range; per entry four words: its instance's ray record, the nearest a hit on it can
+// be (reversed-Z depth bits; a list runs from the nearest), and the pixels it may cover
 // (x0 | x1 << 16, y0 | y1 << 16, inclusive).
 layout(std430, set = 0, binding = BC_BINDING_DRAW_ORDER) readonly buffer DrawOrderBlock { uint draw_order[]; };
+// The ray records, which start on a vec4 of the same buffer, as vectors: lavapipe loads a vec4 in
+// one go where it takes each uint of a record on its own.
+layout(std430, set = 0, binding = BC_BINDING_DRAW_ORDER) readonly buffer RayRecordBlock { vec4 ray_records[]; };
 layout(std430, set = 0, binding = BC_BINDING_NEAREST_HIT) buffer NearestBlock { uint64_t nearest[]; };
 
 // Workgroups per row of the dispatch (a dispatch's x is limited; rows take the rest).
@@ -44,11 +49,13 @@ void main() {
   // The nearest hit so far: a mesh's, a box's, or an earlier pack's.
   float nearest_depth = uintBitsToFloat(uint(nearest[pixel] >> 32));
 
-  // The pixel centre's ray (the projection is symmetric: clip x = proj[0][0] x_view, y likewise).
+  // The pixel centre's ray (the projection is symmetric: clip x = proj[0][0] x_view, y likewise),
+  // in view space (where a point's view depth is its s along dir_view) and in world space.
   vec3 eye = frame.eye_world.xyz;
   mat3 view_to_world = transpose(mat3(frame.view));
   vec2 ndc = (vec2(xy) + 0.5) / frame.viewport.xy * 2.0 - 1.0;
-  vec3 dir = view_to_world * vec3(ndc.x / frame.proj[0][0], ndc.y / frame.proj[1][1], -1.0);
+  vec3 dir_view = vec3(ndc.x / frame.proj[0][0], ndc.y / frame.proj[1][1], -1.0);
+  vec3 dir = view_to_world * dir_view;
 
   bool found = false;
   uint best_index = 0u;
@@ -60,9 +67,7 @@ void main() {
   // Each vector marches as often as its busiest invocation has candidates, not once per entry.
   uint e = begin;
   for (;;) {
-    uint index = 0u;
-    vec3 scale = vec3(1.0);
-    float phase = 0.0;
+    uint entry = 0u;
     ImpostorRay ray;
     bool candidate = false;
     for (; e < end && !candidate; e += 4u) {
@@ -75,22 +80,33 @@ void main() {
       uvec2 rx = uvec2(draw_order[e + 2u] & 0xffffu, draw_order[e + 2u] >> 16);
       uvec2 ry = uvec2(draw_order[e + 3u] & 0xffffu, draw_order[e + 3u] >> 16);
       if (uint(xy.x) < rx.x || uint(xy.x) > rx.y || uint(xy.y) < ry.x || uint(xy.y) > ry.y) continue;
-      index = draw_order[e];
-      InstanceData inst = instances[index];
-      vec3 position = inst.position_phase.xyz;
-      scale = inst.scale_pack.xyz;
-      phase = inst.position_phase.w;
-      vec3 eye_box = worldToBox(eye, position, inst.rotation, scale, pack.box_min.xyz, pack.box_size.xyz);
-      vec3 d_box = directionToBox(dir, inst.rotation, scale, pack.box_size.xyz);
-      float s_in = boxEntryT(eye_box, d_box), s_out = boxExitT(eye_box, d_box);
-      if (!(s_in < s_out)) continue;
-      // A ray that misses the volume's sphere, or meets it only behind the hit in hand, cannot win.
-      float s_enter;
-      if (!volumeSphereEntry(eye_box, d_box, s_in, s_out, s_enter)) continue;
-      ray = impostorRay(eye_box, eye_box + s_out * d_box, eye + s_out * dir);
-      candidate = liveBeforeNearest(ray, nearest_depth) && nearest_depth <= depthAt(ray, s_enter / s_out);
+      uint at = (span.z + draw_order[e]) >> 2;
+      vec3 eye_box = ray_records[at].xyz;
+      vec3 d_box = vec3(dot(ray_records[at + 1u].xyz, dir_view), dot(ray_records[at + 2u].xyz, dir_view),
+                        dot(ray_records[at + 3u].xyz, dir_view));
+      // The volume's sphere first (half the rays that reach this far miss it): a ray that misses
+      // it, or meets it only behind the hit in hand (its view depth is s), cannot win.
+      vec2 sphere = volumeSphereSpan(eye_box, d_box);
+      if (!(sphere.x <= sphere.y) || nearest_depth * sphere.x > frame.viewport.z) continue;
+      // The slab test (boxEntryT, boxExitT) with one division per axis; an axis the ray runs
+      // parallel to does not bound it.
+      bvec3 parallel = lessThanEqual(abs(d_box), vec3(kParallelEpsilon));
+      vec3 inv = 1.0 / mix(d_box, vec3(1.0), parallel);
+      vec3 s0 = mix(-eye_box * inv, vec3(-3.0e38), parallel), s1 = mix(s0 + inv, vec3(3.0e38), parallel);
+      float s_in = max(max(max(min(s0.x, s1.x), min(s0.y, s1.y)), min(s0.z, s1.z)), 0.0);
+      float s_out = min(min(max(s0.x, s1.x), max(s0.y, s1.y)), max(s0.z, s1.z));
+      if (!(max(s_in, sphere.x) <= min(s_out, sphere.y))) continue;
+      float s_end;
+      ray = impostorRayInSphere(eye_box, d_box, eye, dir, s_out, sphere, s_end);
+      candidate = liveBeforeNearestFrom(ray, max(s_in / s_end, ray.t_near), nearest_depth);
+      entry = e;
     }
     if (!candidate) break;
+    // Its instance (scale and animation phase for the march) only now, for a march.
+    uint index = floatBitsToUint(ray_records[(span.z + draw_order[entry]) >> 2].w);
+    InstanceData candidate_inst = instances[index];
+    vec3 scale = candidate_inst.scale_pack.xyz;
+    float phase = candidate_inst.position_phase.w;
     ImpostorHit hit = castImpostor(ray, scale, phase);
     if (!hit.hit) continue;
     float depth = depthAt(ray, hit.t);

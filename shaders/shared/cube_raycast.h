@@ -224,19 +224,29 @@ BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centr
 
 // castCubeImpostor with the search method chosen; with `caps`, passing through the caps that
 // cap_layers flags.
+// volume_span as for castPlanarImpostorSearchCaps.
 BC_INLINE CubeHit castCubeImpostorSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, bool caps,
                                              vec4 tile, vec3 centre_box, vec3 box_to_radius, vec3 eye_box,
                                              vec3 back_box, float t_near, int method, int linear_steps,
-                                             int refine_steps, float pixel_angle, vec3 box_world) {
+                                             int refine_steps, float pixel_angle, vec3 box_world, vec2 volume_span) {
   vec3 d = back_box - eye_box;
   float t0 = max(boxEntryT(eye_box, d), t_near);
   CubeHit result = noCubeHit(back_box);
   if (t0 >= 1.0f) return result;
   result = marchCubeSearchCaps(cube_layers, tile, centre_box, box_to_radius, cap_layers, caps, eye_box + t0 * d,
                                back_box, method, linear_steps, refine_steps,
-                               pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world), box_world, false);
+                               pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world), box_world, false,
+                               spanFrom(volume_span, t0));
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
+}
+
+BC_INLINE CubeHit castCubeImpostorSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, bool caps,
+                                             vec4 tile, vec3 centre_box, vec3 box_to_radius, vec3 eye_box,
+                                             vec3 back_box, float t_near, int method, int linear_steps,
+                                             int refine_steps, float pixel_angle, vec3 box_world) {
+  return castCubeImpostorSearchCaps(cube_layers, cap_layers, caps, tile, centre_box, box_to_radius, eye_box, back_box,
+                                    t_near, method, linear_steps, refine_steps, pixel_angle, box_world, wholeSpan());
 }
 
 BC_INLINE CubeHit castCubeImpostorSearch(LAYER_CUBE cube_layers, vec4 tile, vec3 centre_box,

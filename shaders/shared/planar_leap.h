@@ -68,50 +68,93 @@ BC_INLINE float cellExitT(float x0, float d, int c, int lo, int hi, float size, 
   return 2.0f;
 }
 
-// Samples 0..j of n on the layer-space segment a -> b that are sure to be outside, by the pyramid:
-// from a, cell by cell along the ray (at most kLeapCells), while each cell's bounds leave the ray's
-// depth outside both pairs. Returns j + 1, the first sample the search must take (0 when none is
-// sure), with t_out and g_out set to what the search computes at sample j (one fetch). `pyramid`
-// is depth_layers' (in GLSL the same sampler).
+// depthSpan for the leap, with the ray's 1 / dz given (`level`: its depth barely changes, dz below
+// 1e-12, where inv_dz is not used): the leap tests two pairs a cell, and a division each was a
+// good part of its cost.
+BC_INLINE vec2 leapDepthSpan(float za, float dz, float inv_dz, bool level, float lo, float hi, float t0, float t1) {
+  if (!(lo <= hi)) return vec2(2.0f, -1.0f);
+  lo -= kSkipSlack;
+  hi += kSkipSlack;
+  if (level) {
+    float z = za + t0 * dz;
+    return (z >= lo && z <= hi) ? vec2(t0, t1) : vec2(2.0f, -1.0f);
+  }
+  float ta = (lo - za) * inv_dz;
+  float tb = (hi - za) * inv_dz;
+  return vec2(max(t0, min(ta, tb)), min(t1, max(ta, tb)));
+}
+
+// cellExitT for the leap, with 1 / d given (d = 0 never exits: the condition leaves it out).
+BC_INLINE float leapCellExitT(float x0, float d, float inv_d, int c, int lo, int hi, float size, float margin) {
+  if (d > 0.0f && c < hi) return (float(c + 1) * size - margin - x0) * inv_d;
+  if (d < 0.0f && c > lo) return (float(c) * size + margin - x0) * inv_d;
+  return 2.0f;
+}
+
+// Samples 0..j of n on the layer-space segment a -> b that are sure to be outside: those outside
+// `span` (the volume's sphere, volume_search.h; wholeSpan() for none), and by the pyramid, cell by
+// cell along the ray from the span's start (at most kLeapCells, and not past the span), while each
+// cell's bounds leave the ray's depth outside both pairs. Returns j + 1, the first sample the
+// search must take (0 when none is sure; n + 1 when all are), with t_out and g_out set to what the
+// search computes at sample j (one fetch). `pyramid` is depth_layers' (in GLSL the same sampler).
 BC_INLINE int leapPlanarSamples(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid, vec4 tile, vec3 a, vec3 b,
-                                int n, BC_INOUT(float) t_out, BC_INOUT(float) g_out) {
+                                int n, vec2 span, BC_INOUT(float) t_out, BC_INOUT(float) g_out) {
+  float t_from = max(span.x, 0.0f);  // where this cell's sure part starts (its side, with the margin)
+  const float t_end = min(span.y, 1.0f);  // past it every sample is sure
+  int j = min(int(ceil(t_from * float(n))) - 1, n);  // the last sample sure to be outside so far
   int top = pyramidLevels(pyramid) - 1;
-  if (top < 1) return 0;
-  ivec2 res0 = pyramidSize(pyramid, 0);
-  vec2 xa;
-  vec2 dx;
-  cellRay(tile, a, b, res0, xa, dx);
-  // The level whose cells are about 2^kLeapLevelsAboveSample samples long.
-  float per_sample = max(abs(dx.x), abs(dx.y)) / float(n);
-  int level = pyramidLevelSpanning(per_sample * float(1 << kLeapLevelsAboveSample), top);
-  ivec2 cells = levelSize(res0, level);
-  float size = float(1 << level);
-  ivec2 cell = clamp(ivec2(floor(xa / size)), ivec2(0), cells - ivec2(1));
-  float t_from = 0.0f;  // where this cell's sure part starts (its side, with the margin)
-  int j = -1;           // the last sample sure to be outside so far
-  for (int k = 0; k < kLeapCells; ++k) {
-    // A sample between the last cell's sure part and this one's (within the margin of their
-    // side) is not sure: the leap ends before it.
-    if (float(j + 1) / float(n) < t_from) break;
-    float tx = cellExitT(xa.x, dx.x, cell.x, 0, cells.x - 1, size, kLeapCellMargin);
-    float ty = cellExitT(xa.y, dx.y, cell.y, 0, cells.y - 1, size, kLeapCellMargin);
-    float t_exit = min(min(tx, ty), 1.0f);
-    vec4 bound = fetchPyramid(pyramid, cell, level);
-    vec2 s0 = depthSpan(a.z, b.z - a.z, bound.x, bound.y, t_from, t_exit);
-    vec2 s1 = depthSpan(a.z, b.z - a.z, bound.z, bound.w, t_from, t_exit);
-    float t_limit = t_exit;
-    if (s0.x <= s0.y) t_limit = min(t_limit, s0.x);
-    if (s1.x <= s1.y) t_limit = min(t_limit, s1.x);
-    // Samples strictly before t_limit are sure to be outside.
-    j = max(j, min(int(ceil(t_limit * float(n))) - 1, n));
-    if (t_limit < t_exit || t_exit >= 1.0f) break;
-    // Into the neighbour the ray exits into; its sure part starts past the side's margin.
-    bool by_x = tx <= ty;
-    float d = by_x ? dx.x : dx.y;
-    float side = by_x ? float(d > 0.0f ? cell.x + 1 : cell.x) * size : float(d > 0.0f ? cell.y + 1 : cell.y) * size;
-    t_from = (side + (d > 0.0f ? kLeapCellMargin : -kLeapCellMargin) - (by_x ? xa.x : xa.y)) / d;
-    if (by_x) cell.x += d > 0.0f ? 1 : -1;
-    else cell.y += d > 0.0f ? 1 : -1;
+  if (top >= 1 && j < n) {
+    ivec2 res0 = pyramidSize(pyramid, 0);
+    vec2 xa;
+    vec2 dx;
+    cellRay(tile, a, b, res0, xa, dx);
+    // The level whose cells are about 2^kLeapLevelsAboveSample samples long.
+    float per_sample = max(abs(dx.x), abs(dx.y)) / float(n);
+    int level = pyramidLevelSpanning(per_sample * float(1 << kLeapLevelsAboveSample), top);
+    ivec2 cells = levelSize(res0, level);
+    float size = float(1 << level);
+    // The loop's divisions, once: by the ray's travel per axis and in depth.
+    const vec2 inv_dx = vec2(dx.x != 0.0f ? 1.0f / dx.x : 0.0f, dx.y != 0.0f ? 1.0f / dx.y : 0.0f);
+    const float dz = b.z - a.z;
+    const bool level_depth = abs(dz) < 1e-12f;
+    const float inv_dz = level_depth ? 0.0f : 1.0f / dz;
+    vec2 x_from = xa + t_from * dx;
+    ivec2 cell = clamp(ivec2(floor(x_from / size)), ivec2(0), cells - ivec2(1));
+    if (t_from > 0.0f) {
+      // Started inside the segment, the cell's sure part begins past the margin of the sides the
+      // ray came in by (as for a neighbour below), where the sampler may still place a sample in
+      // the cell behind; the image's outer sides have none.
+      if (dx.x > 0.0f && cell.x > 0) t_from = max(t_from, (float(cell.x) * size + kLeapCellMargin - xa.x) * inv_dx.x);
+      if (dx.x < 0.0f && cell.x < cells.x - 1) t_from = max(t_from, (float(cell.x + 1) * size - kLeapCellMargin - xa.x) * inv_dx.x);
+      if (dx.y > 0.0f && cell.y > 0) t_from = max(t_from, (float(cell.y) * size + kLeapCellMargin - xa.y) * inv_dx.y);
+      if (dx.y < 0.0f && cell.y < cells.y - 1) t_from = max(t_from, (float(cell.y + 1) * size - kLeapCellMargin - xa.y) * inv_dx.y);
+    }
+    for (int k = 0; k < kLeapCells; ++k) {
+      // A sample between the last cell's sure part and this one's (within the margin of their
+      // side) is not sure: the leap ends before it.
+      if (float(j + 1) < t_from * float(n)) break;
+      float tx = leapCellExitT(xa.x, dx.x, inv_dx.x, cell.x, 0, cells.x - 1, size, kLeapCellMargin);
+      float ty = leapCellExitT(xa.y, dx.y, inv_dx.y, cell.y, 0, cells.y - 1, size, kLeapCellMargin);
+      float t_exit = min(min(tx, ty), t_end);
+      vec4 bound = fetchPyramid(pyramid, cell, level);
+      vec2 s0 = leapDepthSpan(a.z, dz, inv_dz, level_depth, bound.x, bound.y, t_from, t_exit);
+      vec2 s1 = leapDepthSpan(a.z, dz, inv_dz, level_depth, bound.z, bound.w, t_from, t_exit);
+      float t_limit = t_exit;
+      if (s0.x <= s0.y) t_limit = min(t_limit, s0.x);
+      if (s1.x <= s1.y) t_limit = min(t_limit, s1.x);
+      // Samples strictly before t_limit are sure to be outside; all of them at a span's end before
+      // the segment's (what follows is outside the sphere; the segment's own end point is not).
+      if (t_limit >= t_end && t_end < 1.0f) return n + 1;
+      j = max(j, min(int(ceil(t_limit * float(n))) - 1, n));
+      if (t_limit < t_exit || t_exit >= t_end) break;
+      // Into the neighbour the ray exits into; its sure part starts past the side's margin.
+      bool by_x = tx <= ty;
+      float d = by_x ? dx.x : dx.y;
+      float side = by_x ? float(d > 0.0f ? cell.x + 1 : cell.x) * size : float(d > 0.0f ? cell.y + 1 : cell.y) * size;
+      t_from = (side + (d > 0.0f ? kLeapCellMargin : -kLeapCellMargin) - (by_x ? xa.x : xa.y)) * (by_x ? inv_dx.x : inv_dx.y);
+      if (by_x) cell.x += d > 0.0f ? 1 : -1;
+      else cell.y += d > 0.0f ? 1 : -1;
+    }
   }
   if (j < 1) return 0;
   t_out = float(j) / float(n);

@@ -224,7 +224,7 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
   // Out of traversal steps (or no pyramid): march the rest of the ray.
   vec3 rest = mix(a, b, t);
   PlanarHit tail = marchPlanarSearchClosed(depth_layers, tile, rest, b, kSearchAdaptiveSecant,
-                                     kSkipFallbackSteps, refine_steps, 0.0f, vec3(1.0f));
+                                     kSkipFallbackSteps, refine_steps, 0.0f, vec3(1.0f), wholeSpan());
   tail.t = t + (1.0f - t) * tail.t;
   return tail;
 }

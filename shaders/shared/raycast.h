@@ -160,6 +160,59 @@ BC_INLINE bool searchUsesSecant(int method) {
          method == kSearchTexelSecant;
 }
 
+// The last sample of n on a segment that a search with `span` (volume_search.h: the fractions of
+// the segment outside which nothing is inside) takes: the first one past the span, which is sure
+// to be outside (so that a search leaving the volume meets its way out), or n.
+BC_INLINE int spanLastSample(vec2 span, int n) {
+  return span.y >= 1.0f ? n : max(min(int(floor(span.y * float(n))) + 1, n), 0);
+}
+
+// The span of a whole segment: nothing is known to be outside.
+BC_INLINE vec2 wholeSpan() { return vec2(0.0f, 2.0f); }
+
+// Where the ray eye_box + s d_box (box coordinates of a box at box_min, box_size) crosses the
+// sphere (xyz centre, w radius; model units: core/volume_sphere.h), as (s_enter, s_exit);
+// s_enter > s_exit when it misses. From the ray's closest approach to the centre, not from
+// b^2 - ac: far from the eye (a tiny instance) that difference of two large numbers loses every
+// digit ("Precision Improvements for Ray/Sphere Intersection", Ray Tracing Gems, ch. 7).
+BC_INLINE vec2 sphereSpan(vec3 eye_box, vec3 d_box, vec3 box_min, vec3 box_size, vec4 sphere) {
+  vec3 o = box_min + eye_box * box_size - vec3(sphere.x, sphere.y, sphere.z);
+  vec3 d = d_box * box_size;
+  float a = dot(d, d), s_mid = -dot(o, d) / a;
+  vec3 closest = o + s_mid * d;
+  float h = sphere.w * sphere.w - dot(closest, closest);
+  float half_chord = sqrt(max(h, 0.0f) / a);
+  return h >= 0.0f ? vec2(s_mid - half_chord, s_mid + half_chord) : vec2(1.0f, -1.0f);
+}
+
+// A march confined to the volume's sphere, whose chord on the segment is `span` (fractions): what
+// lies outside holds nothing to hit, and a ray that misses the volume would take every sample to
+// the segment's end. The texel method's segment ends where the ray leaves the sphere, if it does
+// before the segment ends (its samples are a cell apart wherever the segment ends; on lavapipe a
+// shorter segment marched faster than skipping past the same samples on a longer one); the
+// fixed-count methods spread their steps over the segment, so theirs stays whole. The samples
+// before the sphere are skipped either way (the search's `span`, volume_search.h). Returns false
+// when nothing is left to march; else `end` is where the segment now ends (a fraction of it) and
+// span is the search's span on that segment.
+BC_INLINE bool confineToSphere(int method, BC_INOUT(vec2) span, BC_OUT(float) end) {
+  const bool meets = span.x <= span.y && span.y > 0.0f && span.x < 1.0f;
+  end = 1.0f;
+  if (searchFollowsTexels(method)) {
+    // Nothing lies past the segment's end either way: the span ends with it, on every path, which
+    // leaves the search no end of its own to test (a constant a shader compiler folds: testing it
+    // made lavapipe's tiled pass markedly slower, docs/results/tiled_pass.md).
+    end = meets ? min(span.y, 1.0f) : 1.0f;
+    span = vec2(span.x / end, 2.0f);
+  }
+  return meets;
+}
+
+// A span on the eye -> back-face segment as fractions of the part of it from t0 on, which a search
+// marches.
+BC_INLINE vec2 spanFrom(vec2 span, float t0) {
+  return span.y >= 1.0f && span.x <= t0 ? wholeSpan() : (span - vec2(t0)) / (1.0f - t0);
+}
+
 // How far depth d lies inside the layer pairs (box depth units): >= 0 exactly where
 // insideLayerPairs holds (for finite floats a - b >= 0 iff a >= b), negative outside, and
 // continuous in d and in the sampled layers. It is the function the secant steps find a root of.
@@ -422,7 +475,7 @@ BC_INLINE LayerSample planarSampleAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3
 #ifdef __cplusplus
 #define VS_SKIP_OUTSIDE(a, b, i, n, t, g) skipEmptyPlanarSamples(depth_layers, tile, a, b, i, n, t, g)
 #elif !defined(BC_NO_LEAP)
-#define VS_FIRST_SAMPLE(a, b, n, t, g) leapPlanarSamples(depth_layers, depth_layers, tile, a, b, n, t, g)
+#define VS_FIRST_SAMPLE(a, b, n, span, t, g) leapPlanarSamples(depth_layers, depth_layers, tile, a, b, n, span, t, g)
 #endif
 #include "volume_search.h"
 
@@ -467,12 +520,14 @@ BC_INLINE PlanarHit castPlanarImpostor(LAYER_TEXTURE depth_layers, vec3 eye_box,
 // box_world give the texel method its pixel bound (pixelFootprint); 0 and any extent leave it the
 // texel bound alone. With `caps`, cap_layers flags depth_layers' caps and the search passes through
 // them ("Caps" above); the skip finds where the ray enters the volume, and past a cap the rest of
-// the ray is searched as the skip's own fallback searches it.
+// the ray is searched as the skip's own fallback searches it. volume_span: the part of the
+// eye -> back-face segment (fractions) outside which nothing is inside (volume_search.h, `span`;
+// the linear methods skip the samples outside it), wholeSpan() where it is not known.
 BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid,
                                                  LAYER_TEXTURE cap_layers, bool caps, vec4 tile,
                                                  vec3 eye_box, vec3 back_box, float t_near, int axis,
                                                  int method, int linear_steps, int refine_steps,
-                                                 float pixel_angle, vec3 box_world) {
+                                                 float pixel_angle, vec3 box_world, vec2 volume_span) {
   vec3 a;
   vec3 b;
   float t0 = planarSegment(eye_box, back_box, t_near, axis, a, b);
@@ -488,16 +543,25 @@ BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAY
       float t_cap = result.t;
       result = marchPlanarSearchCaps(depth_layers, tile, cap_layers, true, result.point, b,
                                      kSearchAdaptiveSecant, kSkipFallbackSteps, refine_steps, 0.0f,
-                                     vec3(1.0f), true);
+                                     vec3(1.0f), true, wholeSpan());
       result.t = t_cap + (1.0f - t_cap) * result.t;
     }
   } else {
     result = marchPlanarSearchCaps(depth_layers, tile, cap_layers, caps, a, b, method, linear_steps,
                                    refine_steps, pixelFootprint(pixel_angle, eye_box, eye_box + t0 * (back_box - eye_box), box_world),
-                                   toLayerSpace(box_world, axis), false);
+                                   toLayerSpace(box_world, axis), false, spanFrom(volume_span, t0));
   }
   result.t = t0 + (1.0f - t0) * result.t;
   return result;
+}
+
+BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid,
+                                                 LAYER_TEXTURE cap_layers, bool caps, vec4 tile,
+                                                 vec3 eye_box, vec3 back_box, float t_near, int axis,
+                                                 int method, int linear_steps, int refine_steps,
+                                                 float pixel_angle, vec3 box_world) {
+  return castPlanarImpostorSearchCaps(depth_layers, pyramid, cap_layers, caps, tile, eye_box, back_box, t_near, axis,
+                                      method, linear_steps, refine_steps, pixel_angle, box_world, wholeSpan());
 }
 
 BC_INLINE PlanarHit castPlanarImpostorSearch(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyramid,

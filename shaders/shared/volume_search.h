@@ -26,9 +26,15 @@
 //   VS_SKIP_OUTSIDE(a, b, i, n, t, g)
 //                                optional: skip the samples after sample i of n that are sure to
 //                                be outside (returns the last one skipped, with its t, g)
-//   VS_FIRST_SAMPLE(a, b, n, t, g)
-//                                optional: the first sample that is not sure to be outside (0 if
-//                                none is sure; else t, g are set at the one before it)
+//   VS_FIRST_SAMPLE(a, b, n, span, t, g)
+//                                optional: the first sample that is not sure to be outside, those
+//                                outside `span` (below) being sure (0 if none is sure; else t, g
+//                                are set at the one before it); without it, the first in the span
+//
+// `span`, which the searches below take: the part of a -> b (fractions) outside which nothing is
+// inside, the volume's sphere (core/volume_sphere.h) where the caller has it, (0, 2) for none. The
+// samples outside it are skipped, not moved: the search takes the others where the whole segment
+// puts them, to the same hit, bit for bit.
 
 // No hit: what a search returns when the segment a -> b holds no inside point (point = b).
 BC_INLINE VS_HIT VS_NAME(no, Hit)(vec3 b) {
@@ -106,6 +112,19 @@ BC_INLINE float VS_NAME(refine, Bracket)(VS_PARAMS, vec3 a, vec3 b, float t_out,
   return t_in;
 }
 
+// The first sample of n on a -> b at or after t_sure (those before it are sure to be outside), with
+// t_out and g_out set at the one before it (one fetch), as VS_FIRST_SAMPLE: 0 when that is sample 0.
+BC_INLINE int VS_NAME(first, SampleFrom)(VS_PARAMS, vec3 a, vec3 b, int n, float t_sure, BC_INOUT(float) t_out,
+                                         BC_INOUT(float) g_out) {
+  int j = int(ceil(t_sure * float(n))) - 1;  // the last sample before t_sure
+  if (j < 1) return 0;
+  j = min(j, n);
+  t_out = float(j) / float(n);
+  LayerSample s = VS_SAMPLE(mix(a, b, t_out));
+  g_out = insideMargin(s.layers, s.depth);
+  return j + 1;
+}
+
 // The search of a volume without caps (every closed mesh): the first sample inside ends the linear
 // search, and the refinement runs once after the loop. A GPU runs pixels in SIMD lanes that find
 // their brackets at different steps; refined inside the loop (as the search through caps must, to
@@ -114,7 +133,7 @@ BC_INLINE float VS_NAME(refine, Bracket)(VS_PARAMS, vec3 a, vec3 b, float t_out,
 // kSearchMinMaxSkip has no walk here (only a planar cast walks its pyramid, planar_skip.h): it
 // searches as the skip falls back, adaptive secant with kSkipFallbackSteps.
 BC_INLINE VS_HIT VS_NAME(march, SearchClosed)(VS_PARAMS, vec3 a, vec3 b, int method, int linear_steps,
-                                              int refine_steps, float footprint, vec3 box_world) {
+                                              int refine_steps, float footprint, vec3 box_world, vec2 span) {
   VS_HIT result = VS_NAME(no, Hit)(b);
   if (method == kSearchMinMaxSkip) {
     method = kSearchAdaptiveSecant;
@@ -126,11 +145,13 @@ BC_INLINE VS_HIT VS_NAME(march, SearchClosed)(VS_PARAMS, vec3 a, vec3 b, int met
   float t_in = -1.0f;
   float g_in = 0.0f;
   LayerSample sample_in = noLayerSample();
-  int first = 0;
 #ifdef VS_FIRST_SAMPLE
-  first = VS_FIRST_SAMPLE(a, b, n, t_out, g_out);
+  int first = VS_FIRST_SAMPLE(a, b, n, span, t_out, g_out);
+#else
+  int first = VS_NAME(first, SampleFrom)(VS_ARGS, a, b, n, span.x, t_out, g_out);
 #endif
-  for (int i = first; i <= n; ++i) {
+  int last = spanLastSample(span, n);
+  for (int i = first; i <= last; ++i) {
     float t = float(i) / float(n);
     LayerSample s = VS_SAMPLE(mix(a, b, t));
     float g = insideMargin(s.layers, s.depth);
@@ -167,9 +188,9 @@ BC_INLINE VS_HIT VS_NAME(march, SearchClosed)(VS_PARAMS, vec3 a, vec3 b, int met
 // inside the volume.
 BC_INLINE VS_HIT VS_NAME(march, SearchCaps)(VS_PARAMS, VS_TEXTURE cap_layers, bool caps, vec3 a, vec3 b, int method,
                                             int linear_steps, int refine_steps, float footprint, vec3 box_world,
-                                            bool from_inside) {
+                                            bool from_inside, vec2 span) {
   if (!caps && !from_inside)
-    return VS_NAME(march, SearchClosed)(VS_ARGS, a, b, method, linear_steps, refine_steps, footprint, box_world);
+    return VS_NAME(march, SearchClosed)(VS_ARGS, a, b, method, linear_steps, refine_steps, footprint, box_world, span);
   VS_HIT result = VS_NAME(no, Hit)(b);
   if (method == kSearchMinMaxSkip) {
     method = kSearchAdaptiveSecant;
@@ -183,10 +204,17 @@ BC_INLINE VS_HIT VS_NAME(march, SearchCaps)(VS_PARAMS, VS_TEXTURE cap_layers, bo
   float g_prev = -1.0f;
   LayerSample sample_prev = noLayerSample();
   int first = 0;
+  if (seek_inside) {
 #ifdef VS_FIRST_SAMPLE
-  if (seek_inside) first = VS_FIRST_SAMPLE(a, b, n, t_prev, g_prev);
+    first = VS_FIRST_SAMPLE(a, b, n, span, t_prev, g_prev);
+#else
+    first = VS_NAME(first, SampleFrom)(VS_ARGS, a, b, n, span.x, t_prev, g_prev);
 #endif
-  for (int i = first; i <= n; ++i) {
+  }
+  // Past the span nothing is inside: a search seeking the volume finds nothing there, and one
+  // leaving it has left by then.
+  int last = spanLastSample(span, n);
+  for (int i = first; i <= last; ++i) {
     float t = float(i) / float(n);
     LayerSample s = VS_SAMPLE(mix(a, b, t));
     float g = insideMargin(s.layers, s.depth);

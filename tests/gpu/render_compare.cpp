@@ -15,6 +15,7 @@
 #include "core/image_codec.h"
 #include "core/mesh_writer.h"
 #include "demo_scenes/shapes.h"
+#include "core/volume_sphere.h"
 #include "raycast.h"
 
 namespace boxcast::test {
@@ -147,9 +148,13 @@ CubeReference cubeReference(const Pack& pack) {
   return r;
 }
 
-CpuImage castOnCpu(const Pack& pack, const Camera& camera, uint32_t width, uint32_t height, const BoxCast& cast) {
+CpuImage castOnCpu(const Pack& pack, Representation representation, int method, const Camera& camera, uint32_t width,
+                   uint32_t height, const BoxCast& cast) {
   CpuImage img{std::vector<bool>(size_t(width) * height), std::vector<float>(size_t(width) * height, INFINITY)};
   const Box& box = pack.manifest.box;
+  const VolumeSphere volume =
+      representation == Representation::cube ? cubeVolumeSphere(*pack.cube) : planarVolumeSphere(pack.planar, box);
+  const glm::vec4 sphere(volume.centre, volume.radius);
   const glm::mat4 to_world = glm::inverse(camera.view());
   const float f = 1.0f / std::tan(glm::radians(camera.fov_y_degrees) * 0.5f);
   const float aspect = float(width) / float(height);
@@ -164,10 +169,14 @@ CpuImage castOnCpu(const Pack& pack, const Camera& camera, uint32_t width, uint3
       const float t_in = shader::boxEntryT(eye_box, dir_box);
       const float t_out = shader::boxExitT(eye_box, dir_box);
       if (!(t_out > t_in)) continue;
+      glm::vec2 span = shader::sphereSpan(eye_box, dir_box, box.min, box.size(), sphere) / t_out;
+      float end = 1.0f;
+      if (!shader::confineToSphere(method, span, end)) continue;
+      const float t_end = t_out * end;  // (the samples before the sphere are skipped: the same hit)
       float hit_t = 0.0f;
-      if (!cast(eye_box, eye_box + t_out * dir_box, camera.near_plane / t_out, hit_t)) continue;
+      if (!cast(eye_box, eye_box + t_end * dir_box, camera.near_plane / t_end, hit_t)) continue;
       img.hit[y * width + x] = true;
-      img.depth[y * width + x] = hit_t * t_out;
+      img.depth[y * width + x] = hit_t * t_end;
     }
   return img;
 }
@@ -185,7 +194,7 @@ void expectGpuMatchesCpu(VulkanContext& ctx, const ImpostorVariant& variant, con
   for (const glm::vec3& view : {glm::vec3(0, 0, 1), glm::vec3(1, 0, 0), glm::vec3(0.3f, 0.8f, 0.5f),
                                 glm::vec3(-0.6f, -0.2f, 0.7f)}) {
     const RenderedView gpu = renderImpostorView(renderer, pack.manifest.box, view);
-    const CpuImage cpu = castOnCpu(pack, gpu.camera, w, h, cast);
+    const CpuImage cpu = castOnCpu(pack, representation, int(variant.search), gpu.camera, w, h, cast);
     size_t disagree = 0, covered = 0, gpu_only = 0;
     std::vector<double> errors;
     for (size_t p = 0; p < cpu.hit.size(); ++p) {

@@ -120,8 +120,10 @@ struct CpuImage {
 };
 
 // Casts the ray of every pixel centre exactly as the rasteriser + impostor shader do: through the
-// box to its exit (the back-face point), then `cast`.
-CpuImage castOnCpu(const Pack& pack, const Camera& camera, uint32_t width, uint32_t height, const BoxCast& cast);
+// box to its exit (the back-face point), confined to the volume's sphere (core/volume_sphere.h)
+// as the shader confines it for search `method` (shared/raycast.h, confineToSphere), then `cast`.
+CpuImage castOnCpu(const Pack& pack, Representation representation, int method, const Camera& camera, uint32_t width,
+                   uint32_t height, const BoxCast& cast);
 
 // The size of expectGpuMatchesCpu's images, and the pixel angle (camera.h, pixelAngle) of their
 // cameras, for the CPU casts of a method with a screen bound (texel+secant).

@@ -355,7 +355,9 @@ TEST_F(NearestHit, ADrawOrderGivesTheFrameOfTheGatheredInstances) {
     EXPECT_FALSE(identity) << what;
   }
   // A fixed version: uploaded once, then reused; a move without a new version is not seen, a new
-  // version is.
+  // version is. Seen by the boxes: the tiled pass takes its rays from the instances it bins each
+  // frame (their ray records, runtime/tiled_instances.h), not from the uploaded ones.
+  renderer.setTiledPass(false);
   const Frame before = renderOrdered(outside, 7);
   expectIdentical(renderOrdered(outside, 7), before, "same version");
   for (shader::InstanceData& inst : block) inst.position_phase.y += 0.7f;  // the whole block moves up

@@ -50,9 +50,11 @@ struct LeapCounts {
 };
 
 // Random segments through the box (from a face or from inside), in layer space, each searched as
-// the closed search samples it, n samples from a to b.
+// the closed search samples it, n samples from a to b. With `from_sphere` the leap starts at a
+// random point before the search's first inside sample, as the compute passes start it where the
+// ray enters the volume's sphere (everything before is outside).
 LeapCounts leapOver(const shader::LayerTexture& tex, const shader::LayerPyramid& pyramid, glm::vec4 tile,
-                    bool texel_count, uint64_t seed, int rays) {
+                    bool texel_count, bool from_sphere, uint64_t seed, int rays) {
   Random rng{{seed}};
   LeapCounts c;
   for (int r = 0; r < rays; ++r) {
@@ -63,15 +65,16 @@ LeapCounts leapOver(const shader::LayerTexture& tex, const shader::LayerPyramid&
     const int n = texel_count ? shader::planarSearchSteps(tex, tile, a, b, shader::kSearchTexelSecant, 10, 0.0f,
                                                           glm::vec3(1.0f))
                               : 10;
-    float t_out = -1.0f, g_out = 1.0f;
-    const int first = shader::leapPlanarSamples(tex, pyramid, tile, a, b, n, t_out, g_out);
-    ++c.rays;
     int before = 0;  // the search's samples before its first inside one
     while (before <= n) {
       const glm::vec3 p = glm::mix(a, b, float(before) / float(n));
       if (shader::insideMargin(shader::planarLayersAt(tex, tile, p), p.z) >= 0.0f) break;
       ++before;
     }
+    const float t_sure = from_sphere ? rng.inUnitBox().x * float(before) / float(n) : 0.0f;
+    float t_out = -1.0f, g_out = 1.0f;
+    const int first = shader::leapPlanarSamples(tex, pyramid, tile, a, b, n, glm::vec2(t_sure, 2.0f), t_out, g_out);
+    ++c.rays;
     c.samples_before += before;
     c.leapt += std::max(0, first - 1);  // the sample before `first` is fetched for the bracket
     if (first > before) c.false_leaps += first - before;
@@ -107,19 +110,21 @@ TEST(PlanarLeap, PassesOverOnlySamplesTheSearchFindsOutsideOnRealMeshes) {
       const shader::LayerTexture tiles{2 * k.resolution, 2 * k.resolution, atlas.data()};
       const shader::LayerPyramid still_pyramid = shader::buildLayerPyramid(still);
       const shader::LayerPyramid tiles_pyramid = shader::buildLayerPyramid(tiles);
-      for (int variant = 0; variant < 4; ++variant) {
+      for (int variant = 0; variant < 6; ++variant) {
         const bool texel_count = variant % 2 == 0;
-        const bool animated = variant >= 2;
+        const bool animated = variant == 2 || variant == 3;
+        const bool from_sphere = variant >= 4;
         // Frame 3 of 4: the atlas's lower right tile.
         const glm::vec4 tile = animated ? glm::vec4(0.5f, 0.5f, 0.5f, 0.5f) : glm::vec4(1, 1, 0, 0);
         const LeapCounts c = leapOver(animated ? tiles : still, animated ? tiles_pyramid : still_pyramid, tile,
-                                      texel_count, kSeed + uint64_t(variant), 20000);
-        std::printf("%-20s layers %d-%d %-8s %-6s rays %ld: samples before the hit %ld, leapt %ld (%.3f)\n", k.mesh,
-                    first, first + 3, animated ? "atlas" : "still", texel_count ? "texel" : "10", c.rays,
-                    c.samples_before, c.leapt, double(c.leapt) / double(std::max(1L, c.samples_before)));
+                                      texel_count, from_sphere, kSeed + uint64_t(variant), 20000);
+        std::printf("%-20s layers %d-%d %-8s %-6s %-11s rays %ld: samples before the hit %ld, leapt %ld (%.3f)\n",
+                    k.mesh, first, first + 3, animated ? "atlas" : "still", texel_count ? "texel" : "10",
+                    from_sphere ? "from inside" : "from a", c.rays, c.samples_before, c.leapt,
+                    double(c.leapt) / double(std::max(1L, c.samples_before)));
         EXPECT_EQ(c.false_leaps, 0) << k.mesh << " variant " << variant;
         EXPECT_EQ(c.wrong_ends, 0) << k.mesh << " variant " << variant;
-        if (texel_count) {
+        if (texel_count && !from_sphere) {
           all_before += c.samples_before;
           all_leapt += c.leapt;
         }
