@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/packing.hpp>
@@ -27,11 +28,36 @@ GpuImage sampledImage(const VulkanContext& ctx, uint32_t side, uint32_t layers, 
 // The depth layers' texel format. Their values are half floats (halfQuantised: what the pack
 // stores and the CPU's searches sample), held as 32-bit floats because lavapipe filters those
 // faster: the search's every sample is a bilinear fetch of this image (docs/results/tiled_pass.md
-// measures the frames), for twice the memory.
-constexpr VkFormat kDepthFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+// measures the frames), for twice the memory. Linear filtering of 32-bit floats is optional in
+// Vulkan; a device without it gets the half floats themselves.
+VkFormat depthFormat(const VulkanContext& ctx) {
+  VkFormatProperties properties{};
+  vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), VK_FORMAT_R32G32B32A32_SFLOAT, &properties);
+  const bool filters = properties.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+  return filters ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R16G16B16A16_SFLOAT;
+}
 
 // Depth d rounded to half floats, as the pack holds it.
 glm::vec4 halfQuantised(glm::vec4 d) { return glm::unpackHalf4x16(glm::packHalf4x16(d)); }
+
+// A depth image of depthFormat(ctx) from half-quantised texels (and the regions' offsets into
+// them, in texels): as they are, or packed back into half floats.
+GpuImage uploadDepthTexels(const VulkanContext& ctx, uint32_t side, uint32_t layers, VkImageViewType type,
+                           uint32_t levels, const std::vector<glm::vec4>& texels,
+                           std::vector<VkBufferImageCopy> regions) {
+  const VkFormat format = depthFormat(ctx);
+  GpuImage image = sampledImage(ctx, side, layers, format, type, levels);
+  if (format == VK_FORMAT_R32G32B32A32_SFLOAT) {
+    for (VkBufferImageCopy& r : regions) r.bufferOffset *= sizeof(glm::vec4);
+    uploadImage(ctx, image, texels.data(), texels.size() * sizeof(glm::vec4), regions);
+  } else {
+    std::vector<uint64_t> half(texels.size());
+    for (size_t t = 0; t < texels.size(); ++t) half[t] = glm::packHalf4x16(texels[t]);
+    for (VkBufferImageCopy& r : regions) r.bufferOffset *= sizeof(uint64_t);
+    uploadImage(ctx, image, half.data(), half.size() * sizeof(uint64_t), regions);
+  }
+  return image;
+}
 
 // Depth layers first..first+3 of each image in `images` (those past its count as empty, inverted
 // pairs (1, 0)), half-quantised, one array layer per image.
@@ -48,9 +74,10 @@ GpuImage uploadDepth(const VulkanContext& ctx, const std::vector<const PlanarLay
       depth[i * texels + t] = halfQuantised(d);
     }
   }
-  GpuImage image = sampledImage(ctx, res, uint32_t(images.size()), kDepthFormat, type);
-  uploadImage(ctx, image, depth.data(), depth.size() * sizeof(glm::vec4));
-  return image;
+  VkBufferImageCopy whole{};
+  whole.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, uint32_t(images.size())};
+  whole.imageExtent = {res, res, 1};
+  return uploadDepthTexels(ctx, res, uint32_t(images.size()), type, 1, depth, {whole});
 }
 
 // Planar depth layers first..first+3 (those past the pack's count as empty, inverted pairs (1, 0))
@@ -76,7 +103,7 @@ GpuImage uploadDepthWithPyramid(const VulkanContext& ctx, const PlanarLayers& la
     VkBufferImageCopy region{};
     region.bufferOffset = 0;
     if (level > 0) {
-      region.bufferOffset = all.size() * sizeof(glm::vec4);
+      region.bufferOffset = all.size();  // in texels: uploadDepthTexels scales it
       all.insert(all.end(), pyramid.levels[level].begin(), pyramid.levels[level].end());
     }
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, 0, 1};
@@ -84,9 +111,7 @@ GpuImage uploadDepthWithPyramid(const VulkanContext& ctx, const PlanarLayers& la
     regions.push_back(region);
   }
 
-  GpuImage img = sampledImage(ctx, res, 1, kDepthFormat, VK_IMAGE_VIEW_TYPE_2D, levels);
-  uploadImage(ctx, img, all.data(), all.size() * sizeof(glm::vec4), regions);
-  return img;
+  return uploadDepthTexels(ctx, res, 1, VK_IMAGE_VIEW_TYPE_2D, levels, all, std::move(regions));
 }
 
 // Normals (or albedo) of every layer of every image: array layer i * L + l.

@@ -223,8 +223,7 @@ BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centr
 
 
 // castCubeImpostor with the search method chosen; with `caps`, passing through the caps that
-// cap_layers flags.
-// volume_span as for castPlanarImpostorSearchCaps.
+// cap_layers flags; volume_span as for castPlanarImpostorSearchCaps.
 BC_INLINE CubeHit castCubeImpostorSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE cap_layers, bool caps,
                                              vec4 tile, vec3 centre_box, vec3 box_to_radius, vec3 eye_box,
                                              vec3 back_box, float t_near, int method, int linear_steps,
