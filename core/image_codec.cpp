@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "core/input_error.h"
 
@@ -19,6 +20,7 @@ struct CodecLoad {
   bool started = false, done = false;
   const ImageCodec* codec = nullptr;
   std::string error;
+  std::thread preload;  // joined by awaitImageCodecPreload
 };
 
 // Never destroyed: a preload thread may still be inside dlopen while the program exits (glibc's
@@ -68,13 +70,22 @@ bool claim(CodecLoad& s) {
 
 void preloadImageCodec() {
   CodecLoad& s = state();
-  if (claim(s)) std::thread([&s] { load(s); }).detach();
+  if (!claim(s)) return;
+  std::thread preload([&s] { load(s); });
+  std::lock_guard lock(s.mutex);
+  s.preload = std::move(preload);
 }
 
 void awaitImageCodecPreload() {
   CodecLoad& s = state();
-  std::unique_lock lock(s.mutex);
-  s.loaded.wait(lock, [&] { return !s.started || s.done; });
+  std::thread preload;
+  {
+    std::unique_lock lock(s.mutex);
+    s.loaded.wait(lock, [&] { return !s.started || s.done; });
+    preload = std::move(s.preload);
+  }
+  // Past the load the thread still ends, and the loaded modules' thread-exit destructors run then.
+  if (preload.joinable()) preload.join();
 }
 
 const ImageCodec& imageCodec() {

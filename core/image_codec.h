@@ -71,10 +71,13 @@ const ImageCodec& imageCodec();
 // for it. Calling it again, or after the codec is loaded, does nothing.
 void preloadImageCodec();
 
-// Waits until a preload under way has finished (returns at once when none was started). A program
-// must call it before it exits: exit() runs the static destructors while the preload thread may
-// still be inside dlopen running the modules' static constructors, which read the state being torn
-// down (ASan caught libproj's, under OpenImageIO, crashing a bad-input exit this way).
+// Waits until a preload under way has finished and its thread has ended (returns at once when
+// none was started). A program must call it before it exits: exit() runs the static destructors
+// while the preload thread may still be inside dlopen running the modules' static constructors, or
+// past the load, ending, running the thread-exit destructors of the per-thread state those modules
+// made, both of which read the state being torn down (ASan caught libproj's, under OpenImageIO,
+// crashing a bad-input exit the first way, and once a crash the second way, whose report then hung
+// on the loader's lock).
 void awaitImageCodecPreload();
 
 // The module's entry point, looked up by name after dlopen.
