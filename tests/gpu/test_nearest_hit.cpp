@@ -46,30 +46,21 @@ std::vector<shader::InstanceData> asteroidGrid(int nx, int ny, int nz) {
 // A 6 x 6 x 3 block: every pixel is covered many times.
 std::vector<shader::InstanceData> asteroidBlock() { return asteroidGrid(6, 6, 3); }
 
+// A camera at `eye` looking at `target`, with its near plane there.
+Camera cameraAt(glm::vec3 eye, glm::vec3 target, float near_plane) {
+  Camera c;
+  c.eye = eye;
+  c.target = target;
+  c.near_plane = near_plane;
+  return c;
+}
+
 // The block seen from outside, and from an eye among its front layer's boxes (inside at least one)
 // with a near plane that cuts through the neighbours' boxes too.
-Camera blockFromOutside() {
-  Camera c;
-  c.eye = {1.0f, 2.0f, 12.0f};
-  c.target = {0.0f, 0.0f, -1.5f};
-  c.near_plane = 0.05f;
-  return c;
-}
+Camera blockFromOutside() { return cameraAt({1.0f, 2.0f, 12.0f}, {0.0f, 0.0f, -1.5f}, 0.05f); }
 // asteroidGrid(40, 30, 2) seen from afar: each asteroid a few pixels across.
-Camera fieldFromAfar() {
-  Camera c;
-  c.eye = {1.0f, 2.0f, 60.0f};
-  c.target = {0.0f, 0.0f, -1.0f};
-  c.near_plane = 0.05f;
-  return c;
-}
-Camera blockFromInside() {
-  Camera c;
-  c.eye = {0.75f, 0.75f, 0.4f};
-  c.target = {0.0f, 0.0f, -4.0f};
-  c.near_plane = 0.3f;
-  return c;
-}
+Camera fieldFromAfar() { return cameraAt({1.0f, 2.0f, 60.0f}, {0.0f, 0.0f, -1.0f}, 0.05f); }
+Camera blockFromInside() { return cameraAt({0.75f, 0.75f, 0.4f}, {0.0f, 0.0f, -4.0f}, 0.3f); }
 
 class NearestHit : public ::testing::Test {
  protected:
