@@ -224,7 +224,9 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   enterPhase(progress, "writing");
   writePack(pack_dir, pack);
   enterPhase(progress, nullptr);
-  return pack;
+  // The pack as written (half-float depths, 8-bit normals and albedo, the mips), not the bake's
+  // full-precision arrays: a pack renders the same the run it is baked as every run that reads it.
+  return readPack(pack_dir);
 }
 
 void checkSettings(const BakeSettings& s) {

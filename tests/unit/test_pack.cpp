@@ -187,15 +187,37 @@ TEST_F(PackTest, DepthFileIsHalfRgbaInRowOrder) {
   EXPECT_EQ(pixels[(1 * 4 + 2) * 4], 6.0f / 16.0f);  // scanline 1 = v index 1, no flip
 }
 
-TEST_F(PackTest, BakedSphereRoundTrips) {
+// The manifest records the settings as asked (hashed) and the axis that auto chose.
+TEST_F(PackTest, BakedSphereRecordsItsSettings) {
   PlanarBakeSettings settings;
   settings.resolution = 32;
   const Pack written = bakePackFromMesh(makeSphere(1.0f, 32), "sphere", root_ / "sphere", settings);
-  expectSamePack(written, readPack(root_ / "sphere"));
   EXPECT_EQ(written.manifest.settings,
             "planar r=32 l=4 axis=auto fit chosen_axis=" + std::string(1, "xyz"[written.planar.axis]));
   EXPECT_EQ(written.manifest.settings_hash, fnv1a64Hex("planar r=32 l=4 axis=auto fit", 29));
   EXPECT_EQ(written.manifest.source_hash.size(), 16u);
+}
+
+// What a bake returns is what its folder holds, bit for bit (half depths, 8-bit normals, the
+// mips), so the run that bakes a pack draws it as every later run that reads it does.
+TEST_F(PackTest, BakeReturnsExactlyWhatItWrote) {
+  BakeSettings settings;
+  settings.planar.resolution = 32;
+  settings.cube_resolution = 16;
+  const Pack baked = bakePackFromMesh(makeTorus(1.0f, 0.3f, 24, 12), "torus", root_ / "torus", settings);
+  const Pack read = readPack(root_ / "torus");
+  auto expectSameLayers = [](const PlanarLayers& a, const PlanarLayers& b, const char* what) {
+    EXPECT_EQ(a.depth, b.depth) << what;
+    EXPECT_EQ(a.normal, b.normal) << what;
+    EXPECT_EQ(a.albedo, b.albedo) << what;
+    EXPECT_EQ(a.cap, b.cap) << what;
+    ASSERT_EQ(a.mips.size(), b.mips.size()) << what;
+    ASSERT_FALSE(a.mips.empty()) << what;
+    for (size_t level = 0; level < a.mips.size(); ++level) EXPECT_EQ(a.mips[level].depth, b.mips[level].depth) << what;
+  };
+  expectSameLayers(baked.planar, read.planar, "planar");
+  ASSERT_TRUE(baked.cube && read.cube);
+  for (int f = 0; f < kCubeFaces; ++f) expectSameLayers(baked.cube->faces[f], read.cube->faces[f], "cube face");
 }
 
 TEST_F(PackTest, RefusesWrongFormatVersion) {
