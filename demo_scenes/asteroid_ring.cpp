@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/thread_pool.h"
 #include "demo_scenes/split_mix.h"
 
 namespace boxcast {
@@ -16,6 +17,8 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr float kAnimationPeriod = 60.0f;  // s: phases are spread over one period
+// Below this many orbits per worker, waking a helper costs more than it saves.
+constexpr uint32_t kMinOrbitsPerWorker = 16384;
 
 }  // namespace
 
@@ -58,22 +61,31 @@ AsteroidRing::AsteroidRing(const AsteroidRingSettings& settings) : settings_(set
     instances_[i].scale_pack = glm::vec4(glm::vec3(base * stretch), float(pack));
     instances_[i].position_phase.w = float(random.uniform(0, kAnimationPeriod));
   }
+  workers_ = std::min(ThreadPool::resolveThreads(settings.threads), std::max(1u, settings.count / kMinOrbitsPerWorker));
+  if (workers_ > 1) pool_ = std::make_shared<ThreadPool>();
   update(0.0);
 }
 
 void AsteroidRing::update(double time_s) {
-  for (size_t i = 0; i < orbits_.size(); ++i) {
-    const Orbit& orbit = orbits_[i];
-    const double angle = std::fmod(orbit.start_angle + orbit.angular_speed * time_s, kTwoPi);
-    const glm::dvec3 position =
-        orbit.radius * (std::cos(angle) * orbit.node + std::sin(angle) * orbit.ahead);
-    const double spin = std::fmod(orbit.spin_rate * time_s, kTwoPi);
-    const glm::dquat rotation = glm::angleAxis(spin, orbit.spin_axis) * orbit.start_rotation;
-    shader::InstanceData& instance = instances_[i];
-    instance.position_phase = glm::vec4(glm::vec3(position), instance.position_phase.w);
-    instance.rotation = glm::vec4(float(rotation.x), float(rotation.y), float(rotation.z),
-                                  float(rotation.w));
-  }
+  auto orbitSlice = [&](unsigned w) {
+    const uint32_t n = uint32_t(orbits_.size());
+    for (uint32_t i = sliceBegin(n, workers_, w), end = sliceBegin(n, workers_, w + 1); i < end; ++i) {
+      const Orbit& orbit = orbits_[i];
+      const double angle = std::fmod(orbit.start_angle + orbit.angular_speed * time_s, kTwoPi);
+      const glm::dvec3 position =
+          orbit.radius * (std::cos(angle) * orbit.node + std::sin(angle) * orbit.ahead);
+      const double spin = std::fmod(orbit.spin_rate * time_s, kTwoPi);
+      const glm::dquat rotation = glm::angleAxis(spin, orbit.spin_axis) * orbit.start_rotation;
+      shader::InstanceData& instance = instances_[i];
+      instance.position_phase = glm::vec4(glm::vec3(position), instance.position_phase.w);
+      instance.rotation = glm::vec4(float(rotation.x), float(rotation.y), float(rotation.z),
+                                    float(rotation.w));
+    }
+  };
+  if (pool_)
+    pool_->forEachWorker(workers_, orbitSlice);
+  else
+    orbitSlice(0);
 }
 
 }  // namespace boxcast

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -13,6 +14,8 @@
 
 namespace boxcast {
 
+class ThreadPool;
+
 struct AsteroidRingSettings {
   uint32_t count = 10000;
   float planet_radius = 10;  // units; the planet itself is drawn as a polygon mesh
@@ -22,6 +25,7 @@ struct AsteroidRingSettings {
   float min_scale = 0.08, max_scale = 0.35;  // base scale of an asteroid of radius ~1
   uint32_t pack_count = 3;                   // asteroids are spread over packs 0..pack_count-1
   uint32_t seed = 1;
+  unsigned threads = 0;  // update()'s workers; 0: one per hardware thread
 };
 
 class AsteroidRing final : public Simulation {
@@ -57,6 +61,8 @@ class AsteroidRing final : public Simulation {
   AsteroidRingSettings settings_;
   std::vector<Orbit> orbits_;
   std::vector<shader::InstanceData> instances_;
+  unsigned workers_ = 1;              // update() shares the orbits out over these
+  std::shared_ptr<ThreadPool> pool_;  // with more than one worker
 };
 
 }  // namespace boxcast

@@ -7,6 +7,7 @@
 
 #include "bindings.h"
 #include "core/input_error.h"
+#include "core/thread_pool.h"
 #include "runtime/vk_check.h"
 #include "runtime/small_instances.h"
 #include "runtime/tiled_instances.h"
@@ -52,7 +53,8 @@ shader::MeshConstants meshConstants(const MeshDraw& draw, size_t d) {
 }  // namespace
 
 Renderer::Renderer(VulkanContext& ctx, uint32_t width, uint32_t height, ImpostorVariant variant)
-    : ctx_(ctx), width_(width), height_(height), variant_(variant), pipelines_(ctx) {
+    : ctx_(ctx), width_(width), height_(height), variant_(variant), pipelines_(ctx),
+      workers_(std::make_unique<ThreadPool>()) {
   VkDevice device = ctx.device();
   variant_.nearest_hit = variant.write_depth && variant.nearest_hit && ctx.int64Atomics();
   createTargets();
@@ -450,11 +452,11 @@ void Renderer::render(const FrameInput& frame,
     // whole to the tiled pass; the boxes are what remains.
     const std::vector<float> radii = packRadii();
     splitSmallInstances(list.instances, list.order, list.pack_offsets, radii, frame.camera, height_,
-                        small_instance_radius_px_, tiled_pass_, split_);
+                        small_instance_radius_px_, tiled_pass_, split_, workers_.get());
     if (split_.smallCount() > 0 || split_.tiledCount() > 0) {
       if (split_.tiledCount() > 0)
         binTiledInstances(list.instances, split_.tiled_order, split_.tiled_offsets, packs_, frame.camera, width_,
-                          height_, tile_bins_);
+                          height_, tile_bins_, workers_.get());
       list.order = split_.box_order.data();
       list.draw_count = uint32_t(split_.box_order.size());
       list.pack_offsets = split_.box_offsets;

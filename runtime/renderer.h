@@ -176,6 +176,8 @@ class Renderer {
   float small_instance_radius_px_ = kSmallInstanceRadiusPixels;
   bool tiled_pass_ = true;
   TileBins tile_bins_;  // this frame's tiled instances, binned
+  // The split's and the binning's workers (core/thread_pool.h): its threads start on first use.
+  std::unique_ptr<ThreadPool> workers_;
   std::vector<uint32_t> near_instances_;  // boxes the near plane cuts, per pack (instance indices)
   std::vector<uint32_t> near_offsets_;
   int auto_batches_ = 1;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/thread_pool.h"
 #include "runtime/visibility.h"
 #include "runtime/vk_resources.h"
 
@@ -12,13 +13,15 @@ namespace {
 constexpr uint32_t kInstancesPerGroup = 64;  // impostor_small.comp: one invocation per instance
 // Batches: one per kInstancesPerBatch small instances, at most kMaxBatches.
 constexpr size_t kInstancesPerBatch = 16384, kMaxBatches = 16;
+// Below this many of a pack's slots per worker, waking a helper costs more than it saves.
+constexpr uint32_t kMinSlotsPerWorker = 16384;
 
 }  // namespace
 
 void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* order,
                          std::span<const uint32_t> pack_offsets, std::span<const float> pack_radius,
                          const Camera& camera, uint32_t height_px, float max_radius_px, bool tiles,
-                         InstanceSplit& out) {
+                         InstanceSplit& out, ThreadPool* pool, unsigned threads) {
   out.box_order.clear();
   out.small_order.clear();
   out.tiled_order.clear();
@@ -34,16 +37,37 @@ void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* 
   const float near_margin = camera.near_plane * 1.01f;
   const size_t packs = std::min(pack_offsets.size() - 1, pack_radius.size());
   for (size_t p = 0; p < packs; ++p) {
-    for (uint32_t i = pack_offsets[p]; i < pack_offsets[p + 1]; ++i) {
-      const uint32_t index = order ? order[i] : i;
-      const shader::InstanceData& inst = instances[index];
-      const float r = instanceBoundingRadius(inst, pack_radius[p]);
-      const float depth = -(glm::dot(view_z, glm::vec3(inst.position_phase)) + view[3][2]);
-      const bool whole = depth - r > near_margin;
-      if (whole && r * pixels_per_unit <= max_radius_px * depth)
-        out.small_order.push_back(index);
-      else
-        (whole && tiles ? out.tiled_order : out.box_order).push_back(index);
+    const uint32_t begin = pack_offsets[p], n = pack_offsets[p + 1] - begin;
+    const unsigned workers =
+        pool ? std::min(ThreadPool::resolveThreads(threads), std::max(1u, n / kMinSlotsPerWorker)) : 1;
+    if (out.parts.size() < workers - 1) out.parts.resize(workers - 1);
+    // Worker 0 appends to the split itself, the others to their parts, appended after in order.
+    auto splitSlice = [&](unsigned w) {
+      std::vector<uint32_t>& small = w == 0 ? out.small_order : out.parts[w - 1].small;
+      std::vector<uint32_t>& tiled = w == 0 ? out.tiled_order : out.parts[w - 1].tiled;
+      std::vector<uint32_t>& box = w == 0 ? out.box_order : out.parts[w - 1].box;
+      if (w > 0) small.clear(), tiled.clear(), box.clear();
+      for (uint32_t i = begin + sliceBegin(n, workers, w), end = begin + sliceBegin(n, workers, w + 1); i < end; ++i) {
+        const uint32_t index = order ? order[i] : i;
+        const shader::InstanceData& inst = instances[index];
+        const float r = instanceBoundingRadius(inst, pack_radius[p]);
+        const float depth = -(glm::dot(view_z, glm::vec3(inst.position_phase)) + view[3][2]);
+        const bool whole = depth - r > near_margin;
+        if (whole && r * pixels_per_unit <= max_radius_px * depth)
+          small.push_back(index);
+        else
+          (whole && tiles ? tiled : box).push_back(index);
+      }
+    };
+    if (workers > 1)
+      pool->forEachWorker(workers, splitSlice);
+    else
+      splitSlice(0);
+    for (unsigned w = 1; w < workers; ++w) {
+      const InstanceSplit::Part& part = out.parts[w - 1];
+      out.small_order.insert(out.small_order.end(), part.small.begin(), part.small.end());
+      out.tiled_order.insert(out.tiled_order.end(), part.tiled.begin(), part.tiled.end());
+      out.box_order.insert(out.box_order.end(), part.box.begin(), part.box.end());
     }
     out.box_offsets.push_back(uint32_t(out.box_order.size()));
     out.small_offsets.push_back(uint32_t(out.small_order.size()));

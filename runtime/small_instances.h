@@ -17,6 +17,8 @@
 
 namespace boxcast {
 
+class ThreadPool;
+
 // `variant` as pack `pack` draws it: its representation, animation and layer count.
 inline ImpostorVariant packVariant(ImpostorVariant variant, const GpuPack& pack) {
   variant.cube = pack.cube;
@@ -45,17 +47,23 @@ struct InstanceSplit {
   std::vector<uint32_t> tiled_order, tiled_offsets;  // ray-cast by the tiled pass (runtime/tiled_instances.h)
   size_t smallCount() const { return small_order.size(); }
   size_t tiledCount() const { return tiled_order.size(); }
+  // Per helper worker, its slice of a pack, split; kept from frame to frame (allocates nothing warm).
+  struct Part {
+    std::vector<uint32_t> box, small, tiled;
+  };
+  std::vector<Part> parts;
 };
 
 // Splits the draw order (slot i is instances[order[i]], order null: instances[i]; pack p's slots
 // are [pack_offsets[p], pack_offsets[p + 1])) by screen size. An instance wholly in front of the
 // near plane (with a margin) is small when its bounding sphere's radius (pack_radius[p] times the
 // largest scale) spans at most max_radius_px, and tiled otherwise if `tiles` (else a box). The
-// near plane's boxes stay boxes. height_px: the image height.
+// near plane's boxes stay boxes. height_px: the image height. With a pool, each pack's slots are
+// shared out over `threads` of its workers (0: one per hardware thread), to the same split.
 void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* order,
                          std::span<const uint32_t> pack_offsets, std::span<const float> pack_radius,
                          const Camera& camera, uint32_t height_px, float max_radius_px, bool tiles,
-                         InstanceSplit& out);
+                         InstanceSplit& out, ThreadPool* pool = nullptr, unsigned threads = 0);
 
 // One dispatch of an impostor compute pass over `pack`: `pipeline` (a variant of the pack's), its
 // descriptors as set 1, its constants and `span` pushed (impostor_common.glsl, PackBlock), and

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <utility>
 
+#include "core/thread_pool.h"
 #include "runtime/small_instances.h"
 #include "runtime/vk_resources.h"
 #include "transform.h"
@@ -118,11 +119,18 @@ void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values, 
   }
 }
 
+// Below this many instances per worker, waking a helper costs more than it saves.
+constexpr uint32_t kMinInstancesPerWorker = 8192;
+
+unsigned binningWorkers(unsigned requested, uint32_t instances) {
+  return std::min(ThreadPool::resolveThreads(requested), std::max(1u, instances / kMinInstancesPerWorker));
+}
+
 }  // namespace
 
 void binTiledInstances(const shader::InstanceData* instances, std::span<const uint32_t> order,
                        std::span<const uint32_t> offsets, std::span<const GpuPack> packs, const Camera& camera,
-                       uint32_t width_px, uint32_t height_px, TileBins& out) {
+                       uint32_t width_px, uint32_t height_px, TileBins& out, ThreadPool* pool, unsigned threads) {
   out.packs.clear();
   out.entries = 0;
   out.word_count = 0;
@@ -138,7 +146,6 @@ void binTiledInstances(const shader::InstanceData* instances, std::span<const ui
   for (size_t p = 0; p < pack_count; ++p) {
     const uint32_t begin = offsets[p], end = offsets[p + 1];
     if (begin == end) continue;
-    std::fill(cursor.begin(), cursor.end(), 0u);
     footprints.resize(end - begin);
     out.keys.resize(end - begin);
     out.slots.resize(end - begin);
@@ -146,21 +153,38 @@ void binTiledInstances(const shader::InstanceData* instances, std::span<const ui
     const uint32_t first_ray_record = uint32_t((out.word_count + 3) & ~size_t(3));
     const size_t records_end = first_ray_record + size_t(kRayRecordWords) * (end - begin);
     if (out.words.size() < records_end) out.words.resize(records_end);
-    for (uint32_t i = begin; i < end; ++i) {
-      // The draw order is by depth, so the instances are read at random: fetch ahead.
-      if (i + 16 < end) __builtin_prefetch(&instances[order[i + 16]]);
-      TileFootprint& f = footprints[i - begin];
-      uint32_t* ray_record = out.words.data() + first_ray_record + size_t(kRayRecordWords) * (i - begin);
-      f = tileFootprint(instances[order[i]], packs[p], view, focal, size, camera.near_plane, order[i], ray_record);
-      // Near to far by the box's nearest corner: reversed-Z depths are >= 0, so their bits order as
-      // they do, and the complement sorts the nearest first.
-      uint32_t bits;
-      std::memcpy(&bits, &f.nearest, sizeof(bits));
-      out.keys[i - begin] = ~bits;
-      out.slots[i - begin] = i;
-      for (int y = f.first.y / int(kTilePixels); y <= f.last.y / int(kTilePixels) && f.first.x <= f.last.x; ++y)
-        for (int x = f.first.x / int(kTilePixels); x <= f.last.x / int(kTilePixels); ++x) ++cursor[y * tiles_x + x];
-    }
+    // Each worker takes a slice of the instances and counts its tiles' entries apart; the counts
+    // are summed after, so the bins are the same whatever the worker count.
+    const unsigned workers = pool ? binningWorkers(threads, end - begin) : 1;
+    out.worker_counts.resize(workers - 1);
+    for (std::vector<uint32_t>& counts : out.worker_counts) counts.assign(cursor.size(), 0u);
+    std::fill(cursor.begin(), cursor.end(), 0u);
+    auto footprintSlice = [&](unsigned w) {
+      const uint32_t first = begin + sliceBegin(end - begin, workers, w);
+      const uint32_t last = begin + sliceBegin(end - begin, workers, w + 1);
+      uint32_t* counts = w == 0 ? cursor.data() : out.worker_counts[w - 1].data();
+      for (uint32_t i = first; i < last; ++i) {
+        // The draw order is by depth, so the instances are read at random: fetch ahead.
+        if (i + 16 < last) __builtin_prefetch(&instances[order[i + 16]]);
+        TileFootprint& f = footprints[i - begin];
+        uint32_t* ray_record = out.words.data() + first_ray_record + size_t(kRayRecordWords) * (i - begin);
+        f = tileFootprint(instances[order[i]], packs[p], view, focal, size, camera.near_plane, order[i], ray_record);
+        // Near to far by the box's nearest corner: reversed-Z depths are >= 0, so their bits order
+        // as they do, and the complement sorts the nearest first.
+        uint32_t bits;
+        std::memcpy(&bits, &f.nearest, sizeof(bits));
+        out.keys[i - begin] = ~bits;
+        out.slots[i - begin] = i;
+        for (int y = f.first.y / int(kTilePixels); y <= f.last.y / int(kTilePixels) && f.first.x <= f.last.x; ++y)
+          for (int x = f.first.x / int(kTilePixels); x <= f.last.x / int(kTilePixels); ++x) ++counts[y * tiles_x + x];
+      }
+    };
+    if (workers > 1)
+      pool->forEachWorker(workers, footprintSlice);
+    else
+      footprintSlice(0);
+    for (const std::vector<uint32_t>& counts : out.worker_counts)
+      for (size_t t = 0; t < cursor.size(); ++t) cursor[t] += counts[t];
     // Sorted so, each tile's list is too, and nothing after an entry can be nearer than it: the
     // shader's way out of its walk.
     radixSortPairs(out.keys, out.slots, out.key_scratch, out.slot_scratch);

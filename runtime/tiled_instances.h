@@ -21,6 +21,8 @@
 
 namespace boxcast {
 
+class ThreadPool;
+
 inline constexpr uint32_t kTilePixels = 8;  // impostor_tiles.comp's workgroup: a tile's pixels
 
 // What binning takes of an instance: its pixels and how near a hit on it can be.
@@ -45,6 +47,7 @@ struct TileBins {
   // Kept from frame to frame so that binning allocates nothing once warm.
   std::vector<uint32_t> cursor, keys, slots, key_scratch, slot_scratch;
   std::vector<TileFootprint> footprints;
+  std::vector<std::vector<uint32_t>> worker_counts;  // per helper worker: its slice's entries per tile
 };
 
 // Where the bins go in the uploaded draw-order buffer after `words_before` words: on a vec4, as
@@ -54,10 +57,13 @@ inline uint32_t tileBinsBase(uint32_t words_before) { return (words_before + 3u)
 // Bins the instances order[offsets[p], offsets[p + 1]) of each pack p into tiles of kTilePixels
 // square: each into every tile its footprint touches (its box's projection, within its volume
 // sphere's: core/volume_sphere.h), each tile's list sorted near to far. Every instance must lie
-// wholly in front of the near plane (its bounding sphere: splitSmallInstances sees to it).
+// wholly in front of the near plane (its bounding sphere: splitSmallInstances sees to it). With a
+// pool, the footprints are shared out over `threads` of its workers (0: one per hardware thread);
+// the bins are the same for any count.
 void binTiledInstances(const shader::InstanceData* instances, std::span<const uint32_t> order,
                        std::span<const uint32_t> offsets, std::span<const GpuPack> packs, const Camera& camera,
-                       uint32_t width_px, uint32_t height_px, TileBins& out);
+                       uint32_t width_px, uint32_t height_px, TileBins& out, ThreadPool* pool = nullptr,
+                       unsigned threads = 0);
 
 // Records the tiled pass after the box pass: one dispatch per pack, a workgroup per tile, reading
 // the bins from word `word_base` of the uploaded draw-order buffer. frame_set: descriptor set 0.

@@ -153,5 +153,23 @@ TEST(AsteroidRing, IsDeterministicPerSeed) {
   EXPECT_NE(a.instances()[0].position_phase, c.instances()[0].position_phase);
 }
 
+// Shared out over workers (enough orbits for several), the update is the one worker's.
+TEST(AsteroidRing, TheSameWhateverTheWorkerCount) {
+  AsteroidRingSettings settings;
+  settings.count = 70000;
+  settings.threads = 1;
+  AsteroidRing one(settings);
+  settings.threads = 4;
+  AsteroidRing many(settings);
+  for (double time : {0.0, 41.25}) {
+    one.update(time);
+    many.update(time);
+    for (size_t i = 0; i < one.instances().size(); ++i) {
+      ASSERT_EQ(one.instances()[i].position_phase, many.instances()[i].position_phase) << i;
+      ASSERT_EQ(one.instances()[i].rotation, many.instances()[i].rotation) << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace boxcast
