@@ -217,14 +217,14 @@ ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& laye
   const shader::LayerPyramid no_pyramid;  // the default search reads none
   const bool caps = !layers.cap.empty();
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
-    float best = -1.0f;
+    float best = -1.0f, best_t = 0.0f;  // the depth the nearer hit writes, as the shader picks it (by t)
     for (const ReportTexture& set : sets) {
       const shader::LayerTexture tex = set.texture();
       const shader::PlanarHit hit = shader::castPlanarImpostorSearchCaps(
           tex, no_pyramid, set.capTexture(), caps, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, layers.axis,
           shader::kDefaultSearchMethod, shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps,
           pixel_angle, box.size());
-      if (hit.hit && (best < 0.0f || hit.t < best)) best = hit.t;
+      if (hit.hit && (best < 0.0f || hit.t < best_t)) best = hit.surface_t, best_t = hit.t;
     }
     return best;
   });
@@ -249,13 +249,13 @@ ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube) {
   const bool caps = !cube.faces[0].cap.empty();
   const glm::vec3 centre_box = box.toUnit(cube.centre), box_to_radius = box.size() / cube.radius;
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
-    float best = -1.0f;
+    float best = -1.0f, best_t = 0.0f;  // the depth the nearer hit writes, as the shader picks it (by t)
     for (size_t s = 0; s < textures.size(); ++s) {
       const shader::CubeHit hit = shader::castCubeImpostorSearchCaps(
           textures[s], cap_textures[s], caps, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye, back, 0.0f,
           shader::kDefaultSearchMethod, shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps,
           pixel_angle, box.size());
-      if (hit.hit && (best < 0.0f || hit.t < best)) best = hit.t;
+      if (hit.hit && (best < 0.0f || hit.t < best_t)) best = hit.surface_t, best_t = hit.t;
     }
     return best;
   });

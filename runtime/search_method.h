@@ -53,7 +53,7 @@ inline const char* searchMethodName(SearchMethod m) {
 // 8 binary steps over the whole box lose legs, ears and horns on real models.
 inline constexpr SearchMethod kDefaultSearch = SearchMethod::texel_secant;
 inline constexpr int kDefaultLinearSteps = 10;  // texel+secant: one sample per resolved cell
-inline constexpr int kDefaultRefineSteps = 4;
+inline constexpr int kDefaultRefineSteps = 2;  // ITP steps, then the bracket's root (raycast.h, bracketRoot)
 
 // The method a name (searchMethodName's spelling) stands for, if any.
 inline std::optional<SearchMethod> searchMethodFromName(std::string_view name) {

@@ -83,14 +83,14 @@ void main() {
   if (!hit.hit) discard;
 
 #if BC_WRITE_DEPTH == 1
-  gl_FragDepth = depthAt(ray, hit.t);
+  gl_FragDepth = depthAt(ray, hit.surface_t);
 #endif
   vec3 color = shadeImpostor(ray, hit, in_rotation, in_scale, in_object);
 #if BC_WRITE_DEPTH == 2
   // Depth bits above colour: the largest value is the nearest hit, and its colour comes with it
   // (a NaN depth never wins). Opaque alpha keeps the colour word non-zero, which marks the pixel
   // as an impostor's.
-  atomicMax(nearest[pixelIndex()], nearestHitWord(depthAt(ray, hit.t), packUnorm4x8(vec4(color, 1.0))));
+  atomicMax(nearest[pixelIndex()], nearestHitWord(depthAt(ray, hit.surface_t), packUnorm4x8(vec4(color, 1.0))));
 #else
   out_color = vec4(color, 1.0);
 #endif

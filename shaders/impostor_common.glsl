@@ -167,9 +167,10 @@ ImpostorRay impostorRayInSphere(vec3 eye_box, vec3 d_box, vec3 eye, vec3 dir, fl
 
 struct ImpostorHit {
   bool hit;
-  float t;     // fraction of the segment
-  vec3 texel;  // uv and array layer of the hit's normal and albedo
-  vec4 tile;   // the animation frame's tile (vec4(1, 1, 0, 0) for a still pack), for the effects' searches
+  float t;          // fraction of the segment at a sample the search found inside (the effects start there)
+  float surface_t;  // fraction of the segment where the surface lies, as the search estimates it: the depth
+  vec3 texel;       // uv and array layer of the hit's normal and albedo
+  vec4 tile;        // the animation frame's tile (vec4(1, 1, 0, 0) for a still pack), for the effects' searches
 };
 
 // The tile of the animation atlas an instance at `phase` shows now (the whole texture when still).
@@ -185,7 +186,8 @@ vec4 animationTile(float phase) {
 
 // The search through the pack's layers (planar or cube map, 4 or 8 layers) along the box segment
 // a_box -> b_box from t_near on, in the animation tile `tile`: the view ray's, and the effects'
-// searches toward the light. box_world is the box's world extent per box axis; pixel_angle the texel
+// searches toward the light. The normal and albedo are read where the surface lies (surface_t),
+// in the layer of the inside sample. box_world is the box's world extent per box axis; pixel_angle the texel
 // method's screen bound (0: the texel bound alone); volume_span the part of the segment the volume
 // may hold (ImpostorRay).
 ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps, float pixel_angle, vec3 box_world,
@@ -193,6 +195,7 @@ ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps,
   ImpostorHit h;
   h.hit = false;
   h.t = 1.0;
+  h.surface_t = 1.0;
   h.texel = vec3(0.0);
   h.tile = tile;
   if (kCube) {
@@ -211,7 +214,8 @@ ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps,
     }
     h.hit = c_hit.hit;
     h.t = c_hit.t;
-    CubeCoord c = cubeFaceUv((c_hit.point - pack.cube_centre.xyz) * pack.cube_scale.xyz);
+    h.surface_t = c_hit.surface_t;
+    CubeCoord c = cubeFaceUv((mix(a_box, b_box, h.surface_t) - pack.cube_centre.xyz) * pack.cube_scale.xyz);
     h.texel = vec3(tile.zw + c.uv * tile.xy, float(c.face * pack.layer_info.y + c_hit.layer));
   } else {
     // depth_layers twice: its mip levels 1.. are the skip pyramid (raycast.h).
@@ -231,7 +235,9 @@ ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps,
     }
     h.hit = p_hit.hit;
     h.t = p_hit.t;
-    h.texel = vec3(tile.zw + p_hit.point.xy * tile.xy, float(p_hit.layer));
+    h.surface_t = p_hit.surface_t;
+    vec2 uv = toLayerSpace(mix(a_box, b_box, h.surface_t), pack.layer_info.x).xy;
+    h.texel = vec3(tile.zw + uv * tile.xy, float(p_hit.layer));
   }
   return h;
 }
@@ -318,7 +324,7 @@ vec3 environmentRadiance(vec3 d_world) {
 // environment by Fresnel. With shadows, the light's part is scaled too by the share of it that the
 // other objects let through (shadow_map.glsl; `object` is the instance's id there).
 vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale, uint object) {
-  vec3 world_hit = mix(frame.eye_world.xyz, r.back_world, h.t);
+  vec3 world_hit = mix(frame.eye_world.xyz, r.back_world, h.surface_t);  // where the depth is written
   vec3 box_world = pack.box_size.xyz * abs(scale);
   if (kAbsorption && !kRefraction && !kReflection) return absorbedSky(r, h, box_world);
   vec3 n_model = textureLod(layer_normals, h.texel, 0.0).xyz * 2.0 - 1.0;

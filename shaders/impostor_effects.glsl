@@ -11,10 +11,11 @@
 // leaves the box; if it finds the volume, the hit is in shadow and keeps the ambient term only. A
 // soft light searches toward each of its samples (selfShadowVisibility). As
 // the ray tracer does, a surface turned away from the light is not searched: it gets no direct light
-// anyway. The search starts kShadowOffsetCells depth cells along the light from the hit: the hit is
-// itself a sample found inside (the search returns one), and the filtered layers put the surface
-// within a cell or so of where the mesh has it, so a search from the hit itself finds its own
-// surface (acne). docs/results/effects.md measures the offset.
+// anyway. The search starts kShadowOffsetCells depth cells along the light from the surface the
+// view's search found (its surface_t): the filtered layers put the surface within a cell or so of
+// where the mesh has it, so a search from the hit itself finds its own surface (acne).
+// docs/results/effects.md measures the offset. (Not from the inside sample, t: with the default's
+// 2 refinement steps that lies up to a texel deeper, and the soft torus's penumbra darkened.)
 // The grazing limit of the offset's slope scaling.
 const float kShadowGrazingCosine = 0.2;
 
@@ -23,7 +24,7 @@ bool selfShadowed(ImpostorRay r, ImpostorHit h, vec3 n_world, vec3 to_eye, vec4 
   vec3 n = normalize(n_world);
   if (dot(n, to_eye) < 0.0) n = -n;  // two-sided, as shadeBlinnPhong turns it
   if (dot(n, to_light) <= 0.0) return false;
-  vec3 hit_box = mix(r.eye_box, r.back_box, h.t);
+  vec3 hit_box = mix(r.eye_box, r.back_box, h.surface_t);
   // The light's direction in box coordinates (box to world is rotation * scale * box size).
   vec3 l_box = rotateByQuat(conjugateQuat(rotation), to_light) / scale / pack.box_size.xyz;
   vec3 exit_box = hit_box + boxExitT(hit_box, l_box) * l_box;
@@ -88,9 +89,10 @@ float insideFraction(vec3 a_box, vec3 b_box, vec4 tile) {
 // coefficient is the pack's density * (1 - absorption colour), per world unit).
 vec3 absorbedSky(ImpostorRay r, ImpostorHit h, vec3 box_world) {
   vec3 d_box = r.back_box - r.eye_box;
-  vec3 hit_box = r.eye_box + h.t * d_box;
+  // From the surface the search found (surface_t), where the path inside begins.
+  vec3 hit_box = r.eye_box + h.surface_t * d_box;
   // The box exit, not r.back_box: the nearest-hit pass may have cut the segment short.
-  vec3 exit_box = r.eye_box + max(boxExitT(r.eye_box, d_box), h.t) * d_box;
+  vec3 exit_box = r.eye_box + max(boxExitT(r.eye_box, d_box), h.surface_t) * d_box;
   float distance = insideFraction(hit_box, exit_box, h.tile) * length((exit_box - hit_box) * box_world);
   vec3 coefficient = vec3(kAbsorptionR, kAbsorptionG, kAbsorptionB);
   return environmentRadiance(r.back_world - frame.eye_world.xyz) * exp(-coefficient * distance);

@@ -100,6 +100,6 @@ void main() {
     ImpostorHit hit = castImpostor(ray, scale, inst.position_phase.w);
     if (!hit.hit) continue;
     vec3 color = shadeImpostor(ray, hit, inst.rotation, scale, index + 1u);
-    atomicMax(nearest[pixel], nearestHitWord(depthAt(ray, hit.t), packUnorm4x8(vec4(color, 1.0))));
+    atomicMax(nearest[pixel], nearestHitWord(depthAt(ray, hit.surface_t), packUnorm4x8(vec4(color, 1.0))));
   }
 }

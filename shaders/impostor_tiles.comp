@@ -109,7 +109,7 @@ void main() {
     float phase = candidate_inst.position_phase.w;
     ImpostorHit hit = castImpostor(ray, scale, phase);
     if (!hit.hit) continue;
-    float depth = depthAt(ray, hit.t);
+    float depth = depthAt(ray, hit.surface_t);
     if (depth <= nearest_depth) continue;
     nearest_depth = depth;
     found = true;

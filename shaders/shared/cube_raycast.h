@@ -105,9 +105,10 @@ BC_INLINE bool insideCube(LAYER_CUBE cube_layers, vec4 tile, vec3 q) {
 
 struct CubeHit {
   bool hit;
-  float t;     // fraction of the segment a -> b at the hit
-  vec3 point;  // box coordinates of the hit
-  int layer;   // layer whose normal/albedo shades the hit (sample it at cubeFaceUv of the point)
+  float t;          // fraction of the segment a -> b at the hit: a sample found inside
+  float surface_t;  // where the surface lies, as the search estimates it (PlanarHit): the depth written
+  vec3 point;       // box coordinates of the hit (at t)
+  int layer;        // layer whose normal/albedo shades the hit (sample it at cubeFaceUv of the point)
 };
 
 #ifdef __cplusplus
@@ -218,6 +219,7 @@ BC_INLINE CubeHit castCubeImpostor(LAYER_CUBE cube_layers, vec4 tile, vec3 centr
   result = marchCubeLayers(cube_layers, tile, centre_box, box_to_radius, eye_box + t0 * d, back_box, linear_steps,
                            refine_steps);
   result.t = t0 + (1.0f - t0) * result.t;
+  result.surface_t = t0 + (1.0f - t0) * result.surface_t;
   return result;
 }
 
@@ -237,6 +239,7 @@ BC_INLINE CubeHit castCubeImpostorSearchCaps(LAYER_CUBE cube_layers, LAYER_CUBE 
                                pixelFootprint(pixel_angle, eye_box, eye_box + t0 * d, box_world), box_world, false,
                                spanFrom(volume_span, t0));
   result.t = t0 + (1.0f - t0) * result.t;
+  result.surface_t = t0 + (1.0f - t0) * result.surface_t;
   return result;
 }
 

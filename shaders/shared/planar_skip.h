@@ -191,6 +191,7 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
         if (min(h0, h1) <= s_end) {
           result.hit = true;
           result.t = tc + min(h0, h1);
+          result.surface_t = result.t;  // a root on the reconstructed surface itself
           result.point = mix(a, b, result.t);
           result.layer = h0 <= h1 ? layer0 : layer1;
           return result;
@@ -226,6 +227,7 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
   PlanarHit tail = marchPlanarSearchClosed(depth_layers, tile, rest, b, kSearchAdaptiveSecant,
                                      kSkipFallbackSteps, refine_steps, 0.0f, vec3(1.0f), wholeSpan());
   tail.t = t + (1.0f - t) * tail.t;
+  tail.surface_t = t + (1.0f - t) * tail.surface_t;
   return tail;
 }
 

@@ -90,9 +90,10 @@ BC_INLINE int hitLayer(vec4 layers, float d) {
 
 struct PlanarHit {
   bool hit;
-  float t;      // fraction of the segment a -> b at the hit
-  vec3 point;   // layer-space hit point
-  int layer;    // layer whose normal shades the hit
+  float t;          // fraction of the segment a -> b at the hit: a sample found inside
+  float surface_t;  // where the surface lies, as the search estimates it: the depth written
+  vec3 point;       // layer-space hit point (at t)
+  int layer;        // layer whose normal shades the hit
 };
 
 // What a search reads at one point of a volume: the layer pairs along the point's ray of the bake
@@ -129,10 +130,10 @@ BC_CONST int kSearchTexelSecant = 5;     // samples a texel (or a pixel, if coar
 BC_CONST int kSearchMethodCount = 6;
 
 // The default search (runtime/search_method.h names it for the runtime; the bake report casts with
-// it): texel+secant, 10 samples per 10 resolved cells, 4 ITP steps.
+// it): texel+secant, 10 samples per 10 resolved cells, 2 ITP steps (and the bracket's root).
 BC_CONST int kDefaultSearchMethod = kSearchTexelSecant;
 BC_CONST int kDefaultSearchLinearSteps = 10;
-BC_CONST int kDefaultSearchRefineSteps = 4;
+BC_CONST int kDefaultSearchRefineSteps = 2;
 
 // The texel method's linear_steps are samples per kTexelStepUnit resolved cells: the default 10
 // samples once per cell, 20 twice, 5 every other cell.
@@ -280,23 +281,37 @@ BC_INLINE vec4 planarLayersAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3 p) {
 // The next point of a bracket [t_out (margin g_out < 0), t_in (g_in >= 0)]: the midpoint for
 // bisection, or with `secant` the ITP step (interpolate, truncate, project; Oliveira & Takahashi,
 // "An Enhancement of the Bisection Method Average Performance Preserving Minmax Optimality", ACM
-// TOMS 2021): the false-position root, nudged towards the midpoint by delta = 0.1 len^2 / len0 and
+// TOMS 2021): the false-position root, nudged towards the midpoint by delta = 0.3 len^2 / len0 and
 // kept within `radius` of the midpoint. With radius = len0 2^-j - len / 2 at step j the bracket
 // after j steps is at most 2 len0 2^-j (one bisection behind the worst case), while smooth margins
 // converge superlinearly. Plain false position (also Illinois) stalls on the margin's kinks at a
 // silhouette, where the outside end reads a deep inverted pair and the inside end a flat one: it
 // left 1 % of the cube's rays over a texel from the surface after 8 steps; ITP stays within 0.1.
+// The nudge puts the step across the root often enough that the bracket closes from both ends,
+// which is what bracketRoot, written as the depth, needs: 0.3 rather than 0.1 took the 99th
+// percentile of that root's error after 1 and 2 steps down by 1.3-2x (test_search_property.cpp).
 BC_INLINE float bracketStep(float t_out, float g_out, float t_in, float g_in, bool secant, float radius,
                             float len0) {
   float half_t = 0.5f * (t_out + t_in);
   if (!secant) return half_t;
   float len = t_in - t_out;
   float r = radius - 0.5f * len;
-  float delta = 0.1f * len * len / max(len0, 1e-30f);
+  float delta = 0.3f * len * len / max(len0, 1e-30f);
   float t_f = (t_in * g_out - t_out * g_in) / min(g_out - g_in, -1e-30f);
   float sigma = half_t >= t_f ? 1.0f : -1.0f;
   float t_t = delta <= abs(half_t - t_f) ? t_f + sigma * delta : half_t;
   return abs(t_t - half_t) <= r ? t_t : half_t - sigma * r;
+}
+
+// Where the surface lies in the bracket [t_out (margin g_out < 0), t_in (g_in >= 0)] that a
+// search's refinement leaves: the false-position root of the margin, within the bracket. Written
+// as the hit's depth (surface_t) instead of t_in, the inside end, it costs no fetch and is far
+// nearer: after 2 ITP steps, the median error on the texel method's brackets was 5e-6 texels
+// against 3e-2 for t_in (tests/unit/test_search_property.cpp); the inside end needed 4 steps for
+// 7e-5. The hit's point stays the inside sample, which the normal, albedo and effects read.
+BC_INLINE float bracketRoot(float t_out, float g_out, float t_in, float g_in) {
+  float t_f = (t_in * g_out - t_out * g_in) / min(g_out - g_in, -1e-30f);
+  return clamp(t_f, t_out, t_in);
 }
 
 #ifdef __cplusplus
@@ -505,6 +520,7 @@ BC_INLINE PlanarHit castPlanarImpostorTiled(LAYER_TEXTURE depth_layers, vec4 til
   if (t0 >= 1.0f) return noPlanarHit(vec3(0.0f));
   PlanarHit result = marchPlanarLayers(depth_layers, tile, a, b, linear_steps, refine_steps);
   result.t = t0 + (1.0f - t0) * result.t;
+  result.surface_t = t0 + (1.0f - t0) * result.surface_t;
   return result;
 }
 
@@ -545,6 +561,7 @@ BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAY
                                      kSearchAdaptiveSecant, kSkipFallbackSteps, refine_steps, 0.0f,
                                      vec3(1.0f), true, wholeSpan());
       result.t = t_cap + (1.0f - t_cap) * result.t;
+      result.surface_t = t_cap + (1.0f - t_cap) * result.surface_t;
     }
   } else {
     result = marchPlanarSearchCaps(depth_layers, tile, cap_layers, caps, a, b, method, linear_steps,
@@ -552,6 +569,7 @@ BC_INLINE PlanarHit castPlanarImpostorSearchCaps(LAYER_TEXTURE depth_layers, LAY
                                    toLayerSpace(box_world, axis), false, spanFrom(volume_span, t0));
   }
   result.t = t0 + (1.0f - t0) * result.t;
+  result.surface_t = t0 + (1.0f - t0) * result.surface_t;
   return result;
 }
 

@@ -41,6 +41,7 @@ BC_INLINE VS_HIT VS_NAME(no, Hit)(vec3 b) {
   VS_HIT result;
   result.hit = false;
   result.t = 1.0f;
+  result.surface_t = 1.0f;
   result.point = b;
   result.layer = 0;
   return result;
@@ -81,6 +82,7 @@ BC_INLINE VS_HIT VS_NAME(march, Layers)(VS_PARAMS, vec3 a, vec3 b, int linear_st
   }
   result.hit = true;
   result.t = t_in;
+  result.surface_t = t_in;
   result.point = mix(a, b, t_in);
   result.layer = hitLayer(sample_in.layers, sample_in.depth);
   return result;
@@ -88,10 +90,12 @@ BC_INLINE VS_HIT VS_NAME(march, Layers)(VS_PARAMS, vec3 a, vec3 b, int linear_st
 
 // Shrinks the bracket [t_out (margin g_out < 0), t_in (g_in >= 0)] on a -> b by `steps` bisections
 // or, with `secant`, ITP steps (bracketStep). Returns the last inside t, with sample_in its sample
-// (the hit is always a sample found inside) and t_out_end the bracket's outside end.
+// (the hit is always a sample found inside), t_out_end the bracket's outside end and t_surface
+// where the surface lies: with `secant`, the bracket's root (bracketRoot); bisection, the paper's
+// search, keeps the inside end.
 BC_INLINE float VS_NAME(refine, Bracket)(VS_PARAMS, vec3 a, vec3 b, float t_out, float g_out, float t_in,
                                          float g_in, int steps, bool secant, BC_INOUT(LayerSample) sample_in,
-                                         BC_OUT(float) t_out_end) {
+                                         BC_OUT(float) t_out_end, BC_OUT(float) t_surface) {
   float len0 = t_in - t_out;
   float radius = len0;
   for (int k = 0; k < steps; ++k) {
@@ -109,6 +113,7 @@ BC_INLINE float VS_NAME(refine, Bracket)(VS_PARAMS, vec3 a, vec3 b, float t_out,
     }
   }
   t_out_end = t_out;
+  t_surface = secant ? bracketRoot(t_out, g_out, t_in, g_in) : t_in;
   return t_in;
 }
 
@@ -169,11 +174,13 @@ BC_INLINE VS_HIT VS_NAME(march, SearchClosed)(VS_PARAMS, vec3 a, vec3 b, int met
   }
   if (t_in < 0.0f) return result;
   float t_out_end = t_out;  // unused: a closed volume has no cap to read at the bracket's outside end
+  float t_surface = t_in;
   if (t_in > 0.0f)
     t_in = VS_NAME(refine, Bracket)(VS_ARGS, a, b, t_out, g_out, t_in, g_in, refine_steps, searchUsesSecant(method),
-                                    sample_in, t_out_end);
+                                    sample_in, t_out_end, t_surface);
   result.hit = true;
   result.t = t_in;
+  result.surface_t = t_surface;
   result.point = mix(a, b, t_in);
   result.layer = hitLayer(sample_in.layers, sample_in.depth);
   return result;
@@ -221,17 +228,21 @@ BC_INLINE VS_HIT VS_NAME(march, SearchCaps)(VS_PARAMS, VS_TEXTURE cap_layers, bo
     if ((g >= 0.0f) == seek_inside) {
       float t_in = t;
       float t_out = t;  // the bracket's outside end
+      float t_surface = t;
       LayerSample sample_in = s;
       if (seek_inside) {
         if (t_in > 0.0f)
-          t_in = VS_NAME(refine, Bracket)(VS_ARGS, a, b, t_prev, g_prev, t, g, refine_steps, secant, sample_in, t_out);
+          t_in = VS_NAME(refine, Bracket)(VS_ARGS, a, b, t_prev, g_prev, t, g, refine_steps, secant, sample_in, t_out,
+                                          t_surface);
       } else if (i > 0) {
         // Leaving: the bracket runs inside -> outside, so it is refined on the segment reversed.
         sample_in = sample_prev;
         float s_out = 0.0f;
+        float s_surface = 0.0f;
         t_in = 1.0f - VS_NAME(refine, Bracket)(VS_ARGS, b, a, 1.0f - t, g, 1.0f - t_prev, g_prev, refine_steps,
-                                               secant, sample_in, s_out);
+                                               secant, sample_in, s_out, s_surface);
         t_out = 1.0f - s_out;
+        t_surface = 1.0f - s_surface;
       }
       vec3 point = mix(a, b, t_in);
       int layer = hitLayer(sample_in.layers, sample_in.depth);
@@ -241,6 +252,7 @@ BC_INLINE VS_HIT VS_NAME(march, SearchCaps)(VS_PARAMS, VS_TEXTURE cap_layers, bo
                       !VS_CAP_AT(point, mix(a, b, t_out), layer))) {
         result.hit = true;
         result.t = t_in;
+        result.surface_t = t_surface;
         result.point = point;
         result.layer = layer;
         return result;

@@ -111,7 +111,8 @@ struct CubeReference {
 CubeReference cubeReference(const Pack& pack);  // pack.cube is baked
 
 // The shared ray-cast of a representation from the eye to the ray's back-face point (both in box
-// coordinates), with the near plane's t: whether it hit, and at which t (0 = eye, 1 = back).
+// coordinates), with the near plane's t: whether it hit, and the t of the depth it writes (0 = eye,
+// 1 = back).
 using BoxCast = std::function<bool(glm::vec3 eye_box, glm::vec3 back_box, float t_near, float& t)>;
 
 struct CpuImage {
@@ -139,7 +140,7 @@ void expectGpuMatchesCpu(VulkanContext& ctx, const ImpostorVariant& variant, con
 
 // expectGpuMatchesCpu for each of `variants`, in one VulkanContext with the validation layers on,
 // which must report no error. `cast(variant, eye_box, back_box, t_near)` runs the representation's
-// shared cast for that variant and returns its hit (.hit, .t).
+// shared cast for that variant and returns its hit (.hit, and .surface_t, the depth written).
 template <typename Cast>
 void expectVariantsMatchCpu(const Pack& pack, Representation representation,
                             const std::vector<ImpostorVariant>& variants, const Cast& cast) {
@@ -150,7 +151,7 @@ void expectVariantsMatchCpu(const Pack& pack, Representation representation,
     expectGpuMatchesCpu(ctx, variant, pack, representation,
                         [&](glm::vec3 eye_box, glm::vec3 back_box, float t_near, float& t) {
                           const auto hit = cast(variant, eye_box, back_box, t_near);
-                          t = hit.t;
+                          t = hit.surface_t;
                           return hit.hit;
                         });
   EXPECT_EQ(ctx.validationErrors(), 0u);

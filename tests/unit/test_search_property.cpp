@@ -333,9 +333,9 @@ TEST(SearchMethods, PyramidRoundsOutwardsToHalfFloats) {
 }
 
 // Distances (layer-space length units) between each method's hit and the exact entry, over rays
-// with a thick exact interval.
+// with a thick exact interval: the depth it writes (surface_t), and its inside sample (t).
 struct MethodErrors {
-  std::vector<double> errors;
+  std::vector<double> errors, inside_errors;
   uint64_t rays = 0, exact_hits = 0, thick = 0, misses_of_thick = 0, outside_hits = 0, early_hits = 0;
   uint64_t non_finite = 0;
 };
@@ -382,7 +382,8 @@ std::vector<MethodErrors> runMethods(const PlanarCase& c, const std::vector<Meth
             continue;
           }
           // Back on the layer segment's parameter.
-          const float t = (hit.t - s.t0) / (1.0f - s.t0);
+          const float t = (hit.surface_t - s.t0) / (1.0f - s.t0);
+          const float t_inside = (hit.t - s.t0) / (1.0f - s.t0);
           // A search's hit is a sample found inside (exactly that sample: hit.point); the skip's
           // is a root on the reconstructed surface, to float precision: where a layer changes by
           // ~1 per texel (the cube's walls) 1e-5 texels of position are 1e-5 of depth.
@@ -390,8 +391,12 @@ std::vector<MethodErrors> runMethods(const PlanarCase& c, const std::vector<Meth
           if (!insideLayerPairs(shader::sampleLayers(c.tex, glm::vec2(hit.point.x, hit.point.y)), hit.point.z, -slack))
             ++e.outside_hits;
           if (thick) {
-            if (t < exact.t - 1e-4f) ++e.early_hits;  // found an interval thinner than the reference spacing
-            else e.errors.push_back(double(std::abs(t - exact.t)) * seg_len);
+            if (t_inside < exact.t - 1e-4f) {
+              ++e.early_hits;  // found an interval thinner than the reference spacing
+            } else {
+              e.errors.push_back(double(std::abs(t - exact.t)) * seg_len);
+              e.inside_errors.push_back(double(std::abs(t_inside - exact.t)) * seg_len);
+            }
           }
         }
       },
@@ -402,6 +407,7 @@ std::vector<MethodErrors> runMethods(const PlanarCase& c, const std::vector<Meth
       MethodErrors& a = total[m];
       const MethodErrors& b = t[m];
       a.errors.insert(a.errors.end(), b.errors.begin(), b.errors.end());
+      a.inside_errors.insert(a.inside_errors.end(), b.inside_errors.begin(), b.inside_errors.end());
       a.rays += b.rays, a.exact_hits += b.exact_hits, a.thick += b.thick, a.misses_of_thick += b.misses_of_thick;
       a.outside_hits += b.outside_hits, a.early_hits += b.early_hits, a.non_finite += b.non_finite;
     }
@@ -414,6 +420,7 @@ const char* methodLabel(int m) {
     case shader::kSearchLinearSecant: return "linear+secant";
     case shader::kSearchAdaptiveBinary: return "adaptive+binary";
     case shader::kSearchAdaptiveSecant: return "adaptive+secant";
+    case shader::kSearchTexelSecant: return "texel+secant";
     default: return "minmax-skip";
   }
 }
@@ -423,20 +430,22 @@ TEST(SearchMethods, EveryMethodAgainstTheExactLayerIntersection) {
       {shader::kSearchLinearBinary, 10, 8},   {shader::kSearchLinearSecant, 10, 8},
       {shader::kSearchLinearBinary, 10, 4},   {shader::kSearchLinearSecant, 10, 4},
       {shader::kSearchAdaptiveBinary, 10, 8}, {shader::kSearchAdaptiveSecant, 10, 8},
-      {shader::kSearchMinMaxSkip, 25000, 6},  {shader::kSearchMinMaxSkip, 12, 6}};
+      {shader::kSearchMinMaxSkip, 25000, 6},  {shader::kSearchMinMaxSkip, 12, 6},
+      {shader::kSearchTexelSecant, 10, 2},    {shader::kSearchTexelSecant, 10, 4}};
   for (const PlanarCase& c : planarCases()) {
     const std::vector<MethodErrors> e = runMethods(c, runs, 60000);
     const double texel = 1.0 / c.tex.width;
-    std::vector<double> median(runs.size()), p99(runs.size());
+    std::vector<double> median(runs.size()), p99(runs.size()), inside_median(runs.size());
     for (size_t m = 0; m < runs.size(); ++m) {
       median[m] = percentileOf(e[m].errors, 0.5) / texel;
       p99[m] = percentileOf(e[m].errors, 0.99) / texel;
+      inside_median[m] = percentileOf(e[m].inside_errors, 0.5) / texel;
       std::printf("%-7s %-16s %2d+%-2d: %llu rays, %llu thick; misses of thick %llu, early %llu; "
-                  "|hit - exact| median %.2e p99 %.2e max %.2e texels\n",
+                  "|depth - exact| median %.2e p99 %.2e max %.2e texels (inside sample's median %.2e)\n",
                   c.name.c_str(), methodLabel(runs[m].method), runs[m].linear, runs[m].refine,
                   (unsigned long long)e[m].rays, (unsigned long long)e[m].thick,
                   (unsigned long long)e[m].misses_of_thick, (unsigned long long)e[m].early_hits, median[m], p99[m],
-                  percentileOf(e[m].errors, 1.0) / texel);
+                  percentileOf(e[m].errors, 1.0) / texel, inside_median[m]);
       SCOPED_TRACE(testing::Message() << c.name << " " << methodLabel(runs[m].method) << " " << runs[m].linear
                                       << "+" << runs[m].refine);
       EXPECT_EQ(e[m].non_finite, 0u);
@@ -449,6 +458,14 @@ TEST(SearchMethods, EveryMethodAgainstTheExactLayerIntersection) {
     EXPECT_LT(median[3], 0.1 * median[2]) << c.name;
     EXPECT_LT(p99[1], 2.5 * p99[0]) << c.name;
     EXPECT_LT(median[5], 0.01 * median[4]) << c.name;
+    // Bisection (the paper's search) writes its inside sample; the secant methods the bracket's
+    // root (bracketRoot), far nearer than their inside sample. The default, texel+secant 10 + 2,
+    // measured a median of 3e-6 to 2.5e-5 texels and a 99th percentile of 0.014 to 0.042.
+    EXPECT_EQ(median[0], inside_median[0]) << c.name;
+    EXPECT_LT(median[8], 1e-3 * inside_median[8]) << c.name;
+    EXPECT_LT(median[8], 5e-5) << c.name;
+    EXPECT_LT(p99[8], 0.06) << c.name;
+    EXPECT_LT(p99[9], 1e-4) << c.name;
     // The skip, uncapped: never a miss of a thick interval (skipping is exact and so is the cell
     // solve), and on the reconstructed surface to float precision (the reference's own bisection
     // is exact to 2^-40 of the ray): far closer than linear + binary 10 + 8 everywhere.
