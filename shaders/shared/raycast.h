@@ -288,8 +288,9 @@ BC_INLINE vec4 planarLayersAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3 p) {
 // silhouette, where the outside end reads a deep inverted pair and the inside end a flat one: it
 // left 1 % of the cube's rays over a texel from the surface after 8 steps; ITP stays within 0.1.
 // The nudge puts the step across the root often enough that the bracket closes from both ends,
-// which is what bracketRoot, written as the depth, needs: 0.3 rather than 0.1 took the 99th
-// percentile of that root's error after 1 and 2 steps down by 1.3-2x (test_search_property.cpp).
+// which is what bracketRoot, written as the depth, needs: 0.3 rather than 0.1 halved the worst
+// shape's (the cube's) 99th percentile of that root's error after 1 and 2 steps; the smooth
+// shapes' rose, staying below it (test_search_property.cpp, docs/results/search_root.md).
 BC_INLINE float bracketStep(float t_out, float g_out, float t_in, float g_in, bool secant, float radius,
                             float len0) {
   float half_t = 0.5f * (t_out + t_in);
