@@ -6,6 +6,7 @@
 // from different callers sharing one pool run one after another.
 #pragma once
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -38,6 +39,12 @@ class ThreadPool {
 
   // The worker count a caller gets for `requested` (0: one per hardware thread).
   static unsigned resolveThreads(unsigned requested);
+  // The workers worth waking for `items` items: resolveThreads(requested), but no more than one per
+  // `min_per_worker` items (below that, waking a helper costs more than it saves), and at least one.
+  static unsigned workersFor(unsigned requested, uint32_t items, uint32_t min_per_worker) {
+    const uint32_t worth = items / min_per_worker;
+    return std::max(1u, std::min(resolveThreads(requested), worth));
+  }
 
  private:
   void serve(unsigned index, uint64_t seen);

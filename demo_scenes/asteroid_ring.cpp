@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr float kAnimationPeriod = 60.0f;  // s: phases are spread over one period
-// Below this many orbits per worker, waking a helper costs more than it saves.
+// Orbits per worker, at least (ThreadPool::workersFor).
 constexpr uint32_t kMinOrbitsPerWorker = 16384;
 
 }  // namespace
@@ -61,7 +61,7 @@ AsteroidRing::AsteroidRing(const AsteroidRingSettings& settings) : settings_(set
     instances_[i].scale_pack = glm::vec4(glm::vec3(base * stretch), float(pack));
     instances_[i].position_phase.w = float(random.uniform(0, kAnimationPeriod));
   }
-  workers_ = std::min(ThreadPool::resolveThreads(settings.threads), std::max(1u, settings.count / kMinOrbitsPerWorker));
+  workers_ = ThreadPool::workersFor(settings.threads, settings.count, kMinOrbitsPerWorker);
   if (workers_ > 1) pool_ = std::make_shared<ThreadPool>();
   update(0.0);
 }

@@ -246,8 +246,7 @@ void Flock::advanceTo(double time_s) {
 void Flock::step() {
   const FlockSettings& s = settings_;
   const uint32_t n = size();
-  const unsigned workers = std::min<unsigned>(ThreadPool::resolveThreads(s.threads),
-                                              std::max(1u, n / kMinBoidsPerWorker));
+  const unsigned workers = ThreadPool::workersFor(s.threads, n, kMinBoidsPerWorker);
   grid_.build(position_, pool_.get(), workers);
   // The state itself is kept in cell order: each step moves boids little, so this gather reads
   // nearly in sequence, and the integration below writes in sequence, where writes by boid index

@@ -13,7 +13,7 @@ namespace {
 constexpr uint32_t kInstancesPerGroup = 64;  // impostor_small.comp: one invocation per instance
 // Batches: one per kInstancesPerBatch small instances, at most kMaxBatches.
 constexpr size_t kInstancesPerBatch = 16384, kMaxBatches = 16;
-// Below this many of a pack's slots per worker, waking a helper costs more than it saves.
+// A pack's slots per splitting worker, at least (ThreadPool::workersFor).
 constexpr uint32_t kMinSlotsPerWorker = 16384;
 
 }  // namespace
@@ -38,8 +38,7 @@ void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* 
   const size_t packs = std::min(pack_offsets.size() - 1, pack_radius.size());
   for (size_t p = 0; p < packs; ++p) {
     const uint32_t begin = pack_offsets[p], n = pack_offsets[p + 1] - begin;
-    const unsigned workers =
-        pool ? std::min(ThreadPool::resolveThreads(threads), std::max(1u, n / kMinSlotsPerWorker)) : 1;
+    const unsigned workers = pool ? ThreadPool::workersFor(threads, n, kMinSlotsPerWorker) : 1;
     if (out.parts.size() < workers - 1) out.parts.resize(workers - 1);
     // Worker 0 appends to the split itself, the others to their parts, appended after in order.
     auto splitSlice = [&](unsigned w) {

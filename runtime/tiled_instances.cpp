@@ -119,12 +119,8 @@ void radixSortPairs(std::vector<uint32_t>& keys, std::vector<uint32_t>& values, 
   }
 }
 
-// Below this many instances per worker, waking a helper costs more than it saves.
+// Instances per binning worker, at least (ThreadPool::workersFor).
 constexpr uint32_t kMinInstancesPerWorker = 8192;
-
-unsigned binningWorkers(unsigned requested, uint32_t instances) {
-  return std::min(ThreadPool::resolveThreads(requested), std::max(1u, instances / kMinInstancesPerWorker));
-}
 
 }  // namespace
 
@@ -155,7 +151,7 @@ void binTiledInstances(const shader::InstanceData* instances, std::span<const ui
     if (out.words.size() < records_end) out.words.resize(records_end);
     // Each worker takes a slice of the instances and counts its tiles' entries apart; the counts
     // are summed after, so the bins are the same whatever the worker count.
-    const unsigned workers = pool ? binningWorkers(threads, end - begin) : 1;
+    const unsigned workers = pool ? ThreadPool::workersFor(threads, end - begin, kMinInstancesPerWorker) : 1;
     out.worker_counts.resize(workers - 1);
     for (std::vector<uint32_t>& counts : out.worker_counts) counts.assign(cursor.size(), 0u);
     std::fill(cursor.begin(), cursor.end(), 0u);

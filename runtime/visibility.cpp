@@ -57,12 +57,11 @@ namespace {
 constexpr int kDigitBits = 11;
 constexpr uint32_t kDigitCount = 1u << kDigitBits;
 constexpr unsigned kMaxThreads = 64;
-// Below this many instances per thread, waking a helper costs more than it saves.
+// Instances per thread, at least (ThreadPool::workersFor).
 constexpr uint32_t kMinInstancesPerThread = 16384;
 
 unsigned threadCount(unsigned requested, uint32_t n) {
-  const unsigned wanted = ThreadPool::resolveThreads(requested);
-  return std::min({wanted, kMaxThreads, std::max(1u, n / kMinInstancesPerThread)});
+  return std::min(kMaxThreads, ThreadPool::workersFor(requested, n, kMinInstancesPerThread));
 }
 
 int packBits(uint32_t pack_count) { return std::bit_width(pack_count > 1 ? pack_count - 1 : 0u); }
