@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -30,6 +31,24 @@ const json& field(const fs::path& file, const json& object, const std::string& w
   return *it;
 }
 
+// The first field in which two entries of one name differ ("settings", "report.cube"), or "".
+std::string differingField(const PackIndexEntry& a, const PackIndexEntry& b) {
+  if (a.folder != b.folder) return "folder";
+  if (a.source != b.source) return "source";
+  if (a.settings != b.settings) return "settings";
+  if (a.automatic != b.automatic) return "auto";
+  if (a.meets_bar != b.meets_bar) return "meets_bar";
+  if (a.report.size() != b.report.size()) return "report";
+  for (size_t k = 0; k < a.report.size(); ++k) {
+    const RepresentationReport &x = a.report[k], &y = b.report[k];
+    if (x.representation != y.representation || x.silhouette_iou != y.silhouette_iou ||
+        x.hole_fraction != y.hole_fraction || x.median_depth_error != y.median_depth_error ||
+        x.lost_surface_fraction != y.lost_surface_fraction)
+      return "report." + x.representation;
+  }
+  return "";
+}
+
 }  // namespace
 
 PackIndexEntry packIndexEntry(const std::string& name, const std::string& folder, const PackManifest& manifest) {
@@ -46,8 +65,9 @@ PackIndexEntry packIndexEntry(const std::string& name, const std::string& folder
   return e;
 }
 
-std::vector<PackIndexEntry> readPackIndex(const fs::path& dir) {
-  const fs::path file = dir / kPackIndexName;
+std::vector<PackIndexEntry> readPackIndex(const fs::path& dir) { return readPackIndexFile(dir / kPackIndexName); }
+
+std::vector<PackIndexEntry> readPackIndexFile(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file, fs::exists(file) ? "cannot read" : "no such file (not a folder of packs?)");
   json root;
@@ -102,6 +122,10 @@ std::vector<PackIndexEntry> readPackIndex(const fs::path& dir) {
 }
 
 void writePackIndex(const fs::path& dir, std::vector<PackIndexEntry> entries) {
+  writePackIndexFile(dir / kPackIndexName, std::move(entries));
+}
+
+void writePackIndexFile(const fs::path& file, std::vector<PackIndexEntry> entries) {
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   json packs = json::array();
   for (const PackIndexEntry& e : entries) {
@@ -120,9 +144,9 @@ void writePackIndex(const fs::path& dir, std::vector<PackIndexEntry> entries) {
                      {"report", report}});
   }
   const json root = {{"format", kFormat}, {"version", kVersion}, {"packs", packs}};
-  fs::create_directories(dir);
-  const fs::path file = dir / kPackIndexName;
-  const fs::path tmp = dir / (std::string(kPackIndexName) + ".tmp-" + std::to_string(::getpid()));
+  const fs::path dir = file.parent_path();
+  if (!dir.empty()) fs::create_directories(dir);
+  const fs::path tmp = dir / (file.filename().string() + ".tmp-" + std::to_string(::getpid()));
   {
     std::ofstream out(tmp);
     out << root.dump(2) << "\n";
@@ -133,6 +157,40 @@ void writePackIndex(const fs::path& dir, std::vector<PackIndexEntry> entries) {
     }
   }
   fs::rename(tmp, file);
+}
+
+std::vector<PackIndexEntry> mergePackIndexes(const std::vector<fs::path>& inputs, const fs::path& out_file) {
+  const fs::path out_dir = fs::absolute(out_file).lexically_normal().parent_path();
+  struct Merged {
+    PackIndexEntry entry;
+    fs::path from;  // the input it came from, for the error naming both
+  };
+  std::map<std::string, Merged> by_name;
+  std::map<std::string, const Merged*> by_folder;
+  for (const fs::path& input : inputs) {
+    const fs::path in_dir = fs::absolute(input).lexically_normal().parent_path();
+    for (PackIndexEntry& e : readPackIndexFile(input)) {
+      const fs::path folder = (in_dir / e.folder).lexically_normal().lexically_relative(out_dir);
+      if (folder.empty() || folder == "." || *folder.begin() == "..")
+        throw InputError(input, "pack '" + e.name + "' (folder '" + e.folder + "') is outside " + out_dir.string() +
+                                    ", the merged index's folder (merge into a folder that holds every shard)");
+      e.folder = folder.generic_string();
+      const auto [it, added] = by_name.try_emplace(e.name, Merged{e, input});
+      if (!added) {
+        const std::string differs = differingField(it->second.entry, e);
+        if (differs.empty()) continue;  // the same pack listed twice (a shard run again)
+        throw InputError(input, "pack '" + e.name + "' differs from the pack of that name in " +
+                                    it->second.from.string() + " (field '" + differs + "')");
+      }
+      const auto [at, fresh] = by_folder.try_emplace(e.folder, &it->second);
+      if (!fresh)
+        throw InputError(input, "pack '" + e.name + "' has the folder '" + e.folder + "' of pack '" +
+                                    at->second->entry.name + "' in " + at->second->from.string());
+    }
+  }
+  std::vector<PackIndexEntry> entries;
+  for (auto& [name, merged] : by_name) entries.push_back(std::move(merged.entry));
+  return entries;
 }
 
 std::optional<fs::path> findInPackIndex(const fs::path& dir, const std::string& name) {

@@ -35,9 +35,21 @@ PackIndexEntry packIndexEntry(const std::string& name, const std::string& folder
 // Reads `dir`/index.json; throws InputError naming the file and the field on anything malformed,
 // and on two entries with one name.
 std::vector<PackIndexEntry> readPackIndex(const std::filesystem::path& dir);
+// The same of an index file by its own name (a shard's `index.shard-2-of-3.json`); its entries'
+// folders are relative to the file's folder.
+std::vector<PackIndexEntry> readPackIndexFile(const std::filesystem::path& file);
 
 // Writes `dir`/index.json atomically (a temporary file, then a rename), entries sorted by name.
 void writePackIndex(const std::filesystem::path& dir, std::vector<PackIndexEntry> entries);
+// The same to the file `file` (its folders relative to the file's folder).
+void writePackIndexFile(const std::filesystem::path& file, std::vector<PackIndexEntry> entries);
+
+// Joins index files (the shards of a library bake, `boxcast index merge`) into the entries of one
+// index at `out_file`: each entry's folder re-expressed relative to out_file's folder, which must
+// hold it. A name in several inputs is one entry if they agree on every field (two runs of one
+// shard), else an InputError naming both files and the field; so is one folder under two names.
+std::vector<PackIndexEntry> mergePackIndexes(const std::vector<std::filesystem::path>& inputs,
+                                             const std::filesystem::path& out_file);
 
 // The folder of the pack called `name` in the index at `dir` (dir / entry.folder), or nullopt.
 std::optional<std::filesystem::path> findInPackIndex(const std::filesystem::path& dir, const std::string& name);
