@@ -10,13 +10,17 @@
 #include "core/image_codec.h"
 #include "version.h"
 
+namespace boxcast::cli {
+Runner addIndexCommand(CLI::App& app);  // tools/cmd_index.cpp
+}
+
 int main(int argc, char** argv) {
   // lavapipe frees and re-faults its per-frame memory; keeping it mapped was measured here to cut
   // a 10k-box frame from about 65 ms to 17 ms (DESIGN.md).
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
 
-  CLI::App app{"boxcast: volumetric impostors (bake, render, demo, inspect, bench)"};
+  CLI::App app{"boxcast: volumetric impostors (bake, render, demo, inspect, bench, index)"};
   app.require_subcommand(1);
   std::map<std::string, boxcast::cli::Runner> runners;
   runners["bake"] = boxcast::cli::addBakeCommand(app);
@@ -25,6 +29,7 @@ int main(int argc, char** argv) {
   runners["inspect"] = boxcast::cli::addInspectCommand(app);
   runners["view"] = boxcast::cli::addViewCommand(app);
   runners["bench"] = boxcast::cli::addBenchCommand(app);
+  runners["index"] = boxcast::cli::addIndexCommand(app);
   boxcast::cli::addVersionFlag(app);  // after the subcommands: they get it too
   try {
     app.parse(argc, argv);
