@@ -7,11 +7,14 @@
 #include <gtest/gtest.h>
 
 #include "baker/cube_bake.h"
+#include "baker/mesh_corpus.h"
+#include "baker/mesh_loader.h"
 #include "baker/planar_bake.h"
 #include "baker/ray_scene.h"
 #include "baker/winding_number.h"
 #include "demo_scenes/shapes.h"
 #include "shaders/shared/cube_raycast.h"
+#include "tests/open_shapes.h"
 
 namespace boxcast {
 namespace {
@@ -44,7 +47,7 @@ double exactWinding(const TriangleMesh& mesh, glm::dvec3 p) {
 TEST(WindingNumber, IsOneInsideAndZeroOutsideAClosedMesh) {
   const TriangleMesh sphere = makeSphere(1.0f, 48);
   const WindingNumber w(sphere);
-  // First-order dipoles 2 radii out: within a few hundredths (measured 0.024 at the centre).
+  // Closed: the grid's exact integer (the tree's first order alone was 0.024 off at the centre).
   EXPECT_NEAR(w.at(glm::vec3(0.0f)), 1.0f, 0.03f);
   EXPECT_NEAR(w.at(glm::vec3(0.3f, -0.5f, 0.2f)), 1.0f, 0.01f);
   EXPECT_NEAR(w.at(glm::vec3(3.0f, 0.0f, 0.0f)), 0.0f, 0.005f);
@@ -61,7 +64,8 @@ TEST(WindingNumber, TheTreeAgreesWithTheExactSumEverywhere) {
     const glm::vec3 p(u(rng), u(rng), 0.5f * u(rng));
     worst = std::max(worst, std::abs(double(w.at(p)) - exactWinding(torus, glm::dvec3(p))));
   }
-  // Measured 0.069 (first order, 2 radii; 0.023 at 3, 0.0095 at 4): far from the 1/2 that decides.
+  // A closed mesh's winding number is the grid's exact integer; the tree alone (first order, 2
+  // radii) was 0.069 off, and to second order 0.024 (FastWindingNumber below).
   EXPECT_LT(worst, 0.08);
 }
 
@@ -205,6 +209,112 @@ TEST(WindingNumber, ACubeMapRayThroughAHoleDoesNotFillTheGapItCrosses) {
       EXPECT_GT(pairs[1].first, 0.9f / d.x) << "nothing in the gap";
       EXPECT_NEAR(pairs[1].second, 1.5f / d.x, 2e-3f) << "the cup's far wall";
     }
+}
+
+// Seeded points where the bake asks: near the surface (a point of a random triangle moved along its
+// normal by `offset` of the box diagonal, either side) or anywhere in the box grown by half.
+std::vector<glm::vec3> queryPoints(const TriangleMesh& mesh, float offset, int count, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const Box box = mesh.bounds();
+  std::vector<glm::vec3> points;
+  for (int i = 0; i < count; ++i) {
+    if (offset <= 0.0f) {
+      points.push_back(box.min - 0.25f * box.size() + 1.5f * box.size() * glm::vec3(u(rng), u(rng), u(rng)));
+      continue;
+    }
+    const glm::uvec3 t = mesh.triangles[size_t(u(rng) * float(mesh.triangles.size())) % mesh.triangles.size()];
+    float a = u(rng), b = u(rng);
+    if (a + b > 1.0f) a = 1.0f - a, b = 1.0f - b;
+    const glm::vec3 p0 = mesh.positions[t.x], p1 = mesh.positions[t.y], p2 = mesh.positions[t.z];
+    const glm::vec3 n = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+    const float side = u(rng) < 0.5f ? -1.0f : 1.0f;
+    points.push_back(p0 + a * (p1 - p0) + b * (p2 - p0) + side * offset * box.diagonal() * n);
+  }
+  return points;
+}
+
+struct Agreement {
+  double worst = 0.0, median = 0.0;
+  int decisions_differ = 0;  // (w > 1/2) unlike the exact sum's
+};
+template <typename Winding>
+Agreement agreement(const Winding& w, const TriangleMesh& mesh, const std::vector<glm::vec3>& points) {
+  std::vector<double> errors;
+  Agreement a;
+  for (const glm::vec3& p : points) {
+    const double exact = exactWinding(mesh, glm::dvec3(p)), fast = w.at(p);
+    errors.push_back(std::abs(fast - exact));
+    a.decisions_differ += (fast > 0.5) != (exact > 0.5);
+  }
+  std::sort(errors.begin(), errors.end());
+  a.worst = errors.back();
+  a.median = errors[errors.size() / 2];
+  return a;
+}
+
+TEST(FastWindingNumber, AClosedMeshGetsTheExactIntegerEverywhere) {
+  // No boundary, no caps: the grid's integer, corrected by the crossings inside a surface cell.
+  const TriangleMesh torus = makeTorus(1.0f, 0.4f, 64, 32);
+  const WindingNumber w(torus);
+  EXPECT_EQ(w.capTriangles(), 0u);
+  for (float offset : {0.0f, 1e-3f, 1e-2f}) {
+    const Agreement a = agreement(w, torus, queryPoints(torus, offset, 2000, 11));
+    EXPECT_LT(a.worst, 1e-6) << "offset " << offset;  // measured 7e-15: the exact sum's own rounding
+    EXPECT_EQ(a.decisions_differ, 0);
+  }
+}
+
+TEST(FastWindingNumber, TheTreeAloneToSecondOrderAgreesWithTheExactSum) {
+  // Barill et al.'s tree over the whole mesh at beta = 2 (what WindingNumber evaluates the caps with).
+  const TriangleMesh torus = makeTorus(1.0f, 0.4f, 64, 32);
+  const WindingTree tree(torus.positions, torus.triangles);
+  const Agreement anywhere = agreement(tree, torus, queryPoints(torus, 0.0f, 1000, 7));
+  const Agreement near = agreement(tree, torus, queryPoints(torus, 1e-2f, 1000, 8));
+  // First order measured 0.069 worst anywhere; the second order term: 0.024 anywhere (median
+  // 0.0037), 0.029 at 1 % of the diagonal from the surface.
+  EXPECT_LT(anywhere.worst, 0.03);
+  EXPECT_LT(near.worst, 0.035);
+  EXPECT_LT(anywhere.median, 5e-3);
+}
+
+TEST(FastWindingNumber, OpenShapesAgreeWithTheExactSumNearAndFar) {
+  const TriangleMesh shapes[] = {openBox(), test::windowedBox(0.5f, 45.0f), test::windowedBox(0.8f, 10.0f)};
+  for (size_t s = 0; s < std::size(shapes); ++s) {
+    const TriangleMesh& mesh = shapes[s];
+    const WindingNumber w(mesh);
+    EXPECT_GT(w.capTriangles(), 0u);
+    for (float offset : {0.0f, 1e-3f, 1e-2f, 1e-1f}) {
+      const Agreement a = agreement(w, mesh, queryPoints(mesh, offset, 1500, uint32_t(20 + s)));
+      // Measured 0.0045-0.0048 worst (the caps' tree), medians 1e-5 .. 4e-5 (the interpolation).
+      EXPECT_LT(a.worst, 0.006) << "shape " << s << ", offset " << offset;
+      EXPECT_LT(a.median, 1e-4) << "shape " << s << ", offset " << offset;
+      EXPECT_EQ(a.decisions_differ, 0) << "shape " << s << ", offset " << offset;
+    }
+    // Far away the whole open mesh is a small dipole.
+    for (const glm::vec3 p : {glm::vec3(20, 3, -4), glm::vec3(-50, 0, 0), glm::vec3(0, 0, 400)})
+      EXPECT_NEAR(w.at(p), exactWinding(mesh, glm::dvec3(p)), 1e-4);
+  }
+}
+
+TEST(FastWindingNumber, TheElephantWithHolesAgreesWithTheExactSum) {
+  // 106 holes, 1353 boundary edges (the corpus, baker/mesh_corpus.h).
+  const TriangleMesh mesh = loadMesh(corpusMeshPath("elephant-with-holes", defaultCorpusCache()));
+  const WindingNumber w(mesh);
+  const WindingTree tree(mesh.positions, mesh.triangles);
+  for (float offset : {0.0f, 2e-3f, 2e-2f}) {
+    const std::vector<glm::vec3> points = queryPoints(mesh, offset, 600, 31);
+    const Agreement fast = agreement(w, mesh, points), by_tree = agreement(tree, mesh, points);
+    SCOPED_TRACE(testing::Message() << "offset " << offset << ": fast worst " << fast.worst << " median " << fast.median
+                                    << " differ " << fast.decisions_differ << "; tree worst " << by_tree.worst
+                                    << " median " << by_tree.median << " differ " << by_tree.decisions_differ);
+    // Measured worst 0.0036 / 0.019 / 0.0065 (anywhere, 0.2 %, 2 % of the diagonal from the
+    // surface), medians 2e-4 .. 8e-4, no decision unlike the exact sum's; the tree over the whole
+    // mesh alone: worst 0.017, medians 1e-3 .. 3e-3.
+    EXPECT_LT(fast.worst, 0.025);
+    EXPECT_LT(fast.median, 1.5e-3);
+    EXPECT_EQ(fast.decisions_differ, 0);
+  }
 }
 
 }  // namespace
