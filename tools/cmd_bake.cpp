@@ -1,6 +1,10 @@
 // boxcast bake MESH... -o PACK: one source into one pack folder; several meshes into PACK/<stem>/
 // each, baked by a pool of workers (meshes in parallel; each bake splits the remaining cores), and
-// listed in PACK/index.json.
+// listed in PACK/index.json. A folder (`bake LIB/`) is a library: every file under it that
+// baker/asset_formats.h names, into PACK/<its path below LIB, without the extension>/; with
+// `--shard K/N` only every Nth of them (a cluster's array job, docs/cluster/), listed in
+// PACK/index.shard-K-of-N.json for `boxcast index merge` to join.
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,12 +13,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "baker/asset_formats.h"
 #include "baker/bake_pack.h"
 #include "baker/bake_report.h"
 #include "baker/mesh_loader.h"
@@ -39,6 +46,8 @@ struct BakeOptions {
   int frame_count = 16;
   int fps = 24;
   std::string report;
+  std::string shard;  // "K/N" (shard_given): of a library, the share to bake
+  bool shard_given = false;
   bool force = false;
   bool strict = false;
   int jobs = 0;
@@ -100,7 +109,8 @@ nlohmann::json reportJson(const std::string& source, const Pack& pack) {
                               {"silhouette_iou", r.silhouette_iou},
                               {"hole_fraction", r.hole_fraction},
                               {"median_depth_error", r.median_depth_error},
-                              {"p99_depth_error", r.p99_depth_error}};
+                              {"p99_depth_error", r.p99_depth_error},
+                              {"color_error", r.color_error}};
   return {{"source", source}, {"representations", reps}};
 }
 
@@ -131,10 +141,19 @@ class ProgressBoard {
     std::lock_guard lock(mutex_);
     active_.push_back({name, progress});
   }
-  void finished(const BakeProgress* progress) {
+  // A source is over: `text` (what became of it; empty after a failure, which said so) printed as
+  // "[k/N] text" when the batch is counted (several sources), k counting the sources finished.
+  void finished(const BakeProgress* progress, const std::string& text, bool counted) {
     std::lock_guard lock(mutex_);
     ++done_;
     std::erase_if(active_, [&](const Active& a) { return a.progress == progress; });
+    if (text.empty()) {
+      if (tty_) draw();
+      return;
+    }
+    const std::string count = counted ? "[" + std::to_string(done_) + "/" + std::to_string(total_) + "] " : "";
+    std::fprintf(stderr, "%s%s%s\n", tty_ ? "\r\033[K" : "", count.c_str(), text.c_str());
+    if (tty_) draw();
   }
 
  private:
@@ -197,9 +216,85 @@ std::vector<std::string> batchNames(const std::vector<BakeSource>& sources) {
   return names;
 }
 
+// A library (`bake LIB/`): every file under `root` that assetFormatOf() names, in the byte order of
+// their paths below it, each named by that path without its extension ("rocks/granite" for
+// LIB/rocks/granite.obj), which is also its pack folder below PACK. Files and folders whose names
+// start with '.' are passed over (version control, editors' and macOS's "._x.obj" leftovers); the
+// files other tools need beside an asset (textures, .bin buffers, .mtl) are not assets.
+struct LibraryAsset {
+  std::filesystem::path file;
+  std::string relative;  // below the library, '/'-separated: the sort key
+  std::string name;
+};
+
+std::vector<LibraryAsset> listLibrary(const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  std::vector<LibraryAsset> assets;
+  std::error_code error;
+  for (fs::recursive_directory_iterator it(root, error), end; !error && it != end; it.increment(error)) {
+    const fs::path& path = it->path();
+    std::error_code ignored;
+    if (path.filename().string().starts_with(".")) {
+      if (it->is_directory(ignored)) it.disable_recursion_pending();
+      continue;
+    }
+    if (!it->is_regular_file(ignored) || assetFormatOf(path) == nullptr) continue;
+    const fs::path relative = path.lexically_relative(root);
+    assets.push_back({path, relative.generic_string(), (relative.parent_path() / relative.stem()).generic_string()});
+  }
+  if (error) throw InputError(root, "cannot read the folder: " + error.message());
+  if (assets.empty())
+    throw InputError(root, "no file boxcast reads in this folder or below it (it reads " + assetFormatList() + ")");
+  std::sort(assets.begin(), assets.end(), [](const auto& a, const auto& b) { return a.relative < b.relative; });
+
+  // Two files of one name would bake into one folder, and a pack folder holding another pack's
+  // (LIB/rocks.obj beside LIB/rocks/) would lose it when rebaked (a pack is replaced whole):
+  // both refused before anything bakes, in every shard alike.
+  std::map<std::string, const LibraryAsset*> by_name;
+  for (const LibraryAsset& a : assets) {
+    const auto [it, added] = by_name.try_emplace(a.name, &a);
+    if (!added)
+      throw InputError(a.file, "has the name '" + a.name + "' of " + it->second->file.string() +
+                                   ": both would bake into the pack folder '" + a.name + "' (rename one)");
+  }
+  for (const LibraryAsset& a : assets)
+    for (size_t slash = a.name.find('/'); slash != std::string::npos; slash = a.name.find('/', slash + 1))
+      if (const auto it = by_name.find(a.name.substr(0, slash)); it != by_name.end())
+        throw InputError(a.file, "would bake into the pack folder '" + a.name + "', inside the pack folder '" +
+                                     it->first + "' of " + it->second->file.string() + " (rename one)");
+  return assets;
+}
+
+struct Shard {
+  int k = 1, n = 1;  // shard k of n, k counting from 1
+};
+
+// "K/N": whole numbers with 1 <= K <= N.
+Shard parseShard(const std::string& text) {
+  Shard s;
+  const size_t slash = text.find('/');
+  const auto whole = [](const std::string& digits, int& value) {
+    if (digits.empty() || digits.size() > 6 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
+    value = std::stoi(digits);
+    return true;
+  };
+  if (slash == std::string::npos || !whole(text.substr(0, slash), s.k) || !whole(text.substr(slash + 1), s.n) ||
+      s.n < 1 || s.k < 1 || s.k > s.n)
+    throw InputError("--shard", "expected K/N, shard K of N with 1 <= K <= N (K counts from 1), got '" + text + "'");
+  return s;
+}
+
+// The file a shard's index is written to, beside its packs: the shards of one library may share
+// PACK/ (a cluster's shared file system), and `boxcast index merge` joins them into index.json.
+std::string shardIndexName(const Shard& s) {
+  return "index.shard-" + std::to_string(s.k) + "-of-" + std::to_string(s.n) + ".json";
+}
+
 // The batch's index.json (core/pack_index.h): every pack of this batch that is baked or up to date,
 // and the entries of an earlier index whose packs are still there and not part of this batch.
-void writeBatchIndex(const std::filesystem::path& out, const std::vector<std::string>& names) {
+// A shard's index (`shard`) lists its own packs only.
+void writeBatchIndex(const std::filesystem::path& out, const std::vector<std::string>& names,
+                     const std::optional<Shard>& shard) {
   std::vector<PackIndexEntry> entries;
   for (const std::string& name : names) {
     try {
@@ -207,6 +302,10 @@ void writeBatchIndex(const std::filesystem::path& out, const std::vector<std::st
     } catch (const InputError&) {
       // failed to bake: said above, and not indexed
     }
+  }
+  if (shard) {
+    writePackIndexFile(out / shardIndexName(*shard), entries);
+    return;
   }
   std::vector<PackIndexEntry> earlier;
   try {
@@ -223,18 +322,54 @@ void writeBatchIndex(const std::filesystem::path& out, const std::vector<std::st
   writePackIndex(out, entries);
 }
 
+// The CPUs this process may run on: a cluster's job gets a share of a node (Slurm's cpuset, a
+// Kubernetes pod under the static CPU manager, taskset), which hardware_concurrency() does not see.
+int usableCores() {
+  cpu_set_t set;
+  if (::sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 int runBake(const BakeOptions& o) {
   const BakeSettings base = settingsFrom(o);
   std::vector<BakeSource> sources;
-  if (!o.frames.empty()) sources.push_back({"", o.frames});
-  for (const std::string& mesh : o.meshes) sources.push_back({mesh, ""});
-  if (sources.empty()) throw InputError("bake", "no mesh given (MESH... or --frames PATTERN)");
-  const bool many = sources.size() > 1;
-  const std::vector<std::string> names = many ? batchNames(sources) : std::vector<std::string>{};
+  std::vector<std::string> names;  // the pack folders below o.out of a batch
+  std::optional<Shard> shard;
+  std::error_code not_a_folder;
+  const bool library = o.meshes.size() == 1 && std::filesystem::is_directory(o.meshes[0], not_a_folder);
+  for (const std::string& mesh : o.meshes)
+    if (std::error_code e; std::filesystem::is_directory(mesh, e) && (o.meshes.size() > 1 || !o.frames.empty()))
+      throw InputError(mesh, "a folder is baked alone (not with other meshes or --frames)");
+  if (o.shard_given && !library) throw InputError("--shard", "only with a folder (bake LIB/ --shard K/N)");
+  if (library) {
+    if (o.shard_given) shard = parseShard(o.shard);
+    const std::vector<LibraryAsset> assets = listLibrary(o.meshes[0]);
+    for (size_t i = 0; i < assets.size(); ++i)
+      if (!shard || static_cast<int>(i % static_cast<size_t>(shard->n)) == shard->k - 1) {
+        sources.push_back({assets[i].file, ""});
+        names.push_back(assets[i].name);
+      }
+    std::string line = "bake: " + o.meshes[0] + ": " + std::to_string(assets.size()) + " asset" +
+                       (assets.size() == 1 ? "" : "s");
+    if (shard)
+      line += ", shard " + std::to_string(shard->k) + "/" + std::to_string(shard->n) + " bakes " +
+              std::to_string(sources.size()) + " of them";
+    std::fprintf(stderr, "%s\n", line.c_str());
+    if (sources.empty()) {  // more shards than assets: this one has nothing to do, and says so in its index
+      writeBatchIndex(o.out, names, shard);
+      return 0;
+    }
+  } else {
+    if (!o.frames.empty()) sources.push_back({"", o.frames});
+    for (const std::string& mesh : o.meshes) sources.push_back({mesh, ""});
+    if (sources.empty()) throw InputError("bake", "no mesh given (MESH..., LIB/ or --frames PATTERN)");
+    if (sources.size() > 1) names = batchNames(sources);
+  }
+  const bool many = library || sources.size() > 1;
 
   // Meshes in parallel, each bake with its share of the cores, so the pool never runs more
   // threads than cores (plus the board's thread that only redraws the bar).
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = usableCores();
   const int workers = std::clamp(o.jobs > 0 ? o.jobs : cores, 1, static_cast<int>(sources.size()));
   BakeSettings settings = base;
   settings.threads = std::max(1, cores / workers);
@@ -254,9 +389,10 @@ int runBake(const BakeOptions& o) {
         std::filesystem::path pack_dir = o.out;
         if (many) pack_dir /= names[k];
         BakeProgress progress;
+        std::string outcome;  // the line (and report) once it is over; empty after a failure
         try {
           if (!o.force && packUpToDate(source, pack_dir, settings)) {
-            board.line(source.name() + " -> " + pack_dir.string() + ": up to date");
+            outcome = source.name() + " -> " + pack_dir.string() + ": up to date";
           } else {
             const auto start = std::chrono::steady_clock::now();
             board.started(source.name(), &progress);
@@ -275,7 +411,7 @@ int runBake(const BakeOptions& o) {
             std::string report = "  surface " + surfaceDescription(pack.manifest.boundary_edges) + "\n" +
                                  formatReport(pack.manifest.report);
             if (!report.empty() && report.back() == '\n') report.pop_back();
-            board.line(timing + "\n" + report);
+            outcome = timing + "\n" + report;
             for (const RepresentationReport& r : pack.manifest.report) {
               // Per frame: an animation's tile, else the whole image.
               const bool cube = r.representation == "cube";
@@ -285,7 +421,7 @@ int runBake(const BakeOptions& o) {
               const int layers = cube ? pack.cube->layer_count : (a ? pack.planar_atlas : pack.planar).layer_count;
               const std::string warning =
                   shortfallWarning(pack_dir.string(), r, layers, resolution, pack.manifest.boundary_edges);
-              if (!warning.empty()) board.line("boxcast: " + warning);
+              if (!warning.empty()) outcome += "\nboxcast: " + warning;
             }
             // For scripts: one line per pack on stdout (on a terminal the report above says it).
             if (!stdout_tty) std::printf("baked %s -> %s\n", source.name().c_str(), pack_dir.string().c_str());
@@ -298,12 +434,12 @@ int runBake(const BakeOptions& o) {
           for (int seen = status.load(); !status.compare_exchange_weak(seen, worseExitStatus(seen, failed));) {
           }
         }
-        board.finished(&progress);
+        board.finished(&progress, outcome, many);
       }
     });
   for (std::thread& t : pool) t.join();
   setMeshWarningHandler(nullptr);
-  if (many) writeBatchIndex(o.out, names);
+  if (many) writeBatchIndex(o.out, names, shard);
   if (!o.report.empty()) {
     std::ofstream out(o.report);
     out << (reports.size() == 1 && !many ? reports[0] : reports).dump(2) << "\n";
@@ -317,8 +453,10 @@ int runBake(const BakeOptions& o) {
 Runner addBakeCommand(CLI::App& app) {
   auto o = std::make_shared<BakeOptions>();
   CLI::App* cmd = app.add_subcommand("bake", "bake meshes (OBJ, PLY, OFF, STL) into impostor packs");
-  cmd->add_option("meshes", o->meshes, "mesh files");
-  cmd->add_option("-o,--out", o->out, "pack folder (several meshes: a folder of packs)")->required();
+  cmd->add_option("meshes", o->meshes,
+                  "mesh files, or one folder (a library: every file below it in a format boxcast reads, "
+                  "into PACK/<its path below the folder, without the extension>/)");
+  cmd->add_option("-o,--out", o->out, "pack folder (several meshes or a folder: a folder of packs)")->required();
   CLI::Option* layers =
       cmd->add_option("--layers", o->layers,
                       "planar depth layers per texel (2..8). Default: 4, or 8 where the bake report shows 4 "
@@ -343,7 +481,12 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_flag("--force", o->force, "bake even when the pack is up to date");
   cmd->add_flag("--strict", o->strict, "a texture the OBJ's materials name but that is missing is an error (else a warning)");
   cmd->add_option("--jobs", o->jobs, "meshes baked at once (default: cores)");
-  return [o, layers, cube_layers, resolution, cube_resolution, frame_count, fps] {
+  CLI::Option* shard = cmd->add_option("--shard", o->shard,
+                  "K/N: of a folder's files (sorted by path), bake those whose place i (from 0) has i % N == K-1, "
+                  "K counting from 1, and list them in PACK/index.shard-K-of-N.json (join the shards with "
+                  "`boxcast index merge`)");
+  return [o, layers, cube_layers, resolution, cube_resolution, frame_count, fps, shard] {
+    o->shard_given = shard->count() > 0;
     o->sized_by_user = layers->count() > 0 || cube_layers->count() > 0 || cube_resolution->count() > 0;
     o->resolution_by_user = resolution->count() > 0;
     o->frame_count_given = frame_count->count() > 0;
