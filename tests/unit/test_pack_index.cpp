@@ -82,6 +82,29 @@ TEST_F(PackIndex, MalformedIndexNamesItsField) {
           "'packs[1].name': 'a' twice");
 }
 
+// mergePackIndexes (`boxcast index merge`; its errors through the CLI in test_bake_library.cpp):
+// each input's folders are re-expressed from the output's folder, and an index file of any name
+// reads and writes as index.json does.
+TEST_F(PackIndex, MergeReexpressesFoldersFromTheOutputsFolder) {
+  PackManifest m;
+  m.source_mesh = "/lib/a.obj";
+  m.settings = "planar r=32 l=4 axis=auto";
+  m.report = {RepresentationReport{"planar", 0.0, 2, 14, 0.99, 0.0, 1e-4, 2e-3}};
+  writePackIndexFile(dir_ / "out/part1/index.shard-1-of-2.json", {packIndexEntry("a", "a", m)});
+  writePackIndexFile(dir_ / "out/part2/index.shard-2-of-2.json", {packIndexEntry("rocks/b", "rocks/b", m)});
+  EXPECT_FALSE(fs::exists(dir_ / "out/part1" / kPackIndexName));
+  const std::vector<PackIndexEntry> merged = mergePackIndexes(
+      {dir_ / "out/part1/index.shard-1-of-2.json", dir_ / "out/part2/index.shard-2-of-2.json"}, dir_ / "out/index.json");
+  ASSERT_EQ(merged.size(), 2u);
+  EXPECT_EQ(merged[0].folder, "part1/a");
+  EXPECT_EQ(merged[1].name, "rocks/b");
+  EXPECT_EQ(merged[1].folder, "part2/rocks/b");
+  EXPECT_EQ(merged[1].settings, m.settings);
+  // Written into part1/, part2's pack would lie outside the index's folder.
+  EXPECT_THROW(mergePackIndexes({dir_ / "out/part2/index.shard-2-of-2.json"}, dir_ / "out/part1/index.json"),
+               InputError);
+}
+
 TEST_F(PackIndex, BatchBakeWritesItAndASceneNamesPacksThroughIt) {
   bakeBatch();
   const std::vector<PackIndexEntry> index = readPackIndex(dir_ / "assets");
