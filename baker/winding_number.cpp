@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <numbers>
 #include <limits>
 #include <numeric>
+#include <unordered_map>
 
 #include "baker/ray_scene.h"
 
@@ -268,12 +270,35 @@ WindingNumber::WindingNumber(const TriangleMesh& mesh) : grid_(std::make_unique<
   // The boundary as a chain: each edge's net count of uses a -> b minus b -> a. Edges that cancel
   // (two triangles on either side, wound alike) are interior; what is left, with its multiplicity,
   // is the boundary, a set of closed loops (the boundary of a boundary is empty) even where the mesh
-  // is non-manifold or wound inconsistently.
+  // is non-manifold or wound inconsistently. Edges are compared by their ends' positions, not
+  // their indices: the winding number is the geometry's, and an unwelded seam (each side with its
+  // own copies of bit-identical positions) cancels as it would welded, instead of being capped on
+  // both sides by caps that cancel each other at a high price.
+  std::vector<uint32_t> same(mesh.positions.size());  // the first index with the bit-identical position
+  {
+    std::unordered_map<uint64_t, std::vector<uint32_t>> by_hash;
+    by_hash.reserve(mesh.positions.size());
+    for (uint32_t v = 0; v < uint32_t(mesh.positions.size()); ++v) {
+      const glm::vec3 q = mesh.positions[v] + glm::vec3(0.0f);  // -0 as +0
+      uint32_t bits[3];
+      std::memcpy(bits, &q, sizeof bits);
+      const uint64_t hash = (uint64_t(bits[0]) * 0x9E3779B97F4A7C15ull) ^ (uint64_t(bits[1]) * 0xC2B2AE3D27D4EB4Full) ^
+                            (uint64_t(bits[2]) * 0x165667B19E3779F9ull);
+      std::vector<uint32_t>& bucket = by_hash[hash];
+      same[v] = v;
+      for (const uint32_t u : bucket)
+        if (mesh.positions[u] == q) {
+          same[v] = u;
+          break;
+        }
+      if (same[v] == v) bucket.push_back(v);
+    }
+  }
   std::vector<uint64_t> uses;  // (lower << 32 | higher) << 1 | (1: used higher -> lower)
   uses.reserve(3 * mesh.triangles.size());
   for (const glm::uvec3& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
-      const uint32_t a = t[k], b = t[(k + 1) % 3];
+      const uint32_t a = same[t[k]], b = same[t[(k + 1) % 3]];
       if (a != b) uses.push_back((uint64_t(std::min(a, b)) << 32 | std::max(a, b)) << 1 | uint64_t(a > b));
     }
   std::sort(uses.begin(), uses.end());

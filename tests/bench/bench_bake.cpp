@@ -24,8 +24,8 @@
 namespace {
 
 // A lumpy rock as a UV sphere written the way exporters write one: (rows + 1) x (segments + 1)
-// vertices, one copy of the pole per pole triangle and the seam column at phi = 2 pi computed again
-// (a few float ulps from phi = 0). 224 segments x 112 rows: 49,728 triangles. The displacement is
+// vertices, one copy of the pole per pole triangle and the seam column twice (bit-identical
+// copies). 224 segments x 112 rows: 49,728 triangles. The displacement is
 // a smooth function of the direction (so every copy of a pole lies on the same point), within
 // [0.7, 1.3]: star-shaped, closed once welded.
 boxcast::TriangleMesh makeUnweldedRock() {
@@ -39,7 +39,8 @@ boxcast::TriangleMesh makeUnweldedRock() {
       const glm::vec3 d(r * std::cos(phi), r * std::sin(phi), std::cos(theta));
       const float lump = 0.16f * std::sin(3.1f * d.x + 1.0f) * std::sin(2.3f * d.y + 2.0f) +
                          0.09f * std::sin(5.0f * d.z + 4.0f * d.x) + 0.05f * std::sin(9.0f * d.y - 7.0f * d.z);
-      mesh.positions.push_back((1.0f + lump) * d);
+      // The seam column copies phi = 0's position, as exporters copy a vertex they split.
+      mesh.positions.push_back(s == kSegments ? mesh.positions[mesh.positions.size() - kSegments] : (1.0f + lump) * d);
     }
   const auto vertex = [&](int row, int s) { return static_cast<uint32_t>(row * (kSegments + 1) + s); };
   for (int row = 0; row < kRows; ++row)
