@@ -265,6 +265,24 @@ TEST(FastWindingNumber, AClosedMeshGetsTheExactIntegerEverywhere) {
   }
 }
 
+TEST(FastWindingNumber, AClosedSurfaceWrittenAsASoupNeedsNoCaps) {
+  // Every triangle with its own copies of its corners (bit-identical positions): every edge is
+  // used once by index, but the surface is closed, and its edges cancel by position.
+  const TriangleMesh torus = makeTorus(1.0f, 0.4f, 32, 16);
+  TriangleMesh soup;
+  for (const glm::uvec3& t : torus.triangles) {
+    const uint32_t base = static_cast<uint32_t>(soup.positions.size());
+    for (int k = 0; k < 3; ++k) soup.positions.push_back(torus.positions[t[k]]);
+    soup.triangles.emplace_back(base, base + 1, base + 2);
+  }
+  ASSERT_EQ(boundaryEdgeCount(soup), 3 * soup.triangles.size());
+  const WindingNumber w(soup);
+  EXPECT_EQ(w.capTriangles(), 0u);
+  const Agreement a = agreement(w, soup, queryPoints(soup, 1e-2f, 1000, 12));
+  EXPECT_LT(a.worst, 1e-6);
+  EXPECT_EQ(a.decisions_differ, 0);
+}
+
 TEST(FastWindingNumber, TheTreeAloneToSecondOrderAgreesWithTheExactSum) {
   // Barill et al.'s tree over the whole mesh at beta = 2 (what WindingNumber evaluates the caps with).
   const TriangleMesh torus = makeTorus(1.0f, 0.4f, 64, 32);
