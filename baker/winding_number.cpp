@@ -118,23 +118,26 @@ int WindingTree::build(const std::vector<glm::vec3>& positions, const std::vecto
   return index;
 }
 
-// The solid angle of each triangle at p over 4 pi (Van Oosterom & Strackee, IEEE TBME 1983).
-float WindingTree::exactSum(int first, int count, glm::vec3 p) const {
-  const float* __restrict ax = corner_[0].data() + first;
-  const float* __restrict ay = corner_[1].data() + first;
-  const float* __restrict az = corner_[2].data() + first;
-  const float* __restrict bx = corner_[3].data() + first;
-  const float* __restrict by = corner_[4].data() + first;
-  const float* __restrict bz = corner_[5].data() + first;
-  const float* __restrict cx = corner_[6].data() + first;
-  const float* __restrict cy = corner_[7].data() + first;
-  const float* __restrict cz = corner_[8].data() + first;
+namespace {
+
+// The solid angles over 4 pi at p of triangles [first, first + count) whose corners are stored one
+// array per coordinate (corner[3 * c + axis]) (Van Oosterom & Strackee, IEEE TBME 1983).
+float solidAngleSum(const std::vector<float> (&corner)[9], size_t first, size_t count, glm::vec3 p) {
+  const float* __restrict ax = corner[0].data() + first;
+  const float* __restrict ay = corner[1].data() + first;
+  const float* __restrict az = corner[2].data() + first;
+  const float* __restrict bx = corner[3].data() + first;
+  const float* __restrict by = corner[4].data() + first;
+  const float* __restrict bz = corner[5].data() + first;
+  const float* __restrict cx = corner[6].data() + first;
+  const float* __restrict cy = corner[7].data() + first;
+  const float* __restrict cz = corner[8].data() + first;
   // Per-triangle angles into a block, summed after: a float sum in the loop would not vectorise.
   float angle[kLeafTriangles];
   float sum = 0.0f;
-  for (int k0 = 0; k0 < count; k0 += kLeafTriangles) {
-    const int n = std::min(kLeafTriangles, count - k0);
-    for (int k = k0; k < k0 + n; ++k) {
+  for (size_t k0 = 0; k0 < count; k0 += kLeafTriangles) {
+    const size_t n = std::min(size_t(kLeafTriangles), count - k0);
+    for (size_t k = k0; k < k0 + n; ++k) {
       const float a0 = ax[k] - p.x, a1 = ay[k] - p.y, a2 = az[k] - p.z;
       const float b0 = bx[k] - p.x, b1 = by[k] - p.y, b2 = bz[k] - p.z;
       const float c0 = cx[k] - p.x, c1 = cy[k] - p.y, c2 = cz[k] - p.z;
@@ -146,9 +149,15 @@ float WindingTree::exactSum(int first, int count, glm::vec3 p) const {
                                 (c0 * a0 + c1 * a1 + c2 * a2) * lb;
       angle[k - k0] = fastAtan2(numerator, denominator);
     }
-    for (int k = 0; k < n; ++k) sum += angle[k];
+    for (size_t k = 0; k < n; ++k) sum += angle[k];
   }
   return sum / (2.0f * std::numbers::pi_v<float>);
+}
+
+}  // namespace
+
+float WindingTree::exactSum(int first, int count, glm::vec3 p) const {
+  return solidAngleSum(corner_, size_t(first), size_t(count), p);
 }
 
 float WindingTree::at(glm::vec3 p) const {
@@ -199,6 +208,7 @@ struct WindingNumber::Grid {
   std::vector<int32_t> near_slot;       // per cell: its slot, or -1
   std::vector<uint32_t> near_first;     // per slot + 1: its triangles in near_list
   std::vector<uint32_t> near_list;
+  std::vector<float> near_corner[9];    // near_list's triangles' corners, one array per coordinate
   mutable std::vector<std::atomic<float>> near_rest;  // 8 per slot
   // The caps' winding number at each cell corner ((dims + 1)^3, x fastest), NaN until first read.
   mutable std::vector<std::atomic<float>> corner_caps;
@@ -411,6 +421,12 @@ WindingNumber::WindingNumber(const TriangleMesh& mesh) : grid_(std::make_unique<
           g.near_list.insert(g.near_list.end(), local.begin(), local.end());
           g.near_first.push_back(uint32_t(g.near_list.size()));
         }
+    for (std::vector<float>& c : g.near_corner) c.resize(g.near_list.size());
+    for (size_t k = 0; k < g.near_list.size(); ++k) {
+      const glm::uvec3 tri = g.triangles[g.near_list[k]];
+      for (int c = 0; c < 3; ++c)
+        for (int axis = 0; axis < 3; ++axis) g.near_corner[3 * c + axis][k] = g.positions[tri[c]][axis];
+    }
     g.near_rest = std::vector<std::atomic<float>>(8 * (g.near_first.size() - 1));
     for (std::atomic<float>& v : g.near_rest) v.store(std::numeric_limits<float>::quiet_NaN(), std::memory_order_relaxed);
     g.corner_caps = std::vector<std::atomic<float>>(size_t(g.dims.x + 1) * size_t(g.dims.y + 1) * size_t(g.dims.z + 1));
@@ -452,30 +468,13 @@ WindingNumber::WindingNumber(const TriangleMesh& mesh) : grid_(std::make_unique<
 
 WindingNumber::~WindingNumber() = default;
 
-namespace {
-
-// The solid angle of triangle (a, b, c) at p over 4 pi (as WindingTree::exactSum).
-float solidAngle(glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 p) {
-  a -= p, b -= p, c -= p;
-  const float la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
-  const float numerator = glm::dot(a, glm::cross(b, c));
-  const float denominator = la * lb * lc + glm::dot(a, b) * lc + glm::dot(b, c) * la + glm::dot(c, a) * lb;
-  return fastAtan2(numerator, denominator) / (2.0f * std::numbers::pi_v<float>);
-}
-
-}  // namespace
-
 float WindingNumber::capsAt(glm::vec3 p, glm::vec3 f, glm::ivec3 c, size_t cell) const {
   const Grid& g = *grid_;
   const int32_t near = g.near_slot[cell];
   // Near caps: the cap triangles of the cell's block exactly, plus the rest from the corners.
   const auto local = [&](glm::vec3 q) {
-    float sum = 0.0f;
-    for (uint32_t k = g.near_first[size_t(near)]; k < g.near_first[size_t(near) + 1]; ++k) {
-      const glm::uvec3 t = g.triangles[g.near_list[k]];
-      sum += solidAngle(g.positions[t.x], g.positions[t.y], g.positions[t.z], q);
-    }
-    return sum;
+    const size_t first = g.near_first[size_t(near)];
+    return solidAngleSum(g.near_corner, first, g.near_first[size_t(near) + 1] - first, q);
   };
   float v[8];
   for (int k = 0; k < 8; ++k) {
