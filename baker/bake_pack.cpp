@@ -83,10 +83,11 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     rep.hole_fraction = c.hole_fraction;
     rep.median_depth_error = c.median_depth_error;
     rep.p99_depth_error = c.p99_depth_error;
+    rep.color_error = c.color_error;
   };
   if (settings.report) enterPhase(progress, "checking");
   // The mesh's side of every check below, cast once.
-  const ReportViews views = settings.report ? reportViews(first->rays, box) : ReportViews{};
+  const ReportViews views = settings.report ? reportViews(first->rays, first->mesh, box) : ReportViews{};
   if (settings.bake_planar && settings.report) fill(planar_report, checkPlanar(views, planar_tiles[0]));
   if (settings.bake_cube && settings.report) fill(cube_report, checkCube(views, cube_tiles[0]));
 
@@ -238,12 +239,12 @@ void checkSettings(const BakeSettings& s) {
   if (s.frames_per_second < 1 || s.frames_per_second > 1000) throw InputError("--fps", "expected 1..1000");
 }
 
-// A mesh file's bytes, then (an OBJ) those of its material libraries and textures, each preceded
-// by its name, so that editing, adding or renaming a texture changes the hash.
+// A mesh file's bytes, then those of the files it names (meshDependencies: material libraries,
+// buffers, textures), each preceded by its name, so that editing, adding or renaming a texture
+// changes the hash.
 void appendSourceBytes(const std::filesystem::path& mesh, std::string& all) {
   all += fileBytes(mesh);
-  if (lowerExtension(mesh) != ".obj") return;
-  for (const std::filesystem::path& dependency : objDependencies(mesh)) {
+  for (const std::filesystem::path& dependency : meshDependencies(mesh)) {
     all += '\0' + dependency.filename().string() + '\0';
     std::error_code error;
     if (std::filesystem::is_regular_file(dependency, error)) all += fileBytes(dependency);
@@ -281,14 +282,13 @@ std::string sourceHash(const BakeSource& source) {
 }
 
 
-// Whether an OBJ source names a material library or texture that is not there.
+// Whether a source names a material library, buffer or texture that is not there.
 static bool missesADependency(const BakeSource& source) {
   std::vector<std::filesystem::path> meshes;
   if (source.frames_pattern.empty()) meshes.push_back(source.mesh);
   else meshes = sequenceFrames(source.frames_pattern);
   for (const std::filesystem::path& mesh : meshes) {
-    if (lowerExtension(mesh) != ".obj") continue;
-    for (const std::filesystem::path& dependency : objDependencies(mesh)) {
+    for (const std::filesystem::path& dependency : meshDependencies(mesh)) {
       std::error_code error;
       if (!std::filesystem::is_regular_file(dependency, error)) return true;
     }

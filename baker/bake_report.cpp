@@ -119,9 +119,33 @@ struct ReportTexture {
   }
 };
 
-// `castBaked(eye_box, back_box, pixel_angle)` returns the hit fraction on eye -> back, or a negative
-// miss; the mesh's side comes from `views`.
-ReprojectionCheck compare(const ReportViews& views, const std::function<float(glm::vec3, glm::vec3, float)>& castBaked) {
+// What the impostor shows at a pixel: the hit fraction on eye -> back (negative: a miss) and the
+// baked albedo there.
+struct BakedHit {
+  float t = -1.0f;
+  glm::vec3 albedo{0.0f};
+};
+
+// Bilinear, clamped to the edge, at uv in [0,1]^2 with texel centres at (i + 0.5) / R: the GPU's
+// sampler over a pack's albedo layer `layer` (8-bit values filtered as stored).
+glm::vec3 sampleAlbedo(const PlanarLayers& g, glm::vec2 uv, int layer) {
+  if (g.albedo.empty()) return glm::vec3(kDefaultAlbedo);
+  const float x = uv.x * float(g.resolution) - 0.5f, y = uv.y * float(g.resolution) - 0.5f;
+  const float x0 = std::floor(x), y0 = std::floor(y);
+  const float fx = x - x0, fy = y - y0;
+  auto at = [&](int i, int j) {
+    i = std::clamp(i, 0, g.resolution - 1);
+    j = std::clamp(j, 0, g.resolution - 1);
+    return g.albedo[g.index(i, j, std::clamp(layer, 0, g.layer_count - 1))];
+  };
+  const int i = int(x0), j = int(y0);
+  return glm::mix(glm::mix(at(i, j), at(i + 1, j), fx), glm::mix(at(i, j + 1), at(i + 1, j + 1), fx), fy);
+}
+
+// `castBaked(eye_box, back_box, pixel_angle)` returns what the impostor shows on eye -> back; the
+// mesh's side comes from `views`.
+ReprojectionCheck compare(const ReportViews& views,
+                          const std::function<BakedHit(glm::vec3, glm::vec3, float)>& castBaked) {
   const Box& box = views.box;
   const int pixels = views.pixels;
   const float diagonal = box.diagonal();
@@ -136,7 +160,7 @@ ReprojectionCheck compare(const ReportViews& views, const std::function<float(gl
   for (size_t v = 0; v < dirs.size(); ++v) {
     const std::vector<float>& mesh_t = views.mesh_t[v];
     std::vector<uint8_t> mesh_mask(count), baked_mask(count);
-    std::vector<float> view_errors(count, -1.0f);
+    std::vector<float> view_errors(count, -1.0f), colour_errors(count, -1.0f);
     const ViewRays rays(box, dirs[v], pixels);
     forEachPixel(pixels, [&](int x, int y) {
       const ViewRay ray = rays(x, y);
@@ -145,21 +169,29 @@ ReprojectionCheck compare(const ReportViews& views, const std::function<float(gl
       const glm::vec3 eye_box = box.toUnit(ray.eye), d_box = ray.dir / size;
       const float s_in = shader::boxEntryT(eye_box, d_box), s_out = shader::boxExitT(eye_box, d_box);
       float t_baked = -1.0f;
+      glm::vec3 albedo(0.0f);
       if (s_in < s_out) {
-        const float f = castBaked(eye_box, eye_box + s_out * d_box, pixel_angle);
-        if (f >= 0.0f) t_baked = f * s_out;
+        const BakedHit hit = castBaked(eye_box, eye_box + s_out * d_box, pixel_angle);
+        if (hit.t >= 0.0f) t_baked = hit.t * s_out, albedo = hit.albedo;
       }
       mesh_mask[p] = mesh_t[p] >= 0.0f;
       baked_mask[p] = t_baked >= 0.0f;
-      if (mesh_mask[p] && baked_mask[p]) view_errors[p] = std::abs(t_baked - mesh_t[p]) / diagonal;
+      if (mesh_mask[p] && baked_mask[p]) {
+        view_errors[p] = std::abs(t_baked - mesh_t[p]) / diagonal;
+        const glm::vec3 d = glm::abs(albedo - views.mesh_albedo[v][p]) * 255.0f;
+        colour_errors[p] = (d.x + d.y + d.z) / 3.0f;
+      }
     });
     uint64_t view_both = 0, view_either = 0, view_mesh = 0;
+    double view_colour = 0.0;
     for (size_t p = 0; p < count; ++p) {
       view_mesh += mesh_mask[p];
       view_both += mesh_mask[p] && baked_mask[p];
       view_either += mesh_mask[p] || baked_mask[p];
       if (view_errors[p] >= 0.0f) errors.push_back(view_errors[p]);
+      if (colour_errors[p] >= 0.0f) view_colour += colour_errors[p];
     }
+    if (view_both > 0) check.color_error = std::max(check.color_error, view_colour / double(view_both));
     both += view_both;
     either += view_either;
     if (view_either > 0)
@@ -183,17 +215,21 @@ ReprojectionCheck compare(const ReportViews& views, const std::function<float(gl
 }  // namespace
 
 ReportViews reportViews(const TriangleMesh& mesh, const Box& box, int pixels) {
-  return reportViews(RayScene(mesh), box, pixels);
+  return reportViews(RayScene(mesh), mesh, box, pixels);
 }
 
-ReportViews reportViews(const RayScene& rays, const Box& box, int pixels) {
-  ReportViews views{box, pixels, {}};
+ReportViews reportViews(const RayScene& rays, const TriangleMesh& mesh, const Box& box, int pixels) {
+  ReportViews views{box, pixels, {}, {}};
   for (const glm::vec3& d : viewDirections()) {
     std::vector<float>& t = views.mesh_t.emplace_back(size_t(pixels) * size_t(pixels));
+    std::vector<glm::vec3>& albedo = views.mesh_albedo.emplace_back(size_t(pixels) * size_t(pixels));
     const ViewRays view(box, d, pixels);
     forEachPixel(pixels, [&](int x, int y) {
       const ViewRay ray = view(x, y);
-      t[size_t(y) * size_t(pixels) + size_t(x)] = firstHit(rays, ray.eye, ray.dir, 4.0f * box.diagonal());
+      const size_t p = size_t(y) * size_t(pixels) + size_t(x);
+      const Crossing hit = firstCrossing(rays, ray.eye, ray.dir, 4.0f * box.diagonal());
+      t[p] = hit.t;
+      if (hit.t >= 0.0f) albedo[p] = mesh.albedoAt(hit.prim, hit.u, hit.v);
     });
   }
   return views;
@@ -217,15 +253,22 @@ ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& laye
   const shader::LayerPyramid no_pyramid;  // the default search reads none
   const bool caps = !layers.cap.empty();
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
-    float best = -1.0f, best_t = 0.0f;  // the depth the nearer hit writes, as the shader picks it (by t)
-    for (const ReportTexture& set : sets) {
-      const shader::LayerTexture tex = set.texture();
+    BakedHit best;  // the depth the nearer hit writes, as the shader picks it (by t)
+    float best_t = 0.0f;
+    int best_layer = 0;
+    for (size_t s = 0; s < sets.size(); ++s) {
+      const shader::LayerTexture tex = sets[s].texture();
       const shader::PlanarHit hit = shader::castPlanarImpostorSearchCaps(
-          tex, no_pyramid, set.capTexture(), caps, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, layers.axis,
+          tex, no_pyramid, sets[s].capTexture(), caps, glm::vec4(1, 1, 0, 0), eye, back, 0.0f, layers.axis,
           shader::kDefaultSearchMethod, shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps,
           pixel_angle, box.size());
-      if (hit.hit && (best < 0.0f || hit.t < best_t)) best = hit.surface_t, best_t = hit.t;
+      if (hit.hit && (best.t < 0.0f || hit.t < best_t))
+        best.t = hit.surface_t, best_t = hit.t, best_layer = hit.layer + 4 * int(s);
     }
+    // The albedo where the surface lies, in the inside sample's layer (impostor_common.glsl).
+    if (best.t >= 0.0f)
+      best.albedo = sampleAlbedo(layers, glm::vec2(shader::toLayerSpace(glm::mix(eye, back, best.t), layers.axis)),
+                                 best_layer);
     return best;
   });
 }
@@ -249,13 +292,20 @@ ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube) {
   const bool caps = !cube.faces[0].cap.empty();
   const glm::vec3 centre_box = box.toUnit(cube.centre), box_to_radius = box.size() / cube.radius;
   return compare(views, [&](glm::vec3 eye, glm::vec3 back, float pixel_angle) {
-    float best = -1.0f, best_t = 0.0f;  // the depth the nearer hit writes, as the shader picks it (by t)
+    BakedHit best;  // the depth the nearer hit writes, as the shader picks it (by t)
+    float best_t = 0.0f;
+    int best_layer = 0;
     for (size_t s = 0; s < textures.size(); ++s) {
       const shader::CubeHit hit = shader::castCubeImpostorSearchCaps(
           textures[s], cap_textures[s], caps, glm::vec4(1, 1, 0, 0), centre_box, box_to_radius, eye, back, 0.0f,
           shader::kDefaultSearchMethod, shader::kDefaultSearchLinearSteps, shader::kDefaultSearchRefineSteps,
           pixel_angle, box.size());
-      if (hit.hit && (best < 0.0f || hit.t < best_t)) best = hit.surface_t, best_t = hit.t;
+      if (hit.hit && (best.t < 0.0f || hit.t < best_t))
+        best.t = hit.surface_t, best_t = hit.t, best_layer = hit.layer + 4 * int(s);
+    }
+    if (best.t >= 0.0f) {
+      const shader::CubeCoord c = shader::cubeFaceUv((glm::mix(eye, back, best.t) - centre_box) * box_to_radius);
+      best.albedo = sampleAlbedo(cube.faces[std::clamp(c.face, 0, kCubeFaces - 1)], c.uv, best_layer);
     }
     return best;
   });
@@ -307,12 +357,12 @@ std::string surfaceDescription(uint64_t boundary_edges) {
 std::string formatReport(const std::vector<RepresentationReport>& report) {
   std::string text;
   for (const RepresentationReport& r : report) {
-    char line[320];
+    char line[384];
     std::snprintf(line, sizeof line,
                   "  %-6s surface lost %.3f %%, max depth complexity %d, %d views: worst-view IoU %.4f, holes "
-                  "%.2f %%, depth error median %.5f p99 %.5f (of the box diagonal)\n",
+                  "%.2f %%, depth error median %.5f p99 %.5f (of the box diagonal), colour error %.2f levels\n",
                   r.representation.c_str(), 100.0 * r.lost_surface_fraction, r.max_depth_complexity, r.view_count,
-                  r.silhouette_iou, 100.0 * r.hole_fraction, r.median_depth_error, r.p99_depth_error);
+                  r.silhouette_iou, 100.0 * r.hole_fraction, r.median_depth_error, r.p99_depth_error, r.color_error);
     text += line;
   }
   const auto has = [&](const char* name) {

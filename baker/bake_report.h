@@ -23,6 +23,10 @@ struct ReprojectionCheck {
   double phantom_fraction = 0.0;     // the worst view's phantoms / mesh pixels
   double median_depth_error = 0.0;   // |t_baked - t_mesh| / box diagonal over pixels hit by both
   double p99_depth_error = 0.0;
+  // The worst view's mean albedo error in 8-bit levels over pixels hit by both: the baked albedo
+  // where the search lands (bilinear, in the layer the shader reads) against the mesh's own
+  // (TriangleMesh::albedoAt) at its hit.
+  double color_error = 0.0;
 };
 
 inline constexpr int kReportPixels = 256;  // per side of each view
@@ -31,14 +35,17 @@ inline constexpr int kReportPixels = 256;  // per side of each view
 bool meetsAccuracyBar(const ReprojectionCheck& check);
 
 // The mesh's side of the check, cast once and shared by every representation and re-bake: per view
-// (viewDirections order) and pixel (row-major), the first hit's distance from the eye, < 0: none.
+// (viewDirections order) and pixel (row-major), the first hit's distance from the eye, < 0: none,
+// and the mesh's albedo there.
 struct ReportViews {
   Box box;
   int pixels = kReportPixels;
   std::vector<std::vector<float>> mesh_t;
+  std::vector<std::vector<glm::vec3>> mesh_albedo;
 };
 ReportViews reportViews(const TriangleMesh& mesh, const Box& box, int pixels = kReportPixels);
-ReportViews reportViews(const RayScene& mesh_rays, const Box& box, int pixels = kReportPixels);
+ReportViews reportViews(const RayScene& mesh_rays, const TriangleMesh& mesh, const Box& box,
+                        int pixels = kReportPixels);
 ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& layers);
 ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube);
 

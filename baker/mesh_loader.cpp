@@ -25,9 +25,12 @@
 #include <unordered_map>
 #include <vector>
 
+#include "baker/asset_formats.h"
+#include "baker/asset_import.h"
 #include "baker/format_checks.h"
 #include "baker/obj_materials.h"
 #include "core/input_error.h"
+#include "core/weld.h"
 
 namespace boxcast {
 namespace {
@@ -52,10 +55,8 @@ void checkFile(const std::filesystem::path& path) {
   const auto size = std::filesystem::file_size(path, error);
   if (error) throw InputError(path, "cannot read: " + error.message());
   if (size == 0) throw InputError(path, "empty file");
-  constexpr std::array kKnown = {".obj", ".ply", ".off", ".stl"};
-  const std::string ext = lowerExtension(path);
-  if (std::find(kKnown.begin(), kKnown.end(), ext) == kKnown.end())
-    throw InputError(path, "unknown mesh format '" + ext + "' (expected .obj, .ply, .off or .stl)");
+  if (!assetFormatOf(path))
+    throw InputError(path, "unknown mesh format '" + lowerExtension(path) + "' (boxcast reads " + assetFormatList() + ")");
 }
 
 // OpenMesh's own importer skips faces it cannot use (an index past the vertex count, a
@@ -174,7 +175,7 @@ TriangleMesh toTriangleMesh(const OmMesh& om, const RecordingImporter& importer,
           mesh.corner_colors.push_back(vertexColor(polygon[corner]));
         else if (face_colors)
           mesh.corner_colors.push_back(glm::vec3(kDefaultAlbedo));
-        else if (corners && surface->has_colour)
+        else if (corners && surface->has_colour && !uvs)  // a texture replaces Kd (as MTL readers take it)
           mesh.corner_colors.push_back(sized ? surface->corner_colors[f][corner]
                                              : glm::vec3(kDefaultAlbedo));
         if (uvs)
@@ -182,7 +183,12 @@ TriangleMesh toTriangleMesh(const OmMesh& om, const RecordingImporter& importer,
       }
     }
   }
-  if (uvs) mesh.albedo_texture = surface->texture;
+  if (uvs) {
+    SurfaceMaterial textured;
+    textured.name = "map_Kd";
+    textured.texture = surface->texture;
+    mesh.materials.push_back(std::move(textured));
+  }
   return mesh;
 }
 
@@ -220,8 +226,26 @@ void setMeshWarningHandler(std::function<void(const std::string&)> handler) {
 
 void warnAboutMesh(const std::string& line) { warn(line); }
 
+namespace {
+
+// The checks and the finish every loaded mesh gets, whichever reader read it.
+TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh) {
+  checkGeometry(path, mesh);
+  // Exporters split vertices at seams (and assimp keeps every mesh's own): welded first, a surface
+  // closed in fact is closed to the topology check.
+  weldCoincidentPositions(mesh);
+  if (const size_t open = boundaryEdgeCount(mesh); open > 0)
+    warn("boxcast: WARNING: " + path.string() + ": open mesh (" + std::to_string(open) +
+         " boundary edges); inside by the generalized winding number, its holes capped and seen through");
+  computeCornerNormals(mesh);
+  return mesh;
+}
+
+}  // namespace
+
 TriangleMesh loadMesh(const std::filesystem::path& path, bool strict) {
   checkFile(path);
+  if (assetFormatOf(path)->reader == AssetReader::assimp) return finishMesh(path, importAsset(path, strict));
   const std::optional<ObjCounts> obj_counts = checkBeforeOpenMesh(path);
   silenceOpenMesh();
   OmMesh om;
@@ -259,13 +283,14 @@ TriangleMesh loadMesh(const std::filesystem::path& path, bool strict) {
   // cannot read is an error (naming the texture), one that is missing a warning unless strict.
   const std::optional<ObjSurface> surface =
       lowerExtension(path) == ".obj" ? readObjSurface(path, strict) : std::nullopt;
-  TriangleMesh mesh = toTriangleMesh(om, importer, options.vertex_has_color(), surface);
-  checkGeometry(path, mesh);
-  if (const size_t open = boundaryEdgeCount(mesh); open > 0)
-    warn("boxcast: WARNING: " + path.string() + ": open mesh (" + std::to_string(open) +
-         " boundary edges); inside by the generalized winding number, its holes capped and seen through");
-  computeCornerNormals(mesh);
-  return mesh;
+  return finishMesh(path, toTriangleMesh(om, importer, options.vertex_has_color(), surface));
+}
+
+std::vector<std::filesystem::path> meshDependencies(const std::filesystem::path& path) {
+  const AssetFormat* format = assetFormatOf(path);
+  if (format && format->reader == AssetReader::assimp) return assetDependencies(path);
+  if (lowerExtension(path) == ".obj") return objDependencies(path);
+  return {};
 }
 
 }  // namespace boxcast

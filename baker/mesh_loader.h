@@ -1,9 +1,12 @@
-// Reads OBJ, PLY, OFF and STL meshes with OpenMesh and checks them before anything is baked.
+// Reads a mesh in any format of asset_formats.h and checks it before anything is baked: OBJ, PLY,
+// OFF and STL with OpenMesh (after the checks of format_checks.h), the others with assimp
+// (asset_import.h).
 #pragma once
 
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/triangle_mesh.h"
 
@@ -16,6 +19,11 @@ namespace boxcast {
 // An OBJ's missing texture warns and the mesh takes its material's colour; `strict` makes it an
 // InputError instead (readObjSurface).
 TriangleMesh loadMesh(const std::filesystem::path& path, bool strict = false);
+
+// The files a mesh's bake depends on besides the mesh file itself: an OBJ's material libraries and
+// textures (objDependencies), an assimp asset's buffers and textures (assetDependencies); none for
+// the other formats. The bake's source hash covers their bytes.
+std::vector<std::filesystem::path> meshDependencies(const std::filesystem::path& path);
 
 // Where warnings go (one line each, without a trailing newline); default: stderr. The CLI routes
 // them through its progress display so that they never land in the middle of a redrawn bar. Set

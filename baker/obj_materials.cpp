@@ -1,6 +1,8 @@
 #include "baker/obj_materials.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
@@ -34,20 +36,6 @@ std::string restOfLine(std::istringstream& in) {
 
 std::string textureName(std::istringstream& words);
 
-// A file an OBJ or MTL names, as exporters write them: Windows separators (`map_Kd .\tex.jpg`,
-// `mtllib ..\mats\a.mtl`) work as '/', and a path that only held on the exporter's machine
-// (`C:\Users\me\tex.jpg`) falls back to its file name beside the naming file, as Blender and
-// assimp resolve it. Where neither exists, the path as written (a missing file names it).
-fs::path assetPath(const fs::path& folder, std::string name) {
-  std::replace(name.begin(), name.end(), '\\', '/');
-  const fs::path as_written = folder / name;
-  std::error_code error;
-  if (fs::exists(as_written, error)) return as_written.lexically_normal();
-  const fs::path beside = folder / fs::path(name).filename();
-  if (!fs::path(name).filename().empty() && fs::exists(beside, error)) return beside;
-  return as_written.lexically_normal();
-}
-
 void readMtl(const fs::path& path, std::map<std::string, Material>& materials) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "material library named by the OBJ cannot be read");
@@ -77,6 +65,32 @@ std::string textureName(std::istringstream& words) {
 }
 
 }  // namespace
+
+// A file an OBJ or MTL names, as exporters write them: Windows separators (`map_Kd .\tex.jpg`,
+// `mtllib ..\mats\a.mtl`) work as '/', and a path that only held on the exporter's machine
+// (`C:\Users\me\tex.jpg`) falls back to its file name beside the naming file, as Blender and
+// assimp resolve it. Where neither exists, the path as written (a missing file names it).
+static std::string lowerCase(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+fs::path assetPath(const fs::path& folder, std::string name) {
+  std::replace(name.begin(), name.end(), '\\', '/');
+  const fs::path as_written = folder / name;
+  std::error_code error;
+  if (fs::exists(as_written, error)) return as_written.lexically_normal();
+  const fs::path beside = folder / fs::path(name).filename();
+  if (!fs::path(name).filename().empty() && fs::exists(beside, error)) return beside;
+  // Names written on a case-insensitive file system (`TEST.PNG` for test.png): the one file beside
+  // that matches but for case.
+  const std::string wanted = lowerCase(fs::path(name).filename().string());
+  if (!wanted.empty())
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, error))
+      if (lowerCase(entry.path().filename().string()) == wanted) return entry.path();
+  return as_written.lexically_normal();
+}
+
 
 std::vector<fs::path> objDependencies(const fs::path& obj_path) {
   std::vector<fs::path> files;
@@ -112,9 +126,15 @@ std::shared_ptr<const AlbedoImage> readAlbedoImage(const fs::path& path) {
   auto image = std::make_shared<AlbedoImage>();
   image->width = spec.width;
   image->height = spec.height;
-  image->rgb.resize(static_cast<size_t>(spec.width) * spec.height);
-  for (size_t p = 0; p < image->rgb.size(); ++p)
-    for (int c = 0; c < 3; ++c) image->rgb[p][c] = pixels[p * channels + std::min(c, channels - 1)];
+  const size_t texels = static_cast<size_t>(spec.width) * spec.height;
+  image->rgba8.resize(4 * texels);
+  // Grey images fill all three channels; alpha is not read (an impostor is opaque).
+  for (size_t p = 0; p < texels; ++p) {
+    for (int c = 0; c < 3; ++c)
+      image->rgba8[4 * p + c] =
+          uint8_t(std::lround(std::clamp(pixels[p * channels + std::min(c, channels - 1)], 0.0f, 1.0f) * 255.0f));
+    image->rgba8[4 * p + 3] = 255;
+  }
   return image;
 }
 

@@ -33,6 +33,13 @@ std::optional<ObjSurface> readObjSurface(const std::filesystem::path& obj_path, 
 // a texture re-bakes). Files that do not exist are listed too (the bake then fails naming them).
 std::vector<std::filesystem::path> objDependencies(const std::filesystem::path& obj_path);
 
+// A file an OBJ, MTL or other asset names, as exporters write them: Windows separators
+// (`map_Kd .\tex.jpg`, `mtllib ..\mats\a.mtl`) work as '/', and a path that only held on the
+// exporter's machine (`C:\Users\me\tex.jpg`) falls back to its file name beside the naming file,
+// matched without regard to case where it must be (`TEST.PNG` for test.png), as Blender and
+// assimp resolve it. Where neither exists, the path as written (a missing file names it).
+std::filesystem::path assetPath(const std::filesystem::path& folder, std::string name);
+
 // Reads an RGB(A) image as albedo; throws InputError naming `path` when it is missing or corrupt.
 std::shared_ptr<const AlbedoImage> readAlbedoImage(const std::filesystem::path& path);
 

@@ -93,6 +93,15 @@ float firstHit(const RayScene& scene, glm::vec3 o, glm::vec3 d, float t_far) {
   return query.hit.geomID == RTC_INVALID_GEOMETRY_ID ? -1.0f : query.ray.tfar;
 }
 
+Crossing firstCrossing(const RayScene& scene, glm::vec3 o, glm::vec3 d, float t_far) {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit query = makeRay(o, d, t_far);
+  rtcIntersect1(scene.scene(), &context, &query);
+  if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) return Crossing{-1.0f, 0, 0.0f, 0.0f};
+  return Crossing{query.ray.tfar, query.hit.primID, query.hit.u, query.hit.v};
+}
+
 void surfaceEvents(const std::vector<Crossing>& crossings, const std::vector<glm::vec3>& face_normal, glm::vec3 d,
                    float t_epsilon, std::vector<SurfaceEvent>& out) {
   out.clear();

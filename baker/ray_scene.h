@@ -55,6 +55,8 @@ const std::vector<Crossing>& allCrossings(const RayScene& scene, CrossingCollect
 
 // The nearest hit's t, or a negative value on a miss.
 float firstHit(const RayScene& scene, glm::vec3 o, glm::vec3 d, float t_far);
+// The nearest hit, with its triangle and barycentrics (t negative on a miss).
+Crossing firstCrossing(const RayScene& scene, glm::vec3 o, glm::vec3 d, float t_far);
 
 // Crossings closer than `t_epsilon` along the ray are one surface event. A ray through a shared
 // edge or vertex gets one hit per triangle there (or Embree's watertight test picks only some), so

@@ -14,6 +14,8 @@ bool meetsAccuracyBar(const RepresentationReport& r) {
          (r.silhouette_iou >= kIouBar && r.hole_fraction <= kHoleBar && r.median_depth_error <= kDepthErrorBar);
 }
 
+bool meetsColorBar(const RepresentationReport& r) { return r.view_count == 0 || r.color_error <= kColorErrorBar; }
+
 std::string automaticRepresentation(const std::vector<RepresentationReport>& report, bool has_planar, bool has_cube) {
   if (!has_cube) return "planar";
   if (!has_planar) return "cube";
@@ -22,6 +24,8 @@ std::string automaticRepresentation(const std::vector<RepresentationReport>& rep
   if (!planar || !cube || planar->view_count == 0 || cube->view_count == 0) return "planar";
   const bool planar_meets = meetsAccuracyBar(*planar), cube_meets = meetsAccuracyBar(*cube);
   if (planar_meets != cube_meets) return cube_meets ? "cube" : "planar";
+  const bool planar_colour = meetsColorBar(*planar), cube_colour = meetsColorBar(*cube);
+  if (planar_colour != cube_colour) return cube_colour ? "cube" : "planar";
   const double iou = cube->silhouette_iou - planar->silhouette_iou;
   if (iou > kRepresentationTie) return "cube";
   if (iou < -kRepresentationTie) return "planar";

@@ -8,7 +8,8 @@
 //   bake_report.representations.<rep>       optional: lost_surface_fraction, max_depth_complexity,
 //                                           view_count, silhouette_iou (worst view),
 //                                           hole_fraction (worst view), median_depth_error,
-//                                           p99_depth_error (errors as a fraction of the diagonal)
+//                                           p99_depth_error (errors as a fraction of the diagonal),
+//                                           color_error (optional, 0: levels of 255, worst view)
 //   planar (optional object)                resolution, layer_count, axis, mip_levels, depth_file,
 //                                           depth_file_1 (layer_count > 4), normal_files[L],
 //                                           albedo_files[L], tiles (animated only), cap_files[L]
@@ -204,7 +205,8 @@ json manifestJson(const Pack& pack) {
                                            {"silhouette_iou", rep.silhouette_iou},
                                            {"hole_fraction", rep.hole_fraction},
                                            {"median_depth_error", rep.median_depth_error},
-                                           {"p99_depth_error", rep.p99_depth_error}};
+                                           {"p99_depth_error", rep.p99_depth_error},
+                                           {"color_error", rep.color_error}};
   json root = {{"format_version", m.format_version},
                {"source_mesh", m.source_mesh},
                {"source_hash", m.source_hash},
@@ -272,6 +274,7 @@ ParsedManifest parseManifest(const fs::path& manifest_path, const json& root) {
       rep.hole_fraction = reader.number(key + ".hole_fraction");
       rep.median_depth_error = reader.number(key + ".median_depth_error");
       rep.p99_depth_error = reader.number(key + ".p99_depth_error");
+      if (reader.has(key + ".color_error")) rep.color_error = reader.number(key + ".color_error");
       m.report.push_back(rep);
     }
     // JSON objects come back in key order; the bake order is planar first, then cube.

@@ -77,29 +77,35 @@ void computeCornerNormals(TriangleMesh& mesh, float crease_degrees) {
 
 namespace boxcast {
 
-glm::vec3 AlbedoImage::sample(glm::vec2 uv) const {
-  if (width <= 0 || height <= 0) return glm::vec3(kDefaultAlbedo);
-  const float x = (uv.x - std::floor(uv.x)) * static_cast<float>(width) - 0.5f;
-  const float y = (1.0f - (uv.y - std::floor(uv.y))) * static_cast<float>(height) - 0.5f;
-  const float x0 = std::floor(x), y0 = std::floor(y);
-  const float fx = x - x0, fy = y - y0;
-  auto at = [&](int i, int j) {
-    i = ((i % width) + width) % width;
-    j = ((j % height) + height) % height;
-    return rgb[static_cast<size_t>(j) * width + i];
-  };
-  const int i = static_cast<int>(x0), j = static_cast<int>(y0);
-  return glm::mix(glm::mix(at(i, j), at(i + 1, j), fx), glm::mix(at(i, j + 1), at(i + 1, j + 1), fx), fy);
+void paintWhite(TriangleMesh& mesh) {
+  mesh.materials.clear();
+  mesh.triangle_materials.clear();
+  mesh.corner_uvs.clear();
+  mesh.corner_colors.assign(3 * mesh.triangles.size(), glm::vec3(1.0f));
+}
+
+glm::vec3 TriangleMesh::cornerFactor(size_t corner) const {
+  glm::vec3 factor = corner < corner_colors.size() ? srgbToLinear(glm::clamp(corner_colors[corner], 0.0f, 1.0f))
+                                                   : glm::vec3(1.0f);
+  if (const SurfaceMaterial* material = materialOf(corner / 3)) factor *= material->base_color;
+  return factor;
 }
 
 glm::vec3 TriangleMesh::albedoAt(uint32_t triangle, float u, float v) const {
+  if (!hasColour()) return glm::vec3(kDefaultAlbedo);
   const size_t c = 3 * static_cast<size_t>(triangle);
   const float w = 1.0f - u - v;
-  if (albedo_texture && c + 2 < corner_uvs.size())
-    return albedo_texture->sample(w * corner_uvs[c] + u * corner_uvs[c + 1] + v * corner_uvs[c + 2]);
-  if (c + 2 < corner_colors.size())
-    return glm::clamp(w * corner_colors[c] + u * corner_colors[c + 1] + v * corner_colors[c + 2], 0.0f, 1.0f);
-  return glm::vec3(kDefaultAlbedo);
+  glm::vec3 linear = w * cornerFactor(c) + u * cornerFactor(c + 1) + v * cornerFactor(c + 2);
+  const SurfaceMaterial* material = materialOf(triangle);
+  // A face of one colour and no texture is that colour exactly (no round trip through linear).
+  const bool textured = material && material->texture && c + 2 < corner_uvs.size();
+  if (!textured && (!material || material->base_color == glm::vec3(1.0f)) && c + 2 < corner_colors.size() &&
+      corner_colors[c] == corner_colors[c + 1] && corner_colors[c] == corner_colors[c + 2])
+    return glm::clamp(corner_colors[c], 0.0f, 1.0f);
+  if (textured)
+    linear *= material->texture->sampleLinear(w * corner_uvs[c] + u * corner_uvs[c + 1] + v * corner_uvs[c + 2],
+                                              material->wrap_u, material->wrap_v);
+  return linearToSrgb(glm::clamp(linear, 0.0f, 1.0f));
 }
 
 }  // namespace boxcast

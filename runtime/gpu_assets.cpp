@@ -326,23 +326,4 @@ void destroyPack(const VulkanContext& ctx, GpuPack& pack) {
   pack.descriptors = VK_NULL_HANDLE;  // freed with its pool
 }
 
-GpuMesh uploadMesh(const VulkanContext& ctx, const TriangleMesh& mesh) {
-  GpuMesh gpu;
-  gpu.vertex_count = static_cast<uint32_t>(mesh.triangles.size() * 3);
-  gpu.bounds = mesh.bounds();
-  std::vector<glm::vec3> interleaved;
-  interleaved.reserve(gpu.vertex_count * 2);
-  for (size_t t = 0; t < mesh.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      interleaved.push_back(mesh.positions[mesh.triangles[t][k]]);
-      interleaved.push_back(mesh.corner_normals[3 * t + k]);
-    }
-  const VkDeviceSize bytes = std::max<VkDeviceSize>(interleaved.size() * sizeof(glm::vec3), 16);
-  gpu.vertices = createBuffer(ctx, bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  std::memcpy(gpu.vertices.mapped, interleaved.data(), interleaved.size() * sizeof(glm::vec3));
-  return gpu;
-}
-
-void destroyMesh(const VulkanContext& ctx, GpuMesh& mesh) { destroyBuffer(ctx, mesh.vertices); }
-
 }  // namespace boxcast

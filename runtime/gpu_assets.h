@@ -7,6 +7,7 @@
 #include "core/pack.h"
 #include "core/triangle_mesh.h"
 #include "gpu_types.h"
+#include "runtime/gpu_mesh.h"
 #include "runtime/vk_resources.h"
 
 namespace boxcast {
@@ -59,15 +60,5 @@ void destroyPack(const VulkanContext& ctx, GpuPack& pack);
 // the albedo (RGBA8 per layer), the cap flags (RGBA8 per 4 layers, where the pack has caps), and the
 // 1-texel stand-ins.
 uint64_t packGpuBytes(const Pack& pack, bool cube);
-
-// Non-indexed triangles (3 vertices each: position, corner normal), so creases stay sharp.
-struct GpuMesh {
-  GpuBuffer vertices;
-  uint32_t vertex_count = 0;
-  Box bounds;  // model space (the shadow map's fit)
-};
-
-GpuMesh uploadMesh(const VulkanContext& ctx, const TriangleMesh& mesh);
-void destroyMesh(const VulkanContext& ctx, GpuMesh& mesh);
 
 }  // namespace boxcast

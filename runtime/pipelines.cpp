@@ -11,6 +11,7 @@
 #include "bindings.h"
 #include "gpu_types.h"
 #include "raycast.h"
+#include "runtime/gpu_mesh.h"
 #include "runtime/graphics_pipeline.h"
 #include "runtime/vk_check.h"
 #include "runtime/vk_descriptors.h"
@@ -121,7 +122,12 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
        VK_SHADER_STAGE_FRAGMENT_BIT | compute, nullptr}};
   static_assert(std::size(pack_bindings) == BC_PACK_BINDINGS);
   pack_set_layout_ = createSetLayout(device, pack_bindings);
-  const VkDescriptorSetLayout sets[] = {frame_set_layout_, pack_set_layout_};
+  const VkDescriptorSetLayoutBinding mesh_material_bindings[] = {
+      {BC_BINDING_MESH_ALBEDO, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+  mesh_material_set_layout_ = createSetLayout(device, mesh_material_bindings);
+  // Set numbers as bindings.h gives them: 0 the frame, 1 a pack, BC_SET_MESH_MATERIAL a mesh part.
+  const VkDescriptorSetLayout sets[] = {frame_set_layout_, pack_set_layout_, mesh_material_set_layout_};
+  static_assert(BC_SET_MESH_MATERIAL == 2);
   // The pack's constants and, for the small-instance pass, its span of draw slots (impostor_common.glsl).
   const VkPushConstantRange push{all, 0,
                                  static_cast<uint32_t>(std::max(kPackPushBytes, sizeof(shader::MeshConstants)))};
@@ -141,15 +147,17 @@ Pipelines::Pipelines(const VulkanContext& ctx) : ctx_(ctx) {
   impostor_shadow_frag_ = createShaderModule(device, impostor_shadow_frag_spv);
   mesh_shadow_frag_ = createShaderModule(device, mesh_shadow_frag_spv);
 
-  // Mesh vertices: position and corner normal, interleaved.
-  static const VkVertexInputBindingDescription binding{0, 2 * sizeof(glm::vec3), VK_VERTEX_INPUT_RATE_VERTEX};
+  // Mesh vertices: MeshVertex (runtime/gpu_mesh.h), interleaved.
+  static const VkVertexInputBindingDescription binding{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX};
   static const VkVertexInputAttributeDescription attributes[] = {
-      {0, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
-      {1, 0, VK_FORMAT_R32G32B32_SFLOAT, sizeof(glm::vec3)}};
+      {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, position)},
+      {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, normal)},
+      {2, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, factor)},
+      {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(MeshVertex, uv)}};
   mesh_input_ = {VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   mesh_input_.vertexBindingDescriptionCount = 1;
   mesh_input_.pVertexBindingDescriptions = &binding;
-  mesh_input_.vertexAttributeDescriptionCount = 2;
+  mesh_input_.vertexAttributeDescriptionCount = uint32_t(std::size(attributes));
   mesh_input_.pVertexAttributeDescriptions = attributes;
   // No culling: meshes need not be closed, and shading is two-sided.
   mesh_ = createGraphicsPipeline(device, layout_,
@@ -317,6 +325,7 @@ Pipelines::~Pipelines() {
   vkDestroyPipelineLayout(device, layout_, nullptr);
   vkDestroyDescriptorSetLayout(device, frame_set_layout_, nullptr);
   vkDestroyDescriptorSetLayout(device, pack_set_layout_, nullptr);
+  vkDestroyDescriptorSetLayout(device, mesh_material_set_layout_, nullptr);
 }
 
 }  // namespace boxcast

@@ -106,6 +106,7 @@ class Pipelines {
 
   VkDescriptorSetLayout frameSetLayout() const { return frame_set_layout_; }
   VkDescriptorSetLayout packSetLayout() const { return pack_set_layout_; }
+  VkDescriptorSetLayout meshMaterialSetLayout() const { return mesh_material_set_layout_; }
   VkPipelineLayout layout() const { return layout_; }
   // Polygon meshes; with `shadows`, receiving the other objects' shadows (built on first use).
   VkPipeline mesh(bool shadows = false);
@@ -129,6 +130,7 @@ class Pipelines {
   const VulkanContext& ctx_;
   VkDescriptorSetLayout frame_set_layout_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout pack_set_layout_ = VK_NULL_HANDLE;
+  VkDescriptorSetLayout mesh_material_set_layout_ = VK_NULL_HANDLE;
   VkPipelineLayout layout_ = VK_NULL_HANDLE;
   VkShaderModule impostor_vert_ = VK_NULL_HANDLE, impostor_frag_ = VK_NULL_HANDLE;
   VkShaderModule impostor_nodepth_frag_ = VK_NULL_HANDLE;

@@ -179,7 +179,7 @@ void Renderer::setEnvironment(const EnvironmentCube& cube) {
 }
 
 uint32_t Renderer::addMesh(const TriangleMesh& mesh) {
-  meshes_.push_back(uploadMesh(ctx_, mesh));
+  meshes_.push_back(uploadMesh(ctx_, mesh, pipelines_.meshMaterialSetLayout()));
   return static_cast<uint32_t>(meshes_.size() - 1);
 }
 
@@ -505,7 +505,11 @@ void Renderer::render(const FrameInput& frame,
       vkCmdPushConstants(cmd, pipelines_.layout(), push_stages, 0, sizeof(constants), &constants);
       VkDeviceSize offset = 0;
       vkCmdBindVertexBuffers(cmd, 0, 1, &mesh.vertices.buffer, &offset);
-      vkCmdDraw(cmd, mesh.vertex_count, 1, 0, 0);
+      for (const GpuMeshPart& part : mesh.parts) {
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_.layout(), BC_SET_MESH_MATERIAL, 1,
+                                &part.material, 0, nullptr);
+        vkCmdDraw(cmd, part.vertex_count, 1, part.first_vertex, 0);
+      }
     }
   }
   vkCmdEndRendering(cmd);

@@ -31,6 +31,10 @@ struct SceneMesh {
   std::string source;  // mesh file (resolved against the scene's folder) or "procedural:sphere"
   glm::mat4 model{1.0f};
   glm::vec3 albedo{0.8f};
+  // The file's own colours (materials, textures, vertex colours; kDefaultAlbedo grey without any)
+  // times albedo, as a pack's ground truth draws them; else albedo alone (core/triangle_mesh.h,
+  // paintWhite).
+  bool source_colours = false;
   std::optional<SceneMeshAnimation> animation;  // none: the mesh stands still
   // For the ray tracer (raytrace/ray_tracer.h): a mesh with a material is glass or a mirror when
   // the effects say so; without one it is opaque. A pack's ground truth (`render --pack

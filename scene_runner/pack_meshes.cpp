@@ -31,6 +31,7 @@ std::optional<SceneMeshAnimation> packMeshAnimation(const Pack& pack, bool mesh_
 
 SceneMesh packSourceMesh(const Pack& pack, glm::vec3 albedo) {
   SceneMesh mesh{pack.manifest.source_mesh, glm::mat4(1.0f), albedo};
+  mesh.source_colours = true;
   mesh.animation = packMeshAnimation(pack, false);
   return mesh;
 }

@@ -18,16 +18,14 @@
 
 namespace boxcast {
 
-// The baker's grey for meshes without colours, so both modes shade alike.
-inline constexpr glm::vec3 kGroundTruthAlbedo{0.75f};
-
 // How the mesh of an animated pack moves: every frame the bake drew, to be shown at the time the
 // impostor shows its tile (the deformation of the rest mesh, or the sequence's files). A mesh
 // given in place of the pack's source (`mesh_given`) stands still for a sequence, and is the rest
 // mesh deformed for a deformation. nullopt for a still pack.
 std::optional<SceneMeshAnimation> packMeshAnimation(const Pack& pack, bool mesh_given);
 
-// The pack's source mesh (a file, or a procedural name) as a scene mesh, animated like the pack.
+// The pack's source mesh (a file, or a procedural name) as a scene mesh in its own colours times
+// `albedo`, animated like the pack.
 SceneMesh packSourceMesh(const Pack& pack, glm::vec3 albedo);
 
 // The radius about the model origin that bounds the pack's box (what culling needs of it; the

@@ -54,12 +54,10 @@ void addSceneObjects(const Scene& scene, const std::vector<Pack>& packs, TracedS
     std::vector<TriangleMesh> frames = sceneMeshFrames(m);
     const int fps = m.animation ? m.animation->frames_per_second : 1;
     const size_t frame = size_t(animationFrameAt(0.0, 0.0f, int(frames.size()), fps));
-    // The rasteriser gives a scene mesh its one albedo whatever colours its file holds: so do we
-    // (white corners, times the object's tint).
+    // A scene mesh is drawn in its one albedo whatever colours its file holds (white corners, times
+    // the object's tint), unless it asks for its own colours, as the rasteriser draws it.
     TriangleMesh& shown = frames[frame];
-    shown.albedo_texture.reset();
-    shown.corner_uvs.clear();
-    shown.corner_colors.assign(shown.corner_normals.size(), glm::vec3(1.0f));
+    if (!m.source_colours) paintWhite(shown);
     const uint32_t mesh = traced.addMesh(std::move(shown));
     traced.addObject({mesh, m.model, m.albedo, m.material});
   }

@@ -134,7 +134,11 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   if (packs.empty())
     for (const ScenePack& p : scene.packs) packs.push_back(readPack(p.path));
   std::vector<std::vector<TriangleMesh>> meshes;  // per scene mesh, its frames
-  for (const SceneMesh& m : scene.meshes) meshes.push_back(sceneMeshFrames(m));
+  for (const SceneMesh& m : scene.meshes) {
+    meshes.push_back(sceneMeshFrames(m));
+    if (!m.source_colours)
+      for (TriangleMesh& frame : meshes.back()) paintWhite(frame);
+  }
   SceneInstances instances(scene, packs);
   // The environment read (its file's errors name it) and resampled before any Vulkan work.
   std::optional<EnvironmentCube> environment_cube;
@@ -176,11 +180,15 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
       renderer.setPackMaterial(index, p.material);
       continue;
     }
-    const SceneMesh mesh = packSourceMesh(packs[i], p.albedo * kGroundTruthAlbedo);
+    const SceneMesh mesh = packSourceMesh(packs[i], p.albedo);
     pack_meshes.frames.emplace_back();
-    for (const TriangleMesh& m : sceneMeshFrames(mesh)) pack_meshes.frames.back().push_back(renderer.addMesh(m));
+    glm::vec3 tint = mesh.albedo;
+    for (const TriangleMesh& m : sceneMeshFrames(mesh)) {
+      pack_meshes.frames.back().push_back(renderer.addMesh(m));
+      tint = mesh.albedo * groundTruthTint(m);  // the frames of one source are alike in colour
+    }
     pack_meshes.frames_per_second.push_back(mesh.animation ? mesh.animation->frames_per_second : 1);
-    pack_meshes.albedo.push_back(mesh.albedo);
+    pack_meshes.albedo.push_back(tint);
     radii.push_back(packBoundingRadius(packs[i]));
   }
   if (!o.packs_as_meshes) radii = renderer.packRadii();
@@ -191,7 +199,8 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   std::vector<std::vector<uint32_t>> mesh_frames(meshes.size());
   for (size_t i = 0; i < meshes.size(); ++i) {
     for (const TriangleMesh& m : meshes[i]) mesh_frames[i].push_back(renderer.addMesh(m));
-    frame.meshes.push_back({mesh_frames[i][0], scene.meshes[i].model, scene.meshes[i].albedo});
+    const glm::vec3 tint = scene.meshes[i].albedo * (meshes[i].empty() ? glm::vec3(1.0f) : groundTruthTint(meshes[i][0]));
+    frame.meshes.push_back({mesh_frames[i][0], scene.meshes[i].model, tint});
   }
   meshes.clear();  // on the GPU now
   // The renderer draws through the sorted indices: the CPU never gathers the instances.

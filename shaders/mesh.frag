@@ -15,9 +15,20 @@ layout(push_constant) uniform MeshBlock { MeshConstants mesh; };
 #include "shadow_map.glsl"
 #endif
 
+layout(set = BC_SET_MESH_MATERIAL, binding = BC_BINDING_MESH_ALBEDO) uniform sampler2D mesh_albedo;
+
 layout(location = 0) in vec3 in_world;
 layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec3 in_factor;
+layout(location = 3) in vec2 in_uv;
 layout(location = 0) out vec4 out_color;
+
+// IEC 61966-2-1's encoding, as core/surface_material.h's linearToSrgb.
+vec3 encodeSrgb(vec3 linear) {
+  vec3 low = linear * 12.92;
+  vec3 high = 1.055 * pow(linear, vec3(1.0 / 2.4)) - 0.055;
+  return mix(high, low, lessThanEqual(linear, vec3(0.0031308)));
+}
 
 void main() {
   vec3 to_eye = normalize(frame.eye_world.xyz - in_world);
@@ -27,7 +38,11 @@ void main() {
 #if BC_MESH_SHADOWS
   light_color *= shadowMapVisibility(in_world, in_normal, meshObjectId(mesh.albedo.w));
 #endif
-  vec3 color = shadeBlinnPhong(in_normal, to_eye, frame.light_dir.xyz, mesh.albedo.rgb, light_color,
+  // The albedo the baker bakes (TriangleMesh::albedoAt): the corner factors interpolated, times
+  // the texture (decoded by its sRGB format before filtering), encoded; times the draw's tint.
+  vec3 linear = clamp(in_factor * texture(mesh_albedo, in_uv).rgb, 0.0, 1.0);
+  vec3 albedo = mesh.albedo.rgb * encodeSrgb(linear);
+  vec3 color = shadeBlinnPhong(in_normal, to_eye, frame.light_dir.xyz, albedo, light_color,
                                frame.light_color.w);
   out_color = vec4(color, 1.0);
 }

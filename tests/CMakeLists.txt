@@ -10,7 +10,7 @@ add_executable(boxcast_unit_tests ${unit_sources} ${PROJECT_SOURCE_DIR}/tools/be
   ${PROJECT_SOURCE_DIR}/tools/flock_packs.cpp ${PROJECT_SOURCE_DIR}/tools/demo_cache.cpp)
 target_link_libraries(boxcast_unit_tests PRIVATE
   boxcast_baker boxcast_runtime boxcast_raytrace boxcast_demo_scenes boxcast_scene_runner boxcast_shader_headers boxcast_warnings
-  CLI11::CLI11 OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
+  CLI11::CLI11 OpenImageIO::OpenImageIO assimp::assimp GTest::gtest GTest::gtest_main)
 target_compile_definitions(boxcast_unit_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>")
 add_dependencies(boxcast_unit_tests boxcast)
 gtest_discover_tests(boxcast_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60

@@ -260,7 +260,7 @@ int runBenchAccuracy(const AccuracyOptions& given) {
       for (const glm::vec3& view : views) {
         FrameInput frame;
         frame.camera = cameraFor(packs[i].manifest.box, view);
-        frame.meshes = {{mesh_index, glm::mat4(1.0f), glm::vec3(0.75f)}};
+        frame.meshes = {{mesh_index, glm::mat4(1.0f), groundTruthTint(meshes[i])}};
         renderer.render(frame);
         truth_color[i].push_back(renderer.readColor());
         truth_depth[i].push_back(renderer.readViewDepth());

@@ -78,7 +78,9 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
     one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
     scene.instance_sets.push_back(one);
   } else {
-    SceneMesh mesh{o.mesh.empty() ? pack.manifest.source_mesh : o.mesh, glm::mat4(1.0f), kGroundTruthAlbedo};
+    // The mesh in the colours the bake gave the pack (its materials and textures, or grey).
+    SceneMesh mesh{o.mesh.empty() ? pack.manifest.source_mesh : o.mesh, glm::mat4(1.0f), glm::vec3(1.0f)};
+    mesh.source_colours = true;
     mesh.animation = packMeshAnimation(pack, !o.mesh.empty());
     if (o.mode == "raytrace") mesh.material = Material{};  // a --pack render has no scene to give one
     scene.meshes.push_back(mesh);

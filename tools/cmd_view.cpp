@@ -85,7 +85,8 @@ int runView(const ViewOptions& o) {
     if (window.keyTapped('M')) mode = ViewMode((int(mode) + 1) % 3);
     if (window.keyTapped('R')) shown_pack = (shown_pack + 1) % packs.size();
 
-    const ViewPair pair = renderViewPair(renderer, camera, packs[shown_pack], uint32_t(packs.size()), mesh_index);
+    const ViewPair pair = renderViewPair(renderer, camera, packs[shown_pack], uint32_t(packs.size()), mesh_index,
+                                         groundTruthTint(mesh));
     const double iou = pair.iou;
     shown = mode == ViewMode::impostor ? onBackground(pair.impostor)
             : mode == ViewMode::mesh   ? onBackground(pair.mesh)

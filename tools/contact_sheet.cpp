@@ -42,7 +42,7 @@ ColorImage onBackground(const ColorImage& image) {
 }
 
 ViewPair renderViewPair(Renderer& renderer, const Camera& camera, uint32_t pack, uint32_t pack_count,
-                        uint32_t mesh_index) {
+                        uint32_t mesh_index, glm::vec3 mesh_tint) {
   VisibleSet one;
   one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
   for (uint32_t k = 0; k <= pack_count; ++k) one.pack_offsets.push_back(k > pack ? 1 : 0);
@@ -55,7 +55,7 @@ ViewPair renderViewPair(Renderer& renderer, const Camera& camera, uint32_t pack,
   const std::vector<float> impostor_depth = renderer.readViewDepth();
   FrameInput truth;
   truth.camera = camera;
-  truth.meshes = {{mesh_index, glm::mat4(1.0f), glm::vec3(0.75f)}};
+  truth.meshes = {{mesh_index, glm::mat4(1.0f), mesh_tint}};
   renderer.render(truth);
   pair.mesh = renderer.readColor();
   pair.iou = compareImages(pair.impostor, impostor_depth, pair.mesh, renderer.readViewDepth()).iou;
@@ -81,7 +81,8 @@ ContactSheet renderContactSheet(VulkanContext& ctx, const Pack& pack, const Tria
   const uint32_t mesh_index = renderer.addMesh(mesh);
   const std::vector<glm::vec3> views = fourteenViewDirections();
   for (size_t k = 0; k < views.size(); ++k) {
-    const ViewPair pair = renderViewPair(renderer, cameraFor(pack.manifest.box, views[k]), 0, 1, mesh_index);
+    const ViewPair pair = renderViewPair(renderer, cameraFor(pack.manifest.box, views[k]), 0, 1, mesh_index,
+                                         groundTruthTint(mesh));
     const double iou = pair.iou;
     sheet.iou.push_back(iou);
     char label[64];

@@ -46,14 +46,14 @@ ColorImage differenceImage(const ColorImage& impostor, const ColorImage& mesh);
 ColorImage onBackground(const ColorImage& image);
 
 // One view of a pack against its mesh: pack `pack` of the renderer's `pack_count` as one unrotated
-// instance at the origin, then mesh `mesh_index` there in the ground truth's grey, both seen by
+// instance at the origin, then mesh `mesh_index` there times `mesh_tint` (groundTruthTint), both seen by
 // `camera` and read back, and the silhouette IoU between them (runtime/image_metrics.h).
 struct ViewPair {
   ColorImage impostor, mesh;
   double iou = 1.0;
 };
 ViewPair renderViewPair(Renderer& renderer, const Camera& camera, uint32_t pack, uint32_t pack_count,
-                        uint32_t mesh_index);
+                        uint32_t mesh_index, glm::vec3 mesh_tint);
 
 // "+X", "-Y", "+X-Y+Z": a view direction as its label names it.
 std::string directionLabel(glm::vec3 direction);

@@ -35,9 +35,10 @@ const char* mark(bool ok) { return ok ? "ok" : "warn"; }
 
 std::string reportLine(const RepresentationReport& r) {
   if (r.view_count == 0) return r.representation + ": not checked";
-  return format("%-7s IoU %.4f %s, holes %.2f %% %s, depth %.5f %s, surface lost %.3f %%", (r.representation + ":").c_str(),
-                r.silhouette_iou, mark(r.silhouette_iou >= kIouBar), 100.0 * r.hole_fraction,
-                mark(r.hole_fraction <= kHoleBar), r.median_depth_error, mark(r.median_depth_error <= kDepthErrorBar),
+  return format("%-7s IoU %.4f %s, holes %.2f %% %s, depth %.5f %s, colour %.2f levels %s, surface lost %.3f %%",
+                (r.representation + ":").c_str(), r.silhouette_iou, mark(r.silhouette_iou >= kIouBar),
+                100.0 * r.hole_fraction, mark(r.hole_fraction <= kHoleBar), r.median_depth_error,
+                mark(r.median_depth_error <= kDepthErrorBar), r.color_error, mark(meetsColorBar(r)),
                 100.0 * r.lost_surface_fraction);
 }
 
@@ -99,8 +100,9 @@ std::string packSummary(const fs::path& dir, const Pack& pack) {
   row("surface", surfaceDescription(m.boundary_edges));
   for (size_t k = 0; k < m.report.size(); ++k) row(k == 0 ? "accuracy" : "", reportLine(m.report[k]));
   if (m.report.empty()) row("accuracy", "no bake report");
-  row("", format("(the bar: worst-view IoU >= %.2f, holes <= %.0f %%, median depth error <= %.3f of the diagonal)",
-                 kIouBar, 100.0 * kHoleBar, kDepthErrorBar));
+  row("", format("(the bar: worst-view IoU >= %.2f, holes <= %.0f %%, median depth error <= %.3f of the diagonal, "
+                 "colour error <= %.0f levels)",
+                 kIouBar, 100.0 * kHoleBar, kDepthErrorBar, kColorErrorBar));
   if (has_planar && has_cube) row("auto draws", automaticRepresentation(m.report, true, true));
   row("settings", m.settings);
   text += "  bytes: " + std::to_string(pack_bytes) + " on disk";

@@ -28,6 +28,10 @@
 #define BC_BINDING_CUBE_CAPS_HIGH 9     // sampler2DArray, 6 faces: cube layers 4..7
 #define BC_PACK_BINDINGS 10             // bindings in set 1
 
+// Set 2: per part of a polygon mesh (runtime/gpu_mesh.h), read by the mesh pass alone.
+#define BC_SET_MESH_MATERIAL 2
+#define BC_BINDING_MESH_ALBEDO 0  // sampler2D, sRGB: the part's albedo texture (a white texel without one)
+
 // The nearest-hit seed and resolve compute passes (runtime/nearest_hit.h), their own set 0.
 #define BC_NEAREST_BUFFER 0       // buffer uint64[w*h]
 #define BC_NEAREST_SCENE_DEPTH 1  // sampler2D: the meshes' depth (seed)

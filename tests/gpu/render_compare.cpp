@@ -81,10 +81,10 @@ RenderedView renderImpostorView(Renderer& renderer, const Box& box, glm::vec3 vi
   return {frame.camera, renderer.readColor(), renderer.readViewDepth()};
 }
 
-RenderedView renderMeshView(Renderer& renderer, const Box& box, glm::vec3 view, uint32_t mesh_index) {
+RenderedView renderMeshView(Renderer& renderer, const Box& box, glm::vec3 view, uint32_t mesh_index, glm::vec3 tint) {
   FrameInput frame;
   frame.camera = cameraFor(box, view);
-  frame.meshes = {{mesh_index, glm::mat4(1.0f), glm::vec3(0.75f)}};
+  frame.meshes = {{mesh_index, glm::mat4(1.0f), tint}};
   renderer.render(frame);
   return {frame.camera, renderer.readColor(), renderer.readViewDepth()};
 }

@@ -67,7 +67,9 @@ RenderedView renderImpostorView(Renderer& renderer, const Box& box, glm::vec3 vi
 
 // Mesh `mesh_index` of `renderer` at the origin, in the ground truth's grey (0.75), seen as
 // renderImpostorView sees the pack.
-RenderedView renderMeshView(Renderer& renderer, const Box& box, glm::vec3 view, uint32_t mesh_index);
+// `tint`: groundTruthTint(mesh) (core/triangle_mesh.h); the default is a mesh without colour's.
+RenderedView renderMeshView(Renderer& renderer, const Box& box, glm::vec3 view, uint32_t mesh_index,
+                            glm::vec3 tint = glm::vec3(kDefaultAlbedo));
 
 // ---- The analytic shapes held to the mesh ground truth
 

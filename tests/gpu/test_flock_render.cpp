@@ -83,7 +83,7 @@ ImageComparison drawBoth(Renderer& renderer, const Camera& camera, const shader:
   const ColorImage color = renderer.readColor();
   const std::vector<float> depth = renderer.readViewDepth();
   frame.impostors = nullptr;
-  frame.meshes = {{mesh, model, glm::vec3(0.75f)}};
+  frame.meshes = {{mesh, model, glm::vec3(1.0f)}};  // the fish's own colours (groundTruthTint)
   renderer.render(frame);
   return compareImages(color, depth, renderer.readColor(), renderer.readViewDepth());
 }

@@ -63,7 +63,8 @@ TEST_P(RaytraceVsMesh, AgreeFromTheFourteenViews) {
   // renderMeshView's draw: the mesh at the origin in the ground truth's grey.
   TriangleMesh grey = mesh;
   grey.corner_colors.clear();
-  grey.albedo_texture.reset();
+  grey.materials.clear();
+  grey.triangle_materials.clear();
   traced.addObject({traced.addMesh(std::move(grey)), glm::mat4(1.0f), glm::vec3(1.0f), std::nullopt});
   traced.commit();
   ProceduralSky sky;
