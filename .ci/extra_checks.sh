@@ -6,7 +6,7 @@
 # between machines), so it is a developer's command instead (tests/fuzz/explore.sh). Exits non-zero
 # on any failure; CI never writes into the repository.
 #
-#   BOXCAST_FUZZ_TARGETS     which targets (default: mesh_loader pack_manifest pack_images scene)
+#   BOXCAST_FUZZ_TARGETS     which targets (default: mesh_loader asset_import pack_manifest pack_images scene)
 #   BOXCAST_JOBS             build parallelism (default: every core)
 #   BOXCAST_SKIP_SANITIZERS  1: skip the ASan+UBSan unit tests (while iterating on the fuzz part)
 #   BOXCAST_ASAN_BUILD, BOXCAST_FUZZ_BUILD  build folders (default build-asan, build-fuzz)
@@ -39,7 +39,7 @@ fi
 # ---- fuzz regressions ----------------------------------------------------------------------------
 CXX=clang++ cmake -S "$root" -B "$fuzz_build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DBOXCAST_FUZZ=ON \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
-read -r -a targets <<< "${BOXCAST_FUZZ_TARGETS:-mesh_loader pack_manifest pack_images scene}"
+read -r -a targets <<< "${BOXCAST_FUZZ_TARGETS:-mesh_loader asset_import pack_manifest pack_images scene}"
 cmake --build "$fuzz_build" --target "${targets[@]/#/fuzz_}" -j "$jobs"
 stamp "fuzz build done"
 work="$(mktemp -d -t boxcast_fuzz_XXXXXX)"

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
 #include <string>
 #include <unistd.h>
@@ -47,27 +48,40 @@ class RecordingIOSystem : public Assimp::DefaultIOSystem {
   std::vector<fs::path> opened;
 };
 
-// The errors assimp logs while reading, kept so that a refusal can say more than "failed".
-class ErrorLog : public Assimp::LogStream {
+// What assimp logs while reading: its first error, so that a refusal can say more than "failed",
+// and its warnings, which are what it repaired or dropped on its way (an index past the vertex
+// count, an array of the wrong length), so that the bake says so instead of baking it silently.
+class ImportLog : public Assimp::LogStream {
  public:
+  explicit ImportLog(std::vector<std::string>& lines) : lines_(lines) {}
   void write(const char* message) override {
     std::string line(message);
     while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-    if (last.empty()) last = line;
+    if (std::find(lines_.begin(), lines_.end(), line) == lines_.end()) lines_.push_back(line);
   }
-  std::string last;
+
+ private:
+  std::vector<std::string>& lines_;
 };
+
+// assimp's logger is one per process: imports take turns (a batch bake loads meshes in parallel).
+std::mutex& importMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 struct ImportedScene {
   Assimp::Importer importer;
   const aiScene* scene = nullptr;
   RecordingIOSystem* io = nullptr;  // owned by the importer
+  std::vector<std::string> errors, warnings;  // assimp's, in the order logged
 };
 
-// assimp's message, without its "Error, T0: " prefix and with the file's own name left to us.
+// assimp's message, without its "Error, T0: " or "Warn,  T0: " prefix.
 std::string assimpReason(const std::string& message) {
   std::string m = message;
-  if (const size_t at = m.find(": "); m.rfind("Error", 0) == 0 && at != std::string::npos) m = m.substr(at + 2);
+  const size_t at = m.find(": ");
+  if ((m.rfind("Error", 0) == 0 || m.rfind("Warn", 0) == 0) && at != std::string::npos) m = m.substr(at + 2);
   return m.empty() ? "assimp could not read it" : m;
 }
 
@@ -76,21 +90,25 @@ void readScene(const fs::path& path, unsigned flags, ImportedScene& out) {
   out.importer.SetIOHandler(out.io);
   // Points and lines are not surfaces: assimp's SortByPType drops them.
   out.importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  static ErrorLog* log = [] {
+  {
+    const std::lock_guard<std::mutex> lock(importMutex());
     Assimp::DefaultLogger::create("", Assimp::Logger::NORMAL, 0);
-    auto* stream = new ErrorLog;
-    Assimp::DefaultLogger::get()->attachStream(stream, Assimp::Logger::Err);
-    return stream;
-  }();
-  log->last.clear();
-  out.scene = out.importer.ReadFile(path.string(), flags);
+    Assimp::Logger* logger = Assimp::DefaultLogger::get();
+    ImportLog* errors = new ImportLog(out.errors);
+    ImportLog* warnings = new ImportLog(out.warnings);
+    logger->attachStream(errors, Assimp::Logger::Err);
+    logger->attachStream(warnings, Assimp::Logger::Warn);
+    out.scene = out.importer.ReadFile(path.string(), flags);
+    Assimp::DefaultLogger::kill();  // deletes the streams
+  }
+  const std::string first_error = out.errors.empty() ? "" : out.errors.front();
   if (!out.scene) {
     const std::string reason = out.importer.GetErrorString();
     throw InputError(path, "cannot read as " + lowerExtension(path).substr(1) + ": " +
-                               assimpReason(reason.empty() ? log->last : reason));
+                               assimpReason(reason.empty() ? first_error : reason));
   }
   if (out.scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
-    throw InputError(path, "incomplete scene (assimp: " + assimpReason(log->last) + ")");
+    throw InputError(path, "incomplete scene (assimp: " + assimpReason(first_error) + ")");
   if (!out.scene->mRootNode) throw InputError(path, "no scene nodes");
 }
 
@@ -276,7 +294,7 @@ class SceneFlattener {
     const int uv_set = surface ? surface->uv_set : 0;
     const bool uvs = surface && surface->texture && uv_set < AI_MAX_NUMBER_OF_TEXTURECOORDS &&
                      source.mTextureCoords[uv_set];
-    if (surface && surface->texture && !uvs)
+    if (surface && surface->texture && !uvs && warned_uvs_.insert(&source).second)
       warnAboutMesh("boxcast: WARNING: " + path_.string() + ": " + name + " has no texture coordinates (set " +
                     std::to_string(uv_set) + ") for its texture; it takes its material's base colour");
     const bool colours = source.mColors[0] != nullptr;
@@ -392,6 +410,7 @@ class SceneFlattener {
   bool gltf_;
   TriangleMesh mesh_;
   std::set<const aiNode*> on_path_;
+  std::set<const aiMesh*> warned_uvs_;  // a mesh placed by several nodes warns once
   std::map<unsigned, uint32_t> materials_;
   std::map<std::string, std::shared_ptr<const AlbedoImage>> textures_;
   uint32_t default_material_ = kNoMaterial;
@@ -416,6 +435,11 @@ TriangleMesh importAsset(const fs::path& path, bool strict) {
   if (scene.mNumMeshes == 0) throw InputError(path, "no meshes (a scene of cameras, lights or animation only?)");
   SceneFlattener flattener(path, scene, strict, rootTransform(path, scene));
   TriangleMesh mesh = flattener.take();
+  // What assimp repaired on its way in: said, not baked silently (strict: refused).
+  for (const std::string& line : imported.warnings) {
+    if (strict) throw InputError(path, "assimp repaired it: " + assimpReason(line));
+    warnAboutMesh("boxcast: WARNING: " + path.string() + ": assimp repaired it: " + assimpReason(line));
+  }
   if (scene.mNumAnimations > 0)
     warnAboutMesh("boxcast: WARNING: " + path.string() + ": " + std::to_string(scene.mNumAnimations) +
                   " animation clip(s) not baked: the pack holds the scene at rest");

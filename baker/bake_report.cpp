@@ -9,6 +9,7 @@
 #include "baker/ray_scene.h"
 #include "core/coverage.h"
 #include "shaders/shared/cube_raycast.h"
+#include "shaders/shared/shading.h"
 
 namespace boxcast {
 namespace {
@@ -124,22 +125,40 @@ struct ReportTexture {
 struct BakedHit {
   float t = -1.0f;
   glm::vec3 albedo{0.0f};
+  glm::vec3 normal{0.0f};  // model space, any length
 };
 
+// The runtime's default light (runtime/camera.h, Light), which the accuracy tests' images are lit
+// by: the report shades both sides with it, so that its colour error is theirs.
+const glm::vec3 kReportLightDirection = glm::normalize(glm::vec3(0.4f, 0.8f, 0.6f));
+constexpr float kReportLightColor = 0.9f, kReportAmbient = 0.15f;
+
+glm::vec3 shadeForReport(glm::vec3 normal, glm::vec3 view_dir, glm::vec3 albedo) {
+  if (glm::dot(normal, normal) <= 0.0f) normal = -view_dir;
+  return glm::clamp(shader::shadeBlinnPhong(normal, -view_dir, kReportLightDirection, albedo,
+                                            glm::vec3(kReportLightColor), kReportAmbient),
+                    0.0f, 1.0f);
+}
+
 // Bilinear, clamped to the edge, at uv in [0,1]^2 with texel centres at (i + 0.5) / R: the GPU's
-// sampler over a pack's albedo layer `layer` (8-bit values filtered as stored).
-glm::vec3 sampleAlbedo(const PlanarLayers& g, glm::vec2 uv, int layer) {
-  if (g.albedo.empty()) return glm::vec3(kDefaultAlbedo);
+// sampler over layer `layer` of a pack's albedo or normals (8-bit values filtered as stored).
+glm::vec3 sampleLayer(const PlanarLayers& g, const std::vector<glm::vec3>& values, glm::vec2 uv, int layer) {
   const float x = uv.x * float(g.resolution) - 0.5f, y = uv.y * float(g.resolution) - 0.5f;
   const float x0 = std::floor(x), y0 = std::floor(y);
   const float fx = x - x0, fy = y - y0;
   auto at = [&](int i, int j) {
     i = std::clamp(i, 0, g.resolution - 1);
     j = std::clamp(j, 0, g.resolution - 1);
-    return g.albedo[g.index(i, j, std::clamp(layer, 0, g.layer_count - 1))];
+    return values[g.index(i, j, std::clamp(layer, 0, g.layer_count - 1))];
   };
   const int i = int(x0), j = int(y0);
   return glm::mix(glm::mix(at(i, j), at(i + 1, j), fx), glm::mix(at(i, j + 1), at(i + 1, j + 1), fx), fy);
+}
+
+// The albedo and normal a hit at `uv` of layer `layer` shades with.
+void readSurface(const PlanarLayers& g, glm::vec2 uv, int layer, BakedHit& hit) {
+  hit.albedo = g.albedo.empty() ? glm::vec3(kDefaultAlbedo) : sampleLayer(g, g.albedo, uv, layer);
+  hit.normal = sampleLayer(g, g.normal, uv, layer);
 }
 
 // `castBaked(eye_box, back_box, pixel_angle)` returns what the impostor shows on eye -> back; the
@@ -169,29 +188,31 @@ ReprojectionCheck compare(const ReportViews& views,
       const glm::vec3 eye_box = box.toUnit(ray.eye), d_box = ray.dir / size;
       const float s_in = shader::boxEntryT(eye_box, d_box), s_out = shader::boxExitT(eye_box, d_box);
       float t_baked = -1.0f;
-      glm::vec3 albedo(0.0f);
+      glm::vec3 albedo(0.0f), normal(0.0f);
       if (s_in < s_out) {
         const BakedHit hit = castBaked(eye_box, eye_box + s_out * d_box, pixel_angle);
-        if (hit.t >= 0.0f) t_baked = hit.t * s_out, albedo = hit.albedo;
+        if (hit.t >= 0.0f) t_baked = hit.t * s_out, albedo = hit.albedo, normal = hit.normal;
       }
       mesh_mask[p] = mesh_t[p] >= 0.0f;
       baked_mask[p] = t_baked >= 0.0f;
       if (mesh_mask[p] && baked_mask[p]) {
         view_errors[p] = std::abs(t_baked - mesh_t[p]) / diagonal;
-        const glm::vec3 d = glm::abs(albedo - views.mesh_albedo[v][p]) * 255.0f;
+        const glm::vec3 d = glm::abs(shadeForReport(normal, ray.dir, albedo) - views.mesh_color[v][p]) * 255.0f;
         colour_errors[p] = (d.x + d.y + d.z) / 3.0f;
       }
     });
-    uint64_t view_both = 0, view_either = 0, view_mesh = 0;
+    uint64_t view_both = 0, view_either = 0, view_mesh = 0, colour_pixels = 0;
     double view_colour = 0.0;
+    // Colour away from either silhouette, as runtime/image_metrics.h measures it.
+    const std::vector<uint8_t> inside = sharedInterior(mesh_mask, baked_mask, pixels, pixels);
     for (size_t p = 0; p < count; ++p) {
       view_mesh += mesh_mask[p];
       view_both += mesh_mask[p] && baked_mask[p];
       view_either += mesh_mask[p] || baked_mask[p];
       if (view_errors[p] >= 0.0f) errors.push_back(view_errors[p]);
-      if (colour_errors[p] >= 0.0f) view_colour += colour_errors[p];
+      if (inside[p] && colour_errors[p] >= 0.0f) view_colour += colour_errors[p], ++colour_pixels;
     }
-    if (view_both > 0) check.color_error = std::max(check.color_error, view_colour / double(view_both));
+    if (colour_pixels > 0) check.color_error = std::max(check.color_error, view_colour / double(colour_pixels));
     both += view_both;
     either += view_either;
     if (view_either > 0)
@@ -222,14 +243,18 @@ ReportViews reportViews(const RayScene& rays, const TriangleMesh& mesh, const Bo
   ReportViews views{box, pixels, {}, {}};
   for (const glm::vec3& d : viewDirections()) {
     std::vector<float>& t = views.mesh_t.emplace_back(size_t(pixels) * size_t(pixels));
-    std::vector<glm::vec3>& albedo = views.mesh_albedo.emplace_back(size_t(pixels) * size_t(pixels));
+    std::vector<glm::vec3>& color = views.mesh_color.emplace_back(size_t(pixels) * size_t(pixels));
     const ViewRays view(box, d, pixels);
     forEachPixel(pixels, [&](int x, int y) {
       const ViewRay ray = view(x, y);
       const size_t p = size_t(y) * size_t(pixels) + size_t(x);
       const Crossing hit = firstCrossing(rays, ray.eye, ray.dir, 4.0f * box.diagonal());
       t[p] = hit.t;
-      if (hit.t >= 0.0f) albedo[p] = mesh.albedoAt(hit.prim, hit.u, hit.v);
+      if (hit.t >= 0.0f) {
+        const glm::vec3* n = &mesh.corner_normals[3 * size_t(hit.prim)];
+        const glm::vec3 normal = (1.0f - hit.u - hit.v) * n[0] + hit.u * n[1] + hit.v * n[2];
+        color[p] = shadeForReport(normal, ray.dir, mesh.albedoAt(hit.prim, hit.u, hit.v));
+      }
     });
   }
   return views;
@@ -267,8 +292,7 @@ ReprojectionCheck checkPlanar(const ReportViews& views, const PlanarLayers& laye
     }
     // The albedo where the surface lies, in the inside sample's layer (impostor_common.glsl).
     if (best.t >= 0.0f)
-      best.albedo = sampleAlbedo(layers, glm::vec2(shader::toLayerSpace(glm::mix(eye, back, best.t), layers.axis)),
-                                 best_layer);
+      readSurface(layers, glm::vec2(shader::toLayerSpace(glm::mix(eye, back, best.t), layers.axis)), best_layer, best);
     return best;
   });
 }
@@ -305,7 +329,7 @@ ReprojectionCheck checkCube(const ReportViews& views, const CubeLayers& cube) {
     }
     if (best.t >= 0.0f) {
       const shader::CubeCoord c = shader::cubeFaceUv((glm::mix(eye, back, best.t) - centre_box) * box_to_radius);
-      best.albedo = sampleAlbedo(cube.faces[std::clamp(c.face, 0, kCubeFaces - 1)], c.uv, best_layer);
+      readSurface(cube.faces[std::clamp(c.face, 0, kCubeFaces - 1)], c.uv, best_layer, best);
     }
     return best;
   });

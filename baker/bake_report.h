@@ -23,9 +23,11 @@ struct ReprojectionCheck {
   double phantom_fraction = 0.0;     // the worst view's phantoms / mesh pixels
   double median_depth_error = 0.0;   // |t_baked - t_mesh| / box diagonal over pixels hit by both
   double p99_depth_error = 0.0;
-  // The worst view's mean albedo error in 8-bit levels over pixels hit by both: the baked albedo
-  // where the search lands (bilinear, in the layer the shader reads) against the mesh's own
-  // (TriangleMesh::albedoAt) at its hit.
+  // The worst view's mean colour error in 8-bit levels over pixels hit by both away from either
+  // silhouette (core/coverage.h, sharedInterior): the baked albedo
+  // and normal where the search lands (bilinear, in the layer the shader reads) against the mesh's
+  // own (TriangleMesh::albedoAt, its corner normals) at its hit, both lit as the runtime's default
+  // light lights them (Blinn-Phong, shading.h).
   double color_error = 0.0;
 };
 
@@ -36,12 +38,12 @@ bool meetsAccuracyBar(const ReprojectionCheck& check);
 
 // The mesh's side of the check, cast once and shared by every representation and re-bake: per view
 // (viewDirections order) and pixel (row-major), the first hit's distance from the eye, < 0: none,
-// and the mesh's albedo there.
+// and the mesh's lit colour there.
 struct ReportViews {
   Box box;
   int pixels = kReportPixels;
   std::vector<std::vector<float>> mesh_t;
-  std::vector<std::vector<glm::vec3>> mesh_albedo;
+  std::vector<std::vector<glm::vec3>> mesh_color;
 };
 ReportViews reportViews(const TriangleMesh& mesh, const Box& box, int pixels = kReportPixels);
 ReportViews reportViews(const RayScene& mesh_rays, const TriangleMesh& mesh, const Box& box,

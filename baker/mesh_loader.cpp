@@ -228,13 +228,39 @@ void warnAboutMesh(const std::string& line) { warn(line); }
 
 namespace {
 
+// The volume a closed surface encloses, by the divergence theorem: negative when it is wound
+// clockwise seen from outside.
+double signedVolume(const TriangleMesh& mesh) {
+  double volume = 0.0;
+  const glm::dvec3 origin(mesh.positions.empty() ? glm::vec3(0.0f) : mesh.positions[0]);
+  for (const glm::uvec3& t : mesh.triangles) {
+    const glm::dvec3 a = glm::dvec3(mesh.positions[t.x]) - origin, b = glm::dvec3(mesh.positions[t.y]) - origin,
+                     c = glm::dvec3(mesh.positions[t.z]) - origin;
+    volume += glm::dot(a, glm::cross(b, c));
+  }
+  return volume / 6.0;
+}
+
 // The checks and the finish every loaded mesh gets, whichever reader read it.
 TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh) {
   checkGeometry(path, mesh);
   // Exporters split vertices at seams (and assimp keeps every mesh's own): welded first, a surface
   // closed in fact is closed to the topology check.
   weldCoincidentPositions(mesh);
-  if (const size_t open = boundaryEdgeCount(mesh); open > 0)
+  const size_t open = boundaryEdgeCount(mesh);
+  // A closed surface wound clockwise (a left-handed exporter's, DirectX X's) encloses a negative
+  // volume: the bake would take its inside for its outside and draw nothing. Turned, with a word.
+  if (open == 0 && signedVolume(mesh) < 0.0) {
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+      std::swap(mesh.triangles[t].y, mesh.triangles[t].z);
+      for (std::vector<glm::vec3>* corners : {&mesh.corner_colors})
+        if (corners->size() == 3 * mesh.triangles.size()) std::swap((*corners)[3 * t + 1], (*corners)[3 * t + 2]);
+      if (mesh.corner_uvs.size() == 3 * mesh.triangles.size())
+        std::swap(mesh.corner_uvs[3 * t + 1], mesh.corner_uvs[3 * t + 2]);
+    }
+    warn("boxcast: WARNING: " + path.string() + ": closed but inside out (its faces wound clockwise); turned");
+  }
+  if (open > 0)
     warn("boxcast: WARNING: " + path.string() + ": open mesh (" + std::to_string(open) +
          " boundary edges); inside by the generalized winding number, its holes capped and seen through");
   computeCornerNormals(mesh);

@@ -16,6 +16,15 @@ bool interior(const std::vector<uint8_t>& mask, int x, int y, int w, int h) {
 
 }  // namespace
 
+std::vector<uint8_t> sharedInterior(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int w, int h) {
+  assert(a.size() == size_t(w) * size_t(h) && b.size() == a.size());
+  std::vector<uint8_t> out(a.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      out[size_t(y) * size_t(w) + size_t(x)] = interior(a, x, y, w, h) && interior(b, x, y, w, h);
+  return out;
+}
+
 CoverageDiff coverageDiff(const std::vector<uint8_t>& truth, const std::vector<uint8_t>& test, int w, int h) {
   assert(truth.size() == size_t(w) * size_t(h) && test.size() == truth.size());
   CoverageDiff d;

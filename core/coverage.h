@@ -20,4 +20,9 @@ struct CoverageDiff {
 CoverageDiff coverageDiff(const std::vector<uint8_t>& truth, const std::vector<uint8_t>& test, int width,
                           int height);
 
+// Pixels both masks cover away from either silhouette: each mask covers the pixel and its 8
+// neighbours. Where the colour error is measured (the surface's colour, not its outline).
+std::vector<uint8_t> sharedInterior(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int width,
+                                    int height);
+
 }  // namespace boxcast

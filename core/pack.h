@@ -64,8 +64,9 @@ struct RepresentationReport {
   double hole_fraction = 0.0;          // the worst view's holes / mesh pixels (core/coverage.h)
   double median_depth_error = 0.0;     // |depth difference| / box diagonal, pixels hit by both
   double p99_depth_error = 0.0;
-  // The worst view's mean albedo error (8-bit levels) over pixels hit by both: the baked albedo
-  // where the impostor's search lands against the mesh's material at its own hit.
+  // The worst view's mean colour error (8-bit levels) over pixels hit by both: the baked albedo and
+  // normal where the impostor's search lands against the mesh's material and normal at its own hit,
+  // lit by the default light (baker/bake_report.h).
   double color_error = 0.0;
 };
 

@@ -16,7 +16,6 @@ ImageComparison compareImages(const ColorImage& impostor, std::span<const float>
   assert(impostor.rgba.size() == 4 * mesh_depth.size());
   ImageComparison r;
   std::vector<float> errors;
-  double both_color_error = 0.0;
   for (size_t p = 0; p < mesh_depth.size(); ++p) {
     const bool a = impostor.rgba[p * 4 + 3] > 0;
     const bool b = mesh.rgba[p * 4 + 3] > 0;
@@ -30,11 +29,7 @@ ImageComparison compareImages(const ColorImage& impostor, std::span<const float>
       r.color_squared_error += d * d;
     }
     r.color_samples += 3;
-    if (a && b) {
-      errors.push_back(std::abs(impostor_depth[p] - mesh_depth[p]));
-      for (int c = 0; c < 3; ++c)
-        both_color_error += std::abs(double(impostor.rgba[p * 4 + c]) - double(mesh.rgba[p * 4 + c]));
-    }
+    if (a && b) errors.push_back(std::abs(impostor_depth[p] - mesh_depth[p]));
   }
   if (size_t(mesh.width) * size_t(mesh.height) == mesh_depth.size()) {
     std::vector<uint8_t> truth(mesh_depth.size()), test(mesh_depth.size());
@@ -45,13 +40,21 @@ ImageComparison compareImages(const ColorImage& impostor, std::span<const float>
     const CoverageDiff d = coverageDiff(truth, test, int(mesh.width), int(mesh.height));
     r.holes = d.holes;
     r.phantoms = d.phantoms;
+    const std::vector<uint8_t> inside = sharedInterior(truth, test, int(mesh.width), int(mesh.height));
+    double colour = 0.0;
+    size_t pixels = 0;
+    for (size_t p = 0; p < inside.size(); ++p) {
+      if (!inside[p]) continue;
+      ++pixels;
+      for (int c = 0; c < 3; ++c) colour += std::abs(double(impostor.rgba[p * 4 + c]) - double(mesh.rgba[p * 4 + c]));
+    }
+    r.mean_color_error = pixels ? colour / (3.0 * double(pixels)) : 0.0;
   }
   r.hole_fraction = r.mesh_pixels ? double(r.holes) / double(r.mesh_pixels) : 0.0;
   r.phantom_fraction = r.mesh_pixels ? double(r.phantoms) / double(r.mesh_pixels) : 0.0;
   r.iou = r.either_pixels ? double(r.both_pixels) / double(r.either_pixels) : 1.0;
   r.psnr = r.color_samples ? psnrFromMse(r.color_squared_error / double(r.color_samples))
                            : std::numeric_limits<double>::infinity();
-  r.mean_color_error = r.both_pixels ? both_color_error / (3.0 * double(r.both_pixels)) : 0.0;
   if (keep_errors) r.depth_errors = errors;
   r.median_depth_error = quantile(errors, 0.5);
   r.p99_depth_error = quantile(errors, 0.99);

@@ -34,10 +34,11 @@ struct ImageComparison {
   double color_squared_error = 0.0;  // sum over the union's RGB channels, in (0..255)^2
   size_t color_samples = 0;          // channels summed: 3 per union pixel
   double psnr = 0.0;                 // dB; +inf when the colours agree exactly
-  // The colour error where both images show the object: the mean over the both-covered pixels of
-  // |impostor - mesh| averaged over R, G and B, in 8-bit levels (0 when none). Silhouettes do not
-  // count here (IoU and holes measure them), so it measures the surface's colour and shading: a
-  // wrong texture, a lost material, a blurred texel.
+  // The colour error where both images show the object: the mean over the pixels both cover away
+  // from either silhouette (core/coverage.h, sharedInterior) of |impostor - mesh| averaged over R,
+  // G and B, in 8-bit levels (0 when none). Silhouettes do not count here (IoU and holes measure
+  // them), so it measures the surface's colour and shading: a wrong texture, a lost material, a
+  // blurred texel.
   double mean_color_error = 0.0;
   std::vector<float> depth_errors;   // every both-covered pixel's error (keep_errors only)
 };

@@ -102,12 +102,12 @@ int runView(const ViewOptions& o) {
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - last).count();
     last = std::chrono::steady_clock::now();
-    char title[256];
+    char title[320];
     std::snprintf(title, sizeof title,
-                  "boxcast view %s: %s (%s)  IoU %.4f  %.1f ms  [drag: orbit, scroll: zoom, 1/2/3 or M: "
-                  "impostor/mesh/difference, R: planar/cube, P: screenshot]",
+                  "boxcast view %s: %s (%s)  IoU %.4f  colour %.1f levels  %.1f ms  [drag: orbit, scroll: zoom, "
+                  "1/2/3 or M: impostor/mesh/difference, R: planar/cube, P: screenshot]",
                   std::filesystem::path(o.pack).filename().c_str(), kModeNames[int(mode)],
-                  cube[shown_pack] ? "cube" : "planar", iou, ms);
+                  cube[shown_pack] ? "cube" : "planar", iou, pair.color_error, ms);
     window.setTitle(title);
     std::fprintf(stderr, "%s\n", title);
     ++frames;

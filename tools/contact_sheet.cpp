@@ -58,7 +58,9 @@ ViewPair renderViewPair(Renderer& renderer, const Camera& camera, uint32_t pack,
   truth.meshes = {{mesh_index, glm::mat4(1.0f), mesh_tint}};
   renderer.render(truth);
   pair.mesh = renderer.readColor();
-  pair.iou = compareImages(pair.impostor, impostor_depth, pair.mesh, renderer.readViewDepth()).iou;
+  const ImageComparison c = compareImages(pair.impostor, impostor_depth, pair.mesh, renderer.readViewDepth());
+  pair.iou = c.iou;
+  pair.color_error = c.mean_color_error;
   return pair;
 }
 
@@ -85,8 +87,10 @@ ContactSheet renderContactSheet(VulkanContext& ctx, const Pack& pack, const Tria
                                          groundTruthTint(mesh));
     const double iou = pair.iou;
     sheet.iou.push_back(iou);
+    sheet.color_error.push_back(pair.color_error);
     char label[64];
-    std::snprintf(label, sizeof label, "%s  IOU %.4f", directionLabel(views[k]).c_str(), iou);
+    std::snprintf(label, sizeof label, "%s  IOU %.4f  COLOUR %.1f", directionLabel(views[k]).c_str(), iou,
+                  pair.color_error);
     sheet.labels.push_back(label);
     const int x = sheetCellX(int(k)), y = sheetCellY(int(k));
     drawText(sheet.image.rgba, sheet.image.width, sheet.image.height, x + 2, y + 3, label, kWhite);
@@ -94,9 +98,12 @@ ContactSheet renderContactSheet(VulkanContext& ctx, const Pack& pack, const Tria
     blit(sheet.image, onBackground(pair.mesh), x + kSheetImage, y + kSheetLabel);
     blit(sheet.image, differenceImage(pair.impostor, pair.mesh), x + 2 * kSheetImage, y + kSheetLabel);
   }
-  char head[256];
-  std::snprintf(head, sizeof head, "%s  %s  WORST IOU %.4f   IMPOSTOR / MESH / DIFFERENCE (RED: MISSING, GREEN: EXTRA)",
-                title.c_str(), sheet.drew_cube ? "CUBE" : "PLANAR", *std::min_element(sheet.iou.begin(), sheet.iou.end()));
+  char head[320];
+  std::snprintf(head, sizeof head,
+                "%s  %s  WORST IOU %.4f  WORST COLOUR %.1f LEVELS   IMPOSTOR / MESH / DIFFERENCE (RED: MISSING, GREEN: "
+                "EXTRA)",
+                title.c_str(), sheet.drew_cube ? "CUBE" : "PLANAR", *std::min_element(sheet.iou.begin(), sheet.iou.end()),
+                *std::max_element(sheet.color_error.begin(), sheet.color_error.end()));
   drawText(sheet.image.rgba, sheet.image.width, sheet.image.height, kSheetMargin, 6, head, kWhite);
   return sheet;
 }

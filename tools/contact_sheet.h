@@ -35,6 +35,7 @@ inline int sheetCellY(int k) { return kSheetTitle + (k / kSheetColumns) * (kShee
 struct ContactSheet {
   ColorImage image;           // kSheetWidth x kSheetHeight
   std::vector<double> iou;    // per view, fourteenViewDirections order
+  std::vector<double> color_error;  // per view: mean levels where both show the object (image_metrics.h)
   std::vector<std::string> labels;
   bool drew_cube = false;
 };
@@ -51,6 +52,7 @@ ColorImage onBackground(const ColorImage& image);
 struct ViewPair {
   ColorImage impostor, mesh;
   double iou = 1.0;
+  double color_error = 0.0;  // ImageComparison::mean_color_error
 };
 ViewPair renderViewPair(Renderer& renderer, const Camera& camera, uint32_t pack, uint32_t pack_count,
                         uint32_t mesh_index, glm::vec3 mesh_tint);

@@ -12,7 +12,7 @@ foreach(lib boxcast_core boxcast_baker)
   target_compile_options(${lib} PRIVATE ${boxcast_fuzz_flags})
 endforeach()
 
-foreach(name mesh_loader pack_manifest pack_images scene)
+foreach(name mesh_loader asset_import pack_manifest pack_images scene)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)

@@ -65,6 +65,17 @@ inline void fuzzMeshLoader(const uint8_t* data, size_t size) {
   fs::remove(path);
 }
 
+// The assimp import path (baker/asset_import.h): the first byte picks the format, the rest is the
+// file, read with nothing beside it (a buffer or texture it names is missing, as it may be).
+inline void fuzzAssetImport(const uint8_t* data, size_t size) {
+  static constexpr const char* kExtensions[] = {".gltf", ".glb", ".fbx", ".dae", ".3ds", ".x", ".3mf", ".zae"};
+  if (size == 0) return;
+  const fs::path path = scratch() / (std::string("asset") + kExtensions[data[0] % 8]);
+  writeBytes(path, std::string_view(reinterpret_cast<const char*>(data) + 1, size - 1));
+  expectInputErrorOrSuccess([&] { loadMesh(path); });
+  fs::remove(path);
+}
+
 // A small valid pack (4x4 texels, 4 layers), written once per process; the fuzzers overwrite one
 // of its files and read it back.
 inline const fs::path& validPack() {

@@ -92,11 +92,14 @@ void replay(const std::string& target, Entry entry, size_t at_least) {
 }
 
 // The targets replayed below, by the name of their folders under tests/fuzz/corpus/ and crashes/.
-const std::set<std::string> kReplayedTargets = {"mesh_loader", "pack_manifest", "pack_images",
+const std::set<std::string> kReplayedTargets = {"mesh_loader", "asset_import", "pack_manifest", "pack_images",
                                                 "scene"};
 
 TEST(FuzzRegressions, MeshLoader) {
   replay("mesh_loader", fuzz::fuzzMeshLoader, 8);
+}
+TEST(FuzzRegressions, AssetImport) {
+  replay("asset_import", fuzz::fuzzAssetImport, 8);
 }
 TEST(FuzzRegressions, PackManifest) {
   replay("pack_manifest", fuzz::fuzzPackManifest, 4);
