@@ -14,6 +14,7 @@
 #include "core/input_error.h"
 #include "core/pack.h"
 #include "contact_sheet.h"
+#include "library_report.h"
 #include "pack_summary.h"
 #include "baker/mesh_loader.h"
 #include "runtime/image_files.h"
@@ -84,6 +85,7 @@ Runner addInspectCommand(CLI::App& app) {
   auto sheet = std::make_shared<std::string>();
   auto mesh = std::make_shared<std::string>();
   auto representation = std::make_shared<std::string>("auto");
+  auto html = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("inspect", "summarise a pack (or a folder of packs) and its bake report");
   cmd->add_option("pack", *pack_dir, "pack folder, or a folder of packs (a batch bake's)")->required();
   cmd->add_option("--dump", *dump, "write every layer (mip 0) as PNG into this folder");
@@ -91,9 +93,15 @@ Runner addInspectCommand(CLI::App& app) {
   cmd->add_option("--sheet", *sheet, "write a contact sheet (PNG): the 14 views, impostor beside mesh and their difference");
   cmd->add_option("--mesh", *mesh, "with --sheet: the mesh to compare with (default: the pack's source)");
   cmd->add_option("--representation", *representation, "with --sheet: auto, planar or cube");
-  return [pack_dir, dump, json, sheet, mesh, representation] {
+  cmd->add_option("--html", *html, "of a library folder (with index.json): write a page to review it, one card per pack");
+  return [pack_dir, dump, json, sheet, mesh, representation, html] {
     if ((!mesh->empty() || *representation != "auto") && sheet->empty())
       throw InputError(mesh->empty() ? "--representation" : "--mesh", "only used with --sheet");
+    if (!html->empty()) {
+      if (*json || !dump->empty() || !sheet->empty())
+        throw InputError(*json ? "--json" : !dump->empty() ? "--dump" : "--sheet", "not used with --html");
+      return writeLibraryReport(*pack_dir, *html);
+    }
     if (isFolderOfPacks(*pack_dir)) {
       if (*json || !dump->empty() || !sheet->empty())
         throw InputError(*json ? "--json" : !dump->empty() ? "--dump" : "--sheet", "takes one pack, not a folder of packs");
