@@ -10,7 +10,7 @@
 #include "runtime/vk_descriptors.h"
 
 // SPIR-V compiled at build time (shaders/CMakeLists.txt).
-#include "mesh_frag_spv.h"
+#include "mesh_plain_frag_spv.h"
 #include "mesh_instanced_count_frag_spv.h"
 #include "mesh_instanced_vert_spv.h"
 
@@ -70,7 +70,7 @@ InstancedMeshes::InstancedMeshes(VulkanContext& ctx, uint32_t width, uint32_t he
 
   vert_ = createShaderModule(device, mesh_instanced_vert_spv);
   frag_ = count_fragments ? createShaderModule(device, mesh_instanced_count_frag_spv)
-                          : createShaderModule(device, mesh_frag_spv);
+                          : createShaderModule(device, mesh_plain_frag_spv);
   const VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attributes[] = {
       {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},

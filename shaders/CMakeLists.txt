@@ -43,6 +43,7 @@ boxcast_shader(mesh.frag mesh_shadowed_frag BC_MESH_SHADOWS=1)  # meshes receivi
 boxcast_shader(impostor_shadow.frag impostor_shadow_frag)  # casters of the `shadows` effect's map
 boxcast_shader(mesh_shadow.frag mesh_shadow_frag)
 boxcast_shader(mesh_instanced.vert mesh_instanced_vert)  # the polygon peer of `bench instances`
+boxcast_shader(mesh.frag mesh_plain_frag BC_MESH_PLAIN=1)  # its fragments: no materials
 boxcast_shader(mesh_instanced_count.frag mesh_instanced_count_frag)
 boxcast_shader(fill_ceiling.vert fill_ceiling_vert)  # the trivial-shader ceiling of `bench fill`
 boxcast_shader(fill_ceiling.frag fill_ceiling_frag)

@@ -452,7 +452,7 @@ int runBake(const BakeOptions& o) {
 
 Runner addBakeCommand(CLI::App& app) {
   auto o = std::make_shared<BakeOptions>();
-  CLI::App* cmd = app.add_subcommand("bake", "bake meshes (OBJ, PLY, OFF, STL) into impostor packs");
+  CLI::App* cmd = app.add_subcommand("bake", "bake meshes into impostor packs; formats: " + assetFormatList());
   cmd->add_option("meshes", o->meshes,
                   "mesh files, or one folder (a library: every file below it in a format boxcast reads, "
                   "into PACK/<its path below the folder, without the extension>/)");

@@ -53,7 +53,7 @@ TEST(ColourModel, TextureWrapsAsVulkanSamplersDo) {
   AlbedoImage image;
   image.width = 4;
   image.height = 1;
-  for (int code : {0, 85, 170, 255}) image.rgba8.insert(image.rgba8.end(), {uint8_t(code), 0, 0, 255});
+  image.rgba8 = {0, 0, 0, 255, 85, 0, 0, 255, 170, 0, 0, 255, 255, 0, 0, 255};
   auto red = [&](float u, TextureWrap wrap) { return image.sampleLinear({u, 0.5f}, wrap, TextureWrap::repeat).r; };
   const float texel = 0.25f;
   // Texel 5 (centre u = 1.375): repeat reads texel 1, clamp texel 3, mirrored repeat texel 2.
@@ -118,7 +118,9 @@ TEST_P(EachFormat, LoadsTrianglesAndColour) {
   const bool textured = std::any_of(mesh.materials.begin(), mesh.materials.end(),
                                     [](const SurfaceMaterial& m) { return m.texture != nullptr; });
   EXPECT_EQ(textured, c.textured);
-  if (c.textured) EXPECT_EQ(mesh.corner_uvs.size(), 3 * mesh.triangles.size());
+  if (c.textured) {
+    EXPECT_EQ(mesh.corner_uvs.size(), 3 * mesh.triangles.size());
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -129,10 +131,10 @@ INSTANTIATE_TEST_SUITE_P(
                       FormatCase{"Collada/duck.dae", 4000, true}, FormatCase{"Collada/duck.zae", 4000, true},
                       FormatCase{"FBX/box.fbx", 12, false}, FormatCase{"3DS/cube_with_diffuse_texture.3DS", 12, true},
                       FormatCase{"X/test_cube_text.x", 12, false}, FormatCase{"3MF/box.3mf", 12, false}),
-    [](const auto& info) {
-      std::string name = fs::path(info.param.path).filename().string();
+    [](const ::testing::TestParamInfo<FormatCase>& param) {
+      std::string name = fs::path(param.param.path).filename().string();
       std::replace_if(name.begin(), name.end(), [](char ch) { return !std::isalnum((unsigned char)ch); }, '_');
-      return name + "_" + std::to_string(info.index);
+      return name + "_" + std::to_string(param.index);
     });
 
 // The node hierarchy's transforms, against assimp's own flattening of the same file.
@@ -180,6 +182,17 @@ TEST(AssetImport, ColladaUnitsAndUpAxisBecomeMetresWithYUp) {
   const TriangleMesh cube = load("Collada/kwxport_test_vcolors.dae");
   const glm::vec3 e = extent(cube);
   EXPECT_LT(std::max({e.x, e.y, e.z}), 10.0f);
+}
+
+TEST(AssetImport, FbxUnitsFromItsGlobalSettingsBecomeMetres) {
+  // assimp reads FBX in the file's units and keeps UnitScaleFactor (centimetres per unit) as
+  // metadata: global_settings.fbx says 500 (5 m a unit) over a cube 11.413 units wide, box.fbx 100
+  // (metres) over one 0.5106 wide.
+  const glm::vec3 big = extent(load("FBX/global_settings.fbx"));
+  EXPECT_NEAR(big.x, 5.0f * 11.4131f, 0.01f);
+  EXPECT_NEAR(big.y, 5.0f * 11.4131f, 0.01f);
+  const glm::vec3 box = extent(load("FBX/box.fbx"));
+  EXPECT_NEAR(box.x, 0.510557f, 1e-4f);
 }
 
 TEST(AssetImport, VertexColoursAreKept) {
