@@ -1,6 +1,7 @@
 // boxcast inspect PACK [--json] [--dump DIR]: what a pack holds and how good its bake was, for a
 // person (pack_summary.h), or its manifest as JSON; a folder of packs as a table. --dump writes
 // every layer of mip 0 as viewable PNGs (depth as grey, normals, albedo; per representation).
+// LIBRARY/ --html FILE writes a page to review a library by (library_report.h).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>

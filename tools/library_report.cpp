@@ -35,19 +35,31 @@ std::string escapeHtml(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
 }
 
 std::string base64(const std::string& bytes) {
-  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static constexpr char kDigits[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
   for (size_t i = 0; i < bytes.size(); i += 3) {
@@ -73,8 +85,8 @@ std::string pngDataUri(const ColorImage& image, const fs::path& scratch) {
 struct ScratchFolder {
   fs::path path;
   explicit ScratchFolder(const fs::path& near_out)
-      : path(fs::temp_directory_path() /
-             ("boxcast_report_" + std::to_string(::getpid()) + "_" + near_out.filename().string())) {
+      : path(fs::temp_directory_path() / ("boxcast_report_" + std::to_string(::getpid()) + "_" +
+                                          near_out.filename().string())) {
     fs::create_directories(path);
   }
   ~ScratchFolder() {
@@ -88,10 +100,12 @@ std::string figureCell(const std::string& text, bool ok) {
   return ok ? "<td>" + text + "</td>" : "<td class=\"warn\">" + text + " &#9888;</td>";
 }
 
-std::string reportRows(const std::vector<RepresentationReport>& report, const std::string& drawn, int& warnings) {
+std::string reportRows(const std::vector<RepresentationReport>& report, const std::string& drawn,
+                       int& warnings) {
   std::string rows;
   for (const RepresentationReport& r : report) {
-    const std::string name = escapeHtml(r.representation) + (r.representation == drawn ? " (auto)" : "");
+    const std::string name =
+        escapeHtml(r.representation) + (r.representation == drawn ? " (auto)" : "");
     if (r.view_count == 0) {
       rows += "<tr><th>" + name + "</th><td colspan=\"4\">not checked</td></tr>";
       continue;
@@ -109,41 +123,46 @@ std::string reportRows(const std::vector<RepresentationReport>& report, const st
 
 std::string clipsText(const PackManifest& m) {
   if (!m.animation) return "none";
-  return format("%d frames at %g fps (%s)", m.animation->frame_count, m.animation->frames_per_second,
-                escapeHtml(m.animation->source).c_str());
+  return format("%d frames at %g fps (%s)", m.animation->frame_count,
+                m.animation->frames_per_second, escapeHtml(m.animation->source).c_str());
 }
 
 struct Card {
   std::string html;
+  bool warned = false;  // a figure falls short of its bar
 };
 
-Card packCard(VulkanContext& ctx, const fs::path& library, const PackIndexEntry& entry, const fs::path& scratch) {
+Card packCard(VulkanContext& ctx, const fs::path& library, const PackIndexEntry& entry,
+              const fs::path& scratch) {
   const fs::path pack_dir = library / entry.folder;
   const Pack pack = readPack(pack_dir);
   const fs::path source(pack.manifest.source_mesh);
   std::error_code error;
   if (!fs::is_regular_file(source, error))
-    throw InputError(pack_dir / "manifest.json", "the pack's source mesh " + source.string() +
-                                                     " is not there (run inspect where the bake ran)");
+    throw InputError(pack_dir / "manifest.json",
+                     "the pack's source mesh " + source.string() +
+                         " is not there (run inspect where the bake ran)");
   const TriangleMesh mesh = loadMesh(source);
   const AssetFormat* asset_format = assetFormatOf(source);
 
   Renderer renderer(ctx, kReportImage, kReportImage);
-  const bool drew_cube = renderer.pack(renderer.addPack(pack, glm::vec3(1.0f), Representation::automatic)).cube;
+  const bool drew_cube =
+      renderer.pack(renderer.addPack(pack, glm::vec3(1.0f), Representation::automatic)).cube;
   const uint32_t mesh_index = renderer.addMesh(mesh);
   const std::string drawn = drew_cube ? "cube" : "planar";
 
   std::string views;
-  for (const glm::vec3 direction : {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::normalize(glm::vec3(1, 1, 1))}) {
-    const ViewPair pair = renderViewPair(renderer, cameraFor(pack.manifest.box, direction), 0, 1, mesh_index,
-                                         groundTruthTint(mesh));
+  for (const glm::vec3 direction :
+       {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::normalize(glm::vec3(1, 1, 1))}) {
+    const ViewPair pair = renderViewPair(renderer, cameraFor(pack.manifest.box, direction), 0, 1,
+                                         mesh_index, groundTruthTint(mesh));
     views += "<figure><div class=\"trio\">";
     for (const ColorImage& image : {onBackground(pair.impostor), onBackground(pair.mesh),
                                     differenceImage(pair.impostor, pair.mesh)})
-      views += "<img width=\"" + std::to_string(kReportImage) + "\" height=\"" + std::to_string(kReportImage) +
-               "\" src=\"" + pngDataUri(image, scratch) + "\">";
-    views += "</div><figcaption>" + directionLabel(direction) + format(": IoU %.4f, colour %.1f", pair.iou,
-                                                                       pair.color_error) +
+      views += "<img width=\"" + std::to_string(kReportImage) + "\" height=\"" +
+               std::to_string(kReportImage) + "\" src=\"" + pngDataUri(image, scratch) + "\">";
+    views += "</div><figcaption>" + directionLabel(direction) +
+             format(": IoU %.4f, colour %.1f", pair.iou, pair.color_error) +
              "</figcaption></figure>";
   }
 
@@ -157,20 +176,28 @@ Card packCard(VulkanContext& ctx, const fs::path& library, const PackIndexEntry&
   int warnings = 0;
   const std::string rows = reportRows(pack.manifest.report, drawn, warnings);
   const std::string name = escapeHtml(entry.name);
+  const std::string badge = warnings ? format("<span class=\"badge\">%d warning%s</span>", warnings,
+                                              warnings == 1 ? "" : "s")
+                                     : std::string("<span class=\"okbadge\">meets the bar</span>");
+  std::string facts;
+  auto fact = [&facts](const char* term, const std::string& html) {
+    facts += std::string("<dt>") + term + "</dt><dd>" + html + "</dd>";
+  };
+  fact("source", escapeHtml(source.string()));
+  fact("format", escapeHtml(asset_format ? asset_format->name : "unknown"));
+  fact("triangles", std::to_string(mesh.triangles.size()));
+  fact("materials", std::to_string(mesh.materials.size()));
+  fact("clips", clipsText(pack.manifest));
+  fact("settings", escapeHtml(pack.manifest.settings));
   Card card;
-  card.html = "<section class=\"card" + std::string(warnings ? " warned" : "") + "\" data-name=\"" + name +
-              "\" data-iou=\"" + format("%.6f", worst_iou) + "\" data-color=\"" + format("%.6f", worst_colour) +
-              "\">\n<h2>" + name + (warnings ? format(" <span class=\"badge\">%d warning%s</span>", warnings,
-                                                      warnings == 1 ? "" : "s")
-                                             : std::string(" <span class=\"okbadge\">meets the bar</span>")) +
-              "</h2>\n<div class=\"views\">" + views + "</div>\n<table><tr><th></th><th>IoU</th><th>holes</th>"
-              "<th>depth error</th><th>colour error</th></tr>" + rows + "</table>\n<dl>" +
-              "<dt>source</dt><dd>" + escapeHtml(source.string()) + "</dd>" +
-              "<dt>format</dt><dd>" + escapeHtml(asset_format ? asset_format->name : "unknown") + "</dd>" +
-              "<dt>triangles</dt><dd>" + std::to_string(mesh.triangles.size()) + "</dd>" +
-              "<dt>materials</dt><dd>" + std::to_string(mesh.materials.size()) + "</dd>" +
-              "<dt>clips</dt><dd>" + clipsText(pack.manifest) + "</dd>" +
-              "<dt>settings</dt><dd>" + escapeHtml(pack.manifest.settings) + "</dd></dl>\n</section>\n";
+  card.warned = warnings > 0;
+  card.html = "<section class=\"card" + std::string(card.warned ? " warned" : "") +
+              "\" data-name=\"" + name + "\" data-iou=\"" + format("%.6f", worst_iou) +
+              "\" data-color=\"" + format("%.6f", worst_colour) + "\">\n<h2>" + name + " " + badge +
+              "</h2>\n<div class=\"views\">" + views +
+              "</div>\n<table><tr><th></th><th>IoU</th><th>holes</th><th>depth error</th>"
+              "<th>colour error</th></tr>" +
+              rows + "</table>\n<dl>" + facts + "</dl>\n</section>\n";
   return card;
 }
 
@@ -191,7 +218,8 @@ button { margin-right: 6px; }
 )";
 
 // Sorts the cards by data-iou ascending or data-color descending (worst first, ties by name), or by
-// name; reads the order from the URL's #sort= so that a headless browser (and a bookmark) can ask for one.
+// name; reads the order from the URL's #sort= so that a headless browser (and a bookmark) can ask
+// for one.
 constexpr const char* kScript = R"(
 function sortCards(key) {
   const list = document.getElementById('cards');
@@ -217,7 +245,9 @@ sortFromHash();
 int writeLibraryReport(const fs::path& library, const fs::path& out) {
   std::error_code error;
   if (!fs::is_regular_file(library / kPackIndexName, error))
-    throw InputError(library / kPackIndexName, "not a library folder: no index.json (`bake LIB/ -o FOLDER/` writes one)");
+    throw InputError(
+        library / kPackIndexName,
+        "not there: --html takes a library folder (`bake LIB/ -o FOLDER/` writes its index)");
   const std::vector<PackIndexEntry> entries = readPackIndex(library);
   const ScratchFolder scratch(out);
   VulkanContext ctx(ContextOptions{});
@@ -225,25 +255,28 @@ int writeLibraryReport(const fs::path& library, const fs::path& out) {
   int warned = 0;
   for (const PackIndexEntry& entry : entries) {
     const Card card = packCard(ctx, library, entry, scratch.path);
-    warned += card.html.find("class=\"card warned\"") != std::string::npos;
+    warned += card.warned;
     cards += card.html;
   }
-  if (const int status = validationStatus(ctx)) return status;  // nothing written from a misused device
+  if (const int status = validationStatus(ctx))
+    return status;  // nothing written from a misused device
 
   const std::string title = escapeHtml(fs::absolute(library).lexically_normal().string());
   const std::string page =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>boxcast library " + title +
-      "</title>\n<style>" + kStyle + "</style></head>\n<body>\n<h1>boxcast library " + title + "</h1>\n<p>" +
-      std::to_string(entries.size()) + " packs, " + std::to_string(warned) +
-      " short of the bar (IoU &ge; " + format("%.2f", kIouBar) + ", holes &le; " + format("%.0f%%", 100 * kHoleBar) +
-      ", depth error &le; " + format("%.3f", kDepthErrorBar) + ", colour error &le; " +
-      format("%.1f", kColorErrorBar) + " levels). Each view: impostor, mesh, difference (red: missing, green: extra)."
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>boxcast library " +
+      title + "</title>\n<style>" + kStyle + "</style></head>\n<body>\n<h1>boxcast library " +
+      title + "</h1>\n<p>" + std::to_string(entries.size()) + " packs, " + std::to_string(warned) +
+      " short of the bar (IoU &ge; " + format("%.2f", kIouBar) + ", holes &le; " +
+      format("%.0f%%", 100 * kHoleBar) + ", depth error &le; " + format("%.3f", kDepthErrorBar) +
+      ", colour error &le; " + format("%.1f", kColorErrorBar) +
+      " levels). Each view: impostor, mesh, difference (red: missing, green: extra)."
       "</p>\n<p>Sort: <button onclick=\"location.hash='sort=iou'\">worst IoU</button>"
       "<button onclick=\"location.hash='sort=color'\">worst colour error</button>"
-      "<button onclick=\"location.hash='sort=name'\">name</button></p>\n<main id=\"cards\">\n" + cards +
-      "</main>\n<script>" + kScript + "</script>\n</body></html>\n";
+      "<button onclick=\"location.hash='sort=name'\">name</button></p>\n<main id=\"cards\">\n" +
+      cards + "</main>\n<script>" + kScript + "</script>\n</body></html>\n";
 
-  const fs::path tmp = out.parent_path() / (out.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const fs::path tmp =
+      out.parent_path() / (out.filename().string() + ".tmp-" + std::to_string(::getpid()));
   {
     std::ofstream file(tmp, std::ios::binary);
     file << page;
@@ -258,8 +291,8 @@ int writeLibraryReport(const fs::path& library, const fs::path& out) {
     fs::remove(tmp, error);
     throw InputError(out, "cannot write the report (rename failed)");
   }
-  std::fprintf(stderr, "library report written to %s (%zu packs, %d short of the bar)\n", out.string().c_str(),
-               entries.size(), warned);
+  std::fprintf(stderr, "library report written to %s (%zu packs, %d short of the bar)\n",
+               out.string().c_str(), entries.size(), warned);
   return 0;
 }
 

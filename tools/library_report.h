@@ -1,10 +1,10 @@
-// The page a person reviews a library on (`inspect LIBRARY/ --html report.html`): one self-contained
-// HTML file (images inlined as data: URIs, CSS and script inline, nothing fetched) with a card per
-// pack of the library's index.json (core/pack_index.h). A card shows the impostor, the mesh and their
-// difference from three views (tools/contact_sheet.h), each representation's bake report figures
-// with those short of the bar (core/accuracy_bar.h) marked, and the source: its format, triangles,
-// materials and clips. The cards sort by worst IoU or worst colour error, worst first (the buttons,
-// or `#sort=iou` / `#sort=color` in the URL).
+// The page a person reviews a library on (`inspect LIBRARY/ --html report.html`): one
+// self-contained HTML file (images inlined as data: URIs, CSS and script inline, nothing fetched)
+// with a card per pack of the library's index.json (core/pack_index.h). A card shows the impostor,
+// the mesh and their difference from three views (tools/contact_sheet.h), each representation's
+// bake report figures with those short of the bar (core/accuracy_bar.h) marked, and the source: its
+// format, triangles, materials and clips. The cards sort by worst IoU or worst colour error, worst
+// first (the buttons, or `#sort=iou` / `#sort=color` in the URL).
 #pragma once
 
 #include <filesystem>

@@ -1,9 +1,10 @@
 // `inspect LIBRARY/ --html report.html` (tools/library_report.h): a library of three baked meshes
-// gives one self-contained page (no http:// or https:// reference) that headless Chromium draws (the
-// screenshot shows the inlined difference images) with three cards, which its script sorts by worst
-// IoU and by worst colour error, worst first, in the order of the packs' own reports. Bad input is
-// one error line naming the file, exit 2, and leaves the page that was there. A GPU test: it renders.
-// Chromium is required (Debian `chromium`; `./boxcast test` installs it): without it the test fails.
+// gives one self-contained page (no http:// or https:// reference) that headless Chromium draws
+// (the screenshot shows the inlined difference images) with three cards, which its script sorts by
+// worst IoU and by worst colour error, worst first, in the order of the packs' own reports. Bad
+// input is one error line naming the file, exit 2, and leaves the page that was there. A GPU test:
+// it renders. Chromium is required (Debian `chromium`; `./boxcast test` installs it): without it
+// the test fails.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -28,10 +29,12 @@ class LibraryReportCli : public CliFixture {
  protected:
   // Runs headless Chromium on the page with `args`; its stdout goes to `out`.
   bool chromium(const std::string& args, const fs::path& out) {
-    const std::string cmd = "cd '" + dir_.string() +
-                            "' && timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
-                            "--user-data-dir='" + (dir_ / "chromium_profile").string() + "' " + args + " > '" +
-                            out.string() + "' 2> chromium_stderr.txt";
+    const std::string cmd =
+        "cd '" + dir_.string() +
+        "' && timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
+        "--user-data-dir='" +
+        (dir_ / "chromium_profile").string() + "' " + args + " > '" + out.string() +
+        "' 2> chromium_stderr.txt";
     const int raw = std::system(cmd.c_str());
     if (raw != 0) ADD_FAILURE() << cmd << "\n" << slurp(dir_ / "chromium_stderr.txt");
     return raw == 0;
@@ -40,12 +43,16 @@ class LibraryReportCli : public CliFixture {
   // The cards' names in the order the DOM holds them after the page's script sorted by `key`.
   std::vector<std::string> cardOrder(const std::string& key) {
     const fs::path dom = dir_ / ("dom_" + key + ".html");
-    if (!chromium("--dump-dom 'file://" + (dir_ / "report.html").string() + "#sort=" + key + "'", dom)) return {};
+    if (!chromium("--dump-dom 'file://" + (dir_ / "report.html").string() + "#sort=" + key + "'",
+                  dom))
+      return {};
     const std::string text = slurp(dom);
-    EXPECT_NE(text.find("data-sorted=\"" + key + "\""), std::string::npos) << "the script did not run";
+    EXPECT_NE(text.find("data-sorted=\"" + key + "\""), std::string::npos)
+        << "the script did not run";
     std::vector<std::string> names;
     const std::regex card(R"re(<section class="card[^"]*" data-name="([^"]*)")re");
-    for (std::sregex_iterator it(text.begin(), text.end(), card), end; it != end; ++it) names.push_back((*it)[1]);
+    for (std::sregex_iterator it(text.begin(), text.end(), card), end; it != end; ++it)
+      names.push_back((*it)[1]);
     return names;
   }
 };
@@ -57,7 +64,8 @@ struct Worst {
 
 TEST_F(LibraryReportCli, ThreePacksAsCardsDrawnByChromiumAndSortedWorstFirst) {
   if (std::system("command -v chromium > /dev/null 2>&1") != 0)
-    FAIL() << "chromium is not installed: install it (apt-get install -y --no-install-recommends chromium; "
+    FAIL() << "chromium is not installed: install it (apt-get install -y --no-install-recommends "
+              "chromium; "
               "`./boxcast test` does) to test the library page";
   fs::create_directories(dir_ / "LIB");
   writeObj(makeSphere(1.0f, 32), dir_ / "LIB/ball.obj");
@@ -79,7 +87,8 @@ TEST_F(LibraryReportCli, ThreePacksAsCardsDrawnByChromiumAndSortedWorstFirst) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 
   // Drawn: the screenshot shows the difference images' grey where impostor and mesh both cover.
-  ASSERT_TRUE(chromium("--screenshot=shot.png --window-size=1200,1600 'file://" + (dir_ / "report.html").string() + "'",
+  ASSERT_TRUE(chromium("--screenshot=shot.png --window-size=1200,1600 'file://" +
+                           (dir_ / "report.html").string() + "'",
                        dir_ / "chromium_stdout.txt"));
   ASSERT_TRUE(fs::is_regular_file(dir_ / "shot.png"));
   auto shot = openImage(dir_ / "shot.png", "cannot read the screenshot");
@@ -87,16 +96,22 @@ TEST_F(LibraryReportCli, ThreePacksAsCardsDrawnByChromiumAndSortedWorstFirst) {
   ASSERT_EQ(w, 1200);
   std::vector<float> rgb(size_t(w) * size_t(h) * 3);
   readImagePixels(*shot, dir_ / "shot.png", 3, rgb.data(), "cannot read the screenshot");
+  // Not blank: pixels other than the page's own background (its top-left corner); a page that
+  // failed to draw is one colour.
   size_t not_background = 0, covered = 0;
-  auto near = [](const float* p, const uint8_t c[4]) {
+  auto near = [](const float* p, const float c[3]) {
     for (int k = 0; k < 3; ++k)
-      if (std::abs(p[k] * 255.0f - float(c[k])) > 3.0f) return false;
+      if (std::abs(p[k] - c[k]) * 255.0f > 3.0f) return false;
     return true;
   };
+  const float covered_colour[3] = {cli::kCoveredColour[0] / 255.0f, cli::kCoveredColour[1] / 255.0f,
+                                   cli::kCoveredColour[2] / 255.0f};
   for (size_t p = 0; p < size_t(w) * size_t(h); ++p) {
-    not_background += !near(&rgb[3 * p], cli::kSheetBackground);
-    covered += near(&rgb[3 * p], cli::kCoveredColour);
+    not_background += !near(&rgb[3 * p], &rgb[0]);
+    covered += near(&rgb[3 * p], covered_colour);
   }
+  std::printf("screenshot: %zu of %d pixels not background, %zu the difference images' grey\n",
+              not_background, w * h, covered);
   EXPECT_GT(not_background, size_t(w) * size_t(h) / 10) << "the page looks blank";
   EXPECT_GT(covered, size_t(3 * 3 * 500)) << "the difference images are not drawn";
 
@@ -125,9 +140,11 @@ TEST_F(LibraryReportCli, ThreePacksAsCardsDrawnByChromiumAndSortedWorstFirst) {
     return rounded(a.iou) != rounded(b.iou) ? rounded(a.iou) < rounded(b.iou) : a.name < b.name;
   });
   const std::vector<std::string> by_colour = order([&](const Worst& a, const Worst& b) {
-    return rounded(a.colour) != rounded(b.colour) ? rounded(a.colour) > rounded(b.colour) : a.name < b.name;
+    return rounded(a.colour) != rounded(b.colour) ? rounded(a.colour) > rounded(b.colour)
+                                                  : a.name < b.name;
   });
-  for (const Worst& s : worst) std::printf("%-6s worst IoU %.6f, worst colour %.6f\n", s.name.c_str(), s.iou, s.colour);
+  for (const Worst& s : worst)
+    std::printf("%-6s worst IoU %.6f, worst colour %.6f\n", s.name.c_str(), s.iou, s.colour);
   EXPECT_NE(by_iou, by_colour) << "the library does not tell the two sorts apart";
 
   EXPECT_EQ(cardOrder("name"), (std::vector<std::string>{"ball", "block", "ring"}));
