@@ -12,6 +12,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -172,8 +173,10 @@ std::shared_ptr<const AlbedoImage> embeddedAlbedo(const fs::path& asset, const a
     hint.erase(std::remove_if(hint.begin(), hint.end(), [](char c) { return !std::isalnum((unsigned char)c); }),
                hint.end());
     if (hint.empty()) hint = "png";
-    const fs::path temp = fs::temp_directory_path() /
-                          ("boxcast-texture-" + std::to_string(getpid()) + "-" + std::to_string(index) + "." + hint);
+    // A name no other thread of this process uses: a batch bake loads assets in parallel.
+    static std::atomic<unsigned> serial{0};
+    const fs::path temp = fs::temp_directory_path() / ("boxcast-texture-" + std::to_string(getpid()) + "-" +
+                                                       std::to_string(serial++) + "." + hint);
     {
       std::ofstream out(temp, std::ios::binary);
       out.write(reinterpret_cast<const char*>(texture.pcData), std::streamsize(texture.mWidth));
