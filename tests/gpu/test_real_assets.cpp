@@ -95,7 +95,7 @@ INSTANTIATE_TEST_SUITE_P(
                       AssetCase{"vcolors_dae", "Collada/kwxport_test_vcolors.dae", 1.5},
                       AssetCase{"spider_obj", "OBJ/spider.obj", 6.6},  // short of the bar
                       AssetCase{"engine_glb", "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", 60.0}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const ::testing::TestParamInfo<AssetCase>& param) { return std::string(param.param.name); });
 
 // The texture mirrored left to right: the same colours, in the wrong places.
 std::shared_ptr<const AlbedoImage> mirrored(const AlbedoImage& image) {

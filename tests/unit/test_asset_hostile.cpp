@@ -77,7 +77,7 @@ INSTANTIATE_TEST_SUITE_P(
         HostileCase{"invalid/emptyIrrMesh.xml", false, "unknown mesh format"},
         HostileCase{"invalid/malformed.obj", false, "beyond the vertex count"},
         HostileCase{"invalid/malformed2.obj", false, "at least 3 needed"}),
-    [](const auto& info) { return "case" + std::to_string(info.index); });
+    [](const ::testing::TestParamInfo<HostileCase>& param) { return "case" + std::to_string(param.index); });
 
 }  // namespace
 }  // namespace boxcast::test
