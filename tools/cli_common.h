@@ -1,6 +1,7 @@
 // Shared pieces of the boxcast subcommands.
 #pragma once
 
+#include <cstdio>
 #include <exception>
 #include <functional>
 #include <string>
@@ -20,6 +21,14 @@ glm::vec3 parseVec3(const std::string& flag, const std::string& text);
 // else). errorLine is the one line it prints, starting "boxcast: ".
 int exitStatusOf(const std::exception& e);
 std::string errorLine(const std::exception& e);
+
+// printf into a string, for the summaries' and reports' lines (at most 511 characters).
+template <typename... Args>
+std::string format(const char* f, Args... args) {
+  char text[512];
+  std::snprintf(text, sizeof text, f, args...);
+  return text;
+}
 // Of several failures (a batch bake), the status to exit with: an internal or Vulkan failure
 // outranks the user's mistakes, so a script can tell a bug from a bad file.
 int worseExitStatus(int a, int b);

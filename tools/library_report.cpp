@@ -25,12 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string format(const char* f, auto... args) {
-  char text[512];
-  std::snprintf(text, sizeof text, f, args...);
-  return text;
-}
-
 std::string escapeHtml(const std::string& s) {
   std::string out;
   for (const char c : s) {

@@ -7,6 +7,7 @@
 #include "baker/bake_report.h"
 #include "baker/mesh_loader.h"
 #include "core/accuracy_bar.h"
+#include "cli_common.h"
 #include "core/input_error.h"
 #include "runtime/gpu_assets.h"
 
@@ -14,12 +15,6 @@ namespace boxcast::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string format(const char* fmt, auto... args) {
-  char text[512];
-  std::snprintf(text, sizeof text, fmt, args...);
-  return text;
-}
 
 // The files of one representation ("planar_..." or "cube_...") in the pack folder.
 uint64_t representationDiskBytes(const fs::path& dir, const std::string& prefix) {
