@@ -43,7 +43,7 @@ std::string differingField(const PackIndexEntry& a, const PackIndexEntry& b) {
     const RepresentationReport &x = a.report[k], &y = b.report[k];
     if (x.representation != y.representation || x.silhouette_iou != y.silhouette_iou ||
         x.hole_fraction != y.hole_fraction || x.median_depth_error != y.median_depth_error ||
-        x.lost_surface_fraction != y.lost_surface_fraction)
+        x.lost_surface_fraction != y.lost_surface_fraction || x.color_error != y.color_error)
       return "report." + x.representation;
   }
   return "";
@@ -110,6 +110,8 @@ std::vector<PackIndexEntry> readPackIndexFile(const fs::path& file) {
       rep.hole_fraction = field(file, r, at, "hole_fraction", json::value_t::number_float).get<double>();
       rep.median_depth_error = field(file, r, at, "median_depth_error", json::value_t::number_float).get<double>();
       rep.lost_surface_fraction = field(file, r, at, "lost_surface_fraction", json::value_t::number_float).get<double>();
+      // Optional: indexes written before the colour error was measured lack it.
+      if (r.contains("color_error")) rep.color_error = field(file, r, at, "color_error", json::value_t::number_float).get<double>();
       e.report.push_back(rep);
     }
     // Planar first, as a manifest lists them (JSON objects keep no order).
@@ -134,7 +136,8 @@ void writePackIndexFile(const fs::path& file, std::vector<PackIndexEntry> entrie
       report[r.representation] = {{"silhouette_iou", r.silhouette_iou},
                                   {"hole_fraction", r.hole_fraction},
                                   {"median_depth_error", r.median_depth_error},
-                                  {"lost_surface_fraction", r.lost_surface_fraction}};
+                                  {"lost_surface_fraction", r.lost_surface_fraction},
+                                  {"color_error", r.color_error}};
     packs.push_back({{"name", e.name},
                      {"folder", e.folder},
                      {"source", e.source},

@@ -5,7 +5,7 @@
 //    "packs": [{"name", "folder" (relative to the index), "source", "settings",
 //               "auto" (the representation `auto` draws), "meets_bar",
 //               "report": {"planar": {"silhouette_iou", "hole_fraction", "median_depth_error",
-//                                     "lost_surface_fraction"}, "cube": {...}}}]}
+//                                     "lost_surface_fraction", "color_error" (optional)}, "cube": {...}}}]}
 #pragma once
 
 #include <filesystem>
