@@ -251,13 +251,15 @@ TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh) {
   // A closed surface wound clockwise (a left-handed exporter's, DirectX X's) encloses a negative
   // volume: the bake would take its inside for its outside and draw nothing. Turned, with a word.
   if (open == 0 && signedVolume(mesh) < 0.0) {
-    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-      std::swap(mesh.triangles[t].y, mesh.triangles[t].z);
-      for (std::vector<glm::vec3>* corners : {&mesh.corner_colors})
-        if (corners->size() == 3 * mesh.triangles.size()) std::swap((*corners)[3 * t + 1], (*corners)[3 * t + 2]);
-      if (mesh.corner_uvs.size() == 3 * mesh.triangles.size())
-        std::swap(mesh.corner_uvs[3 * t + 1], mesh.corner_uvs[3 * t + 2]);
-    }
+    // Corners 1 and 2 of every triangle trade places, and their per-corner data with them (the
+    // normals are computed below, from the turned faces).
+    auto turn = [&](auto& corners) {
+      if (corners.size() == 3 * mesh.triangles.size())
+        for (size_t t = 0; t < mesh.triangles.size(); ++t) std::swap(corners[3 * t + 1], corners[3 * t + 2]);
+    };
+    for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
+    turn(mesh.corner_colors);
+    turn(mesh.corner_uvs);
     warn("boxcast: WARNING: " + path.string() + ": closed but inside out (its faces wound clockwise); turned");
   }
   if (open > 0)
