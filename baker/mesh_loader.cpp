@@ -241,8 +241,9 @@ double signedVolume(const TriangleMesh& mesh) {
   return volume / 6.0;
 }
 
-// The checks and the finish every loaded mesh gets, whichever reader read it.
-TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh) {
+}  // namespace
+
+TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh, bool warnings) {
   checkGeometry(path, mesh);
   // Exporters split vertices at seams (and assimp keeps every mesh's own): welded first, a surface
   // closed in fact is closed to the topology check.
@@ -260,16 +261,14 @@ TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh) {
     for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
     turn(mesh.corner_colors);
     turn(mesh.corner_uvs);
-    warn("boxcast: WARNING: " + path.string() + ": closed but inside out (its faces wound clockwise); turned");
+    if (warnings) warn("boxcast: WARNING: " + path.string() + ": closed but inside out (its faces wound clockwise); turned");
   }
-  if (open > 0)
+  if (open > 0 && warnings)
     warn("boxcast: WARNING: " + path.string() + ": open mesh (" + std::to_string(open) +
          " boundary edges); inside by the generalized winding number, its holes capped and seen through");
   computeCornerNormals(mesh);
   return mesh;
 }
-
-}  // namespace
 
 TriangleMesh loadMesh(const std::filesystem::path& path, bool strict) {
   checkFile(path);

@@ -20,6 +20,12 @@ namespace boxcast {
 // InputError instead (readObjSurface).
 TriangleMesh loadMesh(const std::filesystem::path& path, bool strict = false);
 
+// The checks and the finish every loaded mesh gets, whichever reader read it (and every posed
+// frame of a rig): geometry checked (InputError naming `path`), coincident positions welded, a
+// closed surface wound inside out turned, corner normals computed. `warnings` false keeps quiet
+// about what the first frame already said.
+TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh, bool warnings = true);
+
 // The files a mesh's bake depends on besides the mesh file itself: an OBJ's material libraries and
 // textures (objDependencies), an assimp asset's buffers and textures (assetDependencies); none for
 // the other formats. The bake's source hash covers their bytes.
