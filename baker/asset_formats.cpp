@@ -23,6 +23,7 @@ constexpr std::array kFormats = {
     AssetFormat{".3ds", "3D Studio", AssetReader::assimp},
     AssetFormat{".x", "DirectX X", AssetReader::assimp},
     AssetFormat{".3mf", "3MF", AssetReader::assimp},
+    AssetFormat{".md2", "Quake II MD2", AssetReader::assimp},  // a static bake is its first frame
 };
 
 std::string lower(std::string s) {

@@ -25,6 +25,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "baker/format_checks.h"
+#include "baker/md2_frames.h"
 #include "baker/mesh_loader.h"
 #include "baker/obj_materials.h"
 #include "core/input_error.h"
@@ -244,8 +245,9 @@ TextureSource locateTexture(const fs::path& asset, const aiScene& scene, const a
 
 class SceneFlattener {
  public:
-  SceneFlattener(const fs::path& path, const aiScene& scene, bool strict, glm::mat4 root)
-      : path_(path), scene_(scene), strict_(strict), gltf_(isGltf(path)) {
+  SceneFlattener(const fs::path& path, const aiScene& scene, bool strict, glm::mat4 root, MeshSpace space,
+                 std::vector<MeshPlacement>* placements)
+      : path_(path), scene_(scene), strict_(strict), gltf_(isGltf(path)), space_(space), placements_(placements) {
     for (unsigned m = 0; m < scene.mNumMeshes; ++m)
       if (!scene.mMeshes[m]) throw InputError(path, "mesh " + std::to_string(m) + " is missing");
     walk(*scene.mRootNode, root, 0);
@@ -279,7 +281,7 @@ class SceneFlattener {
       if (m >= scene_.mNumMeshes)
         throw InputError(path_, "node '" + std::string(node.mName.C_Str()) + "' names mesh " + std::to_string(m) +
                                     " of " + std::to_string(scene_.mNumMeshes));
-      append(*scene_.mMeshes[m], world);
+      append(node, *scene_.mMeshes[m], world);
     }
     for (unsigned c = 0; c < node.mNumChildren; ++c) {
       if (!node.mChildren[c]) throw InputError(path_, "a node's child is missing");
@@ -288,7 +290,7 @@ class SceneFlattener {
     on_path_.erase(&node);
   }
 
-  void append(const aiMesh& source, const glm::mat4& world) {
+  void append(const aiNode& node, const aiMesh& source, const glm::mat4& world) {
     if (!(source.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) return;
     const std::string name = source.mName.length ? "mesh '" + std::string(source.mName.C_Str()) + "'" : "a mesh";
     if (!source.mVertices && source.mNumVertices > 0) throw InputError(path_, name + " has no vertex positions");
@@ -302,8 +304,10 @@ class SceneFlattener {
                     std::to_string(uv_set) + ") for its texture; it takes its material's base colour");
     const bool colours = source.mColors[0] != nullptr;
     const uint32_t first = uint32_t(mesh_.positions.size());
+    const glm::mat4 place = space_ == MeshSpace::world ? world : glm::mat4(1.0f);
     for (unsigned v = 0; v < source.mNumVertices; ++v)
-      mesh_.positions.push_back(glm::vec3(world * glm::vec4(toGlm(source.mVertices[v]), 1.0f)));
+      mesh_.positions.push_back(glm::vec3(place * glm::vec4(toGlm(source.mVertices[v]), 1.0f)));
+    if (placements_) placements_->push_back({&node, &source, first});
     // A mirroring transform turns the winding inside out: keep counter-clockwise = outside.
     const bool mirrored = glm::determinant(glm::mat3(world)) < 0.0f;
     for (unsigned f = 0; f < source.mNumFaces; ++f) {
@@ -391,6 +395,8 @@ class SceneFlattener {
 
   std::shared_ptr<const AlbedoImage> readTexture(const aiString& name) {
     const std::string key(name.C_Str());
+    // assimp's name for the skin of a Quake MD2 that names none: no texture, not a missing one.
+    if (key == "$texture_dummy.bmp") return nullptr;
     if (const auto found = textures_.find(key); found != textures_.end()) return found->second;
     const TextureSource source = locateTexture(path_, scene_, name);
     std::shared_ptr<const AlbedoImage> image;
@@ -411,6 +417,8 @@ class SceneFlattener {
   const aiScene& scene_;
   bool strict_;
   bool gltf_;
+  MeshSpace space_;
+  std::vector<MeshPlacement>* placements_;
   TriangleMesh mesh_;
   std::set<const aiNode*> on_path_;
   std::set<const aiMesh*> warned_uvs_;  // a mesh placed by several nodes warns once
@@ -420,31 +428,46 @@ class SceneFlattener {
   bool any_colour_ = false, any_vertex_colour_ = false, any_uv_ = false;
 };
 
-glm::mat4 rootTransform(const fs::path& path, const aiScene& scene) {
+constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+
+}  // namespace
+
+glm::mat4 assetRootTransform(const fs::path& path, const aiScene& scene) {
   // glTF is in metres with +Y up by definition; Collada's <unit> and <up_axis> assimp applies to
   // the root node itself; FBX's it leaves in the metadata.
   if (lowerExtension(path) == ".fbx") return fbxAxesAndUnits(scene);
   return glm::mat4(1.0f);
 }
 
-constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
-
-}  // namespace
-
-TriangleMesh importAsset(const fs::path& path, bool strict) {
+void readAssetScene(const fs::path& path, bool strict, const std::function<void(const aiScene&)>& use) {
   ImportedScene imported;
   readScene(path, kImportFlags, imported);
-  const aiScene& scene = *imported.scene;
-  if (scene.mNumMeshes == 0) throw InputError(path, "no meshes (a scene of cameras, lights or animation only?)");
-  SceneFlattener flattener(path, scene, strict, rootTransform(path, scene));
-  TriangleMesh mesh = flattener.take();
+  use(*imported.scene);
   // What assimp repaired on its way in: said, not baked silently (strict: refused).
   for (const std::string& line : imported.warnings) {
     if (strict) throw InputError(path, "assimp repaired it: " + assimpReason(line));
     warnAboutMesh("boxcast: WARNING: " + path.string() + ": assimp repaired it: " + assimpReason(line));
   }
-  if (scene.mNumAnimations > 0)
-    warnAboutMesh("boxcast: WARNING: " + path.string() + ": " + std::to_string(scene.mNumAnimations) +
+}
+
+TriangleMesh flattenAssetScene(const fs::path& path, const aiScene& scene, bool strict, MeshSpace space,
+                               std::vector<MeshPlacement>* placements) {
+  if (scene.mNumMeshes == 0) throw InputError(path, "no meshes (a scene of cameras, lights or animation only?)");
+  SceneFlattener flattener(path, scene, strict, assetRootTransform(path, scene), space, placements);
+  return flattener.take();
+}
+
+TriangleMesh importAsset(const fs::path& path, bool strict) {
+  TriangleMesh mesh;
+  unsigned clips = 0;
+  readAssetScene(path, strict, [&](const aiScene& scene) {
+    mesh = flattenAssetScene(path, scene, strict, MeshSpace::world);
+    clips = scene.mNumAnimations;
+  });
+  // assimp reads one frame of a Quake MD2 (the first): its frames are clips of the rig import's.
+  if (lowerExtension(path) == ".md2") clips = unsigned(md2Animations(readMd2(path).frame_names).size());
+  if (clips > 0)
+    warnAboutMesh("boxcast: WARNING: " + path.string() + ": " + std::to_string(clips) +
                   " animation clip(s) not baked: the pack holds the scene at rest");
   return mesh;
 }
