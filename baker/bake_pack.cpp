@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "baker/animation_atlas.h"
+#include "baker/asset_formats.h"
 #include "baker/bake_report.h"
 #include "baker/cube_bake.h"
 #include "baker/format_checks.h"
@@ -13,6 +14,8 @@
 #include "baker/mesh_loader.h"
 #include "baker/mesh_sequence.h"
 #include "baker/obj_materials.h"
+#include "baker/rig_frames.h"
+#include "baker/rig_import.h"
 #include "core/input_error.h"
 
 namespace boxcast {
@@ -26,9 +29,12 @@ std::string fileBytes(const std::filesystem::path& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+// `animation`: the clip table of an animated pack (its frame count that of `frames`), or none for
+// a still one.
 Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& source_name,
                 const std::string& source_hash, const std::filesystem::path& pack_dir, const BakeSettings& settings,
-                bool animated, const std::string& animation_source, BakeProgress* progress) {
+                const std::optional<Animation>& animation, BakeProgress* progress) {
+  const bool animated = animation.has_value();
   Box bounds = frames[0].bounds();
   for (const TriangleMesh& f : frames) {
     const Box b = f.bounds();
@@ -199,10 +205,8 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
     if (settings.bake_planar) pack.planar = std::move(planar_tiles[0]);
     if (settings.bake_cube) pack.cube = std::move(cube_tiles[0]);
   } else {
-    Animation a;
+    Animation a = *animation;
     a.frame_count = static_cast<int>(frames.size());
-    a.frames_per_second = static_cast<float>(settings.frames_per_second);
-    a.source = animation_source;
     if (settings.bake_planar) {
       a.planar_tiles = tileGridFor(a.frame_count, settings.planar.resolution);
       std::vector<const PlanarLayers*> tiles;
@@ -268,7 +272,13 @@ std::string BakeSettings::canonical() const {
     text += (text.empty() ? "" : " + ") + cube.canonical();
   }
   if (deform) text += " deform=" + std::string(deformationName(*deform)) + " frames=" + std::to_string(frame_count);
-  if (deform || frame_count > 1) text += " fps=" + std::to_string(frames_per_second);
+  if (!bake_clips) text += " still";
+  if (!clips.empty()) {
+    text += " clips=";
+    for (size_t c = 0; c < clips.size(); ++c) text += (c ? "," : "") + clips[c];
+  }
+  // The rate shapes every animated bake, a rig's clips included, so any but the default is named.
+  if (deform || frame_count > 1 || frames_per_second != 24) text += " fps=" + std::to_string(frames_per_second);
   if (fit_to_mesh) text += grow_planar_resolution ? " fit" : " fit=layers";
   return text;
 }
@@ -309,18 +319,52 @@ bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_di
   }
 }
 
+namespace {
+
+// Whether the file's format can hold skins, node animation or vertex keys (those assimp reads).
+bool assetCarriesRigs(const std::filesystem::path& mesh) {
+  const AssetFormat* format = assetFormatOf(mesh);
+  return format && format->reader == AssetReader::assimp;
+}
+
+// One looping clip over every frame (a deformation's or a sequence's), named after it.
+Animation singleClip(const std::string& source, const std::string& name, int frame_count, int fps) {
+  Animation a;
+  a.source = source;
+  a.frame_count = frame_count;
+  ClipEntry clip;
+  clip.name = name;
+  clip.frame_count = frame_count;
+  clip.frames_per_second = fps;
+  a.clips.push_back(clip);
+  return a;
+}
+
+// The most frames an atlas of `settings`' tiles holds inside kMaxImageSide (the smaller of the
+// planar and cube tiles' limits, and the manifest's 4096).
+int maxAtlasFrames(const BakeSettings& settings) {
+  int most = 4096;
+  auto limit = [&](int tile) {
+    const int columns = kMaxImageSide / (tile + 2 * kAtlasGutter);
+    most = std::min(most, columns * columns);
+  };
+  if (settings.bake_planar) limit(settings.planar.resolution);
+  if (settings.bake_cube) limit(settings.cube_resolution);
+  return most;
+}
+
+}  // namespace
+
 Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings,
                         BakeProgress* progress) {
   checkSettings(settings);
   enterPhase(progress, "loading");
   std::vector<TriangleMesh> frames;
-  std::string animation_source;
-  bool animated = false;
+  std::optional<Animation> animation;
   std::string source_name;
   if (!source.frames_pattern.empty()) {
     for (const std::filesystem::path& path : sequenceFrames(source.frames_pattern)) frames.push_back(loadMesh(path, settings.strict));
-    animated = true;
-    animation_source = "sequence " + source.frames_pattern;
+    animation = singleClip("sequence " + source.frames_pattern, "sequence", int(frames.size()), settings.frames_per_second);
     source_name = std::filesystem::absolute(formatFramePath(source.frames_pattern, 0)).lexically_normal().string();
   } else {
     frames.push_back(loadMesh(source.mesh, settings.strict));  // validates first: a bad mesh writes nothing
@@ -331,12 +375,22 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
     const TriangleMesh rest = frames[0];
     frames.clear();
     for (int f = 0; f < settings.frame_count; ++f) frames.push_back(deformFrame(rest, *settings.deform, f, settings.frame_count));
-    animated = true;
-    animation_source = std::string("deform ") + deformationName(*settings.deform);
+    animation = singleClip(std::string("deform ") + deformationName(*settings.deform), deformationName(*settings.deform),
+                           settings.frame_count, settings.frames_per_second);
+  } else if (source.frames_pattern.empty() && settings.bake_clips && assetCarriesRigs(source.mesh)) {
+    const Rig rig = importRig(source.mesh, settings.strict);
+    if (!rig.clips.empty()) {
+      RigFrames posed = poseClipFrames(rig, source.mesh, settings.clips, settings.frames_per_second,
+                                       maxAtlasFrames(settings), unsigned(std::max(settings.threads, 0)));
+      frames = std::move(posed.meshes);
+      animation = std::move(posed.animation);
+    }
   }
+  if (!animation && !settings.clips.empty())
+    throw InputError("--clips", source.name() + " has no animation clips to choose from");
   const std::string hash = sourceHash(source);
   enterPhase(progress, "baking");
-  return bakeFrames(frames, source_name, hash, pack_dir, settings, animated, animation_source, progress);
+  return bakeFrames(frames, source_name, hash, pack_dir, settings, animation, progress);
 }
 
 void BakeProgress::enter(const char* next) {
@@ -363,8 +417,11 @@ Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
     for (int f = 0; f < settings.frame_count; ++f) frames.push_back(deformFrame(mesh, *settings.deform, f, settings.frame_count));
   else
     frames.push_back(mesh);
-  return bakeFrames(frames, source_name, meshHash(mesh), pack_dir, settings, settings.deform.has_value(),
-                    settings.deform ? std::string("deform ") + deformationName(*settings.deform) : "", nullptr);
+  std::optional<Animation> animation;
+  if (settings.deform)
+    animation = singleClip(std::string("deform ") + deformationName(*settings.deform), deformationName(*settings.deform),
+                           settings.frame_count, settings.frames_per_second);
+  return bakeFrames(frames, source_name, meshHash(mesh), pack_dir, settings, animation, nullptr);
 }
 
 std::optional<Pack> cachedPackFromMesh(const TriangleMesh& mesh, const std::string& source_name,

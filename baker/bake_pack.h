@@ -24,7 +24,11 @@ struct BakeSettings {
   int cube_layers = 4;            // 4 or 8: one RGBA texel per face texel, or two
   std::optional<Deformation> deform;  // with frame_count frames
   int frame_count = 1;
-  int frames_per_second = 24;
+  int frames_per_second = 24;     // a deformation's or a sequence's; about that, a rig's clips (rig_frames.h)
+  // A rigged asset's clips (core/rig.h): every one by default, or those named; bake_clips false
+  // bakes its rest pose alone (the command line's --still).
+  std::vector<std::string> clips;
+  bool bake_clips = true;
   // A still pack whose report falls short of the accuracy bar (bake_report.h) is baked once more
   // where the mesh needs it: 8 layers where 4 lose surface (planar, and the cube map), then a cube
   // map of twice the resolution; each larger bake is kept only where it measures better. Needs

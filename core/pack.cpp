@@ -221,6 +221,12 @@ std::string fnv1a64Hex(const void* data, size_t size) {
   return text;
 }
 
+int findClip(const Animation& animation, const std::string& name) {
+  for (size_t c = 0; c < animation.clips.size(); ++c)
+    if (animation.clips[c].name == name) return int(c);
+  return -1;
+}
+
 uint64_t packDiskBytes(const std::filesystem::path& dir) {
   uint64_t bytes = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir))

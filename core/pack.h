@@ -28,7 +28,8 @@ namespace boxcast {
 
 // 2: albedo images, mip files, cube map, animation atlases, per-representation bake report.
 // 4: cap flags of an open mesh's layers (<rep>_cap.png, pack_images.h).
-inline constexpr int kPackFormatVersion = 4;
+// 5: an animated pack's clip table (Animation::clips) in place of one frame rate.
+inline constexpr int kPackFormatVersion = 5;
 
 // Hard limits for packs from unknown sources, checked before anything is allocated.
 inline constexpr int kMaxImageSide = 8192;
@@ -46,10 +47,22 @@ struct TileGrid {
   int pitch() const { return tile_resolution + 2 * gutter; }
 };
 
-struct Animation {
+// One clip of an animated pack: atlas frames [first_frame, first_frame + frame_count), frame k
+// showing the clip at time k / frames_per_second. A looping clip's frame after its last is its
+// first (frame_count frames span the whole loop); one that does not loop holds its last.
+struct ClipEntry {
+  std::string name;
+  int first_frame = 0;
   int frame_count = 1;
-  float frames_per_second = 24.0f;
-  std::string source;  // "sequence PATTERN" or "deform NAME"
+  double frames_per_second = 24.0;
+  bool loop = true;
+  double duration_s() const { return (loop ? frame_count : frame_count - 1) / frames_per_second; }
+};
+
+struct Animation {
+  int frame_count = 1;  // every clip's frames, in the atlas
+  std::string source;   // "sequence PATTERN", "deform NAME" or "rig" (core/rig.h clips)
+  std::vector<ClipEntry> clips;  // at least one; their frames in order, covering all frame_count
   TileGrid planar_tiles;  // meaningful when planar_atlas is set
   TileGrid cube_tiles;    // meaningful when cube is set (per face)
 };
@@ -101,6 +114,9 @@ void writePack(const std::filesystem::path& dir, const Pack& pack);
 Pack readPack(const std::filesystem::path& dir);
 // Its manifest only, validated as readPack validates it, without reading a pixel.
 PackManifest readPackManifest(const std::filesystem::path& dir);
+
+// The clip named `name`, or -1.
+int findClip(const Animation& animation, const std::string& name);
 
 // The bytes of every file in the pack folder.
 uint64_t packDiskBytes(const std::filesystem::path& dir);

@@ -1,4 +1,4 @@
-// Manifest keys (format version 4). Every key listed here is written by writePack and required by
+// Manifest keys (format version 5). Every key listed here is written by writePack and required by
 // readPack unless marked optional:
 //
 //   format_version, source_mesh, source_hash, settings_hash, settings, boundary_edges (optional, 0)
@@ -18,7 +18,8 @@
 //                                           radius, face_order "+x -x +y -y +z -z", mip_levels,
 //                                           depth_file, normal_files, albedo_files, tiles, cap_files
 //   <rep>.tiles                             columns, rows, tile_resolution, gutter (pack.h TileGrid)
-//   animation (optional)                    frame_count, frames_per_second, source
+//   animation (optional)                    frame_count, source, clips[]: name, first_frame,
+//                                           frame_count, frames_per_second, loop (pack.h ClipEntry)
 #include "core/pack_manifest.h"
 
 #include <algorithm>
@@ -139,6 +140,8 @@ class ManifestReader {
     return out;
   }
 
+  const fs::path& file() const { return file_; }
+
   [[noreturn]] void fail(const std::string& name, const std::string& problem) const {
     throw InputError(file_, "field '" + name + "': " + problem);
   }
@@ -158,6 +161,60 @@ TileGrid readTiles(const ManifestReader& r, const std::string& key, int resoluti
   if (static_cast<long long>(t.columns) * t.pitch() != resolution)
     r.fail(key, "columns * (tile_resolution + 2 * gutter) must equal the resolution " + std::to_string(resolution));
   return t;
+}
+
+// The clip table: names unique and non-empty, frames in atlas order, together covering every frame
+// exactly once, so that a clip never shows another clip's frame or an empty tile.
+std::vector<ClipEntry> readClips(const ManifestReader& r, int frame_count) {
+  const json& list = r.field("animation.clips");
+  if (!list.is_array() || list.empty()) r.fail("animation.clips", "expected a non-empty array of clips");
+  if (list.size() > size_t(frame_count)) r.fail("animation.clips", "more clips than frames");
+  std::vector<ClipEntry> clips;
+  int next_frame = 0;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "animation.clips[" + std::to_string(i) + "]";
+    if (!list[i].is_object()) r.fail(key, "expected an object");
+    auto at = [&](const char* field) { return key + "." + field; };
+    auto fail = [&](const char* field, const std::string& problem) { r.fail(at(field), problem); };
+    ClipEntry c;
+    if (!list[i].contains("name") || !list[i]["name"].is_string()) fail("name", "expected a string");
+    c.name = list[i]["name"].get<std::string>();
+    if (c.name.empty() || c.name.size() > 256) fail("name", "expected 1..256 characters");
+    for (const ClipEntry& earlier : clips)
+      if (earlier.name == c.name) fail("name", "'" + c.name + "' names an earlier clip too");
+    auto integer = [&](const char* field, int lo, int hi) {
+      const json& v = list[i].contains(field) ? list[i][field] : json();
+      if (!v.is_number_integer()) fail(field, "expected an integer");
+      const long long value = v.get<long long>();
+      if (value < lo || value > hi) fail(field, std::to_string(value) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi));
+      return int(value);
+    };
+    c.first_frame = integer("first_frame", 0, frame_count - 1);
+    if (c.first_frame != next_frame)
+      fail("first_frame", std::to_string(c.first_frame) + ", expected " + std::to_string(next_frame) +
+                              " (clips lie in the atlas in order, each after the one before)");
+    c.frame_count = integer("frame_count", 1, frame_count - c.first_frame);
+    next_frame = c.first_frame + c.frame_count;
+    const json& fps = list[i].contains("frames_per_second") ? list[i]["frames_per_second"] : json();
+    if (!fps.is_number() || !std::isfinite(fps.get<double>()) || !(fps.get<double>() > 0.0) || fps.get<double>() > 1000.0)
+      fail("frames_per_second", "expected a number above 0, at most 1000");
+    c.frames_per_second = fps.get<double>();
+    if (!list[i].contains("loop") || !list[i]["loop"].is_boolean()) fail("loop", "expected true or false");
+    c.loop = list[i]["loop"].get<bool>();
+    clips.push_back(c);
+  }
+  if (next_frame != frame_count)
+    r.fail("animation.clips", "the clips hold " + std::to_string(next_frame) + " frames, animation.frame_count " +
+                                  std::to_string(frame_count));
+  return clips;
+}
+
+Animation readAnimation(const ManifestReader& reader) {
+  Animation a;
+  a.frame_count = reader.integer("animation.frame_count", 1, 1 << 16);
+  a.source = reader.string("animation.source");
+  a.clips = readClips(reader, a.frame_count);
+  return a;
 }
 
 ManifestGrid readGrid(const ManifestReader& r, const std::string& key, int faces, int max_layers) {
@@ -232,10 +289,16 @@ json manifestJson(const Pack& pack) {
     root["cube"]["face_order"] = kFaceOrder;
     if (m.animation) root["cube"]["tiles"] = tilesJson(m.animation->cube_tiles);
   }
-  if (m.animation)
-    root["animation"] = {{"frame_count", m.animation->frame_count},
-                         {"frames_per_second", m.animation->frames_per_second},
-                         {"source", m.animation->source}};
+  if (m.animation) {
+    json clips = json::array();
+    for (const ClipEntry& c : m.animation->clips)
+      clips.push_back({{"name", c.name},
+                       {"first_frame", c.first_frame},
+                       {"frame_count", c.frame_count},
+                       {"frames_per_second", c.frames_per_second},
+                       {"loop", c.loop}});
+    root["animation"] = {{"frame_count", m.animation->frame_count}, {"source", m.animation->source}, {"clips", clips}};
+  }
   return root;
 }
 
@@ -283,18 +346,7 @@ ParsedManifest parseManifest(const fs::path& manifest_path, const json& root) {
     });
   }
 
-  if (reader.has("animation")) {
-    Animation a;
-    a.frame_count = reader.integer("animation.frame_count", 1, 1 << 16);
-    // The shader plays whole frames a second (shaders/shared/animation.h): a fraction would be
-    // dropped there, so it is refused here. 1..1000 is what `bake --fps` takes.
-    const double fps = reader.number("animation.frames_per_second");
-    if (fps != std::floor(fps) || fps < 1.0 || fps > 1000.0)
-      reader.fail("animation.frames_per_second", "expected a whole number 1..1000, got " + json(fps).dump());
-    a.frames_per_second = static_cast<float>(fps);
-    a.source = reader.string("animation.source");
-    m.animation = a;
-  }
+  if (reader.has("animation")) m.animation = readAnimation(reader);
   if (!reader.has("planar") && !reader.has("cube")) reader.fail("planar", "missing (the pack has no representation)");
 
   uint64_t bytes = 0;

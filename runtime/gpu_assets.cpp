@@ -264,7 +264,6 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
     const Animation& a = *pack.manifest.animation;
     const TileGrid& grid = gpu.cube ? a.cube_tiles : a.planar_tiles;
     c.layer_info.z = a.frame_count;
-    c.cube_centre.w = a.frames_per_second;
     c.tiles = glm::vec4(float(grid.columns), float(grid.tile_resolution), float(grid.gutter), 0.0f);
   }
   // The tiled pass's proxy (runtime/tiled_instances.h): an animated pack's frames are tiles of an

@@ -5,7 +5,8 @@
 
 namespace boxcast::shader {
 
-static_assert(sizeof(InstanceData) == 48);
+static_assert(sizeof(InstanceData) == 64);
+static_assert(offsetof(InstanceData, pose) == 48);
 static_assert(offsetof(InstanceData, rotation) == 16);
 static_assert(offsetof(InstanceData, scale_pack) == 32);
 static_assert(sizeof(FrameUniforms) == 352);

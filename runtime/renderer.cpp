@@ -183,6 +183,13 @@ uint32_t Renderer::addMesh(const TriangleMesh& mesh) {
   return static_cast<uint32_t>(meshes_.size() - 1);
 }
 
+void Renderer::replaceMesh(uint32_t index, const TriangleMesh& mesh) {
+  vkDeviceWaitIdle(ctx_.device());
+  GpuMesh fresh = uploadMesh(ctx_, mesh, pipelines_.meshMaterialSetLayout());
+  destroyMesh(ctx_, meshes_.at(index));
+  meshes_[index] = std::move(fresh);
+}
+
 std::vector<float> Renderer::packRadii() const {
   std::vector<float> radii;
   for (const GpuPack& p : packs_) radii.push_back(p.bounding_radius);

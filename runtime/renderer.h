@@ -40,7 +40,7 @@ struct FrameInput {
   std::vector<MeshDraw> meshes;
   // The impostors, grouped by pack index (Renderer::addPack order), in one of two forms: the
   // instances themselves in draw order, or (preferred for large crowds, `ordered`) every instance
-  // plus a draw order over them, which spares the CPU a gather of 48-byte records per frame.
+  // plus a draw order over them, which spares the CPU a gather of 64-byte records per frame.
   const VisibleSet* impostors = nullptr;
   const DrawOrder* ordered = nullptr;  // used when set (impostors is then ignored)
   glm::vec4 clear_color{0.0f};            // alpha 0: "nothing here" for tests and --out
@@ -80,6 +80,9 @@ class Renderer {
   // refraction and absorption see past the volume from now on, in place of the procedural sky.
   void setEnvironment(const EnvironmentCube& cube);
   uint32_t addMesh(const TriangleMesh& mesh);
+  // Mesh `index` (from addMesh) becomes `mesh` from the next frame on: a ground truth posed anew
+  // every frame (scene_runner/pack_meshes.h). Waits for the device first (render() has already).
+  void replaceMesh(uint32_t index, const TriangleMesh& mesh);
   const GpuPack& pack(uint32_t index) const { return packs_[index]; }
   std::vector<float> packRadii() const;
 

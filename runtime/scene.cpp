@@ -29,6 +29,8 @@ class Field {
     throw InputError(file_, "field '" + path_ + "': " + problem);
   }
   bool has(const char* key) const { return value_.is_object() && value_.contains(key); }
+  // "<file>: field '<path>'", for an error found after parsing (a clip name, once packs are read).
+  std::string where() const { return file_.string() + ": field '" + path_ + "'"; }
   Field operator[](const char* key) const {
     if (!has(key)) fail(std::string("missing '") + key + "'");
     return Field(value_.at(key), path_.empty() ? key : path_ + "." + key, file_);
@@ -200,6 +202,26 @@ void readFlock(const Field& f, FlockSettings& flock) {
   }
 }
 
+// A listed instance's "clip", "speed" and "fade" (ScenePlayback).
+ScenePlayback readPlayback(const Field& inst) {
+  ScenePlayback p;
+  p.field = inst.where();
+  if (inst.has("clip")) p.clip = inst["clip"].text();
+  if (inst.has("speed")) p.speed = inst["speed"].number(-1000.0, 1000.0);
+  if (inst.has("fade")) {
+    const Field f = inst["fade"];
+    f.expectObject({"to", "phase", "speed", "start", "duration"});
+    ScenePlayback::Fade fade;
+    fade.to = f["to"].text();
+    if (f.has("phase")) fade.time_offset_s = f["phase"].number(-1e6, 1e6);
+    if (f.has("speed")) fade.speed = f["speed"].number(-1000.0, 1000.0);
+    fade.start_s = f["start"].number(-1e9, 1e9);
+    fade.duration_s = f["duration"].number(1e-3, 1e6);
+    p.fade = fade;
+  }
+  return p;
+}
+
 SceneInstanceSet readInstanceSet(const Field& f, size_t pack_count) {
   SceneInstanceSet set;
   auto packIndex = [&](const Field& p) {
@@ -231,13 +253,14 @@ SceneInstanceSet readInstanceSet(const Field& f, size_t pack_count) {
   const Field list = f["list"];
   for (size_t i = 0; i < list.arraySize(); ++i) {
     const Field inst = list[i];
-    inst.expectObject({"pack", "position", "rotation", "scale", "phase"});
+    inst.expectObject({"pack", "position", "rotation", "scale", "phase", "clip", "speed", "fade"});
     if (pack_count == 0) inst.fail("the scene lists no packs");
     const uint32_t pack = inst.has("pack") ? packIndex(inst["pack"]) : 0;
     const glm::vec3 position = inst["position"].vec<3>(-kBig, kBig);
     const glm::vec4 rot = inst.has("rotation") ? rotation(inst["rotation"]) : glm::vec4(0, 0, 0, 1);
     const float phase = inst.has("phase") ? float(inst["phase"].number(-1e6, 1e6)) : 0.0f;
-    set.instances.push_back({glm::vec4(position, phase), rot, glm::vec4(scale(inst, "scale"), float(pack))});
+    set.instances.push_back({glm::vec4(position, phase), rot, glm::vec4(scale(inst, "scale"), float(pack)), glm::uvec4(0)});
+    set.playbacks.push_back(readPlayback(inst));
   }
   return set;
 }

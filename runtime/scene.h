@@ -57,6 +57,22 @@ struct SceneEnvironment {
   bool procedural() const { return image.empty() && faces.empty(); }  // the procedural sky
 };
 
+// A listed instance's animation as the scene file names it: a clip of its pack by name, played at
+// a speed from the instance's phase (its time offset, InstanceData::position_phase.w), and
+// optionally a fade into another clip. The names are resolved once the packs are read
+// (scene_runner/scene_instances.h), and `field` names the place in the file for that error.
+struct ScenePlayback {
+  std::string clip;  // "" = the pack's first clip
+  double speed = 1.0;
+  struct Fade {
+    std::string to;
+    double time_offset_s = 0.0, speed = 1.0;
+    double start_s = 0.0, duration_s = 1.0;
+  };
+  std::optional<Fade> fade;
+  std::string field;  // "<scene file>: field 'instances[0].list[3]'"
+};
+
 struct SceneInstanceSet {
   std::string simulation;             // "" = listed below; "asteroid-ring" or "flock" = generated
   uint32_t count = 0;                 // for a simulation
@@ -64,6 +80,7 @@ struct SceneInstanceSet {
   std::vector<uint32_t> packs;        // for a simulation: the packs its instances spread over
   FlockSettings flock;                // "flock": its parameters (count, seed, packs: the fields above)
   std::vector<shader::InstanceData> instances;  // listed instances (pack index in scale_pack.w)
+  std::vector<ScenePlayback> playbacks;          // one per listed instance
 };
 
 struct CameraKey {

@@ -15,7 +15,7 @@
 // - The key is only 22 bits (pack, then depth quantised linearly over the visible depth range), so
 //   two passes sort it. The range is known only after culling, so the cull stores raw depths and
 //   a key pass over the compact survivors (in cache, ~2 MB) turns them into keys.
-// - 64-bit items (key << 32 | index) move through the passes, one store each, not the 48-byte
+// - 64-bit items (key << 32 | index) move through the passes, one store each, not the 64-byte
 //   instances; the instances are gathered once at the end, or not at all: in draw-order mode
 //   (cullAndSortDrawOrder, what the renderer draws through) the last pass writes 4-byte indices,
 //   which took 250k instances from 2.4 to 1.6 ms on two cores (the gather was 0.7 ms of it).
@@ -208,7 +208,7 @@ void cullSlice(Job& job, unsigned t) {
     constexpr int kStride = sizeof(InstanceData) / sizeof(float);
     __m128 x = _mm_loadu_ps(base), y = _mm_loadu_ps(base + kStride);
     __m128 z = _mm_loadu_ps(base + 2 * kStride), w = _mm_loadu_ps(base + 3 * kStride);
-    _MM_TRANSPOSE4_PS(x, y, z, w);  // x, y, z: centres; w: phases (unused)
+    _MM_TRANSPOSE4_PS(x, y, z, w);  // x, y, z: centres; w: time offsets (unused)
     __m128 sx = _mm_loadu_ps(base + 8), sy = _mm_loadu_ps(base + kStride + 8);
     __m128 sz = _mm_loadu_ps(base + 2 * kStride + 8), pack4 = _mm_loadu_ps(base + 3 * kStride + 8);
     _MM_TRANSPOSE4_PS(sx, sy, sz, pack4);

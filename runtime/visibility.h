@@ -99,9 +99,9 @@ uint32_t cullAndSortFrontToBack(std::span<const InstanceData> instances,
 
 // The draw order alone: order[i] is the index in `instances` of the i-th visible instance, grouped
 // by pack and sorted exactly as the overloads above arrange them, which are this plus a gather of
-// the 48-byte instances. For a renderer that keeps every instance on the GPU and draws through the
-// order, it saves that gather: 4 bytes a visible instance written instead of 48 read at random and
-// 48 written. order.size() must be >= instances.size(); pack_offsets as above. Returns the count.
+// the 64-byte instances. For a renderer that keeps every instance on the GPU and draws through the
+// order, it saves that gather: 4 bytes a visible instance written instead of 64 read at random and
+// 64 written. order.size() must be >= instances.size(); pack_offsets as above. Returns the count.
 uint32_t cullAndSortDrawOrder(std::span<const InstanceData> instances, std::span<const float> pack_radius,
                               const glm::mat4& view, const glm::mat4& view_proj, std::span<uint32_t> order,
                               std::span<uint32_t> pack_offsets, VisibilityScratch& scratch,

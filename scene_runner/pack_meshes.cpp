@@ -4,7 +4,10 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "baker/mesh_sequence.h"
+#include "baker/rig_frames.h"
+#include "baker/rig_import.h"
 #include "core/input_error.h"
+#include "scene_runner/scene_instances.h"
 #include "scene_runner/scene_runner.h"
 
 namespace boxcast {
@@ -14,7 +17,8 @@ std::optional<SceneMeshAnimation> packMeshAnimation(const Pack& pack, bool mesh_
   const Animation& a = *pack.manifest.animation;
   SceneMeshAnimation out;
   out.frame_count = a.frame_count;
-  out.frames_per_second = int(a.frames_per_second);
+  out.frames_per_second = int(std::lround(a.clips.at(0).frames_per_second));
+  if (a.source == "rig") return std::nullopt;
   if (a.source.rfind("deform ", 0) == 0) {
     out.deform = a.source.substr(7);
   } else if (a.source.rfind("sequence ", 0) == 0) {
@@ -54,21 +58,61 @@ glm::mat4 instanceModel(const shader::InstanceData& instance) {
          glm::scale(glm::mat4(1.0f), glm::vec3(instance.scale_pack));
 }
 
-size_t instanceFrameAt(const shader::InstanceData& instance, double time_s, size_t frame_count,
-                       int frames_per_second) {
-  if (frame_count <= 1) return 0;
-  return size_t(animationFrameAt(time_s, instance.position_phase.w, int(frame_count), frames_per_second));
+PackSource loadPackSource(const Pack& pack) {
+  PackSource source;
+  source.path = pack.manifest.source_mesh;
+  source.animation = pack.manifest.animation;
+  if (source.animation && source.animation->source == "rig") {
+    auto rig = std::make_shared<Rig>(importRig(source.path, false));
+    for (const ClipEntry& clip : source.animation->clips)
+      if (rig->findClip(clip.name) < 0)
+        throw InputError(source.path, "has no clip '" + clip.name + "', which the pack was baked from (re-bake it)");
+    source.frames.push_back(posedMesh(*rig, restPose(*rig), source.path));
+    source.rig = std::move(rig);
+    return source;
+  }
+  source.frames = sceneMeshFrames(packSourceMesh(pack, glm::vec3(1.0f)));
+  if (source.animation && source.frames.size() != size_t(source.animation->frame_count))
+    throw InputError(source.path, "gives " + std::to_string(source.frames.size()) + " frames, the pack " +
+                                      std::to_string(source.animation->frame_count));
+  return source;
 }
 
-void appendPackMeshDraws(const DrawOrder& visible, const PackMeshes& meshes, double time_s,
-                         std::vector<MeshDraw>& draws) {
+size_t instanceFrame(const PackSource& source, const InstancePlayback& playback, double time_s) {
+  if (!source.animation || source.rig) return 0;
+  return framePick(*source.animation, playback, time_s).frame_a;
+}
+
+TriangleMesh instanceMesh(const PackSource& source, const InstancePlayback& playback, double time_s) {
+  if (!source.rig) return source.frames[instanceFrame(source, playback, time_s)];
+  const Animation& a = *source.animation;
+  const PosePick pick = posePick(a, playback, time_s);
+  const Rig& rig = *source.rig;
+  LocalPose pose = samplePose(rig, size_t(rig.findClip(a.clips[pick.clip_a].name)), pick.time_a);
+  if (pick.weight_b > 0.0)
+    pose = blendPoses(pose, samplePose(rig, size_t(rig.findClip(a.clips[pick.clip_b].name)), pick.time_b),
+                      float(pick.weight_b));
+  return posedMesh(rig, pose, source.path);
+}
+
+void appendPackMeshDraws(const DrawOrder& visible, const std::vector<InstancePlayback>& playbacks, double time_s,
+                         PackMeshes& meshes, Renderer& renderer, std::vector<MeshDraw>& draws) {
   const size_t packs = std::min(meshes.frames.size(), visible.pack_offsets.empty() ? 0 : visible.pack_offsets.size() - 1);
+  size_t slot = 0;
   for (size_t p = 0; p < packs; ++p) {
-    const std::vector<uint32_t>& frames = meshes.frames[p];
+    const PackSource& source = meshes.sources[p];
     for (uint32_t k = visible.pack_offsets[p]; k < visible.pack_offsets[p + 1]; ++k) {
-      const shader::InstanceData& instance = visible.instances[visible.order[k]];
-      const size_t frame = instanceFrameAt(instance, time_s, frames.size(), meshes.frames_per_second[p]);
-      draws.push_back({frames[frame], instanceModel(instance), meshes.albedo[p]});
+      const uint32_t index = visible.order[k];
+      const shader::InstanceData& instance = visible.instances[index];
+      const InstancePlayback playback = playbackOf(instance, playbacks, index);
+      uint32_t mesh = meshes.frames[p][instanceFrame(source, playback, time_s)];
+      if (source.rig) {
+        const TriangleMesh posed = instanceMesh(source, playback, time_s);
+        if (slot == meshes.posed_slots.size()) meshes.posed_slots.push_back(renderer.addMesh(posed));
+        else renderer.replaceMesh(meshes.posed_slots[slot], posed);
+        mesh = meshes.posed_slots[slot++];
+      }
+      draws.push_back({mesh, instanceModel(instance), meshes.albedo[p]});
     }
   }
 }

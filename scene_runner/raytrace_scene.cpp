@@ -62,25 +62,31 @@ void addSceneObjects(const Scene& scene, const std::vector<Pack>& packs, TracedS
     traced.addObject({mesh, m.model, m.albedo, m.material});
   }
   if (!scene.instance_sets.empty()) {
-    // An animated pack's instances show the frame their phase picks at time 0, as the impostor
-    // shader and --mode mesh pick it (appendPackMeshDraws); each frame's mesh is added once, when
-    // an instance first shows it.
-    std::vector<std::vector<TriangleMesh>> pack_frames(packs.size());
+    // An animated pack's instances show their pose at time 0, as --mode mesh draws it
+    // (appendPackMeshDraws): a frame's mesh is added once, when an instance first shows it; a rig
+    // pack's instances are each posed.
+    std::vector<PackSource> sources;
     std::vector<std::vector<int64_t>> frame_mesh(packs.size());
-    std::vector<int> pack_fps(packs.size(), 1);
     for (size_t i = 0; i < packs.size(); ++i) {
-      const SceneMesh source = packSourceMesh(packs[i], glm::vec3(1.0f));
-      pack_frames[i] = sceneMeshFrames(source);
-      frame_mesh[i].assign(pack_frames[i].size(), -1);
-      if (source.animation) pack_fps[i] = source.animation->frames_per_second;
+      sources.push_back(loadPackSource(packs[i]));
+      frame_mesh[i].assign(sources[i].frames.size(), -1);
     }
     SceneInstances instances(scene, packs);
-    for (const shader::InstanceData& instance : instances.at(0.0)) {
+    const std::vector<shader::InstanceData>& all = instances.at(0.0);
+    for (size_t k = 0; k < all.size(); ++k) {
+      const shader::InstanceData& instance = all[k];
       const size_t pack = size_t(instance.scale_pack.w);
-      const size_t frame = instanceFrameAt(instance, 0.0, pack_frames[pack].size(), pack_fps[pack]);
-      if (frame_mesh[pack][frame] < 0) frame_mesh[pack][frame] = traced.addMesh(TriangleMesh(pack_frames[pack][frame]));
-      traced.addObject({uint32_t(frame_mesh[pack][frame]), instanceModel(instance), scene.packs[pack].albedo,
-                        scene.packs[pack].material});
+      const InstancePlayback playback = playbackOf(instance, instances.playbacks(), k);
+      const double shown_s = instances.shownTime();
+      int64_t mesh = -1;
+      if (sources[pack].rig) {
+        mesh = traced.addMesh(instanceMesh(sources[pack], playback, shown_s));
+      } else {
+        const size_t frame = instanceFrame(sources[pack], playback, shown_s);
+        if (frame_mesh[pack][frame] < 0) frame_mesh[pack][frame] = traced.addMesh(TriangleMesh(sources[pack].frames[frame]));
+        mesh = frame_mesh[pack][frame];
+      }
+      traced.addObject({uint32_t(mesh), instanceModel(instance), scene.packs[pack].albedo, scene.packs[pack].material});
     }
   }
   traced.commit();

@@ -1,7 +1,10 @@
 #include "scene_runner/scene_instances.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "animation.h"
+#include "core/input_error.h"
 #include "demo_scenes/asteroid_ring.h"
 #include "demo_scenes/flock.h"
 
@@ -26,8 +29,8 @@ std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const st
   bool shared = true;
   for (uint32_t p : set.packs) {
     if (p >= packs.size() || !packs[p].manifest.animation) continue;
-    const Animation& a = *packs[p].manifest.animation;
-    const double loop = double(a.frame_count) / double(a.frames_per_second);
+    // The flock plays each pack's first clip (its phase the clip's time offset).
+    const double loop = packs[p].manifest.animation->clips.at(0).duration_s();
     shared &= period == 0.0 || std::abs(loop - period) < 1e-9;
     period = loop;
   }
@@ -36,27 +39,100 @@ std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const st
   return std::make_unique<Flock>(settings);
 }
 
-SceneInstances::SceneInstances(const Scene& scene, const std::vector<Pack>& packs) {
-  for (const SceneInstanceSet& set : scene.instance_sets) {
-    if (set.simulation.empty()) {
-      fixed_.insert(fixed_.end(), set.instances.begin(), set.instances.end());
+std::vector<InstancePlayback> resolvePlaybacks(const SceneInstanceSet& set, const std::vector<Pack>& packs) {
+  std::vector<InstancePlayback> out;
+  for (size_t i = 0; i < set.instances.size(); ++i) {
+    const shader::InstanceData& inst = set.instances[i];
+    InstancePlayback playback = playbackOf(inst, {}, i);
+    if (i >= set.playbacks.size()) {
+      out.push_back(playback);
       continue;
     }
-    simulations_.emplace_back(makeSimulation(set, packs, animationPlays(scene)), set.packs);
+    const ScenePlayback& named = set.playbacks[i];
+    const size_t p = size_t(inst.scale_pack.w);
+    const std::optional<Animation>& animation = p < packs.size() ? packs[p].manifest.animation : std::nullopt;
+    auto clipIndex = [&](const std::string& name, const char* key) -> uint32_t {
+      if (!animation) throw InputError(named.field + ": '" + key + "' names a clip of pack " + std::to_string(p) + ", which is still");
+      const int c = findClip(*animation, name);
+      if (c < 0) {
+        std::string list;
+        for (const ClipEntry& e : animation->clips) list += (list.empty() ? "" : ", ") + e.name;
+        throw InputError(named.field + ": clip '" + name + "' is not in pack " + std::to_string(p) + " (its clips: " + list + ")");
+      }
+      return uint32_t(c);
+    };
+    if (!named.clip.empty()) playback.play.clip = clipIndex(named.clip, "clip");
+    playback.play.speed = named.speed;
+    if (named.fade) {
+      ClipFade fade;
+      fade.to = {clipIndex(named.fade->to, "fade.to"), named.fade->time_offset_s, named.fade->speed};
+      fade.start_s = named.fade->start_s;
+      fade.duration_s = named.fade->duration_s;
+      playback.fade = fade;
+    }
+    out.push_back(playback);
+  }
+  return out;
+}
+
+InstancePlayback playbackOf(const shader::InstanceData& instance, const std::vector<InstancePlayback>& playbacks,
+                            size_t i) {
+  if (i < playbacks.size()) return playbacks[i];
+  InstancePlayback playback;
+  playback.play.time_offset_s = instance.position_phase.w;
+  return playback;
+}
+
+void writePoses(std::vector<shader::InstanceData>& instances, const std::vector<InstancePlayback>& playbacks,
+                const std::vector<const Animation*>& pack_animations, double time_s) {
+  for (size_t i = 0; i < instances.size(); ++i) {
+    shader::InstanceData& inst = instances[i];
+    const size_t p = size_t(inst.scale_pack.w);
+    const Animation* animation = p < pack_animations.size() ? pack_animations[p] : nullptr;
+    if (!animation) {
+      inst.pose = glm::uvec4(0);
+      continue;
+    }
+    const FramePick pick = framePick(*animation, playbackOf(inst, playbacks, i), time_s);
+    const uint32_t share = uint32_t(std::lround(double(pick.weight_b) * double(shader::kPoseWeightOne)));
+    inst.pose = glm::uvec4(pick.frame_a, pick.frame_b, std::min(share, shader::kPoseWeightOne), 0u);
   }
 }
 
+SceneInstances::SceneInstances(const Scene& scene, const std::vector<Pack>& packs) : playing_(animationPlays(scene)) {
+  for (const Pack& pack : packs) animations_.push_back(pack.manifest.animation ? &*pack.manifest.animation : nullptr);
+  for (const SceneInstanceSet& set : scene.instance_sets) {
+    if (set.simulation.empty()) {
+      std::vector<InstancePlayback> playbacks = resolvePlaybacks(set, packs);
+      fixed_.insert(fixed_.end(), set.instances.begin(), set.instances.end());
+      fixed_playbacks_.insert(fixed_playbacks_.end(), playbacks.begin(), playbacks.end());
+      continue;
+    }
+    simulations_.emplace_back(makeSimulation(set, packs, playing_), set.packs);
+  }
+  for (const shader::InstanceData& inst : fixed_) {
+    const size_t p = size_t(inst.scale_pack.w);
+    posed_ = posed_ || (p < animations_.size() && animations_[p]);
+  }
+  for (const auto& entry : simulations_)
+    for (uint32_t p : entry.second) posed_ = posed_ || (p < animations_.size() && animations_[p]);
+}
+
 const std::vector<shader::InstanceData>& SceneInstances::at(double time_s) {
-  if (simulations_.empty()) return fixed_;  // nothing moves: no per-frame copy (and version() stays 1)
+  shown_s_ = playing_ ? time_s : 0.0;
+  if (simulations_.empty() && !posed_) return fixed_;  // nothing moves: no per-frame copy (and version() stays 1)
   ++updates_;
   all_ = fixed_;
+  all_playbacks_ = fixed_playbacks_;
   for (auto& [simulation, packs] : simulations_) {
     simulation->advanceTo(time_s);
     for (shader::InstanceData inst : simulation->instances()) {
       inst.scale_pack.w = float(packs[size_t(inst.scale_pack.w)]);  // simulation's pack k -> scene pack
+      all_playbacks_.push_back(playbackOf(inst, {}, 0));
       all_.push_back(inst);
     }
   }
+  writePoses(all_, all_playbacks_, animations_, shown_s_);
   return all_;
 }
 

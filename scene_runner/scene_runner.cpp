@@ -77,14 +77,13 @@ size_t coveredPixels(const std::vector<float>& view_depth) {
 }  // namespace
 
 int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_per_second) {
-  // makeFrameUniforms' split of the time (whole seconds as 2^24 * high + low, and the fraction),
-  // then the shader's own functions (shaders/shared/animation.h), compiled here as C++.
-  constexpr double kLow = 16777216.0;
-  const double t = std::clamp(time_s, 0.0, kLow * kLow - 1.0);
-  const double whole = std::floor(t);
-  const int n = std::max(frame_count, 1);
-  const int seconds = shader::wholeSecondsModulo(int(std::floor(whole / kLow)), int(std::fmod(whole, kLow)), n);
-  return shader::animationFrame(seconds, float(t - whole), phase_s, n, frames_per_second);
+  // One looping clip over every frame, as a deformation or a sequence is baked.
+  Animation animation;
+  animation.frame_count = std::max(frame_count, 1);
+  animation.clips.push_back({"", 0, animation.frame_count, double(std::max(frames_per_second, 1)), true});
+  InstancePlayback playback;
+  playback.play.time_offset_s = phase_s;
+  return int(framePick(animation, playback, time_s).frame_a);
 }
 
 std::string framePath(const std::string& pattern, int frame) {
@@ -180,15 +179,12 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
       renderer.setPackMaterial(index, p.material);
       continue;
     }
-    const SceneMesh mesh = packSourceMesh(packs[i], p.albedo);
+    PackSource source = loadPackSource(packs[i]);
     pack_meshes.frames.emplace_back();
-    glm::vec3 tint = mesh.albedo;
-    for (const TriangleMesh& m : sceneMeshFrames(mesh)) {
-      pack_meshes.frames.back().push_back(renderer.addMesh(m));
-      tint = mesh.albedo * groundTruthTint(m);  // the frames of one source are alike in colour
-    }
-    pack_meshes.frames_per_second.push_back(mesh.animation ? mesh.animation->frames_per_second : 1);
-    pack_meshes.albedo.push_back(tint);
+    for (const TriangleMesh& m : source.frames) pack_meshes.frames.back().push_back(renderer.addMesh(m));
+    // The frames of one source are alike in colour.
+    pack_meshes.albedo.push_back(p.albedo * groundTruthTint(source.frames.at(0)));
+    pack_meshes.sources.push_back(std::move(source));
     radii.push_back(packBoundingRadius(packs[i]));
   }
   if (!o.packs_as_meshes) radii = renderer.packRadii();
@@ -238,7 +234,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     visibility_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     if (o.packs_as_meshes) {
       f.meshes.resize(mesh_frames.size());  // the scene's own meshes, then the instances'
-      appendPackMeshDraws(visible, pack_meshes, shown_s, f.meshes);
+      appendPackMeshDraws(visible, instances.playbacks(), instances.shownTime(), pack_meshes, renderer, f.meshes);
     } else {
       f.ordered = &visible;
     }

@@ -64,8 +64,9 @@ void checkSceneRunFlags(const SceneRunOptions& options);
 int runScene(const Scene& scene, const SceneRunOptions& options, std::vector<Pack> packs = {},
              SceneRunStats* stats = nullptr);
 
-// The animation frame an instance of phase phase_s shows at time_s: what the impostor shader
-// computes from the frame uniforms (and what an animated SceneMesh shows, at phase 0).
+// The animation frame an instance of phase phase_s shows at time_s of a pack whose one looping
+// clip has frame_count frames at frames_per_second (a deformation's or a sequence's): framePick's
+// choice (core/clip_playback.h), and what an animated SceneMesh shows, at phase 0.
 int animationFrameAt(double time_s, float phase_s, int frame_count, int frames_per_second);
 
 // A scene mesh's source loaded: a file, or procedural:sphere|cube|torus, or the generator of a demo

@@ -33,7 +33,7 @@ layout(location = 1) in vec3 in_world;
 layout(location = 2) flat in vec3 in_eye_box;
 layout(location = 3) flat in vec4 in_rotation;
 layout(location = 4) flat in vec3 in_scale;
-layout(location = 5) flat in float in_phase;
+layout(location = 5) flat in uvec4 in_pose;
 layout(location = 6) flat in uint in_object;
 
 layout(location = 0) out vec4 out_color;
@@ -79,7 +79,7 @@ void main() {
     live = live && entry_t < 1.0 && texelFetch(occluder_depth, ivec2(gl_FragCoord.xy), 0).r <= depthAt(ray, entry_t);
   }
   if (!live) discard;
-  ImpostorHit hit = castImpostor(ray, in_scale, in_phase);
+  ImpostorHit hit = castImpostor(ray, in_scale, in_pose, gl_FragCoord.xy);
   if (!hit.hit) discard;
 
 #if BC_WRITE_DEPTH == 1

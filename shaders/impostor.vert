@@ -11,7 +11,7 @@ layout(std430, set = 0, binding = BC_BINDING_INSTANCES) readonly buffer Instance
   InstanceData instances[];
 };
 // The draw order (front to back, grouped by pack): box i of the draws is instance draw_order[i],
-// so the CPU sorts 4-byte indices and never gathers the 48-byte instances (runtime/renderer.h).
+// so the CPU sorts 4-byte indices and never gathers the 64-byte instances (runtime/renderer.h).
 layout(std430, set = 0, binding = BC_BINDING_DRAW_ORDER) readonly buffer DrawOrderBlock {
   uint draw_order[];
 };
@@ -22,7 +22,7 @@ layout(location = 1) out vec3 out_world;          // world position of the back-
 layout(location = 2) flat out vec3 out_eye_box;   // the eye in this instance's box coordinates
 layout(location = 3) flat out vec4 out_rotation;  // instance rotation (for normals)
 layout(location = 4) flat out vec3 out_scale;     // instance scale (for normals)
-layout(location = 5) flat out float out_phase;     // animation phase (s)
+layout(location = 5) flat out uvec4 out_pose;     // animation pose (InstanceData::pose)
 layout(location = 6) flat out uint out_object;     // the shadow map's id of the instance (gpu_types.h)
 
 void main() {
@@ -40,7 +40,7 @@ void main() {
                            inst.scale_pack.xyz, pack.box_min.xyz, pack.box_size.xyz);
   out_rotation = inst.rotation;
   out_scale = inst.scale_pack.xyz;
-  out_phase = inst.position_phase.w;
+  out_pose = inst.pose;
   out_object = index + 1u;
   gl_Position = frame.view_proj * vec4(world, 1.0);
 }

@@ -173,14 +173,11 @@ struct ImpostorHit {
   vec4 tile;        // the animation frame's tile (vec4(1, 1, 0, 0) for a still pack), for the effects' searches
 };
 
-// The tile of the animation atlas an instance at `phase` shows now (the whole texture when still).
-vec4 animationTile(float phase) {
+// The tile of the animation atlas that `pixel` shows of an instance's `pose` (InstanceData::pose;
+// the whole texture when still).
+vec4 animationTile(uvec4 pose, vec2 pixel) {
   vec4 tile = vec4(1.0, 1.0, 0.0, 0.0);
-  if (kAnimated) {
-    int seconds = wholeSecondsModulo(int(frame.time.z), int(frame.time.x), max(pack.layer_info.z, 1));
-    int f = animationFrame(seconds, frame.time.y, phase, pack.layer_info.z, int(pack.cube_centre.w));
-    tile = animationTileTransform(f, int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
-  }
+  if (kAnimated) tile = animationTileTransform(animationPoseFrame(pose, pixel), int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
   return tile;
 }
 
@@ -242,10 +239,11 @@ ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps,
   return h;
 }
 
-// The march of the view ray through the pack's layers of an instance of `scale` at animation `phase`.
-ImpostorHit castImpostor(ImpostorRay r, vec3 scale, float phase) {
+// The march of the view ray of `pixel` through the pack's layers of an instance of `scale` in
+// animation `pose`.
+ImpostorHit castImpostor(ImpostorRay r, vec3 scale, uvec4 pose, vec2 pixel) {
   if (kCountFragments) atomicAdd(shaded_fragments, 1u);
-  vec4 tile = animationTile(phase);
+  vec4 tile = animationTile(pose, pixel);
   // The box's world extent (per box axis) and the pixel's world size per unit distance: the
   // texel method's screen bound.
   vec3 box_world = pack.box_size.xyz * abs(scale);

@@ -12,7 +12,7 @@ layout(location = 0) in vec3 in_box;
 layout(location = 1) in vec3 in_world;
 layout(location = 3) flat in vec4 in_rotation;
 layout(location = 4) flat in vec3 in_scale;
-layout(location = 5) flat in float in_phase;
+layout(location = 5) flat in uvec4 in_pose;
 layout(location = 6) flat in uint in_object;
 
 layout(location = 0) out uint out_object;
@@ -41,7 +41,7 @@ void main() {
   vec3 eye_box = in_box + l_box;
   vec3 eye_world = in_world + to_light;
   ImpostorHit hit = searchVolume(eye_box, exit_box, 0.0, kLinearSteps, frame.viewport.w, box_world,
-                                 animationTile(in_phase), wholeSpan());
+                                 animationTile(in_pose, gl_FragCoord.xy), wholeSpan());
   if (!hit.hit) discard;
   vec4 clip = frame.view_proj * vec4(mix(eye_world, exit_world, hit.t), 1.0);
   gl_FragDepth = clip.z;

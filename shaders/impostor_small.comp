@@ -97,7 +97,7 @@ void main() {
       }
     }
     if (!candidate) break;
-    ImpostorHit hit = castImpostor(ray, scale, inst.position_phase.w);
+    ImpostorHit hit = castImpostor(ray, scale, inst.pose, vec2(pixel % uint(frame.viewport.x), pixel / uint(frame.viewport.x)));
     if (!hit.hit) continue;
     vec3 color = shadeImpostor(ray, hit, inst.rotation, scale, index + 1u);
     atomicMax(nearest[pixel], nearestHitWord(depthAt(ray, hit.surface_t), packUnorm4x8(vec4(color, 1.0))));

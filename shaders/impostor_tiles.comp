@@ -102,12 +102,11 @@ void main() {
       entry = e;
     }
     if (!candidate) break;
-    // Its instance (scale and animation phase for the march) only now, for a march.
+    // Its instance (scale and animation pose for the march) only now, for a march.
     uint index = floatBitsToUint(ray_records[(span.z + draw_order[entry]) >> 2].w);
     InstanceData candidate_inst = instances[index];
     vec3 scale = candidate_inst.scale_pack.xyz;
-    float phase = candidate_inst.position_phase.w;
-    ImpostorHit hit = castImpostor(ray, scale, phase);
+    ImpostorHit hit = castImpostor(ray, scale, candidate_inst.pose, vec2(xy));
     if (!hit.hit) continue;
     float depth = depthAt(ray, hit.surface_t);
     if (depth <= nearest_depth) continue;

@@ -45,6 +45,8 @@ struct BakeOptions {
   std::string deform;
   int frame_count = 16;
   int fps = 24;
+  std::string clips;
+  bool still = false;
   std::string report;
   std::string shard;  // "K/N" (shard_given): of a library, the share to bake
   bool shard_given = false;
@@ -87,8 +89,24 @@ BakeSettings settingsFrom(const BakeOptions& o) {
     throw InputError("--frames", "not with --deform (an animation is a mesh sequence or a deformation)");
   if (o.frame_count_given && o.deform.empty())
     throw InputError("--frame-count", "only with --deform (a sequence has as many frames as files)");
-  if (o.fps_given && o.deform.empty() && o.frames.empty())
-    throw InputError("--fps", "only for an animation (--frames or --deform)");
+  if ((!o.clips.empty() || o.still) && (!o.frames.empty() || !o.deform.empty()))
+    throw InputError(o.still ? "--still" : "--clips", "not with --frames or --deform (those make their own animation)");
+  if (!o.clips.empty() && o.still) throw InputError("--clips", "not with --still (which bakes no clip)");
+  if (o.fps_given && o.deform.empty() && o.frames.empty() && o.still)
+    throw InputError("--fps", "only for an animation (--frames, --deform, or an asset's clips)");
+  if (!o.clips.empty()) {
+    size_t start = 0;
+    while (start <= o.clips.size()) {
+      const size_t comma = std::min(o.clips.find(',', start), o.clips.size());
+      const std::string name = o.clips.substr(start, comma - start);
+      if (name.empty()) throw InputError("--clips", "an empty clip name in '" + o.clips + "'");
+      if (std::find(s.clips.begin(), s.clips.end(), name) != s.clips.end())
+        throw InputError("--clips", "'" + name + "' named twice");
+      s.clips.push_back(name);
+      start = comma + 1;
+    }
+  }
+  s.bake_clips = !o.still;
   if (!o.deform.empty()) {
     s.deform = deformationFromName(o.deform);
     s.frame_count = o.frame_count;
@@ -476,7 +494,11 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_option("--frames", o->frames, "mesh sequence as a printf pattern, e.g. fish_%03d.obj");
   cmd->add_option("--deform", o->deform, "built-in deformation: swim, flap or wobble");
   CLI::Option* frame_count = cmd->add_option("--frame-count", o->frame_count, "frames of --deform");
-  CLI::Option* fps = cmd->add_option("--fps", o->fps, "animation frames per second (whole number)");
+  CLI::Option* fps = cmd->add_option("--fps", o->fps,
+                                     "animation frames per second (whole number; a rig's clips get about this many, "
+                                     "exactly as many as make each loop whole)");
+  cmd->add_option("--clips", o->clips, "a rigged or keyframed asset's clips to bake, e.g. run,stand (default: every clip)");
+  cmd->add_flag("--still", o->still, "bake a rigged asset's rest pose alone, none of its clips");
   cmd->add_option("--report", o->report, "write the bake report as JSON");
   cmd->add_flag("--force", o->force, "bake even when the pack is up to date");
   cmd->add_flag("--strict", o->strict, "a texture the OBJ's materials name but that is missing is an error (else a warning)");

@@ -53,6 +53,9 @@ void applyMarchFlags(const RenderOptions& o, Scene& scene) {
   if (o.refine_flag->count()) scene.refine_steps = o.refine_steps;
 }
 
+// Whether the pack holds a rig's clips, whose ground truth is posed per instance.
+bool rigAnimated(const Pack& pack) { return pack.manifest.animation && pack.manifest.animation->source == "rig"; }
+
 // One object at the origin, seen from --eye (default: off a diagonal, far enough to see it all).
 Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
   const std::optional<glm::vec3> eye =
@@ -72,7 +75,9 @@ Scene singleObjectScene(const RenderOptions& o, const Pack& pack) {
   scene.height = o.height;
   applyMarchFlags(o, scene);
   if (o.effects_flag->count()) listEffects(scene, parseEffectList(o.effects, "--effects"));
-  if (o.mode == "impostor") {
+  // A rig's clips are posed per instance (scene_runner/pack_meshes.h): its ground truth is the
+  // pack's one instance drawn as its mesh, not a scene mesh.
+  if (o.mode == "impostor" || (o.mesh.empty() && rigAnimated(pack))) {
     scene.packs.push_back({o.pack, glm::vec3(1.0f), o.representation});
     SceneInstanceSet one;
     one.instances.push_back({glm::vec4(0.0f), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)});
@@ -133,9 +138,11 @@ int runRender(const RenderOptions& o) {
   if (!o.target.empty()) parseVec3("--target", o.target);
   Pack pack = readPack(o.pack);
   const Scene scene = singleObjectScene(o, pack);
+  const bool posed = o.mesh.empty() && rigAnimated(pack);
+  run.packs_as_meshes = posed && o.mode == "mesh";
   if (raytrace) return raytraceScene(scene, run);
   std::vector<Pack> packs;
-  if (o.mode == "impostor") packs.push_back(std::move(pack));
+  if (o.mode == "impostor" || posed) packs.push_back(std::move(pack));
   return runScene(scene, run, std::move(packs));
 }
 

@@ -117,8 +117,10 @@ std::string reportRows(const std::vector<RepresentationReport>& report, const st
 
 std::string clipsText(const PackManifest& m) {
   if (!m.animation) return "none";
-  return format("%d frames at %g fps (%s)", m.animation->frame_count,
-                m.animation->frames_per_second, escapeHtml(m.animation->source).c_str());
+  std::string clips;
+  for (const ClipEntry& c : m.animation->clips)
+    clips += (clips.empty() ? "" : ", ") + format("%s (%d frames at %g fps)", c.name.c_str(), c.frame_count, c.frames_per_second);
+  return escapeHtml(format("%d frames (%s): %s", m.animation->frame_count, m.animation->source.c_str(), clips.c_str()));
 }
 
 struct Card {

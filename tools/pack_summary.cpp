@@ -70,9 +70,16 @@ std::string packSummary(const fs::path& dir, const Pack& pack) {
                        pack.cube->resolution, pack.cube->resolution, pack.cube->layer_count, pack.cube->centre.x,
                        pack.cube->centre.y, pack.cube->centre.z, humanBytes(representationDiskBytes(dir, "cube")).c_str(),
                        humanBytes(packGpuBytes(pack, true)).c_str()));
-  if (const std::optional<Animation>& a = m.animation)
-    row("animation", format("%d frames at %g fps (%s)", a->frame_count, a->frames_per_second, a->source.c_str()));
-  else
+  if (const std::optional<Animation>& a = m.animation) {
+    row("animation", format("%d frames in %zu clip%s (%s)", a->frame_count, a->clips.size(),
+                            a->clips.size() == 1 ? "" : "s", a->source.c_str()));
+    // A clip's share of the GPU bytes is its share of the atlas's frames (every tile the same size).
+    const uint64_t gpu = (has_planar ? packGpuBytes(pack, false) : 0) + (has_cube ? packGpuBytes(pack, true) : 0);
+    for (const ClipEntry& c : a->clips)
+      row("  clip", format("%-16s frames %d..%d, %g fps, %.3g s, %s; %s on the GPU", c.name.c_str(), c.first_frame,
+                           c.first_frame + c.frame_count - 1, c.frames_per_second, c.duration_s(),
+                           c.loop ? "loops" : "once", humanBytes(gpu * uint64_t(c.frame_count) / uint64_t(a->frame_count)).c_str()));
+  } else
     row("animation", "none");
   const uint64_t pack_bytes = packDiskBytes(dir);
   std::string source = m.source_mesh + ": ";

@@ -1,4 +1,5 @@
-// Animation atlases (core/pack.h TileGrid), shared by the shader and the C++ side.
+// Animation atlases (core/pack.h TileGrid) and an instance's pose in one, shared by the shader and
+// the C++ side.
 //
 // Frame f lies in tile (f % columns, f / columns) of a square atlas of columns x columns tiles,
 // each tile_resolution texels plus `gutter` replicated edge texels on every side, so the atlas is
@@ -28,38 +29,22 @@ BC_INLINE vec2 animationAtlasUv(int frame, vec2 tile_uv, int columns, float tile
   return vec2(t.z, t.w) + clamp(tile_uv, vec2(0.0f), vec2(1.0f)) * vec2(t.x, t.y);
 }
 
-// a mod n in [0, n) for any sign of a (GLSL leaves % of negative operands undefined).
-// Exact for every int: only non-negative operands reach %, and -(a + 1) cannot overflow.
-BC_INLINE int positiveMod(int a, int n) {
-  if (a >= 0) return a % n;
-  return n - 1 - (-(a + 1)) % n;
+// InstanceData::pose.z counts b's share in these units (a uint, so the CPU's weight reaches the
+// shader exactly; 16 bits are finer than any dither pattern shows).
+BC_CONST uint kPoseWeightOne = 65536u;
+
+// A threshold in [0, 1) per pixel, fixed in screen space (interleaved gradient noise, Jimenez
+// 2014): neighbouring pixels take well-spread values, so a share w of the pixels shows frame b in
+// a fine even pattern, and a pixel keeps its choice while the weight holds still.
+BC_INLINE float poseDither(vec2 pixel) {
+  return fract(52.9829189f * fract(dot(floor(pixel), vec2(0.06711056f, 0.00583715f))));
 }
 
-// Whole seconds W = high * 2^24 + low modulo n (n >= 1), exactly: the frame uniforms carry W in
-// two floats (FrameUniforms::time), because one float holds whole numbers exactly only up to 2^24
-// (194 days), and wrapping W there would jump the animation unless 2^24 were a multiple of n.
-// Requires n <= 65536 (what the pack format allows), so the product fits 32 bits unsigned.
-BC_INLINE int wholeSecondsModulo(int high, int low, int n) {
-  uint h = uint(positiveMod(high, n));
-  uint r = uint(16777216 % n);
-  return int((h * r + uint(positiveMod(low, n))) % uint(n));
-}
-
-// The frame shown at global time T = time_whole_s + time_fraction_s (whole seconds as an int >= 0,
-// fraction in [0,1)) plus a per-instance phase in seconds, playing frames_per_second (a whole
-// number) frames a second, looping over frame_count frames: floor((T + phase) * fps) mod count.
-//
-// Why split time: a float time of 10^6 s resolves only 1/16 s, so float(T) * fps drifts frames
-// after hours. Here the whole seconds are reduced modulo the frame count in exact integer
-// arithmetic before anything is scaled ((s mod n) * fps mod n), and only the fraction plus the
-// phase (both small) go through floating point, so the error does not grow with T.
-// Requires frame_count * frames_per_second < 2^31 and |phase_s| * fps < 2^23.
-BC_INLINE int animationFrame(int time_whole_s, float time_fraction_s, float phase_s, int frame_count,
-                             int frames_per_second) {
-  int n = max(frame_count, 1);
-  int whole_frames = positiveMod(positiveMod(time_whole_s, n) * frames_per_second, n);
-  int fraction_frames = int(floor((time_fraction_s + phase_s) * float(frames_per_second)));
-  return positiveMod(whole_frames + positiveMod(fraction_frames, n), n);
+// The atlas frame a pixel shows of an instance's pose (InstanceData::pose): b where the pixel's
+// dither falls below b's share, else a. The CPU picks the two frames and the share (between
+// neighbouring frames of a clip, or between two clips during a fade: core/clip_playback.h).
+BC_INLINE int animationPoseFrame(uvec4 pose, vec2 pixel) {
+  return poseDither(pixel) * float(kPoseWeightOne) < float(pose.z) ? int(pose.y) : int(pose.x);
 }
 
 BC_END

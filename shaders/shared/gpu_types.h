@@ -7,11 +7,14 @@
 
 BC_BEGIN
 
-// One impostor (or one polygon-mesh instance): 48 bytes.
+// One impostor (or one polygon-mesh instance): 64 bytes.
 struct InstanceData {
-  vec4 position_phase;  // xyz world position (units); w animation phase (s)
+  vec4 position_phase;  // xyz world position (units); w the time offset (s) of its animation clip, read by
+                        // the CPU alone (core/clip_playback.h), which resolves it into `pose`
   vec4 rotation;        // unit quaternion (x, y, z, w), model to world
   vec4 scale_pack;      // xyz non-uniform scale; w pack index (small integer, exact in float)
+  uvec4 pose;           // an animated pack's frames (shared/animation.h, animationPoseFrame): x frame a,
+                        // y frame b, z b's share of the pixels in 1/kPoseWeightOne; w 0. Zero: frame 0.
 };
 
 // Per frame, std140: 352 bytes.
@@ -41,7 +44,7 @@ struct PackConstants {
   vec4 box_size;     // xyz box extent (model units); w its centre y
   vec4 albedo;       // rgb tint multiplied with the baked albedo; a unused
   ivec4 layer_info;  // x planar bake axis (0..2), y layers per texel, z frame count (1 = still)
-  vec4 cube_centre;  // xyz cube centre in box coordinates; w frames per second (whole number)
+  vec4 cube_centre;  // xyz cube centre in box coordinates; w unused
   vec4 cube_scale;   // xyz box size / bounding radius (box coordinates to cube space); w its centre z
   vec4 tiles;        // animation atlas: x columns, y tile resolution (texels), z gutter (texels); w its radius
 };

@@ -17,52 +17,6 @@
 namespace boxcast {
 namespace {
 
-int exactFrame(long double t, long double phase, int n, int fps) {
-  const long long frames = static_cast<long long>(std::floor((t + phase) * fps));
-  return static_cast<int>(((frames % n) + n) % n);
-}
-
-TEST(AnimationFrame, DoesNotDriftAfterDaysAndMonths) {
-  for (const long double t0 : {0.0L, 1e6L, 3600.0L * 24 * 30}) {
-    for (int k = 0; k < 500; ++k) {
-      const long double t = t0 + k * 0.0173L;
-      const int whole = static_cast<int>(std::floor(t));
-      const float fraction = static_cast<float>(t - whole);
-      for (float phase : {0.0f, 0.37f, 2.5f, -1.25f}) {
-        const int got = shader::animationFrame(whole, fraction, phase, 12, 24);
-        const int want = exactFrame(t, phase, 12, 24);
-        // Within one float ulp of a frame boundary either neighbour is fine; elsewhere exact.
-        const long double x = (t + phase) * 24;
-        if (std::abs(x - std::round(x)) > 1e-3L) {
-          EXPECT_EQ(got, want) << "t=" << static_cast<double>(t);
-        }
-        EXPECT_GE(got, 0);
-        EXPECT_LT(got, 12);
-      }
-    }
-  }
-}
-
-// Time as the renderer hands it to the shader (makeFrameUniforms, then wholeSecondsModulo as in
-// impostor.frag): past 2^24 s, where one float stops holding whole seconds, and far beyond it,
-// the frame is still exactly floor(T * fps) mod n, for loops that do not divide 2^24.
-TEST(AnimationFrame, TimeDoesNotWrapAtTwoToTheTwentyFourSeconds) {
-  constexpr long double kWrap = 16777216.0L;
-  for (const long double t0 : {kWrap - 3.0L, kWrap, 3.0L * kWrap + 17.0L, 1e12L})
-    for (int k = 0; k < 200; ++k) {
-      const long double t = double(t0 + k * 0.0173L);  // the time a caller holds, a double
-      const shader::FrameUniforms u = makeFrameUniforms(Camera{}, Light{}, 64, 64, double(t));
-      for (const auto& [n, fps] : {std::pair{7, 24}, {12, 30}, {100, 29}, {65536, 1}}) {
-        const int seconds = shader::wholeSecondsModulo(int(u.time.z), int(u.time.x), n);
-        const int got = shader::animationFrame(seconds, u.time.y, 0.0f, n, fps);
-        const long double x = t * fps;
-        if (std::abs(x - std::round(x)) > 1e-3L) {
-          EXPECT_EQ(got, exactFrame(t, 0.0L, n, fps)) << "t=" << double(t) << " n=" << n;
-        }
-      }
-    }
-}
-
 TEST(AnimationAtlas, TileUvsMapInsideTheirTileAndGuttersReplicateEdges) {
   const TileGrid grid = tileGridFor(5, 8, 4);
   EXPECT_EQ(grid.columns, 3);

@@ -421,7 +421,8 @@ TEST_F(BakeCli, RepresentationsDeformationsAndSequences) {
   const Pack swim = readPack(dir_ / "swim.pack");
   ASSERT_TRUE(swim.manifest.animation);
   EXPECT_EQ(swim.manifest.animation->frame_count, 4);
-  EXPECT_EQ(swim.manifest.animation->frames_per_second, 12.0f);
+  ASSERT_EQ(swim.manifest.animation->clips.size(), 1u);
+  EXPECT_EQ(swim.manifest.animation->clips[0].frames_per_second, 12.0);
   EXPECT_EQ(swim.manifest.animation->source, "deform swim");
   EXPECT_EQ(swim.manifest.animation->planar_tiles.tile_resolution, 16);
   EXPECT_GT(swim.manifest.animation->planar_tiles.gutter, 0);

@@ -128,6 +128,10 @@ TEST_F(PackV2, AnimationAtlasesRoundTrip) {
   const Animation& a = *read.manifest.animation;
   EXPECT_EQ(a.frame_count, 3);
   EXPECT_EQ(a.source, "deform wobble");
+  ASSERT_EQ(a.clips.size(), 1u);
+  EXPECT_EQ(a.clips[0].name, "wobble");
+  EXPECT_EQ(a.clips[0].frame_count, 3);
+  EXPECT_TRUE(a.clips[0].loop);
   EXPECT_EQ(a.planar_tiles.columns, baked.manifest.animation->planar_tiles.columns);
   EXPECT_EQ(a.planar_tiles.gutter, baked.manifest.animation->planar_tiles.gutter);
   EXPECT_EQ(a.cube_tiles.tile_resolution, 8);
@@ -272,11 +276,33 @@ TEST_F(PackV2, AnimationTilesMustMatchTheAtlas) {
   } cases[] = {
       {"planar.tiles.columns", [](json& j) { j["planar"]["tiles"].erase("columns"); }},
       {"planar.tiles", [](json& j) { j["planar"]["tiles"]["gutter"] = j["planar"]["tiles"]["gutter"].get<int>() + 1; }},
-      {"planar.tiles", [](json& j) { j["animation"]["frame_count"] = 99; }},
-      {"cube.tiles", [](json& j) { j.erase("planar"), j["animation"]["frame_count"] = 99; }},
-      {"animation.frames_per_second", [](json& j) { j["animation"]["frames_per_second"] = 0; }},
-      // The shader plays whole frames a second: 12.5 would be played as 12.
-      {"animation.frames_per_second", [](json& j) { j["animation"]["frames_per_second"] = 12.5; }},
+      // More frames than tiles, the clip table agreeing with the frame count.
+      {"planar.tiles", [](json& j) { j["animation"]["frame_count"] = 99, j["animation"]["clips"][0]["frame_count"] = 99; }},
+      {"cube.tiles",
+       [](json& j) { j.erase("planar"), j["animation"]["frame_count"] = 99, j["animation"]["clips"][0]["frame_count"] = 99; }},
+      // A clip table that disagrees with the atlas, or with itself.
+      {"animation.clips", [](json& j) { j["animation"]["frame_count"] = 4; }},  // a frame no clip holds
+      {"animation.clips", [](json& j) { j["animation"]["clips"] = json::array(); }},
+      {"animation.clips[0].frame_count", [](json& j) { j["animation"]["clips"][0]["frame_count"] = 4; }},
+      {"animation.clips[0].first_frame", [](json& j) { j["animation"]["clips"][0]["first_frame"] = 1; }},
+      {"animation.clips[0].frames_per_second", [](json& j) { j["animation"]["clips"][0]["frames_per_second"] = 0; }},
+      {"animation.clips[0].frames_per_second", [](json& j) { j["animation"]["clips"][0]["frames_per_second"] = "24"; }},
+      {"animation.clips[0].loop", [](json& j) { j["animation"]["clips"][0].erase("loop"); }},
+      {"animation.clips[0].name", [](json& j) { j["animation"]["clips"][0]["name"] = ""; }},
+      {"animation.clips[1].name",
+       [](json& j) {
+         json second = j["animation"]["clips"][0];
+         j["animation"]["clips"][0]["frame_count"] = 1;
+         second["first_frame"] = 1, second["frame_count"] = 2;
+         j["animation"]["clips"].push_back(second);  // the same name twice
+       }},
+      {"animation.clips[1].first_frame",
+       [](json& j) {
+         json second = j["animation"]["clips"][0];
+         j["animation"]["clips"][0]["frame_count"] = 2;
+         second["name"] = "other", second["first_frame"] = 1, second["frame_count"] = 1;
+         j["animation"]["clips"].push_back(second);  // overlaps the first
+       }},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.field);

@@ -177,50 +177,5 @@ TEST(AnimationHardCases, BilinearReadsAtTileEdgesNeverReachANeighbourFrame) {
   }
 }
 
-TEST(AnimationHardCases, FrameAtAMillionSecondsAndBeyondIsExact) {
-  // Reference in exact arithmetic: floor((W + F + P) * fps) mod n. The fractions chosen are binary
-  // (exact in float), so the only error the function could make is losing the whole seconds, which
-  // a float time would (10^6 s resolves only 1/16 s in float).
-  const int wholes[] = {0, 1, 59, 86399, 1000000, 1000001, 16777217, 2147483647};
-  const float fractions[] = {0.0f, 0.25f, 0.5f, 0.96875f};
-  const float phases[] = {0.0f, 0.5f, -0.75f, 3.125f, -1000.5f};
-  const int counts[] = {1, 7, 24, 64, 1000};
-  const int rates[] = {1, 24, 30, 60};
-  int checked = 0;
-  for (const int w : wholes)
-    for (const float f : fractions)
-      for (const float p : phases)
-        for (const int n : counts)
-          for (const int fps : rates) {
-            const long double frames = std::floor((static_cast<long double>(w) + f + p) * fps);
-            long long expected = static_cast<long long>(std::fmod(frames, static_cast<long double>(n)));
-            if (expected < 0) expected += n;
-            const int got = sh::animationFrame(w, f, p, n, fps);
-            ASSERT_EQ(got, expected) << "T = " << w << " + " << f << ", phase " << p << ", " << n << " frames at " << fps;
-            ++checked;
-          }
-  EXPECT_EQ(checked, 8 * 4 * 5 * 5 * 4);
-  // Consecutive frames across 10^6 s: one frame every 1/fps, wrapping at n.
-  int previous = sh::animationFrame(999999, 0.96875f, 0.0f, 24, 32);
-  for (int k = 1; k <= 64; ++k) {
-    const int whole = 1000000 + (k - 1) / 32;
-    const float fraction = float((k - 1) % 32) / 32.0f;
-    const int frame = sh::animationFrame(whole, fraction, 0.0f, 24, 32);
-    EXPECT_EQ(frame, (previous + 1) % 24) << k;
-    previous = frame;
-  }
-  EXPECT_EQ(sh::positiveMod(-1, 24), 23);
-  EXPECT_EQ(sh::positiveMod(-24, 24), 0);
-  EXPECT_EQ(sh::positiveMod(16777215, 7), 16777215 % 7);
-}
-
-// Whole seconds up to 2^31 - 1 (68 years): a float quotient would be off by up to 64 / n there
-// (found here in an earlier positiveMod, which returned -90 for (2^31 - 1) mod 7).
-TEST(AnimationHardCases, PositiveModOfWholeSecondsUpTo2To31) {
-  EXPECT_EQ(sh::positiveMod(2147483647, 7), 2147483647 % 7);
-  EXPECT_EQ(sh::positiveMod(2147483647, 3), 2147483647 % 3);
-  EXPECT_EQ(sh::animationFrame(2147483647, 0.0f, 0.0f, 1, 24), 0);
-}
-
 }  // namespace
 }  // namespace boxcast
