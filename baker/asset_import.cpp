@@ -460,12 +460,13 @@ TriangleMesh flattenAssetScene(const fs::path& path, const aiScene& scene, bool 
 TriangleMesh importAsset(const fs::path& path, bool strict) {
   TriangleMesh mesh;
   unsigned clips = 0;
+  // assimp reads one frame of a Quake MD2 (the first); its frames are the rig import's clips.
+  // Checked here first: md2_frames.h says why.
+  if (lowerExtension(path) == ".md2") clips = unsigned(md2Animations(readMd2(path).frame_names).size());
   readAssetScene(path, strict, [&](const aiScene& scene) {
     mesh = flattenAssetScene(path, scene, strict, MeshSpace::world);
-    clips = scene.mNumAnimations;
+    clips += scene.mNumAnimations;
   });
-  // assimp reads one frame of a Quake MD2 (the first): its frames are clips of the rig import's.
-  if (lowerExtension(path) == ".md2") clips = unsigned(md2Animations(readMd2(path).frame_names).size());
   if (clips > 0)
     warnAboutMesh("boxcast: WARNING: " + path.string() + ": " + std::to_string(clips) +
                   " animation clip(s) not baked: the pack holds the scene at rest");

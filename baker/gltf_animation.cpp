@@ -106,8 +106,12 @@ void readSampler(const GltfDocument& doc, const json& sampler, const std::string
   }
   std::vector<float> values =
       doc.readFloats(memberOrNull(sampler, "output"), field + ".output", rule);
-  const size_t per_key =
-      channel.width * (channel.interpolation == Interpolation::kCubicSpline ? 3 : 1);
+  const size_t parts = channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
+  // A weights channel is as wide as its node has morph targets, which only the scene knows
+  // (bindGltfAnimations checks it): here, as wide as its values make it.
+  if (channel.path == ChannelPath::kWeights)
+    channel.width = uint32_t(values.size() / (times.size() * parts));
+  const size_t per_key = channel.width * parts;
   if (values.size() != times.size() * per_key)
     doc.fail(
         field + ".output",
@@ -153,19 +157,17 @@ std::vector<std::vector<const aiNode*>> matchGltfNodes(const GltfDocument& doc,
   return out;
 }
 
-std::vector<Clip> readGltfClips(const GltfDocument& doc,
-                                const std::vector<int>& rig_node_of_gltf_node,
-                                const std::vector<RigNode>& rig_nodes) {
+std::vector<GltfAnimation> readGltfAnimations(const GltfDocument& doc) {
   const json& animations = gltfArray(doc, doc.json(), "animations", "animations");
   const size_t node_count = gltfArray(doc, doc.json(), "nodes", "nodes").size();
-  std::vector<Clip> clips;
+  std::vector<GltfAnimation> out;
   for (size_t a = 0; a < animations.size(); ++a) {
     const std::string here = indexed("animations", a);
     const json& animation = animations[a];
     if (!animation.is_object()) doc.fail(here, "not an object");
-    Clip& clip = clips.emplace_back();
+    GltfAnimation& read = out.emplace_back();
     const json& name = memberOrNull(animation, "name");
-    if (name.is_string()) clip.name = name.get<std::string>();
+    if (name.is_string()) read.name = name.get<std::string>();
     const json& samplers = gltfArray(doc, animation, "samplers", here + ".samplers");
     const json& channels = gltfArray(doc, animation, "channels", here + ".channels");
     std::set<std::pair<size_t, ChannelPath>> targets;
@@ -180,41 +182,50 @@ std::vector<Clip> readGltfClips(const GltfDocument& doc,
       // Without a node, a channel targets what an extension names (KHR_animation_pointer): not
       // a node's transform, nothing for a rig.
       if (!target.contains("node")) continue;
-      const size_t g = gltfIndex(doc, target["node"], node_count, field + ".target.node", "node");
-      const ChannelPath path = pathNamed(doc, memberOrNull(target, "path"), field + ".target.path");
-      const int rig_node = rig_node_of_gltf_node[g];
-      if (rig_node == kNoRigNode)
-        doc.fail(field + ".target.node",
-                 "node " + std::to_string(g) + " is not in the scene assimp imports");
-      if (rig_node == kAmbiguousRigNode)
-        doc.fail(field + ".target.node",
-                 "node " + std::to_string(g) +
-                     " is the child of more than one node (glTF forbids it): which is animated?");
-      if (!targets.insert({g, path}).second)
+      GltfChannel& made = read.channels.emplace_back();
+      made.field = field;
+      made.node = gltfIndex(doc, target["node"], node_count, field + ".target.node", "node");
+      made.channel.path = pathNamed(doc, memberOrNull(target, "path"), field + ".target.path");
+      if (!targets.insert({made.node, made.channel.path}).second)
         doc.fail(field + ".target",
-                 "node " + std::to_string(g) + "'s " +
+                 "node " + std::to_string(made.node) + "'s " +
                      memberOrNull(target, "path").get<std::string>() +
                      " is the target of an earlier channel of this animation too");
-      Channel out;
-      out.node = uint32_t(rig_node);
-      out.path = path;
-      switch (path) {
-        case ChannelPath::kTranslation:
-        case ChannelPath::kScale:
-          out.width = 3;
-          break;
-        case ChannelPath::kRotation:
-          out.width = 4;
-          break;
-        case ChannelPath::kWeights:
-          out.width = rig_nodes[size_t(rig_node)].morph_target_count;
-          if (out.width == 0)
-            doc.fail(field + ".target",
-                     "weights of node " + std::to_string(g) + ", which has no morph targets");
-          break;
+      made.channel.width = made.channel.path == ChannelPath::kRotation ? 4 : 3;
+      readSampler(doc, samplers[s], here + ".samplers[" + std::to_string(s) + "]", made.channel);
+    }
+  }
+  return out;
+}
+
+std::vector<Clip> bindGltfAnimations(const GltfDocument& doc, std::vector<GltfAnimation> animations,
+                                     const std::vector<int>& rig_node_of_gltf_node,
+                                     const std::vector<RigNode>& rig_nodes) {
+  std::vector<Clip> clips;
+  for (GltfAnimation& animation : animations) {
+    Clip& clip = clips.emplace_back();
+    clip.name = animation.name;
+    for (GltfChannel& read : animation.channels) {
+      const std::string g = std::to_string(read.node);
+      const int rig_node =
+          read.node < rig_node_of_gltf_node.size() ? rig_node_of_gltf_node[read.node] : kNoRigNode;
+      if (rig_node == kNoRigNode)
+        doc.fail(read.field + ".target.node", "node " + g + " is not in the scene assimp imports");
+      if (rig_node == kAmbiguousRigNode)
+        doc.fail(read.field + ".target.node",
+                 "node " + g +
+                     " is the child of more than one node (glTF forbids it): which is animated?");
+      if (read.channel.path == ChannelPath::kWeights) {
+        const uint32_t targets = rig_nodes[size_t(rig_node)].morph_target_count;
+        if (targets == 0)
+          doc.fail(read.field + ".target", "weights of node " + g + ", which has no morph targets");
+        if (read.channel.width != targets)
+          doc.fail(read.field + ".target", std::to_string(read.channel.width) +
+                                               " weights a key for node " + g + "'s " +
+                                               std::to_string(targets) + " morph targets");
       }
-      readSampler(doc, samplers[s], here + ".samplers[" + std::to_string(s) + "]", out);
-      clip.channels.push_back(std::move(out));
+      read.channel.node = uint32_t(rig_node);
+      clip.channels.push_back(std::move(read.channel));
     }
   }
   return clips;

@@ -28,20 +28,37 @@ std::string assimpGltfNodeName(const GltfDocument& doc, size_t node);
 std::vector<std::vector<const aiNode*>> matchGltfNodes(const GltfDocument& doc,
                                                        const aiScene& scene);
 
-// What the clips need of the rig being built: the rig node of each glTF node (kNoRigNode: outside
-// the scene, kAmbiguous: reached twice), and each rig node's morph target count.
+// One animation of the file, read before assimp sees the file: its channels with the glTF nodes
+// they target.
+struct GltfChannel {
+  size_t node = 0;    // the glTF node
+  std::string field;  // "animations[0].channels[2]", for errors found once the scene is known
+  Channel channel;    // times in seconds as the file has them (not yet shifted to start at 0)
+};
+
+struct GltfAnimation {
+  std::string name;  // empty where it has none
+  std::vector<GltfChannel> channels;
+};
+
+// Every entry of animations[], in order, a channel per (node, path) with its sampler's times,
+// values and interpolation. InputError naming the file and the field for any malformed sampler or
+// channel: an accessor out of range or of the wrong type, times not increasing, an output count
+// that does not match, a path glTF does not define, a target used twice in one animation. Read
+// before assimp, which refuses some of these itself without naming the field, and trusts others.
+std::vector<GltfAnimation> readGltfAnimations(const GltfDocument& doc);
+
+// The rig node of each glTF node for bindGltfAnimations: kNoRigNode outside the scene assimp
+// imported, kAmbiguousRigNode for a node reached twice.
 inline constexpr int kNoRigNode = -1;
 inline constexpr int kAmbiguousRigNode = -2;
 
-// Every entry of animations[], in order: a channel per (node, path) with the sampler's times,
-// values and interpolation as the file has them (times in seconds, not yet shifted to start at 0),
-// named by its "name" (empty where it has none). InputError naming the file and the field for any
-// malformed sampler or channel: an accessor out of range or of the wrong type, times not
-// increasing, an output count that does not match, a path glTF does not define, a weights channel
-// on a node without morph targets, a target used twice in one animation.
-std::vector<Clip> readGltfClips(const GltfDocument& doc,
-                                const std::vector<int>& rig_node_of_gltf_node,
-                                const std::vector<RigNode>& rig_nodes);
+// The animations as clips of the rig whose nodes are `rig_nodes`: InputError naming the field for
+// a channel on a node outside the scene or reached twice, and for weights on a node without as many
+// morph targets.
+std::vector<Clip> bindGltfAnimations(const GltfDocument& doc, std::vector<GltfAnimation> animations,
+                                     const std::vector<int>& rig_node_of_gltf_node,
+                                     const std::vector<RigNode>& rig_nodes);
 
 // A glTF node's morph weights before any animation: its own "weights", else its mesh's, else none
 // (the caller pads with zeros).

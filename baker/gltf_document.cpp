@@ -254,7 +254,8 @@ std::span<const uint8_t> GltfDocument::bufferView(const Json& reference,
                                                   const std::string& field) const {
   const Json& views = gltfArray(*this, json_, "bufferViews", "bufferViews");
   const size_t index = gltfIndex(*this, reference, views.size(), field, "bufferView");
-  const std::string name = "bufferViews[" + std::to_string(index) + "]";
+  // The path that led here, then the view's own name: the error says both where and what.
+  const std::string name = field + " = bufferViews[" + std::to_string(index) + "]";
   const Json& view = views[index];
   if (!view.is_object()) fail(name, "not an object");
   const Json& buffers = gltfArray(*this, json_, "buffers", "buffers");

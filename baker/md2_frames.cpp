@@ -39,8 +39,12 @@ float f32(const std::vector<uint8_t>& bytes, size_t at) {
   return value;
 }
 
+constexpr size_t kSkinBytes = 64;
+constexpr size_t kTexCoordBytes = 4;
+
 struct Header {
-  uint32_t frame_bytes, vertices, triangles, frames, triangles_at, frames_at;
+  uint32_t frame_bytes, skins, vertices, texcoords, triangles, frames;
+  uint32_t skins_at, texcoords_at, triangles_at, frames_at;
 };
 
 Header checkedHeader(const fs::path& path, const std::vector<uint8_t>& bytes) {
@@ -50,10 +54,11 @@ Header checkedHeader(const fs::path& path, const std::vector<uint8_t>& bytes) {
     throw InputError(path, "not an MD2 file (no IDP2 magic)");
   if (u32(bytes, 4) != 8)
     throw InputError(path, "MD2 version " + std::to_string(u32(bytes, 4)) + " (boxcast reads 8)");
-  // Field offsets in the header: 16 frame size, 24 vertex count, 32 triangle count, 40 frame count,
-  // 52 triangles' offset, 56 frames' offset.
-  const Header h{u32(bytes, 16), u32(bytes, 24), u32(bytes, 32),
-                 u32(bytes, 40), u32(bytes, 52), u32(bytes, 56)};
+  // The header after its magic and version: skin width and height, then frame size, the counts
+  // of skins, vertices, texture coordinates, triangles, GL commands and frames, then the offsets
+  // of skins, texture coordinates, triangles, frames, GL commands and the end.
+  const Header h{u32(bytes, 16), u32(bytes, 20), u32(bytes, 24), u32(bytes, 28), u32(bytes, 32),
+                 u32(bytes, 40), u32(bytes, 44), u32(bytes, 48), u32(bytes, 52), u32(bytes, 56)};
   auto field = [&](const char* name, uint64_t value) {
     return std::string(name) + " " + std::to_string(value);
   };
@@ -63,16 +68,24 @@ Header checkedHeader(const fs::path& path, const std::vector<uint8_t>& bytes) {
   if (h.frame_bytes < kFrameHeaderBytes + 4 * uint64_t(h.vertices))
     throw InputError(path, "MD2 header: " + field("framesize", h.frame_bytes) +
                                " is too small for " + field("num_vertices", h.vertices));
-  const uint64_t size = bytes.size();
-  if (h.triangles_at + kTriangleBytes * uint64_t(h.triangles) > size)
-    throw InputError(path, "MD2 header: " + field("ofs_tris", h.triangles_at) + " with " +
-                               field("num_tris", h.triangles) + " runs past the end of the file (" +
-                               std::to_string(size) + " bytes)");
-  if (h.frames_at + uint64_t(h.frame_bytes) * h.frames > size)
-    throw InputError(
-        path, "MD2 header: " + field("ofs_frames", h.frames_at) + " with " +
-                  field("num_frames", h.frames) + " of " + field("framesize", h.frame_bytes) +
-                  " runs past the end of the file (" + std::to_string(size) + " bytes)");
+  // Every table the header points at lies inside the file (assimp reads the skins' and texture
+  // coordinates' too).
+  auto inside = [&](const char* offset_name, uint64_t offset, const char* count_name,
+                    uint64_t count, uint64_t bytes_each) {
+    if (offset + count * bytes_each > bytes.size())
+      throw InputError(path, "MD2 header: " + field(offset_name, offset) + " with " +
+                                 field(count_name, count) + " of " + std::to_string(bytes_each) +
+                                 " bytes runs past the end of the file (" +
+                                 std::to_string(bytes.size()) + " bytes)");
+  };
+  inside("ofs_skins", h.skins_at, "num_skins", h.skins, kSkinBytes);
+  inside("ofs_st", h.texcoords_at, "num_st", h.texcoords, kTexCoordBytes);
+  inside("ofs_tris", h.triangles_at, "num_tris", h.triangles, kTriangleBytes);
+  inside("ofs_frames", h.frames_at, "num_frames", h.frames, h.frame_bytes);
+  if (u32(bytes, 64) > bytes.size())
+    throw InputError(path, "MD2 header: " + field("ofs_end", u32(bytes, 64)) +
+                               " is past the end of the file (" + std::to_string(bytes.size()) +
+                               " bytes)");
   if (uint64_t(h.frames) * h.triangles * 3 > kMaxKeyedPositions)
     throw InputError(path, "MD2 header: " + field("num_frames", h.frames) + " of " +
                                field("num_tris", h.triangles) + " is more than boxcast keys");
@@ -90,10 +103,14 @@ Md2Model readMd2(const fs::path& path) {
   std::vector<uint16_t> corners(3 * size_t(h.triangles));
   for (uint32_t t = 0; t < h.triangles; ++t)
     for (int k = 0; k < 3; ++k) {
-      const uint16_t v = u16(bytes, h.triangles_at + kTriangleBytes * t + 2 * k);
+      const size_t at = h.triangles_at + kTriangleBytes * t;
+      const uint16_t v = u16(bytes, at + 2 * k), st = u16(bytes, at + 6 + 2 * k);
       if (v >= h.vertices)
         throw InputError(path, "MD2 triangle " + std::to_string(t) + " names vertex " +
                                    std::to_string(v) + " of " + std::to_string(h.vertices));
+      if (h.texcoords > 0 && st >= h.texcoords)
+        throw InputError(path, "MD2 triangle " + std::to_string(t) + " names texture coordinate " +
+                                   std::to_string(st) + " of " + std::to_string(h.texcoords));
       corners[3 * t + k] = v;
     }
   Md2Model model;

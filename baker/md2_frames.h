@@ -27,7 +27,10 @@ struct Md2Model {
 };
 
 // Reads `path`, every count and offset of its header checked against the file (InputError naming
-// the file and the field), and every triangle's vertices against the vertex count.
+// the file and the field), and every triangle's vertices and texture coordinates against their
+// counts. assimp's MD2 reader checks its tables with 32-bit sums that a hostile header can wrap
+// around, and clamps a bad index with a log line nobody sees, so both imports call this before
+// they hand an MD2 to assimp.
 Md2Model readMd2(const std::filesystem::path& path);
 
 // A run of frames whose names differ only in their trailing digits ("run1" .. "run6"): what Quake

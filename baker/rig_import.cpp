@@ -75,6 +75,14 @@ bool isGltf(const fs::path& path) {
   return ext == ".gltf" || ext == ".glb";
 }
 
+// What boxcast reads of a file itself, before assimp reads it: assimp's readers trust what the
+// checks here refuse (md2_frames.h, gltf_animation.h).
+struct ReadBeforeAssimp {
+  std::optional<GltfDocument> gltf;
+  std::vector<GltfAnimation> gltf_animations;
+  std::optional<Md2Model> md2;
+};
+
 class RigBuilder {
  public:
   RigBuilder(const fs::path& path, const aiScene& scene, bool strict, Rig& rig)
@@ -84,13 +92,13 @@ class RigBuilder {
     addNode(*scene.mRootNode, -1);
   }
 
-  void build() {
+  void build(ReadBeforeAssimp first) {
     influences();
     morphTargets();
-    if (isGltf(path_)) {
-      gltfClips();
-    } else if (lowerExtension(path_) == ".md2") {
-      md2Clips();
+    if (first.gltf) {
+      gltfClips(*first.gltf, std::move(first.gltf_animations));
+    } else if (first.md2) {
+      md2Clips(std::move(*first.md2));
     } else {
       for (unsigned a = 0; a < scene_.mNumAnimations; ++a)
         if (scene_.mAnimations[a]) rig_.clips.push_back(assimpClip(*scene_.mAnimations[a], a));
@@ -228,10 +236,8 @@ class RigBuilder {
         throw InputError(path_, "morph target '" + m.name + "': default weight not finite");
   }
 
-  void gltfClips() {
-    const GltfDocument doc(path_);
-    const bool animated = doc.json().contains("animations");
-    if (!animated && rig_.morph_targets.empty()) return;
+  void gltfClips(const GltfDocument& doc, std::vector<GltfAnimation> animations) {
+    if (animations.empty() && rig_.morph_targets.empty()) return;
     const std::vector<std::vector<const aiNode*>> matched = matchGltfNodes(doc, scene_);
     std::vector<int> rig_node_of(matched.size(), kNoRigNode);
     std::vector<int> gltf_node_of(rig_.nodes.size(), -1);
@@ -249,11 +255,10 @@ class RigBuilder {
       const std::vector<float> weights = gltfDefaultWeights(doc, size_t(gltf_node_of[m.node]));
       m.default_weight = m.index < weights.size() ? weights[m.index] : 0.0f;
     }
-    if (animated) rig_.clips = readGltfClips(doc, rig_node_of, rig_.nodes);
+    rig_.clips = bindGltfAnimations(doc, std::move(animations), rig_node_of, rig_.nodes);
   }
 
-  void md2Clips() {
-    Md2Model model = readMd2(path_);
+  void md2Clips(Md2Model model) {
     // The rig's keys replace the bind mesh's positions vertex for vertex: the first frame, as this
     // reads it, must be assimp's mesh.
     const std::vector<glm::vec3>& bind = rig_.bind_mesh.positions;
@@ -396,9 +401,16 @@ void finishClips(const fs::path& path, std::vector<Clip>& clips) {
 
 Rig importRig(const fs::path& path, bool strict) {
   Rig rig;
+  ReadBeforeAssimp first;
+  if (isGltf(path)) {
+    first.gltf.emplace(path);
+    first.gltf_animations = readGltfAnimations(*first.gltf);
+  } else if (lowerExtension(path) == ".md2") {
+    first.md2 = readMd2(path);
+  }
   readAssetScene(path, strict, [&](const aiScene& scene) {
     RigBuilder builder(path, scene, strict, rig);
-    builder.build();
+    builder.build(std::move(first));
   });
   finishClips(path, rig.clips);
   return rig;
