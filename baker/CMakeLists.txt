@@ -1,7 +1,7 @@
 add_library(boxcast_baker STATIC
   mesh_loader.cpp asset_formats.cpp asset_import.cpp format_checks.cpp obj_check.cpp off_check.cpp ply_check.cpp stl_check.cpp
   obj_materials.cpp ray_scene.cpp layer_grid_bake.cpp planar_bake.cpp cube_bake.cpp
-  rig_import.cpp gltf_document.cpp gltf_animation.cpp md2_frames.cpp
+  rig_import.cpp gltf_document.cpp gltf_animation.cpp gltf_skin_check.cpp md2_frames.cpp
   deform.cpp mesh_sequence.cpp animation_atlas.cpp rig_frames.cpp bake_report.cpp bake_pack.cpp mesh_corpus.cpp winding_number.cpp)
 target_link_libraries(boxcast_baker
   PUBLIC boxcast_core

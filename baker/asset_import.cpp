@@ -18,6 +18,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <unistd.h>
@@ -25,6 +26,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "baker/format_checks.h"
+#include "baker/gltf_skin_check.h"
 #include "baker/md2_frames.h"
 #include "baker/mesh_loader.h"
 #include "baker/obj_materials.h"
@@ -112,6 +114,11 @@ void readScene(const fs::path& path, unsigned flags, ImportedScene& out) {
   if (out.scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
     throw InputError(path, "incomplete scene (assimp: " + assimpReason(first_error) + ")");
   if (!out.scene->mRootNode) throw InputError(path, "no scene nodes");
+}
+
+bool isGltfFile(const fs::path& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".gltf" || ext == ".glb";
 }
 
 glm::mat4 toGlm(const aiMatrix4x4& m) {
@@ -247,7 +254,7 @@ class SceneFlattener {
  public:
   SceneFlattener(const fs::path& path, const aiScene& scene, bool strict, glm::mat4 root, MeshSpace space,
                  std::vector<MeshPlacement>* placements)
-      : path_(path), scene_(scene), strict_(strict), gltf_(isGltf(path)), space_(space), placements_(placements) {
+      : path_(path), scene_(scene), strict_(strict), gltf_(isGltfFile(path)), space_(space), placements_(placements) {
     for (unsigned m = 0; m < scene.mNumMeshes; ++m)
       if (!scene.mMeshes[m]) throw InputError(path, "mesh " + std::to_string(m) + " is missing");
     walk(*scene.mRootNode, root, 0);
@@ -265,11 +272,6 @@ class SceneFlattener {
   }
 
  private:
-  static bool isGltf(const fs::path& path) {
-    const std::string ext = lowerExtension(path);
-    return ext == ".gltf" || ext == ".glb";
-  }
-
   void walk(const aiNode& node, const glm::mat4& parent, int depth) {
     if (depth > kMaxNodeDepth)
       throw InputError(path_, "node hierarchy deeper than " + std::to_string(kMaxNodeDepth) + " levels (a loop?)");
@@ -463,6 +465,15 @@ TriangleMesh importAsset(const fs::path& path, bool strict) {
   // assimp reads one frame of a Quake MD2 (the first); its frames are the rig import's clips.
   // Checked here first: md2_frames.h says why.
   if (lowerExtension(path) == ".md2") clips = unsigned(md2Animations(readMd2(path).frame_names).size());
+  // A glTF that assimp would crash on; a file that is not JSON at all is left to assimp to name.
+  if (isGltfFile(path)) {
+    std::optional<GltfDocument> doc;
+    try {
+      doc.emplace(path);
+    } catch (const InputError&) {
+    }
+    if (doc) checkGltfSkinsForAssimp(*doc);
+  }
   readAssetScene(path, strict, [&](const aiScene& scene) {
     mesh = flattenAssetScene(path, scene, strict, MeshSpace::world);
     clips += scene.mNumAnimations;

@@ -15,12 +15,6 @@ namespace {
 // Deeper than this, the walk refuses (a loop that assimp let through).
 constexpr int kMaxNodeDepth = 256;
 
-const json& memberOrNull(const json& object, const char* key) {
-  static const json null;
-  const auto found = object.find(key);
-  return found == object.end() ? null : *found;
-}
-
 std::string indexed(const char* array, size_t index) {
   return std::string(array) + "[" + std::to_string(index) + "]";
 }
@@ -69,7 +63,7 @@ ChannelPath pathNamed(const GltfDocument& doc, const json& value, const std::str
 
 Interpolation interpolationNamed(const GltfDocument& doc, const json& sampler,
                                  const std::string& field) {
-  const json& value = memberOrNull(sampler, "interpolation");
+  const json& value = gltfMember(sampler, "interpolation");
   if (value.is_null()) return Interpolation::kLinear;
   const std::string name = value.is_string() ? value.get<std::string>() : value.dump();
   if (name == "LINEAR") return Interpolation::kLinear;
@@ -84,8 +78,8 @@ void readSampler(const GltfDocument& doc, const json& sampler, const std::string
                  Channel& channel) {
   if (!sampler.is_object()) doc.fail(field, "not an object");
   channel.interpolation = interpolationNamed(doc, sampler, field + ".interpolation");
-  const std::vector<float> times =
-      doc.readFloats(memberOrNull(sampler, "input"), field + ".input", {"SCALAR", false});
+  const std::vector<float> times = doc.readFloats(gltfMember(sampler, "input"), field + ".input",
+                                                  {"SCALAR", Components::floats});
   for (size_t k = 1; k < times.size(); ++k)
     if (!(times[k] > times[k - 1]))
       doc.fail(field + ".input", "times not increasing (key " + std::to_string(k) + " at " +
@@ -95,17 +89,17 @@ void readSampler(const GltfDocument& doc, const json& sampler, const std::string
   switch (channel.path) {
     case ChannelPath::kTranslation:
     case ChannelPath::kScale:
-      rule = {"VEC3", false};
+      rule = {"VEC3", Components::floats};
       break;
     case ChannelPath::kRotation:
-      rule = {"VEC4", true};
+      rule = {"VEC4", Components::floats_or_normalized};
       break;
     case ChannelPath::kWeights:
-      rule = {"SCALAR", true};
+      rule = {"SCALAR", Components::floats_or_normalized};
       break;
   }
   std::vector<float> values =
-      doc.readFloats(memberOrNull(sampler, "output"), field + ".output", rule);
+      doc.readFloats(gltfMember(sampler, "output"), field + ".output", rule);
   const size_t parts = channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
   // A weights channel is as wide as its node has morph targets, which only the scene knows
   // (bindGltfAnimations checks it): here, as wide as its values make it.
@@ -127,7 +121,7 @@ void readSampler(const GltfDocument& doc, const json& sampler, const std::string
 std::string assimpGltfNodeName(const GltfDocument& doc, size_t node) {
   const json& nodes = gltfArray(doc, doc.json(), "nodes", "nodes");
   const json& name =
-      node < nodes.size() && nodes[node].is_object() ? memberOrNull(nodes[node], "name") : json();
+      node < nodes.size() && nodes[node].is_object() ? gltfMember(nodes[node], "name") : json();
   if (name.is_string() && !name.get<std::string>().empty()) return name.get<std::string>();
   return indexed("nodes", node);
 }
@@ -138,7 +132,7 @@ std::vector<std::vector<const aiNode*>> matchGltfNodes(const GltfDocument& doc,
   std::vector<std::vector<const aiNode*>> out(nodes.size());
   const json& scenes = gltfArray(doc, doc.json(), "scenes", "scenes");
   if (scenes.empty() || !scene.mRootNode) return out;
-  const json& chosen = memberOrNull(doc.json(), "scene");
+  const json& chosen = gltfMember(doc.json(), "scene");
   const size_t s = chosen.is_null() ? 0 : gltfIndex(doc, chosen, scenes.size(), "scene", "scene");
   const std::string field = indexed("scenes", s) + ".nodes";
   const json& roots =
@@ -166,7 +160,7 @@ std::vector<GltfAnimation> readGltfAnimations(const GltfDocument& doc) {
     const json& animation = animations[a];
     if (!animation.is_object()) doc.fail(here, "not an object");
     GltfAnimation& read = out.emplace_back();
-    const json& name = memberOrNull(animation, "name");
+    const json& name = gltfMember(animation, "name");
     if (name.is_string()) read.name = name.get<std::string>();
     const json& samplers = gltfArray(doc, animation, "samplers", here + ".samplers");
     const json& channels = gltfArray(doc, animation, "channels", here + ".channels");
@@ -175,9 +169,9 @@ std::vector<GltfAnimation> readGltfAnimations(const GltfDocument& doc) {
       const std::string field = here + ".channels[" + std::to_string(c) + "]";
       const json& channel = channels[c];
       if (!channel.is_object()) doc.fail(field, "not an object");
-      const size_t s = gltfIndex(doc, memberOrNull(channel, "sampler"), samplers.size(),
+      const size_t s = gltfIndex(doc, gltfMember(channel, "sampler"), samplers.size(),
                                  field + ".sampler", "sampler");
-      const json& target = memberOrNull(channel, "target");
+      const json& target = gltfMember(channel, "target");
       if (!target.is_object()) doc.fail(field + ".target", "missing or not an object");
       // Without a node, a channel targets what an extension names (KHR_animation_pointer): not
       // a node's transform, nothing for a rig.
@@ -185,11 +179,11 @@ std::vector<GltfAnimation> readGltfAnimations(const GltfDocument& doc) {
       GltfChannel& made = read.channels.emplace_back();
       made.field = field;
       made.node = gltfIndex(doc, target["node"], node_count, field + ".target.node", "node");
-      made.channel.path = pathNamed(doc, memberOrNull(target, "path"), field + ".target.path");
+      made.channel.path = pathNamed(doc, gltfMember(target, "path"), field + ".target.path");
       if (!targets.insert({made.node, made.channel.path}).second)
         doc.fail(field + ".target",
                  "node " + std::to_string(made.node) + "'s " +
-                     memberOrNull(target, "path").get<std::string>() +
+                     gltfMember(target, "path").get<std::string>() +
                      " is the target of an earlier channel of this animation too");
       made.channel.width = made.channel.path == ChannelPath::kRotation ? 4 : 3;
       readSampler(doc, samplers[s], here + ".samplers[" + std::to_string(s) + "]", made.channel);
@@ -244,7 +238,7 @@ std::vector<float> gltfDefaultWeights(const GltfDocument& doc, size_t node) {
   };
   const std::string here = indexed("nodes", node);
   if (nodes[node].contains("weights")) return numbers(nodes[node], here + ".weights");
-  const json& mesh = memberOrNull(nodes[node], "mesh");
+  const json& mesh = gltfMember(nodes[node], "mesh");
   const json& meshes = gltfArray(doc, doc.json(), "meshes", "meshes");
   if (mesh.is_null()) return {};
   const size_t m = gltfIndex(doc, mesh, meshes.size(), here + ".mesh", "mesh");

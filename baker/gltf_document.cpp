@@ -130,7 +130,14 @@ uint64_t unsignedMember(const GltfDocument& doc, const Json& object, const char*
   return found->get<uint64_t>();
 }
 
-float normalizedComponent(int type, const uint8_t* p) {
+// A component as a float: normalized integers by the spec's rule, or (`raw`) an index's value.
+float componentValue(int type, const uint8_t* p, bool raw) {
+  if (raw) {
+    if (type == kUnsignedByte) return float(p[0]);
+    uint16_t s;
+    std::memcpy(&s, p, 2);
+    return float(s);
+  }
   switch (type) {
     case kFloat: {
       float f;
@@ -194,6 +201,13 @@ GltfDocument::GltfDocument(const fs::path& path) : path_(path) {
   }
   json_ = Json::parse(text, nullptr, false);
   if (json_.is_discarded() || !json_.is_object()) throw InputError(path, "not a glTF JSON object");
+}
+
+const Json& gltfMember(const Json& object, const char* key) {
+  static const Json null;
+  if (!object.is_object()) return null;
+  const auto found = object.find(key);
+  return found == object.end() ? null : *found;
 }
 
 const Json& gltfArray(const GltfDocument& doc, const Json& object, const char* key,
@@ -280,17 +294,37 @@ const Json& GltfDocument::accessor(const Json& reference, const std::string& fie
   const Json& a = accessors[index];
   const std::string here = field + " (accessor " + std::to_string(index) + ")";
   if (!a.is_object()) fail(here, "not an object");
-  const std::string type = a.value("type", "");
-  if (type != rule.type) fail(here, "type '" + type + "', expected " + rule.type);
-  const int component = a.value("componentType", 0);
-  const bool normalized = a.value("normalized", false);
+  const Json& type = gltfMember(a, "type");
+  if (!type.is_string() || type.get<std::string>() != rule.type)
+    fail(here, "type " + type.dump() + ", expected " + rule.type);
+  const Json& component_value = gltfMember(a, "componentType");
+  const Json& normalized_value = gltfMember(a, "normalized");
+  if (!component_value.is_number_integer()) fail(here, "componentType missing or not an integer");
+  if (!normalized_value.is_null() && !normalized_value.is_boolean())
+    fail(here, "normalized not true or false");
+  const int64_t component = component_value.get<int64_t>();
+  const bool normalized = normalized_value.is_boolean() && normalized_value.get<bool>();
   const bool integer = component == kByte || component == kUnsignedByte || component == kShort ||
                        component == kUnsignedShort;
-  if (!(component == kFloat || (rule.normalized_integers && integer && normalized)))
+  bool allowed = false;
+  const char* expected = "";
+  switch (rule.components) {
+    case Components::floats:
+      allowed = component == kFloat;
+      expected = "float";
+      break;
+    case Components::floats_or_normalized:
+      allowed = component == kFloat || (integer && normalized);
+      expected = "float or a normalized integer";
+      break;
+    case Components::indices:
+      allowed = (component == kUnsignedByte || component == kUnsignedShort) && !normalized;
+      expected = "unsigned byte or short";
+      break;
+  }
+  if (!allowed)
     fail(here, "componentType " + std::to_string(component) + (normalized ? " normalized" : "") +
-                   " where " +
-                   (rule.normalized_integers ? "float or a normalized integer" : "float") +
-                   " is allowed");
+                   " where " + expected + " is allowed");
   if (unsignedMember(*this, a, "count", here, 0, true) == 0) fail(here, "count 0");
   return a;
 }
@@ -305,6 +339,7 @@ std::vector<float> GltfDocument::readFloats(const Json& reference, const std::st
   const Json& a = accessor(reference, field, rule);
   const std::string here = field + " (accessor " + std::to_string(reference.get<uint64_t>()) + ")";
   const int component = a.at("componentType").get<int>();
+  const bool raw = rule.components == Components::indices;
   const size_t width = componentsOf(rule.type), bytes = componentBytes(component);
   const size_t element = width * bytes;
   const uint64_t count = a.at("count").get<uint64_t>();
@@ -322,7 +357,7 @@ std::vector<float> GltfDocument::readFloats(const Json& reference, const std::st
                      std::to_string(view.size()) + " bytes)");
     for (size_t k = 0; k < n; ++k)
       for (size_t c = 0; c < width; ++c)
-        put(k, c, normalizedComponent(component, view.data() + offset + k * stride + c * bytes));
+        put(k, c, componentValue(component, view.data() + offset + k * stride + c * bytes, raw));
   };
   if (const auto view_ref = a.find("bufferView"); view_ref != a.end()) {
     const std::span<const uint8_t> view = bufferView(*view_ref, member(here, "bufferView"));
@@ -343,17 +378,19 @@ std::vector<float> GltfDocument::readFloats(const Json& reference, const std::st
     const uint64_t n = unsignedMember(*this, *sparse, "count", s, 0, true);
     if (n > count)
       fail(s, "count " + std::to_string(n) + " past the accessor's " + std::to_string(count));
-    const Json& indices = sparse->value("indices", Json::object());
-    const Json& values = sparse->value("values", Json::object());
+    const Json& indices = gltfMember(*sparse, "indices");
+    const Json& values = gltfMember(*sparse, "values");
     const std::string si = member(s, "indices"), sv = member(s, "values");
-    if (!indices.contains("bufferView")) fail(si, "no bufferView");
-    if (!values.contains("bufferView")) fail(sv, "no bufferView");
-    const int index_type = indices.value("componentType", 0);
-    const size_t index_bytes = componentBytes(index_type);
+    if (!indices.is_object() || !indices.contains("bufferView")) fail(si, "no bufferView");
+    if (!values.is_object() || !values.contains("bufferView")) fail(sv, "no bufferView");
+    const Json& index_type_value = gltfMember(indices, "componentType");
+    const int64_t index_type =
+        index_type_value.is_number_integer() ? index_type_value.get<int64_t>() : 0;
+    const size_t index_bytes = componentBytes(int(index_type));
     if (index_type != kUnsignedByte && index_type != kUnsignedShort && index_type != kUnsignedInt)
       fail(si, "componentType " + std::to_string(index_type) + " is not an unsigned integer type");
     const std::span<const uint8_t> index_view =
-        bufferView(indices["bufferView"], member(si, "bufferView"));
+        bufferView(gltfMember(indices, "bufferView"), member(si, "bufferView"));
     const uint64_t index_offset = unsignedMember(*this, indices, "byteOffset", si, 0);
     if (index_offset + index_bytes * n > index_view.size()) fail(si, "runs past its bufferView");
     std::vector<size_t> targets(static_cast<size_t>(n));
@@ -366,7 +403,7 @@ std::vector<float> GltfDocument::readFloats(const Json& reference, const std::st
       targets[k] = t;
     }
     const std::span<const uint8_t> value_view =
-        bufferView(values["bufferView"], member(sv, "bufferView"));
+        bufferView(gltfMember(values, "bufferView"), member(sv, "bufferView"));
     readInto(
         value_view, unsignedMember(*this, values, "byteOffset", sv, 0), element, size_t(n),
         [&](size_t k, size_t c, float v) { out[targets[k] * width + c] = v; }, sv);

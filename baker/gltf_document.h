@@ -14,12 +14,19 @@
 
 namespace boxcast {
 
-// What an accessor may hold where it is read: its type ("SCALAR", "VEC3", "VEC4") and whether the
-// normalized integer component types are allowed besides float (glTF 2.0 allows them for rotation
-// and weights outputs, read as the spec's c / 127, c / 255, c / 32767, c / 65535).
+// The component types an accessor may have where it is read.
+enum class Components {
+  floats,
+  // float, or a normalized integer (glTF 2.0 allows them for rotation and weights), read as the
+  // spec's c / 127, c / 255, c / 32767, c / 65535
+  floats_or_normalized,
+  indices,  // unsigned byte or short, not normalized (JOINTS_n), read as their values
+};
+
+// What an accessor may hold where it is read: its type ("SCALAR", "VEC3", "VEC4") and components.
 struct AccessorRule {
   const char* type = "SCALAR";
-  bool normalized_integers = false;
+  Components components = Components::floats;
 };
 
 class GltfDocument {
@@ -56,6 +63,9 @@ class GltfDocument {
   bool glb_ = false;
   mutable std::map<size_t, std::vector<uint8_t>> buffers_;
 };
+
+// A member of a JSON object, or null where it is absent (or `object` is not an object).
+const nlohmann::json& gltfMember(const nlohmann::json& object, const char* key);
 
 // An array member of a JSON object (empty when absent); `field` names it for errors.
 const nlohmann::json& gltfArray(const GltfDocument& doc, const nlohmann::json& object,

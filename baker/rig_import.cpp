@@ -16,6 +16,7 @@
 #include "baker/asset_import.h"
 #include "baker/format_checks.h"
 #include "baker/gltf_animation.h"
+#include "baker/gltf_skin_check.h"
 #include "baker/md2_frames.h"
 #include "baker/mesh_loader.h"
 #include "core/input_error.h"
@@ -403,8 +404,14 @@ Rig importRig(const fs::path& path, bool strict) {
   Rig rig;
   ReadBeforeAssimp first;
   if (isGltf(path)) {
-    first.gltf.emplace(path);
-    first.gltf_animations = readGltfAnimations(*first.gltf);
+    try {
+      first.gltf.emplace(path);
+      first.gltf_animations = readGltfAnimations(*first.gltf);
+      checkGltfSkinWeights(*first.gltf, strict);
+    } catch (const nlohmann::json::exception& e) {
+      // A member of a type the reader does not check for: still the file's fault.
+      throw InputError(path, std::string("malformed glTF: ") + e.what());
+    }
   } else if (lowerExtension(path) == ".md2") {
     first.md2 = readMd2(path);
   }

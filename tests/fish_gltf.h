@@ -195,6 +195,19 @@ struct GltfFile {
 
 enum class GltfContainer { gltf_with_bin, gltf_embedded, glb };
 
+// JOINTS_0 and WEIGHTS_0 as fishGltf writes them: four of each per vertex, unused ones 0.
+inline void fishSkin(const Fish& fish, std::vector<uint16_t>& joints, std::vector<float>& weights) {
+  for (int r = 0; r < fish.rings(); ++r) {
+    std::vector<std::pair<int, float>> w = fish.weights(r);
+    w.resize(4, {0, 0.0f});
+    for (int corner = 0; corner < 4; ++corner)
+      for (const auto& [joint, weight] : w) {
+        joints.push_back(uint16_t(joint));
+        weights.push_back(weight);
+      }
+  }
+}
+
 // Nodes: 0 "fish" (the mesh and its skin), its child 1 "joint0", then each "joint<j>" the child
 // of the one before. Each joint's inverse bind is the inverse of its rest transform to the root,
 // so the rest pose is the bind mesh.
@@ -215,15 +228,7 @@ inline GltfFile fishGltf(const Fish& fish) {
   const int index = file.addAccessor(indices, 5123, "SCALAR", indices.size());
   std::vector<uint16_t> joint_ids;
   std::vector<float> weights;
-  for (int r = 0; r < fish.rings(); ++r) {
-    std::vector<std::pair<int, float>> w = fish.weights(r);
-    w.resize(4, {0, 0.0f});
-    for (int corner = 0; corner < 4; ++corner)
-      for (const auto& [joint, weight] : w) {
-        joint_ids.push_back(uint16_t(joint));
-        weights.push_back(weight);
-      }
-  }
+  fishSkin(fish, joint_ids, weights);
   const int joints_accessor = file.addAccessor(joint_ids, 5123, "VEC4", joint_ids.size() / 4);
   const int weights_accessor = file.addFloats(weights, "VEC4", 4);
   std::vector<float> inverse_binds;

@@ -186,6 +186,18 @@ TEST(RigImportGltf, SimpleSkinPosedByHandFromTheFilesOwnNumbersBetweenKeys) {
 // ---------------------------------------------------------------------------------------------
 // glTF: the fish, analytically, in each container.
 
+// Rewrites the fish's JOINTS_0 and WEIGHTS_0 through `spoil`, as new accessors.
+void spoilSkin(test::GltfFile& file,
+               const std::function<void(std::vector<uint16_t>&, std::vector<float>&)>& spoil) {
+  std::vector<uint16_t> joints;
+  std::vector<float> weights;
+  test::fishSkin(test::swimmingFish(3), joints, weights);
+  spoil(joints, weights);
+  json& attributes = file.json["meshes"][0]["primitives"][0]["attributes"];
+  attributes["JOINTS_0"] = file.addAccessor(joints, 5123, "VEC4", joints.size() / 4);
+  attributes["WEIGHTS_0"] = file.addFloats(weights, "VEC4", 4);
+}
+
 class RigImportFish : public test::CliFixture,
                       public ::testing::WithParamInterface<test::GltfContainer> {
  protected:
@@ -308,7 +320,7 @@ TEST_P(RigImportFish, MalformedSamplersAndChannelsAreInputErrorsNamingTheField) 
          f.json["animations"][0]["samplers"][0]["output"] =
              f.addFloats(std::vector<float>(15, 0.0f), "VEC3", 3);
        },
-       {"animations[0].samplers[0].output", "type 'VEC3', expected VEC4"}},
+       {"animations[0].samplers[0].output", "type \"VEC3\", expected VEC4"}},
       {"unknown interpolation",
        [](test::GltfFile& f) {
          f.json["animations"][0]["samplers"][0]["interpolation"] = "SMOOTH";
@@ -344,6 +356,37 @@ TEST_P(RigImportFish, MalformedSamplersAndChannelsAreInputErrorsNamingTheField) 
          f.json["skins"][0]["joints"][2] = f.json["nodes"].size() - 1;
        },
        {"bone 'stray' names node 'stray', which the scene lacks"}},
+      {"a negative skin weight",
+       [](test::GltfFile& f) {
+         spoilSkin(f, [](std::vector<uint16_t>&, std::vector<float>& w) { w[1] = -0.25f; });
+       },
+       {"meshes[0].primitives[0].attributes.WEIGHTS_0", "vertex 0 has weight -0.25", "negative"}},
+      {"a vertex's skin weights summing to 0",
+       [](test::GltfFile& f) {
+         spoilSkin(f, [](std::vector<uint16_t>&, std::vector<float>& w) {
+           std::fill(w.begin() + 20, w.begin() + 24, 0.0f);
+         });
+       },
+       {"meshes[0].primitives[0].attributes.WEIGHTS_0", "vertex 5's weights sum to 0"}},
+      {"a joint past the skin",
+       [](test::GltfFile& f) {
+         spoilSkin(f, [](std::vector<uint16_t>& j, std::vector<float>&) { j[0] = 7; });
+       },
+       {"meshes[0].primitives[0].attributes.JOINTS_0", "vertex 0 weighs joint 7 of the skin's 3"}},
+      {"weights as normalized bytes",
+       [](test::GltfFile& f) {
+         const std::vector<uint8_t> bytes(4 * 16, 64);
+         const int weights = f.addAccessor(bytes, 5121, "VEC4", 16);
+         f.json["accessors"][size_t(weights)]["normalized"] = true;
+         f.json["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = weights;
+       },
+       {"meshes[0].primitives[0].attributes.WEIGHTS_0", "misreads"}},
+      {"fewer weights than joints",
+       [](test::GltfFile& f) {
+         f.json["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] =
+             f.addFloats(std::vector<float>(4 * 15, 0.25f), "VEC4", 4);
+       },
+       {"meshes[0].primitives[0].attributes", "16 JOINTS_0 and 15 WEIGHTS_0"}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
@@ -351,6 +394,52 @@ TEST_P(RigImportFish, MalformedSamplersAndChannelsAreInputErrorsNamingTheField) 
     c.spoil(file);
     const fs::path path = writeFish(file, "spoilt");
     expectRefused([&] { importRig(path, false); }, path, c.says);
+  }
+}
+
+TEST_P(RigImportFish, ASecondSetOfWeightsWarnsAndStrictRefusesIt) {
+  test::GltfFile file = test::fishGltf(test::swimmingFish(3));
+  json& attributes = file.json["meshes"][0]["primitives"][0]["attributes"];
+  attributes["JOINTS_1"] = attributes["JOINTS_0"];
+  attributes["WEIGHTS_1"] = file.addFloats(std::vector<float>(4 * 16, 0.0f), "VEC4", 4);
+  const fs::path path = writeFish(file);
+  std::vector<std::string> warnings;
+  setMeshWarningHandler([&](const std::string& line) { warnings.push_back(line); });
+  const Rig rig = importRig(path, false);
+  setMeshWarningHandler(nullptr);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find(path.string() + ": meshes[0].primitives[0].attributes: a second set"),
+            std::string::npos)
+      << warnings[0];
+  expectRefused([&] { importRig(path, true); }, path,
+                {"meshes[0].primitives[0].attributes", "JOINTS_1"});
+}
+
+TEST_P(RigImportFish, ASkinWithoutInverseBindsIsRefusedWhereAssimpWouldCrash) {
+  test::GltfFile file = test::fishGltf(test::swimmingFish(3));
+  file.json["skins"][0].erase("inverseBindMatrices");
+  const fs::path path = writeFish(file);
+  expectRefused([&] { importRig(path, false); }, path, {"skins[0]", "no inverseBindMatrices"});
+  expectRefused([&] { importAsset(path, false); }, path, {"skins[0]", "no inverseBindMatrices"});
+}
+
+TEST_P(RigImportFish, EveryTruncatedFileIsAnInputError) {
+  const fs::path whole = writeFish(test::fishGltf(test::swimmingFish(3)));
+  std::ifstream in(whole, std::ios::binary);
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+  const fs::path cut = dir_ / ("cut" + whole.extension().string());
+  if (GetParam() == test::GltfContainer::gltf_with_bin)
+    fs::copy_file(dir_ / "fish.bin", dir_ / "cut.bin");
+  for (size_t size = 0; size < bytes.size(); size += size < 256 ? 1 : 7) {
+    std::ofstream(cut, std::ios::binary | std::ios::trunc)
+        .write(bytes.data(), std::streamsize(size));
+    try {
+      importRig(cut, false);
+      ADD_FAILURE() << "a prefix of " << size << " bytes was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(cut.string() + ": ", 0), 0u) << e.what();
+    }
   }
 }
 
@@ -552,6 +641,101 @@ TEST(RigImportAssetsRefused, WhatAssimpCannotReadOrABoneWithoutANode) {
   const fs::path bones = assimpModel("X/anim_test.x");
   expectRefused([&] { importRig(bones, false); }, bones,
                 {"bone 'joint3' names node 'joint3', which the scene lacks"});
+}
+
+// A DirectX X box whose +x half (in assimp's axes) is weighed to a bone the clip lifts by 2, its
+// other half to nothing.
+constexpr const char* kHalfSkinnedBox = R"(xof 0303txt 0032
+
+AnimTicksPerSecond {
+ 10;
+}
+
+Frame Root {
+ FrameTransformMatrix {
+  1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0;;
+ }
+ Frame Bone {
+  FrameTransformMatrix {
+   1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0,0.0,1.0,0.0,0.0,1.0;;
+  }
+ }
+ Mesh Box {
+  8;
+  -1.0;-1.0;-1.0;,
+  -1.0;1.0;-1.0;,
+  -1.0;1.0;1.0;,
+  -1.0;-1.0;1.0;,
+  1.0;-1.0;-1.0;,
+  1.0;1.0;-1.0;,
+  1.0;1.0;1.0;,
+  1.0;-1.0;1.0;;
+  12;
+  3;0,2,1;,
+  3;0,3,2;,
+  3;4,5,6;,
+  3;4,6,7;,
+  3;0,1,5;,
+  3;0,5,4;,
+  3;3,6,2;,
+  3;3,7,6;,
+  3;1,2,6;,
+  3;1,6,5;,
+  3;0,4,7;,
+  3;0,7,3;;
+  XSkinMeshHeader {
+   1;
+   1;
+   1;
+  }
+  SkinWeights {
+   "Bone";
+   4;
+   4,
+   5,
+   6,
+   7;
+   1.0,
+   1.0,
+   1.0,
+   1.0;
+   1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0,0.0,-1.0,0.0,0.0,1.0;;
+  }
+ }
+}
+
+AnimationSet Lift {
+ Animation {
+  { Bone }
+  AnimationKey {
+   2;
+   2;
+   0;3;1.0,0.0,0.0;;,
+   10;3;1.0,2.0,0.0;;;
+  }
+ }
+}
+)";
+
+class RigImportPartialSkin : public test::CliFixture {};
+
+TEST_F(RigImportPartialSkin, VerticesNoBoneWeighsFollowTheirMeshsNode) {
+  const fs::path path = write("half.x", kHalfSkinnedBox);
+  const Rig rig = importRig(path, true);
+  const std::vector<glm::vec3> rest = restPositions(rig);
+  EXPECT_LT(largestGap(rest, importAsset(path, true).positions), 1e-6f);
+  ASSERT_EQ(rig.clips.size(), 1u);
+  EXPECT_EQ(rig.clips[0].name, "Lift");
+  EXPECT_DOUBLE_EQ(rig.clips[0].duration_s, 1.0);  // 10 ticks at the file's 10 a second
+  const std::vector<glm::vec3> lifted = posedPositions(rig, samplePose(rig, 0, 0.5));
+  size_t moved = 0;
+  for (size_t v = 0; v < rest.size(); ++v) {
+    const glm::vec3 expected =
+        rest[v] + (rest[v].x > 0.0f ? glm::vec3(0.0f, 1.0f, 0.0f) : glm::vec3(0.0f));
+    EXPECT_LT(glm::length(lifted[v] - expected), 1e-6f) << "vertex " << v;
+    moved += rest[v].x > 0.0f;
+  }
+  EXPECT_EQ(moved, rest.size() / 2);
 }
 
 TEST(RigImportAssets, AFileWithoutAnimationHasNoClipsAndFollowsItsNodes) {
