@@ -1,7 +1,15 @@
 // Animation rigs read from real assets into core/rig.h's model: the node hierarchy and the bind
 // mesh through assimp, as importAsset reads them (the same flattening, materials, uvs, colours and
-// triangle order, so that the rest pose is the static import's mesh vertex for vertex), with every
-// vertex's influences; and the clips.
+// triangle order), with every vertex's influences; and the clips.
+//
+// The rest pose is the static import's mesh vertex for vertex wherever importAsset's placement is
+// how the format poses the mesh at rest: unskinned meshes, morph targets at their defaults, MD2,
+// and skins whose joints at rest are their bind pose. It is not where the file's skin says
+// otherwise, and then the rig follows the format, as its viewers draw it, while importAsset places
+// the unskinned mesh by its node: glTF inverse binds that are not the joints' rest, DirectX X
+// (skinned vertices are in the model's space, the mesh's frame ignored), Collada (its bind shape
+// matrix, not the node that instances the controller), an FBX whose nodes hold another frame than
+// the bind pose.
 //
 // Where the clips come from:
 //   glTF 2.0   the file's animations[], read by boxcast (gltf_animation.h: assimp 5.2.5 makes
@@ -36,8 +44,10 @@ namespace boxcast {
 // InputError naming the file for what importAsset refuses, and for: a bone naming no node or a
 // name several nodes share, weights that are NaN, negative or sum to 0 on a vertex, a channel
 // naming no node, keys not increasing in time or not finite, a node transform that is not
-// translation * rotation * scale (sheared), and every malformed glTF sampler or MD2 header.
-// `strict` as for importAsset (missing textures, assimp's repairs).
+// translation * rotation * scale (sheared), every malformed glTF sampler or skin attribute
+// (gltf_skin_check.h) and MD2 header. glTF animations and skins and MD2 headers are read and
+// checked before assimp sees the file, so that the error names the field. `strict` as for
+// importAsset (missing textures, assimp's repairs), and a glTF second weight set refused.
 //
 // The bind mesh is what importAsset returns in the mesh's own spaces: not welded, no normals (each
 // posed frame goes through finishMesh).
