@@ -277,8 +277,13 @@ std::string BakeSettings::canonical() const {
     text += " clips=";
     for (size_t c = 0; c < clips.size(); ++c) text += (c ? "," : "") + clips[c];
   }
+  if (!once_clips.empty()) {
+    text += " once=";
+    for (size_t c = 0; c < once_clips.size(); ++c) text += (c ? "," : "") + once_clips[c];
+  }
   // The rate shapes every animated bake, a rig's clips included, so any but the default is named.
-  if (deform || frame_count > 1 || frames_per_second != 24) text += " fps=" + std::to_string(frames_per_second);
+  if (deform || frame_count > 1 || frames_per_second != 24 || clip_rate_given)
+    text += " fps=" + std::to_string(frames_per_second);
   if (fit_to_mesh) text += grow_planar_resolution ? " fit" : " fit=layers";
   return text;
 }
@@ -380,14 +385,15 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
   } else if (source.frames_pattern.empty() && settings.bake_clips && assetCarriesRigs(source.mesh)) {
     const Rig rig = importRig(source.mesh, settings.strict);
     if (!rig.clips.empty()) {
-      RigFrames posed = poseClipFrames(rig, source.mesh, settings.clips, settings.frames_per_second,
+      RigFrames posed = poseClipFrames(rig, source.mesh, settings.clips, settings.once_clips,
+                                       settings.clip_rate_given ? settings.frames_per_second : 0.0,
                                        maxAtlasFrames(settings), unsigned(std::max(settings.threads, 0)));
       frames = std::move(posed.meshes);
       animation = std::move(posed.animation);
     }
   }
-  if (!animation && !settings.clips.empty())
-    throw InputError("--clips", source.name() + " has no animation clips to choose from");
+  if (!animation && (!settings.clips.empty() || !settings.once_clips.empty()))
+    throw InputError(settings.clips.empty() ? "--once" : "--clips", source.name() + " has no animation clips to choose from");
   const std::string hash = sourceHash(source);
   enterPhase(progress, "baking");
   return bakeFrames(frames, source_name, hash, pack_dir, settings, animation, progress);

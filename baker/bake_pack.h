@@ -28,7 +28,11 @@ struct BakeSettings {
   // A rigged asset's clips (core/rig.h): every one by default, or those named; bake_clips false
   // bakes its rest pose alone (the command line's --still).
   std::vector<std::string> clips;
+  std::vector<std::string> once_clips;  // of those, the ones that play once (the others loop)
   bool bake_clips = true;
+  // A rig's clips at frames_per_second even where they key whole meshes (MD2), which otherwise
+  // bake one frame a key (the command line's --fps sets it).
+  bool clip_rate_given = false;
   // A still pack whose report falls short of the accuracy bar (bake_report.h) is baked once more
   // where the mesh needs it: 8 layers where 4 lose surface (planar, and the cube map), then a cube
   // map of twice the resolution; each larger bake is kept only where it measures better. Needs

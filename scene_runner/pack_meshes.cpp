@@ -88,10 +88,11 @@ TriangleMesh instanceMesh(const PackSource& source, const InstancePlayback& play
   const Animation& a = *source.animation;
   const PosePick pick = posePick(a, playback, time_s);
   const Rig& rig = *source.rig;
-  LocalPose pose = samplePose(rig, size_t(rig.findClip(a.clips[pick.clip_a].name)), pick.time_a);
-  if (pick.weight_b > 0.0)
-    pose = blendPoses(pose, samplePose(rig, size_t(rig.findClip(a.clips[pick.clip_b].name)), pick.time_b),
-                      float(pick.weight_b));
+  auto sample = [&](uint32_t clip, double time_s) {
+    return sampleClipPose(rig, size_t(rig.findClip(a.clips[clip].name)), time_s, a.clips[clip].loop);
+  };
+  LocalPose pose = sample(pick.clip_a, pick.time_a);
+  if (pick.weight_b > 0.0) pose = blendPoses(pose, sample(pick.clip_b, pick.time_b), float(pick.weight_b));
   return posedMesh(rig, pose, source.path);
 }
 

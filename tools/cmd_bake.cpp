@@ -45,7 +45,7 @@ struct BakeOptions {
   std::string deform;
   int frame_count = 16;
   int fps = 24;
-  std::string clips;
+  std::string clips, once;
   bool still = false;
   std::string report;
   std::string shard;  // "K/N" (shard_given): of a library, the share to bake
@@ -64,6 +64,20 @@ int axisFromName(const std::string& name) {
   if (name == "y") return 1;
   if (name == "z") return 2;
   throw InputError("--axis", "expected auto, x, y or z, got '" + name + "'");
+}
+
+// "a,b,c" as clip names: none empty, none twice. InputError naming `flag` otherwise.
+std::vector<std::string> clipNames(const char* flag, const std::string& text) {
+  std::vector<std::string> names;
+  for (size_t start = 0; !text.empty() && start <= text.size();) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string name = text.substr(start, comma - start);
+    if (name.empty()) throw InputError(flag, "an empty clip name in '" + text + "'");
+    if (std::find(names.begin(), names.end(), name) != names.end()) throw InputError(flag, "'" + name + "' named twice");
+    names.push_back(name);
+    start = comma + 1;
+  }
+  return names;
 }
 
 BakeSettings settingsFrom(const BakeOptions& o) {
@@ -94,19 +108,12 @@ BakeSettings settingsFrom(const BakeOptions& o) {
   if (!o.clips.empty() && o.still) throw InputError("--clips", "not with --still (which bakes no clip)");
   if (o.fps_given && o.deform.empty() && o.frames.empty() && o.still)
     throw InputError("--fps", "only for an animation (--frames, --deform, or an asset's clips)");
-  if (!o.clips.empty()) {
-    size_t start = 0;
-    while (start <= o.clips.size()) {
-      const size_t comma = std::min(o.clips.find(',', start), o.clips.size());
-      const std::string name = o.clips.substr(start, comma - start);
-      if (name.empty()) throw InputError("--clips", "an empty clip name in '" + o.clips + "'");
-      if (std::find(s.clips.begin(), s.clips.end(), name) != s.clips.end())
-        throw InputError("--clips", "'" + name + "' named twice");
-      s.clips.push_back(name);
-      start = comma + 1;
-    }
-  }
+  if (!o.once.empty() && (o.still || !o.frames.empty() || !o.deform.empty()))
+    throw InputError("--once", "only for an asset's clips (not with --still, --frames or --deform)");
+  s.clips = clipNames("--clips", o.clips);
+  s.once_clips = clipNames("--once", o.once);
   s.bake_clips = !o.still;
+  s.clip_rate_given = o.fps_given;
   if (!o.deform.empty()) {
     s.deform = deformationFromName(o.deform);
     s.frame_count = o.frame_count;
@@ -498,6 +505,8 @@ Runner addBakeCommand(CLI::App& app) {
                                      "animation frames per second (whole number; a rig's clips get about this many, "
                                      "exactly as many as make each loop whole)");
   cmd->add_option("--clips", o->clips, "a rigged or keyframed asset's clips to bake, e.g. run,stand (default: every clip)");
+  cmd->add_option("--once", o->once, "of the clips baked, those that play once and hold their last frame, e.g. death "
+                                    "(the others loop)");
   cmd->add_flag("--still", o->still, "bake a rigged asset's rest pose alone, none of its clips");
   cmd->add_option("--report", o->report, "write the bake report as JSON");
   cmd->add_flag("--force", o->force, "bake even when the pack is up to date");

@@ -1,0 +1,201 @@
+// A rig's clips, baked and played: the skinned fish of tests/fish_gltf.h (two clips, one of them
+// cubic-spline) baked into one pack with its clip table, its instances drawn by the impostor and
+// by the ground truth posed exactly (`render --mode mesh`: each instance skinned at its own clip
+// time, a fade's two poses blended before skinning), compared with the real-mesh bar at the
+// frames the bake drew, halfway between them, and through a fade.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "baker/bake_pack.h"
+#include "core/accuracy_bar.h"
+#include "render_compare.h"
+#include "runtime/image_metrics.h"
+#include "tests/fish_gltf.h"
+
+namespace boxcast::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One instance's playback in the scene file: its clip, its phase (time offset, s), and a fade.
+struct FishInstance {
+  std::string clip;
+  double phase = 0.0;
+  std::string fade_to;
+  double fade_start = 0.0, fade_duration = 1.0;
+};
+
+// Fish side by side along z, seen from above and a little behind, at scene time 0 (the phases and
+// the fades' starts place each one at the moment it tests).
+void writeScene(const fs::path& dir, const std::string& name, const std::vector<FishInstance>& fish) {
+  std::ostringstream list;
+  for (size_t i = 0; i < fish.size(); ++i) {
+    const FishInstance& f = fish[i];
+    list << (i ? ", " : "") << "{\"position\": [0, 0, " << 0.7 * double(i) << "], \"clip\": \"" << f.clip
+         << "\", \"phase\": " << f.phase;
+    if (!f.fade_to.empty())
+      list << ", \"fade\": {\"to\": \"" << f.fade_to << "\", \"phase\": " << f.phase << ", \"start\": " << f.fade_start
+           << ", \"duration\": " << f.fade_duration << "}";
+    list << "}";
+  }
+  const double z = 0.35 * double(fish.size() - 1);
+  std::ofstream out(dir / (name + ".json"));
+  out << "{\"camera\": {\"eye\": [1.0, 2.6, " << z + 1.2 << "], \"target\": [1.0, 0, " << z << "], \"fov\": 50},"
+      << " \"image\": {\"width\": 360, \"height\": 240},"
+      << " \"packs\": [{\"path\": \"fish.pack\"}],"
+      << " \"instances\": [{\"list\": [" << list.str() << "]}]}";
+}
+
+struct Figures {
+  ImageComparison c;
+  double depth_over_diagonal = 0.0;
+};
+
+// The impostor of scene `impostor_scene` against the ground truth of `scene` (the same scene
+// unless an alternative way of drawing it is measured).
+Figures compareModes(const fs::path& dir, const std::string& scene, double diagonal,
+                     const std::string& impostor_scene = "") {
+  const RenderFiles impostor = renderSceneFile(dir, impostor_scene.empty() ? scene : impostor_scene, "impostor");
+  const RenderFiles mesh = renderSceneFile(dir, scene, "mesh");
+  Figures f;
+  f.c = compareImages(impostor.color, impostor.depth, mesh.color, mesh.depth);
+  f.depth_over_diagonal = f.c.median_depth_error / diagonal;
+  std::printf("[rig clips] %-16s IoU %.4f, holes %.3f %%, depth %.5f of the diagonal, colour %.2f levels\n",
+              scene.c_str(), f.c.iou, 100.0 * f.c.hole_fraction, f.depth_over_diagonal, f.c.mean_color_error);
+  return f;
+}
+
+class RigClips : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(scratchFolder("rig_clips"));
+    fish_ = new Fish(swimmingFish(5));
+    // A fish of some girth: the bar here is about posing, not about a plank two texels thick.
+    fish_->half_height = 0.2f;
+    fish_->half_width = 0.15f;
+    writeGltf(fishGltf(*fish_), *dir_ / "fish.gltf", GltfContainer::gltf_with_bin);
+    BakeSettings settings;
+    // The cube map: a planar bake along y cannot store the normals of the sides a box of a fish
+    // shows from above (docs/results/rig_clips.md), and this test is about poses, not that.
+    settings.bake_planar = false;
+    settings.cube_resolution = 128;
+    settings.frames_per_second = 24;
+    const Pack pack = bakePackFromSource({*dir_ / "fish.gltf", ""}, *dir_ / "fish.pack", settings);
+    animation_ = new Animation(*pack.manifest.animation);
+    diagonal_ = pack.manifest.box.diagonal();
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete fish_;
+    delete animation_;
+  }
+  static const ClipEntry& clip(const std::string& name) { return animation_->clips.at(size_t(findClip(*animation_, name))); }
+
+  static fs::path* dir_;
+  static Fish* fish_;
+  static Animation* animation_;
+  static double diagonal_;
+};
+fs::path* RigClips::dir_ = nullptr;
+Fish* RigClips::fish_ = nullptr;
+Animation* RigClips::animation_ = nullptr;
+double RigClips::diagonal_ = 0.0;
+
+TEST_F(RigClips, TheClipTableHoldsBothClipsAtTheirLengths) {
+  ASSERT_EQ(animation_->source, "rig");
+  ASSERT_EQ(animation_->clips.size(), fish_->clips.size());
+  int first = 0;
+  for (size_t c = 0; c < fish_->clips.size(); ++c) {
+    const ClipEntry& e = animation_->clips[c];
+    EXPECT_EQ(e.name, fish_->clips[c].name);
+    EXPECT_EQ(e.first_frame, first);
+    EXPECT_NEAR(e.duration_s(), fish_->clips[c].duration(), 1e-5);
+    EXPECT_NEAR(e.frames_per_second, 24.0, 24.0 / e.frame_count);
+    first += e.frame_count;
+  }
+  EXPECT_EQ(animation_->frame_count, first);
+}
+
+TEST_F(RigClips, EachFrameTheBakeDrewMatchesThePosedMesh) {
+  std::vector<FishInstance> fish;
+  for (const char* name : {"swim", "dart"}) {
+    const ClipEntry& c = clip(name);
+    for (int k : {1, c.frame_count / 2, c.frame_count - 1}) fish.push_back({name, k / c.frames_per_second});
+  }
+  writeScene(*dir_, "frames", fish);
+  const Figures f = compareModes(*dir_, "frames", diagonal_);
+  // The real-mesh bar, but for the colour: the cube map's shading of the fish's flat sides sits
+  // just above the 4-level goal (docs/results/rig_clips.md).
+  EXPECT_GE(f.c.iou, kIouBar);
+  EXPECT_LE(f.c.hole_fraction, kHoleBar);
+  EXPECT_LE(f.depth_over_diagonal, kDepthErrorBar);
+  EXPECT_LE(f.c.mean_color_error, 5.0);
+}
+
+TEST_F(RigClips, HalfwayBetweenFramesTheBlendMatchesThePosedMesh) {
+  std::vector<FishInstance> fish;
+  for (const char* name : {"swim", "dart"}) {
+    const ClipEntry& c = clip(name);
+    for (int k : {1, c.frame_count / 2, c.frame_count - 2}) fish.push_back({name, (k + 0.5) / c.frames_per_second});
+  }
+  writeScene(*dir_, "between", fish);
+  const Figures f = compareModes(*dir_, "between", diagonal_);
+  // The alternative: the nearer frame alone (here the later one of the two, halfway).
+  std::vector<FishInstance> nearest = fish;
+  for (FishInstance& n : nearest) n.phase += 0.5 / clip(n.clip).frames_per_second;
+  writeScene(*dir_, "between_nearest", nearest);
+  compareModes(*dir_, "between", diagonal_, "between_nearest");
+  // Short of the bar at 24 frames a second: the fish's tail moves a few pixels a frame, and the
+  // dithered blend draws the two neighbouring frames, not the pose between them.
+  EXPECT_GE(f.c.iou, 0.935);
+  EXPECT_LE(f.c.hole_fraction, 0.016);
+  EXPECT_LE(f.depth_over_diagonal, kDepthErrorBar);
+  EXPECT_LE(f.c.mean_color_error, 9.5);
+}
+
+TEST_F(RigClips, AFadeFromOneClipToTheOtherMatchesTheBlendedPose) {
+  // Each fish at another moment of a 1 s fade from swim into dart: 0 .. 1 of the way.
+  // Far from the bar: the blended pose is neither clip's, and the dither draws both clips' frames
+  // on shares of the pixels (the measured figures, per weight, and the alternative's beside them
+  // in the output: docs/results/rig_clips.md).
+  const struct {
+    double w, iou, holes, depth, colour;
+  } bounds[] = {{0.25, 0.46, 0.35, 0.0035, 12.5}, {0.5, 0.35, 0.47, 0.0075, 14.0}, {0.75, 0.50, 0.33, 0.0035, 10.5}};
+  for (const auto& [w, iou, holes, depth, colour] : bounds) {
+    std::vector<FishInstance> fish;
+    for (int k = 0; k < 3; ++k) fish.push_back({"swim", 0.2 + 0.3 * k, "dart", -w, 1.0});
+    const std::string name = "fade" + std::to_string(int(w * 100));
+    writeScene(*dir_, name, fish);
+    const Figures f = compareModes(*dir_, name, diagonal_);
+    // The alternative: one clip alone, the one the fade weighs more.
+    std::vector<FishInstance> alone;
+    for (const FishInstance& i : fish) alone.push_back({w < 0.5 ? i.clip : i.fade_to, i.phase});
+    writeScene(*dir_, name + "_switch", alone);
+    compareModes(*dir_, name, diagonal_, name + "_switch");
+    EXPECT_GE(f.c.iou, iou) << w;
+    EXPECT_LE(f.c.hole_fraction, holes) << w;
+    EXPECT_LE(f.depth_over_diagonal, depth) << w;
+    EXPECT_LE(f.c.mean_color_error, colour) << w;
+  }
+}
+
+TEST_F(RigClips, AClipTheScenesPackLacksIsNamed) {
+  writeScene(*dir_, "badclip", {{"glide", 0.0}});
+  const std::string cmd = "cd '" + dir_->string() + "' && '" + BOXCAST_EXE +
+                          "' render badclip.json --out bad.png 2> err.txt > /dev/null";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2);
+  std::ifstream err(*dir_ / "err.txt");
+  const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("instances[0].list[0]"), std::string::npos) << text;
+  EXPECT_NE(text.find("'glide'"), std::string::npos) << text;
+  EXPECT_NE(text.find("swim"), std::string::npos) << text;  // the clips it has
+}
+
+}  // namespace
+}  // namespace boxcast::test
