@@ -135,13 +135,15 @@ class RecordingImporter : public OpenMesh::IO::ImporterT<OmMesh> {
 
 // Fans the recorded polygons into triangles and keeps only the vertices they use, so stray points
 // cannot inflate the box. Polygons that repeat a vertex lose only their degenerate triangles.
-// Colour rides along: OpenMesh's vertex colours (PLY, OFF, OBJ "v x y z r g b") and, for OBJ, the
-// per-corner material colours and uvs of `surface` (same polygon order as the importer's).
+// Colour rides along: OpenMesh's vertex colours (PLY, OFF, OBJ "v x y z r g b") and, for OBJ, each
+// face's own material of `surface` (same polygon order as the importer's): its Kd, or its texture
+// read at the face's uvs.
 TriangleMesh toTriangleMesh(const OmMesh& om, const RecordingImporter& importer, bool vertex_colors,
                             const std::optional<ObjSurface>& surface) {
   TriangleMesh mesh;
-  const bool corners = surface && surface->corner_colors.size() == importer.polygons.size();
-  const bool uvs = corners && surface->texture;
+  const bool faces = surface && surface->face_materials.size() == importer.polygons.size();
+  const bool textured = faces && surface->textured();
+  const bool material_colours = faces && (surface->has_colour || textured);
   std::vector<uint32_t> remap(om.n_vertices(), UINT32_MAX);
   auto use = [&](uint32_t vertex) {
     uint32_t& index = remap[vertex];
@@ -159,13 +161,19 @@ TriangleMesh toTriangleMesh(const OmMesh& om, const RecordingImporter& importer,
   const bool face_colors = !importer.face_colors.empty();
   for (size_t f = 0; f < importer.polygons.size(); ++f) {
     const std::vector<uint32_t>& polygon = importer.polygons[f];
-    const bool sized = corners && surface->corner_colors[f].size() == polygon.size();
+    const bool sized = faces && surface->corner_uvs[f].size() == polygon.size();
     const std::optional<glm::vec3> face_color =
         f < importer.face_colors.size() ? importer.face_colors[f] : std::nullopt;
+    const uint32_t material = faces ? surface->face_materials[f] : 0;
+    // A texture replaces Kd (as MTL readers take it): its faces' corners stay white.
+    const glm::vec3 material_colour = !faces                                   ? glm::vec3(kDefaultAlbedo)
+                                      : surface->materials[material].texture ? glm::vec3(1.0f)
+                                                                             : surface->face_colors[f];
     for (size_t k = 1; k + 1 < polygon.size(); ++k) {
       const uint32_t a = polygon[0], b = polygon[k], c = polygon[k + 1];
       if (a == b || b == c || a == c) continue;
       mesh.triangles.emplace_back(use(a), use(b), use(c));
+      if (textured) mesh.triangle_materials.push_back(material);
       const size_t fan[3] = {0, k, k + 1};
       for (size_t corner : fan) {
         // A face's own colour wins over its vertices' (a file with both means faces to be flat).
@@ -175,20 +183,14 @@ TriangleMesh toTriangleMesh(const OmMesh& om, const RecordingImporter& importer,
           mesh.corner_colors.push_back(vertexColor(polygon[corner]));
         else if (face_colors)
           mesh.corner_colors.push_back(glm::vec3(kDefaultAlbedo));
-        else if (corners && surface->has_colour && !uvs)  // a texture replaces Kd (as MTL readers take it)
-          mesh.corner_colors.push_back(sized ? surface->corner_colors[f][corner]
-                                             : glm::vec3(kDefaultAlbedo));
-        if (uvs)
+        else if (material_colours)
+          mesh.corner_colors.push_back(material_colour);
+        if (textured)
           mesh.corner_uvs.push_back(sized ? surface->corner_uvs[f][corner] : glm::vec2(0.0f));
       }
     }
   }
-  if (uvs) {
-    SurfaceMaterial textured;
-    textured.name = "map_Kd";
-    textured.texture = surface->texture;
-    mesh.materials.push_back(std::move(textured));
-  }
+  if (textured) mesh.materials = surface->materials;
   return mesh;
 }
 
@@ -280,7 +282,7 @@ TriangleMesh loadMesh(const std::filesystem::path& path, bool strict) {
   om.request_vertex_colors();
   om.request_face_colors();
   OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexColor;
-  // Face colours from PLY only: OBJ material colours come from readObjSurface (per corner, with
+  // Face colours from PLY only: OBJ material colours come from readObjSurface (per face, with
   // textures); OpenMesh 9's OFF reader misreads face lines that carry colours (they come out as
   // bad indices, an error here), so OFF face colours are not supported.
   if (lowerExtension(path) == ".ply") options += OpenMesh::IO::Options::FaceColor;

@@ -20,6 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Material {
+  std::string name;
   glm::vec3 kd{kDefaultAlbedo};
   bool has_kd = false;
   std::string map_kd;
@@ -45,7 +46,9 @@ void readMtl(const fs::path& path, std::map<std::string, Material>& materials) {
     std::string key;
     words >> key;
     if (key == "newmtl") {
-      current = &materials[restOfLine(words)];
+      const std::string name = restOfLine(words);
+      current = &materials[name];
+      current->name = name;
     } else if (current && key == "Kd") {
       glm::vec3 kd;
       if (words >> kd.x >> kd.y >> kd.z) current->kd = glm::clamp(kd, 0.0f, 1.0f), current->has_kd = true;
@@ -142,10 +145,43 @@ std::optional<ObjSurface> readObjSurface(const fs::path& obj_path, bool strict) 
   std::ifstream in(obj_path);
   std::set<std::string> missing_textures;  // each warned about once
   std::map<std::string, Material> materials;
+  // Each material the faces use, by its MTL entry (nullptr: the default), as its index in
+  // surface.materials; and each texture read once, shared by every material that names its file
+  // (the GPU uploads a shared image once).
+  std::map<const Material*, uint32_t> used;
+  std::map<std::string, std::shared_ptr<const AlbedoImage>> textures;
   std::vector<glm::vec2> uvs;
   ObjSurface surface;
   const Material* current = nullptr;
+  constexpr uint32_t kNotYet = UINT32_MAX;
+  uint32_t current_index = kNotYet;  // made at the first face that uses `current`
   bool any_material = false, any_uv = false;
+
+  auto materialIndex = [&](const Material* material) {
+    if (const auto found = used.find(material); found != used.end()) return found->second;
+    SurfaceMaterial made;
+    made.name = material ? material->name : "default";
+    std::error_code error;
+    const bool named = material && !material->map_kd.empty();
+    const bool missing = named && !fs::is_regular_file(material->map_kd, error);
+    if (missing && strict) {
+      throw InputError(material->map_kd, "texture named by " + material->library.filename().string() +
+                                             " is missing (--strict)");
+    } else if (missing) {
+      // What Blender and assimp do: the mesh still bakes, coloured by the material's Kd.
+      if (missing_textures.insert(material->map_kd).second)
+        warnAboutMesh("boxcast: WARNING: " + material->map_kd + ": texture named by " +
+                      material->library.filename().string() +
+                      " is missing; baking with the material's colour (--strict refuses)");
+    } else if (named) {
+      std::shared_ptr<const AlbedoImage>& texture = textures[material->map_kd];
+      if (!texture) texture = readAlbedoImage(material->map_kd);
+      made.texture = texture;
+    }
+    surface.materials.push_back(std::move(made));
+    return used[material] = static_cast<uint32_t>(surface.materials.size() - 1);
+  };
+
   for (std::string line; std::getline(in, line);) {
     std::istringstream words(line);
     std::string key;
@@ -155,32 +191,16 @@ std::optional<ObjSurface> readObjSurface(const fs::path& obj_path, bool strict) 
     } else if (key == "usemtl") {
       const auto found = materials.find(restOfLine(words));
       current = found == materials.end() ? nullptr : &found->second;
-      if (current) {
-        any_material = true;
-        std::error_code error;
-        const bool missing = !current->map_kd.empty() && !fs::is_regular_file(current->map_kd, error);
-        if (missing && strict) {
-          throw InputError(current->map_kd, "texture named by " + current->library.filename().string() +
-                                                " is missing (--strict)");
-        } else if (missing) {
-          // What Blender and assimp do: the mesh still bakes, coloured by the material's Kd.
-          if (missing_textures.insert(current->map_kd).second)
-            warnAboutMesh("boxcast: WARNING: " + current->map_kd + ": texture named by " +
-                          current->library.filename().string() +
-                          " is missing; baking with the material's colour (--strict refuses)");
-        } else if (!current->map_kd.empty() && !surface.texture) {
-          surface.texture = readAlbedoImage(current->map_kd);
-        }
-      }
+      current_index = kNotYet;
+      any_material = any_material || current;
     } else if (key == "vt") {
       glm::vec2 uv(0.0f);
       words >> uv.x >> uv.y;
       uvs.push_back(uv);
     } else if (key == "f") {
-      std::vector<glm::vec3> colors;
+      if (current_index == kNotYet) current_index = materialIndex(current);
       std::vector<glm::vec2> face_uvs;
       for (std::string corner; words >> corner;) {
-        colors.push_back(current && current->has_kd ? current->kd : glm::vec3(kDefaultAlbedo));
         glm::vec2 uv(0.0f);
         const size_t slash = corner.find('/');
         if (slash != std::string::npos && slash + 1 < corner.size() && corner[slash + 1] != '/') {
@@ -190,13 +210,16 @@ std::optional<ObjSurface> readObjSurface(const fs::path& obj_path, bool strict) 
         }
         face_uvs.push_back(uv);
       }
-      if (current && current->has_kd) surface.has_colour = true;
-      surface.corner_colors.push_back(std::move(colors));
+      const bool kd = current && current->has_kd;
+      surface.has_colour = surface.has_colour || kd;
+      surface.face_colors.push_back(kd ? current->kd : glm::vec3(kDefaultAlbedo));
+      surface.face_materials.push_back(current_index);
       surface.corner_uvs.push_back(std::move(face_uvs));
     }
   }
   if (!any_material && !any_uv) return std::nullopt;
-  if (!any_uv) surface.texture.reset();
+  if (!any_uv)
+    for (SurfaceMaterial& material : surface.materials) material.texture.reset();
   return surface;
 }
 

@@ -4,6 +4,7 @@
 // order as the geometry.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -14,11 +15,24 @@
 namespace boxcast {
 
 struct ObjSurface {
-  // Per face line, per corner (same order as the face's vertices): colour and uv.
-  std::vector<std::vector<glm::vec3>> corner_colors;
+  // Per face line, in file order: its material's Kd (sRGB, as MTL stores it; kDefaultAlbedo grey
+  // where the material gives none), its material (an index into `materials`), and per corner
+  // (same order as the face's vertices) its uv.
+  std::vector<glm::vec3> face_colors;
+  std::vector<uint32_t> face_materials;
   std::vector<std::vector<glm::vec2>> corner_uvs;
-  bool has_colour = false;  // some material gave a Kd
-  std::shared_ptr<const AlbedoImage> texture;  // the first map_Kd used by a face
+  // The materials the faces use, in order of first use ("default" for faces before any usemtl or
+  // after one naming no material), each with its own map_Kd where it has one that exists (no
+  // texture at all where the file has no uvs). Their base colour stays white: a texture replaces Kd
+  // (as MTL readers take it), and an untextured face's Kd is its face colour.
+  std::vector<SurfaceMaterial> materials;
+  bool has_colour = false;  // some face's material gave a Kd
+
+  bool textured() const {
+    for (const SurfaceMaterial& material : materials)
+      if (material.texture) return true;
+    return false;
+  }
 };
 
 // Reads the colour of `obj_path`. Paths in `mtllib` and `map_Kd` may use Windows separators, and

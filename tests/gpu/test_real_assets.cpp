@@ -87,13 +87,13 @@ TEST_P(RealAssets, LookLikeTheirMeshInColourFromEveryView) {
 
 INSTANTIATE_TEST_SUITE_P(
     AssimpTestModels, RealAssets,
-    // Measured worst views (levels): boxes 1.55, duck 2.69, vertex colours 1.08, spider 6.06, engine 55.2.
+    // Measured worst views (levels): boxes 1.55, duck 2.69, vertex colours 1.08, spider 5.04, engine 55.2.
     ::testing::Values(AssetCase{"box_gltf", "glTF2/BoxTextured-glTF/BoxTextured.gltf", 2.0},
                       AssetCase{"box_glb", "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", 2.0},
                       AssetCase{"box_embedded", "glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf", 2.0},
                       AssetCase{"duck_dae", "Collada/duck.dae", 3.2},
                       AssetCase{"vcolors_dae", "Collada/kwxport_test_vcolors.dae", 1.5},
-                      AssetCase{"spider_obj", "OBJ/spider.obj", 6.6},  // short of the bar
+                      AssetCase{"spider_obj", "OBJ/spider.obj", 5.5},  // short of the bar
                       AssetCase{"engine_glb", "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", 60.0}),
     [](const ::testing::TestParamInfo<AssetCase>& param) { return std::string(param.param.name); });
 
