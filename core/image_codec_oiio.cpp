@@ -50,6 +50,10 @@ class OiioCodec final : public ImageCodec {
     if (!out) throw ImageCodecError(OIIO::geterror(), true);
     OIIO::ImageSpec spec(format.width, format.height, format.channels, typeOf(format.sample));
     if (!format.channel_names.empty()) spec.channelnames = format.channel_names;
+    // A pack is a function of its mesh and settings, byte for byte. OpenImageIO's OpenEXR and TIFF
+    // writers stamp the time of writing into a spec without a DateTime; given one, they write that
+    // instead, and an empty one records no time. (Its PNG and JPEG writers add none either way.)
+    spec.attribute("DateTime", "");
     if (!out->open(file_path.string(), spec) || !out->write_image(typeOf(buffer), pixels) || !out->close())
       throw ImageCodecError(out->geterror());
   }
