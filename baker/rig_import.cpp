@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <glm/gtc/matrix_transform.hpp>
 #include <map>
 #include <optional>
 #include <string>
@@ -45,20 +44,45 @@ bool finite(const glm::mat4& m) {
   return true;
 }
 
-// T * R * S from a node's matrix (a mirroring one gets negative scales and a proper rotation).
+// T * R * S from a node's matrix (a mirroring one gets negative scales and a proper rotation; a
+// scale of 0, which exporters use to hide a node, keeps a rotation made up for its lost axes).
 std::optional<Transform> decompose(const glm::mat4& m) {
   Transform t;
   t.translation = glm::vec3(m[3]);
-  glm::mat3 linear(m);
-  glm::vec3 scale(glm::length(linear[0]), glm::length(linear[1]), glm::length(linear[2]));
-  if (glm::determinant(linear) < 0.0f) scale = -scale;
-  if (scale.x == 0.0f || scale.y == 0.0f || scale.z == 0.0f) return std::nullopt;
-  glm::mat3 rotation(linear[0] / scale.x, linear[1] / scale.y, linear[2] / scale.z);
-  t.rotation = glm::normalize(glm::quat_cast(rotation));
-  t.scale = scale;
+  const glm::mat3 linear(m);
+  glm::vec3 axis[3];
+  int kept = 0, lost = -1, some = -1;
+  for (int c = 0; c < 3; ++c) {
+    t.scale[c] = glm::length(linear[c]);
+    axis[c] = t.scale[c] > 0.0f ? linear[c] / t.scale[c] : glm::vec3(0.0f);
+    if (t.scale[c] > 0.0f) {
+      ++kept;
+      some = c;
+    } else {
+      lost = c;
+    }
+  }
+  if (kept == 3) {
+    if (glm::determinant(linear) < 0.0f) {
+      t.scale = -t.scale;
+      for (glm::vec3& a : axis) a = -a;
+    }
+  } else if (kept == 2) {
+    axis[lost] = glm::cross(axis[(lost + 1) % 3], axis[(lost + 2) % 3]);
+  } else if (kept == 1) {
+    const int c = some;
+    const glm::vec3 other = std::abs(axis[c].x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    axis[(c + 1) % 3] = glm::normalize(glm::cross(other, axis[c]));
+    axis[(c + 2) % 3] = glm::cross(axis[c], axis[(c + 1) % 3]);
+  } else {
+    axis[0] = {1, 0, 0};
+    axis[1] = {0, 1, 0};
+    axis[2] = {0, 0, 1};
+  }
+  t.rotation = glm::normalize(glm::quat_cast(glm::mat3(axis[0], axis[1], axis[2])));
   // The rotation and scale rebuilt: what they miss of the matrix is its shear.
   const glm::mat3 turned = glm::mat3_cast(t.rotation);
-  const glm::mat3 rebuilt(turned[0] * scale.x, turned[1] * scale.y, turned[2] * scale.z);
+  const glm::mat3 rebuilt(turned[0] * t.scale.x, turned[1] * t.scale.y, turned[2] * t.scale.z);
   float largest = 0.0f, error = 0.0f;
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) {
@@ -117,10 +141,9 @@ class RigBuilder {
     const std::optional<Transform> rest = finite(m) ? decompose(m) : std::nullopt;
     if (!rest)
       throw InputError(
-          path_,
-          "node '" + out.name +
-              "': its transform is not a translation, rotation and scale (sheared, singular or "
-              "not finite), which a rig cannot animate");
+          path_, "node '" + out.name +
+                     "': its transform is not a translation, rotation and scale (sheared or not "
+                     "finite), which a rig cannot hold");
     out.rest = *rest;
     index_of_[&node] = index;
     by_name_.emplace(out.name, index);

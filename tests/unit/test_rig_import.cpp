@@ -415,6 +415,45 @@ TEST_P(RigImportFish, ASecondSetOfWeightsWarnsAndStrictRefusesIt) {
                 {"meshes[0].primitives[0].attributes", "JOINTS_1"});
 }
 
+TEST_P(RigImportFish, NodeTransformsBecomeTranslationRotationScaleOrAreRefusedWhenSheared) {
+  test::GltfFile file = test::fishGltf(test::swimmingFish(3));
+  // A node hidden by a scale of 0, one flattened along y and turned, one mirrored.
+  const glm::quat turn = glm::angleAxis(0.7f, glm::normalize(glm::vec3(1, 2, 3)));
+  file.json["nodes"].push_back(
+      {{"name", "hidden"}, {"scale", {0, 0, 0}}, {"translation", {1, 2, 3}}});
+  file.json["nodes"].push_back(
+      {{"name", "flat"}, {"scale", {2, 0, 1}}, {"rotation", {turn.x, turn.y, turn.z, turn.w}}});
+  file.json["nodes"].push_back({{"name", "mirrored"}, {"scale", {-1, 1, 1}}});
+  file.json["nodes"][1]["children"] = {2, 4, 5, 6};
+  const fs::path path = writeFish(file);
+  const Rig rig = importRig(path, true);
+  const std::vector<glm::mat4> globals = nodeGlobals(rig, restPose(rig));
+  auto node = [&](const std::string& name) {
+    for (size_t n = 0; n < rig.nodes.size(); ++n)
+      if (rig.nodes[n].name == name) return n;
+    ADD_FAILURE() << name;
+    return size_t(0);
+  };
+  const glm::mat4 expected[3] = {
+      glm::translate(glm::mat4(1.0f), glm::vec3(1, 2, 3)) *
+          glm::scale(glm::mat4(1.0f), glm::vec3(0.0f)),
+      glm::mat4_cast(turn) * glm::scale(glm::mat4(1.0f), glm::vec3(2, 0, 1)),
+      glm::scale(glm::mat4(1.0f), glm::vec3(-1, 1, 1))};
+  const char* names[3] = {"hidden", "flat", "mirrored"};
+  for (int k = 0; k < 3; ++k) {
+    const glm::mat4 local = rig.nodes[node(names[k])].rest.matrix();
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) EXPECT_NEAR(local[c][r], expected[k][c][r], 1e-6f) << names[k];
+  }
+  EXPECT_EQ(globals.size(), rig.nodes.size());
+
+  // A sheared matrix has no translation, rotation and scale.
+  file.json["nodes"][6].erase("scale");
+  file.json["nodes"][6]["matrix"] = {1, 0, 0, 0, 0.5, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  const fs::path sheared = writeFish(file, "sheared");
+  expectRefused([&] { importRig(sheared, false); }, sheared, {"node 'mirrored'", "sheared"});
+}
+
 TEST_P(RigImportFish, ASkinWithoutInverseBindsIsRefusedWhereAssimpWouldCrash) {
   test::GltfFile file = test::fishGltf(test::swimmingFish(3));
   file.json["skins"][0].erase("inverseBindMatrices");
