@@ -461,10 +461,9 @@ TriangleMesh flattenAssetScene(const fs::path& path, const aiScene& scene, bool 
 
 TriangleMesh importAsset(const fs::path& path, bool strict) {
   TriangleMesh mesh;
-  unsigned clips = 0;
   // assimp reads one frame of a Quake MD2 (the first); its frames are the rig import's clips.
   // Checked here first: md2_frames.h says why.
-  if (lowerExtension(path) == ".md2") clips = unsigned(md2Animations(readMd2(path).frame_names).size());
+  if (lowerExtension(path) == ".md2") readMd2(path);
   // A glTF that assimp would crash on; a file that is not JSON at all is left to assimp to name.
   if (isGltfFile(path)) {
     std::optional<GltfDocument> doc;
@@ -476,11 +475,7 @@ TriangleMesh importAsset(const fs::path& path, bool strict) {
   }
   readAssetScene(path, strict, [&](const aiScene& scene) {
     mesh = flattenAssetScene(path, scene, strict, MeshSpace::world);
-    clips += scene.mNumAnimations;
   });
-  if (clips > 0)
-    warnAboutMesh("boxcast: WARNING: " + path.string() + ": " + std::to_string(clips) +
-                  " animation clip(s) not baked: the pack holds the scene at rest");
   return mesh;
 }
 

@@ -392,6 +392,9 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
       animation = std::move(posed.animation);
     }
   }
+  if (!animation && settings.clip_rate_given)
+    throw InputError("--fps", "only for an animation (--frames, --deform, or an asset's clips); " + source.name() +
+                                  " has none");
   if (!animation && (!settings.clips.empty() || !settings.once_clips.empty()))
     throw InputError(settings.clips.empty() ? "--once" : "--clips", source.name() + " has no animation clips to choose from");
   const std::string hash = sourceHash(source);

@@ -6,6 +6,7 @@
 #include <span>
 #include <string_view>
 
+#include "core/clip_playback.h"
 #include "gpu_types.h"
 
 namespace boxcast {
@@ -22,6 +23,10 @@ class Simulation {
   // The instances at the last advanceTo; pack indices (scale_pack.w) are the simulation's own,
   // 0..packs-1, which the caller maps onto its scene's packs.
   virtual std::span<const shader::InstanceData> instances() const = 0;
+
+  // Each instance's animation (clip indices into its pack's clip table, in instances()' order), or
+  // none: then each plays its pack's first clip from its phase (InstanceData::position_phase.w).
+  virtual std::span<const InstancePlayback> playbacks() const { return {}; }
 
   // An action a viewer asks for by name (the flock: "predator" releases or recalls it). Returns
   // false when this simulation has no such action.

@@ -202,6 +202,16 @@ void readFlock(const Field& f, FlockSettings& flock) {
   }
 }
 
+void readCrowd(const Field& f, SceneCrowd& crowd) {
+  if (f.has("walk_clip")) crowd.walk_clip = f["walk_clip"].text();
+  if (f.has("stand_clip")) crowd.stand_clip = f["stand_clip"].text();
+  if (f.has("scale")) crowd.scale = float(f["scale"].number(1e-6, 1e6));
+  if (f.has("model_yaw")) crowd.model_yaw_degrees = float(f["model_yaw"].number(-360.0, 360.0));
+  if (f.has("plaza")) crowd.plaza_half_size = float(f["plaza"].number(1.0, 1e5));
+  if (f.has("walk_speed")) crowd.walk_speed = float(f["walk_speed"].number(0.01, 100.0));
+  if (f.has("walk_clip_pace")) crowd.walk_clip_pace = float(f["walk_clip_pace"].number(0.01, 100.0));
+}
+
 // A listed instance's "clip", "speed" and "fade" (ScenePlayback).
 ScenePlayback readPlayback(const Field& inst) {
   ScenePlayback p;
@@ -232,9 +242,13 @@ SceneInstanceSet readInstanceSet(const Field& f, size_t pack_count) {
     set.simulation = f["simulation"].text();
     if (std::find(std::begin(kKnownSimulations), std::end(kKnownSimulations), set.simulation) ==
         std::end(kKnownSimulations))
-      f["simulation"].fail("unknown simulation '" + set.simulation + "' (known: asteroid-ring, flock)");
+      f["simulation"].fail("unknown simulation '" + set.simulation + "' (known: asteroid-ring, flock, crowd)");
     const bool flock = set.simulation == "flock";
-    if (flock) {
+    if (set.simulation == "crowd") {
+      f.expectObject({"simulation", "count", "seed", "packs", "walk_clip", "stand_clip", "scale", "model_yaw", "plaza",
+                      "walk_speed", "walk_clip_pace"});
+      readCrowd(f, set.crowd);
+    } else if (flock) {
       f.expectObject({"simulation", "count", "seed", "packs", "radii", "weights", "speed", "max_acceleration",
                       "time_step", "wall_margin", "settle", "domain", "obstacles", "predator", "scale"});
     } else {

@@ -73,12 +73,24 @@ struct ScenePlayback {
   std::string field;  // "<scene file>: field 'instances[0].list[3]'"
 };
 
+// A "crowd" simulation's fields as the scene names them (demo_scenes/crowd.h takes them once the
+// packs are read: the clips by name, the feet put on the ground from the pack's box).
+struct SceneCrowd {
+  std::string walk_clip = "run", stand_clip = "stand";
+  float scale = 1.0f;          // pack units to metres
+  float model_yaw_degrees = 0.0f;  // the turn about +y that faces the model along +z
+  float plaza_half_size = 0.0f;    // metres (0: about 4 m^2 a character)
+  float walk_speed = 1.4f;         // metres a second
+  float walk_clip_pace = 1.4f;     // metres a second the walk clip shows at speed 1
+};
+
 struct SceneInstanceSet {
   std::string simulation;             // "" = listed below; "asteroid-ring" or "flock" = generated
   uint32_t count = 0;                 // for a simulation
   uint32_t seed = 1;                  // for a simulation
   std::vector<uint32_t> packs;        // for a simulation: the packs its instances spread over
   FlockSettings flock;                // "flock": its parameters (count, seed, packs: the fields above)
+  SceneCrowd crowd;                   // "crowd": its parameters
   std::vector<shader::InstanceData> instances;  // listed instances (pack index in scale_pack.w)
   std::vector<ScenePlayback> playbacks;          // one per listed instance
 };
@@ -108,7 +120,7 @@ struct Scene {
 
 inline const char* const kKnownEffects[] = {"self-shadowing", "shadows",    "reflection",
                                             "refraction",     "absorption", "animation"};
-inline const char* const kKnownSimulations[] = {"asteroid-ring", "flock"};
+inline const char* const kKnownSimulations[] = {"asteroid-ring", "flock", "crowd"};
 
 // "a,b,c" (render and demo's --effects) as a list of known effects; an empty text is no effect.
 // Throws InputError naming `flag` on an unknown or repeated name.

@@ -6,9 +6,44 @@
 #include "animation.h"
 #include "core/input_error.h"
 #include "demo_scenes/asteroid_ring.h"
+#include "demo_scenes/crowd.h"
 #include "demo_scenes/flock.h"
 
 namespace boxcast {
+
+namespace {
+
+// The crowd of `set`, its clips found by name in its first pack (every pack of a crowd must hold
+// both), its characters' feet on the ground by that pack's box.
+std::unique_ptr<Simulation> makeCrowd(const SceneInstanceSet& set, const std::vector<Pack>& packs) {
+  CrowdSettings settings;
+  settings.count = set.count;
+  settings.seed = set.seed;
+  settings.pack_count = uint32_t(set.packs.size());
+  const SceneCrowd& c = set.crowd;
+  settings.scale = c.scale;
+  settings.model_yaw = c.model_yaw_degrees * float(M_PI / 180.0);
+  settings.plaza_half_size = c.plaza_half_size;
+  settings.walk_speed = c.walk_speed;
+  settings.walk_clip_pace = c.walk_clip_pace;
+  for (size_t k = 0; k < set.packs.size(); ++k) {
+    const size_t p = set.packs[k];
+    const std::optional<Animation>& a = p < packs.size() ? packs[p].manifest.animation : std::nullopt;
+    const std::string where = "crowd: pack " + std::to_string(p);
+    if (!a) throw InputError(where + " is still; a crowd needs clips '" + c.walk_clip + "' and '" + c.stand_clip + "'");
+    const int walk = findClip(*a, c.walk_clip), stand = findClip(*a, c.stand_clip);
+    if (walk < 0 || stand < 0)
+      throw InputError(where + " has no clip '" + (walk < 0 ? c.walk_clip : c.stand_clip) + "' (walk_clip, stand_clip)");
+    if (k > 0 && (walk != int(settings.walk_clip) || stand != int(settings.stand_clip)))
+      throw InputError(where + " holds the clips in another order than pack " + std::to_string(set.packs[0]));
+    settings.walk_clip = uint32_t(walk);
+    settings.stand_clip = uint32_t(stand);
+    if (k == 0) settings.lift = -packs[p].manifest.box.min.y * c.scale;
+  }
+  return std::make_unique<Crowd>(settings);
+}
+
+}  // namespace
 
 std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const std::vector<Pack>& packs,
                                            bool animation_plays) {
@@ -20,6 +55,7 @@ std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const st
     settings.pack_count = uint32_t(set.packs.size());
     return std::make_unique<AsteroidRing>(settings);
   }
+  if (set.simulation == "crowd") return makeCrowd(set, packs);
   FlockSettings settings = set.flock;
   settings.count = set.count;
   settings.seed = set.seed;
@@ -126,9 +162,12 @@ const std::vector<shader::InstanceData>& SceneInstances::at(double time_s) {
   all_playbacks_ = fixed_playbacks_;
   for (auto& [simulation, packs] : simulations_) {
     simulation->advanceTo(time_s);
-    for (shader::InstanceData inst : simulation->instances()) {
+    const std::span<const InstancePlayback> chosen = simulation->playbacks();
+    const std::span<const shader::InstanceData> moved = simulation->instances();
+    for (size_t k = 0; k < moved.size(); ++k) {
+      shader::InstanceData inst = moved[k];
       inst.scale_pack.w = float(packs[size_t(inst.scale_pack.w)]);  // simulation's pack k -> scene pack
-      all_playbacks_.push_back(playbackOf(inst, {}, 0));
+      all_playbacks_.push_back(k < chosen.size() ? chosen[k] : playbackOf(inst, {}, 0));
       all_.push_back(inst);
     }
   }

@@ -113,7 +113,7 @@ BakeSettings settingsFrom(const BakeOptions& o) {
   s.clips = clipNames("--clips", o.clips);
   s.once_clips = clipNames("--once", o.once);
   s.bake_clips = !o.still;
-  s.clip_rate_given = o.fps_given;
+  s.clip_rate_given = o.fps_given && o.deform.empty() && o.frames.empty();
   if (!o.deform.empty()) {
     s.deform = deformationFromName(o.deform);
     s.frame_count = o.frame_count;

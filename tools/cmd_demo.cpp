@@ -1,7 +1,8 @@
 // boxcast demo asteroid-ring: asteroids baked on first run (cached in the build folder), orbiting
 // a polygon planet; culled and sorted front to back on the CPU every frame.
 // boxcast demo flock: a school of animated fish steered by boids around rocks, birds above
-// (flock_scene.h). Each scene is built here and run like any scene file (scene_runner.h).
+// (flock_scene.h). boxcast demo crowd: characters walking a plaza (crowd_scene.h). Each scene is
+// built here and run like any scene file (scene_runner.h).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -9,6 +10,7 @@
 #include "asteroid_packs.h"
 #include "cli_common.h"
 #include "core/input_error.h"
+#include "crowd_scene.h"
 #include "crystal_scene.h"
 #include "flock_scene.h"
 #include "scene_flags.h"
@@ -82,9 +84,28 @@ int runFlockDemo(const DemoOptions& o) {
   return status;
 }
 
+// Characters walking a plaza, each with its own clips and fades (crowd_scene.h).
+int runCrowdDemo(const DemoOptions& o) {
+  if (o.boids_flag->count()) throw InputError("--boids", "only for the flock (the crowd's count is --instances)");
+  if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
+  const int characters = o.instances_flag->count() ? o.instances : 10000;
+  if (characters < 1 || characters > 2000000) throw InputError("--instances", "expected 1..2000000");
+  std::vector<Pack> packs;
+  Scene scene = crowdScene({characters, o.width, o.height, o.seed}, packs);
+  if (o.effects_flag->count()) listEffects(scene, parseEffectList(o.effects, "--effects"));
+  SceneRunOptions run = o.run;
+  if (!run.window && run.out.empty()) run.out = (std::filesystem::path(buildFolder()) / "crowd.png").string();
+  defaultFrames(o, run);
+  std::printf("crowd: %d characters (%s) walking a plaza, %dx%d\n", characters, crowdCharacterSource().string().c_str(),
+              o.width, o.height);
+  const int status = runScene(scene, run, std::move(packs));
+  if (!run.window) std::printf("image: %s\n", framePath(run.out, run.frames - 1).c_str());
+  return status;
+}
+
 int runDemo(const DemoOptions& o) {
-  if (o.scene != "asteroid-ring" && o.scene != "flock" && o.scene != "crystals")
-    throw InputError("demo", "unknown scene '" + o.scene + "' (available: asteroid-ring, flock, crystals)");
+  if (o.scene != "asteroid-ring" && o.scene != "flock" && o.scene != "crystals" && o.scene != "crowd")
+    throw InputError("demo", "unknown scene '" + o.scene + "' (available: asteroid-ring, flock, crystals, crowd)");
   if (o.width < 16 || o.width > 8192 || o.height < 16 || o.height > 8192)
     throw InputError("--width/--height", "expected 16..8192");
   checkSceneRunFlags(o.run);
@@ -93,6 +114,7 @@ int runDemo(const DemoOptions& o) {
       o.effects_flag->count() ? parseEffectList(o.effects, "--effects") : std::vector<std::string>{};
   if (o.scene == "flock") return runFlockDemo(o);  // its scene is made in flock_scene.h
   if (o.scene == "crystals") return runCrystalDemo(o);  // crystal_scene.h
+  if (o.scene == "crowd") return runCrowdDemo(o);        // crowd_scene.h
   if (o.boids_flag->count()) throw InputError("--boids", "only for the flock (the ring's count is --instances)");
   if (o.predator_flag->count()) throw InputError("--predator-at", "only for the flock");
   if (o.instances < 1 || o.instances > 2000000) throw InputError("--instances", "expected 1..2000000");
@@ -136,8 +158,9 @@ int runDemo(const DemoOptions& o) {
 Runner addDemoCommand(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand("demo", "run a demo scene (default asteroid-ring)");
-  cmd->add_option("scene", o->scene, "asteroid-ring, flock or crystals");
-  o->instances_flag = cmd->add_option("--instances", o->instances, "asteroid-ring: number of asteroids (default 250000)");
+  cmd->add_option("scene", o->scene, "asteroid-ring, flock, crystals or crowd");
+  o->instances_flag = cmd->add_option("--instances", o->instances,
+                                      "asteroid-ring: number of asteroids (default 250000); crowd: characters (default 10000)");
   o->boids_flag = cmd->add_option("--boids", o->boids, "flock: number of fish (default 10000)");
   o->predator_flag = cmd->add_option("--predator-at", o->predator_at, "flock, headless: release the predator at this time (s)");
   cmd->add_option("--seed", o->seed, "flock: random seed");
@@ -146,7 +169,8 @@ Runner addDemoCommand(CLI::App& app) {
                                     "comma-separated effects: self-shadowing, shadows, reflection, refraction, "
                                     "absorption, animation (playback; on when --effects is not given)");
   o->frames_flag = addSceneRunFlags(
-      cmd, o->run, "headless: image (default build/asteroid_ring.png, flock.png or crystals.png; a %04d pattern keeps every frame)");
+      cmd, o->run, "headless: image (default build/asteroid_ring.png, flock.png, crystals.png or crowd.png; a %04d pattern keeps every "
+      "frame)");
   return [o] { return runDemo(*o); };
 }
 

@@ -80,7 +80,8 @@ TEST_F(Inspect, SummaryOfAnAnimation) {
             0);
   const CliRun r = boxcast("inspect fish.pack");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.out.find("  animation    4 frames at 12 fps (deform swim)\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  animation    4 frames in 1 clip (deform swim)\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("    clip       swim             frames 0..3, 12 fps, 0.333 s, loops; "), std::string::npos) << r.out;
 }
 
 TEST_F(Inspect, AFolderOfPacksIsATableAndJsonIsTheManifest) {

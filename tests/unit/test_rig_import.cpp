@@ -834,17 +834,16 @@ TEST(RigImportMd2, KeysAreAssimpsImportOfEachFrame) {
   }
 }
 
-TEST(RigImportMd2, TheStaticImportIsTheFirstFrameAndSaysTheClipsAreNotBaked) {
+// The clips are the bake's to take or leave (bake --clips, --still): the static import of an
+// animated file says nothing of them.
+TEST(RigImportMd2, TheStaticImportIsTheFirstFrame) {
   const fs::path path = assimpModel("MD2/sydney.md2");
   std::vector<std::string> warnings;
   setMeshWarningHandler([&](const std::string& line) { warnings.push_back(line); });
   const TriangleMesh mesh = loadMesh(path, true);
   setMeshWarningHandler(nullptr);
   EXPECT_EQ(mesh.triangles.size(), 679u);
-  bool said = false;
-  for (const std::string& w : warnings)
-    said = said || w.find("16 animation clip(s) not baked") != std::string::npos;
-  EXPECT_TRUE(said);
+  for (const std::string& w : warnings) EXPECT_EQ(w.find("clip"), std::string::npos) << w;
 }
 
 class RigImportMd2Hostile : public test::CliFixture {
