@@ -272,6 +272,8 @@ std::string BakeSettings::canonical() const {
     text += (text.empty() ? "" : " + ") + cube.canonical();
   }
   if (deform) text += " deform=" + std::string(deformationName(*deform)) + " frames=" + std::to_string(frame_count);
+  for (const DeformClip& c : deform_clips)
+    text += " clip=" + c.name + ":" + deformationName(c.deformation) + ":" + std::to_string(c.frame_count);
   if (!bake_clips) text += " still";
   if (!clips.empty()) {
     text += " clips=";
@@ -430,6 +432,20 @@ Pack bakePackFromMesh(const TriangleMesh& mesh, const std::string& source_name,
   if (settings.deform)
     animation = singleClip(std::string("deform ") + deformationName(*settings.deform), deformationName(*settings.deform),
                            settings.frame_count, settings.frames_per_second);
+  if (!settings.deform_clips.empty()) {
+    // "deform swim,dart": each clip's deformation in table order (what the ground truth replays).
+    frames.clear();
+    Animation a;
+    a.source = "deform ";
+    for (const DeformClip& c : settings.deform_clips) {
+      if (c.frame_count < 1 || c.frame_count > 4096) throw InputError(c.name, "a clip of 1..4096 frames");
+      a.source += std::string(a.clips.empty() ? "" : ",") + deformationName(c.deformation);
+      a.clips.push_back({c.name, int(frames.size()), c.frame_count, double(settings.frames_per_second), true});
+      for (int f = 0; f < c.frame_count; ++f) frames.push_back(deformFrame(mesh, c.deformation, f, c.frame_count));
+    }
+    a.frame_count = int(frames.size());
+    animation = a;
+  }
   return bakeFrames(frames, source_name, meshHash(mesh), pack_dir, settings, animation, nullptr);
 }
 

@@ -16,6 +16,14 @@
 
 namespace boxcast {
 
+// One clip of a procedural animation of several (BakeSettings::deform_clips): the rest mesh
+// deformed over frame_count frames, a loop.
+struct DeformClip {
+  std::string name;
+  Deformation deformation = Deformation::kSwim;
+  int frame_count = 8;
+};
+
 struct BakeSettings {
   PlanarBakeSettings planar;      // resolution, layers (planar), axis
   bool bake_planar = true;
@@ -23,6 +31,7 @@ struct BakeSettings {
   int cube_resolution = 128;
   int cube_layers = 4;            // 4 or 8: one RGBA texel per face texel, or two
   std::optional<Deformation> deform;  // with frame_count frames
+  std::vector<DeformClip> deform_clips;  // or several clips, in this order (bakePackFromMesh only)
   int frame_count = 1;
   int frames_per_second = 24;     // a deformation's or a sequence's; about that, a rig's clips (rig_frames.h)
   // A rigged asset's clips (core/rig.h): every one by default, or those named; bake_clips false

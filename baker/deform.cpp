@@ -12,7 +12,9 @@ Deformation deformationFromName(const std::string& name) {
   if (name == "swim") return Deformation::kSwim;
   if (name == "flap") return Deformation::kFlap;
   if (name == "wobble") return Deformation::kWobble;
-  throw InputError("--deform", "expected swim, flap or wobble, got '" + name + "'");
+  if (name == "dart") return Deformation::kDart;
+  if (name == "rest") return Deformation::kRest;
+  throw InputError("--deform", "expected swim, flap, wobble, dart or rest, got '" + name + "'");
 }
 
 const char* deformationName(Deformation deformation) {
@@ -20,6 +22,8 @@ const char* deformationName(Deformation deformation) {
     case Deformation::kSwim: return "swim";
     case Deformation::kFlap: return "flap";
     case Deformation::kWobble: return "wobble";
+    case Deformation::kDart: return "dart";
+    case Deformation::kRest: return "rest";
   }
   return "?";
 }
@@ -41,8 +45,13 @@ TriangleMesh deformFrame(const TriangleMesh& rest, Deformation deformation, int 
     const float s = (p[along] - bounds.min[along]) / length;  // 0..1 along the body
     switch (deformation) {
       case Deformation::kSwim:
+      case Deformation::kDart: {
         // Amplitude grows towards the tail (s = 1); the wave travels one body length per loop.
-        p[mid] += 0.1f * length * s * s * std::sin(phase - 2.0f * 3.14159265f * s);
+        const float amplitude = deformation == Deformation::kDart ? 0.2f : 0.1f;
+        p[mid] += amplitude * length * s * s * std::sin(phase - 2.0f * 3.14159265f * s);
+        break;
+      }
+      case Deformation::kRest:
         break;
       case Deformation::kFlap: {
         const float reach = std::abs(p[along] - centre[along]) / (0.5f * length);  // 0 at the body

@@ -12,9 +12,11 @@ enum class Deformation {
   kSwim,    // a travelling sideways wave along the longest axis (a fish's body)
   kFlap,    // the ends of the longest axis beat up and down along the shortest (a bird's wings)
   kWobble,  // the two larger axes squash and stretch in turn, volume roughly kept (a jelly)
+  kDart,    // the swim's wave at twice the amplitude: the tail beating hard (a burst of speed)
+  kRest,    // the rest mesh held (a bird gliding on spread wings): every frame alike
 };
 
-// "swim", "flap" or "wobble"; InputError naming --deform otherwise.
+// "swim", "flap", "wobble", "dart" or "rest"; InputError naming --deform otherwise.
 Deformation deformationFromName(const std::string& name);
 const char* deformationName(Deformation deformation);
 

@@ -73,7 +73,7 @@ void Crowd::step(float dt) {
           const glm::vec3 d = p - position_[j];
           const float d2 = d.x * d.x + d.z * d.z;
           if (j == i || d2 >= s_.keep_clear * s_.keep_clear) continue;
-          push += d2 > 1e-8f ? d * (1.0f / d2 - 1.0f / (s_.keep_clear * s_.keep_clear)) * 0.25f
+          push += d2 > 1e-8f ? d * (1.0f / d2 - 1.0f / (s_.keep_clear * s_.keep_clear)) * 2.0f
                              : glm::vec3(float(i % 3) - 1.0f, 0.0f, float(i % 2) - 0.5f);
         }
       });

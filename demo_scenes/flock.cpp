@@ -30,6 +30,9 @@
 #include "demo_scenes/split_mix.h"
 
 namespace boxcast {
+
+// Flock::gait_ before a boid's first update.
+constexpr uint8_t kGaitUnchosen = 2;
 namespace {
 
 // The neighbour sums run in kLanes independent partial sums, added up in lane order at the end:
@@ -161,6 +164,9 @@ void checkFlockSettings(const FlockSettings& s) {
   require(s.min_scale > 0 && s.min_scale <= s.max_scale, "scales must satisfy 0 < min_scale <= max_scale");
   require(s.pack_scale.empty() || s.pack_scale.size() == s.pack_count, "pack_scale needs one entry per pack");
   require(s.animation_period_s >= 0, "animation_period_s must be >= 0");
+  require(s.gait_clips.empty() || s.gait_clips.size() == s.pack_count, "gait_clips: one pair per species, or none");
+  require(s.slow_gait > 0 && s.slow_gait <= s.fast_gait && s.gait_fade_s > 0,
+          "gaits: 0 < slow_gait <= fast_gait, and gait_fade_s > 0");
   require(s.settle_s >= 0 && s.settle_s <= 3600, "settle_s must be in [0, 3600] s");
 }
 
@@ -206,6 +212,10 @@ Flock::Flock(const FlockSettings& settings) : settings_(settings), sorted_(std::
     ids_[i] = i;
   }
   random_state_ = random.state;
+  if (!s.gait_clips.empty()) {
+    gait_.assign(n, kGaitUnchosen);
+    gait_since_.assign(n, -1e9);
+  }
   predator_position_ = s.domain_min + 0.1f * (s.domain_max - s.domain_min);
   predator_velocity_ = glm::normalize(s.domain_max - s.domain_min) * s.predator_speed;
   predator_active_ = s.predator;
@@ -445,6 +455,29 @@ void Flock::stepRange(unsigned worker, uint32_t begin, uint32_t end) {
   worker_contacts_[worker] += contacts;
 }
 
+InstancePlayback Flock::gaitPlayback(uint32_t slot, double phase, float speed_over_cruise, double shown_s) {
+  const FlockSettings& s = settings_;
+  const std::array<uint32_t, 2>& clips = s.gait_clips[std::min<size_t>(species_[slot], s.gait_clips.size() - 1)];
+  const uint32_t id = ids_[slot];
+  uint8_t& gait = gait_[id];
+  // Hysteresis: a boid near one threshold does not flicker between its gaits. Its first gait is
+  // taken without a fade.
+  const uint8_t wanted = speed_over_cruise > s.fast_gait ? 1 : speed_over_cruise < s.slow_gait ? 0 : gait;
+  if (gait == kGaitUnchosen) {
+    gait = wanted == kGaitUnchosen ? 0 : wanted;
+  } else if (wanted != gait) {
+    gait = wanted;
+    gait_since_[id] = shown_s;
+  }
+  InstancePlayback playback;
+  playback.play = {clips[gait], phase, 1.0};
+  if (shown_s - gait_since_[id] < s.gait_fade_s) {
+    playback.play.clip = clips[1 - gait];
+    playback.fade = ClipFade{{clips[gait], phase, 1.0}, gait_since_[id], s.gait_fade_s};
+  }
+  return playback;
+}
+
 void Flock::updateInstances() {
   const FlockSettings& s = settings_;
   const uint32_t n = size();
@@ -467,15 +500,20 @@ void Flock::updateInstances() {
   const unsigned workers = pool_ ? std::min<unsigned>(unsigned(worker_contacts_.size()),
                                                       std::max(1u, n / kMinBoidsPerWorker))
                                  : 1u;
+  const bool gaits = !s.gait_clips.empty();
+  if (gaits) playbacks_.resize(instances_.size());
+  const double shown = s.animate ? shown_time_s_ : 0.0;
+  const float per_cruise = 1.0f / (0.5f * (s.min_speed + s.max_speed));
   auto fill = [&](unsigned w) {
     for (uint32_t i = sliceBegin(n, workers, w), end = sliceBegin(n, workers, w + 1); i < end; ++i) {
-      // The shader shows frame floor((time + phase) * fps): phase = clock - time plays the clock.
-      double phase = clock_[i] - (s.animate ? shown_time_s_ : 0.0);
+      // A clip shows (time + phase): phase = clock - time plays the clock.
+      double phase = clock_[i] - shown;
       if (period > 0) phase -= std::floor(phase / period) * period;
       shader::InstanceData& out = instances_[i];
       out.position_phase = glm::vec4(position_[i], float(phase));
       out.rotation = orient(velocity_[i], bank_[i], ids_[i]);
       out.scale_pack = glm::vec4(glm::vec3(scale_[i]), float(species_[i]));
+      if (gaits) playbacks_[i] = gaitPlayback(i, phase, glm::length(velocity_[i]) * per_cruise, shown);
     }
   };
   if (workers > 1) pool_->forEachWorker(workers, fill); else fill(0);
@@ -484,6 +522,7 @@ void Flock::updateInstances() {
     const float scale = 3.0f * s.max_scale * (s.pack_scale.empty() ? 1.0f : s.pack_scale[0]);
     instances_[n] = {glm::vec4(predator_position_, 0.0f), orient(predator_velocity_, 0.0f, n),
                      glm::vec4(glm::vec3(scale), 0.0f)};
+    if (gaits) playbacks_[n] = InstancePlayback{{s.gait_clips[0][0], 0.0, 1.0}, std::nullopt};
   }
 }
 

@@ -9,6 +9,7 @@
 // the grid's fixed order, so the result is the same bit for bit on any thread count.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -64,6 +65,13 @@ struct FlockSettings {
   // Whether the animation clocks run (false: the scene holds its animations still, and each boid
   // shows the frame of the clock it started with, at a shown time of 0).
   bool animate = true;
+  // Gaits: a species given two clips here {slow, fast} (indices into its pack's clip table)
+  // plays the fast one once it swims or flies faster than fast_gait of the cruise speed, the
+  // slow one again below slow_gait (between them it keeps the one it has), and fades from one
+  // into the other over gait_fade_s. One entry per species, or none: every boid plays its pack's
+  // first clip.
+  std::vector<std::array<uint32_t, 2>> gait_clips;
+  float slow_gait = 1.0f, fast_gait = 1.12f, gait_fade_s = 0.4f;
   // Seconds simulated before time 0 (in fixed steps, when the flock is made), so that a scene
   // opens on a school that has formed rather than on the random start.
   double settle_s = 0.0;
@@ -91,6 +99,8 @@ class Flock final : public Simulation {
   // twice the cruise speed plays its animation twice as fast).
   void advanceTo(double time_s) override;
   std::span<const shader::InstanceData> instances() const override { return instances_; }
+  // With gaits: each boid's clip (its gait) and fade; else none.
+  std::span<const InstancePlayback> playbacks() const override { return playbacks_; }
   bool trigger(std::string_view action) override;
 
   // One fixed step of settings().time_step.
@@ -124,6 +134,8 @@ class Flock final : public Simulation {
  private:
   struct Sorted;  // the boids in the grid's order, structure of arrays
   void stepRange(unsigned worker, uint32_t begin, uint32_t end);
+  // Slot `slot`'s gait at speed_over_cruise (switched, with its fade, when it crosses a threshold).
+  InstancePlayback gaitPlayback(uint32_t slot, double phase, float speed_over_cruise, double shown_s);
 
   FlockSettings settings_;
   std::vector<glm::vec3> position_, velocity_;
@@ -140,6 +152,9 @@ class Flock final : public Simulation {
   std::unique_ptr<Sorted> sorted_;
   NeighbourGrid grid_;
   std::vector<shader::InstanceData> instances_;
+  std::vector<InstancePlayback> playbacks_;  // with gaits, per slot (the predator plays a fish's slow gait)
+  std::vector<uint8_t> gait_;               // per boid id: 0 slow, 1 fast
+  std::vector<double> gait_since_;          // per boid id: the shown time its gait last changed
   std::vector<uint64_t> worker_contacts_;
   std::shared_ptr<ThreadPool> pool_;
   double time_s_ = 0.0, shown_time_s_ = 0.0;  // simulated; last asked by advanceTo

@@ -22,6 +22,8 @@ namespace boxcast {
 // shown at time T is animationFrame(T, phase 0) of shaders/shared/animation.h, the impostor's rule.
 struct SceneMeshAnimation {
   std::string deform;               // "swim", "flap" or "wobble": frame k is the mesh deformed (baker/deform.h)
+  // Or several clips one after another, each (deformation, frames) (BakeSettings::deform_clips).
+  std::vector<std::pair<std::string, int>> deform_clips;
   std::vector<std::string> frames;  // else a sequence: one mesh file per frame
   int frame_count = 1;
   int frames_per_second = 24;

@@ -21,6 +21,18 @@ std::optional<SceneMeshAnimation> packMeshAnimation(const Pack& pack, bool mesh_
   if (a.source == "rig") return std::nullopt;
   if (a.source.rfind("deform ", 0) == 0) {
     out.deform = a.source.substr(7);
+    if (a.clips.size() > 1) {
+      // "deform swim,dart": clip k's deformation, k-th in the list.
+      std::string list = out.deform + ",";
+      for (const ClipEntry& c : a.clips) {
+        const size_t comma = list.find(',');
+        if (comma == 0 || comma == std::string::npos)
+          throw InputError(pack.manifest.source_mesh, "animation source '" + a.source + "' names fewer deformations than clips");
+        out.deform_clips.emplace_back(list.substr(0, comma), c.frame_count);
+        list.erase(0, comma + 1);
+      }
+      out.deform.clear();
+    }
   } else if (a.source.rfind("sequence ", 0) == 0) {
     if (mesh_given) return std::nullopt;
     for (const auto& path : sequenceFrames(a.source.substr(9), a.frame_count)) out.frames.push_back(path.string());

@@ -71,6 +71,16 @@ std::unique_ptr<Simulation> makeSimulation(const SceneInstanceSet& set, const st
     period = loop;
   }
   settings.animation_period_s = shared ? period : 0.0;
+  // Gaits where a species' pack holds two clips or more: its first the slow gait, its second the
+  // fast (a fish's cruise and dart, a bird's flap and glide); a species with one clip keeps it.
+  bool any_gaits = false;
+  std::vector<std::array<uint32_t, 2>> gaits;
+  for (uint32_t p : set.packs) {
+    const bool two = p < packs.size() && packs[p].manifest.animation && packs[p].manifest.animation->clips.size() >= 2;
+    gaits.push_back(two ? std::array<uint32_t, 2>{0, 1} : std::array<uint32_t, 2>{0, 0});
+    any_gaits = any_gaits || two;
+  }
+  if (any_gaits) settings.gait_clips = gaits;
   settings.animate = animation_plays;
   return std::make_unique<Flock>(settings);
 }

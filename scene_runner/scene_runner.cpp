@@ -38,7 +38,11 @@ std::vector<TriangleMesh> sceneMeshFrames(const SceneMesh& m) {
   if (!m.animation) return {sceneMesh(m.source)};
   const SceneMeshAnimation& a = *m.animation;
   std::vector<TriangleMesh> frames;
-  if (!a.deform.empty()) {
+  if (!a.deform_clips.empty()) {
+    const TriangleMesh rest = sceneMesh(m.source);
+    for (const auto& [name, count] : a.deform_clips)
+      for (int k = 0; k < count; ++k) frames.push_back(deformFrame(rest, deformationFromName(name), k, count));
+  } else if (!a.deform.empty()) {
     const TriangleMesh rest = sceneMesh(m.source);
     const Deformation deformation = deformationFromName(a.deform);
     for (int k = 0; k < a.frame_count; ++k) frames.push_back(deformFrame(rest, deformation, k, a.frame_count));

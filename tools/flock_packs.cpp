@@ -30,8 +30,12 @@ Pack speciesPack(Species species, const std::filesystem::path& dir) {
   BakeSettings settings;
   settings.planar.resolution = 96;  // a fish is a few dozen pixels across in the demo
   settings.bake_cube = false;
-  settings.deform = species == Species::kBird ? Deformation::kFlap : Deformation::kSwim;
-  settings.frame_count = kCreatureFrames;
+  // Two gaits each (the flock picks one by speed, demo_scenes/flock.h): a fish cruises or darts,
+  // a bird flaps or glides on spread wings.
+  if (species == Species::kBird)
+    settings.deform_clips = {{"flap", Deformation::kFlap, kCreatureFrames}, {"glide", Deformation::kRest, 1}};
+  else
+    settings.deform_clips = {{"cruise", Deformation::kSwim, kCreatureFrames}, {"dart", Deformation::kDart, kCreatureFrames}};
   settings.frames_per_second = kCreatureFps;
   return cachedDemoPack(speciesMesh(species), kProceduralPrefix + speciesName(species), dir, settings);
 }

@@ -15,8 +15,8 @@ namespace boxcast::cli {
 enum class Species { kSlenderFish, kDeepFish, kBird };
 inline constexpr Species kAllSpecies[] = {Species::kSlenderFish, Species::kDeepFish, Species::kBird};
 
-// The animation every species is baked with: kCreatureFrames frames at kCreatureFps, a loop of
-// one second (the flock wraps its phases at it).
+// The animation every species is baked with: two clips (its slow and fast gaits), the moving ones
+// kCreatureFrames frames at kCreatureFps, a loop of one second (the flock wraps its phases at it).
 inline constexpr int kCreatureFrames = 8;
 inline constexpr int kCreatureFps = 8;
 

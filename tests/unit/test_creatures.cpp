@@ -63,8 +63,13 @@ TEST(Creatures, SpeciesPacksAreAnimatedAndRebakedWhenTheGeneratorChanges) {
   fs::remove_all(dir);
   const Pack first = cli::speciesPack(cli::Species::kBird, dir);
   ASSERT_TRUE(first.manifest.animation.has_value());
-  EXPECT_EQ(first.manifest.animation->frame_count, cli::kCreatureFrames);
-  EXPECT_EQ(first.manifest.animation->source, "deform flap");
+  // Two gaits: the flap's frames, then the glide's one held pose.
+  EXPECT_EQ(first.manifest.animation->frame_count, cli::kCreatureFrames + 1);
+  EXPECT_EQ(first.manifest.animation->source, "deform flap,rest");
+  ASSERT_EQ(first.manifest.animation->clips.size(), 2u);
+  EXPECT_EQ(first.manifest.animation->clips[0].name, "flap");
+  EXPECT_EQ(first.manifest.animation->clips[1].name, "glide");
+  EXPECT_EQ(first.manifest.animation->clips[1].first_frame, cli::kCreatureFrames);
   EXPECT_EQ(first.manifest.source_hash, meshHash(cli::speciesMesh(cli::Species::kBird)));
   const auto written = fs::last_write_time(dir / "manifest.json");
   cli::speciesPack(cli::Species::kBird, dir);  // unchanged: read, not baked

@@ -373,6 +373,55 @@ TEST(FlockInstances, PhaseAdvancesWithSpeed) {
   EXPECT_NEAR(2.0 + (fast1 - fast0), 3.0, 1e-4);
 }
 
+// Gaits: the slow boid keeps its first clip; the fast one switches to its second at once and fades
+// into it over gait_fade_s, the fade starting at the time shown when it crossed the threshold.
+TEST(FlockInstances, GaitsFollowSpeedWithAFadeAtEachChange) {
+  FlockSettings s = onlyRules(0, 0, 0);
+  s.min_speed = 2.0f;
+  s.max_speed = 6.0f;  // cruise 4: dart above 1.12 * 4, cruise again below 4
+  s.count = 2;
+  s.domain_min = glm::vec3(-60.0f);
+  s.domain_max = glm::vec3(60.0f);
+  s.wall_margin = 1.0f;
+  s.threads = 1;
+  s.gait_clips = {{0, 1}};
+  s.gait_fade_s = 0.4f;
+  Flock flock(s);
+  flock.mutablePositions()[0] = {-40, 0, 0};
+  flock.mutablePositions()[1] = {-40, 50, 0};
+  flock.mutableVelocities()[0] = {3, 0, 0};
+  flock.mutableVelocities()[1] = {3, 0, 0};
+  // Its first gait came from its random start speed; slowed, it changes at 0.5 s, and that fade
+  // is over by 1 s.
+  flock.advanceTo(0.5);
+  flock.advanceTo(1.0);
+  auto playback = [&](uint32_t id) { return flock.playbacks()[flock.slotOf(id)]; };
+  ASSERT_EQ(flock.playbacks().size(), 2u);
+  EXPECT_EQ(playback(1).play.clip, 0u);
+  EXPECT_FALSE(playback(1).fade);
+  flock.mutableVelocities()[flock.slotOf(1)] = {6, 0, 0};
+  flock.advanceTo(1.5);
+  EXPECT_EQ(playback(0).play.clip, 0u);
+  EXPECT_FALSE(playback(0).fade);
+  const InstancePlayback fast = playback(1);
+  ASSERT_TRUE(fast.fade);
+  EXPECT_EQ(fast.play.clip, 0u);      // from the slow gait ...
+  EXPECT_EQ(fast.fade->to.clip, 1u);  // ... into the fast one
+  EXPECT_DOUBLE_EQ(fast.fade->start_s, 1.5);
+  EXPECT_FLOAT_EQ(float(fast.fade->duration_s), 0.4f);
+  // Both clips play the boid's one clock: the fade's target keeps the phase.
+  EXPECT_DOUBLE_EQ(fast.fade->to.time_offset_s, fast.play.time_offset_s);
+  flock.advanceTo(2.0);
+  EXPECT_EQ(playback(1).play.clip, 1u);
+  EXPECT_FALSE(playback(1).fade);
+  // Slowed below the cruise speed: back to the first clip, with a fade.
+  flock.mutableVelocities()[flock.slotOf(1)] = {3, 0, 0};
+  flock.advanceTo(2.5);
+  ASSERT_TRUE(playback(1).fade);
+  EXPECT_EQ(playback(1).fade->to.clip, 0u);
+  EXPECT_DOUBLE_EQ(playback(1).fade->start_s, 2.5);
+}
+
 // A scene that holds its animations still (animationPlays false) shows time 0: each boid keeps
 // the phase of the clock it started with while it flies on.
 TEST(FlockInstances, HeldStillEachBoidKeepsItsPhase) {
