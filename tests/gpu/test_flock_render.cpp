@@ -24,6 +24,7 @@
 #include "demo_scenes/flock.h"
 #include "render_compare.h"
 #include "runtime/image_metrics.h"
+#include "scene_runner/scene_instances.h"
 #include "scene_runner/scene_runner.h"
 
 namespace boxcast::test {
@@ -156,7 +157,10 @@ TEST(FlockRender, TheAnimationFrameDrawnIsTheOneItsPhaseSelects) {
       const double u = (t + phase) * kFps;
       const double render_t = t + (0.5 - (u - std::floor(u))) / kFps;
       const int expected = animationFrameAt(render_t, phase, kFrames, kFps);
-      const shader::InstanceData instance{glm::vec4(0, 0, 0, phase), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)};
+      // Posed as a scene's instances are, on the CPU (scene_runner/scene_instances.h).
+      std::vector<shader::InstanceData> posed{{glm::vec4(0, 0, 0, phase), glm::vec4(0, 0, 0, 1), glm::vec4(1, 1, 1, 0)}};
+      writePoses(posed, {}, {&*pack.manifest.animation}, render_t);
+      const shader::InstanceData& instance = posed[0];
       double best_iou = -1.0, second_iou = -1.0;
       int best = -1;
       for (int k = 0; k < kFrames; ++k) {
