@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "baker/mesh_loader.h"
+#include "baker/rig_import.h"
 #include "core/input_error.h"
 #include "core/pack.h"
 #include "runtime/scene.h"
@@ -65,14 +66,22 @@ inline void fuzzMeshLoader(const uint8_t* data, size_t size) {
   fs::remove(path);
 }
 
-// The assimp import path (baker/asset_import.h): the first byte picks the format, the rest is the
-// file, read with nothing beside it (a buffer or texture it names is missing, as it may be).
+// The assimp import path (baker/asset_import.h) and the rig import beside it (baker/rig_import.h:
+// glTF animations and skins read by boxcast, MD2 headers, assimp's bones and keys), then a pose of
+// every clip: the first byte picks the format, the rest is the file, read with nothing beside it
+// (a buffer or texture it names is missing, as it may be).
 inline void fuzzAssetImport(const uint8_t* data, size_t size) {
-  static constexpr const char* kExtensions[] = {".gltf", ".glb", ".fbx", ".dae", ".3ds", ".x", ".3mf", ".zae"};
+  static constexpr const char* kExtensions[] = {".gltf", ".glb", ".fbx", ".dae", ".3ds", ".x", ".3mf", ".zae", ".md2"};
   if (size == 0) return;
-  const fs::path path = scratch() / (std::string("asset") + kExtensions[data[0] % 8]);
+  const fs::path path = scratch() / (std::string("asset") + kExtensions[data[0] % 9]);
   writeBytes(path, std::string_view(reinterpret_cast<const char*>(data) + 1, size - 1));
   expectInputErrorOrSuccess([&] { loadMesh(path); });
+  expectInputErrorOrSuccess([&] {
+    const Rig rig = importRig(path, false);
+    for (size_t c = 0; c < rig.clips.size(); ++c)
+      for (double t : {0.0, 0.5 * rig.clips[c].duration_s, rig.clips[c].duration_s})
+        posedPositions(rig, samplePose(rig, c, t));
+  });
   fs::remove(path);
 }
 
