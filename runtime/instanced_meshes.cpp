@@ -130,6 +130,12 @@ uint32_t InstancedMeshes::addMesh(std::span<const MeshLod> lods, glm::vec3 albed
   return uint32_t(meshes_.size() - 1);
 }
 
+uint64_t InstancedMeshes::gpuBytes(uint32_t mesh) const {
+  uint64_t bytes = 0;
+  for (const GpuLod& l : meshes_.at(mesh).lods) bytes += l.vertices.size + l.indices.size;
+  return bytes;
+}
+
 void InstancedMeshes::ensureInstanceCapacity(size_t count) {
   const VkDeviceSize needed = std::max<size_t>(count, 1) * sizeof(shader::InstanceData);
   if (instances_.buffer && instances_.size >= needed) return;

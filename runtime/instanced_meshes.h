@@ -50,6 +50,8 @@ class InstancedMeshes {
   void setLodReferenceHeight(uint32_t height) { lod_reference_height_ = height; }
   size_t lodCount(uint32_t mesh) const { return meshes_.at(mesh).lods.size(); }
   uint32_t triangleCount(uint32_t mesh, size_t lod) const { return meshes_.at(mesh).lods.at(lod).index_count / 3; }
+  // Bytes of the mesh's vertex and index buffers, every LOD (what it holds on the GPU).
+  uint64_t gpuBytes(uint32_t mesh) const;
 
   // Draws `visible` (grouped by mesh as VisibleSet groups by pack; near to far inside a group) and
   // waits. lod_pixel_error < 0: every instance at full detail; else each gets the coarsest LOD

@@ -1,4 +1,4 @@
-// boxcast bench instances|fill|accuracy|boids|effects: the measurements users quote (README, "Results").
+// boxcast bench instances|fill|accuracy|boids|effects|animation: the measurements users quote (README, "Results").
 #include <map>
 
 #include "bench_commands.h"
@@ -6,7 +6,7 @@
 namespace boxcast::cli {
 
 Runner addBenchCommand(CLI::App& app) {
-  CLI::App* bench = app.add_subcommand("bench", "measure fill rate, instance cost, accuracy, the flock and the effects");
+  CLI::App* bench = app.add_subcommand("bench", "measure fill rate, instance cost, accuracy, the flock, the effects and animation");
   bench->require_subcommand(1);
   auto runners = std::make_shared<std::map<std::string, Runner>>();
   (*runners)["instances"] = addBenchInstances(*bench);
@@ -14,6 +14,7 @@ Runner addBenchCommand(CLI::App& app) {
   (*runners)["accuracy"] = addBenchAccuracy(*bench);
   (*runners)["boids"] = addBenchBoids(*bench);
   (*runners)["effects"] = addBenchEffects(*bench);
+  (*runners)["animation"] = addBenchAnimation(*bench);
   return [bench, runners]() {
     for (CLI::App* sub : bench->get_subcommands()) return runners->at(sub->get_name())();
     return 2;

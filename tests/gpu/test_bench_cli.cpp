@@ -1,4 +1,4 @@
-// `boxcast bench instances|fill|boids|effects --quick` end to end, as a user runs
+// `boxcast bench instances|fill|boids|effects|animation --quick` end to end, as a user runs
 // them: the real binary under validation (a validation error makes a bench exit 1), its header,
 // progress, CSV and PNG, and numbers that mean something: every drawn row has a positive, finite
 // time and fill rate and covers pixels; the polygon peer covers what the impostors cover; the
@@ -238,6 +238,54 @@ TEST_F(BenchCli, EffectsQuickTimesEveryEffectSetOnBothScenes) {
   }
   // object and ring; none, self-shadowing, shadows, absorption, reflection, refraction, all
   EXPECT_EQ(cases.size(), 14u);
+}
+
+// The animation bench: per clip the character's bytes and bake time per frame, per count the
+// crowd's frame as impostors and as posed meshes, the same characters drawn by both.
+TEST_F(BenchCli, AnimationQuickMeasuresTheCharacterAndTheCrowdAgainstPosedMeshes) {
+  const CliRun r = boxcast("bench animation --quick --csv anim.csv");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("boxcast bench animation"), std::string::npos);
+  EXPECT_NE(r.out.find("device: llvmpipe"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("resolution: 320x240"), std::string::npos) << "settings are printed: " << r.out;
+  EXPECT_NE(r.err.find("[animation 100%"), std::string::npos) << "progress reaches the end: " << r.err;
+  const Csv csv = readCsv(dir_ / "anim.csv");
+  EXPECT_TRUE(hasComment(csv, "# device: llvmpipe"));
+  EXPECT_TRUE(hasComment(csv, "# bake phases: "));
+  std::set<std::string> clips, counts;
+  for (const Row& row : csv.rows) {
+    for (const char* column : {"what", "clip", "frames", "gpu_bytes_per_frame", "mesh_bytes_per_frame", "bake_s_per_frame",
+                               "characters", "impostor_ms", "peer_ms", "peer_over_impostor", "impostor_drawn",
+                               "peer_drawn", "peer_triangles", "peer_lod_instances"})
+      EXPECT_TRUE(row.count(column)) << "no column " << column;
+    if (row.at("what") == "clip") {
+      clips.insert(row.at("clip"));
+      for (const char* column : {"frames", "gpu_bytes_per_frame", "mesh_bytes_per_frame", "bake_s_per_frame"}) {
+        const double v = number(row, column);
+        EXPECT_TRUE(std::isfinite(v) && v > 0) << row.at("clip") << " " << column << " = " << v;
+      }
+      continue;
+    }
+    ASSERT_EQ(row.at("what"), "frame");
+    counts.insert(row.at("characters"));
+    for (const char* column : {"impostor_ms", "peer_ms", "peer_over_impostor", "impostor_drawn", "peer_triangles"}) {
+      const double v = number(row, column);
+      EXPECT_TRUE(std::isfinite(v) && v > 0) << row.at("characters") << " " << column << " = " << v;
+    }
+    EXPECT_NEAR(number(row, "peer_over_impostor"), number(row, "peer_ms") / number(row, "impostor_ms"),
+                0.01 * number(row, "peer_over_impostor"));
+    EXPECT_EQ(number(row, "peer_drawn"), number(row, "impostor_drawn")) << "the same characters in view";
+    EXPECT_LE(number(row, "impostor_drawn"), number(row, "characters"));
+  }
+  EXPECT_EQ(clips, (std::set<std::string>{"run", "stand"}));
+  EXPECT_EQ(counts, (std::set<std::string>{"500", "2000"}));
+  for (const char* args : {"bench animation --counts 0", "bench animation --frames 0",
+                           "bench animation --csv no_such_folder/x.csv", "bench animation --images no_such_folder"}) {
+    const CliRun bad = boxcast(args);
+    EXPECT_EQ(bad.status, 2) << args << ": " << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << args << ": " << bad.err;
+    EXPECT_EQ(bad.out.find("device:"), std::string::npos) << args << ": ran before refusing";
+  }
 }
 
 TEST_F(BenchCli, BadFlagsAreOneLineAndExitTwoBeforeAnyWork) {
