@@ -348,16 +348,21 @@ Animation singleClip(const std::string& source, const std::string& name, int fra
 }
 
 // The most frames an atlas of `settings`' tiles holds inside kMaxImageSide (the smaller of the
-// planar and cube tiles' limits, and the manifest's 4096).
+// planar and cube tiles' limits, and the manifest's 4096) and inside kMaxPackBytes decoded (what
+// readPack will take: depth RGBA per 4 layers, normal and albedo RGB and a cap flag per layer, as
+// floats, the mips a third more), so that a bake never writes a pack it could not read back.
 int maxAtlasFrames(const BakeSettings& settings) {
   int most = 4096;
-  auto limit = [&](int tile) {
-    const int columns = kMaxImageSide / (tile + 2 * kAtlasGutter);
+  double frame_bytes = 0.0;
+  auto limit = [&](int tile, int layers, int faces) {
+    const int pitch = tile + 2 * kAtlasGutter, columns = kMaxImageSide / pitch;
     most = std::min(most, columns * columns);
+    const double per_texel = 4.0 * (4 * ((layers + 3) / 4) + 7 * layers);
+    frame_bytes += 4.0 / 3.0 * double(pitch) * pitch * faces * per_texel;
   };
-  if (settings.bake_planar) limit(settings.planar.resolution);
-  if (settings.bake_cube) limit(settings.cube_resolution);
-  return most;
+  if (settings.bake_planar) limit(settings.planar.resolution, settings.planar.layers, 1);
+  if (settings.bake_cube) limit(settings.cube_resolution, settings.cube_layers, kCubeFaces);
+  return std::max(1, std::min(most, int(double(kMaxPackBytes) / std::max(frame_bytes, 1.0))));
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ RigFrames poseClipFrames(const Rig& rig, const std::filesystem::path& source, co
     out.animation.clips.push_back(entry);
     if (int(times.size()) > max_frames)
       throw InputError("--clips", source.string() + ": the clips take more than " + std::to_string(max_frames) +
-                                      " frames; name fewer with --clips or lower --fps");
+                                      " frames the atlas can hold at these resolutions; name fewer with --clips, or lower --fps or the resolution");
   }
   out.animation.frame_count = int(times.size());
   out.meshes.resize(times.size());

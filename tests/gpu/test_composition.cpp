@@ -20,6 +20,7 @@
 #include "baker/deform.h"
 #include "demo_scenes/shapes.h"
 #include "render_compare.h"
+#include "scene_runner/scene_instances.h"
 #include "runtime/vk_context.h"
 
 namespace boxcast::test {
@@ -144,6 +145,7 @@ TEST(Animation, EachFramesTileMatchesThatFramesMeshAtAnyTimeAndPhase) {
         frame.camera = cameraFor(pack.manifest.box, glm::vec3(0.3f, 0.5f, 0.8f));
         // Middle of frame k's interval, so the test does not sit on a frame boundary.
         frame.time_s = base + (k + 0.5) / kFps;
+        writePoses(one.instances, {}, {&*pack.manifest.animation}, frame.time_s);  // as a scene poses them
         frame.impostors = &one;
         renderer.render(frame);
         const ColorImage impostor = renderer.readColor();

@@ -70,11 +70,15 @@ glm::mat4 facing(glm::vec3 heading) {
   return glm::mat4(glm::mat3(x, glm::cross(z, x), z));
 }
 
+// `animation`: the pack's, to pose the instance at time_s as a scene's instances are posed
+// (scene_runner/scene_instances.h); null: the instance as it is.
 ImageComparison drawBoth(Renderer& renderer, const Camera& camera, const shader::InstanceData& instance,
-                         uint32_t mesh, const glm::mat4& model, double time_s = 0.0) {
+                         uint32_t mesh, const glm::mat4& model, double time_s = 0.0,
+                         const Animation* animation = nullptr) {
   VisibleSet one;
   one.instances = {instance};
   one.instances[0].scale_pack.w = 0.0f;
+  if (animation) writePoses(one.instances, {}, {animation}, time_s);
   one.pack_offsets = {0, 1};
   FrameInput frame;
   frame.camera = camera;
@@ -319,7 +323,8 @@ TEST(AnimatedRealMesh, ASwimmingArmadilloMeetsTheRealMeshBarFrameByFrame) {
     const uint32_t shown = frames[size_t(animationFrameAt(t, 0.0f, kRealFrames, kRealFps))];
     double worst_iou = 1.0, worst_holes = 0.0, worst_depth = 0.0;
     for (const glm::vec3& view : fourteenViewDirections()) {
-      const ImageComparison c = drawBoth(renderer, cameraFor(box, view), instance, shown, glm::mat4(1.0f), t);
+      const ImageComparison c =
+          drawBoth(renderer, cameraFor(box, view), instance, shown, glm::mat4(1.0f), t, &*pack.manifest.animation);
       worst_iou = std::min(worst_iou, c.iou);
       worst_holes = std::max(worst_holes, c.hole_fraction);
       worst_depth = std::max(worst_depth, c.median_depth_error / box.diagonal());

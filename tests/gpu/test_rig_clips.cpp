@@ -17,6 +17,7 @@
 #include "render_compare.h"
 #include "runtime/image_metrics.h"
 #include "tests/fish_gltf.h"
+#include "tests/test_models.h"
 
 namespace boxcast::test {
 namespace {
@@ -31,24 +32,34 @@ struct FishInstance {
   double fade_start = 0.0, fade_duration = 1.0;
 };
 
-// Fish side by side along z, seen from above and a little behind, at scene time 0 (the phases and
-// the fades' starts place each one at the moment it tests).
-void writeScene(const fs::path& dir, const std::string& name, const std::vector<FishInstance>& fish) {
+// How a scene's instances are laid out and seen: side by side along z, `spacing` apart, the camera
+// at `eye` (relative to the row's middle) looking at `target` (likewise).
+struct SceneLayout {
+  std::string pack = "fish.pack";
+  double spacing = 0.7;
+  glm::vec3 eye{1.0f, 2.6f, 1.2f}, target{1.0f, 0.0f, 0.0f};
+};
+
+// The instances side by side, at scene time 0 (the phases and the fades' starts place each one at
+// the moment it tests).
+void writeScene(const fs::path& dir, const std::string& name, const std::vector<FishInstance>& fish,
+                const SceneLayout& layout = {}) {
   std::ostringstream list;
   for (size_t i = 0; i < fish.size(); ++i) {
     const FishInstance& f = fish[i];
-    list << (i ? ", " : "") << "{\"position\": [0, 0, " << 0.7 * double(i) << "], \"clip\": \"" << f.clip
+    list << (i ? ", " : "") << "{\"position\": [0, 0, " << layout.spacing * double(i) << "], \"clip\": \"" << f.clip
          << "\", \"phase\": " << f.phase;
     if (!f.fade_to.empty())
       list << ", \"fade\": {\"to\": \"" << f.fade_to << "\", \"phase\": " << f.phase << ", \"start\": " << f.fade_start
            << ", \"duration\": " << f.fade_duration << "}";
     list << "}";
   }
-  const double z = 0.35 * double(fish.size() - 1);
+  const double z = 0.5 * layout.spacing * double(fish.size() - 1);
   std::ofstream out(dir / (name + ".json"));
-  out << "{\"camera\": {\"eye\": [1.0, 2.6, " << z + 1.2 << "], \"target\": [1.0, 0, " << z << "], \"fov\": 50},"
-      << " \"image\": {\"width\": 360, \"height\": 240},"
-      << " \"packs\": [{\"path\": \"fish.pack\"}],"
+  out << "{\"camera\": {\"eye\": [" << layout.eye.x << ", " << layout.eye.y << ", " << z + layout.eye.z
+      << "], \"target\": [" << layout.target.x << ", " << layout.target.y << ", " << z + layout.target.z
+      << "], \"fov\": 50}, \"image\": {\"width\": 360, \"height\": 240},"
+      << " \"packs\": [{\"path\": \"" << layout.pack << "\"}],"
       << " \"instances\": [{\"list\": [" << list.str() << "]}]}";
 }
 
@@ -195,6 +206,58 @@ TEST_F(RigClips, AClipTheScenesPackLacksIsNamed) {
   EXPECT_NE(text.find("instances[0].list[0]"), std::string::npos) << text;
   EXPECT_NE(text.find("'glide'"), std::string::npos) << text;
   EXPECT_NE(text.find("swim"), std::string::npos) << text;  // the clips it has
+}
+
+// The crowd's character, Quake's sydney (MD2 vertex keys, 10 a second), against its posed mesh at
+// its frames, between them and through a fade from run into pain; baked one frame a key (as `demo
+// crowd` bakes it) and at 30 frames a second, to see how many frames a clip needs between keys.
+TEST(RigClipsCharacter, TheCrowdsCharacterMatchesItsPosedMesh) {
+  const fs::path dir = scratchFolder("rig_character");
+  SceneLayout layout;
+  layout.spacing = 60.0;  // model units: she stands about 58 tall
+  layout.eye = {110.0f, 20.0f, 0.0f};
+  layout.target = {0.0f, 0.0f, 0.0f};
+  const struct {
+    int fps;  // 0: one frame a key
+    // Bounds close above what was measured (docs/results/rig_clips.md): frames, between, fade.
+    double iou[3], holes[3], colour[3];
+  } bakes[] = {{0, {0.945, 0.55, 0.58}, {0.003, 0.17, 0.13}, {9.2, 43.0, 41.0}},
+               {30, {0.94, 0.76, 0.0}, {0.0025, 0.06, 1.0}, {10.3, 25.0, 1e9}}};
+  for (const auto& bake : bakes) {
+    BakeSettings settings;
+    settings.bake_cube = false;
+    settings.planar.resolution = 128;
+    settings.clips = {"run", "pain"};
+    settings.fit_to_mesh = false;
+    if (bake.fps > 0) settings.frames_per_second = bake.fps;
+    settings.clip_rate_given = bake.fps > 0;
+    layout.pack = "sydney_" + std::to_string(bake.fps) + ".pack";
+    const Pack pack = bakePackFromSource({assimpModel("MD2/sydney.md2"), ""}, dir / layout.pack, settings);
+    const Animation& a = *pack.manifest.animation;
+    const ClipEntry& run = a.clips.at(size_t(findClip(a, "run")));
+    const double diagonal = pack.manifest.box.diagonal();
+    std::vector<FishInstance> moments[3];
+    for (int k : {1, run.frame_count / 2, run.frame_count - 1}) {
+      moments[0].push_back({"run", k / run.frames_per_second});
+      moments[1].push_back({"run", (k - 0.5) / run.frames_per_second});
+      moments[2].push_back({"run", k / run.frames_per_second, "pain", -0.5, 1.0});
+    }
+    const char* names[3] = {"frames", "between", "fade50"};
+    for (int m = 0; m < (bake.fps ? 2 : 3); ++m) {
+      const std::string name = "sydney_" + std::to_string(bake.fps) + "fps_" + names[m];
+      writeScene(dir, name, moments[m], layout);
+      const Figures f = compareModes(dir, name, diagonal);
+      if (m == 1) {  // the alternative: the nearer frame alone
+        std::vector<FishInstance> nearest = moments[1];
+        for (FishInstance& n : nearest) n.phase += 0.5 / run.frames_per_second;
+        writeScene(dir, name + "_nearest", nearest, layout);
+        compareModes(dir, name, diagonal, name + "_nearest");
+      }
+      EXPECT_GE(f.c.iou, bake.iou[m]) << name;
+      EXPECT_LE(f.c.hole_fraction, bake.holes[m]) << name;
+      EXPECT_LE(f.c.mean_color_error, bake.colour[m]) << name;
+    }
+  }
 }
 
 }  // namespace
