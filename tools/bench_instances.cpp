@@ -25,12 +25,12 @@
 #include <random>
 #include <set>
 
-#include <meshoptimizer.h>
 
 #include "asteroid_packs.h"
 #include "bench_commands.h"
 #include "bench_output.h"
 #include "core/input_error.h"
+#include "mesh_lods.h"
 #include "runtime/instanced_meshes.h"
 #include "runtime/renderer.h"
 #include "runtime/visibility.h"
@@ -152,29 +152,6 @@ Field makeField(const std::string& layout, size_t n, double size_px, const Insta
   return field;
 }
 
-// Full detail and meshoptimizer simplifications to kLodRatios of the triangles; error_model is
-// meshopt's relative error times its scale, i.e. model units.
-std::vector<MeshLod> meshLods(const TriangleMesh& full) {
-  std::vector<MeshLod> lods{{full, 0.0f}};
-  std::vector<uint32_t> indices;
-  for (const glm::uvec3& t : full.triangles) indices.insert(indices.end(), {t.x, t.y, t.z});
-  const float scale = meshopt_simplifyScale(&full.positions[0].x, full.positions.size(), sizeof(glm::vec3));
-  for (float ratio : kLodRatios) {
-    std::vector<uint32_t> out(indices.size());
-    float error = 0.0f;
-    const size_t target = size_t(double(indices.size() / 3) * ratio) * 3;
-    out.resize(meshopt_simplify(out.data(), indices.data(), indices.size(), &full.positions[0].x,
-                                full.positions.size(), sizeof(glm::vec3), target, 1.0f, 0, &error));
-    MeshLod lod;
-    lod.mesh.positions = full.positions;
-    for (size_t i = 0; i + 2 < out.size(); i += 3) lod.mesh.triangles.push_back({out[i], out[i + 1], out[i + 2]});
-    computeCornerNormals(lod.mesh);
-    lod.error_model = std::max(error * scale, lods.back().error_model);
-    lods.push_back(std::move(lod));
-  }
-  return lods;
-}
-
 struct Measurement {
   double frame_ms = NAN, vertex_ms = NAN;
   uint64_t covered = 0, shaded = 0, triangles = 0;
@@ -238,7 +215,7 @@ int runInstances(InstancesOptions o) {
   std::vector<std::vector<MeshLod>> lods;
   for (int k = 0; k < kAsteroidKinds; ++k) {
     packs.push_back(asteroidPack(k, asteroidPackFolder(k)));
-    lods.push_back(meshLods(asteroidMesh(k)));
+    lods.push_back(simplifiedLods(asteroidMesh(k), kLodRatios));
   }
   const glm::vec3 rock_colors[kAsteroidKinds] = {{0.8f, 0.72f, 0.64f}, {0.85f, 0.82f, 0.78f}, {0.72f, 0.64f, 0.56f}};
 
