@@ -56,7 +56,8 @@ size_t Crowd::walking() const { return size_t(std::count(walking_.begin(), walki
 
 void Crowd::step(float dt) {
   grid_.build(position_);
-  std::vector<glm::vec3> next_velocity(velocity_.size());
+  std::vector<glm::vec3>& next_velocity = next_velocity_;
+  next_velocity.resize(velocity_.size());
   const unsigned workers = ThreadPool::workersFor(0, s_.count, kMinPerWorker);
   auto steer = [&](unsigned w) {
     for (uint32_t i = sliceBegin(s_.count, workers, w); i < sliceBegin(s_.count, workers, w + 1); ++i) {
@@ -84,7 +85,7 @@ void Crowd::step(float dt) {
     }
   };
   crowdPool().forEachWorker(workers, steer);
-  velocity_ = std::move(next_velocity);
+  velocity_.swap(next_velocity);
   time_s_ += dt;
   SplitMix64 random{random_state_};
   const float h = s_.plaza_half_size;

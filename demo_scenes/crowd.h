@@ -51,6 +51,7 @@ class Crowd final : public Simulation {
   CrowdSettings s_;
   double time_s_ = 0.0;
   std::vector<glm::vec3> position_, velocity_, goal_;
+  std::vector<glm::vec3> next_velocity_;  // a step's new velocities, swapped in (kept: no allocation per step)
   std::vector<float> rest_left_, heading_;
   std::vector<double> walk_clock_, stand_clock_;  // each clip's own time, advanced by its pace
   std::vector<uint8_t> walking_;

@@ -116,6 +116,7 @@ std::vector<InstancePlayback> resolvePlaybacks(const SceneInstanceSet& set, cons
       fade.duration_s = named.fade->duration_s;
       playback.fade = fade;
     }
+    if (animation) checkPlayback(*animation, playback, named.field);
     out.push_back(playback);
   }
   return out;

@@ -62,18 +62,6 @@ struct AnimationOptions {
 // The share of a posed frame's triangles each coarser LOD keeps (as `bench instances` simplifies).
 const float kLodRatios[] = {0.5f, 0.1f, 0.02f};
 
-// The demo's bake of its character: crowd_scene.cpp's settings, written out again because that
-// file keeps them to itself. runAnimation checks them against the demo cache's pack (the settings
-// hash), so the two cannot drift apart unnoticed.
-BakeSettings crowdBakeSettings() {
-  BakeSettings s;
-  s.planar.resolution = 128;
-  s.cube_resolution = 64;
-  s.clips = {"run", "stand"};
-  s.fit_to_mesh = false;
-  return s;
-}
-
 struct BakeTiming {
   double seconds = 0.0;
   std::vector<std::pair<const char*, double>> phases;
@@ -219,15 +207,10 @@ int runAnimation(AnimationOptions o) {
   if (!o.images.empty() && !fs::is_directory(o.images)) throw InputError(o.images, "no such folder");
   std::sort(o.counts.begin(), o.counts.end());
 
-  // The demo's pack (baked into the demo cache if it is not there), and the check that this
-  // bench's copy of its settings is still the demo's.
+  // The demo's pack (baked into the demo cache if it is not there).
   std::vector<Pack> packs;
   const Scene first_scene = crowdScene({o.counts[0], o.width, o.height, o.seed}, packs);
-  const fs::path cache = fs::path(buildFolder()) / "demo_cache" / "sydney";
-  const BakeSettings bake_settings = crowdBakeSettings();
-  if (!packUpToDate({crowdCharacterSource(), ""}, cache, bake_settings))
-    throw std::logic_error("bench animation's bake settings are no longer crowd_scene.cpp's (the demo cache's pack "
-                           "has another settings hash): update crowdBakeSettings");
+  const BakeSettings bake_settings = crowdCharacterBake();
   const Pack& pack = packs.at(0);
   const Animation& animation = pack.manifest.animation.value();
   const bool has_planar = pack.planar_atlas.resolution > 0, has_cube = pack.cube && pack.cube->resolution > 0;

@@ -16,7 +16,9 @@ namespace {
 // Sydney stands about 58 model units tall; a person, 1.7 m.
 constexpr float kCharacterScale = 1.7f / 58.0f;
 
-BakeSettings characterBake() {
+}  // namespace
+
+BakeSettings crowdCharacterBake() {
   BakeSettings s;
   s.planar.resolution = 128;
   s.cube_resolution = 64;
@@ -24,8 +26,6 @@ BakeSettings characterBake() {
   s.fit_to_mesh = false;  // the demo's own sizes: a character a few dozen pixels tall
   return s;
 }
-
-}  // namespace
 
 std::filesystem::path crowdCharacterSource() {
   const char* root = std::getenv("BOXCAST_ASSIMP_MODELS");
@@ -38,7 +38,7 @@ std::filesystem::path crowdCharacterSource() {
 
 Pack crowdCharacterPack(const std::filesystem::path& dir) {
   const BakeSource source{crowdCharacterSource(), ""};
-  const BakeSettings settings = characterBake();
+  const BakeSettings settings = crowdCharacterBake();
   if (packUpToDate(source, dir, settings)) return readPack(dir);
   std::printf("baking the crowd's character %s (once; cached in %s)\n", source.mesh.string().c_str(),
               dir.string().c_str());

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "baker/bake_pack.h"
 #include "core/pack.h"
 #include "runtime/scene.h"
 
@@ -21,8 +22,11 @@ struct CrowdSceneOptions {
 // another root). InputError naming the file when it is not there.
 std::filesystem::path crowdCharacterSource();
 
-// Its pack (clips run and stand), read from the build folder's demo cache when baked from these
-// very bytes with these settings, else baked there (printing a line).
+// How the demo bakes it: clips run and stand, sized for a character a few dozen pixels tall.
+BakeSettings crowdCharacterBake();
+
+// Its pack, read from the build folder's demo cache when baked from these very bytes with
+// crowdCharacterBake, else baked there (printing a line).
 Pack crowdCharacterPack(const std::filesystem::path& dir);
 
 // The scene, with its pack in `packs`.
