@@ -62,7 +62,7 @@ glm::mat4 instanceModel(const shader::InstanceData& instance);
 // still pack), each drawn with albedo[p]; a rig pack's instances are posed each frame into mesh
 // slots of their own (posed_slots, grown as needed).
 struct PackMeshes {
-  std::vector<PackSource> sources;
+  std::vector<PackSource> sources;  // their frames emptied once on the renderer (frames below)
   std::vector<std::vector<uint32_t>> frames;
   std::vector<glm::vec3> albedo;
   std::vector<uint32_t> posed_slots;

@@ -188,6 +188,7 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
     for (const TriangleMesh& m : source.frames) pack_meshes.frames.back().push_back(renderer.addMesh(m));
     // The frames of one source are alike in colour.
     pack_meshes.albedo.push_back(p.albedo * groundTruthTint(source.frames.at(0)));
+    source.frames = {};  // on the GPU now; a rig's instances are posed from the rig itself
     pack_meshes.sources.push_back(std::move(source));
     radii.push_back(packBoundingRadius(packs[i]));
   }
