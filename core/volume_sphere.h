@@ -8,6 +8,7 @@
 
 #include "core/box.h"
 #include "core/cube_layers.h"
+#include "core/pack.h"
 #include "core/planar_layers.h"
 
 namespace boxcast {
@@ -19,8 +20,10 @@ struct VolumeSphere {
 
 // The planar layers of a still pack in `box`: the pairs that hold an interval, at their texel
 // centres, with two texels' slack across (bilinear filtering reaches the texels around a point,
-// and an empty pair beside a covered one closes the interval half-way between them).
-VolumeSphere planarVolumeSphere(const PlanarLayers& layers, const Box& box);
+// and an empty pair beside a covered one closes the interval half-way between them). With
+// `tiles`, the layers are an animation's atlas: every frame's texels (their gutters too, at their
+// tile's edge) at their place in their own tile, so the sphere holds every frame.
+VolumeSphere planarVolumeSphere(const PlanarLayers& layers, const Box& box, const TileGrid* tiles = nullptr);
 
 // A cube map: about its centre, out to the farthest exit of any pair (a filtered radius is a
 // convex combination of the texels', and an empty pair never holds a point).

@@ -266,11 +266,11 @@ GpuPack uploadPack(const VulkanContext& ctx, const Pack& pack, const std::string
     c.layer_info.z = a.frame_count;
     c.tiles = glm::vec4(float(grid.columns), float(grid.tile_resolution), float(grid.gutter), 0.0f);
   }
-  // The tiled pass's proxy (runtime/tiled_instances.h): an animated pack's frames are tiles of an
-  // atlas, which the box's own sphere bounds.
-  gpu.volume = gpu.animated ? boxVolumeSphere(box)
-               : gpu.cube   ? cubeVolumeSphere(*pack.cube)
-                            : planarVolumeSphere(planar, box);
+  // The tiled pass's proxy (runtime/tiled_instances.h), around every frame of an animated pack (a
+  // cube map's sphere reads its radial depths alone, so its atlas is bounded as a still cube is).
+  const Animation* animation = gpu.animated ? &*pack.manifest.animation : nullptr;
+  gpu.volume = gpu.cube ? cubeVolumeSphere(*pack.cube)
+                        : planarVolumeSphere(planar, box, animation ? &animation->planar_tiles : nullptr);
   c.box_min.w = gpu.volume.centre.x;
   c.box_size.w = gpu.volume.centre.y;
   c.cube_scale.w = gpu.volume.centre.z;

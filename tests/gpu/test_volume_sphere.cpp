@@ -12,7 +12,10 @@
 
 #include <gtest/gtest.h>
 
+#include "animation.h"
+#include "baker/animation_atlas.h"
 #include "baker/cube_bake.h"
+#include "baker/deform.h"
 #include "baker/mesh_corpus.h"
 #include "baker/mesh_loader.h"
 #include "baker/planar_bake.h"
@@ -94,6 +97,47 @@ TEST(VolumeSphere, HoldsEveryPointThePlanarSearchFindsInsideOnRealMeshes) {
     EXPECT_GT(r.farthest, 0.96f) << k.mesh << ": the sphere should be tight";
     EXPECT_LT(sphere.radius, box_radius) << k.mesh;
   }
+}
+
+// An animated pack's atlas: the sphere holds every frame (each read through its own tile, as the
+// shader reads it), and stays tighter than the box that bounds them all.
+TEST(VolumeSphere, HoldsEveryFrameOfAnAnimationAtlas) {
+  const TriangleMesh rest = loadMesh(corpusMeshPath("armadillo", BOXCAST_CORPUS_CACHE));
+  constexpr int kFrames = 4, kResolution = 96;
+  std::vector<TriangleMesh> frames;
+  Box bounds = rest.bounds();
+  for (int f = 0; f < kFrames; ++f) {
+    frames.push_back(deformFrame(rest, Deformation::kFlap, f, kFrames));  // the limbs swing far
+    const Box b = frames.back().bounds();
+    bounds = {glm::min(bounds.min, b.min), glm::max(bounds.max, b.max)};
+  }
+  PlanarBakeSettings settings;
+  settings.resolution = kResolution;
+  const Box box = paddedBounds(bounds, kResolution);
+  std::vector<PlanarLayers> tiles;
+  for (const TriangleMesh& f : frames) tiles.push_back(bakePlanarInBox(f, settings, box).layers);
+  std::vector<const PlanarLayers*> tile_ptrs;
+  for (const PlanarLayers& t : tiles) tile_ptrs.push_back(&t);
+  const TileGrid grid = tileGridFor(kFrames, kResolution);
+  const PlanarLayers atlas = packAtlas(tile_ptrs, grid);
+  const VolumeSphere sphere = planarVolumeSphere(atlas, box, &grid);
+  const std::vector<glm::vec4> texels = test::halfTexels(atlas);
+  const shader::LayerTexture tex{atlas.resolution, atlas.resolution, texels.data()};
+  float farthest = 0.0f;
+  for (int f = 0; f < kFrames; ++f) {
+    const glm::vec4 tile = shader::animationTileTransform(f, grid.columns, float(grid.tile_resolution), float(grid.gutter));
+    const Reach r = reachOf(box, sphere, [&](const glm::vec3& q) {
+      const glm::vec3 s = shader::toLayerSpace(q, atlas.axis);
+      return shader::insideMargin(shader::planarLayersAt(tex, tile, s), s.z) >= 0.0f;
+    });
+    EXPECT_GT(r.inside, 10000) << "frame " << f;
+    EXPECT_EQ(r.outside_sphere, 0) << "frame " << f;
+    farthest = std::max(farthest, r.farthest);
+  }
+  std::printf("armadillo flapping, %d frames: radius %.4f of the box's %.4f, farthest at %.4f of the radius\n", kFrames,
+              sphere.radius, 0.5f * box.diagonal(), farthest);
+  EXPECT_GT(farthest, 0.95f) << "the sphere should be tight (two texels of slack at 96 texels)";
+  EXPECT_LT(sphere.radius, 0.5f * box.diagonal());
 }
 
 TEST(VolumeSphere, HoldsEveryPointTheCubeSearchFindsInsideOnRealMeshes) {
