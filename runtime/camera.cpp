@@ -50,7 +50,7 @@ float pixelAngle(const Camera& camera, uint32_t height) {
 }
 
 shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light, uint32_t width,
-                                        uint32_t height, double time_s) {
+                                        uint32_t height) {
   shader::FrameUniforms u{};
   u.view = camera.view();
   u.proj = camera.projection(static_cast<float>(width) / static_cast<float>(height));
@@ -60,14 +60,6 @@ shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light
   u.light_color = glm::vec4(light.color, light.ambient);
   u.viewport = glm::vec4(static_cast<float>(width), static_cast<float>(height), camera.near_plane,
                          pixelAngle(camera, height));
-  // Whole seconds in two floats, low and high 24 bits, each exact: one float would have to wrap at
-  // 2^24 s (194 days), which jumps the animation unless 2^24 is a multiple of its loop. The shader
-  // reduces both modulo the frame count in integers (animation.h, wholeSecondsModulo). Beyond
-  // 2^48 s (8.9 million years) time stands still.
-  constexpr double kLow = 16777216.0;
-  const double t = std::clamp(time_s, 0.0, kLow * kLow - 1.0);
-  const double whole = std::floor(t);
-  u.time = glm::vec4(float(std::fmod(whole, kLow)), float(t - whole), float(std::floor(whole / kLow)), 0.0f);
   return u;
 }
 

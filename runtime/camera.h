@@ -32,9 +32,8 @@ struct Light {
   int shadow_samples = 1;
 };
 
-// time_s: the scene's global time (animation), split into exact whole seconds and a fraction.
 shader::FrameUniforms makeFrameUniforms(const Camera& camera, const Light& light, uint32_t width,
-                                        uint32_t height, double time_s = 0.0);
+                                        uint32_t height);
 
 // The window's orbit about the target: yaw and pitch turned by the deltas (radians; pitch kept
 // within +-1.5), the distance scaled by 0.9^zoom_steps. The eye never reaches the target, where

@@ -443,7 +443,7 @@ void Renderer::render(const FrameInput& frame,
                       std::span<const VkSemaphore> wait, std::span<const VkSemaphore> signal) {
   const auto started = std::chrono::steady_clock::now();
   near_plane_ = frame.camera.near_plane;
-  shader::FrameUniforms uniforms = makeFrameUniforms(frame.camera, frame.light, width_, height_, frame.time_s);
+  shader::FrameUniforms uniforms = makeFrameUniforms(frame.camera, frame.light, width_, height_);
   ImpostorList list = impostorList(frame);
   if (shadow_->enabled()) planShadows(list, frame, uniforms);
   std::memcpy(frame_uniforms_.mapped, &uniforms, sizeof(uniforms));

@@ -44,7 +44,6 @@ struct FrameInput {
   const VisibleSet* impostors = nullptr;
   const DrawOrder* ordered = nullptr;  // used when set (impostors is then ignored)
   glm::vec4 clear_color{0.0f};            // alpha 0: "nothing here" for tests and --out
-  double time_s = 0.0;                    // global scene time (animation)
 };
 
 struct PassTimes {

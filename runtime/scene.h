@@ -19,7 +19,7 @@
 namespace boxcast {
 
 // A polygon mesh that animates as a pack does (the ground truth of an animated pack): the frame
-// shown at time T is animationFrame(T, phase 0) of shaders/shared/animation.h, the impostor's rule.
+// shown at time T is the one framePick picks at phase 0 (core/clip_playback.h), the impostor's rule.
 struct SceneMeshAnimation {
   std::string deform;               // "swim", "flap" or "wobble": frame k is the mesh deformed (baker/deform.h)
   // Or several clips one after another, each (deformation, frames) (BakeSettings::deform_clips).

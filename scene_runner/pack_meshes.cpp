@@ -100,8 +100,8 @@ TriangleMesh instanceMesh(const PackSource& source, const InstancePlayback& play
   const Animation& a = *source.animation;
   const PosePick pick = posePick(a, playback, time_s);
   const Rig& rig = *source.rig;
-  auto sample = [&](uint32_t clip, double time_s) {
-    return sampleClipPose(rig, size_t(rig.findClip(a.clips[clip].name)), time_s, a.clips[clip].loop);
+  auto sample = [&](uint32_t clip, double clip_time_s) {
+    return sampleClipPose(rig, size_t(rig.findClip(a.clips[clip].name)), clip_time_s, a.clips[clip].loop);
   };
   LocalPose pose = sample(pick.clip_a, pick.time_a);
   if (pick.weight_b > 0.0) pose = blendPoses(pose, sample(pick.clip_b, pick.time_b), float(pick.weight_b));

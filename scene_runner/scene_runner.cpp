@@ -214,7 +214,6 @@ int runScene(const Scene& scene, const SceneRunOptions& o, std::vector<Pack> pac
   const bool playing = animationPlays(scene);
   auto simulate = [&](double time_s, FrameInput& f) {
     const double shown_s = playing ? time_s : 0.0;
-    f.time_s = shown_s;
     if (!window) f.camera = cameraAt(scene, time_s);  // a window's camera belongs to the user
     // The animated meshes show the frame the impostors' rule picks at this time (phase 0).
     for (size_t i = 0; i < mesh_frames.size(); ++i)

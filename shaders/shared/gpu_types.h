@@ -17,7 +17,7 @@ struct InstanceData {
                         // y frame b, z b's share of the pixels in 1/kPoseWeightOne; w 0. Zero: frame 0.
 };
 
-// Per frame, std140: 352 bytes.
+// Per frame, std140: 336 bytes. (No time: animation poses come per instance, InstanceData::pose.)
 struct FrameUniforms {
   mat4 view;         // world to view (right-handed, camera looks down -z)
   mat4 proj;         // view to clip: reversed-Z, infinite far plane (depth = near / view depth)
@@ -27,8 +27,6 @@ struct FrameUniforms {
   vec4 light_color;  // rgb light colour; w ambient intensity
   vec4 viewport;     // x width (px), y height (px), z near plane (world units), w pixel angle:
                      // world units per pixel at unit distance, 2 tan(fov_y / 2) / height
-  vec4 time;         // whole seconds = z * 2^24 + x (each a whole number below 2^24, exact in a
-                     // float; animation.h, wholeSecondsModulo), y the fraction [0,1)
   // The `shadows` effect (shaders/shadow_map.glsl): world to the shadow map's clip space, an
   // orthographic view along the light (xy to [-1,1], z to [0,1] with 1 nearest the light).
   mat4 light_view_proj;

@@ -144,8 +144,8 @@ TEST(Animation, EachFramesTileMatchesThatFramesMeshAtAnyTimeAndPhase) {
         FrameInput frame;
         frame.camera = cameraFor(pack.manifest.box, glm::vec3(0.3f, 0.5f, 0.8f));
         // Middle of frame k's interval, so the test does not sit on a frame boundary.
-        frame.time_s = base + (k + 0.5) / kFps;
-        writePoses(one.instances, {}, {&*pack.manifest.animation}, frame.time_s);  // as a scene poses them
+        const double time_s = base + (k + 0.5) / kFps;
+        writePoses(one.instances, {}, {&*pack.manifest.animation}, time_s);  // as a scene poses them
         frame.impostors = &one;
         renderer.render(frame);
         const ColorImage impostor = renderer.readColor();
@@ -157,7 +157,7 @@ TEST(Animation, EachFramesTileMatchesThatFramesMeshAtAnyTimeAndPhase) {
         const ViewComparison c =
             compareViews(impostor, impostor_depth, renderer.readColor(), renderer.readViewDepth());
         // The wrong frame would differ: frames of a wobble differ by far more than this.
-        SCOPED_TRACE(testing::Message() << "time " << frame.time_s << " phase " << phase << " frame " << shown);
+        SCOPED_TRACE(testing::Message() << "time " << time_s << " phase " << phase << " frame " << shown);
         EXPECT_GE(c.iou, 0.97);
         EXPECT_LE(c.median_depth_error / pack.manifest.box.diagonal(), 0.01);
       }

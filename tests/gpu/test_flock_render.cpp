@@ -82,7 +82,6 @@ ImageComparison drawBoth(Renderer& renderer, const Camera& camera, const shader:
   one.pack_offsets = {0, 1};
   FrameInput frame;
   frame.camera = camera;
-  frame.time_s = time_s;
   frame.impostors = &one;
   renderer.render(frame);
   const ColorImage color = renderer.readColor();

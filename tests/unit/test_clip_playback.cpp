@@ -63,7 +63,9 @@ TEST(ClipPlayback, DoesNotDriftAfterDaysMonthsAndYears) {
         const long long want = exactFrame(t, phase, 12, 24);
         const long double x = ((long double)t + phase) * 24;
         const uint32_t got = framePick(oneLoop(12, 24), at(phase), t).frame_a;
-        if (std::abs(x - std::round(x)) > 1e-6L) EXPECT_EQ(got, uint32_t(want)) << "t=" << t;
+        if (std::abs(x - std::round(x)) > 1e-6L) {
+          EXPECT_EQ(got, uint32_t(want)) << "t=" << t;
+        }
         EXPECT_LT(got, 12u);
       }
     }
