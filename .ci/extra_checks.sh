@@ -28,9 +28,28 @@ if [ "${BOXCAST_SKIP_SANITIZERS:-0}" != 1 ]; then
   # Leak checking stays on; halt on the first UBSan report (the build also sets -fno-sanitize-recover).
   # alloc_dealloc_mismatch=0: GCC 12 libstdc++ std::stable_sort frees its nothrow-new temporary buffer
   # in a way ASan reports as new/free (core/pack_manifest.cpp:269 trips it); a toolchain false positive.
-  ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:alloc_dealloc_mismatch=0" \
-  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-  BOXCAST_VALIDATION=1 "$asan_build/tests/boxcast_unit_tests" --gtest_brief=1
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:alloc_dealloc_mismatch=0"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  # One gtest shard a core, side by side (the tests already run in parallel under ctest); each
+  # shard's log is kept and printed if it fails.
+  shard_logs="$(mktemp -d -t boxcast_asan_XXXXXX)"
+  pids=()
+  for ((i = 0; i < jobs; ++i)); do
+    GTEST_TOTAL_SHARDS="$jobs" GTEST_SHARD_INDEX="$i" BOXCAST_VALIDATION=1 \
+      "$asan_build/tests/boxcast_unit_tests" --gtest_brief=1 > "$shard_logs/shard-$i.txt" 2>&1 &
+    pids+=("$!")
+  done
+  failed=0
+  for ((i = 0; i < jobs; ++i)); do
+    if ! wait "${pids[$i]}"; then
+      echo "extra_checks: ASan+UBSan unit test shard $((i + 1)) of $jobs FAILED:"
+      tail -n 80 "$shard_logs/shard-$i.txt"
+      failed=1
+    fi
+  done
+  [ "$failed" -eq 0 ] || exit 1
+  grep -h "PASSED\|tests ran" "$shard_logs"/shard-*.txt || true
+  rm -rf "$shard_logs"
   stamp "unit tests under ASan+UBSan passed"
 else
   stamp "sanitizer checks skipped (BOXCAST_SKIP_SANITIZERS=1)"
