@@ -54,3 +54,10 @@ foreach(src ${bench_sources})
     boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_scene_runner boxcast_shader_headers boxcast_warnings
     benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+
+# The documents: every link in README.md, docs/ and TESTING.md resolves inside the repository, and
+# the README stays under 260 lines; the self-test holds the checker to a tree with each problem.
+add_test(NAME docs.links COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DMAX_README_LINES=260
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.cmake)
+add_test(NAME docs.links_selftest COMMAND ${CMAKE_COMMAND} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/docs_selftest
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs_selftest.cmake)
