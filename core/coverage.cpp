@@ -1,6 +1,6 @@
 #include "core/coverage.h"
 
-#include <cassert>
+#include "core/contract.h"
 
 namespace boxcast {
 namespace {
@@ -17,7 +17,7 @@ bool interior(const std::vector<uint8_t>& mask, int x, int y, int w, int h) {
 }  // namespace
 
 std::vector<uint8_t> sharedInterior(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b, int w, int h) {
-  assert(a.size() == size_t(w) * size_t(h) && b.size() == a.size());
+  BC_REQUIRE(a.size() == size_t(w) * size_t(h) && b.size() == a.size());
   std::vector<uint8_t> out(a.size(), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
@@ -26,7 +26,7 @@ std::vector<uint8_t> sharedInterior(const std::vector<uint8_t>& a, const std::ve
 }
 
 CoverageDiff coverageDiff(const std::vector<uint8_t>& truth, const std::vector<uint8_t>& test, int w, int h) {
-  assert(truth.size() == size_t(w) * size_t(h) && test.size() == truth.size());
+  BC_REQUIRE(truth.size() == size_t(w) * size_t(h) && test.size() == truth.size());
   CoverageDiff d;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

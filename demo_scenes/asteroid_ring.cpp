@@ -5,7 +5,7 @@
 #include "demo_scenes/asteroid_ring.h"
 
 #include <algorithm>
-#include <cassert>
+#include "core/contract.h"
 #include <cmath>
 #include <numbers>
 
@@ -27,7 +27,7 @@ double AsteroidRing::angularSpeed(double orbit_radius) {
 }
 
 AsteroidRing::AsteroidRing(const AsteroidRingSettings& settings) : settings_(settings) {
-  assert(settings.inner_radius > 0 && settings.inner_radius <= settings.outer_radius);
+  BC_REQUIRE(settings.inner_radius > 0 && settings.inner_radius <= settings.outer_radius);
   SplitMix64 random{0xA57E401D5EEDull ^ (uint64_t(settings.seed) << 20)};
   const double middle = 0.5 * (settings.inner_radius + settings.outer_radius);
   const double half_width = 0.5 * (settings.outer_radius - settings.inner_radius);

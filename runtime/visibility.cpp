@@ -23,8 +23,6 @@
 //   lands), so no pass re-reads the data only to histogram it.
 // - The whole frame is one job on the pool; its phases are separated by a spinning barrier, as a
 //   condition-variable wake-up per phase costs tens of microseconds.
-// - The gather writes with streaming stores when asked (the mapped GPU buffer), so the 11 MB it
-//   writes need not be read for ownership first.
 #include "runtime/visibility.h"
 
 #include "core/thread_pool.h"
@@ -33,7 +31,7 @@
 #include <array>
 #include <atomic>
 #include <bit>
-#include <cassert>
+#include "core/contract.h"
 #include <limits>
 #include <thread>
 
@@ -102,23 +100,6 @@ class SpinBarrier {
   std::atomic<unsigned> arrived_{0}, phase_{0};
 };
 
-// Copies one instance; streaming stores bypass the caches (dst must be 16-byte aligned).
-inline void copyInstance(InstanceData* dst, const InstanceData* src, bool streaming) {
-#if BOXCAST_SSE
-  if (streaming) {
-    const float* from = reinterpret_cast<const float*>(src);
-    float* to = reinterpret_cast<float*>(dst);
-    _mm_stream_ps(to, _mm_loadu_ps(from));
-    _mm_stream_ps(to + 4, _mm_loadu_ps(from + 4));
-    _mm_stream_ps(to + 8, _mm_loadu_ps(from + 8));
-    return;
-  }
-#else
-  (void)streaming;
-#endif
-  *dst = *src;
-}
-
 // Everything one frame's job shares; per-thread results live in arrays indexed by thread.
 struct Job {
   std::span<const InstanceData> instances;
@@ -128,7 +109,7 @@ struct Job {
   uint32_t n = 0, pack_count = 0;
   int depth_bits = 0, passes = 0;
   unsigned threads = 1;
-  bool streaming = false, use_std_sort = false;
+  bool use_std_sort = false;
   // Draw-order mode (cullAndSortDrawOrder): the indices of the sorted survivors go here instead of
   // a gather of their instances. With `direct_order` the last radix pass writes them itself (the
   // pack bits all lie in its digit, so the groups' offsets come from its histogram, into
@@ -419,7 +400,6 @@ void Job::run(unsigned t) {
   // Gather: the reads are random (sorted order is unrelated to input order), so fetch ahead.
   const InstanceData* from = instances.data();
   InstanceData* to = out;
-  const bool stream = streaming;
   constexpr uint32_t kAhead = 40;
   const uint32_t gather_end = bounds[t + 1];
   for (uint32_t i = bounds[t]; i < gather_end; ++i) {
@@ -428,13 +408,8 @@ void Job::run(unsigned t) {
       __builtin_prefetch(ahead);
       __builtin_prefetch(ahead + sizeof(InstanceData) - 1);  // it may straddle two lines
     }
-    copyInstance(to + i, from + uint32_t(src[i]), stream);
+    to[i] = from[uint32_t(src[i])];
   }
-#if BOXCAST_SSE
-  if (stream) _mm_sfence();  // streaming stores are weakly ordered: publish them before returning
-#else
-  (void)stream;
-#endif
 }
 
 // Names the first instance the cull could not draw (cullSlice), and how many there were.
@@ -455,10 +430,10 @@ void Job::run(unsigned t) {
 // Runs the frame; returns the sorted items (valid until the scratch is used again) and the count.
 uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const float> pack_radius,
                      const glm::mat4& view, const glm::mat4& view_proj, VisibilityScratch& scratch,
-                     unsigned threads, bool streaming,
+                     unsigned threads,
                      InstanceData* (*destination)(void*, uint32_t), void* destination_context,
                      std::span<uint32_t> pack_offsets, uint32_t* order = nullptr) {
-  assert(instances.size() < 0xFFFFFFFFu);
+  BC_REQUIRE(instances.size() < 0xFFFFFFFFu);
   Job job;
   job.instances = instances;
   job.pack_radius = pack_radius;
@@ -470,7 +445,6 @@ uint32_t cullAndSort(std::span<const InstanceData> instances, std::span<const fl
   job.depth_row = -glm::row(view, 2);  // view depth = -z_view, positive ahead
   job.use_std_sort = scratch.use_std_sort;
   job.threads = job.use_std_sort ? 1 : threadCount(threads, job.n);
-  job.streaming = streaming;
   job.destination = destination;
   job.destination_context = destination_context;
   job.order = order;
@@ -560,30 +534,16 @@ void cullAndSortFrontToBack(std::span<const InstanceData> instances,
     v.resize(total);
     return v.data();
   };
-  // Ordinary stores: the renderer copies these right away and finds them in cache.
-  cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, false, resize,
+  cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, resize,
               &out.instances, out.pack_offsets);
-}
-
-uint32_t cullAndSortFrontToBack(std::span<const InstanceData> instances,
-                                std::span<const float> pack_radius, const glm::mat4& view,
-                                const glm::mat4& view_proj, std::span<InstanceData> destination,
-                                std::span<uint32_t> pack_offsets, VisibilityScratch& scratch,
-                                unsigned threads) {
-  assert(destination.size() >= instances.size());
-  assert(pack_offsets.size() == pack_radius.size() + 1);
-  const bool aligned = reinterpret_cast<uintptr_t>(destination.data()) % 16 == 0;
-  auto fixed = [](void* context, uint32_t) { return static_cast<InstanceData*>(context); };
-  return cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, aligned, fixed,
-                     destination.data(), pack_offsets);
 }
 
 uint32_t cullAndSortDrawOrder(std::span<const InstanceData> instances, std::span<const float> pack_radius,
                               const glm::mat4& view, const glm::mat4& view_proj, std::span<uint32_t> order,
                               std::span<uint32_t> pack_offsets, VisibilityScratch& scratch, unsigned threads) {
-  assert(order.size() >= instances.size());
-  assert(pack_offsets.size() == pack_radius.size() + 1);
-  return cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, false, nullptr, nullptr,
+  BC_REQUIRE(order.size() >= instances.size());
+  BC_REQUIRE(pack_offsets.size() == pack_radius.size() + 1);
+  return cullAndSort(instances, pack_radius, view, view_proj, scratch, threads, nullptr, nullptr,
                      pack_offsets, order.data());
 }
 

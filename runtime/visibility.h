@@ -86,19 +86,8 @@ void cullAndSortFrontToBack(std::span<const InstanceData> instances,
                             const glm::mat4& view_proj, VisibleSet& out,
                             VisibilityScratch& scratch, unsigned threads = 0);
 
-// The same, writing the visible instances straight into `destination` (e.g. the mapped GPU
-// instance buffer, which saves the renderer's copy) with streaming stores when it is 16-byte
-// aligned. destination.size() must be >= instances.size() (every instance may survive);
-// pack_offsets.size() must be pack_radius.size() + 1 and receives the groups' offsets as in
-// VisibleSet. Returns the number of visible instances written.
-uint32_t cullAndSortFrontToBack(std::span<const InstanceData> instances,
-                                std::span<const float> pack_radius, const glm::mat4& view,
-                                const glm::mat4& view_proj, std::span<InstanceData> destination,
-                                std::span<uint32_t> pack_offsets, VisibilityScratch& scratch,
-                                unsigned threads = 0);
-
 // The draw order alone: order[i] is the index in `instances` of the i-th visible instance, grouped
-// by pack and sorted exactly as the overloads above arrange them, which are this plus a gather of
+// by pack and sorted exactly as cullAndSortFrontToBack arranges them, which is this plus a gather of
 // the 64-byte instances. For a renderer that keeps every instance on the GPU and draws through the
 // order, it saves that gather: 4 bytes a visible instance written instead of 64 read at random and
 // 64 written. order.size() must be >= instances.size(); pack_offsets as above. Returns the count.

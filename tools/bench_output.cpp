@@ -4,7 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cassert>
+#include "core/contract.h"
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -32,7 +32,7 @@ Cell::Cell(int64_t value) : text_(std::to_string(value)), value_(double(value)),
 Table::Table(std::vector<std::string> columns) : columns_(std::move(columns)) {}
 
 void Table::addRow(std::vector<Cell> row) {
-  assert(row.size() == columns_.size() && "a row needs one cell per column");
+  BC_REQUIRE(row.size() == columns_.size() && "a row needs one cell per column");
   row.resize(columns_.size(), Cell(""));
   rows_.push_back(std::move(row));
 }

@@ -315,39 +315,7 @@ TEST(Visibility, ManyPacksTakeThreePasses) {
   }
 }
 
-// The destination overload (streaming stores when aligned) writes what the VisibleSet one returns.
-TEST(Visibility, CallerDestinationMatchesVisibleSet) {
-  View v;
-  v.camera.eye = {0, 2, 50};
-  v.camera.target = {0, 0, 0};
-  std::vector<InstanceData> instances = instancesAhead(v, 70001, 3, 9);
-  for (size_t i = 0; i < instances.size(); i += 3) instances[i].position_phase.z = 200.0f;
-  const float pack_radius[] = {1.0f, 1.0f, 1.0f};
-  for (unsigned threads : {1u, 2u}) {
-    VisibleSet set;
-    VisibilityScratch scratch;
-    cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(), set, scratch, threads);
-    // One element more than needed, so that an offset of one float gives an unaligned span.
-    std::vector<InstanceData> buffer(instances.size() + 1);
-    for (size_t shift : {size_t(0), size_t(4)}) {
-      std::span<InstanceData> destination(
-          reinterpret_cast<InstanceData*>(reinterpret_cast<char*>(buffer.data()) + shift),
-          instances.size());
-      std::vector<uint32_t> offsets(4, 99);
-      const uint32_t count = cullAndSortFrontToBack(instances, pack_radius, v.view(), v.viewProj(),
-                                                    destination, offsets, scratch, threads);
-      SCOPED_TRACE(testing::Message() << threads << " threads, shift " << shift);
-      ASSERT_EQ(count, set.instances.size());
-      EXPECT_EQ(offsets, set.pack_offsets);
-      for (uint32_t i = 0; i < count; ++i) {
-        ASSERT_EQ(std::memcmp(&destination[i], &set.instances[i], sizeof(InstanceData)), 0)
-            << "at " << i;
-      }
-    }
-  }
-}
-
-// The draw order is the index sequence of what the VisibleSet overload gathers: for few packs (the
+// The draw order is the index sequence of what cullAndSortFrontToBack gathers: for few packs (the
 // last radix pass writes the indices), many packs (three passes, indices read off the sorted
 // items) and the std::sort mode, on any thread count.
 TEST(Visibility, DrawOrderIndexesWhatTheVisibleSetHolds) {
