@@ -8,7 +8,7 @@ namespace boxcast {
 namespace {
 
 // The assimp formats are those Debian's assimp 5.2.5 reads that carry triangle meshes and that the
-// tests exercise on assimp-testmodels (README "Formats"); its readers of point clouds, scenes
+// tests exercise on assimp-testmodels (docs/COMMANDS.md lists them); its readers of point clouds, scenes
 // without meshes and game levels are left out.
 constexpr std::array kFormats = {
     AssetFormat{".obj", "Wavefront OBJ (with MTL materials)", AssetReader::open_mesh},

@@ -1,5 +1,5 @@
 // The asset formats `bake` reads, listed once: the loader dispatches on this table, `bake --help`
-// and the README list it, and a library bake (`bake DIR/`) picks the files it names.
+// and docs/COMMANDS.md list it, and a library bake (`bake DIR/`) picks the files it names.
 #pragma once
 
 #include <filesystem>

@@ -1,5 +1,5 @@
 // How light meets an object's surface and crosses its volume: what the effects `reflection`,
-// `refraction` and `absorption` read (a scene pack's "material", README "Scene files"). The CPU ray
+// `refraction` and `absorption` read (a scene pack's "material", docs/COMMANDS.md "Scene files"). The CPU ray
 // tracer (raytrace/) is its first reader; the impostor effects will read the same fields.
 #pragma once
 

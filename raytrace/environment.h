@@ -1,4 +1,4 @@
-// What a ray that leaves the scene sees: the scene's environment (README "Scene files"), a
+// What a ray that leaves the scene sees: the scene's environment (docs/COMMANDS.md, "Scene files"), a
 // procedural sky by default, an equirectangular image or six cube faces (EXR, HDR, PNG, read with
 // OpenImageIO through core/image_codec.h). Camera rays that miss see the scene's background instead, as
 // `render --mode mesh` does; reflected and refracted rays see this.

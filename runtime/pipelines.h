@@ -31,7 +31,7 @@ inline constexpr float kUnsetIor = 1.5f;
 
 struct ImpostorVariant {
   SearchMethod search = kDefaultSearch;
-  int linear_steps = kDefaultLinearSteps;  // search_method.h: texel+secant 10 + 4
+  int linear_steps = kDefaultLinearSteps;  // the defaults: runtime/search_method.h
   int refine_steps = kDefaultRefineSteps;
   bool write_depth = true;       // false: the baseline without true depth (box-face depth)
   // With write_depth: true depth through the nearest-hit buffer (runtime/nearest_hit.h), where

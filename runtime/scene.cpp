@@ -133,7 +133,7 @@ void readCamera(const Field& f, Scene& scene) {
   }
 }
 
-// "simulation": "flock" and its parameters (README, "Scene files"); every value is checked here,
+// "simulation": "flock" and its parameters (docs/COMMANDS.md, "Scene files"); every value is checked here,
 // cross-field rules too, so that each error names its field.
 void readFlock(const Field& f, FlockSettings& flock) {
   if (f.has("radii")) {

@@ -47,8 +47,8 @@ inline const char* searchMethodName(SearchMethod m) {
   return "?";
 }
 
-// The default search and budget, chosen on the real-mesh corpus (README, "Accuracy against time, on
-// real meshes"): the cheapest budget whose worst view, alone and in a crowd, keeps every part a
+// The default search and budget, chosen on the real-mesh corpus (docs/results/measurements.md,
+// "Accuracy against time, on real meshes"): the cheapest budget whose worst view, alone and in a crowd, keeps every part a
 // texel and a pixel wide. Risser's 10 linear +
 // 8 binary steps over the whole box lose legs, ears and horns on real models.
 inline constexpr SearchMethod kDefaultSearch = SearchMethod::texel_secant;

@@ -27,7 +27,8 @@ struct SceneRunOptions {
   bool write_depth = true;    // false: the baseline without depth output (for overdraw numbers)
   bool frag_depth = false;    // true depth by gl_FragDepth instead of the nearest-hit buffer
   // Front-to-back batches of the impostor pass with a depth update between them (Renderer::
-  // setOcclusionBatches): 0 = the renderer's default (nearest-hit 8, gl_FragDepth 1).
+  // setOcclusionBatches): 0 = the renderer's choice (with the nearest-hit buffer, a number that
+  // grows with the crowd, Renderer::auto_batches_; with gl_FragDepth, one).
   int occlusion_batches = 0;
   // Headless runs of several frames print a progress line on stderr this often (seconds).
   double progress_seconds = 3.0;

@@ -499,7 +499,7 @@ Runner addBakeCommand(CLI::App& app) {
   cmd->add_option("--axis", o->axis, "bake axis: auto, x, y or z");
   cmd->add_option("--representation", o->representation, "planar, cube or both");
   cmd->add_option("--frames", o->frames, "mesh sequence as a printf pattern, e.g. fish_%03d.obj");
-  cmd->add_option("--deform", o->deform, "built-in deformation: swim, flap or wobble");
+  cmd->add_option("--deform", o->deform, "built-in deformation: swim, flap, wobble, dart or rest");
   CLI::Option* frame_count = cmd->add_option("--frame-count", o->frame_count, "frames of --deform");
   CLI::Option* fps = cmd->add_option("--fps", o->fps,
                                      "animation frames per second (whole number; a rig's clips get about this many, "

@@ -1,4 +1,4 @@
-// boxcast bench instances|fill|accuracy|boids|effects|animation: the measurements users quote (README, "Results").
+// boxcast bench instances|fill|accuracy|boids|effects|animation: the measurements users quote (docs/results/).
 #include <map>
 
 #include "bench_commands.h"

@@ -20,7 +20,7 @@ namespace {
 
 struct DemoOptions {
   std::string scene = "asteroid-ring";
-  // The paper's scene: its frame costs under half a second here (README, "Results").
+  // The paper's scene: its frame costs under half a second here (docs/results/).
   int instances = 250000;
   int boids = 10000;
   double predator_at = -1.0;

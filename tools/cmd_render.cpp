@@ -151,7 +151,7 @@ int runRender(const RenderOptions& o) {
 Runner addRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand("render", "render a scene, or a pack (impostor) or its mesh (ground truth: rasterised or ray-traced)");
-  cmd->add_option("scene", o->scene, "scene file (JSON, see README)");
+  cmd->add_option("scene", o->scene, "scene file (JSON, see docs/COMMANDS.md)");
   cmd->add_option("--pack", o->pack, "pack folder");
   o->single_object_flags = {
       cmd->add_option("--mesh", o->mesh, "mesh for --mode mesh (default: the pack's source mesh)"),

@@ -1,4 +1,4 @@
-// The nearest-hit word of an impostor's hit (README, "True depth without gl_FragDepth"), shared by
+// The nearest-hit word of an impostor's hit (docs/DESIGN.md, "True depth without gl_FragDepth"), shared by
 // the shader and the C++ tests. Needs 64-bit integers (GL_EXT_shader_explicit_arithmetic_types_int64).
 #ifndef BOXCAST_NEAREST_WORD_H
 #define BOXCAST_NEAREST_WORD_H
