@@ -12,6 +12,8 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -74,6 +76,11 @@ std::mutex& importMutex() {
   return mutex;
 }
 
+std::atomic<unsigned long>& readCount() {
+  static std::atomic<unsigned long> count{0};
+  return count;
+}
+
 struct ImportedScene {
   Assimp::Importer importer;
   const aiScene* scene = nullptr;
@@ -102,6 +109,7 @@ void readScene(const fs::path& path, unsigned flags, ImportedScene& out) {
     ImportLog* warnings = new ImportLog(out.warnings);
     logger->attachStream(errors, Assimp::Logger::Err);
     logger->attachStream(warnings, Assimp::Logger::Warn);
+    ++readCount();
     out.scene = out.importer.ReadFile(path.string(), flags);
     Assimp::DefaultLogger::kill();  // deletes the streams
   }
@@ -228,33 +236,113 @@ bool albedoTexture(const aiMaterial& material, aiTextureType& type, aiString& na
   return false;
 }
 
+// assimp's name for the skin of a Quake MD2 whose header names none (sydney and faerie's).
+constexpr const char* kMd2NoSkin = "$texture_dummy.bmp";
+// The image files a skin is looked for among, in the order tried.
+constexpr std::array<const char*, 5> kSkinExtensions = {".png", ".tga", ".bmp", ".jpg", ".jpeg"};
+
 // Where a texture an asset names lies: embedded ("*N", or a name assimp matches to an embedded
-// one), or a file beside the asset (assetPath's rules for exporters' paths).
+// one), or a file beside the asset (assetPath's rules for exporters' paths). `guess` says how an
+// MD2's skin was found where the file does not name one that is there; `file` empty: no texture.
 struct TextureSource {
   const aiTexture* embedded = nullptr;
   int embedded_index = -1;
   fs::path file;
+  std::string guess;
 };
+
+std::string lowerString(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return s;
+}
+
+// An image beside `asset` named `stem` (any case) with one of kSkinExtensions, or, with `prefix`,
+// the first (by name) whose stem starts with it: Quake tools take the skin beside the model by its
+// name (faerie.md2's is faerie2.bmp).
+fs::path skinBeside(const fs::path& asset, const std::string& stem, bool prefix) {
+  std::vector<fs::path> found[2];  // [0] the stem itself, [1] the stem then more
+  std::error_code error;
+  const fs::path folder = asset.parent_path().empty() ? fs::path(".") : asset.parent_path();
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, error)) {
+    const std::string ext = lowerString(entry.path().extension().string());
+    if (!entry.is_regular_file(error) ||
+        std::find(kSkinExtensions.begin(), kSkinExtensions.end(), ext) == kSkinExtensions.end())
+      continue;
+    const std::string name = lowerString(entry.path().stem().string());
+    if (name == lowerString(stem)) found[0].push_back(entry.path());
+    else if (prefix && name.rfind(lowerString(stem), 0) == 0) found[1].push_back(entry.path());
+  }
+  auto rank = [](const fs::path& p) {
+    const std::string ext = lowerString(p.extension().string());
+    return std::find(kSkinExtensions.begin(), kSkinExtensions.end(), ext) - kSkinExtensions.begin();
+  };
+  std::sort(found[0].begin(), found[0].end(), [&](const fs::path& a, const fs::path& b) { return rank(a) < rank(b); });
+  std::sort(found[1].begin(), found[1].end());
+  for (const std::vector<fs::path>& list : found)
+    if (!list.empty()) return list.front();
+  return {};
+}
+
+// An MD2's skin where the file names none (assimp's kMd2NoSkin) or names one that is not there (a
+// Quake path such as models/players/sydney/sydney.pcx, whose PCX the baker cannot read anyway):
+// an image beside the model by the skin's name in another format, else by the model's name.
+void guessMd2Skin(const fs::path& asset, const std::string& named, TextureSource& source) {
+  const bool none = named == kMd2NoSkin;
+  if (!none) {
+    std::string portable = named;  // a Windows path's separators as '/'
+    std::replace(portable.begin(), portable.end(), '\\', '/');
+    const fs::path skin = skinBeside(asset, fs::path(portable).stem().string(), false);
+    if (!skin.empty()) {
+      source.file = skin;
+      source.guess = "its skin " + named + " is missing; took " + skin.filename().string() +
+                     " beside it (the same name in another format)";
+      return;
+    }
+  }
+  const fs::path skin = skinBeside(asset, asset.stem().string(), true);
+  if (skin.empty()) {
+    if (none) source.file.clear();  // no skin named, none beside: untextured, as the file says
+    return;
+  }
+  source.file = skin;
+  source.guess = (none ? std::string("names no skin") : "its skin " + named + " is missing") + "; took " +
+                 skin.filename().string() + " beside it (by the model's name)";
+}
 
 TextureSource locateTexture(const fs::path& asset, const aiScene& scene, const aiString& name) {
   TextureSource source;
+  const std::string text(name.C_Str());
+  const bool md2 = lowerExtension(asset) == ".md2";
+  if (md2 && text == kMd2NoSkin) {
+    guessMd2Skin(asset, text, source);
+    return source;
+  }
   const auto [embedded, index] = scene.GetEmbeddedTextureAndIndex(name.C_Str());
   if (embedded) {
     source.embedded = embedded;
     source.embedded_index = index;
     return source;
   }
-  const std::string text(name.C_Str());
   if (!text.empty() && text[0] == '*') throw InputError(asset, "names embedded texture " + text + ", which it lacks");
   source.file = assetPath(asset.parent_path(), text);
+  std::error_code error;
+  if (md2 && !fs::is_regular_file(source.file, error)) guessMd2Skin(asset, text, source);
   return source;
 }
+
+// What the flattenings of one reading share: each texture decoded once (by the name its material
+// gives), and each warning about a mesh said once.
+struct FlattenMemo {
+  std::map<std::string, std::shared_ptr<const AlbedoImage>> textures;
+  std::set<const aiMesh*> warned_uvs;  // a mesh placed by several nodes, or flattened twice, warns once
+};
 
 class SceneFlattener {
  public:
   SceneFlattener(const fs::path& path, const aiScene& scene, bool strict, glm::mat4 root, MeshSpace space,
-                 std::vector<MeshPlacement>* placements)
-      : path_(path), scene_(scene), strict_(strict), gltf_(isGltfFile(path)), space_(space), placements_(placements) {
+                 std::vector<MeshPlacement>* placements, FlattenMemo& memo)
+      : path_(path), scene_(scene), strict_(strict), gltf_(isGltfFile(path)), space_(space), placements_(placements),
+        textures_(memo.textures), warned_uvs_(memo.warned_uvs) {
     for (unsigned m = 0; m < scene.mNumMeshes; ++m)
       if (!scene.mMeshes[m]) throw InputError(path, "mesh " + std::to_string(m) + " is missing");
     walk(*scene.mRootNode, root, 0);
@@ -397,19 +485,20 @@ class SceneFlattener {
 
   std::shared_ptr<const AlbedoImage> readTexture(const aiString& name) {
     const std::string key(name.C_Str());
-    // assimp's name for the skin of a Quake MD2 that names none: no texture, not a missing one.
-    if (key == "$texture_dummy.bmp") return nullptr;
     if (const auto found = textures_.find(key); found != textures_.end()) return found->second;
     const TextureSource source = locateTexture(path_, scene_, name);
     std::shared_ptr<const AlbedoImage> image;
     if (source.embedded) {
       image = embeddedAlbedo(path_, *source.embedded, source.embedded_index);
+    } else if (source.file.empty()) {
+      // An MD2 that names no skin, with none beside it: no texture, not a missing one.
     } else if (!fs::is_regular_file(source.file)) {
       if (strict_) throw InputError(source.file, "texture named by " + path_.string() + " is missing");
       warnAboutMesh("boxcast: WARNING: " + source.file.string() + ": texture named by " + path_.string() +
                     " is missing; its material takes its base colour");
     } else {
       image = readAlbedoImage(source.file);
+      if (!source.guess.empty()) warnAboutMesh("boxcast: WARNING: " + path_.string() + ": " + source.guess);
     }
     textures_[key] = image;
     return image;
@@ -423,9 +512,9 @@ class SceneFlattener {
   std::vector<MeshPlacement>* placements_;
   TriangleMesh mesh_;
   std::set<const aiNode*> on_path_;
-  std::set<const aiMesh*> warned_uvs_;  // a mesh placed by several nodes warns once
+  std::map<std::string, std::shared_ptr<const AlbedoImage>>& textures_;
+  std::set<const aiMesh*>& warned_uvs_;
   std::map<unsigned, uint32_t> materials_;
-  std::map<std::string, std::shared_ptr<const AlbedoImage>> textures_;
   uint32_t default_material_ = kNoMaterial;
   bool any_colour_ = false, any_vertex_colour_ = false, any_uv_ = false;
 };
@@ -441,26 +530,17 @@ glm::mat4 assetRootTransform(const fs::path& path, const aiScene& scene) {
   return glm::mat4(1.0f);
 }
 
-void readAssetScene(const fs::path& path, bool strict, const std::function<void(const aiScene&)>& use) {
+struct AssetScene::Reading {
+  fs::path path;
+  bool strict = false;
   ImportedScene imported;
-  readScene(path, kImportFlags, imported);
-  use(*imported.scene);
-  // What assimp repaired on its way in: said, not baked silently (strict: refused).
-  for (const std::string& line : imported.warnings) {
-    if (strict) throw InputError(path, "assimp repaired it: " + assimpReason(line));
-    warnAboutMesh("boxcast: WARNING: " + path.string() + ": assimp repaired it: " + assimpReason(line));
-  }
-}
+  FlattenMemo memo;
+  bool repairs_said = false;
+};
 
-TriangleMesh flattenAssetScene(const fs::path& path, const aiScene& scene, bool strict, MeshSpace space,
-                               std::vector<MeshPlacement>* placements) {
-  if (scene.mNumMeshes == 0) throw InputError(path, "no meshes (a scene of cameras, lights or animation only?)");
-  SceneFlattener flattener(path, scene, strict, assetRootTransform(path, scene), space, placements);
-  return flattener.take();
-}
-
-TriangleMesh importAsset(const fs::path& path, bool strict) {
-  TriangleMesh mesh;
+AssetScene::AssetScene(const fs::path& path, bool strict) : reading_(std::make_unique<Reading>()) {
+  reading_->path = path;
+  reading_->strict = strict;
   // assimp reads one frame of a Quake MD2 (the first); its frames are the rig import's clips.
   // Checked here first: md2_frames.h says why.
   if (lowerExtension(path) == ".md2") readMd2(path);
@@ -473,29 +553,64 @@ TriangleMesh importAsset(const fs::path& path, bool strict) {
     }
     if (doc) checkGltfSkinsForAssimp(*doc);
   }
-  readAssetScene(path, strict, [&](const aiScene& scene) {
-    mesh = flattenAssetScene(path, scene, strict, MeshSpace::world);
-  });
-  return mesh;
+  readScene(path, kImportFlags, reading_->imported);
 }
 
-std::vector<fs::path> assetDependencies(const fs::path& path) {
-  ImportedScene imported;
-  readScene(path, 0, imported);
-  const aiScene& scene = *imported.scene;
+AssetScene::~AssetScene() = default;
+
+const fs::path& AssetScene::path() const { return reading_->path; }
+bool AssetScene::strict() const { return reading_->strict; }
+const aiScene& AssetScene::scene() const { return *reading_->imported.scene; }
+
+void AssetScene::sayRepairs() {
+  if (reading_->repairs_said) return;
+  reading_->repairs_said = true;
+  // What assimp repaired on its way in: said, not baked silently (strict: refused).
+  for (const std::string& line : reading_->imported.warnings) {
+    if (reading_->strict) throw InputError(path(), "assimp repaired it: " + assimpReason(line));
+    warnAboutMesh("boxcast: WARNING: " + path().string() + ": assimp repaired it: " + assimpReason(line));
+  }
+}
+
+std::vector<fs::path> AssetScene::dependencies() const {
+  const aiScene& scene = this->scene();
   std::vector<fs::path> files;
-  const fs::path self = path.lexically_normal();
-  for (const fs::path& opened : imported.io->opened)
+  const fs::path self = path().lexically_normal();
+  for (const fs::path& opened : reading_->imported.io->opened)
     if (opened != self && std::find(files.begin(), files.end(), opened) == files.end()) files.push_back(opened);
   for (unsigned m = 0; m < scene.mNumMaterials; ++m) {
     aiTextureType type;
     aiString name;
     if (!scene.mMaterials[m] || !albedoTexture(*scene.mMaterials[m], type, name)) continue;
-    const TextureSource source = locateTexture(path, scene, name);
-    if (!source.embedded && std::find(files.begin(), files.end(), source.file) == files.end())
+    const TextureSource source = locateTexture(path(), scene, name);
+    if (!source.embedded && !source.file.empty() && std::find(files.begin(), files.end(), source.file) == files.end())
       files.push_back(source.file);
   }
   return files;
 }
+
+unsigned long assimpReadCount() { return readCount().load(); }
+
+TriangleMesh flattenAssetScene(AssetScene& asset, MeshSpace space, std::vector<MeshPlacement>* placements) {
+  const aiScene& scene = asset.scene();
+  if (scene.mNumMeshes == 0)
+    throw InputError(asset.path(), "no meshes (a scene of cameras, lights or animation only?)");
+  SceneFlattener flattener(asset.path(), scene, asset.strict(), assetRootTransform(asset.path(), scene), space,
+                           placements, asset.reading().memo);
+  return flattener.take();
+}
+
+TriangleMesh importAsset(AssetScene& asset) {
+  TriangleMesh mesh = flattenAssetScene(asset, MeshSpace::world);
+  asset.sayRepairs();
+  return mesh;
+}
+
+TriangleMesh importAsset(const fs::path& path, bool strict) {
+  AssetScene asset(path, strict);
+  return importAsset(asset);
+}
+
+std::vector<fs::path> assetDependencies(const fs::path& path) { return AssetScene(path, false).dependencies(); }
 
 }  // namespace boxcast

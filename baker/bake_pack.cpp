@@ -246,13 +246,33 @@ void checkSettings(const BakeSettings& s) {
 // A mesh file's bytes, then those of the files it names (meshDependencies: material libraries,
 // buffers, textures), each preceded by its name, so that editing, adding or renaming a texture
 // changes the hash.
-void appendSourceBytes(const std::filesystem::path& mesh, std::string& all) {
+void appendSourceBytes(const std::filesystem::path& mesh, const std::vector<std::filesystem::path>& dependencies,
+                       std::string& all) {
   all += fileBytes(mesh);
-  for (const std::filesystem::path& dependency : meshDependencies(mesh)) {
+  for (const std::filesystem::path& dependency : dependencies) {
     all += '\0' + dependency.filename().string() + '\0';
     std::error_code error;
     if (std::filesystem::is_regular_file(dependency, error)) all += fileBytes(dependency);
   }
+}
+
+// Every mesh file of a source with the files it names (meshDependencies, which has assimp read an
+// asset: asked once per file).
+std::vector<std::pair<std::filesystem::path, std::vector<std::filesystem::path>>> sourceFiles(
+    const BakeSource& source) {
+  std::vector<std::filesystem::path> meshes;
+  if (source.frames_pattern.empty()) meshes.push_back(source.mesh);
+  else meshes = sequenceFrames(source.frames_pattern);
+  std::vector<std::pair<std::filesystem::path, std::vector<std::filesystem::path>>> files;
+  for (const std::filesystem::path& mesh : meshes) files.emplace_back(mesh, meshDependencies(mesh));
+  return files;
+}
+
+std::string hashSourceFiles(
+    const std::vector<std::pair<std::filesystem::path, std::vector<std::filesystem::path>>>& files) {
+  std::string all;
+  for (const auto& [mesh, dependencies] : files) appendSourceBytes(mesh, dependencies, all);
+  return fnv1a64Hex(all.data(), all.size());
 }
 
 }  // namespace
@@ -290,37 +310,24 @@ std::string BakeSettings::canonical() const {
   return text;
 }
 
-std::string sourceHash(const BakeSource& source) {
-  std::string all;
-  if (source.frames_pattern.empty()) appendSourceBytes(source.mesh, all);
-  else
-    for (const std::filesystem::path& frame : sequenceFrames(source.frames_pattern)) appendSourceBytes(frame, all);
-  return fnv1a64Hex(all.data(), all.size());
-}
-
-
-// Whether a source names a material library, buffer or texture that is not there.
-static bool missesADependency(const BakeSource& source) {
-  std::vector<std::filesystem::path> meshes;
-  if (source.frames_pattern.empty()) meshes.push_back(source.mesh);
-  else meshes = sequenceFrames(source.frames_pattern);
-  for (const std::filesystem::path& mesh : meshes) {
-    for (const std::filesystem::path& dependency : meshDependencies(mesh)) {
-      std::error_code error;
-      if (!std::filesystem::is_regular_file(dependency, error)) return true;
-    }
-  }
-  return false;
-}
+std::string sourceHash(const BakeSource& source) { return hashSourceFiles(sourceFiles(source)); }
 
 bool packUpToDate(const BakeSource& source, const std::filesystem::path& pack_dir, const BakeSettings& settings) {
   try {
-    // A pack baked without a missing texture is not what --strict asks for: bake, and fail.
-    if (settings.strict && missesADependency(source)) return false;
+    // The pack and its settings first: the source's files are read (an asset by assimp) only for
+    // a pack that could be up to date.
     const Pack pack = readPack(pack_dir);
     const std::string canonical = settings.canonical();
-    return pack.manifest.settings_hash == fnv1a64Hex(canonical.data(), canonical.size()) &&
-           pack.manifest.source_hash == sourceHash(source);
+    if (pack.manifest.settings_hash != fnv1a64Hex(canonical.data(), canonical.size())) return false;
+    const auto files = sourceFiles(source);
+    // A pack baked without a missing texture is not what --strict asks for: bake, and fail.
+    if (settings.strict)
+      for (const auto& [mesh, dependencies] : files)
+        for (const std::filesystem::path& dependency : dependencies) {
+          std::error_code error;
+          if (!std::filesystem::is_regular_file(dependency, error)) return false;
+        }
+    return pack.manifest.source_hash == hashSourceFiles(files);
   } catch (const InputError&) {
     return false;  // missing, damaged or older: bake it
   }
@@ -374,12 +381,15 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
   std::vector<TriangleMesh> frames;
   std::optional<Animation> animation;
   std::string source_name;
+  std::shared_ptr<AssetScene> reading;
   if (!source.frames_pattern.empty()) {
     for (const std::filesystem::path& path : sequenceFrames(source.frames_pattern)) frames.push_back(loadMesh(path, settings.strict));
     animation = singleClip("sequence " + source.frames_pattern, "sequence", int(frames.size()), settings.frames_per_second);
     source_name = std::filesystem::absolute(formatFramePath(source.frames_pattern, 0)).lexically_normal().string();
   } else {
-    frames.push_back(loadMesh(source.mesh, settings.strict));  // validates first: a bad mesh writes nothing
+    // An asset's one reading by assimp (asset_import.h): the static mesh, the rig and the source
+    // hash all come from it.
+    frames.push_back(loadMesh(source.mesh, settings.strict, reading));  // validates first: a bad mesh writes nothing
     // Absolute, so `render --mode mesh` finds the source from any working folder.
     source_name = std::filesystem::absolute(source.mesh).lexically_normal().string();
   }
@@ -390,7 +400,7 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
     animation = singleClip(std::string("deform ") + deformationName(*settings.deform), deformationName(*settings.deform),
                            settings.frame_count, settings.frames_per_second);
   } else if (source.frames_pattern.empty() && settings.bake_clips && assetCarriesRigs(source.mesh)) {
-    const Rig rig = importRig(source.mesh, settings.strict);
+    const Rig rig = reading ? importRig(*reading) : importRig(source.mesh, settings.strict);
     if (!rig.clips.empty()) {
       RigFrames posed = poseClipFrames(rig, source.mesh, settings.clips, settings.once_clips,
                                        settings.clip_rate_given ? settings.frames_per_second : 0.0,
@@ -404,7 +414,9 @@ Pack bakePackFromSource(const BakeSource& source, const std::filesystem::path& p
                                   " has none");
   if (!animation && (!settings.clips.empty() || !settings.once_clips.empty()))
     throw InputError(settings.clips.empty() ? "--once" : "--clips", source.name() + " has no animation clips to choose from");
-  const std::string hash = sourceHash(source);
+  const std::string hash =
+      reading ? hashSourceFiles({{source.mesh, reading->dependencies()}}) : sourceHash(source);
+  reading.reset();  // assimp's scene, no longer needed
   enterPhase(progress, "baking");
   return bakeFrames(frames, source_name, hash, pack_dir, settings, animation, progress);
 }

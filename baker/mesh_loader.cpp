@@ -251,8 +251,8 @@ TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh, bo
   // closed in fact is closed to the topology check.
   weldCoincidentPositions(mesh);
   const size_t open = boundaryEdgeCount(mesh);
-  // A closed surface wound clockwise (a left-handed exporter's, DirectX X's) encloses a negative
-  // volume: the bake would take its inside for its outside and draw nothing. Turned, with a word.
+  // A closed surface wound clockwise (an exporter that winds the other way; assimp turns a DirectX
+  // file's clockwise faces as it mirrors its left-handed axes) encloses a negative volume: the bake would take its inside for its outside and draw nothing. Turned, with a word.
   if (open == 0 && signedVolume(mesh) < 0.0) {
     // Corners 1 and 2 of every triangle trade places, and their per-corner data with them (the
     // normals are computed below, from the turned faces).
@@ -273,8 +273,17 @@ TriangleMesh finishMesh(const std::filesystem::path& path, TriangleMesh mesh, bo
 }
 
 TriangleMesh loadMesh(const std::filesystem::path& path, bool strict) {
+  std::shared_ptr<AssetScene> reading;
+  return loadMesh(path, strict, reading);
+}
+
+TriangleMesh loadMesh(const std::filesystem::path& path, bool strict, std::shared_ptr<AssetScene>& reading) {
+  reading.reset();
   checkFile(path);
-  if (assetFormatOf(path)->reader == AssetReader::assimp) return finishMesh(path, importAsset(path, strict));
+  if (assetFormatOf(path)->reader == AssetReader::assimp) {
+    reading = std::make_shared<AssetScene>(path, strict);
+    return finishMesh(path, importAsset(*reading));
+  }
   const std::optional<ObjCounts> obj_counts = checkBeforeOpenMesh(path);
   silenceOpenMesh();
   OmMesh om;

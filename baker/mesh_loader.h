@@ -5,12 +5,15 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/triangle_mesh.h"
 
 namespace boxcast {
+
+class AssetScene;
 
 // Loads and validates a mesh (polygons are triangulated; corner normals computed). Throws
 // InputError naming the file for: a missing or unreadable file, an empty file, a file OpenMesh
@@ -19,6 +22,10 @@ namespace boxcast {
 // An OBJ's missing texture warns and the mesh takes its material's colour; `strict` makes it an
 // InputError instead (readObjSurface).
 TriangleMesh loadMesh(const std::filesystem::path& path, bool strict = false);
+
+// loadMesh that keeps an assimp format's reading in `reading` (left empty for the OpenMesh formats),
+// so that the rig and the source hash of the same bake take it from there, not from another read.
+TriangleMesh loadMesh(const std::filesystem::path& path, bool strict, std::shared_ptr<AssetScene>& reading);
 
 // The checks and the finish every loaded mesh gets, whichever reader read it (and every posed
 // frame of a rig): geometry checked (InputError naming `path`), coincident positions welded, a

@@ -110,11 +110,10 @@ struct ReadBeforeAssimp {
 
 class RigBuilder {
  public:
-  RigBuilder(const fs::path& path, const aiScene& scene, bool strict, Rig& rig)
-      : path_(path), scene_(scene), rig_(rig) {
-    rig_.bind_mesh = flattenAssetScene(path, scene, strict, MeshSpace::local, &placements_);
-    rig_.model_from_root = assetRootTransform(path, scene);
-    addNode(*scene.mRootNode, -1);
+  RigBuilder(AssetScene& asset, Rig& rig) : path_(asset.path()), scene_(asset.scene()), rig_(rig) {
+    rig_.bind_mesh = flattenAssetScene(asset, MeshSpace::local, &placements_);
+    rig_.model_from_root = assetRootTransform(path_, scene_);
+    addNode(*scene_.mRootNode, -1);
   }
 
   void build(ReadBeforeAssimp first) {
@@ -421,10 +420,7 @@ void finishClips(const fs::path& path, std::vector<Clip>& clips) {
   }
 }
 
-}  // namespace
-
-Rig importRig(const fs::path& path, bool strict) {
-  Rig rig;
+ReadBeforeAssimp readBeforeAssimp(const fs::path& path, bool strict) {
   ReadBeforeAssimp first;
   if (isGltf(path)) {
     try {
@@ -438,12 +434,29 @@ Rig importRig(const fs::path& path, bool strict) {
   } else if (lowerExtension(path) == ".md2") {
     first.md2 = readMd2(path);
   }
-  readAssetScene(path, strict, [&](const aiScene& scene) {
-    RigBuilder builder(path, scene, strict, rig);
-    builder.build(std::move(first));
-  });
-  finishClips(path, rig.clips);
+  return first;
+}
+
+Rig buildRig(AssetScene& asset, ReadBeforeAssimp first) {
+  Rig rig;
+  RigBuilder builder(asset, rig);
+  builder.build(std::move(first));
+  asset.sayRepairs();
+  finishClips(asset.path(), rig.clips);
   return rig;
+}
+
+}  // namespace
+
+Rig importRig(AssetScene& asset) {
+  return buildRig(asset, readBeforeAssimp(asset.path(), asset.strict()));
+}
+
+Rig importRig(const fs::path& path, bool strict) {
+  // The file's own fields are checked before assimp reads it, so that the error names the field.
+  ReadBeforeAssimp first = readBeforeAssimp(path, strict);
+  AssetScene asset(path, strict);
+  return buildRig(asset, std::move(first));
 }
 
 }  // namespace boxcast

@@ -20,6 +20,7 @@
 
 #include <filesystem>
 
+#include "baker/asset_import.h"
 #include "core/rig.h"
 
 namespace boxcast {
@@ -52,5 +53,11 @@ namespace boxcast {
 // The bind mesh is what importAsset returns in the mesh's own spaces: not welded, no normals (each
 // posed frame goes through finishMesh).
 Rig importRig(const std::filesystem::path& path, bool strict);
+
+// The rig of a reading that the static import (importAsset) may already have taken its mesh from:
+// assimp reads nothing again (a bake reads its asset once). The same checks and errors, but those
+// of the file's own glTF fields and MD2 header come after assimp's reading here; its repairs are
+// said unless the static import of the reading said them.
+Rig importRig(AssetScene& asset);
 
 }  // namespace boxcast
