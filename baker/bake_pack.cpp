@@ -2,8 +2,12 @@
 // runtime and later bakes tell which source and settings a pack came from.
 #include "baker/bake_pack.h"
 
+#include <exception>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <mutex>
+#include <span>
 
 #include "baker/animation_atlas.h"
 #include "baker/asset_formats.h"
@@ -17,6 +21,7 @@
 #include "baker/rig_frames.h"
 #include "baker/rig_import.h"
 #include "core/input_error.h"
+#include "core/thread_pool.h"
 
 namespace boxcast {
 namespace {
@@ -29,167 +34,282 @@ std::string fileBytes(const std::filesystem::path& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-// `animation`: the clip table of an animated pack (its frame count that of `frames`), or none for
-// a still one.
-Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& source_name,
-                const std::string& source_hash, const std::filesystem::path& pack_dir, const BakeSettings& settings,
-                const std::optional<Animation>& animation, BakeProgress* progress) {
-  const bool animated = animation.has_value();
+// The box of every frame: one box bounds all frames, so every tile shares one box-to-texture mapping.
+Box framesBox(const std::vector<TriangleMesh>& frames, int resolution) {
   Box bounds = frames[0].bounds();
   for (const TriangleMesh& f : frames) {
     const Box b = f.bounds();
     bounds.min = glm::min(bounds.min, b.min);
     bounds.max = glm::max(bounds.max, b.max);
   }
-  // One box bounds all frames, so every tile shares one box-to-texture mapping.
-  const Box box = paddedBounds(bounds, settings.planar.resolution);
+  return paddedBounds(bounds, resolution);
+}
+
+// What bakeFrames fills: each frame's tiles, and each representation's report.
+struct FrameBakes {
+  std::vector<PlanarLayers> planar_tiles;
+  std::vector<CubeLayers> cube_tiles;
+  RepresentationReport planar_report{"planar"}, cube_report{"cube"};
+};
+
+// One frame's bakes, with the representations' settings (the axis and centre frame 0 chose).
+struct FrameBake {
+  std::optional<PlanarBakeResult> planar;
+  std::optional<CubeBakeResult> cube;
+};
+
+FrameBake bakeFrame(const BakeMesh& mesh, const BakeSettings& settings, const PlanarBakeSettings& planar,
+                    const CubeBakeSettings& cube, const Box& box) {
+  FrameBake out;
+  if (settings.bake_planar) out.planar = bakePlanarInBox(mesh, planar, box);
+  if (settings.bake_cube) out.cube = bakeCube(mesh, cube, box);
+  return out;
+}
+
+// Frames 1.. on the pool, each worker baking whole frames in turn with `threads` rows at a time
+// (frames bake independently once frame 0 chose the axis and the centre); the first error kept.
+std::vector<FrameBake> bakeLaterFrames(const std::vector<TriangleMesh>& frames, const BakeSettings& settings,
+                                       PlanarBakeSettings planar, CubeBakeSettings cube, const Box& box) {
+  std::vector<FrameBake> bakes(frames.size());
+  const unsigned later = unsigned(frames.size() - 1), cores = unsigned(bakeThreads(settings.threads));
+  const unsigned workers = std::max(1u, std::min(cores, later));
+  // Fewer frames than cores: each frame's rows share the rest (the bake is the same on any count).
+  planar.threads = cube.threads = int(std::max(1u, cores / workers));
+  planar.ray_cache = cube.ray_cache = nullptr;
+  std::atomic<unsigned> next{1};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  auto body = [&](unsigned) {
+    for (unsigned f = next++; f < frames.size(); f = next++) {
+      try {
+        bakes[f] = bakeFrame(BakeMesh(frames[f]), settings, planar, cube, box);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  ThreadPool pool;
+  pool.forEachWorker(workers, body);
+  if (failure) std::rethrow_exception(failure);
+  return bakes;
+}
+
+// Every frame's bakes into `out`, frame 0's with `first` (kept for the report and the growth), which
+// chooses the planar axis and the cube map's centre for the others. The reports' loss figures are
+// summed in frame order, so the pack is the same whatever order the frames baked in.
+void bakeEveryFrame(const std::vector<TriangleMesh>& frames, const BakeMesh& first, const BakeSettings& settings,
+                    PlanarBakeSettings& planar, CubeBakeSettings& cube, const Box& box, FrameBakes& out) {
+  if (settings.bake_cube && !cube.centre) cube.centre = chooseCubeCentre(first, box, cube.layers, settings.threads);
+  std::vector<FrameBake> bakes(1);
+  bakes[0] = bakeFrame(first, settings, planar, cube, box);
+  if (settings.bake_planar) planar.axis = bakes[0].planar->layers.axis;  // auto chooses on frame 0; the others follow
+  if (frames.size() > 1) {
+    std::vector<FrameBake> later = bakeLaterFrames(frames, settings, planar, cube, box);
+    for (size_t f = 1; f < frames.size(); ++f) bakes.push_back(std::move(later[f]));
+  }
+  const double n = static_cast<double>(frames.size());
+  for (FrameBake& b : bakes) {
+    if (b.planar) {
+      out.planar_report.lost_surface_fraction += b.planar->lost_surface_fraction / n;
+      out.planar_report.max_depth_complexity = std::max(out.planar_report.max_depth_complexity, b.planar->max_depth_complexity);
+      out.planar_tiles.push_back(std::move(b.planar->layers));
+    }
+    if (b.cube) {
+      out.cube_report.lost_surface_fraction += b.cube->lost_surface_fraction / n;
+      out.cube_report.max_depth_complexity = std::max(out.cube_report.max_depth_complexity, b.cube->max_depth_complexity);
+      out.cube_tiles.push_back(std::move(b.cube->cube));
+    }
+  }
+}
+
+void fillReport(RepresentationReport& rep, const ReprojectionCheck& c) {
+  rep.view_count = c.view_count;
+  rep.silhouette_iou = c.silhouette_iou;
+  rep.hole_fraction = c.hole_fraction;
+  rep.median_depth_error = c.median_depth_error;
+  rep.p99_depth_error = c.p99_depth_error;
+  rep.color_error = c.color_error;
+}
+
+// One representation's growth (BakeSettings::fit_to_mesh), the steps the planar and cube maps
+// share: a larger bake of frame 0 replaces the current one only if its report is better, so a pack
+// that meets the bar, or that more would not help, keeps its size.
+struct Growth {
+  std::string key;               // the manifest's "grown_<key>layers=" and "grown_<key>resolution="
+  int rows_per_texel_row;        // progress rows a bake adds per texel row: 1 planar, 6 faces cube
+  RepresentationReport& report;  // the current bake's
+  int layers, resolution;        // the current bake's
+  // Bakes frame 0 with these layers and resolution as the candidate, checks it and returns its report.
+  std::function<RepresentationReport(int layers, int resolution)> candidate;
+  std::function<void()> keep;  // the candidate replaces the current bake
+};
+
+// The larger bake measures better: more IoU or fewer holes, by more than the noise.
+bool measuresBetter(const RepresentationReport& larger, const RepresentationReport& current) {
+  return larger.silhouette_iou > current.silhouette_iou + 1e-3 || larger.hole_fraction < current.hole_fraction - 1e-3;
+}
+
+// The candidate at (layers, resolution), kept (with its report) where `take` says so.
+bool tryCandidate(Growth& g, int layers, int resolution, bool better_only, BakeProgress* progress) {
+  if (progress) progress->rows_total += g.rows_per_texel_row * resolution;
+  const RepresentationReport r = g.candidate(layers, resolution);
+  if (better_only ? !measuresBetter(r, g.report) : !meetsAccuracyBar(r)) return false;
+  g.report = r;
+  g.keep();
+  g.layers = layers;
+  g.resolution = resolution;
+  return true;
+}
+
+// More layers where the bar is unmet and layers lost surface.
+std::string growLayers(Growth& g, int max_layers, BakeProgress* progress) {
+  if (meetsAccuracyBar(g.report) || g.report.lost_surface_fraction <= 0.0 || g.layers >= max_layers) return "";
+  if (!tryCandidate(g, max_layers, g.resolution, true, progress)) return "";
+  return " grown_" + g.key + "layers=" + std::to_string(max_layers);
+}
+
+// Each larger resolution in turn while the bar is unmet and the larger bake measures better.
+std::string growResolution(Growth& g, std::span<const int> resolutions, BakeProgress* progress) {
+  std::string grown;
+  for (const int resolution : resolutions) {
+    if (meetsAccuracyBar(g.report)) break;
+    if (resolution <= g.resolution) continue;
+    if (!tryCandidate(g, g.layers, resolution, true, progress)) break;
+    grown += " grown_" + g.key + "resolution=" + std::to_string(resolution);
+  }
+  return grown;
+}
+
+// The planar map's growth: more layers (the axis chosen again: with more layers another may lose
+// less), then more texels on the axis kept. Returns the manifest's grown_ keys.
+std::string growPlanar(const BakeMesh& first, const BakeSettings& settings, const ReportViews& views, const Box& box,
+                       PlanarBakeSettings& planar, FrameBakes& bakes, BakeProgress* progress) {
+  PlanarLayers& tile = bakes.planar_tiles[0];
+  std::optional<PlanarLayers> candidate;
+  Growth g{"", 1, bakes.planar_report, tile.layer_count, planar.resolution, {}, {}};
+  g.candidate = [&](int layers, int resolution) {
+    PlanarBakeSettings more = planar;
+    more.layers = layers;
+    more.resolution = resolution;
+    more.axis = layers != tile.layer_count ? settings.planar.axis : tile.axis;
+    PlanarBakeResult r = bakePlanarInBox(first, more, box);
+    RepresentationReport report{"planar", r.lost_surface_fraction, r.max_depth_complexity};
+    fillReport(report, checkPlanar(views, r.layers));
+    candidate = std::move(r.layers);
+    return report;
+  };
+  g.keep = [&] {
+    tile = std::move(*candidate);
+    planar.axis = tile.axis;
+  };
+  std::string grown = growLayers(g, kMaxPlanarLayers, progress);
+  if (settings.grow_planar_resolution) grown += growResolution(g, kGrownPlanarResolutions, progress);
+  planar.resolution = g.resolution;
+  return grown;
+}
+
+// The cube map's growth, on the same centre (one chosen for 4 layers loses least with 8 too): more
+// layers, more texels, and where it grew in both and meets the bar, the layers asked for again (the
+// finer texels may have been what the mesh needed, and then they do in half the memory).
+std::string growCube(const BakeMesh& first, const BakeSettings& settings, const ReportViews& views, const Box& box,
+                     CubeBakeSettings& cube, FrameBakes& bakes, BakeProgress* progress) {
+  std::optional<CubeLayers> candidate;
+  Growth g{"cube_", kCubeFaces, bakes.cube_report, cube.layers, cube.resolution, {}, {}};
+  g.candidate = [&](int layers, int resolution) {
+    CubeBakeSettings more = cube;
+    more.layers = layers;
+    more.resolution = resolution;
+    CubeBakeResult r = bakeCube(first, more, box);
+    RepresentationReport report{"cube", r.lost_surface_fraction, r.max_depth_complexity};
+    fillReport(report, checkCube(views, r.cube));
+    candidate = std::move(r.cube);
+    return report;
+  };
+  g.keep = [&] { bakes.cube_tiles[0] = std::move(*candidate); };
+  std::string grown = growLayers(g, kMaxCubeLayers, progress);
+  grown += growResolution(g, kGrownCubeResolutions, progress);
+  if (g.layers > settings.cube_layers && g.resolution > settings.cube_resolution && meetsAccuracyBar(g.report) &&
+      tryCandidate(g, settings.cube_layers, g.resolution, false, progress))
+    grown = " grown_cube_resolution=" + std::to_string(g.resolution);
+  cube.layers = g.layers;
+  cube.resolution = g.resolution;
+  return grown;
+}
+
+// The pack's images: a still's tiles, or an animation's atlases of every frame's.
+void placeTiles(FrameBakes& bakes, const BakeSettings& settings, const std::optional<Animation>& animation,
+                int frame_count, Pack& pack) {
+  if (!animation) {
+    if (settings.bake_planar) pack.planar = std::move(bakes.planar_tiles[0]);
+    if (settings.bake_cube) pack.cube = std::move(bakes.cube_tiles[0]);
+    return;
+  }
+  Animation a = *animation;
+  a.frame_count = frame_count;
+  if (settings.bake_planar) {
+    a.planar_tiles = tileGridFor(a.frame_count, settings.planar.resolution);
+    std::vector<const PlanarLayers*> tiles;
+    for (const PlanarLayers& t : bakes.planar_tiles) tiles.push_back(&t);
+    pack.planar_atlas = packAtlas(tiles, a.planar_tiles);
+  }
+  if (settings.bake_cube) {
+    a.cube_tiles = tileGridFor(a.frame_count, settings.cube_resolution);
+    CubeLayers atlas = bakes.cube_tiles[0];
+    for (int f = 0; f < kCubeFaces; ++f) {
+      std::vector<const PlanarLayers*> tiles;
+      for (const CubeLayers& t : bakes.cube_tiles) tiles.push_back(&t.faces[f]);
+      atlas.faces[f] = packAtlas(tiles, a.cube_tiles);
+    }
+    atlas.resolution = atlas.faces[0].resolution;
+    pack.cube = std::move(atlas);
+  }
+  pack.manifest.animation = a;
+}
+
+// `animation`: the clip table of an animated pack (its frame count that of `frames`), or none for
+// a still one.
+Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& source_name,
+                const std::string& source_hash, const std::filesystem::path& pack_dir, const BakeSettings& settings,
+                const std::optional<Animation>& animation, BakeProgress* progress) {
+  const Box box = framesBox(frames, settings.planar.resolution);
   std::atomic<int>* rows = progress ? &progress->rows_done : nullptr;
   if (progress)
     progress->rows_total = static_cast<int>(frames.size()) *
                            ((settings.bake_planar ? settings.planar.resolution : 0) +
                             (settings.bake_cube ? kCubeFaces * settings.cube_resolution : 0));
-
-  Pack pack;
-  PackManifest& m = pack.manifest;
-  std::vector<PlanarLayers> planar_tiles;
-  std::vector<CubeLayers> cube_tiles;
-  RepresentationReport planar_report{"planar"}, cube_report{"cube"};
+  const bool fit = settings.fit_to_mesh && settings.report && !animation;
+  // Frame 0's rays, kept so that a re-bake casting the same ones (more layers) casts none.
+  BakeRayCache planar_rays, cube_rays;
   PlanarBakeSettings planar = settings.planar;
   planar.threads = settings.threads;
   planar.rows_done = rows;
+  planar.ray_cache = fit ? &planar_rays : nullptr;
   CubeBakeSettings cube;
   cube.resolution = settings.cube_resolution;
   cube.layers = settings.cube_layers;
   cube.threads = settings.threads;
   cube.rows_done = rows;
-  // Frame 0's rays and shading, kept for the report and any re-bake below.
-  std::optional<BakeMesh> first;
-  for (const TriangleMesh& frame : frames) {
-    std::optional<BakeMesh> other;
-    const BakeMesh& mesh = first ? other.emplace(frame) : first.emplace(frame);
-    if (settings.bake_planar) {
-      PlanarBakeResult r = bakePlanarInBox(mesh, planar, box);
-      planar.axis = r.layers.axis;  // auto chooses on frame 0; the others follow
-      planar_report.lost_surface_fraction += r.lost_surface_fraction / static_cast<double>(frames.size());
-      planar_report.max_depth_complexity = std::max(planar_report.max_depth_complexity, r.max_depth_complexity);
-      planar_tiles.push_back(std::move(r.layers));
-    }
-    if (settings.bake_cube) {
-      if (!cube.centre) cube.centre = chooseCubeCentre(mesh, box, cube.layers, settings.threads);
-      CubeBakeResult r = bakeCube(mesh, cube, box);
-      cube_report.lost_surface_fraction += r.lost_surface_fraction / static_cast<double>(frames.size());
-      cube_report.max_depth_complexity = std::max(cube_report.max_depth_complexity, r.max_depth_complexity);
-      cube_tiles.push_back(std::move(r.cube));
-    }
-  }
-  // The reprojection check runs on frame 0 (for an animation, its tile before atlasing).
-  auto fill = [](RepresentationReport& rep, const ReprojectionCheck& c) {
-    rep.view_count = c.view_count;
-    rep.silhouette_iou = c.silhouette_iou;
-    rep.hole_fraction = c.hole_fraction;
-    rep.median_depth_error = c.median_depth_error;
-    rep.p99_depth_error = c.p99_depth_error;
-    rep.color_error = c.color_error;
-  };
+  cube.ray_cache = fit ? &cube_rays : nullptr;
+  const BakeMesh first(frames[0]);  // its rays and shading, kept for the report and any re-bake
+  FrameBakes bakes;
+  bakeEveryFrame(frames, first, settings, planar, cube, box, bakes);
+
+  // The reprojection check runs on frame 0 (for an animation, its tile before atlasing), the mesh's
+  // side of every check cast once.
   if (settings.report) enterPhase(progress, "checking");
-  // The mesh's side of every check below, cast once.
-  const ReportViews views = settings.report ? reportViews(first->rays, first->mesh, box) : ReportViews{};
-  if (settings.bake_planar && settings.report) fill(planar_report, checkPlanar(views, planar_tiles[0]));
-  if (settings.bake_cube && settings.report) fill(cube_report, checkCube(views, cube_tiles[0]));
+  const ReportViews views = settings.report ? reportViews(first.rays, first.mesh, box) : ReportViews{};
+  if (settings.bake_planar && settings.report) fillReport(bakes.planar_report, checkPlanar(views, bakes.planar_tiles[0]));
+  if (settings.bake_cube && settings.report) fillReport(bakes.cube_report, checkCube(views, bakes.cube_tiles[0]));
+  std::string grown;
+  if (fit && settings.bake_planar) grown += growPlanar(first, settings, views, box, planar, bakes, progress);
+  if (fit && settings.bake_cube) grown += growCube(first, settings, views, box, cube, bakes, progress);
 
-  // Grown where the mesh needs it (BakeSettings::fit_to_mesh): the larger bake replaces the first
-  // only if its report is better, so a pack that meets the bar, or that more would not help, keeps
-  // its size.
-  std::string grown, grown_cube;
-  // The larger bake's report, put in place of `current` if it measures better.
-  const auto takeIfBetter = [&](RepresentationReport larger, const ReprojectionCheck& check,
-                                RepresentationReport& current) {
-    fill(larger, check);
-    if (larger.silhouette_iou <= current.silhouette_iou + 1e-3 && larger.hole_fraction >= current.hole_fraction - 1e-3)
-      return false;
-    current = larger;
-    return true;
-  };
-  const bool fit = settings.fit_to_mesh && settings.report && !animated;
-  if (fit && settings.bake_planar && !meetsAccuracyBar(planar_report) && planar_report.lost_surface_fraction > 0.0 &&
-      planar.layers < kMaxPlanarLayers) {
-    if (progress) progress->rows_total += settings.planar.resolution;
-    PlanarBakeSettings more = planar;
-    more.layers = kMaxPlanarLayers;
-    more.axis = settings.planar.axis;  // auto chooses again: with more layers another axis may lose less
-    PlanarBakeResult r = bakePlanarInBox(*first, more, box);
-    if (takeIfBetter({"planar", r.lost_surface_fraction, r.max_depth_complexity}, checkPlanar(views, r.layers),
-                     planar_report)) {
-      planar_tiles[0] = std::move(r.layers);
-      planar.axis = planar_tiles[0].axis;
-      grown += " grown_layers=" + std::to_string(kMaxPlanarLayers);
-    }
-  }
-  for (const int resolution : kGrownPlanarResolutions) {
-    if (!fit || !settings.grow_planar_resolution || !settings.bake_planar || meetsAccuracyBar(planar_report)) break;
-    if (resolution <= planar.resolution) continue;
-    if (progress) progress->rows_total += resolution;
-    PlanarBakeSettings more = planar;  // the axis chosen above, and the layers grown or not
-    more.resolution = resolution;
-    more.layers = planar_tiles[0].layer_count;
-    more.axis = planar_tiles[0].axis;
-    PlanarBakeResult r = bakePlanarInBox(*first, more, box);
-    if (!takeIfBetter({"planar", r.lost_surface_fraction, r.max_depth_complexity}, checkPlanar(views, r.layers),
-                      planar_report))
-      break;
-    planar_tiles[0] = std::move(r.layers);
-    planar.resolution = resolution;
-    grown += " grown_resolution=" + std::to_string(resolution);
-  }
-  if (fit && settings.bake_cube && !meetsAccuracyBar(cube_report) && cube_report.lost_surface_fraction > 0.0 &&
-      cube.layers < kMaxCubeLayers) {
-    if (progress) progress->rows_total += kCubeFaces * cube.resolution;
-    CubeBakeSettings more = cube;  // the same centre: one chosen for 4 layers loses least with 8 too
-    more.layers = kMaxCubeLayers;
-    CubeBakeResult r = bakeCube(*first, more, box);
-    if (takeIfBetter({"cube", r.lost_surface_fraction, r.max_depth_complexity}, checkCube(views, r.cube),
-                     cube_report)) {
-      cube_tiles[0] = std::move(r.cube);
-      cube.layers = kMaxCubeLayers;
-      grown_cube = " grown_cube_layers=" + std::to_string(kMaxCubeLayers);
-    }
-  }
-  for (const int resolution : kGrownCubeResolutions) {
-    if (!fit || !settings.bake_cube || meetsAccuracyBar(cube_report)) break;
-    if (resolution <= cube.resolution) continue;
-    if (progress) progress->rows_total += kCubeFaces * resolution;
-    CubeBakeSettings more = cube;
-    more.resolution = resolution;
-    CubeBakeResult r = bakeCube(*first, more, box);
-    if (!takeIfBetter({"cube", r.lost_surface_fraction, r.max_depth_complexity}, checkCube(views, r.cube),
-                      cube_report))
-      break;
-    cube_tiles[0] = std::move(r.cube);
-    cube.resolution = resolution;
-    grown_cube += " grown_cube_resolution=" + std::to_string(resolution);
-  }
-  // Grown in both: the finer texels may have been what the mesh needed, and then the 4 layers do at
-  // that resolution, in half the memory.
-  if (fit && settings.bake_cube && cube.layers > settings.cube_layers && cube.resolution > settings.cube_resolution &&
-      meetsAccuracyBar(cube_report)) {
-    if (progress) progress->rows_total += kCubeFaces * cube.resolution;
-    CubeBakeSettings fewer = cube;
-    fewer.layers = settings.cube_layers;
-    CubeBakeResult r = bakeCube(*first, fewer, box);
-    RepresentationReport smaller{"cube", r.lost_surface_fraction, r.max_depth_complexity};
-    fill(smaller, checkCube(views, r.cube));
-    if (meetsAccuracyBar(smaller)) {
-      cube_tiles[0] = std::move(r.cube);
-      cube_report = smaller;
-      cube.layers = settings.cube_layers;
-      grown_cube = " grown_cube_resolution=" + std::to_string(cube.resolution);
-    }
-  }
-  grown += grown_cube;
-  if (settings.bake_planar) m.report.push_back(planar_report);
-  if (settings.bake_cube) m.report.push_back(cube_report);
-
-  m.boundary_edges = first->shading.boundary_edges;
+  Pack pack;
+  PackManifest& m = pack.manifest;
+  if (settings.bake_planar) m.report.push_back(bakes.planar_report);
+  if (settings.bake_cube) m.report.push_back(bakes.cube_report);
+  m.boundary_edges = first.shading.boundary_edges;
   m.source_mesh = source_name;
   m.source_hash = source_hash;
   // The hash covers the settings as requested, so "were these settings baked already?" can be
@@ -200,32 +320,7 @@ Pack bakeFrames(const std::vector<TriangleMesh>& frames, const std::string& sour
   m.box = box;
   m.lost_surface_fraction = m.report.at(0).lost_surface_fraction;
   m.max_depth_complexity = m.report.at(0).max_depth_complexity;
-
-  if (!animated) {
-    if (settings.bake_planar) pack.planar = std::move(planar_tiles[0]);
-    if (settings.bake_cube) pack.cube = std::move(cube_tiles[0]);
-  } else {
-    Animation a = *animation;
-    a.frame_count = static_cast<int>(frames.size());
-    if (settings.bake_planar) {
-      a.planar_tiles = tileGridFor(a.frame_count, settings.planar.resolution);
-      std::vector<const PlanarLayers*> tiles;
-      for (const PlanarLayers& t : planar_tiles) tiles.push_back(&t);
-      pack.planar_atlas = packAtlas(tiles, a.planar_tiles);
-    }
-    if (settings.bake_cube) {
-      a.cube_tiles = tileGridFor(a.frame_count, settings.cube_resolution);
-      CubeLayers atlas = cube_tiles[0];
-      for (int f = 0; f < kCubeFaces; ++f) {
-        std::vector<const PlanarLayers*> tiles;
-        for (const CubeLayers& t : cube_tiles) tiles.push_back(&t.faces[f]);
-        atlas.faces[f] = packAtlas(tiles, a.cube_tiles);
-      }
-      atlas.resolution = atlas.faces[0].resolution;
-      pack.cube = std::move(atlas);
-    }
-    m.animation = a;
-  }
+  placeTiles(bakes, settings, animation, static_cast<int>(frames.size()), pack);
   enterPhase(progress, "writing");
   writePack(pack_dir, pack);
   enterPhase(progress, nullptr);

@@ -33,9 +33,15 @@ struct CubeBake {
 };
 
 // `albedo` false bakes no colour (the centre search only counts what is lost).
+// `cache`: records the rays, or replays them (BakeRayCache).
 CubeBake bakeFrom(const RayScene& rays, const SurfaceShading& shading, const Box& box, glm::vec3 centre,
-                  int resolution, int layer_count, int threads, std::atomic<int>* rows_done, bool albedo) {
+                  int resolution, int layer_count, int threads, std::atomic<int>* rows_done, bool albedo,
+                  BakeRayCache* cache = nullptr) {
   CubeBake out;
+  const bool replay = cache && cache->begin({double(reinterpret_cast<uintptr_t>(&shading)), centre.x, centre.y,
+                                             centre.z, double(resolution), box.min.x, box.min.y, box.min.z,
+                                             box.max.x, box.max.y, box.max.z},
+                                            kCubeFaces * resolution, resolution);
   CubeLayers& cube = out.cube;
   cube.centre = centre;
   cube.radius = radiusFrom(box, centre);
@@ -55,11 +61,16 @@ CubeBake bakeFrom(const RayScene& rays, const SurfaceShading& shading, const Box
           const float step = 2e-3f * cube.radius / static_cast<float>(resolution);
           const glm::vec3 nudge[2] = {step * (across + 0.618f * across2), step * (across2 - 0.618f * across)};
           thread_local RayIntervals found;
-          // Depth is radial over the radius: its cell at this resolution is radius / resolution.
-          castIntervals(rays, collector, shading.face_normal,
-                        {centre, dir, cube.radius, nudge, 2, true, shading.winding.get(),
-                         kSurfaceShellCells * cube.radius / static_cast<float>(resolution)},
-                        found);
+          if (replay) {
+            cache->replay(face * resolution + j, i, found);
+          } else {
+            // Depth is radial over the radius: its cell at this resolution is radius / resolution.
+            castIntervals(rays, collector, shading.face_normal,
+                          {centre, dir, cube.radius, nudge, 2, true, shading.winding.get(),
+                           kSurfaceShellCells * cube.radius / static_cast<float>(resolution)},
+                          found);
+            if (cache) cache->record(face * resolution + j, found);
+          }
           return storeIntervals(shading, found, 0.0f, 1.0f / cube.radius, -dir, bake, i, j);
         },
         out.stats, rows_done);
@@ -134,7 +145,7 @@ CubeBakeResult bakeCube(const BakeMesh& mesh, const CubeBakeSettings& settings, 
     throw std::invalid_argument("bakeCube: mesh has no triangles or no corner normals");
   const glm::vec3 centre = settings.centre ? *settings.centre : chooseCubeCentre(mesh, box, settings.layers, settings.threads);
   CubeBake bake = bakeFrom(mesh.rays, mesh.shading, box, centre, settings.resolution, settings.layers, settings.threads,
-                           settings.rows_done, true);
+                           settings.rows_done, true, settings.ray_cache);
   CubeBakeResult result;
   result.cube = std::move(bake.cube);
   result.lost_surface_fraction = bake.stats.lostFraction();

@@ -12,6 +12,7 @@
 namespace boxcast {
 
 struct BakeMesh;  // baker/layer_grid_bake.h
+class BakeRayCache;
 
 struct CubeBakeSettings {
   int resolution = 128;  // texels along each side of each face
@@ -20,6 +21,7 @@ struct CubeBakeSettings {
   // Not part of the canonical text:
   int threads = 0;
   std::atomic<int>* rows_done = nullptr;  // incremented once per finished face row (6 R in all)
+  BakeRayCache* ray_cache = nullptr;      // as PlanarBakeSettings::ray_cache
 
   std::string canonical() const;
 };

@@ -290,6 +290,35 @@ void forEachTexel(int resolution, int threads, const std::function<BakeStats(int
   for (const BakeStats& s : thread_stats) stats.add(s);
 }
 
+bool BakeRayCache::begin(const std::vector<double>& key, int rows, int resolution) {
+  const bool complete = key == key_ && rows_.size() == size_t(rows) &&
+                        std::all_of(rows_.begin(), rows_.end(),
+                                    [&](const Row& r) { return r.stray.size() == size_t(resolution); });
+  if (complete) {
+    ++replayed_bakes_;
+    return true;
+  }
+  key_ = key;
+  rows_.assign(size_t(rows), Row{});
+  return false;
+}
+
+void BakeRayCache::record(int row, const RayIntervals& found) {
+  Row& r = rows_[size_t(row)];
+  for (const RayIntervals::Interval& in : found.intervals)
+    r.intervals.push_back({in.entry ? *in.entry : Crossing{}, *in.exit, in.entry != nullptr});
+  r.first.push_back(uint32_t(r.intervals.size()));
+  r.stray.push_back(found.stray);
+}
+
+void BakeRayCache::replay(int row, int i, RayIntervals& out) const {
+  const Row& r = rows_[size_t(row)];
+  out.intervals.clear();
+  out.stray = r.stray[size_t(i)];
+  for (uint32_t k = r.first[size_t(i)]; k < r.first[size_t(i) + 1]; ++k)
+    out.intervals.push_back({r.intervals[k].has_entry ? &r.intervals[k].entry : nullptr, &r.intervals[k].exit});
+}
+
 int bakeThreads(int requested) {
   return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }

@@ -101,6 +101,37 @@ void dropUnusedCaps(std::span<PlanarLayers> grids);
 void forEachTexel(int resolution, int threads, const std::function<BakeStats(int, int, CrossingCollector&)>& texel,
                   BakeStats& stats, std::atomic<int>* rows_done = nullptr);
 
+// The intervals of every ray of one grid bake, kept so that a later bake of the same mesh with the
+// same rays (the growth's step to more or fewer layers at one resolution: bake_pack.cpp) stores
+// them again instead of casting them. A ray's intervals do not depend on the layer count, only
+// what storeIntervals keeps of them does, so the re-bake is the same as one that casts.
+class BakeRayCache {
+ public:
+  // Starts a bake of `rows` rows of `resolution` texels whose rays `key` names (the mesh, the
+  // direction or centre, the resolution, the box): true when the cache holds those very rays, to
+  // replay; otherwise it is emptied, to record them.
+  bool begin(const std::vector<double>& key, int rows, int resolution);
+  // Texel by texel along a row, as one thread bakes a row (forEachTexel).
+  void record(int row, const RayIntervals& found);
+  // Texel i of a recorded row; `out` points into the cache.
+  void replay(int row, int i, RayIntervals& out) const;
+  int replayedBakes() const { return replayed_bakes_; }  // begin() calls that found their rays
+
+ private:
+  struct Interval {
+    Crossing entry, exit;
+    bool has_entry;
+  };
+  struct Row {
+    std::vector<Interval> intervals;
+    std::vector<uint32_t> first{0};  // per texel + 1: its intervals in intervals[first[i], first[i + 1])
+    std::vector<int> stray;
+  };
+  std::vector<double> key_;
+  std::vector<Row> rows_;
+  int replayed_bakes_ = 0;
+};
+
 // Threads for one bake when the caller says 0: every core.
 int bakeThreads(int requested);
 

@@ -23,11 +23,16 @@ struct BakeInput {
 };
 
 // `albedo` false bakes no colour (the axis search only counts what is lost).
+// `cache`: records the rays, or replays them (BakeRayCache).
 GridBake bakeAxis(const BakeInput& in, int axis, int resolution, int layer_count, int threads,
-                  std::atomic<int>* rows_done, bool albedo) {
+                  std::atomic<int>* rows_done, bool albedo, BakeRayCache* cache = nullptr) {
   GridBake bake(resolution, layer_count, axis, albedo, in.shading.winding != nullptr);
   const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
   const glm::vec3 size = in.box.size();
+  const bool replay = cache && cache->begin({double(reinterpret_cast<uintptr_t>(&in.shading)), double(axis),
+                                             double(resolution), in.box.min.x, in.box.min.y, in.box.min.z,
+                                             in.box.max.x, in.box.max.y, in.box.max.z},
+                                            resolution, resolution);
   const float margin = 1e-3f * size[axis];  // start just outside the box
   glm::vec3 direction(0.0f);
   direction[axis] = 1.0f;
@@ -46,10 +51,15 @@ GridBake bakeAxis(const BakeInput& in, int axis, int resolution, int layer_count
         origin[a2] = in.box.min[a2] + (static_cast<float>(j) + 0.5f) / static_cast<float>(resolution) * size[a2];
         origin[axis] = in.box.min[axis] - margin;
         thread_local RayIntervals found;
-        castIntervals(in.rays, collector, in.shading.face_normal,
-                      {origin, direction, size[axis] + 2.0f * margin, nudge, 2, false, in.shading.winding.get(),
-                       kSurfaceShellCells * size[axis] / static_cast<float>(resolution)},
-                      found);
+        if (replay) {
+          cache->replay(j, i, found);
+        } else {
+          castIntervals(in.rays, collector, in.shading.face_normal,
+                        {origin, direction, size[axis] + 2.0f * margin, nudge, 2, false, in.shading.winding.get(),
+                         kSurfaceShellCells * size[axis] / static_cast<float>(resolution)},
+                        found);
+          if (cache) cache->record(j, found);
+        }
         return storeIntervals(in.shading, found, margin, 1.0f / size[axis], glm::vec3(0.0f), bake, i, j);
       },
       bake.stats, rows_done);
@@ -124,7 +134,8 @@ PlanarBakeResult bakePlanarInBox(const BakeMesh& mesh, const PlanarBakeSettings&
   checkMesh(mesh.mesh);
   const BakeInput in{mesh.rays, mesh.shading, box};
   const int axis = settings.axis >= 0 ? settings.axis : chooseAxis(in, settings.layers, settings.threads);
-  GridBake bake = bakeAxis(in, axis, settings.resolution, settings.layers, settings.threads, settings.rows_done, true);
+  GridBake bake = bakeAxis(in, axis, settings.resolution, settings.layers, settings.threads, settings.rows_done, true,
+                           settings.ray_cache);
   PlanarBakeResult result;
   result.layers = std::move(bake.layers);
   result.box = box;

@@ -11,6 +11,7 @@
 namespace boxcast {
 
 struct BakeMesh;  // baker/layer_grid_bake.h
+class BakeRayCache;
 
 struct PlanarBakeSettings {
   int resolution = 256;  // texels along u and v
@@ -19,6 +20,8 @@ struct PlanarBakeSettings {
   // Not part of the canonical text (they do not change the result):
   int threads = 0;                      // 0 = every core
   std::atomic<int>* rows_done = nullptr;  // progress: incremented once per finished texel row
+  // Records this bake's rays, or replays them where the last bake that recorded cast the same.
+  BakeRayCache* ray_cache = nullptr;
 
   // Canonical text of the settings, hashed into the pack so a changed setting re-bakes.
   std::string canonical() const;

@@ -6,7 +6,9 @@
 // holes are capped); and a 50k-triangle rock written as exporters write UV spheres (a pole vertex
 // per triangle, the seam column twice), baked from its OBJ file as `bake --representation both
 // --resolution 512 --cube-resolution 256` does, and from memory unwelded (an open mesh of 50k
-// triangles). docs/results/bake_speed.md has the figures.
+// triangles). And an animation: the closed elephant wobbling over 16 frames at the crowd's sizes,
+// its frames baked in parallel (bake_pack.cpp) or, with one thread, in turn.
+// docs/results/bake_speed.md has the figures.
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -149,5 +151,26 @@ void BM_BakeRockUnweldedOpen(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_BakeRockUnweldedOpen)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// 16 frames of the elephant wobbling, planar 128 and cube 64 (the crowd's sizes, no growth: an
+// animation does not grow), with the report; state.range(0) threads (0: every core, the frames
+// shared among them; 1: frame after frame).
+void BM_BakeAnimatedElephant(benchmark::State& state) {
+  const std::filesystem::path mesh = boxcast::corpusMeshPath("elephant", boxcast::defaultCorpusCache());
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "boxcast_bench_bake_animated";
+  boxcast::BakeSettings settings;
+  settings.planar.resolution = 128;
+  settings.cube_resolution = 64;
+  settings.deform = boxcast::Deformation::kWobble;
+  settings.frame_count = 16;
+  settings.threads = int(state.range(0));
+  boxcast::Pack pack;
+  for (auto _ : state) pack = boxcast::bakePackFromSource({mesh, ""}, dir, settings);
+  packCounters(state, pack, dir);
+  state.counters["triangles"] = 5558;
+  state.counters["frames"] = settings.frame_count;
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_BakeAnimatedElephant)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace

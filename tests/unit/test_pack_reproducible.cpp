@@ -101,5 +101,22 @@ TEST_F(PackReproducible, BakingTheSameAnimationTwiceWritesTheSameBytes) {
   expectSameFiles(root_ / "first", root_ / "second");
 }
 
+// An animation's frames bake in parallel, whole frames per worker (bake_pack.cpp): the pack is
+// the one a bake of the frames one after another writes, whatever order they finish in.
+TEST_F(PackReproducible, FramesBakedInParallelWriteTheSameBytesAsFramesBakedInTurn) {
+  BakeSettings settings;
+  settings.planar.resolution = 32;
+  settings.cube_resolution = 16;
+  settings.fit_to_mesh = false;
+  settings.deform = Deformation::kWobble;
+  settings.frame_count = 7;
+  const TriangleMesh torus = colouredTorus();
+  settings.threads = 1;  // one worker: frame after frame, in order
+  bakePackFromMesh(torus, "torus", root_ / "in_turn", settings);
+  settings.threads = 3;  // three workers over frames 1..6, each frame on one thread
+  bakePackFromMesh(torus, "torus", root_ / "parallel", settings);
+  expectSameFiles(root_ / "in_turn", root_ / "parallel");
+}
+
 }  // namespace
 }  // namespace boxcast
