@@ -221,8 +221,8 @@ TEST(RigClipsCharacter, TheCrowdsCharacterMatchesItsPosedMesh) {
     int fps;  // 0: one frame a key
     // Bounds close above what was measured (docs/results/rig_clips.md): frames, between, fade.
     double iou[3], holes[3], colour[3];
-  } bakes[] = {{0, {0.945, 0.55, 0.58}, {0.003, 0.17, 0.13}, {9.2, 43.0, 41.0}},
-               {30, {0.94, 0.76, 0.0}, {0.0025, 0.06, 1.0}, {10.3, 25.0, 1e9}}};
+  } bakes[] = {{0, {0.945, 0.55, 0.58}, {0.003, 0.17, 0.13}, {5.2, 16.5, 15.0}},
+               {30, {0.94, 0.76, 0.0}, {0.0025, 0.06, 1.0}, {5.4, 11.5, 1e9}}};
   for (const auto& bake : bakes) {
     BakeSettings settings;
     settings.bake_cube = false;
