@@ -90,7 +90,7 @@ TEST_P(BakeRayCacheTest, CubeReBakeWithMoreLayersReplaysTheRaysAndBakesTheSame) 
 }
 
 INSTANTIATE_TEST_SUITE_P(ClosedAndOpen, BakeRayCacheTest, ::testing::Bool(),
-                         [](const ::testing::TestParamInfo<bool>& info) { return info.param ? "Open" : "Closed"; });
+                         [](const ::testing::TestParamInfo<bool>& param) { return param.param ? "Open" : "Closed"; });
 
 }  // namespace
 }  // namespace boxcast
