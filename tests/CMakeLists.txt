@@ -3,13 +3,11 @@ include(GoogleTest)
 
 # CPU tests: baker, pack, shared ray-cast reference, sorting, bad input through the CLI.
 file(GLOB unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-# tools/ is the command line, not a library: the pieces its tests cover (bench output, exit
-# statuses, the demo's pack cache) come along.
-add_executable(boxcast_unit_tests ${unit_sources} ${PROJECT_SOURCE_DIR}/tools/bench_output.cpp
-  ${PROJECT_SOURCE_DIR}/tools/cli_common.cpp ${PROJECT_SOURCE_DIR}/tools/asteroid_packs.cpp
-  ${PROJECT_SOURCE_DIR}/tools/flock_packs.cpp ${PROJECT_SOURCE_DIR}/tools/demo_cache.cpp)
+# The command line's pieces (bench output, exit statuses, the demo's pack cache) come from its
+# library, boxcast_cli.
+add_executable(boxcast_unit_tests ${unit_sources})
 target_link_libraries(boxcast_unit_tests PRIVATE
-  boxcast_baker boxcast_runtime boxcast_raytrace boxcast_demo_scenes boxcast_scene_runner boxcast_shader_headers boxcast_warnings
+  boxcast_cli boxcast_baker boxcast_runtime boxcast_raytrace boxcast_demo_scenes boxcast_scene_runner boxcast_shader_headers boxcast_warnings
   CLI11::CLI11 OpenImageIO::OpenImageIO assimp::assimp GTest::gtest GTest::gtest_main)
 target_compile_definitions(boxcast_unit_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>")
 add_dependencies(boxcast_unit_tests boxcast)
@@ -33,7 +31,7 @@ file(GLOB gpu_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
 if(gpu_sources)
   add_executable(boxcast_gpu_tests ${gpu_sources})
   target_link_libraries(boxcast_gpu_tests PRIVATE
-    boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_scene_runner boxcast_shader_headers boxcast_warnings
+    boxcast_cli boxcast_baker boxcast_runtime boxcast_demo_scenes boxcast_scene_runner boxcast_shader_headers boxcast_warnings
     OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   # The real-mesh corpus (baker/mesh_corpus.h) is extracted here at test time, never committed.
   target_compile_definitions(boxcast_gpu_tests PRIVATE BOXCAST_EXE="$<TARGET_FILE:boxcast>"

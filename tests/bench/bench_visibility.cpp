@@ -60,25 +60,6 @@ void BM_CullAndRadixSort(benchmark::State& state) {
 }
 BENCHMARK(BM_CullAndRadixSort)->Arg(1)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The overload that writes into a caller's buffer (as the mapped GPU instance buffer would be),
-// with streaming stores; this saves the renderer its copy of the VisibleSet.
-void BM_CullAndRadixSortIntoBuffer(benchmark::State& state) {
-  const Scene& s = scene();
-  std::vector<InstanceData> buffer(s.instances.size());
-  uint32_t offsets[kPacks + 1];
-  VisibilityScratch scratch;
-  const unsigned threads = unsigned(state.range(0));
-  uint32_t count = 0;
-  for (auto _ : state) {
-    count = cullAndSortFrontToBack(s.instances, kPackRadius, s.view, s.view_proj, buffer, offsets,
-                                   scratch, threads);
-    benchmark::DoNotOptimize(buffer.data());
-  }
-  state.counters["visible"] = double(count);
-  state.counters["threads"] = threads;
-}
-BENCHMARK(BM_CullAndRadixSortIntoBuffer)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-
 // The draw order alone (cullAndSortDrawOrder): the same cull and sort, writing the sorted indices
 // instead of gathering the instances, for a renderer that draws through the order.
 void BM_CullAndRadixSortDrawOrder(benchmark::State& state) {
