@@ -379,13 +379,26 @@ WindingNumber::WindingNumber(const TriangleMesh& mesh) : grid_(std::make_unique<
     const glm::uvec3 tri = g.triangles[t];
     coverTriangle(g.positions[tri.x], g.positions[tri.y], g.positions[tri.z], g.lo, g.cell, g.dims, uint32_t(t), touched);
   }
-  std::sort(touched.begin(), touched.end());
-  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  // By cell, each cell's triangles in ascending order and once: a counting sort, since the pairs
+  // come triangle by triangle (a cell's run is already in order, its repeats side by side), where a
+  // comparison sort of the pairs cost an animation's bake a share of every frame's set-up.
   g.first.assign(cells + 1, 0);
   for (const uint64_t k : touched) ++g.first[(k >> 32) + 1];
   std::partial_sum(g.first.begin(), g.first.end(), g.first.begin());
-  g.list.resize(touched.size());
-  for (size_t k = 0; k < touched.size(); ++k) g.list[k] = uint32_t(touched[k]);
+  {
+    std::vector<uint32_t> by_cell(touched.size()), next(g.first.begin(), g.first.end() - 1);
+    for (const uint64_t k : touched) by_cell[next[k >> 32]++] = uint32_t(k);
+    g.list.clear();
+    g.list.reserve(by_cell.size());
+    uint32_t begin = 0;
+    for (size_t c = 0; c < cells; ++c) {
+      const uint32_t end = g.first[c + 1];
+      for (uint32_t k = begin; k < end; ++k)
+        if (k == begin || by_cell[k] != by_cell[k - 1]) g.list.push_back(by_cell[k]);
+      begin = end;
+      g.first[c + 1] = uint32_t(g.list.size());
+    }
+  }
   if (caps_) {
     const uint32_t first_cap = uint32_t(mesh.triangles.size());
     std::vector<uint8_t> touches_caps(cells, 0), near(cells, 0);
