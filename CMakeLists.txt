@@ -54,6 +54,7 @@ enable_testing()
 
 add_subdirectory(shaders)
 add_subdirectory(core)
+add_subdirectory(scene)
 add_subdirectory(baker)
 add_subdirectory(runtime)
 add_subdirectory(demo_scenes)

@@ -6,7 +6,7 @@
 
 #include "core/image_codec.h"
 #include "core/input_error.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 #include "sky.h"
 
 namespace boxcast {

@@ -18,7 +18,7 @@
 
 #include "raytrace/environment.h"
 #include "raytrace/traced_scene.h"
-#include "runtime/camera.h"
+#include "scene/camera.h"
 
 namespace boxcast {
 

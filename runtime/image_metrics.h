@@ -16,7 +16,7 @@
 #include <glm/glm.hpp>
 
 #include "core/box.h"
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "runtime/renderer.h"
 
 namespace boxcast {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/triangle_mesh.h"
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "runtime/gpu_frame.h"
 #include "runtime/renderer.h"
 #include "runtime/visibility.h"

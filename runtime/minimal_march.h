@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "runtime/gpu_assets.h"
 #include "runtime/gpu_frame.h"
 #include "runtime/vk_context.h"

@@ -12,7 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "gpu_types.h"
-#include "runtime/search_method.h"
+#include "scene/search_method.h"
 #include "runtime/vk_context.h"
 
 namespace boxcast {

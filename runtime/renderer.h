@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "core/material.h"
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "runtime/environment_map.h"
 #include "runtime/gpu_assets.h"
 #include "runtime/gpu_frame.h"

@@ -11,7 +11,7 @@
 #include <vulkan/vulkan.h>
 
 #include "gpu_types.h"
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "runtime/gpu_assets.h"
 #include "runtime/pipelines.h"
 

@@ -17,7 +17,7 @@
 #include "core/pack.h"
 #include "core/rig.h"
 #include "runtime/renderer.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 #include "runtime/visibility.h"
 
 namespace boxcast {

@@ -8,7 +8,7 @@
 
 #include "core/pack.h"
 #include "raytrace/traced_scene.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 #include "scene_runner/scene_runner.h"
 
 namespace boxcast {

@@ -10,7 +10,7 @@
 #include "core/clip_playback.h"
 #include "core/pack.h"
 #include "demo_scenes/simulation.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 
 namespace boxcast {
 

@@ -9,7 +9,7 @@
 
 #include "core/pack.h"
 #include "core/triangle_mesh.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 #include "scene_runner/validation_status.h"
 
 namespace boxcast {

@@ -17,7 +17,7 @@ gtest_discover_tests(boxcast_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOU
 # The cull and sort without its SSE path (what arm64 builds), against the same tests: a few files,
 # so every build checks the portable path without a second build tree.
 add_executable(boxcast_visibility_portable_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_visibility.cpp
-  ${PROJECT_SOURCE_DIR}/runtime/visibility.cpp ${PROJECT_SOURCE_DIR}/runtime/camera.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/visibility.cpp ${PROJECT_SOURCE_DIR}/scene/camera.cpp
   ${PROJECT_SOURCE_DIR}/core/thread_pool.cpp)
 target_include_directories(boxcast_visibility_portable_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(boxcast_visibility_portable_tests PRIVATE BOXCAST_NO_SIMD)
@@ -59,3 +59,7 @@ add_test(NAME docs.links COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -
   -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.cmake)
 add_test(NAME docs.links_selftest COMMAND ${CMAKE_COMMAND} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/docs_selftest
   -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs_selftest.cmake)
+
+# The layers point one way: no source includes a header, and no layer links a library, from above.
+add_test(NAME layers.point_down COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)

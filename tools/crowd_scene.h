@@ -8,7 +8,7 @@
 
 #include "baker/bake_pack.h"
 #include "core/pack.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 
 namespace boxcast::cli {
 

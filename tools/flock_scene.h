@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/pack.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 
 namespace boxcast::cli {
 

@@ -12,7 +12,7 @@
 
 #include "core/median.h"
 #include "demo_scenes/asteroid_ring.h"
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "runtime/visibility.h"
 
 namespace boxcast {

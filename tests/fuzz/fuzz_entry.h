@@ -19,7 +19,7 @@
 #include "baker/rig_import.h"
 #include "core/input_error.h"
 #include "core/pack.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 
 namespace boxcast::fuzz {
 

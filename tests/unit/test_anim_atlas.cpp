@@ -10,7 +10,7 @@
 #include "core/input_error.h"
 #include "core/layer_mips.h"
 #include "demo_scenes/shapes.h"
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "shaders/shared/animation.h"
 #include "shaders/shared/cpu_layer_texture.h"
 

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/median.h"
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "shaders/shared/nearest_word.h"
 
 namespace boxcast {

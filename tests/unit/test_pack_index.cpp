@@ -11,7 +11,7 @@
 #include "core/mesh_writer.h"
 #include "core/pack_index.h"
 #include "demo_scenes/shapes.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 
 namespace boxcast::test {
 namespace {

@@ -24,7 +24,7 @@
 #include "raytrace/optics.h"
 #include "raytrace/environment.h"
 #include "raytrace/ray_tracer.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 
 namespace boxcast {
 namespace {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "core/input_error.h"
-#include "runtime/scene.h"
+#include "scene/scene.h"
 
 namespace boxcast {
 namespace {

@@ -7,7 +7,7 @@
 #include <glm/gtc/matrix_access.hpp>
 #include <gtest/gtest.h>
 
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "runtime/shadow_pass.h"
 
 namespace boxcast {

@@ -16,7 +16,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "runtime/camera.h"
+#include "scene/camera.h"
 #include "runtime/visibility.h"
 
 // Counts heap allocations while a test asks for it, to check that a warm frame allocates nothing.

@@ -1,6 +1,6 @@
 // Scene files: JSON read with nlohmann-json, every field checked, every error naming the file and
 // the field's path (e.g. "scene.json: field 'instances[2].count': expected a whole number").
-#include "runtime/scene.h"
+#include "scene/scene.h"
 
 #include <algorithm>
 #include <cmath>

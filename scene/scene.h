@@ -11,10 +11,10 @@
 #include <glm/glm.hpp>
 
 #include "core/material.h"
-#include "demo_scenes/flock.h"
 #include "gpu_types.h"
-#include "runtime/camera.h"
-#include "runtime/search_method.h"
+#include "scene/camera.h"
+#include "scene/flock_settings.h"
+#include "scene/search_method.h"
 
 namespace boxcast {
 
