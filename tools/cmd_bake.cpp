@@ -41,7 +41,7 @@ struct BakeOptions {
   int cube_layers = 4;
   std::string axis = "auto";
   std::string representation = "both";
-  std::string frames;
+  std::string sequence;  // --sequence: the printf pattern of a mesh sequence
   std::string deform;
   int frame_count = 16;
   int fps = 24;
@@ -99,21 +99,21 @@ BakeSettings settingsFrom(const BakeOptions& o) {
     throw InputError("--cube-resolution", "expected 8..4096, got " + std::to_string(o.cube_resolution));
   // An animation comes from a sequence or from a deformation, never both; its flags mean nothing
   // for a still mesh.
-  if (!o.frames.empty() && !o.deform.empty())
-    throw InputError("--frames", "not with --deform (an animation is a mesh sequence or a deformation)");
+  if (!o.sequence.empty() && !o.deform.empty())
+    throw InputError("--sequence", "not with --deform (an animation is a mesh sequence or a deformation)");
   if (o.frame_count_given && o.deform.empty())
     throw InputError("--frame-count", "only with --deform (a sequence has as many frames as files)");
-  if ((!o.clips.empty() || o.still) && (!o.frames.empty() || !o.deform.empty()))
-    throw InputError(o.still ? "--still" : "--clips", "not with --frames or --deform (those make their own animation)");
+  if ((!o.clips.empty() || o.still) && (!o.sequence.empty() || !o.deform.empty()))
+    throw InputError(o.still ? "--still" : "--clips", "not with --sequence or --deform (those make their own animation)");
   if (!o.clips.empty() && o.still) throw InputError("--clips", "not with --still (which bakes no clip)");
-  if (o.fps_given && o.deform.empty() && o.frames.empty() && o.still)
-    throw InputError("--fps", "only for an animation (--frames, --deform, or an asset's clips)");
-  if (!o.once.empty() && (o.still || !o.frames.empty() || !o.deform.empty()))
+  if (o.fps_given && o.deform.empty() && o.sequence.empty() && o.still)
+    throw InputError("--fps", "only for an animation (--sequence, --deform, or an asset's clips)");
+  if (!o.once.empty() && (o.still || !o.sequence.empty() || !o.deform.empty()))
     throw InputError("--once", "only for an asset's clips (not with --still, --frames or --deform)");
   s.clips = clipNames("--clips", o.clips);
   s.once_clips = clipNames("--once", o.once);
   s.bake_clips = !o.still;
-  s.clip_rate_given = o.fps_given && o.deform.empty() && o.frames.empty();
+  s.clip_rate_given = o.fps_given && o.deform.empty() && o.sequence.empty();
   if (!o.deform.empty()) {
     s.deform = deformationFromName(o.deform);
     s.frame_count = o.frame_count;
@@ -363,8 +363,8 @@ int runBake(const BakeOptions& o) {
   std::error_code not_a_folder;
   const bool library = o.meshes.size() == 1 && std::filesystem::is_directory(o.meshes[0], not_a_folder);
   for (const std::string& mesh : o.meshes)
-    if (std::error_code e; std::filesystem::is_directory(mesh, e) && (o.meshes.size() > 1 || !o.frames.empty()))
-      throw InputError(mesh, "a folder is baked alone (not with other meshes or --frames)");
+    if (std::error_code e; std::filesystem::is_directory(mesh, e) && (o.meshes.size() > 1 || !o.sequence.empty()))
+      throw InputError(mesh, "a folder is baked alone (not with other meshes or --sequence)");
   if (o.shard_given && !library) throw InputError("--shard", "only with a folder (bake LIB/ --shard K/N)");
   if (library) {
     if (o.shard_given) shard = parseShard(o.shard);
@@ -385,9 +385,9 @@ int runBake(const BakeOptions& o) {
       return 0;
     }
   } else {
-    if (!o.frames.empty()) sources.push_back({"", o.frames});
+    if (!o.sequence.empty()) sources.push_back({"", o.sequence});
     for (const std::string& mesh : o.meshes) sources.push_back({mesh, ""});
-    if (sources.empty()) throw InputError("bake", "no mesh given (MESH..., LIB/ or --frames PATTERN)");
+    if (sources.empty()) throw InputError("bake", "no mesh given (MESH..., LIB/ or --sequence PATTERN)");
     if (sources.size() > 1) names = batchNames(sources);
   }
   const bool many = library || sources.size() > 1;
@@ -498,7 +498,7 @@ Runner addBakeCommand(CLI::App& app) {
       "shows the smaller falls short");
   cmd->add_option("--axis", o->axis, "bake axis: auto, x, y or z");
   cmd->add_option("--representation", o->representation, "planar, cube or both");
-  cmd->add_option("--frames", o->frames, "mesh sequence as a printf pattern, e.g. fish_%03d.obj");
+  cmd->add_option("--sequence", o->sequence, "an animation from a mesh sequence: its files' printf pattern, e.g. fish_%03d.obj");
   cmd->add_option("--deform", o->deform, "built-in deformation: swim, flap, wobble, dart or rest");
   CLI::Option* frame_count = cmd->add_option("--frame-count", o->frame_count, "frames of --deform");
   CLI::Option* fps = cmd->add_option("--fps", o->fps,

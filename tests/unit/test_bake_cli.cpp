@@ -430,7 +430,7 @@ TEST_F(BakeCli, RepresentationsDeformationsAndSequences) {
 
   // Three frames that grow: the box must bound the largest.
   for (int f = 0; f < 3; ++f) writeObj(makeSphere(1.0f + 0.5f * static_cast<float>(f), 16), dir_ / ("seq_" + std::to_string(f) + ".obj"));
-  const CliRun seq = boxcast(std::string("bake --frames seq_%d.obj -o seq.pack") + kSmall);
+  const CliRun seq = boxcast(std::string("bake --sequence seq_%d.obj -o seq.pack") + kSmall);
   ASSERT_EQ(seq.status, 0) << seq.err;
   const Pack frames = readPack(dir_ / "seq.pack");
   ASSERT_TRUE(frames.manifest.animation);

@@ -172,7 +172,7 @@ TEST_F(CliErrors, FlagsTheRunWouldIgnoreAreRefused) {
     const char* names;
   } cases[] = {
       // bake: an animation is a sequence or a deformation; its flags mean nothing for a still mesh
-      {"bake tri.obj -o out.pack --frames tri_%d.obj --deform swim", "boxcast: --frames"},
+      {"bake tri.obj -o out.pack --sequence tri_%d.obj --deform swim", "boxcast: --sequence"},
       {"bake tri.obj -o out.pack --frame-count 4", "boxcast: --frame-count"},
       {"bake tri.obj -o out.pack --fps 12", "boxcast: --fps"},
       {"bake tri.obj -o out.pack --deform swim --fps 12.5", "--fps = 12.5"},  // CLI11 words it so
