@@ -1,5 +1,5 @@
 add_library(boxcast_core STATIC accuracy_bar.cpp image_codec.cpp thread_pool.cpp pack_index.cpp triangle_mesh.cpp surface_material.cpp mesh_writer.cpp pack.cpp pack_images.cpp pack_manifest.cpp layer_mips.cpp png_check.cpp coverage.cpp volume_sphere.cpp
-  weld.cpp rig.cpp clip_playback.cpp)
+  weld.cpp rig.cpp clip_playback.cpp frame_bounds.cpp)
 target_include_directories(boxcast_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(boxcast_core
   PUBLIC glm::glm Threads::Threads

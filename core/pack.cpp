@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 
+#include "core/frame_bounds.h"
 #include "core/input_error.h"
 #include "core/layer_mips.h"
 #include "core/pack_manifest.h"
@@ -206,6 +207,7 @@ Pack readPack(const fs::path& dir) {
     for (PlanarLayers& face : pack.cube->faces) faces.push_back(&face);
     readLevels(dir, parsed.cube, "cube", faces);
   }
+  deriveFrameBounds(pack);
   return std::move(pack);
 }
 

@@ -59,12 +59,23 @@ struct ClipEntry {
   double duration_s() const { return (loop ? frame_count : frame_count - 1) / frames_per_second; }
 };
 
+// The part of a pack's box (box coordinates, [0,1] per axis) that one frame holds
+// (core/frame_bounds.h); lo > hi on some axis where it holds nothing.
+struct FrameBounds {
+  glm::vec3 lo{0.0f};
+  glm::vec3 hi{1.0f};
+};
+
 struct Animation {
   int frame_count = 1;  // every clip's frames, in the atlas
   std::string source;   // "sequence PATTERN", "deform NAME" or "rig" (core/rig.h clips)
   std::vector<ClipEntry> clips;  // at least one; their frames in order, covering all frame_count
   TileGrid planar_tiles;  // meaningful when planar_atlas is set
   TileGrid cube_tiles;    // meaningful when cube is set (per face)
+  // Not in the manifest: per frame, the part of the box its planar tile holds
+  // (core/frame_bounds.h), which readPack derives from the atlas; empty without one (a ray then
+  // searches the whole box).
+  std::vector<FrameBounds> planar_frame_bounds;
 };
 
 // The bake report of one representation (baker/bake_report.h computes it).

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <utility>
 
+#include "animation.h"
 #include "core/thread_pool.h"
 #include "runtime/small_instances.h"
 #include "runtime/vk_resources.h"
@@ -45,6 +46,23 @@ void writeRayRecord(const glm::vec3& origin, const glm::vec3 (&axes)[3], uint32_
   record[3] = instance;
 }
 
+// An animated planar pack's box holds every frame; the instance's pose holds only the part of it
+// that InstanceData::pose.w gives (animationPoseBounds, which the shader's search keeps to as
+// well). The box (corner and edges, view space) cut to that part; false where it is empty.
+bool poseBoundsBox(const shader::InstanceData& inst, const GpuPack& pack, glm::vec3& corner, glm::vec3 (&edges)[3]) {
+  if (!pack.animated || pack.cube || inst.pose.w == 0u) return true;
+  glm::vec3 lo, hi;
+  shader::animationPoseBounds(inst.pose, lo, hi);
+  if (glm::any(glm::greaterThan(lo, hi))) return false;
+  lo = glm::clamp(lo, 0.0f, 1.0f);
+  hi = glm::clamp(hi, 0.0f, 1.0f);
+  for (int k = 0; k < 3; ++k) {
+    corner += lo[k] * edges[k];
+    edges[k] *= hi[k] - lo[k];
+  }
+  return true;
+}
+
 // The pixels of an instance: its box's eight corners projected (every one in front of the eye, as
 // splitSmallInstances keeps only spheres wholly in front of the near plane), within its volume
 // sphere's projection.
@@ -62,10 +80,14 @@ TileFootprint tileFootprint(const shader::InstanceData& inst, const GpuPack& pac
     axes[a] = view_rotation * shader::rotateByQuat(inst.rotation, e);
   }
   writeRayRecord(origin, axes, instance, ray_record);
+  TileFootprint f{glm::ivec2(1), glm::ivec2(0), 0.0f};
+  // The box, or the part of it the pose holds.
+  glm::vec3 corner = origin, edges[3] = {axes[0], axes[1], axes[2]};
+  if (!poseBoundsBox(inst, pack, corner, edges)) return f;  // shows nothing: last < first
   glm::vec2 lo(INFINITY), hi(-INFINITY);
   float nearest_depth = INFINITY;  // view depth is linear, so a box's nearest point is a corner
   for (int c = 0; c < 8; ++c) {
-    const glm::vec3 v = origin + float(c & 1) * axes[0] + float((c >> 1) & 1) * axes[1] + float((c >> 2) & 1) * axes[2];
+    const glm::vec3 v = corner + float(c & 1) * edges[0] + float((c >> 1) & 1) * edges[1] + float((c >> 2) & 1) * edges[2];
     const glm::vec2 pixel = (focal * glm::vec2(v) / -v.z * 0.5f + 0.5f) * size;
     lo = glm::min(lo, pixel);
     hi = glm::max(hi, pixel);
@@ -89,7 +111,6 @@ TileFootprint tileFootprint(const shader::InstanceData& inst, const GpuPack& pac
   }
   // Pixels whose centre the rectangle may hold, with a quarter pixel for the rounding of the two
   // roads to the same ray (here and the shader's); the slab test decides.
-  TileFootprint f;
   f.first = glm::max(glm::ivec2(glm::ceil(glm::max(lo - 0.75f, -1.0f))), glm::ivec2(0));
   f.last = glm::min(glm::ivec2(glm::floor(glm::min(hi - 0.25f, size))), glm::ivec2(size) - 1);
   f.nearest = near_plane / nearest_depth;

@@ -143,6 +143,12 @@ void writePoses(std::vector<shader::InstanceData>& instances, const std::vector<
     const FramePick pick = framePick(*animation, playbackOf(inst, playbacks, i), time_s);
     const uint32_t share = uint32_t(std::lround(double(pick.weight_b) * double(shader::kPoseWeightOne)));
     inst.pose = glm::uvec4(pick.frame_a, pick.frame_b, std::min(share, shader::kPoseWeightOne), 0u);
+    const std::vector<FrameBounds>& bounds = animation->planar_frame_bounds;
+    if (pick.frame_a < bounds.size() && pick.frame_b < bounds.size()) {
+      const FrameBounds& a = bounds[pick.frame_a];
+      const FrameBounds& b = bounds[pick.frame_b];
+      inst.pose.w = shader::animationPoseBoundsWord(glm::min(a.lo, b.lo), glm::max(a.hi, b.hi));
+    }
   }
 }
 

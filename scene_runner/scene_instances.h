@@ -27,7 +27,8 @@ std::vector<InstancePlayback> resolvePlaybacks(const SceneInstanceSet& set, cons
 
 // Writes every instance's pose (InstanceData::pose) at `time_s`: what framePick chooses for an
 // instance of an animated pack (its playback, or for an instance without one, playbacks shorter
-// than the instances, the first clip from its phase), zero for a still pack's.
+// than the instances, the first clip from its phase), zero for a still pack's; pose.w the part of
+// the box its two frames hold (Animation::planar_frame_bounds, when the pack has them).
 void writePoses(std::vector<shader::InstanceData>& instances, const std::vector<InstancePlayback>& playbacks,
                 const std::vector<const Animation*>& pack_animations, double time_s);
 

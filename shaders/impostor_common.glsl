@@ -314,10 +314,57 @@ vec3 environmentRadiance(vec3 d_world) {
 #include "impostor_optics.glsl"
 #include "shadow_map.glsl"
 
-// Blinn-Phong with the baked normal and albedo at the hit; with self-shadowing, the light's part
-// scaled by the share of the light's directions whose search meets no volume. With absorption the volume is
-// transparent instead (as the ray tracer takes a pack with a material): the sky behind it,
-// attenuated over the view ray's path inside; with refraction (or reflection) too, the path bends
+// The volume's own normal at box point p (model space, outward, unnormalised): minus the gradient
+// of volumeMarginAt by central differences half a texel apart, turned from box coordinates to the
+// model's (p_box = (model - box_min) / box_size).
+vec3 volumeNormalAt(vec3 p_box, vec4 tile) {
+  float h = 0.5 / (float(textureSize(layer_albedo, 0).x) * tile.x);
+  vec3 g;
+  for (int a = 0; a < 3; ++a) {
+    vec3 o = vec3(0.0);
+    o[a] = h;
+    g[a] = volumeMarginAt(p_box + o, tile) - volumeMarginAt(p_box - o, tile);
+  }
+  return -g / pack.box_size.xyz;
+}
+
+// The normal that shades a hit at box point p_box: the baked one, unless the hit lies on a side
+// of its layers, a surface that runs along the bake rays. No bake ray meets such a face (a planar
+// bake's faces along its axis, a cube map's faces along its radii), so its texels hold the normal
+// of the face at its edge, often square to it: the side of a block seen from above shades as its top.
+// There the volume's own normal (the filtered layers' gradient) is the side's: a hit is on a side
+// where that normal's |cosine| with the bake ray is under kSideRayCosine (the surface runs along
+// the rays) and the baked normal's with it under kSideNormalCosine (the baked one is another
+// face's). Seen nearly along the bake rays (the view's |cosine| with them above kAlongViewCosine)
+// a side is only the half texel where filtering closes a face's layers past its edge, and the
+// face's own baked normal shades it better. Elsewhere the baked (smooth) normal stays.
+const float kSideRayCosine = 0.35;
+const float kSideNormalCosine = 0.25;
+const float kAlongViewCosine = 0.8;
+vec3 shadingNormal(vec3 p_box, vec3 view_box, vec4 tile, vec3 texel) {
+  vec3 baked = textureLod(layer_normals, texel, 0.0).xyz * 2.0 - 1.0;
+  vec3 volume = volumeNormalAt(p_box, tile);
+  float lb = length(baked), lv = length(volume);
+  if (lb <= 0.0 || lv <= 0.0) return baked;
+  // The bake ray's direction in model space: a cube map's radius (cube space is the model's,
+  // scaled), or the planar axis.
+  vec3 ray = vec3(0.0);
+  if (kCube) ray = (p_box - pack.cube_centre.xyz) * pack.cube_scale.xyz;
+  else ray[pack.layer_info.x] = 1.0;
+  float lr = length(ray);
+  if (lr <= 0.0) return baked;
+  // The view ray in model space (box coordinates scaled by the box's extent).
+  vec3 view = view_box * pack.box_size.xyz;
+  float lw = length(view);
+  if (lw > 0.0 && abs(dot(view / lw, ray / lr)) > kAlongViewCosine) return baked;
+  bool along_rays = abs(dot(volume / lv, ray / lr)) < kSideRayCosine;
+  return along_rays && abs(dot(baked / lb, volume / lv)) < kSideNormalCosine ? volume : baked;
+}
+
+// Blinn-Phong with the shading normal (shadingNormal) and the baked albedo at the hit; with
+// self-shadowing, the light's part scaled by the share of the light's directions whose search
+// meets no volume. With absorption the volume is transparent instead (as the ray tracer takes a
+// pack with a material): the sky behind it, attenuated over the view ray's path inside; with refraction (or reflection) too, the path bends
 // and splits (impostor_optics.glsl). With reflection alone the pack stays opaque and mirrors the
 // environment by Fresnel. With shadows, the light's part is scaled too by the share of it that the
 // other objects let through (shadow_map.glsl; `object` is the instance's id there).
@@ -325,7 +372,13 @@ vec3 shadeImpostor(ImpostorRay r, ImpostorHit h, vec4 rotation, vec3 scale, uint
   vec3 world_hit = mix(frame.eye_world.xyz, r.back_world, h.surface_t);  // where the depth is written
   vec3 box_world = pack.box_size.xyz * abs(scale);
   if (kAbsorption && !kRefraction && !kReflection) return absorbedSky(r, h, box_world);
-  vec3 n_model = textureLod(layer_normals, h.texel, 0.0).xyz * 2.0 - 1.0;
+  // The optics effects keep the baked normal: a mirror or a lens bends the view by the normal's
+  // every error, and the gradient's facets cost more there than a side's wrong face
+  // (docs/results/real_assets.md).
+  vec3 n_model = kReflection || kRefraction || kAbsorption
+                     ? textureLod(layer_normals, h.texel, 0.0).xyz * 2.0 - 1.0
+                     : shadingNormal(mix(r.eye_box, r.back_box, h.surface_t), r.back_box - r.eye_box,
+                                     h.tile, h.texel);
   vec3 n_world = normalToWorld(n_model, rotation, scale);
   if (kRefraction || kAbsorption) return transmittedLight(r, h, n_world, rotation, scale, box_world);
   vec3 albedo = textureLod(layer_albedo, h.texel, 0.0).rgb * pack.albedo.rgb;

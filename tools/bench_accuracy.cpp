@@ -471,8 +471,8 @@ Runner addBenchAccuracy(CLI::App& bench) {
   cmd->add_option("--representation", o->representation, "planar, cube or both (default planar)");
   cmd->add_option("--methods", *methods, "comma-separated search methods (default: all)");
   cmd->add_option("--meshes", *meshes, "comma-separated: sphere, cube, torus, asteroid, corpus, open-corpus, corpus mesh names, mesh files");
-  cmd->add_option("--linear", *linear, "linear step counts, e.g. 4,10,16");
-  cmd->add_option("--refine", *refine, "refinement step counts, e.g. 0,4,8");
+  cmd->add_option("--linear-steps", *linear, "linear step counts, e.g. 4,10,16");
+  cmd->add_option("--refine-steps", *refine, "refinement step counts, e.g. 0,4,8");
   cmd->add_option("--skip-linear", *skip_linear, "minmax-skip: linear_steps (x4 walk steps), e.g. 4,8,12");
   cmd->add_option("--skip-refine", *skip_refine, "minmax-skip: refinement of rays that run out (default 6)");
   cmd->add_option("--resolution", o->resolution, "bake resolution (planar and cube faces)");
@@ -482,8 +482,8 @@ Runner addBenchAccuracy(CLI::App& bench) {
     AccuracyOptions run = *o;
     if (!methods->empty()) run.methods = splitList("--methods", *methods);
     if (!meshes->empty()) run.meshes = splitList("--meshes", *meshes);
-    if (!linear->empty()) run.linear = intList("--linear", *linear, 1, 1024);
-    if (!refine->empty()) run.refine = intList("--refine", *refine, 0, 64);
+    if (!linear->empty()) run.linear = intList("--linear-steps", *linear, 1, 1024);
+    if (!refine->empty()) run.refine = intList("--refine-steps", *refine, 0, 64);
     if (!skip_linear->empty()) run.skip_linear = intList("--skip-linear", *skip_linear, 1, 1024);
     if (!skip_refine->empty()) run.skip_refine = intList("--skip-refine", *skip_refine, 0, 64);
     if (run.resolution != 0 && (run.resolution < 8 || run.resolution > 2048))

@@ -8,6 +8,7 @@
 
 #include "baker/bake_pack.h"
 #include "cli_common.h"
+#include "core/frame_bounds.h"
 #include "core/input_error.h"
 
 namespace boxcast::cli {
@@ -42,7 +43,9 @@ Pack crowdCharacterPack(const std::filesystem::path& dir) {
   if (packUpToDate(source, dir, settings)) return readPack(dir);
   std::printf("baking the crowd's character %s (once; cached in %s)\n", source.mesh.string().c_str(),
               dir.string().c_str());
-  return bakePackFromSource(source, dir, settings);
+  Pack pack = bakePackFromSource(source, dir, settings);
+  deriveFrameBounds(pack);  // as readPack derives them
+  return pack;
 }
 
 Scene crowdScene(const CrowdSceneOptions& o, std::vector<Pack>& packs) {

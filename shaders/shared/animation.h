@@ -47,6 +47,40 @@ BC_INLINE int animationPoseFrame(uvec4 pose, vec2 pixel) {
   return poseDither(pixel) * float(kPoseWeightOne) < float(pose.z) ? int(pose.y) : int(pose.x);
 }
 
+// InstanceData::pose.w: the part of an animated planar pack's box (box coordinates) that holds
+// both of the pose's frames (core/frame_bounds.h), outside which the search takes no sample and
+// the tiled pass draws no pixel. Per box axis k, 10 bits from bit 10 k: lo in the low 5 bits and
+// kPoseBoundSteps - hi in the high 5, in 1/kPoseBoundSteps of the box, rounded outwards; so 0 is
+// the whole box (what a still pack, a cube map or an unknown frame gets).
+BC_CONST uint kPoseBoundSteps = 32u;
+
+BC_INLINE uint animationPoseBoundsWord(vec3 lo, vec3 hi) {
+  if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) return 0x3FFFFFFFu;  // every axis from 31/32 to 1/32: empty
+  uint word = 0u;
+  for (int k = 0; k < 3; ++k) {
+    uint l = uint(clamp(floor(lo[k] * float(kPoseBoundSteps)), 0.0f, float(kPoseBoundSteps - 1u)));
+    uint h = uint(clamp(ceil(hi[k] * float(kPoseBoundSteps)), float(l + 1u), float(kPoseBoundSteps)));
+    word |= (l | ((kPoseBoundSteps - h) << 5u)) << (10u * uint(k));
+  }
+  return word;
+}
+
+// The part of the box pose.w gives, widened by kPoseBoundMargin (above the rounding of a depth to
+// the GPU's half floats, 2^-12 below 1, and of a sample's position, so that no sample that may be
+// inside falls outside it); lo > hi where the frames hold nothing.
+BC_CONST float kPoseBoundMargin = 1.0f / 1024.0f;
+BC_INLINE void animationPoseBounds(uvec4 pose, BC_OUT(vec3) lo, BC_OUT(vec3) hi) {
+  for (int k = 0; k < 3; ++k) {
+    uint bits = (pose.w >> (10u * uint(k))) & 1023u;
+    lo[k] = float(bits & 31u) / float(kPoseBoundSteps);
+    hi[k] = float(kPoseBoundSteps - (bits >> 5u)) / float(kPoseBoundSteps);
+  }
+  if (lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z) {
+    lo -= vec3(kPoseBoundMargin);
+    hi += vec3(kPoseBoundMargin);
+  }
+}
+
 BC_END
 
 #endif

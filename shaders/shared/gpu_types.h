@@ -14,7 +14,8 @@ struct InstanceData {
   vec4 rotation;        // unit quaternion (x, y, z, w), model to world
   vec4 scale_pack;      // xyz non-uniform scale; w pack index (small integer, exact in float)
   uvec4 pose;           // an animated pack's frames (shared/animation.h, animationPoseFrame): x frame a,
-                        // y frame b, z b's share of the pixels in 1/kPoseWeightOne; w 0. Zero: frame 0.
+                        // y frame b, z b's share in 1/kPoseWeightOne; w the depth slab holding
+                        // both (animationPoseDepths; 0 the whole box). Zero: frame 0.
 };
 
 // Per frame, std140: 336 bytes. (No time: animation poses come per instance, InstanceData::pose.)

@@ -100,7 +100,7 @@ TEST_F(BenchAccuracy, QuickRunWritesCsvPlotAndParetoFront) {
 
 TEST_F(BenchAccuracy, BadFlagsAreOneLineErrors) {
   for (const char* args : {"bench accuracy --quick --methods nonsense", "bench accuracy --quick --meshes teapot",
-                           "bench accuracy --quick --linear 0", "bench accuracy --quick --representation sideways",
+                           "bench accuracy --quick --linear-steps 0", "bench accuracy --quick --representation sideways",
                            "bench accuracy --quick --csv /nonexistent/folder/a.csv"}) {
     SCOPED_TRACE(args);
     const CliRun r = boxcast(args);
