@@ -239,15 +239,48 @@ ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps,
   return h;
 }
 
+// An animated planar pack's box holds every frame; the pose's frames lie in the part of it that
+// pose.w gives (animationPoseBounds). `span` (fractions of the ray's segment,
+// ImpostorRay::volume_span) cut to where the segment crosses that part; x > y where it misses it.
+// A still pack's, or a cube map's, is `span` as it is.
+vec2 poseBoundsSpan(ImpostorRay r, uvec4 pose, vec2 span) {
+  if (!kAnimated || kCube || pose.w == 0u) return span;
+  vec3 lo;
+  vec3 hi;
+  animationPoseBounds(pose, lo, hi);
+  vec3 d = r.back_box - r.eye_box;
+  for (int k = 0; k < 3; ++k) {
+    if (lo[k] > hi[k]) return vec2(2.0, -1.0);
+    if (abs(d[k]) < kParallelEpsilon) {
+      if (r.eye_box[k] < lo[k] || r.eye_box[k] > hi[k]) return vec2(2.0, -1.0);
+      continue;
+    }
+    float t0 = (lo[k] - r.eye_box[k]) / d[k];
+    float t1 = (hi[k] - r.eye_box[k]) / d[k];
+    span = vec2(max(span.x, min(t0, t1)), min(span.y, max(t0, t1)));
+  }
+  return span;
+}
+
 // The march of the view ray of `pixel` through the pack's layers of an instance of `scale` in
 // animation `pose`.
 ImpostorHit castImpostor(ImpostorRay r, vec3 scale, uvec4 pose, vec2 pixel) {
   if (kCountFragments) atomicAdd(shaded_fragments, 1u);
   vec4 tile = animationTile(pose, pixel);
+  vec2 span = poseBoundsSpan(r, pose, r.volume_span);
+  if (span.x > span.y) {
+    ImpostorHit none;
+    none.hit = false;
+    none.t = 1.0;
+    none.surface_t = 1.0;
+    none.texel = vec3(0.0);
+    none.tile = tile;
+    return none;
+  }
   // The box's world extent (per box axis) and the pixel's world size per unit distance: the
   // texel method's screen bound.
   vec3 box_world = pack.box_size.xyz * abs(scale);
-  return searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile, r.volume_span);
+  return searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile, span);
 }
 
 // How far box point p lies inside the volume (>= 0 inside, continuous): the representation's own
