@@ -5,8 +5,9 @@
 // cover away from the silhouettes (runtime/image_metrics.h), IoU and holes. Every view is held to
 // the shape bar (core/accuracy_bar.h) and to a colour bound a little above what was measured
 // (docs/results/real_assets.md): the colour bar (kColorErrorBar, 4 levels of 255) where the asset
-// meets it, and its measured figure where it does not yet (the spider's hair-thin legs, the
-// engine's soup of interpenetrating parts 46 surfaces deep), so that a regression fails either way.
+// meets it, and its measured figure where it does not yet (the spider's textures, finer than a
+// pixel; the engine's surfaces lost past its 8 layers and its fins a pixel apart), so that a
+// regression fails either way.
 //
 // The bar has teeth: the impostor is also compared with the same mesh drawn with its texture
 // mirrored, and with its materials dropped, and those must exceed twice the bar.
@@ -87,14 +88,14 @@ TEST_P(RealAssets, LookLikeTheirMeshInColourFromEveryView) {
 
 INSTANTIATE_TEST_SUITE_P(
     AssimpTestModels, RealAssets,
-    // Measured worst views (levels): boxes 1.55, duck 2.69, vertex colours 1.08, spider 5.04, engine 55.2.
+    // Measured worst views (levels): boxes 1.55, duck 2.71, vertex colours 1.08, spider 5.04, engine 33.5.
     ::testing::Values(AssetCase{"box_gltf", "glTF2/BoxTextured-glTF/BoxTextured.gltf", 2.0},
                       AssetCase{"box_glb", "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", 2.0},
                       AssetCase{"box_embedded", "glTF2/BoxTextured-glTF-Embedded/BoxTextured.gltf", 2.0},
                       AssetCase{"duck_dae", "Collada/duck.dae", 3.2},
                       AssetCase{"vcolors_dae", "Collada/kwxport_test_vcolors.dae", 1.5},
                       AssetCase{"spider_obj", "OBJ/spider.obj", 5.5},  // short of the bar
-                      AssetCase{"engine_glb", "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", 60.0}),
+                      AssetCase{"engine_glb", "glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb", 36.0}),
     [](const ::testing::TestParamInfo<AssetCase>& param) { return std::string(param.param.name); });
 
 // The texture mirrored left to right: the same colours, in the wrong places.
