@@ -19,8 +19,6 @@ layout(constant_id = BC_SPEC_OCCLUSION_TEST) const bool kOcclusionTest = false;
 layout(constant_id = BC_SPEC_COUNT_FRAGMENTS) const bool kCountFragments = false;
 layout(constant_id = BC_SPEC_CUBE) const bool kCube = false;
 layout(constant_id = BC_SPEC_ANIMATED) const bool kAnimated = false;
-// A planar pose between two frames: their depths blended (raycast.h, sampleLayersPosed), else dithered.
-const bool kPoseBlendDepths = true;
 layout(constant_id = BC_SPEC_FRONT_FACES) const bool kFrontFaces = false;
 layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchLinearBinary;  // SearchMethod
 layout(constant_id = BC_SPEC_EIGHT_LAYERS) const bool kEightLayers = false;
@@ -282,10 +280,7 @@ ImpostorHit castImpostor(ImpostorRay r, vec3 scale, uvec4 pose, vec2 pixel) {
   // The box's world extent (per box axis) and the pixel's world size per unit distance: the
   // texel method's screen bound.
   vec3 box_world = pack.box_size.xyz * abs(scale);
-  ImpostorHit h = searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile, span);
-  // Shaded from the frame the blend weighs more.
-  if (g_pose_blend_share > 0.5) h.texel.xy += blend_offset;
-  return h;
+  return searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile, span);
 }
 
 // How far box point p lies inside the volume (>= 0 inside, continuous): the representation's own
