@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Extra CI checks (tests/TESTING.md): the unit tests under AddressSanitizer + UndefinedBehavior-
-# Sanitizer, then each libFuzzer target replaying its saved inputs (tests/fuzz/corpus/<target>/ and
-# tests/fuzz/crashes/<target>/), each input once. CI fails only when a known input regressed:
+# Sanitizer, the threading tests under ThreadSanitizer, then each libFuzzer target replaying its
+# saved inputs (tests/fuzz/corpus/<target>/ and tests/fuzz/crashes/<target>/), each input once. CI fails only when a known input regressed:
 # exploring for new inputs depends on the machine (libFuzzer's mutations from a fixed seed differ
 # between machines), so it is a developer's command instead (tests/fuzz/explore.sh). Exits non-zero
 # on any failure; CI never writes into the repository.
@@ -53,6 +53,16 @@ if [ "${BOXCAST_SKIP_SANITIZERS:-0}" != 1 ]; then
   stamp "unit tests under ASan+UBSan passed"
 else
   stamp "sanitizer checks skipped (BOXCAST_SKIP_SANITIZERS=1)"
+fi
+
+# ---- ThreadSanitizer: the worker pool, the cull's barrier and the flock's parallel step -------------
+if [ "${BOXCAST_SKIP_SANITIZERS:-0}" != 1 ]; then
+  release_build="${BOXCAST_BUILD_DIR:-$root/build}"
+  [ -f "$release_build/CMakeCache.txt" ] ||
+    cmake -S "$root" -B "$release_build" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+  cmake --build "$release_build" --target boxcast_tsan_tests -j "$jobs"
+  TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1" "$release_build/tests/boxcast_tsan_tests" --gtest_brief=1
+  stamp "threading tests under ThreadSanitizer passed"
 fi
 
 # ---- fuzz regressions ----------------------------------------------------------------------------

@@ -26,6 +26,19 @@ target_link_libraries(boxcast_visibility_portable_tests PRIVATE
 gtest_discover_tests(boxcast_visibility_portable_tests TEST_PREFIX "portable." DISCOVERY_MODE PRE_TEST
   DISCOVERY_TIMEOUT 60)
 
+# The project's own threading under ThreadSanitizer: the worker pool, the cull's spinning barrier
+# and the flock's parallel step, through their tests. Not part of the default build (TSan cannot
+# share a build with ASan, and is slow); .ci/extra_checks.sh builds and runs it.
+add_executable(boxcast_tsan_tests EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_visibility.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_flock.cpp ${PROJECT_SOURCE_DIR}/runtime/visibility.cpp
+  ${PROJECT_SOURCE_DIR}/scene/camera.cpp ${PROJECT_SOURCE_DIR}/core/thread_pool.cpp
+  ${PROJECT_SOURCE_DIR}/demo_scenes/flock.cpp ${PROJECT_SOURCE_DIR}/demo_scenes/neighbour_grid.cpp)
+target_include_directories(boxcast_tsan_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(boxcast_tsan_tests PRIVATE -fsanitize=thread -O1 -g)
+target_link_options(boxcast_tsan_tests PRIVATE -fsanitize=thread)
+target_link_libraries(boxcast_tsan_tests PRIVATE
+  boxcast_shader_headers boxcast_warnings glm::glm Threads::Threads GTest::gtest GTest::gtest_main)
+
 # GPU tests on lavapipe, validation layers on: bake, render both modes, compare.
 file(GLOB gpu_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gpu/*.cpp)
 if(gpu_sources)
