@@ -18,9 +18,17 @@ namespace boxcast {
 namespace {
 
 constexpr uint32_t kMaxPacks = 256;
-// Frame start, after the shadow map, after meshes, after the impostors' boxes, after the tiled
-// pass, after the small-instance pass and the nearest-hit resolve.
-constexpr uint32_t kTimestampCount = 6;
+// The frame's GPU timestamps, in the order they are written; each pass's time lies between two.
+enum TimestampSlot : uint32_t {
+  kFrameStart,
+  kAfterShadowMap,
+  kAfterMeshes,
+  kAfterBoxes,       // the impostors' boxes (with the nearest-hit seed)
+  kAfterTiledPass,
+  kAfterResolve,     // the small-instance pass and the nearest-hit resolve
+  kTimestampCount
+};
+static_assert(kTimestampCount <= kMaxFrameTimestamps);
 // Front-to-back batches the nearest-hit pass picks by itself (setOcclusionBatches may ask for
 // others): 16 for up to 24k instances (bench_overdraw's dense and sparse blocks, the 10k ring),
 // then one per 1536 instances up to 64, which the 100k and 250k rings measured best (1024x768, in
@@ -484,14 +492,14 @@ void Renderer::render(const FrameInput& frame,
   times_.cpu_prepare_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   VkCommandBuffer cmd = beginFrame(frame_);
   if (variant_.count_fragments) resetCounters(cmd, counters_);
-  writeTimestamp(frame_, 0);
+  writeTimestamp(frame_, kFrameStart);
   if (shadow_->enabled()) {
     std::vector<ShadowPass::MeshCaster> casters;
     for (size_t d = 0; d < frame.meshes.size(); ++d)
       casters.push_back({&meshes_.at(frame.meshes[d].mesh), meshConstants(frame.meshes[d], d)});
     shadow_->record(cmd, pipelines_, packs_, variant_, casters, box_indices_.buffer, kBoxIndexCount);
   }
-  writeTimestamp(frame_, 1);
+  writeTimestamp(frame_, kAfterShadowMap);
   prepareTargets(cmd, color_, &depth_);
 
   auto beginPass = [&](bool clear) {
@@ -520,7 +528,7 @@ void Renderer::render(const FrameInput& frame,
     }
   }
   vkCmdEndRendering(cmd);
-  writeTimestamp(frame_, 2);
+  writeTimestamp(frame_, kAfterMeshes);
 
   // Pass 2: impostors, one instanced draw of the 12-triangle box per pack (and batch), between
   // the nearest-hit seed and resolve where that is on.
@@ -529,30 +537,30 @@ void Renderer::render(const FrameInput& frame,
   const bool nearest = impostors && nearest_this_frame_;
   if (nearest) nearest_hit_->recordSeed(cmd, !frame.meshes.empty());
   if (impostors) recordImpostors(cmd, list, beginPass);
-  writeTimestamp(frame_, 3);
+  writeTimestamp(frame_, kAfterBoxes);
   // The order buffer holds the boxes' order, the near plane's boxes, the small instances, the bins.
   const uint32_t small_base = list.draw_count + uint32_t(near_instances_.size());
   if (nearest)
     recordTiledInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, tile_bins_,
                          tileBinsBase(small_base + uint32_t(split_.smallCount())));
-  writeTimestamp(frame_, 4);
+  writeTimestamp(frame_, kAfterTiledPass);
   if (nearest && split_.smallCount() > 0) {
     nearest_hit_->recordTileDepth(cmd);
     recordSmallInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, split_, small_base);
   }
   if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
-  writeTimestamp(frame_, 5);
+  writeTimestamp(frame_, kAfterResolve);
 
   if (!nearest) finishTargets(cmd, color_, depth_);
   if (after) after(cmd, color_);
   const FrameTimestamps ticks = submitFrameAndWait(ctx_, frame_, wait, signal);
-  times_.shadow_ms = shadow_->enabled() ? ticks.ms(0, 1) : 0.0;
-  times_.mesh_ms = ticks.ms(1, 2);
-  times_.impostor_ms = ticks.ms(2, 5);
-  times_.box_ms = ticks.ms(2, 3);
-  times_.tiled_ms = ticks.ms(3, 4);
-  times_.small_ms = ticks.ms(4, 5);
-  times_.total_ms = ticks.ms(0, 5);
+  times_.shadow_ms = shadow_->enabled() ? ticks.ms(kFrameStart, kAfterShadowMap) : 0.0;
+  times_.mesh_ms = ticks.ms(kAfterShadowMap, kAfterMeshes);
+  times_.impostor_ms = ticks.ms(kAfterMeshes, kAfterResolve);
+  times_.box_ms = ticks.ms(kAfterMeshes, kAfterBoxes);
+  times_.tiled_ms = ticks.ms(kAfterBoxes, kAfterTiledPass);
+  times_.small_ms = ticks.ms(kAfterTiledPass, kAfterResolve);
+  times_.total_ms = ticks.ms(kFrameStart, kAfterResolve);
   shaded_fragments_ =
       variant_.count_fragments ? *static_cast<const uint32_t*>(counters_.mapped) : 0;
 }

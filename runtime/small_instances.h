@@ -10,6 +10,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "bindings.h"
 #include "gpu_types.h"
 #include "scene/camera.h"
 #include "runtime/gpu_assets.h"
@@ -68,7 +69,7 @@ void splitSmallInstances(const shader::InstanceData* instances, const uint32_t* 
 // One dispatch of an impostor compute pass over `pack`: `pipeline` (a variant of the pack's), its
 // descriptors as set 1, its constants and `span` pushed (impostor_common.glsl, PackBlock), and
 // `groups` workgroups in rows of kComputeGroupsPerRow (a dispatch's x is limited).
-inline constexpr uint32_t kComputeGroupsPerRow = 32768;  // impostor_small.comp, impostor_tiles.comp
+inline constexpr uint32_t kComputeGroupsPerRow = BC_COMPUTE_GROUPS_PER_ROW;  // bindings.h
 void dispatchImpostorPass(VkCommandBuffer cmd, Pipelines& pipelines, VkPipeline pipeline, const GpuPack& pack,
                           glm::uvec4 span, uint32_t groups);
 

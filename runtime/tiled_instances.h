@@ -14,6 +14,7 @@
 #include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
 
+#include "bindings.h"
 #include "gpu_types.h"
 #include "scene/camera.h"
 #include "runtime/gpu_assets.h"
@@ -23,7 +24,7 @@ namespace boxcast {
 
 class ThreadPool;
 
-inline constexpr uint32_t kTilePixels = 8;  // impostor_tiles.comp's workgroup: a tile's pixels
+inline constexpr uint32_t kTilePixels = BC_TILE_PIXELS;  // bindings.h: impostor_tiles.comp's workgroup
 
 // What binning takes of an instance: its pixels and how near a hit on it can be.
 struct TileFootprint {

@@ -24,7 +24,7 @@ layout(std430, set = 0, binding = BC_BINDING_DRAW_ORDER) readonly buffer DrawOrd
 layout(std430, set = 0, binding = BC_BINDING_NEAREST_HIT) buffer NearestBlock { uint64_t nearest[]; };
 
 // Workgroups per row of the dispatch (a dispatch's x is limited; rows take the rest).
-const uint kGroupsPerRow = 32768u;
+const uint kGroupsPerRow = BC_COMPUTE_GROUPS_PER_ROW;
 
 void main() {
   uint slot = (gl_WorkGroupID.y * kGroupsPerRow + gl_WorkGroupID.x) * 64u + gl_LocalInvocationIndex;

@@ -15,7 +15,7 @@
 #include "nearest_word.h"
 
 // A tile of the screen (runtime/tiled_instances.h, kTilePixels), one invocation per pixel.
-layout(local_size_x = 64) in;
+layout(local_size_x = BC_TILE_PIXELS * BC_TILE_PIXELS) in;
 
 layout(std430, set = 0, binding = BC_BINDING_INSTANCES) readonly buffer InstanceBlock { InstanceData instances[]; };
 // From span.z on, the bins (runtime/tiled_instances.h): per instance a ray record of four vec4,
@@ -31,7 +31,7 @@ layout(std430, set = 0, binding = BC_BINDING_DRAW_ORDER) readonly buffer RayReco
 layout(std430, set = 0, binding = BC_BINDING_NEAREST_HIT) buffer NearestBlock { uint64_t nearest[]; };
 
 // Workgroups per row of the dispatch (a dispatch's x is limited; rows take the rest).
-const uint kGroupsPerRow = 32768u;
+const uint kGroupsPerRow = BC_COMPUTE_GROUPS_PER_ROW;
 
 void main() {
   uint slot = gl_WorkGroupID.y * kGroupsPerRow + gl_WorkGroupID.x;
@@ -39,10 +39,11 @@ void main() {
   uint record = span.z + span.x + 3u * slot;
   uint tile = draw_order[record];
   // lavapipe runs eight consecutive invocations as one vector: each takes a 4 x 2 block of the
-  // tile, whose pixels more often see the same instances than a row of 8.
+  // tile, whose pixels more often see the same instances than a row of 8 (this split is for
+  // BC_TILE_PIXELS = 8).
   uint lane = gl_LocalInvocationIndex & 7u, block = gl_LocalInvocationIndex >> 3;
   ivec2 in_tile = ivec2((block & 1u) * 4u + (lane & 3u), (block >> 1) * 2u + (lane >> 2));
-  ivec2 xy = ivec2(tile & 0xffffu, tile >> 16) * 8 + in_tile;
+  ivec2 xy = ivec2(tile & 0xffffu, tile >> 16) * BC_TILE_PIXELS + in_tile;
   if (any(greaterThanEqual(xy, ivec2(frame.viewport.xy)))) return;
   uint begin = span.z + draw_order[record + 1u], end = span.z + draw_order[record + 2u];
   uint pixel = uint(xy.y) * uint(frame.viewport.x) + uint(xy.x);

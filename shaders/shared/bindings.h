@@ -2,6 +2,10 @@
 #ifndef BOXCAST_BINDINGS_H
 #define BOXCAST_BINDINGS_H
 
+// The compute passes' shared sizes (runtime/tiled_instances.h, runtime/small_instances.h).
+#define BC_TILE_PIXELS 8                  // a tile of the tiled pass is this many pixels square
+#define BC_COMPUTE_GROUPS_PER_ROW 32768u  // dispatches are 2D: group (x, y) is slot y * this + x
+
 // Set 0: per frame.
 #define BC_BINDING_FRAME 0      // uniform FrameUniforms
 #define BC_BINDING_INSTANCES 1  // readonly buffer InstanceData[]
