@@ -369,8 +369,7 @@ void Renderer::recordImpostors(VkCommandBuffer cmd, const ImpostorList& list,
     if (nearest && b == 0)
       for (size_t p = 0; p < pack_count; ++p)
         if (near_offsets_[p + 1] > near_offsets_[p])
-          draw(p, false, list.draw_count + near_offsets_[p],
-               near_offsets_[p + 1] - near_offsets_[p]);
+          draw(p, false, order_regions_.near_boxes + near_offsets_[p], near_offsets_[p + 1] - near_offsets_[p]);
     for (size_t p = 0; p < pack_count; ++p) {
       const uint64_t begin = list.pack_offsets[p], end = list.pack_offsets[p + 1];
       const uint32_t first = uint32_t(begin + (end - begin) * b / batch_count);
@@ -401,8 +400,9 @@ Renderer::ImpostorList Renderer::impostorList(const FrameInput& frame) {
 }
 
 void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_version) {
-  const uint32_t bins_base = tileBinsBase(uint32_t(list.draw_count + near_instances_.size() + split_.smallCount()));
-  ensureCapacity(list.instance_count, bins_base + tile_bins_.word_count);
+  order_regions_ = DrawOrderRegions::of(list.draw_count, uint32_t(near_instances_.size()),
+                                       uint32_t(split_.smallCount()), tile_bins_.word_count);
+  ensureCapacity(list.instance_count, order_regions_.end);
   const bool unchanged = instances_version != 0 && list.instances == uploaded_instances_ &&
                          list.instance_count == uploaded_count_ && instances_version == uploaded_version_;
   // memcpy from a null pointer is undefined even for 0 bytes, and a frame of meshes only has no
@@ -418,12 +418,11 @@ void Renderer::uploadImpostors(const ImpostorList& list, uint64_t instances_vers
   else if (!list.order)
     for (uint32_t i = 0; i < list.draw_count; ++i) order[i] = i;
   if (!near_instances_.empty())
-    std::memcpy(order + list.draw_count, near_instances_.data(), near_instances_.size() * sizeof(uint32_t));
-  uint32_t* small = order + list.draw_count + near_instances_.size();
+    std::memcpy(order + order_regions_.near_boxes, near_instances_.data(), near_instances_.size() * sizeof(uint32_t));
   if (split_.smallCount() > 0)
-    std::memcpy(small, split_.small_order.data(), split_.smallCount() * sizeof(uint32_t));
+    std::memcpy(order + order_regions_.small, split_.small_order.data(), split_.smallCount() * sizeof(uint32_t));
   if (!tile_bins_.packs.empty())
-    std::memcpy(order + bins_base, tile_bins_.words.data(), tile_bins_.word_count * sizeof(uint32_t));
+    std::memcpy(order + order_regions_.bins, tile_bins_.words.data(), tile_bins_.word_count * sizeof(uint32_t));
 }
 
 void Renderer::planShadows(const ImpostorList& list, const FrameInput& frame, shader::FrameUniforms& uniforms) {
@@ -538,15 +537,12 @@ void Renderer::render(const FrameInput& frame,
   if (nearest) nearest_hit_->recordSeed(cmd, !frame.meshes.empty());
   if (impostors) recordImpostors(cmd, list, beginPass);
   writeTimestamp(frame_, kAfterBoxes);
-  // The order buffer holds the boxes' order, the near plane's boxes, the small instances, the bins.
-  const uint32_t small_base = list.draw_count + uint32_t(near_instances_.size());
   if (nearest)
-    recordTiledInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, tile_bins_,
-                         tileBinsBase(small_base + uint32_t(split_.smallCount())));
+    recordTiledInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, tile_bins_, order_regions_.bins);
   writeTimestamp(frame_, kAfterTiledPass);
   if (nearest && split_.smallCount() > 0) {
     nearest_hit_->recordTileDepth(cmd);
-    recordSmallInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, split_, small_base);
+    recordSmallInstances(cmd, pipelines_, frameVariant(), frame_set_, packs_, split_, order_regions_.small);
   }
   if (nearest) nearest_hit_->recordResolve(cmd);  // leaves both targets in TRANSFER_SRC_OPTIMAL
   writeTimestamp(frame_, kAfterResolve);

@@ -181,6 +181,7 @@ class Renderer {
   // The split's and the binning's workers (core/thread_pool.h): its threads start on first use.
   std::unique_ptr<ThreadPool> workers_;
   std::vector<uint32_t> near_instances_;  // boxes the near plane cuts, per pack (instance indices)
+  DrawOrderRegions order_regions_;        // this frame's layout of the draw-order buffer
   std::vector<uint32_t> near_offsets_;
   int auto_batches_ = 1;
   bool nearest_this_frame_ = false;

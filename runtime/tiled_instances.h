@@ -51,9 +51,25 @@ struct TileBins {
   std::vector<std::vector<uint32_t>> worker_counts;  // per helper worker: its slice's entries per tile
 };
 
-// Where the bins go in the uploaded draw-order buffer after `words_before` words: on a vec4, as
-// their ray records are read as vectors.
-inline uint32_t tileBinsBase(uint32_t words_before) { return (words_before + 3u) & ~3u; }
+// The draw-order buffer (BC_BINDING_DRAW_ORDER) holds four regions one after another, in words:
+// the boxes' order, the boxes the near plane cuts, the small instances' order, and the tile bins,
+// which start on a vec4 as their ray records are read as vectors. Computed once a frame
+// (Renderer::uploadImpostors) and handed to the passes that read them.
+struct DrawOrderRegions {
+  uint32_t near_boxes = 0;  // the boxes' order is [0, near_boxes)
+  uint32_t small = 0;       // the near plane's boxes are [near_boxes, small)
+  uint32_t bins = 0;        // the small instances are [small, small + their count); the bins from here
+  uint32_t end = 0;         // one past the bins
+
+  static DrawOrderRegions of(uint32_t boxes, uint32_t near_boxes, uint32_t small_instances, uint32_t bin_words) {
+    DrawOrderRegions r;
+    r.near_boxes = boxes;
+    r.small = boxes + near_boxes;
+    r.bins = (r.small + small_instances + 3u) & ~3u;
+    r.end = r.bins + bin_words;
+    return r;
+  }
+};
 
 // Bins the instances order[offsets[p], offsets[p + 1]) of each pack p into tiles of kTilePixels
 // square: each into every tile its footprint touches (its box's projection, within its volume
