@@ -19,6 +19,8 @@ layout(constant_id = BC_SPEC_OCCLUSION_TEST) const bool kOcclusionTest = false;
 layout(constant_id = BC_SPEC_COUNT_FRAGMENTS) const bool kCountFragments = false;
 layout(constant_id = BC_SPEC_CUBE) const bool kCube = false;
 layout(constant_id = BC_SPEC_ANIMATED) const bool kAnimated = false;
+// A planar pose between two frames: their depths blended (raycast.h, sampleLayersPosed), else dithered.
+const bool kPoseBlendDepths = true;
 layout(constant_id = BC_SPEC_FRONT_FACES) const bool kFrontFaces = false;
 layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchLinearBinary;  // SearchMethod
 layout(constant_id = BC_SPEC_EIGHT_LAYERS) const bool kEightLayers = false;
@@ -267,6 +269,18 @@ vec2 poseBoundsSpan(ImpostorRay r, uvec4 pose, vec2 span) {
 ImpostorHit castImpostor(ImpostorRay r, vec3 scale, uvec4 pose, vec2 pixel) {
   if (kCountFragments) atomicAdd(shaded_fragments, 1u);
   vec4 tile = animationTile(pose, pixel);
+  vec2 blend_offset = vec2(0.0);
+  // Within 1/256 of either frame, that frame alone: blended, a pose a hair from a frame was drawn
+  // as a mix that is not that frame (docs/results/rig_clips.md).
+  const uint near_frame = kPoseWeightOne / 256u;
+  if (kAnimated && !kCube && kPoseBlendDepths && pose.x != pose.y && pose.z > near_frame &&
+      pose.z < kPoseWeightOne - near_frame) {
+    // Blended depths: frame a's tile, mixed with frame b's by its share (raycast.h).
+    tile = animationTileTransform(int(pose.x), int(pack.tiles.x), pack.tiles.y, pack.tiles.z);
+    blend_offset = animationTileTransform(int(pose.y), int(pack.tiles.x), pack.tiles.y, pack.tiles.z).zw - tile.zw;
+    g_pose_blend_offset = blend_offset;
+    g_pose_blend_share = float(pose.z) / float(kPoseWeightOne);
+  }
   vec2 span = poseBoundsSpan(r, pose, r.volume_span);
   if (span.x > span.y) {
     ImpostorHit none;
@@ -280,7 +294,10 @@ ImpostorHit castImpostor(ImpostorRay r, vec3 scale, uvec4 pose, vec2 pixel) {
   // The box's world extent (per box axis) and the pixel's world size per unit distance: the
   // texel method's screen bound.
   vec3 box_world = pack.box_size.xyz * abs(scale);
-  return searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile, span);
+  ImpostorHit h = searchVolume(r.eye_box, r.back_box, r.t_near, r.linear_steps, frame.viewport.w, box_world, tile, span);
+  // Shaded from the frame the blend weighs more.
+  if (g_pose_blend_share > 0.5) h.texel.xy += blend_offset;
+  return h;
 }
 
 // How far box point p lies inside the volume (>= 0 inside, continuous): the representation's own

@@ -136,7 +136,7 @@ BC_INLINE int leapPlanarSamples(LAYER_TEXTURE depth_layers, LAYER_PYRAMID pyrami
       float tx = leapCellExitT(xa.x, dx.x, inv_dx.x, cell.x, 0, cells.x - 1, size, kLeapCellMargin);
       float ty = leapCellExitT(xa.y, dx.y, inv_dx.y, cell.y, 0, cells.y - 1, size, kLeapCellMargin);
       float t_exit = min(min(tx, ty), t_end);
-      vec4 bound = fetchPyramid(pyramid, cell, level);
+      vec4 bound = fetchPyramidPosed(pyramid, cell, level);
       vec2 s0 = leapDepthSpan(a.z, dz, inv_dz, level_depth, bound.x, bound.y, t_from, t_exit);
       vec2 s1 = leapDepthSpan(a.z, dz, inv_dz, level_depth, bound.z, bound.w, t_from, t_exit);
       float t_limit = t_exit;

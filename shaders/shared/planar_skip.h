@@ -142,7 +142,7 @@ BC_INLINE PlanarHit marchPlanarSkip(LAYER_TEXTURE depth_layers, LAYER_PYRAMID py
         float ty = cellExitT(xa.y, dx.y, cell.y, 0, n.y - 1, size, 0.0f);
         exit_axis = min(tx, ty) < 1.0f ? (tx <= ty ? 0 : 1) : -1;
         t_exit = max(min(min(tx, ty), 1.0f), t);
-        vec4 bound = fetchPyramid(pyramid, cell, level);
+        vec4 bound = fetchPyramidPosed(pyramid, cell, level);
         vec2 s0 = depthSpan(za, dz, bound.x, bound.y, t, t_exit);
         vec2 s1 = depthSpan(za, dz, bound.z, bound.w, t, t_exit);
         bool empty0 = s0.x > s0.y;

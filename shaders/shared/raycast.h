@@ -16,6 +16,8 @@
 namespace boxcast::shader {
 inline int layerTextureWidth(const LayerTexture& tex) { return tex.width; }
 }  // namespace boxcast::shader
+#define sampleLayersPosed(tex, uv) sampleLayers(tex, uv)
+#define fetchPyramidPosed(tex, c, level) fetchPyramid(tex, c, level)
 #else
 #define LAYER_TEXTURE sampler2D
 #define sampleLayers(tex, uv) textureLod(tex, uv, 0.0)
@@ -27,6 +29,24 @@ inline int layerTextureWidth(const LayerTexture& tex) { return tex.width; }
 #define pyramidLevels(tex) textureQueryLevels(tex)
 #define pyramidSize(tex, level) textureSize(tex, level)
 #define fetchPyramid(tex, c, level) texelFetch(tex, c, level)
+// A pose between two frames drawn with blended depths (impostor_common.glsl, castImpostor): the
+// planar layers a search reads are frame a's (the tile it is given) mixed with frame b's at the
+// same in-tile point by b's share, and a pyramid cell's bounds are both frames' cells' union.
+// Set per pixel before the search; share 0 reads the one tile.
+vec2 g_pose_blend_offset = vec2(0.0);  // frame b's tile origin less frame a's, atlas uv
+float g_pose_blend_share = 0.0;
+vec4 sampleLayersPosed(sampler2D tex, vec2 uv) {
+  vec4 a = textureLod(tex, uv, 0.0);
+  if (g_pose_blend_share <= 0.0) return a;
+  return mix(a, textureLod(tex, uv + g_pose_blend_offset, 0.0), g_pose_blend_share);
+}
+vec4 fetchPyramidPosed(sampler2D tex, ivec2 c, int level) {
+  vec4 a = texelFetch(tex, c, level);
+  if (g_pose_blend_share <= 0.0) return a;
+  ivec2 offset = ivec2(round(g_pose_blend_offset * vec2(textureSize(tex, 0)))) >> level;
+  vec4 b = texelFetch(tex, c + offset, level);
+  return vec4(min(a.x, b.x), max(a.y, b.y), min(a.z, b.z), max(a.w, b.w));
+}
 #endif
 
 BC_BEGIN
@@ -275,7 +295,7 @@ BC_INLINE vec3 planarResolvedCell(float texels_across, float footprint, vec3 box
 
 // The planar layers at layer-space point p through the animation tile transform.
 BC_INLINE vec4 planarLayersAt(LAYER_TEXTURE depth_layers, vec4 tile, vec3 p) {
-  return sampleLayers(depth_layers, vec2(tile.z, tile.w) + vec2(p.x, p.y) * vec2(tile.x, tile.y));
+  return sampleLayersPosed(depth_layers, vec2(tile.z, tile.w) + vec2(p.x, p.y) * vec2(tile.x, tile.y));
 }
 
 // The next point of a bracket [t_out (margin g_out < 0), t_in (g_in >= 0)]: the midpoint for

@@ -219,10 +219,12 @@ TEST(RigClipsCharacter, TheCrowdsCharacterMatchesItsPosedMesh) {
   layout.target = {0.0f, 0.0f, 0.0f};
   const struct {
     int fps;  // 0: one frame a key
-    // Bounds close above what was measured (docs/results/rig_clips.md): frames, between, fade.
+    // Bounds close above what was measured (docs/results/rig_clips.md): frames, between, fade;
+    // between frames and in the fade the planar pack's depths are blended (raycast.h,
+    // sampleLayersPosed).
     double iou[3], holes[3], colour[3];
-  } bakes[] = {{0, {0.945, 0.55, 0.58}, {0.003, 0.17, 0.13}, {5.2, 16.5, 15.0}},
-               {30, {0.94, 0.76, 0.0}, {0.0025, 0.06, 1.0}, {5.4, 11.5, 1e9}}};
+  } bakes[] = {{0, {0.945, 0.69, 0.69}, {0.003, 0.12, 0.11}, {5.2, 15.0, 13.5}},
+               {30, {0.94, 0.85, 0.0}, {0.0025, 0.04, 1.0}, {5.4, 10.8, 1e9}}};
   for (const auto& bake : bakes) {
     BakeSettings settings;
     settings.bake_cube = false;
