@@ -169,6 +169,14 @@ bool isPng(const fs::path& path) {
   return in && std::memcmp(head, kSignature, 8) == 0;
 }
 
+// A word for /bin/sh: single-quoted, each ' closed, escaped and reopened, so no path character
+// (a quote, a space, $, `) reaches the shell as syntax.
+std::string shellQuoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 std::string lastLine(const std::string& text) {
   std::istringstream in(text);
   std::string line, last;
@@ -256,7 +264,8 @@ void writePlotPng(const fs::path& path, std::span<const PlotPanel> panels, const
     out << script.str();
     if (!out) throw InputError(path, "cannot write the gnuplot script beside it");
   }
-  const std::string command = "gnuplot '" + script_path.string() + "' > /dev/null 2> '" + errors_path.string() + "'";
+  const std::string command =
+      "gnuplot " + shellQuoted(script_path.string()) + " > /dev/null 2> " + shellQuoted(errors_path.string());
   const int raw = std::system(command.c_str());
   const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   const std::string errors = readAll(errors_path);

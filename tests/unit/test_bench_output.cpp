@@ -136,6 +136,21 @@ TEST_F(BenchOutput, PlotWritesAPngWithLogAxesAndSeveralPanels) {
     EXPECT_EQ(entry.path().filename(), "plot.png") << "left behind: " << entry.path();
 }
 
+// The gnuplot command goes through /bin/sh: a folder named with a quote, a dollar, backquotes and
+// spaces is a path like any other, never shell syntax.
+TEST_F(BenchOutput, PlotIntoAFolderWhoseNameLooksLikeShellSyntax) {
+  const fs::path odd = dir_ / "it's $HOME `true` a;b";
+  fs::create_directories(odd);
+  const Table t = sample();
+  PlotPanel time{"time", "instances", "ms", false, false, {}};
+  time.series.push_back(tableSeries(t, "impostor", "instances", "ms", {{"method", "impostor"}}));
+  const PlotPanel panels[] = {time};
+  writePlotPng(odd / "plot.png", panels, {"odd folder", 300, 200, 0});
+  EXPECT_EQ(slurp(odd / "plot.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  for (const auto& entry : fs::directory_iterator(odd))
+    EXPECT_EQ(entry.path().filename(), "plot.png") << "left behind: " << entry.path();
+}
+
 TEST_F(BenchOutput, PlotWithNothingToDrawIsRefused) {
   PlotPanel empty{"empty", "x", "y", true, true, {PlotSeries{"s", {0.0, -1.0}, {1.0, 2.0}}}};
   try {
