@@ -179,13 +179,16 @@ double estimatedSeconds(const std::string& method, size_t n, double object_px, u
   return total;
 }
 
-int runInstances(InstancesOptions o) {
-  if (o.quick) {  // small defaults; flags given explicitly still win
-    if (!o.counts_flag->count()) o.counts = {300, 3000};
-    if (!o.width_flag->count()) o.width = 320;
-    if (!o.height_flag->count()) o.height = 240;
-    if (!o.frames_flag->count()) o.frames = 2;
-  }
+// --quick's small defaults; flags given explicitly still win.
+void applyQuickDefaults(InstancesOptions& o) {
+  if (!o.quick) return;
+  if (!o.counts_flag->count()) o.counts = {300, 3000};
+  if (!o.width_flag->count()) o.width = 320;
+  if (!o.height_flag->count()) o.height = 240;
+  if (!o.frames_flag->count()) o.frames = 2;
+}
+
+void checkInstancesOptions(const InstancesOptions& o) {
   if (o.counts.empty()) throw InputError("--counts", "expected at least one count");
   for (int n : o.counts)
     if (n < 1 || n > 4000000) throw InputError("--counts", "expected counts in 1..4000000, got " + std::to_string(n));
@@ -209,36 +212,47 @@ int runInstances(InstancesOptions o) {
   if (!(o.max_seconds > 0)) throw InputError("--max-seconds", "expected a positive number of seconds");
   // Refuse a bad output path now, not after the whole run.
   checkOutputFolders({o.csv, o.plot});
-  std::sort(o.counts.begin(), o.counts.end());
+}
 
-  std::vector<Pack> packs;
-  std::vector<std::vector<MeshLod>> lods;
-  for (int k = 0; k < kAsteroidKinds; ++k) {
-    packs.push_back(asteroidPack(k, asteroidPackFolder(k)));
-    lods.push_back(simplifiedLods(asteroidMesh(k), kLodRatios));
+const glm::vec3 kRockColors[kAsteroidKinds] = {{0.8f, 0.72f, 0.64f}, {0.85f, 0.82f, 0.78f}, {0.72f, 0.64f, 0.56f}};
+
+// Every target a row is drawn into: the full frame, a tiny one for the vertex part (the same
+// frame, same projection, into about 1/64 of the width and height), and a fragment-counting one;
+// as impostors and as meshes.
+struct InstancesTargets {
+  uint32_t width, height, tiny_w, tiny_h;
+  Renderer impostors, impostors_tiny, impostors_counting;
+  InstancedMeshes meshes, meshes_tiny, meshes_counting;
+  std::vector<float> radii;  // the packs' bounding radii, which the cull reads
+
+  static ImpostorVariant countingVariant() {
+    ImpostorVariant counting_variant;
+    counting_variant.count_fragments = true;
+    return counting_variant;
   }
-  const glm::vec3 rock_colors[kAsteroidKinds] = {{0.8f, 0.72f, 0.64f}, {0.85f, 0.82f, 0.78f}, {0.72f, 0.64f, 0.56f}};
 
-  const uint32_t width = uint32_t(o.width), height = uint32_t(o.height);
-  // The vertex part: the same frame, same projection, into about 1/64 of the width and height.
-  const uint32_t tiny_w = std::max(4u, width / 64), tiny_h = std::max(3u, uint32_t(std::lround(double(tiny_w) * height / width)));
-  VulkanContext ctx(ContextOptions{});
-  ImpostorVariant counting_variant;
-  counting_variant.count_fragments = true;
-  Renderer impostors(ctx, width, height), impostors_tiny(ctx, tiny_w, tiny_h),
-      impostors_counting(ctx, width, height, counting_variant);
-  InstancedMeshes meshes(ctx, width, height), meshes_tiny(ctx, tiny_w, tiny_h), meshes_counting(ctx, width, height, true);
-  for (Renderer* r : {&impostors, &impostors_counting}) r->setSmallInstanceRadius(float(o.small_radius_px));
-  // The tiny target sends the instances the full one does to the small-instance pass.
-  impostors_tiny.setSmallInstanceRadius(float(o.small_radius_px) * float(tiny_h) / float(height));
-  for (int k = 0; k < kAsteroidKinds; ++k) {
-    for (Renderer* r : {&impostors, &impostors_tiny, &impostors_counting})
-      r->addPack(packs[size_t(k)], rock_colors[k], Representation::automatic, asteroidPackFolder(k).string());
-    for (InstancedMeshes* m : {&meshes, &meshes_tiny, &meshes_counting}) m->addMesh(lods[size_t(k)], rock_colors[k]);
+  InstancesTargets(VulkanContext& ctx, const InstancesOptions& o, const std::vector<Pack>& packs,
+                   const std::vector<std::vector<MeshLod>>& lods)
+      : width(uint32_t(o.width)), height(uint32_t(o.height)), tiny_w(std::max(4u, width / 64)),
+        tiny_h(std::max(3u, uint32_t(std::lround(double(tiny_w) * height / width)))),
+        impostors(ctx, width, height), impostors_tiny(ctx, tiny_w, tiny_h),
+        impostors_counting(ctx, width, height, countingVariant()), meshes(ctx, width, height),
+        meshes_tiny(ctx, tiny_w, tiny_h), meshes_counting(ctx, width, height, true) {
+    for (Renderer* r : {&impostors, &impostors_counting}) r->setSmallInstanceRadius(float(o.small_radius_px));
+    // The tiny target sends the instances the full one does to the small-instance pass.
+    impostors_tiny.setSmallInstanceRadius(float(o.small_radius_px) * float(tiny_h) / float(height));
+    for (int k = 0; k < kAsteroidKinds; ++k) {
+      for (Renderer* r : {&impostors, &impostors_tiny, &impostors_counting})
+        r->addPack(packs[size_t(k)], kRockColors[k], Representation::automatic, asteroidPackFolder(k).string());
+      for (InstancedMeshes* m : {&meshes, &meshes_tiny, &meshes_counting}) m->addMesh(lods[size_t(k)], kRockColors[k]);
+    }
+    meshes_tiny.setLodReferenceHeight(height);  // the tiny target draws the LODs the full one draws
+    radii = impostors.packRadii();
   }
-  meshes_tiny.setLodReferenceHeight(height);  // the tiny target draws the LODs the full one draws
-  const std::vector<float> radii = impostors.packRadii();
+};
 
+std::vector<Setting> instancesSettings(const InstancesOptions& o, const std::vector<std::vector<MeshLod>>& lods,
+                                       const InstancesTargets& t) {
   auto join = [](const auto& values) {
     std::string s;
     for (const auto& v : values) s += (s.empty() ? "" : ",") + Cell(v).text();
@@ -248,8 +262,8 @@ int runInstances(InstancesOptions o) {
   for (size_t l = 0; l < lods[0].size(); ++l)
     lod_text += (l ? ", " : "") + std::to_string(lods[0][l].mesh.triangles.size()) + " tris (error " +
                 Cell(double(lods[0][l].error_model), 3).text() + ")";
-  std::vector<Setting> settings = {
-      {"resolution", std::to_string(width) + "x" + std::to_string(height)},
+  return {
+      {"resolution", std::to_string(t.width) + "x" + std::to_string(t.height)},
       {"counts", join(o.counts)},
       {"layouts", join(o.layouts)},
       {"fixed-size diameters (px)", join(o.sizes)},
@@ -266,7 +280,7 @@ int runInstances(InstancesOptions o) {
       {"mesh", "indexed, back faces culled, early depth, front to back; asteroid LODs (kind 0): " + lod_text},
       {"mesh-lod rule", "coarsest LOD whose error projects to <= " + Cell(o.lod_error_px).text() + " px"},
       {"mesh skipped above", Cell(o.max_triangles, 3).text() + " triangles a frame (--max-triangles)"},
-      {"vertex_ms", "the same frame at " + std::to_string(tiny_w) + "x" + std::to_string(tiny_h) +
+      {"vertex_ms", "the same frame at " + std::to_string(t.tiny_w) + "x" + std::to_string(t.tiny_h) +
                         " with the same projection; fragment_ms = frame_ms - vertex_ms (at least 0). On llvmpipe that "
                         "target is one 64x64 tile, so its triangle set-up runs on one thread: for many small "
                         "triangles vertex_ms can exceed frame_ms"},
@@ -274,36 +288,195 @@ int runInstances(InstancesOptions o) {
       {"camera", "fov 45, first layer at depth 20, asteroids of nominal radius 1 (model units)"},
       {"seed", std::to_string(o.seed)},
   };
+}
+
+// One field of the work list: a layout at one size (0 for fixed-coverage) and count.
+struct FieldJob {
+  std::string layout;
+  double size_px;
+  size_t n;
+};
+
+std::vector<FieldJob> listJobs(const InstancesOptions& o) {
+  std::vector<FieldJob> jobs;
+  for (const std::string& layout : o.layouts)
+    for (double size : layout == "fixed-size" ? o.sizes : std::vector<double>{0.0})
+      for (int n : o.counts) jobs.push_back({layout, size, size_t(n)});
+  return jobs;
+}
+
+// Triangles per instance of the mesh methods, from the LOD rule at the nominal size (estimates).
+uint64_t trianglesPerInstance(const std::string& method, double object_px, const std::vector<std::vector<MeshLod>>& lods,
+                              const InstancesOptions& o) {
+  if (method == "impostor") return 12;
+  size_t lod = 0;
+  if (method == "mesh-lod")
+    for (size_t l = lods[0].size() - 1; l > 0 && lod == 0; --l)
+      if (lods[0][l].error_model * 0.5 * object_px <= o.lod_error_px) lod = l;
+  return lods[0][lod].mesh.triangles.size();
+}
+
+// The estimated seconds of one row (0 for a mesh row over --max-triangles, which is not drawn).
+double estimatedRowSeconds(const std::string& method, size_t n, double object_px,
+                           const std::vector<std::vector<MeshLod>>& lods, const InstancesOptions& o) {
+  const uint64_t triangles = n * trianglesPerInstance(method, object_px, lods, o);
+  return method == "impostor" || double(triangles) <= o.max_triangles
+             ? estimatedSeconds(method, n, object_px, triangles, o)
+             : 0.0;
+}
+
+// The median of timed frames of `draw` (ms): warm-up only where a frame is cheap; timing stops
+// once max_seconds are spent. *count, when given, is the number of frames timed.
+template <typename Draw>
+double timedMedian(const InstancesOptions& o, Draw&& draw, int* count) {
+  std::vector<double> ms;
+  double spent = 0;
+  int warm = o.warmup;
+  while (int(ms.size()) < o.frames) {
+    const double t = draw();
+    spent += t / 1000.0;
+    if (warm > 0 && t < 2000.0) {
+      --warm;
+      continue;
+    }
+    warm = 0;
+    ms.push_back(t);
+    if (spent >= o.max_seconds) break;
+  }
+  if (count) *count = int(ms.size());
+  return median(ms);
+}
+
+struct Row {
+  Measurement m;
+  std::string note;
+  int frames_timed = 0;
+};
+
+Row measureImpostors(InstancesTargets& t, const FrameInput& frame, const VisibleSet& visible,
+                     const InstancesOptions& o) {
+  Row row;
+  Measurement& m = row.m;
+  m.frame_ms = timedMedian(o, [&] { t.impostors.render(frame); return t.impostors.lastPassTimes().total_ms; },
+                           &row.frames_timed);
+  m.covered = coveredPixels(t.impostors.readViewDepth());
+  m.vertex_ms = timedMedian(o, [&] { t.impostors_tiny.render(frame); return t.impostors_tiny.lastPassTimes().total_ms; },
+                            nullptr);
+  t.impostors_counting.render(frame);
+  m.shaded = t.impostors_counting.lastShadedFragments();
+  m.triangles = 12 * uint64_t(visible.instances.size());
+  return row;
+}
+
+Row measureMeshes(InstancesTargets& t, const std::string& method, const FrameInput& frame, const VisibleSet& visible,
+                  const InstancesOptions& o) {
+  Row row;
+  Measurement& m = row.m;
+  const Camera& camera = frame.camera;
+  const float lod_error = method == "mesh-lod" ? float(o.lod_error_px) : -1.0f;
+  // The triangle count is known before drawing: a frame over the budget is not drawn.
+  std::vector<uint64_t> lod_instances;
+  m.triangles = t.meshes.plannedTriangles(camera, visible, lod_error, &lod_instances);
+  std::string mix;
+  for (uint64_t c : lod_instances) {
+    if (!mix.empty()) mix += '/';
+    mix += std::to_string(c);
+  }
+  m.lods = method == "mesh-lod" ? mix : "";
+  if (double(m.triangles) > o.max_triangles) {
+    row.note = "skipped: " + Cell(double(m.triangles), 3).text() + " triangles > --max-triangles";
+    return row;
+  }
+  m.frame_ms = timedMedian(
+      o, [&] { t.meshes.render(camera, frame.light, visible, lod_error); return t.meshes.lastTimes().total_ms; },
+      &row.frames_timed);
+  m.covered = coveredPixels(t.meshes.readViewDepth());
+  m.vertex_ms = timedMedian(
+      o, [&] { t.meshes_tiny.render(camera, frame.light, visible, lod_error); return t.meshes_tiny.lastTimes().total_ms; },
+      nullptr);
+  t.meshes_counting.render(camera, frame.light, visible, lod_error);
+  m.shaded = t.meshes_counting.lastShadedFragments();
+  return row;
+}
+
+// The table's row and the progress line's text.
+std::string recordRow(Table& table, const FieldJob& job, const Field& field, const std::string& method, const Row& row,
+                   const InstancesTargets& t) {
+  const Measurement& m = row.m;
+  const bool drawn = std::isfinite(m.frame_ms);
+  const double covered = drawn ? double(m.covered) : NAN;
+  table.addRow({job.layout, Cell(field.object_px, 3), job.n, method, drawn ? Cell(row.frames_timed) : Cell(NAN),
+                Cell(m.frame_ms, 4), Cell(m.vertex_ms, 4),
+                Cell(std::max(m.frame_ms - m.vertex_ms, 0.0), 4), drawn ? Cell(m.covered) : Cell(NAN),
+                Cell(covered / (double(t.width) * t.height), 3), drawn ? Cell(m.shaded) : Cell(NAN),
+                Cell(double(m.shaded) / std::max(covered, 1.0), 3),
+                Cell(covered / m.frame_ms / 1000.0, 4), m.triangles, m.lods, row.note});
+  char line[256];
+  std::snprintf(line, sizeof(line), "%s %.3g px, N=%zu, %s: %s", job.layout.c_str(), field.object_px, job.n,
+                method.c_str(),
+                drawn ? (Cell(m.frame_ms, 4).text() + " ms/frame, " + std::to_string(m.covered) + " px covered").c_str()
+                      : row.note.c_str());
+  return line;
+}
+
+void writeInstancesPlot(const Table& table, const InstancesOptions& o, const std::string& device_name,
+                        const InstancesTargets& t) {
+  std::vector<PlotPanel> panels = {
+      {"frame time (GPU timestamps, median)", "instances", "ms per frame", true, true, {}, "below"},
+      {"fill rate", "instances", "covered Mpix/s", true, true, {}, "below"},
+      {"fragments shaded per covered pixel", "instances", "fragments / covered pixel", true, true, {}, "below"},
+      {"vertex part (tiny target, same projection)", "instances", "ms per frame", true, true, {}, "below"}};
+  const char* columns[] = {"frame_ms", "mpix_per_s", "fragments_per_covered_px", "vertex_ms"};
+  std::set<std::pair<std::string, std::string>> series;  // (layout, object_px) in row order
+  std::vector<std::pair<std::string, std::string>> order;
+  for (size_t r = 0; r < table.rows().size(); ++r) {
+    const std::string layout = table.at(r, "layout").text();
+    const std::string px = layout == "fixed-size" ? table.at(r, "object_px").text() : "";
+    if (series.insert({layout, px}).second) order.push_back({layout, px});
+  }
+  // Colour by method, dash by layout (and size).
+  for (size_t p = 0; p < panels.size(); ++p)
+    for (size_t li = 0; li < order.size(); ++li)
+      for (size_t mi = 0; mi < o.methods.size(); ++mi) {
+        const auto& [layout, px] = order[li];
+        const std::string& method = o.methods[mi];
+        std::vector<std::pair<std::string, std::string>> where = {{"layout", layout}, {"method", method}};
+        if (!px.empty()) where.push_back({"object_px", px});
+        const std::string title = method + ", " + layout + (px.empty() ? "" : " " + px + " px");
+        panels[p].series.push_back(tableSeries(table, title, "instances", columns[p], where));
+        panels[p].series.back().color = int(mi % 8) + 1;
+        panels[p].series.back().dash = int(li) + 1;
+      }
+  writePlotAndPrint(o.plot, panels,
+                    {"boxcast bench instances: " + device_name + ", " + std::to_string(t.width) + "x" +
+                         std::to_string(t.height),
+                     760, 620, 2});
+}
+
+int runInstances(InstancesOptions o) {
+  applyQuickDefaults(o);
+  checkInstancesOptions(o);
+  std::sort(o.counts.begin(), o.counts.end());
+
+  std::vector<Pack> packs;
+  std::vector<std::vector<MeshLod>> lods;
+  for (int k = 0; k < kAsteroidKinds; ++k) {
+    packs.push_back(asteroidPack(k, asteroidPackFolder(k)));
+    lods.push_back(simplifiedLods(asteroidMesh(k), kLodRatios));
+  }
+  VulkanContext ctx(ContextOptions{});
+  InstancesTargets targets(ctx, o, packs, lods);
+  std::vector<Setting> settings = instancesSettings(o, lods, targets);
   printBenchHeader(stdout, "instances", ctx.deviceName(), settings);
   settings.insert(settings.begin(), Setting{"device", ctx.deviceName()});
   settings.insert(settings.begin(), Setting{"bench", "boxcast bench instances"});
 
   // The work list first, so progress can tell how much is left.
-  struct Job {
-    std::string layout;
-    double size_px;
-    size_t n;
-  };
-  std::vector<Job> jobs;
-  for (const std::string& layout : o.layouts)
-    for (double size : layout == "fixed-size" ? o.sizes : std::vector<double>{0.0})
-      for (int n : o.counts) jobs.push_back({layout, size, size_t(n)});
-  // Triangles per instance of the mesh methods, from the LOD rule at the nominal size (estimates).
-  auto triangles_per_instance = [&](const std::string& method, double object_px) -> uint64_t {
-    if (method == "impostor") return 12;
-    size_t lod = 0;
-    if (method == "mesh-lod")
-      for (size_t l = lods[0].size() - 1; l > 0 && lod == 0; --l)
-        if (lods[0][l].error_model * 0.5 * object_px <= o.lod_error_px) lod = l;
-    return lods[0][lod].mesh.triangles.size();
-  };
+  const std::vector<FieldJob> jobs = listJobs(o);
   double total_work = 0;
-  for (const Job& j : jobs) {
+  for (const FieldJob& j : jobs) {
     const double px = makeFieldObjectPx(j.layout, j.n, j.size_px, o);
-    for (const std::string& m : o.methods) {
-      const uint64_t triangles = j.n * triangles_per_instance(m, px);
-      if (m == "impostor" || double(triangles) <= o.max_triangles) total_work += estimatedSeconds(m, j.n, px, triangles, o);
-    }
+    for (const std::string& m : o.methods) total_work += estimatedRowSeconds(m, j.n, px, lods, o);
   }
   std::printf("  estimated time: %s (a rough model of this machine)\n", formatDuration(total_work).c_str());
   std::fflush(stdout);
@@ -318,120 +491,24 @@ int runInstances(InstancesOptions o) {
   camera.fov_y_degrees = kFovDegrees;
   camera.near_plane = 0.1f;
   const glm::mat4 view = camera.view();
-  const glm::mat4 view_proj = camera.projection(float(width) / float(height)) * view;
+  const glm::mat4 view_proj = camera.projection(float(targets.width) / float(targets.height)) * view;
   VisibleSet visible;
   VisibilityScratch scratch;
-
-  for (const Job& job : jobs) {
+  for (const FieldJob& job : jobs) {
     const Field field = makeField(job.layout, job.n, job.size_px, o);
-    cullAndSortFrontToBack(field.instances, radii, view, view_proj, visible, scratch);
+    cullAndSortFrontToBack(field.instances, targets.radii, view, view_proj, visible, scratch);
     FrameInput frame;
     frame.camera = camera;
     frame.impostors = &visible;
     for (const std::string& method : o.methods) {
-      Measurement m;
-      std::string note;
-      int frames_timed = 0;
-      // Warm-up only where a frame is cheap; stop timing once max_seconds are spent.
-      auto timed = [&](auto&& draw, int* count) {
-        std::vector<double> ms;
-        double spent = 0;
-        int warm = o.warmup;
-        while (int(ms.size()) < o.frames) {
-          const double t = draw();
-          spent += t / 1000.0;
-          if (warm > 0 && t < 2000.0) {
-            --warm;
-            continue;
-          }
-          warm = 0;
-          ms.push_back(t);
-          if (spent >= o.max_seconds) break;
-        }
-        if (count) *count = int(ms.size());
-        return median(ms);
-      };
-      if (method == "impostor") {
-        m.frame_ms = timed([&] { impostors.render(frame); return impostors.lastPassTimes().total_ms; }, &frames_timed);
-        m.covered = coveredPixels(impostors.readViewDepth());
-        m.vertex_ms = timed([&] { impostors_tiny.render(frame); return impostors_tiny.lastPassTimes().total_ms; }, nullptr);
-        impostors_counting.render(frame);
-        m.shaded = impostors_counting.lastShadedFragments();
-        m.triangles = 12 * uint64_t(visible.instances.size());
-      } else {
-        const float lod_error = method == "mesh-lod" ? float(o.lod_error_px) : -1.0f;
-        // The triangle count is known before drawing: a frame over the budget is not drawn.
-        std::vector<uint64_t> lod_instances;
-        m.triangles = meshes.plannedTriangles(camera, visible, lod_error, &lod_instances);
-        std::string mix;
-        for (uint64_t c : lod_instances) {
-          if (!mix.empty()) mix += '/';
-          mix += std::to_string(c);
-        }
-        m.lods = method == "mesh-lod" ? mix : "";
-        if (double(m.triangles) > o.max_triangles) {
-          note = "skipped: " + Cell(double(m.triangles), 3).text() + " triangles > --max-triangles";
-        } else {
-          m.frame_ms = timed([&] { meshes.render(camera, frame.light, visible, lod_error); return meshes.lastTimes().total_ms; }, &frames_timed);
-          m.covered = coveredPixels(meshes.readViewDepth());
-          m.vertex_ms = timed([&] { meshes_tiny.render(camera, frame.light, visible, lod_error); return meshes_tiny.lastTimes().total_ms; }, nullptr);
-          meshes_counting.render(camera, frame.light, visible, lod_error);
-          m.shaded = meshes_counting.lastShadedFragments();
-        }
-      }
-      const bool drawn = std::isfinite(m.frame_ms);
-      const double covered = drawn ? double(m.covered) : NAN;
-      table.addRow({job.layout, Cell(field.object_px, 3), job.n, method, drawn ? Cell(frames_timed) : Cell(NAN),
-                    Cell(m.frame_ms, 4), Cell(m.vertex_ms, 4),
-                    Cell(std::max(m.frame_ms - m.vertex_ms, 0.0), 4), drawn ? Cell(m.covered) : Cell(NAN),
-                    Cell(covered / (double(width) * height), 3), drawn ? Cell(m.shaded) : Cell(NAN),
-                    Cell(double(m.shaded) / std::max(covered, 1.0), 3),
-                    Cell(covered / m.frame_ms / 1000.0, 4), m.triangles, m.lods, note});
-      char line[256];
-      std::snprintf(line, sizeof(line), "%s %.3g px, N=%zu, %s: %s", job.layout.c_str(), field.object_px, job.n,
-                    method.c_str(),
-                    drawn ? (Cell(m.frame_ms, 4).text() + " ms/frame, " + std::to_string(m.covered) + " px covered").c_str()
-                          : note.c_str());
-      const uint64_t planned = job.n * triangles_per_instance(method, field.object_px);
-      progress.step(line, method == "impostor" || double(planned) <= o.max_triangles
-                              ? estimatedSeconds(method, job.n, field.object_px, planned, o)
-                              : 0.0);
+      const Row row = method == "impostor" ? measureImpostors(targets, frame, visible, o)
+                                           : measureMeshes(targets, method, frame, visible, o);
+      progress.step(recordRow(table, job, field, method, row, targets),
+                    estimatedRowSeconds(method, job.n, field.object_px, lods, o));
     }
   }
-
   printTableAndCsv(table, o.csv, settings);
-  if (!o.plot.empty()) {
-    std::vector<PlotPanel> panels = {
-        {"frame time (GPU timestamps, median)", "instances", "ms per frame", true, true, {}, "below"},
-        {"fill rate", "instances", "covered Mpix/s", true, true, {}, "below"},
-        {"fragments shaded per covered pixel", "instances", "fragments / covered pixel", true, true, {}, "below"},
-        {"vertex part (tiny target, same projection)", "instances", "ms per frame", true, true, {}, "below"}};
-    const char* columns[] = {"frame_ms", "mpix_per_s", "fragments_per_covered_px", "vertex_ms"};
-    std::set<std::pair<std::string, std::string>> series;  // (layout, object_px) in row order
-    std::vector<std::pair<std::string, std::string>> order;
-    for (size_t r = 0; r < table.rows().size(); ++r) {
-      const std::string layout = table.at(r, "layout").text();
-      const std::string px = layout == "fixed-size" ? table.at(r, "object_px").text() : "";
-      if (series.insert({layout, px}).second) order.push_back({layout, px});
-    }
-    // Colour by method, dash by layout (and size).
-    for (size_t p = 0; p < panels.size(); ++p)
-      for (size_t li = 0; li < order.size(); ++li)
-        for (size_t mi = 0; mi < o.methods.size(); ++mi) {
-          const auto& [layout, px] = order[li];
-          const std::string& method = o.methods[mi];
-          std::vector<std::pair<std::string, std::string>> where = {{"layout", layout}, {"method", method}};
-          if (!px.empty()) where.push_back({"object_px", px});
-          const std::string title = method + ", " + layout + (px.empty() ? "" : " " + px + " px");
-          panels[p].series.push_back(tableSeries(table, title, "instances", columns[p], where));
-          panels[p].series.back().color = int(mi % 8) + 1;
-          panels[p].series.back().dash = int(li) + 1;
-        }
-    writePlotAndPrint(o.plot, panels,
-                      {"boxcast bench instances: " + ctx.deviceName() + ", " + std::to_string(width) + "x" +
-                           std::to_string(height),
-                       760, 620, 2});
-  }
+  if (!o.plot.empty()) writeInstancesPlot(table, o, ctx.deviceName(), targets);
   return finishBench(progress, ctx.validationEnabled(), ctx.validationErrors());
 }
 
