@@ -3,6 +3,7 @@
 // by the ground truth posed exactly (`render --mode mesh`: each instance skinned at its own clip
 // time, a fade's two poses blended before skinning), compared with the real-mesh bar at the
 // frames the bake drew, halfway between them, and through a fade.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include "runtime/image_metrics.h"
 #include "tests/fish_gltf.h"
 #include "tests/test_models.h"
+#include "tools/crowd_scene.h"
 
 namespace boxcast::test {
 namespace {
@@ -260,6 +262,49 @@ TEST(RigClipsCharacter, TheCrowdsCharacterMatchesItsPosedMesh) {
       EXPECT_LE(f.c.mean_color_error, bake.colour[m]) << name;
     }
   }
+}
+
+// The crowd's fade, frame by frame: its character baked as `demo crowd` bakes it, three of her
+// running (at the start, middle and end of the run clip) and fading into stand over the crowd's
+// 0.3 s, drawn at every 1/30 s of the fade, each moment against her mesh posed with the blended
+// pose. The table it prints is docs/results/rig_clips.md's fade series.
+TEST(RigClipsCharacter, TheCrowdsFadeFrameByFrame) {
+  const fs::path dir = scratchFolder("rig_fade_series");
+  SceneLayout layout;
+  layout.spacing = 60.0;
+  layout.eye = {110.0f, 20.0f, 0.0f};
+  layout.target = {0.0f, 0.0f, 0.0f};
+  layout.pack = "sydney.pack";
+  const Pack pack = bakePackFromSource({assimpModel("MD2/sydney.md2"), ""}, dir / layout.pack, cli::crowdCharacterBake());
+  const Animation& a = *pack.manifest.animation;
+  const ClipEntry& run = a.clips.at(size_t(findClip(a, "run")));
+  const double diagonal = pack.manifest.box.diagonal();
+  constexpr double kFadeSeconds = 0.3;  // demo_scenes/crowd.h CrowdSettings::fade_s
+  constexpr int kSteps = 9;             // 30 frames a second
+  double worst_iou = 1.0, worst_colour = 0.0, sum_iou = 0.0;
+  std::printf("[rig clips] the crowd's fade run -> stand, %d frames of %.3f s\n", kSteps + 1, kFadeSeconds / kSteps);
+  for (int step = 0; step <= kSteps; ++step) {
+    const double t = kFadeSeconds * step / kSteps;
+    std::vector<FishInstance> moment;
+    for (int k : {1, run.frame_count / 2, run.frame_count - 1})
+      moment.push_back({"run", k / run.frames_per_second, "stand", -t, kFadeSeconds});
+    const std::string name = "fade_" + std::to_string(step);
+    writeScene(dir, name, moment, layout);
+    const Figures f = compareModes(dir, name, diagonal);
+    std::printf("[rig clips] fade t = %.3f s (weight %.3f): IoU %.4f, holes %.3f %%, colour %.2f\n", t,
+                t / kFadeSeconds, f.c.iou, 100.0 * f.c.hole_fraction, f.c.mean_color_error);
+    worst_iou = std::min(worst_iou, f.c.iou);
+    worst_colour = std::max(worst_colour, f.c.mean_color_error);
+    sum_iou += f.c.iou;
+  }
+  const double mean_iou = sum_iou / (kSteps + 1);
+  std::printf("[rig clips] fade series: worst IoU %.4f, mean %.4f, worst colour %.2f\n", worst_iou, mean_iou,
+              worst_colour);
+  // Bounds close to what was measured (docs/results/rig_clips.md); far from the bar, which only
+  // the fade's two ends meet.
+  EXPECT_GE(worst_iou, 0.70);
+  EXPECT_GE(mean_iou, 0.775);
+  EXPECT_LE(worst_colour, 16.0);
 }
 
 }  // namespace
