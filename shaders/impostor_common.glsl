@@ -13,8 +13,11 @@
 #include "sky.h"
 #include "transform.h"
 
+// Every constant below is set by runtime/pipelines.cpp from ImpostorVariant when a pipeline is
+// made; the initialisers are the C++ defaults (scene/search_method.h), so a pipeline that forgot
+// one would still draw the default search.
 layout(constant_id = BC_SPEC_LINEAR_STEPS) const int kLinearSteps = 10;
-layout(constant_id = BC_SPEC_REFINE_STEPS) const int kRefineSteps = 8;
+layout(constant_id = BC_SPEC_REFINE_STEPS) const int kRefineSteps = 2;
 layout(constant_id = BC_SPEC_OCCLUSION_TEST) const bool kOcclusionTest = false;
 layout(constant_id = BC_SPEC_COUNT_FRAGMENTS) const bool kCountFragments = false;
 layout(constant_id = BC_SPEC_CUBE) const bool kCube = false;
@@ -22,7 +25,7 @@ layout(constant_id = BC_SPEC_ANIMATED) const bool kAnimated = false;
 // A planar pose between two frames: their depths blended (raycast.h, sampleLayersPosed), else dithered.
 const bool kPoseBlendDepths = true;
 layout(constant_id = BC_SPEC_FRONT_FACES) const bool kFrontFaces = false;
-layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchLinearBinary;  // SearchMethod
+layout(constant_id = BC_SPEC_SEARCH) const int kSearch = kSearchTexelSecant;  // SearchMethod
 layout(constant_id = BC_SPEC_EIGHT_LAYERS) const bool kEightLayers = false;
 // An open mesh's pack with caps: the search passes through them (raycast.h, "Caps").
 layout(constant_id = BC_SPEC_CAPS) const bool kCaps = false;
