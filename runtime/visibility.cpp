@@ -100,6 +100,12 @@ class SpinBarrier {
   std::atomic<unsigned> arrived_{0}, phase_{0};
 };
 
+// The survivors' view depths, as the sort keys quantise them: key = floor((depth - lo) * scale),
+// at most max_key.
+struct DepthRange {
+  float lo = 0.0f, scale = 0.0f, max_key = 0.0f;
+};
+
 // Everything one frame's job shares; per-thread results live in arrays indexed by thread.
 struct Job {
   std::span<const InstanceData> instances;
@@ -144,6 +150,11 @@ struct Job {
   uint32_t passSliceBegin(unsigned slice) const { return sliceBegin(total, threads, slice); }
 
   void run(unsigned t);
+  // The pieces of run(), in its order; each thread calls them for its own slice.
+  DepthRange mergeSlices(unsigned t);
+  void writeSortKeys(unsigned t, const DepthRange& range);
+  void digitOffsets(int pass, unsigned t, uint32_t* offsets) const;
+  void gatherSlice(const uint64_t* src, uint32_t begin, uint32_t gather_end);
 };
 
 // Culls thread t's slice: its survivors go to the front of the slice of items_tmp as
@@ -262,11 +273,9 @@ void cullSlice(Job& job, unsigned t) {
   job.far[t] = far;
 }
 
-void Job::run(unsigned t) {
-  cullSlice(*this, t);
-  barrier->wait();
-
-  // Every thread merges the per-thread results itself: cheaper than another barrier.
+// Every thread merges the per-thread results itself: cheaper than another barrier. Thread 0
+// publishes the totals (and asks for the destination).
+DepthRange Job::mergeSlices(unsigned t) {
   uint32_t survivors = 0;
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
   for (unsigned u = 0; u < threads; ++u) {
@@ -287,42 +296,89 @@ void Job::run(unsigned t) {
     depth_max_key = max_key_f;
     if (destination) out = destination(destination_context, survivors);
   }
+  return {lo, scale, max_key_f};
+}
 
-  // Keys, in place, and the first digit's histogram.
+// Keys, in place over thread t's survivors, and the first digit's histogram.
+void Job::writeSortKeys(unsigned t, const DepthRange& range) {
+  const float lo = range.lo, scale = range.scale, max_key_f = range.max_key;
   const uint32_t cull_begin = sliceBegin(n, threads, t), cull_end = cull_begin + kept[t];
   // One thread reads the whole input in each pass, so it counts every pass's digit here, where
   // the keys are in cache anyway; several threads get the later passes' counts from the scatters.
   const bool count_all_here = threads == 1;
-  {
-    uint32_t* histogram = firstHistogram(t);
-    std::fill(histogram, histogram + kDigitCount, 0u);
-    uint32_t* second = nextHistogram(0, 0, 0);
-    uint32_t* third = nextHistogram(1, 0, 0);
+  uint32_t* histogram = firstHistogram(t);
+  std::fill(histogram, histogram + kDigitCount, 0u);
+  uint32_t* second = nextHistogram(0, 0, 0);
+  uint32_t* third = nextHistogram(1, 0, 0);
+  if (count_all_here) {
+    std::fill(second, second + kDigitCount, 0u);
+    std::fill(third, third + kDigitCount, 0u);
+  }
+  for (uint32_t i = cull_begin; i < cull_end; ++i) {
+    const uint64_t item = items_tmp[i];
+    const float depth = std::bit_cast<float>(uint32_t(item >> 32));
+    const float scaled = (depth - lo) * scale;  // >= 0: depth >= lo and rounding is monotonic
+    // Written so that anything out of range (or NaN) lands on max_key, never converts as UB.
+    const uint32_t q = uint32_t(scaled < max_key_f ? scaled : max_key_f);
+    const uint32_t key = (packs[i] << depth_bits) | q;
+    items_tmp[i] = (uint64_t(key) << 32) | uint32_t(item);
+    ++histogram[key & (kDigitCount - 1)];
     if (count_all_here) {
-      std::fill(second, second + kDigitCount, 0u);
-      std::fill(third, third + kDigitCount, 0u);
-    }
-    for (uint32_t i = cull_begin; i < cull_end; ++i) {
-      const uint64_t item = items_tmp[i];
-      const float depth = std::bit_cast<float>(uint32_t(item >> 32));
-      const float scaled = (depth - lo) * scale;  // >= 0: depth >= lo and rounding is monotonic
-      // Written so that anything out of range (or NaN) lands on max_key, never converts as UB.
-      const uint32_t q = uint32_t(scaled < max_key_f ? scaled : max_key_f);
-      const uint32_t key = (packs[i] << depth_bits) | q;
-      items_tmp[i] = (uint64_t(key) << 32) | uint32_t(item);
-      ++histogram[key & (kDigitCount - 1)];
-      if (count_all_here) {
-        ++second[(key >> kDigitBits) & (kDigitCount - 1)];
-        ++third[(key >> (2 * kDigitBits)) & (kDigitCount - 1)];
-      }
+      ++second[(key >> kDigitBits) & (kDigitCount - 1)];
+      ++third[(key >> (2 * kDigitBits)) & (kDigitCount - 1)];
     }
   }
+}
+
+// Where thread t scatters each digit of this pass: pass 0 from the per-thread histograms of the
+// cull slices, later passes from the counts the previous scatter made per destination slice.
+void Job::digitOffsets(int pass, unsigned t, uint32_t* offsets) const {
+  uint32_t running = 0;
+  if (pass == 0) {
+    for (uint32_t d = 0; d < kDigitCount; ++d) {
+      for (unsigned u = 0; u < threads; ++u) {
+        if (u == t) offsets[d] = running;
+        running += firstHistogram(u)[d];
+      }
+    }
+    return;
+  }
+  const int buffer = (pass - 1) & 1;
+  for (uint32_t d = 0; d < kDigitCount; ++d) {
+    for (unsigned s = 0; s < threads; ++s) {
+      if (s == t) offsets[d] = running;
+      for (unsigned u = 0; u < threads; ++u) running += nextHistogram(buffer, u, s)[d];
+    }
+  }
+}
+
+// Gather: the reads are random (sorted order is unrelated to input order), so fetch ahead.
+void Job::gatherSlice(const uint64_t* src, uint32_t begin, uint32_t gather_end) {
+  const InstanceData* from = instances.data();
+  InstanceData* to = out;
+  constexpr uint32_t kAhead = 40;
+  for (uint32_t i = begin; i < gather_end; ++i) {
+    if (i + kAhead < gather_end) {
+      const char* ahead = reinterpret_cast<const char*>(from + uint32_t(src[i + kAhead]));
+      __builtin_prefetch(ahead);
+      __builtin_prefetch(ahead + sizeof(InstanceData) - 1);  // it may straddle two lines
+    }
+    to[i] = from[uint32_t(src[i])];
+  }
+}
+
+void Job::run(unsigned t) {
+  cullSlice(*this, t);
+  barrier->wait();
+  writeSortKeys(t, mergeSlices(t));
   barrier->wait();
 
   if (use_std_sort) {  // one thread (see cullAndSort): the survivors are items_tmp[0, total)
     std::sort(items_tmp, items_tmp + total);
     sorted = items_tmp;
   }
+  const uint32_t cull_begin = sliceBegin(n, threads, t), cull_end = cull_begin + kept[t];
+  const bool count_all_here = threads == 1;
   std::array<uint32_t, kMaxThreads + 1> bounds{};
   for (unsigned s = 0; s <= threads; ++s) bounds[s] = passSliceBegin(s);
   uint32_t offsets[kDigitCount];
@@ -330,31 +386,9 @@ void Job::run(unsigned t) {
   uint64_t* dst = items;
   for (int pass = 0; pass < (use_std_sort ? 0 : passes); ++pass) {
     const int shift = 32 + pass * kDigitBits;
-    uint32_t begin, end;
-    if (pass == 0) {
-      // Offsets from the per-thread histograms of the cull slices.
-      begin = cull_begin;
-      end = cull_end;
-      uint32_t running = 0;
-      for (uint32_t d = 0; d < kDigitCount; ++d) {
-        for (unsigned u = 0; u < threads; ++u) {
-          if (u == t) offsets[d] = running;
-          running += firstHistogram(u)[d];
-        }
-      }
-    } else {
-      // Offsets from the counts the previous scatter made per destination slice.
-      begin = bounds[t];
-      end = bounds[t + 1];
-      const int buffer = (pass - 1) & 1;
-      uint32_t running = 0;
-      for (uint32_t d = 0; d < kDigitCount; ++d) {
-        for (unsigned s = 0; s < threads; ++s) {
-          if (s == t) offsets[d] = running;
-          for (unsigned u = 0; u < threads; ++u) running += nextHistogram(buffer, u, s)[d];
-        }
-      }
-    }
+    // Pass 0 reads this thread's cull slice, later passes its slice of the previous pass's output.
+    const uint32_t begin = pass == 0 ? cull_begin : bounds[t], end = pass == 0 ? cull_end : bounds[t + 1];
+    digitOffsets(pass, t, offsets);
     const bool count_next = pass + 1 < passes && !count_all_here;
     if (pass + 1 == passes && direct_order) {
       // Thread 0's offsets are where each digit starts overall; a group starts at its pack's
@@ -397,19 +431,7 @@ void Job::run(unsigned t) {
     return;
   }
 
-  // Gather: the reads are random (sorted order is unrelated to input order), so fetch ahead.
-  const InstanceData* from = instances.data();
-  InstanceData* to = out;
-  constexpr uint32_t kAhead = 40;
-  const uint32_t gather_end = bounds[t + 1];
-  for (uint32_t i = bounds[t]; i < gather_end; ++i) {
-    if (i + kAhead < gather_end) {
-      const char* ahead = reinterpret_cast<const char*>(from + uint32_t(src[i + kAhead]));
-      __builtin_prefetch(ahead);
-      __builtin_prefetch(ahead + sizeof(InstanceData) - 1);  // it may straddle two lines
-    }
-    to[i] = from[uint32_t(src[i])];
-  }
+  gatherSlice(src, bounds[t], bounds[t + 1]);
 }
 
 // Names the first instance the cull could not draw (cullSlice), and how many there were.
