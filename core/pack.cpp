@@ -127,10 +127,14 @@ void removeStaleTemporaries(const fs::path& target) {
 // (renameat2 RENAME_EXCHANGE), so the target is always either the old pack or the new one even
 // under kill -9; elsewhere (or on a file system that refuses the swap) the old pack is moved aside
 // first, which leaves a short window with only "<target>.old-*".
+// Two writers of one target (tests baking the same cached pack side by side) may both find it
+// missing: the second's rename then fails on the first's folder, and goes on to the swap.
 void installFolder(const fs::path& tmp, const fs::path& target, const fs::path& backup) {
   if (!fs::exists(target)) {
-    fs::rename(tmp, target);
-    return;
+    std::error_code error;
+    fs::rename(tmp, target, error);
+    if (!error) return;
+    if (!fs::exists(target)) throw fs::filesystem_error("cannot install the pack", tmp, target, error);
   }
 #ifdef RENAME_EXCHANGE
   if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) == 0) {
