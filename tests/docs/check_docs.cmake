@@ -3,8 +3,8 @@
 #   cmake -DROOT=<repository> [-DMAX_README_LINES=260] -P check_docs.cmake
 # Checks README.md, docs/**/*.md and tests/TESTING.md: every Markdown link's file (relative to the
 # document) exists inside ROOT, every #anchor names a heading of its target (GitHub's slugs), no
-# link has a scheme or an absolute path, no text names a path outside the repository (/work/,
-# ../shared), and README.md has at most MAX_README_LINES lines. One line per problem, then a
+# link has a scheme or an absolute path, no text names a path outside the repository (the
+# workspace's /work/ or its shared folder beside the checkout), and README.md has at most MAX_README_LINES lines. One line per problem, then a
 # fatal error naming how many.
 cmake_minimum_required(VERSION 3.20)
 if(NOT ROOT)
@@ -63,7 +63,7 @@ foreach(doc IN LISTS documents)
   file(RELATIVE_PATH doc_name "${ROOT}" "${doc}")
   get_filename_component(doc_dir "${doc}" DIRECTORY)
   file(READ "${doc}" text)
-  if(text MATCHES "/work/|\\.\\./shared")
+  if(text MATCHES "/work/|\\.\\./[s]hared")
     problem("${doc_name}: names a path outside the repository ('${CMAKE_MATCH_0}')")
   endif()
   # Code spans and fenced blocks hold shell and JSON, not links: drop them first.
