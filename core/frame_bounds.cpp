@@ -5,13 +5,6 @@
 namespace boxcast {
 namespace {
 
-// Box coordinates of layer-space (u, v, depth) along `axis` (shaders/shared/raycast.h, fromLayerSpace).
-glm::vec3 fromLayerSpace(const glm::vec3& s, int axis) {
-  if (axis == 0) return {s.z, s.x, s.y};
-  if (axis == 1) return {s.y, s.z, s.x};
-  return s;
-}
-
 // One frame's tile at texel origin (x0, y0), in layer space.
 FrameBounds tileBounds(const PlanarLayers& atlas, const TileGrid& tiles, int x0, int y0) {
   const int pitch = tiles.pitch(), pairs = atlas.layer_count / 2;

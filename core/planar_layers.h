@@ -25,6 +25,14 @@ namespace boxcast {
 
 inline constexpr uint8_t kCapFlag = 255;  // PlanarLayers::cap of a layer that is wholly a cap
 
+// Box coordinates of layer-space point (u, v, depth) of a bake along `axis`: u and v are the two
+// other axes in cyclic order (the shaders' fromLayerSpace, shaders/shared/raycast.h).
+inline glm::vec3 fromLayerSpace(const glm::vec3& s, int axis) {
+  if (axis == 0) return {s.z, s.x, s.y};
+  if (axis == 1) return {s.y, s.z, s.x};
+  return s;
+}
+
 struct PlanarLayers {
   int axis = 2;          // 0 = x, 1 = y, 2 = z: the direction the bake rays travel
   int resolution = 0;    // texels along u and along v

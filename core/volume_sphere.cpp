@@ -4,17 +4,6 @@
 #include <cmath>
 
 namespace boxcast {
-namespace {
-
-// Box coordinates of layer-space point (u, v, depth) of a bake along `axis` (raycast.h,
-// fromLayerSpace: u and v are the two other axes in cyclic order).
-glm::vec3 fromLayerSpace(const glm::vec3& s, int axis) {
-  if (axis == 0) return {s.z, s.x, s.y};
-  if (axis == 1) return {s.y, s.z, s.x};
-  return s;
-}
-
-}  // namespace
 
 VolumeSphere boxVolumeSphere(const Box& box) { return {box.centre(), 0.5f * box.diagonal()}; }
 
