@@ -186,6 +186,17 @@ vec4 animationTile(uvec4 pose, vec2 pixel) {
   return tile;
 }
 
+// A ray that meets nothing of the volume, read through `tile`.
+ImpostorHit noImpostorHit(vec4 tile) {
+  ImpostorHit h;
+  h.hit = false;
+  h.t = 1.0;
+  h.surface_t = 1.0;
+  h.texel = vec3(0.0);
+  h.tile = tile;
+  return h;
+}
+
 // The search through the pack's layers (planar or cube map, 4 or 8 layers) along the box segment
 // a_box -> b_box from t_near on, in the animation tile `tile`: the view ray's, and the effects'
 // searches toward the light. The normal and albedo are read where the surface lies (surface_t),
@@ -194,12 +205,7 @@ vec4 animationTile(uvec4 pose, vec2 pixel) {
 // may hold (ImpostorRay).
 ImpostorHit searchVolume(vec3 a_box, vec3 b_box, float t_near, int linear_steps, float pixel_angle, vec3 box_world,
                          vec4 tile, vec2 volume_span) {
-  ImpostorHit h;
-  h.hit = false;
-  h.t = 1.0;
-  h.surface_t = 1.0;
-  h.texel = vec3(0.0);
-  h.tile = tile;
+  ImpostorHit h = noImpostorHit(tile);
   if (kCube) {
     CubeHit c_hit = castCubeImpostorSearchCaps(cube_layers, cube_caps, kCaps, tile, pack.cube_centre.xyz, pack.cube_scale.xyz, a_box,
                                            b_box, t_near, kSearch, linear_steps, kRefineSteps,
@@ -285,15 +291,7 @@ ImpostorHit castImpostor(ImpostorRay r, vec3 scale, uvec4 pose, vec2 pixel) {
     g_pose_blend_share = float(pose.z) / float(kPoseWeightOne);
   }
   vec2 span = poseBoundsSpan(r, pose, r.volume_span);
-  if (span.x > span.y) {
-    ImpostorHit none;
-    none.hit = false;
-    none.t = 1.0;
-    none.surface_t = 1.0;
-    none.texel = vec3(0.0);
-    none.tile = tile;
-    return none;
-  }
+  if (span.x > span.y) return noImpostorHit(tile);
   // The box's world extent (per box axis) and the pixel's world size per unit distance: the
   // texel method's screen bound.
   vec3 box_world = pack.box_size.xyz * abs(scale);
